@@ -1,0 +1,61 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+cmake_minimum_required(VERSION 3.25)
+project(rimu VERSION 0.1.0
+  DESCRIPTION "RIMU Station: ground station and lab bench for redundant MEMS IMUs"
+  HOMEPAGE_URL "https://example.invalid/rimu"
+  LANGUAGES C CXX)
+
+option(RIMU_WERROR "Treat warnings as errors (CI)" OFF)
+option(RIMU_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RIMU_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(RIMU_BUILD_TESTS "Build the tests" ON)
+option(RIMU_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+find_program(RIMU_CCACHE ccache)
+if(RIMU_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${RIMU_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${RIMU_CCACHE})
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align
+                    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+if(RIMU_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(RIMU_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test SerialPort)
+qt_standard_project_setup()
+
+include(GNUInstallDirs)
+
+add_subdirectory(core)
+add_subdirectory(app)
+
+if(RIMU_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RIMU_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks are not built")
+  endif()
+endif()

@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# `rimu`, the command line: one small file per subcommand over core.
+add_executable(rimu
+  main.cpp
+  Args.cpp
+  DecodeCommand.cpp
+  SimulateCommand.cpp
+)
+target_link_libraries(rimu PRIVATE rimu_core)
+install(TARGETS rimu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,8 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The `rimu` subcommands. Each takes the full argv and the index of its first
+// own argument and returns the process exit code.
+namespace rimu::cli {
+int runDecode(int argc, char** argv, int first);
+int runSimulate(int argc, char** argv, int first);
+}  // namespace rimu::cli

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// rimu — the command line of RIMU Station, for lab PCs without a display and
+// for every test.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "Commands.h"
+
+namespace {
+struct Command {
+  const char* name;
+  int (*run)(int, char**, int);
+  const char* summary;
+};
+const Command kCommands[] = {
+    {"decode", rimu::cli::runDecode, "decode a recording (RIMU, STIM300, ST DataLog, CSV) to CSV"},
+    {"simulate", rimu::cli::runSimulate,
+     "run the virtual cube: write a recording or serve a pseudo-terminal"},
+};
+
+void usage(FILE* out) {
+  std::fprintf(out,
+               "usage: rimu COMMAND [OPTIONS]\n\nRIMU %s: redundant MEMS IMU ground station and "
+               "lab bench, command line.\n\ncommands:\n",
+               RIMU_VERSION);
+  for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  std::fprintf(out, "\n'rimu COMMAND --help' lists a command's options.\n");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    usage(stdout);
+    return 0;
+  }
+  if (cmd == "--version") {
+    std::printf("rimu %s\n", RIMU_VERSION);
+    return 0;
+  }
+  for (const auto& c : kCommands)
+    if (cmd == c.name) return c.run(argc, argv, 2);
+  std::fprintf(stderr, "rimu: unknown command '%s' (see 'rimu --help')\n", cmd.c_str());
+  return 2;
+}

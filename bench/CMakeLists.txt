@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Google Benchmark programs; figures go in docs/performance.md.
+#   build/release/bench/bench_decode --benchmark_min_time=2
+function(rimu_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE rimu_core benchmark::benchmark benchmark::benchmark_main)
+endfunction()

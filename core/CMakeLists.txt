@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The engines: C++20 and Eigen, no Qt. One static library per domain folder
+# (QGroundControl style); rimu_core is all of them. Include paths are relative
+# to core/, e.g. #include "protocol/Frames.h".
+function(rimu_core_library name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/core)
+  target_compile_definitions(${name} PUBLIC RIMU_VERSION="${PROJECT_VERSION}")
+endfunction()
+add_subdirectory(protocol)
+add_subdirectory(formats)
+add_subdirectory(sim)
+add_library(rimu_core INTERFACE)
+target_link_libraries(rimu_core INTERFACE rimu_sim rimu_formats rimu_protocol)
