@@ -27,7 +27,7 @@ if(RIMU_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${RIMU_CCACHE})
 endif()
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor> -Wcast-align
                     -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(RIMU_WERROR)
   add_compile_options(-Werror)

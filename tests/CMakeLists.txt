@@ -3,11 +3,12 @@
 #   rimu_test(NAME SOURCES a.cpp ... [LIBS ...] [LABELS unit ...])
 # Every test links the libraries; none compiles production sources itself.
 set(RIMU_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(RIMU_TEST_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support)
 function(rimu_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE rimu_core Qt6::Test ${T_LIBS})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_include_directories(${name} PRIVATE ${RIMU_TEST_SUPPORT})
   target_compile_definitions(${name} PRIVATE RIMU_TEST_DATA="${RIMU_TEST_DATA}"
     RIMU_CLI="$<TARGET_FILE:rimu>")
   add_test(NAME ${name} COMMAND ${name})

@@ -1,7 +1,155 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+// rimu decode: any recording to CSV in SI units, with the decoder's counters.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
 #include "Args.h"
 #include "Commands.h"
+#include "formats/FormatDetect.h"
+#include "formats/FrameTable.h"
 
 namespace rimu::cli {
-int runDecode(int, char**, int) { return fail("rimu decode: not built yet", 1); }
+namespace {
+
+const std::vector<OptionSpec> kSpecs = {
+    {"--format", "F", "input format: auto (default), rimu, stim300, st-datalog, csv"},
+    {"--stim300-acc-range", "G",
+     "STIM300 accelerometer range in g (5, 10, 30, 80; default 10) when the stream has no "
+     "configuration datagram"},
+    {"--csv", "OUT", "write the frames as CSV (SI units) to OUT ('-' = stdout)"},
+    {"--stats", "", "print the decoder's counters; the last line is frames=N crc_errors=N ..."},
+    {"--csv-columns", "MAP",
+     "generic CSV: field=column pairs, e.g. t_s=time,gyr_x=wx (fields t_s, gyr_x..z, acc_x..z, "
+     "mag_x..z, temp)"},
+    {"--csv-units", "UNITS",
+     "generic CSV: group=unit pairs, e.g. time=ms,gyr=deg/s,acc=g,mag=uT (default SI)"},
+    {"--rate", "HZ", "generic CSV without a time column: sample rate in Hz"},
+};
+
+// A session directory holds one recording; accept it wherever a file is.
+Result<std::filesystem::path> resolveInput(const std::string& arg) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(arg);
+  if (!fs::exists(p, ec)) return Error{"rimu decode: " + arg + ": no such file or directory"};
+  if (!fs::is_directory(p, ec)) return p;
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(p, ec))
+    if (e.is_regular_file() && e.path().extension() == ".rimu") found.push_back(e.path());
+  if (found.size() == 1) return found.front();
+  return Error{"rimu decode: " + arg + ": a directory must hold exactly one .rimu recording (found " +
+               std::to_string(found.size()) + ")"};
+}
+
+}  // namespace
+
+int runDecode(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0) {
+      std::fputs(formatHelp("rimu decode FILE|SESSION_DIR [OPTIONS]",
+                            "Decodes a RIMU recording, a raw STIM300 stream, an ST SensorTile "
+                            "DataLog CSV or a generic IMU CSV into time-stamped frames in SI "
+                            "units (rad/s, m/s^2, uT, degC; AHRS angles in deg).",
+                            kSpecs, "rimu decode run.rimu --csv run.csv --stats")
+                     .c_str(),
+                 stdout);
+      return 0;
+    }
+  auto args = Args::parse("decode", kSpecs, argc, argv, first);
+  if (!args) return fail(args.error().message, 2);
+  if (args->positional().size() != 1)
+    return fail("rimu decode: expected exactly one FILE (see 'rimu decode --help')", 2);
+  auto fmtName = args->choice("--format", "auto", {"auto", "rimu", "stim300", "st-datalog", "csv"});
+  if (!fmtName) return fail(fmtName.error().message, 2);
+  auto range = args->integer("--stim300-acc-range", 10, 5, 80);
+  if (!range) return fail(range.error().message, 2);
+  if (*range != 5 && *range != 10 && *range != 30 && *range != 80)
+    return fail("rimu decode: --stim300-acc-range must be 5, 10, 30 or 80 (g)", 2);
+  auto rate = args->number("--rate", 0, 0, 1e6);
+  if (!rate) return fail(rate.error().message, 2);
+
+  formats::DecoderOptions dopt;
+  dopt.stim300.acc_range_g = int(*range);
+  auto csvOpt = CsvDecoder::makeOptions(args->get("--csv-columns").value_or(""),
+                                        args->get("--csv-units").value_or(""), *rate);
+  if (!csvOpt) return fail("rimu decode: " + csvOpt.error().message, 2);
+  dopt.csv = *csvOpt;
+
+  auto path = resolveInput(args->positional()[0]);
+  if (!path) return fail(path.error().message);
+  const std::string name = path->string();
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(name.c_str(), "rb"), std::fclose);
+  if (!in) return fail("rimu decode: cannot open " + name + ": " + std::strerror(errno));
+
+  std::vector<uint8_t> buf(1 << 20);
+  size_t n = std::fread(buf.data(), 1, buf.size(), in.get());
+  if (std::ferror(in.get())) return fail("rimu decode: cannot read " + name + ": " + std::strerror(errno));
+  if (n == 0) return fail("rimu decode: " + name + " is empty");
+  formats::Format fmt = *formats::parseFormat(*fmtName);
+  if (fmt == formats::Format::Auto) {
+    fmt = formats::detectFormat(buf.data(), std::min<size_t>(n, 64 << 10));
+    if (fmt == formats::Format::Auto)
+      return fail("rimu decode: " + name +
+                  ": format not recognised (no RIMU packet, STIM300 datagram or CSV header "
+                  "found in the first 64 KiB); name it with --format");
+  }
+  auto decoder = formats::makeDecoder(fmt, dopt);
+
+  std::FILE* out = nullptr;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> outFile(nullptr, std::fclose);
+  const auto csvPath = args->get("--csv");
+  if (csvPath) {
+    if (*csvPath == "-") {
+      out = stdout;
+    } else {
+      outFile.reset(std::fopen(csvPath->c_str(), "wb"));
+      if (!outFile) return fail("rimu decode: cannot create " + *csvPath + ": " + std::strerror(errno));
+      out = outFile.get();
+    }
+    std::setvbuf(out, nullptr, _IOFBF, 1 << 20);
+  }
+  formats::CsvFrameWriter writer(out);
+  while (n > 0) {
+    decoder->feed(buf.data(), n, writer);
+    if (!decoder->error().empty()) break;
+    n = std::fread(buf.data(), 1, buf.size(), in.get());
+  }
+  if (std::ferror(in.get())) return fail("rimu decode: cannot read " + name + ": " + std::strerror(errno));
+  decoder->finish(writer);
+  if (!decoder->error().empty()) return fail("rimu decode: " + name + ": " + decoder->error());
+  if (auto st = writer.flush(csvPath ? *csvPath : "output"); !st)
+    return fail("rimu decode: " + st.error().message);
+
+  const DecodeStats& s = decoder->stats();
+  if (!s.first_problem.empty())
+    std::fprintf(stderr, "rimu decode: warning: %s: %s\n", name.c_str(), s.first_problem.c_str());
+  if (auto* csv = dynamic_cast<CsvDecoder*>(decoder.get()); csv && !csv->ignoredColumns().empty()) {
+    std::string cols;
+    for (const auto& c : csv->ignoredColumns()) cols += (cols.empty() ? "" : ", ") + c;
+    std::fprintf(stderr, "rimu decode: warning: %s: columns not used: %s\n", name.c_str(), cols.c_str());
+  }
+  if (args->has("--stats") || !csvPath) {
+    std::FILE* so = out == stdout ? stderr : stdout;
+    std::fprintf(so, "format=%s\n", formats::formatName(fmt).c_str());
+    std::fprintf(so,
+                 "details: lost_packets=%llu malformed=%llu held_dropped=%llu "
+                 "invalid_samples=%llu\n",
+                 (unsigned long long)s.lost_packets, (unsigned long long)s.malformed,
+                 (unsigned long long)s.held_dropped, (unsigned long long)s.invalid_samples);
+    std::fprintf(so,
+                 "frames=%llu crc_errors=%llu gaps=%llu skipped_bytes=%llu unknown_packets=%llu "
+                 "truncated=%llu\n",
+                 (unsigned long long)s.frames, (unsigned long long)s.crc_errors,
+                 (unsigned long long)s.gaps, (unsigned long long)s.skipped_bytes,
+                 (unsigned long long)s.unknown_packets, (unsigned long long)s.truncated);
+  }
+  if (s.frames == 0)
+    return fail("rimu decode: " + name + ": no frames decoded (is it really " +
+                formats::formatName(fmt) + "? see the counters above)");
+  return 0;
+}
+
 }  // namespace rimu::cli

@@ -1,1 +1,186 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "formats/FrameTable.h"
+
+#include <charconv>
+#include <cmath>
+#include <cerrno>
+#include <cstring>
+
+namespace rimu::formats {
+namespace {
+const char* const kAxes[3] = {"x", "y", "z"};
+void triad(std::vector<std::string>& v, const std::string& prefix) {
+  for (const char* a : kAxes) v.push_back(prefix + "." + a);
+}
+bool incrementMode(int unitCode) { return unitCode == 1 || unitCode == 3 || unitCode == 4; }
+}  // namespace
+
+std::vector<std::string> stimChannelNames(bool incGyr, bool incAcc, bool incl) {
+  std::vector<std::string> v;
+  triad(v, incGyr ? "stim.dang" : "stim.gyr");
+  triad(v, incAcc ? "stim.dvel" : "stim.acc");
+  if (incl) triad(v, "stim.incl");
+  v.push_back("stim.temp");
+  return v;
+}
+
+std::vector<std::string> imuChannelNames() {
+  std::vector<std::string> v;
+  triad(v, "imu.gyr");
+  triad(v, "imu.acc");
+  triad(v, "imu.mag");
+  v.push_back("imu.temp");
+  return v;
+}
+
+std::vector<std::string> cubeChannelNames(const DeviceInfo& info) {
+  std::vector<std::string> v;
+  for (size_t b = 0; b < info.boards.size(); ++b) {
+    const std::string p = "b" + std::to_string(b + 1);
+    triad(v, p + ".gyr");
+    triad(v, p + ".acc");
+    triad(v, p + ".mag");
+    v.push_back(p + ".temp");
+  }
+  if (info.hasStim()) {
+    for (auto& s : stimChannelNames(incrementMode(info.stim_gyro_mode & 7),
+                                    incrementMode(info.stim_acc_mode), true))
+      v.push_back(std::move(s));
+  }
+  if (info.hasAhrs()) {
+    v.insert(v.end(), {"ahrs.heading", "ahrs.pitch", "ahrs.roll"});
+    triad(v, "ahrs.mag");
+  }
+  return v;
+}
+
+CsvFrameWriter::CsvFrameWriter(std::FILE* out) : out_(out) { line_.reserve(4096); }
+
+void CsvFrameWriter::begin(Mode m, std::vector<std::string> cols) {
+  mode_ = m;
+  columns_ = {"t_s", "seq"};
+  for (auto& c : cols) columns_.push_back(std::move(c));
+  if (!out_) return;
+  std::string h;
+  for (size_t i = 0; i < columns_.size(); ++i) h += (i ? "," : "") + columns_[i];
+  h += '\n';
+  if (std::fwrite(h.data(), 1, h.size(), out_) != h.size()) failed_ = true;
+}
+
+void CsvFrameWriter::num(double v) {
+  line_ += ',';
+  if (std::isnan(v)) return;
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  line_.append(buf, r.ptr);
+}
+
+void CsvFrameWriter::endRow() {
+  line_ += '\n';
+  ++rows_;
+  if (out_ && std::fwrite(line_.data(), 1, line_.size(), out_) != line_.size()) failed_ = true;
+  line_.clear();
+}
+
+void CsvFrameWriter::onDeviceInfo(const DeviceInfo& info) {
+  // The table's columns are fixed by the first DEVICE_INFO; a later one with a
+  // different board count cannot change the header (decode says so in stats).
+  if (!haveInfo_) {
+    info_ = info;
+    haveInfo_ = true;
+  }
+}
+
+void CsvFrameWriter::stimFields(const StimSample& s) {
+  for (double v : s.gyr) num(v);
+  for (double v : s.acc) num(v);
+  if (stimIncl_)
+    for (double v : s.incl) num(v);
+  num(s.meanGyroTempDegC());
+}
+
+void CsvFrameWriter::onSensorFrame(const SensorFrame& f) {
+  if (mode_ == Mode::None) {
+    if (!haveInfo_) return;  // cannot happen with RimuDecoder (frames are held)
+    stimCols_ = info_.hasStim();
+    ahrsCols_ = info_.hasAhrs();
+    begin(Mode::Cube, cubeChannelNames(info_));
+  }
+  if (mode_ != Mode::Cube) return;
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, f.t_s);
+  line_.append(buf, r.ptr);
+  line_ += ',';
+  line_ += std::to_string(f.seq);
+  const int n = std::min<int>(f.n_boards, int(info_.boards.size()));
+  for (int b = 0; b < int(info_.boards.size()); ++b) {
+    const BoardSample& s = b < n ? f.boards[b] : BoardSample{};
+    for (double v : s.gyr_radps) num(v);
+    for (double v : s.acc_mps2) num(v);
+    for (double v : s.mag_uT) num(v);
+    num(s.temp_degC);
+  }
+  if (stimCols_) {
+    if (haveStim_) {
+      stimFields(stim_);
+    } else {
+      for (int i = 0; i < 10; ++i) num(kNaN);
+    }
+  }
+  if (ahrsCols_) {
+    const AhrsSample& a = haveAhrs_ ? ahrs_ : AhrsSample{};
+    num(a.heading_deg);
+    num(a.pitch_deg);
+    num(a.roll_deg);
+    for (double v : a.mag_uT) num(v);
+  }
+  endRow();
+}
+
+void CsvFrameWriter::onStimSample(const StimSample& s) {
+  if (mode_ == Mode::None && !haveInfo_) {
+    stimIncl_ = !std::isnan(s.incl[0]);
+    begin(Mode::Stim, stimChannelNames(s.gyr_output == StimOutput::Increment,
+                                       s.acc_output == StimOutput::Increment, stimIncl_));
+  }
+  if (mode_ == Mode::Stim) {
+    char buf[32];
+    auto r = std::to_chars(buf, buf + sizeof buf, s.t_s);
+    line_.append(buf, r.ptr);
+    line_ += ',';
+    line_ += std::to_string(s.seq);
+    stimFields(s);
+    endRow();
+    return;
+  }
+  stim_ = s;
+  haveStim_ = true;
+}
+
+void CsvFrameWriter::onAhrsSample(const AhrsSample& a) {
+  ahrs_ = a;
+  haveAhrs_ = true;
+}
+
+void CsvFrameWriter::onImuSample(const ImuSample& s) {
+  if (mode_ == Mode::None) begin(Mode::Imu, imuChannelNames());
+  if (mode_ != Mode::Imu) return;
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, s.t_s);
+  line_.append(buf, r.ptr);
+  line_ += ',';
+  line_ += std::to_string(s.index);
+  for (double v : s.gyr_radps) num(v);
+  for (double v : s.acc_mps2) num(v);
+  for (double v : s.mag_uT) num(v);
+  num(s.temp_degC);
+  endRow();
+}
+
+Status CsvFrameWriter::flush(const std::string& what) {
+  if (out_ && std::fflush(out_) != 0) failed_ = true;
+  if (failed_) return Error{"cannot write " + what + ": " + std::strerror(errno)};
+  return okStatus();
+}
+
+}  // namespace rimu::formats

@@ -6,3 +6,4 @@ rimu_core_library(rimu_protocol
   RimuDecoder.cpp
   Stim300.cpp
 )
+target_sources(rimu_protocol PRIVATE Crc32.cpp)

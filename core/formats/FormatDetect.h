@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Which decoder reads a file: by name (--format) or by looking at its first
+// bytes (auto).
+
+#include <memory>
+#include <string>
+
+#include "common/Result.h"
+#include "formats/CsvDecoder.h"
+#include "protocol/Frames.h"
+#include "protocol/Stim300.h"
+
+namespace rimu::formats {
+
+enum class Format { Auto, Rimu, Stim300, StDatalog, Csv };
+
+Result<Format> parseFormat(const std::string& name);  // auto|rimu|stim300|st-datalog|csv
+std::string formatName(Format f);
+
+// Looks at the first bytes of a file (64 KiB is plenty). Text files are
+// st-datalog when the header is the DataLog one, csv otherwise; binary files
+// are whichever of rimu / stim300 finds more valid packets. Auto = unknown.
+Format detectFormat(const uint8_t* p, size_t n);
+
+struct DecoderOptions {
+  stim300::Config stim300;  // for raw STIM300 streams without a config datagram
+  CsvOptions csv;
+};
+std::unique_ptr<Decoder> makeDecoder(Format f, const DecoderOptions& opt);
+
+}  // namespace rimu::formats
