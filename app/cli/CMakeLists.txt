@@ -5,6 +5,8 @@ add_executable(rimu
   Args.cpp
   DecodeCommand.cpp
   SimulateCommand.cpp
+  Pty.cpp
+  MonitorCommand.cpp
 )
 target_link_libraries(rimu PRIVATE rimu_core)
 install(TARGETS rimu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

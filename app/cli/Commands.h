@@ -5,4 +5,5 @@
 namespace rimu::cli {
 int runDecode(int argc, char** argv, int first);
 int runSimulate(int argc, char** argv, int first);
+int runMonitor(int argc, char** argv, int first);
 }  // namespace rimu::cli

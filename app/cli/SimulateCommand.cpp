@@ -1,7 +1,199 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+// rimu simulate: the virtual cube, to a file (as fast as possible) or on a
+// pseudo-terminal (in real time x speed, answering commands like firmware).
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+
 #include "Args.h"
 #include "Commands.h"
+#include "Pty.h"
+#include "sim/Simulator.h"
+#include "sim/Truth.h"
+#include "sim/VirtualDevice.h"
 
 namespace rimu::cli {
-int runSimulate(int, char**, int) { return fail("rimu simulate: not built yet", 1); }
+namespace {
+
+const std::vector<OptionSpec> kSpecs = {
+    {"--config", "FILE", "simulator configuration (JSON, docs/sim-config.md); default: built in"},
+    {"--print-config", "", "print the full default configuration (or FILE's, with --config) and exit"},
+    {"--profile", "P", "motion: static (default), turntable, tumble, flight"},
+    {"--duration", "S",
+     "simulated seconds (default: the profile's own length; static 120 s; with --pty: until "
+     "stopped)"},
+    {"--rate", "HZ", "frame rate in Hz (default 125)"},
+    {"--latitude", "DEG", "latitude in degrees for gravity, Earth rate (default: configuration)"},
+    {"--seed", "N", "random seed (default 1); same seed, same bytes"},
+    {"--fault", "SPEC",
+     "inject a fault: BOARD[.SENSOR[.AXIS]]:KIND@T_S[+DUR_S][:VALUE], KIND stuck, spike, dropout, "
+     "bias-step, noise; e.g. b3.gyr.z:stuck@600",
+     true},
+    {"--truth", "FILE", "write the true attitude: t_s,qw,qx,qy,qz,heading,pitch,roll (deg)"},
+    {"--out", "FILE", "write the byte stream to FILE as fast as possible"},
+    {"--pty", "", "serve the stream on a new pseudo-terminal in real time; prints its path"},
+    {"--link", "PATH", "with --pty: keep a symlink PATH to the current pty"},
+    {"--speed", "X", "with --pty: run at X times real time (default 1)"},
+};
+
+std::atomic<bool> gStop{false};
+void onSignal(int) { gStop = true; }
+
+Result<std::string> readFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return Error{"cannot open " + path + ": " + std::strerror(errno)};
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+int runToFile(sim::VirtualDevice& dev, const std::string& path) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::fopen(path.c_str(), "wb"), std::fclose);
+  if (!out) return fail("rimu simulate: cannot create " + path + ": " + std::strerror(errno));
+  std::vector<uint8_t> buf;
+  buf.reserve(1 << 21);
+  bool more = true;
+  while (more && !gStop) {
+    buf.clear();
+    more = dev.produce(dev.time_s() + 10.0, buf);
+    if (std::fwrite(buf.data(), 1, buf.size(), out.get()) != buf.size())
+      return fail("rimu simulate: cannot write " + path + ": " + std::strerror(errno));
+  }
+  if (std::fflush(out.get()) != 0)
+    return fail("rimu simulate: cannot write " + path + ": " + std::strerror(errno));
+  return 0;
+}
+
+int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
+  auto pty = Pty::open(link);
+  if (!pty) return fail("rimu simulate: " + pty.error().message);
+  std::printf("%s\n", pty->path().c_str());
+  std::fflush(stdout);
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  std::vector<uint8_t> out, in(4096);
+  size_t sent = 0;
+  bool more = true;
+  while (more && !gStop) {
+    const double t = std::chrono::duration<double>(clock::now() - start).count() * speed;
+    more = dev.produce(t, out);
+    // Write what the port takes. When nobody reads, the firmware's USB FIFO
+    // overflows: drop, and discard what is stale so a new client sees now.
+    while (sent < out.size()) {
+      const ssize_t w = ::write(pty->fd(), out.data() + sent, out.size() - sent);
+      if (w > 0) {
+        sent += size_t(w);
+        continue;
+      }
+      if (w < 0 && errno == EINTR) continue;
+      tcflush(pty->fd(), TCOFLUSH);
+      sent = out.size();
+    }
+    out.clear();
+    sent = 0;
+    pollfd p{pty->fd(), POLLIN, 0};
+    if (::poll(&p, 1, 4) > 0 && (p.revents & POLLIN)) {
+      const ssize_t r = ::read(pty->fd(), in.data(), in.size());
+      if (r > 0) dev.receive(in.data(), size_t(r));
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int runSimulate(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0) {
+      std::fputs(formatHelp("rimu simulate [OPTIONS] (--out FILE | --pty [--link PATH] [--speed X])",
+                            "Runs the virtual cube (six SensorTile boards, a STIM300 and an AHRS "
+                            "by default) and emits exactly the bytes its firmware would.",
+                            kSpecs,
+                            "rimu simulate --profile tumble --seed 7 --out tumble.rimu --truth "
+                            "tumble-truth.csv")
+                     .c_str(),
+                 stdout);
+      return 0;
+    }
+  auto args = Args::parse("simulate", kSpecs, argc, argv, first);
+  if (!args) return fail(args.error().message, 2);
+  if (!args->positional().empty())
+    return fail("rimu simulate: unexpected argument '" + args->positional()[0] + "'", 2);
+
+  sim::SimConfig cfg = sim::defaultConfig();
+  if (auto path = args->get("--config")) {
+    auto text = readFile(*path);
+    if (!text) return fail("rimu simulate: " + text.error().message);
+    auto parsed = sim::parseConfig(*text);
+    if (!parsed) return fail("rimu simulate: " + *path + ": " + parsed.error().message);
+    cfg = std::move(*parsed);
+  }
+  if (args->has("--print-config")) {
+    std::fputs(sim::toJson(cfg).c_str(), stdout);
+    std::fputc('\n', stdout);
+    return 0;
+  }
+
+  sim::SimOptions opt;
+  auto profile = args->choice("--profile", "static", sim::motionProfileNames());
+  if (!profile) return fail(profile.error().message, 2);
+  opt.profile = *profile;
+  const bool pty = args->has("--pty");
+  auto duration = args->number("--duration", 0, 1e-3, 1e7);
+  if (!duration) return fail(duration.error().message, 2);
+  opt.duration_s = args->has("--duration") ? *duration
+                   : pty ? 1e9 : 0.0;  // --pty: until stopped (31 years)
+  auto rate = args->number("--rate", 125, 1, 2000);
+  if (!rate) return fail(rate.error().message, 2);
+  opt.rate_hz = *rate;
+  auto lat = args->number("--latitude", 0, -90, 90);
+  if (!lat) return fail(lat.error().message, 2);
+  if (args->has("--latitude")) opt.latitude_deg = *lat;
+  auto seed = args->integer("--seed", 1, 0, std::numeric_limits<long long>::max());
+  if (!seed) return fail(seed.error().message, 2);
+  opt.seed = uint64_t(*seed);
+  opt.faults = args->all("--fault");
+  auto speed = args->number("--speed", 1, 1e-3, 1e4);
+  if (!speed) return fail(speed.error().message, 2);
+
+  const auto out = args->get("--out");
+  if (bool(out) == pty)
+    return fail("rimu simulate: give exactly one of --out FILE or --pty (see 'rimu simulate --help')", 2);
+  if (args->has("--link") && !pty) return fail("rimu simulate: --link needs --pty", 2);
+  if (args->has("--speed") && !pty) return fail("rimu simulate: --speed needs --pty", 2);
+
+  auto simulator = sim::Simulator::create(cfg, opt);
+  if (!simulator) return fail("rimu simulate: " + simulator.error().message, 2);
+
+  std::unique_ptr<sim::TruthWriter> truth;
+  if (auto tpath = args->get("--truth")) {
+    auto w = sim::TruthWriter::open(*tpath);
+    if (!w) return fail("rimu simulate: " + w.error().message);
+    truth = std::move(*w);
+    (*simulator)->setTruthCallback(
+        [t = truth.get()](double t_s, const sim::Kinematics& k) { t->write(t_s, k); });
+  }
+  sim::VirtualDevice dev(std::move(*simulator), cfg, opt);
+
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  std::signal(SIGPIPE, SIG_IGN);
+  const int rc = pty ? runOnPty(dev, args->get("--link").value_or(""), *speed) : runToFile(dev, *out);
+  if (truth) {
+    if (auto st = truth->close(); !st) return fail("rimu simulate: " + st.error().message);
+  }
+  return rc;
+}
+
 }  // namespace rimu::cli

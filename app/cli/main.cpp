@@ -17,6 +17,7 @@ const Command kCommands[] = {
     {"decode", rimu::cli::runDecode, "decode a recording (RIMU, STIM300, ST DataLog, CSV) to CSV"},
     {"simulate", rimu::cli::runSimulate,
      "run the virtual cube: write a recording or serve a pseudo-terminal"},
+    {"monitor", rimu::cli::runMonitor, "live text view of a stream (the demo device for now)"},
 };
 
 void usage(FILE* out) {

@@ -197,7 +197,7 @@ void RimuDecoder::dispatch(const uint8_t* p, size_t n, FrameSink& sink) {
       return;
     }
     default:
-      if (type >= RIMU_CMD_GET_INFO && type <= RIMU_CMD_SET_CLOCK && opt_.accept_commands) {
+      if (type >= RIMU_CMD_GET_INFO && opt_.accept_commands) {  // any command, even unknown: the device answers UNSUPPORTED
         if (onCommand_) {
           Command c{type, u32(p + 4), u64(p + 8),
                     std::vector<uint8_t>(p + RIMU_HEADER_SIZE, p + n)};

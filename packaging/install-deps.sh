@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Installs the Debian 12 packages RIMU needs to build, test and run — only
+# those that are missing, so a ready machine pays nothing. Everything comes
+# from Debian; nothing is downloaded at build time.
+set -euo pipefail
+
+packages=(
+  # toolchain: gcc for release builds, clang 14 for the sanitizer + libFuzzer CI build
+  build-essential cmake ninja-build ccache pkg-config clang-14 libclang-rt-14-dev
+  # Qt 6 (Widgets, Charts, SerialPort, SQL/SQLite, Test, Linguist tools, SVG)
+  qt6-base-dev qt6-base-dev-tools qt6-charts-dev qt6-serialport-dev qt6-tools-dev
+  qt6-tools-dev-tools qt6-l10n-tools libqt6sql6-sqlite libqt6svg6-dev libgl-dev
+  # engines
+  libeigen3-dev nlohmann-json3-dev
+  # benchmarks, headless GUI runs and screenshots
+  libbenchmark-dev xvfb xauth
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "rimu: installing missing Debian packages: ${missing[*]}" >&2
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "rimu: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"

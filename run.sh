@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The two commands of the README, and a few more for developers.
+#   ./run.sh demo    install what is missing, build (release), start RIMU on the built-in demo device
+#   ./run.sh test    install what is missing, build (clang, ASan+UBSan, fuzzers, -Werror), run every test
+#   ./run.sh build   release build only
+#   ./run.sh bench   release build, then every benchmark
+set -euo pipefail
+cd "$(dirname "$0")"
+what="${1:-demo}"
+shift || true
+packaging/install-deps.sh
+
+jobs=$(nproc 2>/dev/null || echo 2)
+case "$what" in
+  demo)
+    cmake --preset release >/dev/null
+    cmake --build --preset release -j "$jobs"
+    exec build/release/app/cli/rimu monitor --demo "$@"
+    ;;
+  test)
+    cmake --preset ci >/dev/null
+    cmake --build --preset ci -j "$jobs"
+    ctest --preset ci -j "$jobs" "$@"
+    ;;
+  build)
+    cmake --preset release >/dev/null
+    cmake --build --preset release -j "$jobs"
+    ;;
+  bench)
+    cmake --preset release >/dev/null
+    cmake --build --preset release -j "$jobs"
+    for b in build/release/bench/bench_*; do "$b" "$@"; done
+    ;;
+  *)
+    echo "usage: ./run.sh demo|test|build|bench" >&2
+    exit 2
+    ;;
+esac
