@@ -257,11 +257,11 @@ bool RimuDecoder::decodeDeviceInfo(const uint8_t* p, size_t n, DeviceInfo& out) 
     bi.filter_code = b[21];
     bi.mag_rate_hz = b[22];
     bi.temp_rate_hz = b[23];
-    bi.acc_mg_per_lsb = f32(b + 24);
-    bi.gyr_mdps_per_lsb = f32(b + 28);
-    bi.mag_mgauss_per_lsb = f32(b + 32);
-    bi.temp_lsb_per_degC = f32(b + 36);
-    bi.temp_offset_degC = f32(b + 40);
+    bi.acc_mg_per_lsb = double(f32(b + 24));
+    bi.gyr_mdps_per_lsb = double(f32(b + 28));
+    bi.mag_mgauss_per_lsb = double(f32(b + 32));
+    bi.temp_lsb_per_degC = double(f32(b + 36));
+    bi.temp_offset_degC = double(f32(b + 40));
     auto good = [](double v) { return std::isfinite(v) && v > 0; };
     if (!good(bi.acc_mg_per_lsb) || !good(bi.gyr_mdps_per_lsb) || !good(bi.mag_mgauss_per_lsb) ||
         !good(bi.temp_lsb_per_degC) || !std::isfinite(bi.temp_offset_degC) || bi.face > 6) {
