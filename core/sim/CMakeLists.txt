@@ -11,3 +11,4 @@ rimu_core_library(rimu_sim
   Truth.cpp
 )
 target_link_libraries(rimu_sim PUBLIC rimu_protocol Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_sources(rimu_sim PRIVATE VirtualDevice.cpp)

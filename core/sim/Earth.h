@@ -11,9 +11,9 @@ namespace rimu::sim {
 struct EarthModel {
   double latitude_deg = 40.85;  // Naples, where the paper's cube was tested
   double height_m = 0;
-  double field_uT = 46.0;          // total intensity F
-  double inclination_deg = 56.0;   // dip, positive down
-  double declination_deg = 0.0;    // magnetic north east of true north
+  double field_uT = 46.0;         // total intensity F
+  double inclination_deg = 56.0;  // dip, positive down
+  double declination_deg = 0.0;   // magnetic north east of true north
 
   // WGS-84 Somigliana normal gravity at latitude and height (NIMA TR8350.2),
   // m/s^2, positive; e.g. 9.8024559 at 40.85 deg, h = 0.

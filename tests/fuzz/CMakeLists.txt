@@ -24,3 +24,7 @@ function(rimu_fuzzer name source)
 endfunction()
 
 rimu_fuzzer(fuzz_rimu_decoder FuzzRimuDecoder.cpp)
+rimu_fuzzer(fuzz_st_datalog FuzzStDatalog.cpp)
+rimu_fuzzer(fuzz_csv_decoder FuzzCsvDecoder.cpp)
+rimu_fuzzer(fuzz_stim300_decoder FuzzStim300Decoder.cpp)
+rimu_fuzzer(fuzz_sim_config FuzzSimConfig.cpp)
