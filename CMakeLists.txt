@@ -29,6 +29,9 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor> -Wcast-align
                     -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+# GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at
+# -O2 (GCC bug 105329); the warning stays on for clang.
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(RIMU_WERROR)
   add_compile_options(-Werror)
 endif()
