@@ -10,11 +10,13 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config clang-14 libclang-rt-14-dev
   # Qt 6 (Widgets, Charts, SerialPort, SQL/SQLite, Test, Linguist tools, SVG)
   qt6-base-dev qt6-base-dev-tools qt6-charts-dev qt6-serialport-dev qt6-tools-dev
-  qt6-tools-dev-tools qt6-l10n-tools libqt6sql6-sqlite libqt6svg6-dev libgl-dev
+  qt6-tools-dev-tools qt6-l10n-tools libqt6sql6-sqlite qt6-svg-dev libqt6opengl6-dev libgl-dev
   # engines
   libeigen3-dev nlohmann-json3-dev
   # benchmarks, headless GUI runs and screenshots
   libbenchmark-dev xvfb xauth
+  # the NumPy reference of the Allan benchmark (bench/allantools_numpy.py)
+  python3-numpy
 )
 
 missing=()

@@ -7,3 +7,4 @@ rimu_core_library(rimu_formats
   FrameTable.cpp
 )
 target_link_libraries(rimu_formats PUBLIC rimu_protocol)
+target_sources(rimu_formats PRIVATE ChannelCollector.cpp)

@@ -346,15 +346,6 @@ void CsvDecoder::fail(std::string message) {
   phase_ = Phase::Failed;
 }
 
-void CsvDecoder::bad(uint64_t number, bool terminated, const std::string& what) {
-  if (terminated) {
-    ++stats_.malformed;
-    noteProblem("line " + std::to_string(number) + ": " + what);
-  } else {
-    ++stats_.truncated;
-    noteProblem("line " + std::to_string(number) + ": " + what + " (last line, no line end)");
-  }
-}
 
 void CsvDecoder::feed(const uint8_t* data, size_t n, FrameSink& sink) {
   if (phase_ == Phase::Failed || n == 0) return;
@@ -398,7 +389,7 @@ void CsvDecoder::onLine(std::string_view line, uint64_t number, bool overlong, b
   }
   if (overlong) {
     ++row_index_;
-    bad(number, terminated,
+    badLine(number, terminated,
         "longer than " + std::to_string(csv::LineSplitter::kMaxLineBytes) + " bytes");
     return;
   }
@@ -564,7 +555,7 @@ void CsvDecoder::dataRow(std::string_view line, uint64_t number, bool terminated
   const uint64_t index = row_index_++;
   csv::splitFields(line, delim_, fields_);
   if (fields_.size() != n_cols_) {
-    bad(number, terminated,
+    badLine(number, terminated,
         std::to_string(fields_.size()) + " fields, expected " + std::to_string(n_cols_));
     return;
   }
@@ -576,14 +567,14 @@ void CsvDecoder::dataRow(std::string_view line, uint64_t number, bool terminated
     double x = kNaN;
     const auto r = csv::parseNumber(fields_[c], x, decimal_comma_);
     if (r == csv::NumberParse::Bad) {
-      bad(number, terminated,
+      badLine(number, terminated,
           "column \"" + csv::printable(col_names_[c], 40) + "\": \"" +
               csv::printable(fields_[c], 40) + "\" is not a number");
       return;
     }
     if (r == csv::NumberParse::Empty) x = kNaN;
     if (f == kTime && std::isnan(x)) {
-      bad(number, terminated,
+      badLine(number, terminated,
           "column \"" + csv::printable(col_names_[c], 40) +
               "\": " + (r == csv::NumberParse::Empty ? "empty time" : "time is NaN"));
       return;

@@ -220,7 +220,6 @@ class CsvDecoder : public Decoder {
   bool setup(std::string_view first_line, bool* first_is_data);
   void dataRow(std::string_view line, uint64_t number, bool terminated, FrameSink& sink);
   void fail(std::string message);
-  void bad(uint64_t number, bool terminated, const std::string& what);
 
   CsvOptions opt_;
   Phase phase_ = Phase::Header;

@@ -101,7 +101,13 @@ void CsvFrameWriter::stimFields(const StimSample& s) {
 
 void CsvFrameWriter::onSensorFrame(const SensorFrame& f) {
   if (mode_ == Mode::None) {
-    if (!haveInfo_) return;  // cannot happen with RimuDecoder (frames are held)
+    if (!haveInfo_) {
+      // Formats without DEVICE_INFO (ST DataLog): the boards the frame has,
+      // no references.
+      info_ = DeviceInfo{};
+      info_.boards.resize(size_t(f.n_boards));
+      haveInfo_ = true;
+    }
     stimCols_ = info_.hasStim();
     ahrsCols_ = info_.hasAhrs();
     begin(Mode::Cube, cubeChannelNames(info_));

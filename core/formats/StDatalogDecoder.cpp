@@ -97,15 +97,6 @@ void StDatalogDecoder::finish(FrameSink& sink) {
   stats_.gaps = gaps_.gaps();
 }
 
-void StDatalogDecoder::bad(uint64_t number, bool terminated, const std::string& what) {
-  if (terminated) {
-    ++stats_.malformed;
-    noteProblem("line " + std::to_string(number) + ": " + what);
-  } else {
-    ++stats_.truncated;
-    noteProblem("line " + std::to_string(number) + ": " + what + " (last line, no line end)");
-  }
-}
 
 void StDatalogDecoder::onLine(std::string_view line, uint64_t number, bool overlong,
                               bool terminated, FrameSink& sink) {
@@ -124,7 +115,7 @@ void StDatalogDecoder::onLine(std::string_view line, uint64_t number, bool overl
   if (line.find_first_not_of(" \t") == std::string_view::npos && !overlong) return;
   if (overlong) {
     ++row_index_;
-    bad(number, terminated,
+    badLine(number, terminated,
         "longer than " + std::to_string(csv::LineSplitter::kMaxLineBytes) + " bytes");
     return;
   }
@@ -181,7 +172,7 @@ void StDatalogDecoder::row(std::string_view line, uint64_t number, bool terminat
   const size_t n_expected = allmems ? kAllMemsCols.size() : kDataLogCols.size();
   csv::splitFields(line, ',', fields_);
   if (fields_.size() != n_expected) {
-    bad(number, terminated,
+    badLine(number, terminated,
         std::to_string(fields_.size()) + " fields, expected " + std::to_string(n_expected));
     return;
   }
@@ -190,7 +181,7 @@ void StDatalogDecoder::row(std::string_view line, uint64_t number, bool terminat
     const std::string_view name = allmems ? kAllMemsCols[i] : kDataLogCols[i];
     const auto r = csv::parseNumber(fields_[i], v[i]);
     if (r != csv::NumberParse::Ok || std::isnan(v[i])) {
-      bad(number, terminated,
+      badLine(number, terminated,
           "field " + std::to_string(i + 1) + " (" + csv::printable(name) + "): \"" +
               csv::printable(fields_[i], 40) + "\" is not a number");
       return;
@@ -200,7 +191,7 @@ void StDatalogDecoder::row(std::string_view line, uint64_t number, bool terminat
   if (allmems) {
     double tod = 0;
     if (!parseTimeOfDay(fields_[0], tod)) {
-      bad(number, terminated,
+      badLine(number, terminated,
           "field 1 (hh:mm:ss): \"" + csv::printable(fields_[0], 40) + "\" is not a time of day");
       return;
     }
@@ -217,7 +208,7 @@ void StDatalogDecoder::row(std::string_view line, uint64_t number, bool terminat
     // (24.8 days) it prints negative. Undo that.
     if (t_ms < 0 && t_ms >= -2147483648.0 && t_ms == std::floor(t_ms)) t_ms += 4294967296.0;
     if (t_ms < 0 || t_ms > 1e15) {
-      bad(number, terminated,
+      badLine(number, terminated,
           "field 1 (T [ms]): \"" + csv::printable(fields_[0], 40) + "\" is out of range");
       return;
     }

@@ -70,7 +70,6 @@ class StDatalogDecoder : public Decoder {
               FrameSink& sink);
   void header(std::string_view line, uint64_t number);
   void row(std::string_view line, uint64_t number, bool terminated, FrameSink& sink);
-  void bad(uint64_t number, bool terminated, const std::string& what);
 
   Variant variant_ = Variant::Unknown;
   bool failed_ = false;

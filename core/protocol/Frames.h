@@ -192,6 +192,17 @@ class Decoder {
   void noteProblem(const std::string& where) {
     if (stats_.first_problem.empty()) stats_.first_problem = where;
   }
+  // A bad line of a text format: malformed, or truncated when it is the last
+  // line and has no line end.
+  void badLine(uint64_t number, bool terminated, const std::string& what) {
+    if (terminated) {
+      ++stats_.malformed;
+      noteProblem("line " + std::to_string(number) + ": " + what);
+    } else {
+      ++stats_.truncated;
+      noteProblem("line " + std::to_string(number) + ": " + what + " (last line, no line end)");
+    }
+  }
   DecodeStats stats_;
   std::string error_;
 };

@@ -213,6 +213,36 @@ class TestCliDecode : public QObject {
     }
     QCOMPARE(rows, 60 * 125);
     QVERIFY(maxRoll > 10);  // the turntable rolls the cube about x first
+
+    // The sensors see the motion the truth file describes: on the +50 deg/s
+    // plateau about x (t = 39..49 s, docs/simulator.md), the rate from
+    // consecutive truth quaternions and the STIM300's x rate agree.
+    const auto d = runCli({"decode", path("tt.rimu"), "--csv", path("tt.csv")});
+    QCOMPARE(d.exitCode, 0);
+    QFile c(path("tt.csv"));
+    QVERIFY(c.open(QIODevice::ReadOnly));
+    const QStringList header = QString::fromUtf8(c.readLine()).trimmed().split(',');
+    const int sx = int(header.indexOf("stim.gyr.x")), b5x = int(header.indexOf("b5.gyr.x"));
+    QVERIFY(sx > 0 && b5x > 0);
+    double stimSum = 0, b5Sum = 0;
+    int n = 0;
+    while (!c.atEnd()) {
+      const QStringList cols = QString::fromUtf8(c.readLine()).trimmed().split(',');
+      const double t = cols[0].toDouble();
+      if (t < 40 || t >= 48) continue;
+      stimSum += cols[sx].toDouble();
+      b5Sum += cols[b5x].toDouble();
+      ++n;
+    }
+    QCOMPARE(n, 8 * 125);
+    const double kRadToDeg = 180.0 / M_PI;
+    // +50 deg/s plus Earth rate (< 0.005 deg/s); the STIM300's bias is tiny
+    QVERIFY2(std::abs(stimSum / n * kRadToDeg - 50.0) < 0.02,
+             qPrintable(QString::number(stimSum / n * kRadToDeg)));
+    // board b5 sits on the +Z face (sensor axes = body axes): its x gyro sees
+    // the same rate, off by its turn-on bias and scale error (< 1 deg/s)
+    QVERIFY2(std::abs(b5Sum / n * kRadToDeg - 50.0) < 1.0,
+             qPrintable(QString::number(b5Sum / n * kRadToDeg)));
   }
 };
 

@@ -1,3 +1,4 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 rimu_test(test_st_datalog SOURCES TestStDatalogDecoder.cpp LABELS unit)
 rimu_test(test_csv_decoder SOURCES TestCsvDecoder.cpp LABELS unit)
+rimu_test(test_frame_table SOURCES TestFrameTable.cpp)

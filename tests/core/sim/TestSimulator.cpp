@@ -2,6 +2,8 @@
 // The simulator end to end: bytes -> RimuDecoder -> frames; determinism,
 // fault isolation and timing, frame counts, physics and sensor conventions.
 #include <QTest>
+
+#include "CollectingSink.h"
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -18,18 +20,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-struct Collect : FrameSink {
-  std::vector<SensorFrame> frames;
-  std::vector<StimSample> stim;
-  std::vector<AhrsSample> ahrs;
-  std::vector<DeviceInfo> infos;
-  std::vector<Ack> acks;
-  void onDeviceInfo(const DeviceInfo& d) override { infos.push_back(d); }
-  void onSensorFrame(const SensorFrame& f) override { frames.push_back(f); }
-  void onStimSample(const StimSample& s) override { stim.push_back(s); }
-  void onAhrsSample(const AhrsSample& a) override { ahrs.push_back(a); }
-  void onAck(const Ack& a) override { acks.push_back(a); }
-};
+using Collect = rimu::test::CollectingSink;
 
 std::vector<uint8_t> simulate(SimOptions opt, const SimConfig& cfg = defaultConfig()) {
   auto sim = Simulator::create(cfg, opt);
@@ -108,7 +99,7 @@ class TestSimulator : public QObject {
     verifyClean(d);
     QCOMPARE(d.c.frames.size(), size_t{15000});
     QCOMPARE(d.stats.frames >= 15000u, true);
-    QCOMPARE(d.c.stim.size(), size_t{15000});
+    QCOMPARE(d.c.stims.size(), size_t{15000});
     QCOMPARE(d.c.ahrs.size(), size_t{6000});  // 50 Hz
     QCOMPARE(d.c.infos.size(), size_t{120});  // at start and every second
     for (size_t i = 0; i < d.c.frames.size(); ++i) {
@@ -129,8 +120,8 @@ class TestSimulator : public QObject {
     QCOMPARE(info.device_serial, std::string("SIM-0001"));
     // STIM300 counter advances by 2000 / 125 = 16 per frame; latency 250 us.
     for (size_t i = 1; i < 100; ++i)
-      QCOMPARE(uint8_t(d.c.stim[i].counter - d.c.stim[i - 1].counter), uint8_t{16});
-    QCOMPARE(d.c.stim[0].latency_s, 250e-6);
+      QCOMPARE(uint8_t(d.c.stims[i].counter - d.c.stims[i - 1].counter), uint8_t{16});
+    QCOMPARE(d.c.stims[0].latency_s, 250e-6);
   }
 
   void sameSeedSameBytesOtherSeedOtherBytes() {
@@ -166,8 +157,8 @@ class TestSimulator : public QObject {
     }
     QVERIFY(b3_differs > 1000);
     // the references too
-    for (size_t i = 0; i < clean.c.stim.size(); ++i)
-      QCOMPARE(faulty.c.stim[i].gyr, clean.c.stim[i].gyr);
+    for (size_t i = 0; i < clean.c.stims.size(); ++i)
+      QCOMPARE(faulty.c.stims[i].gyr, clean.c.stims[i].gyr);
     // after the dropout (t >= 8) b3's gyro x/y are the fault-free values again
     for (size_t i = 1000; i < 1250; ++i) {
       QCOMPARE(faulty.c.frames[i].boards[2].gyr_radps[0], clean.c.frames[i].boards[2].gyr_radps[0]);
@@ -321,10 +312,10 @@ class TestSimulator : public QObject {
     QVERIFY(std::abs(d.c.frames[0].boards[0].temp_degC - t0) < 0.1);
     // The STIM300 sees the Earth rate (11.38 deg/h north, -9.84 down at 40.85 deg).
     Eigen::Vector3d sg = Eigen::Vector3d::Zero(), sa = Eigen::Vector3d::Zero();
-    for (const auto& s : d.c.stim)
+    for (const auto& s : d.c.stims)
       for (int k = 0; k < 3; ++k) {
-        sg[k] += s.gyr[k] / double(d.c.stim.size());
-        sa[k] += s.acc[k] / double(d.c.stim.size());
+        sg[k] += s.gyr[k] / double(d.c.stims.size());
+        sa[k] += s.acc[k] / double(d.c.stims.size());
       }
     const double dph = kDeg / 3600;
     QVERIFY2(std::abs(sg[0] / dph - 11.38) < 5, qPrintable(QString::number(sg[0] / dph)));
