@@ -13,6 +13,8 @@ packages=(
   qt6-tools-dev-tools qt6-l10n-tools libqt6sql6-sqlite qt6-svg-dev libqt6opengl6-dev libgl-dev
   # engines
   libeigen3-dev nlohmann-json3-dev
+  # tests: zlib reads the gzipped GPS reference record (tests/data/allan-reference/gps)
+  zlib1g-dev
   # benchmarks, headless GUI runs and screenshots
   libbenchmark-dev xvfb xauth
   # the NumPy reference of the Allan benchmark (bench/allantools_numpy.py)

@@ -1,0 +1,550 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Confidence intervals: chi-squared quantiles, Greenhall & Riley edf, lag-1
+// autocorrelation noise identification. Sources are listed in Confidence.h.
+#include "allan/Confidence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rimu::allan {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---------------------------------------------------------------- gamma ---
+
+// Power series of P(a, x), valid (fast) for x < a + 1:
+// P = x^a e^-x / Gamma(a + 1) * sum_n x^n / ((a+1)...(a+n)).
+double gammaPSeries(double a, double x) {
+  double term = 1.0 / a;
+  double sum = term;
+  double ap = a;
+  for (int n = 0; n < 1000000; ++n) {
+    ap += 1.0;
+    term *= x / ap;
+    sum += term;
+    if (std::abs(term) < std::abs(sum) * 1e-17) break;
+  }
+  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+}
+
+// Continued fraction of Q(a, x) = 1 - P(a, x) for x >= a + 1, modified Lentz:
+// Q = x^a e^-x / Gamma(a) * 1/(x+1-a- 1(1-a)/(x+3-a- 2(2-a)/(x+5-a- ...))).
+double gammaQContinuedFraction(double a, double x) {
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a;
+  double c = 1.0 / kTiny;
+  double dd = 1.0 / b;
+  double h = dd;
+  for (int i = 1; i < 1000000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    dd = an * dd + b;
+    if (std::abs(dd) < kTiny) dd = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    dd = 1.0 / dd;
+    const double del = dd * c;
+    h *= del;
+    if (std::abs(del - 1.0) < 1e-17) break;
+  }
+  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+}
+
+// Density of chi-squared with dof degrees of freedom at q > 0.
+double chi2Pdf(double q, double dof) {
+  const double a = 0.5 * dof;
+  return std::exp((a - 1.0) * std::log(0.5 * q) - 0.5 * q - std::lgamma(a)) * 0.5;
+}
+
+// Standard normal quantile: start from a logistic-type approximation, then
+// Newton steps on Phi(z) = erfc(-z/sqrt 2)/2.
+double normalQuantile(double p) {
+  const double t = std::sqrt(-2.0 * std::log(std::min(p, 1.0 - p)));
+  // Abramowitz & Stegun 26.2.23 (|error| < 4.5e-4) as the start.
+  double z = t - (2.515517 + 0.802853 * t + 0.010328 * t * t) /
+                     (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
+  if (p < 0.5) z = -z;
+  for (int i = 0; i < 8; ++i) {
+    const double cdf = 0.5 * std::erfc(-z / std::sqrt(2.0));
+    const double pdf = std::exp(-0.5 * z * z) / std::sqrt(2.0 * 3.14159265358979323846);
+    if (pdf <= 0) break;
+    const double step = (cdf - p) / pdf;
+    z -= step;
+    if (std::abs(step) < 1e-15 * (1.0 + std::abs(z))) break;
+  }
+  return z;
+}
+
+// ------------------------------------------------------------ Greenhall ---
+
+using ld = long double;
+
+// [GR2003] eq. (7): sw(t) for the noise exponent alpha (0 ln 0 = 0).
+ld sw(ld t, int alpha) {
+  const ld at = std::fabs(t);
+  switch (alpha) {
+    case 2:
+      return -at;
+    case 1:
+      return at == 0 ? 0 : t * t * std::log(at);
+    case 0:
+      return at * at * at;
+    case -1:
+      return at == 0 ? 0 : -(t * t * t * t) * std::log(at);
+    case -2:
+      return -(at * at * at * at * at);
+    case -3:
+      return at == 0 ? 0 : (t * t * t * t * t * t) * std::log(at);
+    case -4:
+      return at * at * at * at * at * at * at;
+    default:
+      return std::numeric_limits<ld>::quiet_NaN();
+  }
+}
+
+// [GR2003] eq. (8): sx(t) = F^2 [2 sw(t) - sw(t - 1/F) - sw(t + 1/F)];
+// F = infinity (f_inf) gives sw(t) of alpha + 2.
+ld sx(ld t, ld F, bool f_inf, int alpha) {
+  if (f_inf) return sw(t, alpha + 2);
+  return F * F * (2 * sw(t, alpha) - sw(t - 1 / F, alpha) - sw(t + 1 / F, alpha));
+}
+
+// [GR2003] eq. (9): sz(t) = sum_k (-1)^k C(2d, d+k) sx(t + k), k = -d..d.
+ld sz(ld t, ld F, bool f_inf, int alpha, int d) {
+  static constexpr ld kBinom[4][4] = {{1, 0, 0, 0}, {2, 1, 0, 0}, {6, 4, 1, 0}, {20, 15, 6, 1}};
+  ld s = kBinom[d][0] * sx(t, F, f_inf, alpha);
+  for (int k = 1; k <= d; ++k) {
+    const ld sign = (k % 2) ? -1 : 1;
+    s += sign * kBinom[d][k] * (sx(t - k, F, f_inf, alpha) + sx(t + k, F, f_inf, alpha));
+  }
+  return s;
+}
+
+// [GR2003] eq. (10): BasicSum(J, M, S, F) = sz(0)^2 + (1 - J/M) sz(J/S)^2
+//   + 2 sum_{j=1}^{J-1} (1 - j/M) sz(j/S)^2.
+ld basicSum(ld J, ld M, ld S, ld F, bool f_inf, int alpha, int d) {
+  const ld z0 = sz(0, F, f_inf, alpha, d);
+  const ld zJ = sz(J / S, F, f_inf, alpha, d);
+  ld s = z0 * z0 + (1 - J / M) * zJ * zJ;
+  const auto jmax = static_cast<int64_t>(J);
+  for (int64_t j = 1; j < jmax; ++j) {
+    const ld z = sz(static_cast<ld>(j) / S, F, f_inf, alpha, d);
+    s += 2 * (1 - static_cast<ld>(j) / M) * z * z;
+  }
+  return s;
+}
+
+// [GR2003] Table 1: (a0, a1) for modified variances (F = 1), large r; rows
+// alpha = 2..-4, columns d = 1..3; 0 marks combinations with alpha + 2d <= 1.
+constexpr double kTable1[7][3][2] = {
+    {{2.0 / 3, 1.0 / 3}, {7.0 / 9, 1.0 / 2}, {22.0 / 25, 2.0 / 3}},  // alpha  2
+    {{0.840, 0.345}, {0.997, 0.616}, {1.141, 0.843}},                // alpha  1
+    {{1.079, 0.368}, {1.033, 0.607}, {1.184, 0.848}},                // alpha  0
+    {{0, 0}, {1.048, 0.534}, {1.180, 0.816}},                        // alpha -1
+    {{0, 0}, {1.302, 0.535}, {1.175, 0.777}},                        // alpha -2
+    {{0, 0}, {0, 0}, {1.194, 0.703}},                                // alpha -3
+    {{0, 0}, {0, 0}, {1.489, 0.702}},                                // alpha -4
+};
+// [GR2003] Table 2: (a0, a1) for unmodified variances (F = m), large r.
+constexpr double kTable2[7][3][2] = {
+    {{3.0 / 2, 1.0 / 2}, {35.0 / 18, 1.0}, {231.0 / 100, 3.0 / 2}},  // alpha  2
+    {{78.6, 25.2}, {790.0, 410.0}, {9950.0, 6520.0}},                // alpha  1
+    {{2.0 / 3, 1.0 / 6}, {2.0 / 3, 1.0 / 3}, {7.0 / 9, 1.0 / 2}},    // alpha  0
+    {{0, 0}, {0.852, 0.375}, {0.997, 0.617}},                        // alpha -1
+    {{0, 0}, {1.079, 0.368}, {1.033, 0.607}},                        // alpha -2
+    {{0, 0}, {0, 0}, {1.053, 0.553}},                                // alpha -3
+    {{0, 0}, {0, 0}, {1.302, 0.535}},                                // alpha -4
+};
+// [GR2003] Table 3: (b0, b1), sz(0; m, alpha = 1, d) ~ b0 + b1 ln m, d = 1..3.
+constexpr double kTable3[3][2] = {{6.0, 4.0}, {15.23, 12.0}, {47.8, 40.0}};
+
+constexpr int kJmax = 100;  // [GR2003] sec. 4: "Jmax = 100"
+
+}  // namespace
+
+// ------------------------------------------------------------- chi^2 -------
+
+double regularizedGammaP(double a, double x) {
+  if (!(a > 0) || !(x >= 0) || std::isinf(a)) return kNaN;
+  if (x == 0) return 0.0;
+  if (std::isinf(x)) return 1.0;
+  if (x < a + 1.0) return std::min(1.0, gammaPSeries(a, x));
+  return std::max(0.0, 1.0 - gammaQContinuedFraction(a, x));
+}
+
+double chi2Cdf(double q, double dof) {
+  if (!(dof > 0)) return kNaN;
+  if (!(q > 0)) return q == q ? 0.0 : kNaN;
+  return regularizedGammaP(0.5 * dof, 0.5 * q);
+}
+
+double chi2Quantile(double p, double dof) {
+  if (!(p > 0 && p < 1) || !(dof > 0) || std::isinf(dof)) return kNaN;
+  // Wilson-Hilferty: (q/dof)^(1/3) ~ Normal(1 - 2/(9 dof), 2/(9 dof)).
+  const double z = normalQuantile(p);
+  const double h = 2.0 / (9.0 * dof);
+  double q = dof * std::pow(std::max(1e-6, 1.0 - h + z * std::sqrt(h)), 3);
+  if (!(q > 0) || !std::isfinite(q)) q = dof;
+  // Bracket [lo, hi] with F(lo) < p <= F(hi).
+  double lo = 0.0, hi = q;
+  while (chi2Cdf(hi, dof) < p) {
+    lo = hi;
+    hi *= 2.0;
+    if (!std::isfinite(hi)) return kNaN;
+  }
+  for (int i = 0; i < 400; ++i) {
+    const double f = chi2Cdf(q, dof) - p;
+    if (f == 0) return q;
+    if (f < 0)
+      lo = std::max(lo, q);
+    else
+      hi = std::min(hi, q);
+    const double pdf = chi2Pdf(q, dof);
+    double next = (pdf > 0 && std::isfinite(pdf)) ? q - f / pdf : kNaN;
+    if (!(next > lo && next < hi)) {
+      // Outside the bracket: bisect (geometrically when lo > 0, for tiny
+      // quantiles of small dof).
+      next = lo > 0 ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+    }
+    if (std::abs(next - q) <= 1e-14 * q || hi - lo <= 1e-15 * hi) return next;
+    q = next;
+  }
+  return q;
+}
+
+// ---------------------------------------------------------------- edf ------
+
+int64_t edfPhasePointsForTerms(uint64_t n, int d, int64_t m, bool overlapping, bool modified) {
+  if (n == 0 || m < 1) return 0;
+  const int64_t L = (modified ? m : 1) + m * d;
+  // M = 1 + floor(S (N - L) / m) == n  <=  N = L + (n - 1) m / S.
+  const auto terms = static_cast<int64_t>(n);
+  return overlapping ? L + (terms - 1) : L + (terms - 1) * m;
+}
+
+double edfGreenhall(int alpha, int d, int64_t m, int64_t N, bool overlapping, bool modified) {
+  if (d < 1 || d > 3 || m < 1 || alpha > 2 || alpha + 2 * d <= 1) return kNaN;
+  const ld F = modified ? 1 : static_cast<ld>(m);
+  const ld S = overlapping ? static_cast<ld>(m) : 1;
+  const ld L = static_cast<ld>(m) / F + static_cast<ld>(m) * d;
+  if (static_cast<ld>(N) < L) return kNaN;  // no summand
+  const ld M = 1 + std::floor(S * (static_cast<ld>(N) - L) / static_cast<ld>(m));
+  const ld J = std::min(M, (d + 1) * S);
+  const ld r = M / S;
+  const int row = 2 - alpha;
+  const int col = d - 1;
+  const auto a0 = [&](const double(&t)[7][3][2]) { return static_cast<ld>(t[row][col][0]); };
+  const auto a1 = [&](const double(&t)[7][3][2]) { return static_cast<ld>(t[row][col][1]); };
+  ld inv = 0;
+  if (modified) {  // case 1: F = 1, all alpha
+    if (J <= kJmax) {
+      const ld z0 = sz(0, 1, false, alpha, d);
+      inv = basicSum(J, M, S, 1, false, alpha, d) / (z0 * z0 * M);
+    } else if (r > d + 1) {
+      inv = (a0(kTable1) - a1(kTable1) / r) / r;
+    } else {
+      const ld mp = kJmax / r;
+      const ld z0 = sz(0, 1, false, alpha, d);
+      inv = basicSum(kJmax, kJmax, mp, 1, false, alpha, d) / (z0 * z0 * kJmax);
+    }
+  } else if (alpha <= 0) {  // case 2: F = m, alpha <= 0
+    if (J <= kJmax) {
+      const bool f_inf = static_cast<ld>(m) * (d + 1) > kJmax;
+      const ld z0 = sz(0, F, f_inf, alpha, d);
+      inv = basicSum(J, M, S, F, f_inf, alpha, d) / (z0 * z0 * M);
+    } else if (r > d + 1) {
+      inv = (a0(kTable2) - a1(kTable2) / r) / r;
+    } else {
+      const ld mp = kJmax / r;
+      const ld z0 = sz(0, 0, true, alpha, d);
+      inv = basicSum(kJmax, kJmax, mp, 0, true, alpha, d) / (z0 * z0 * kJmax);
+    }
+  } else if (alpha == 1) {  // case 3: F = m, flicker PM
+    if (J <= kJmax) {
+      const ld z0 = sz(0, F, false, 1, d);
+      inv = basicSum(J, M, S, F, false, 1, d) / (z0 * z0 * M);
+    } else {
+      const ld b = static_cast<ld>(kTable3[col][0]) +
+                   static_cast<ld>(kTable3[col][1]) * std::log(static_cast<ld>(m));
+      if (r > d + 1) {
+        inv = (a0(kTable2) - a1(kTable2) / r) / (b * b * r);
+      } else {
+        const ld mp = kJmax / r;
+        inv = basicSum(kJmax, kJmax, mp, mp, false, 1, d) / (b * b * kJmax);
+      }
+    }
+  } else {  // case 4: F = m, white PM: correlations only at whole-tau lags k S
+    static constexpr ld kBinom[4][4] = {{1, 0, 0, 0}, {2, 1, 0, 0}, {6, 4, 1, 0}, {20, 15, 6, 1}};
+    const ld kmax = std::min<ld>(std::ceil(r) - 1, d);
+    ld s = 1;
+    for (int k = 1; k <= kmax; ++k) {
+      const ld rho = kBinom[d][k] / kBinom[d][0];
+      s += 2 * (1 - k / r) * rho * rho;
+    }
+    inv = s / M;
+  }
+  if (!(inv > 0)) return kNaN;
+  return static_cast<double>(1 / inv);
+}
+
+double edfSimple(int alpha, int64_t m, int64_t N) {
+  if (m < 1 || N < 2 * m + 1) return kNaN;
+  const double n = static_cast<double>(N);
+  const double mm = static_cast<double>(m);
+  switch (alpha) {
+    case 2:  // white PM
+      return (n + 1) * (n - 2 * mm) / (2 * (n - mm));
+    case 1: {  // flicker PM
+      const double a = (n - 1) / (2 * mm);
+      const double b = (2 * mm + 1) * (n - 1) / 4;
+      if (!(a > 1) || !(b > 1)) return kNaN;
+      return std::exp(std::sqrt(std::log(a) * std::log(b)));
+    }
+    case 0:  // white FM
+      return (3 * (n - 1) / (2 * mm) - 2 * (n - 2) / n) * (4 * mm * mm / (4 * mm * mm + 5));
+    case -1:  // flicker FM
+      if (m == 1) return 2 * (n - 2) / (2.3 * n - 4.9);
+      return 5 * n * n / (4 * mm * (n + 3 * mm));
+    case -2:  // random-walk FM
+      if (N < 4) return kNaN;
+      return (n - 2) / (mm * (n - 3) * (n - 3)) *
+             ((n - 1) * (n - 1) - 3 * mm * (n - 1) + 4 * mm * mm);
+    default:
+      return kNaN;
+  }
+}
+
+// ----------------------------------------------------------- noise ID ------
+
+namespace {
+
+// Lag-1 autocorrelation over finite values; pairs need both ends finite.
+// count receives the number of finite values.
+double lag1Autocorrelation(const std::vector<double>& z, int64_t* count) {
+  double sum = 0;
+  int64_t n = 0;
+  for (double v : z)
+    if (std::isfinite(v)) {
+      sum += v;
+      ++n;
+    }
+  *count = n;
+  if (n < 2) return kNaN;
+  const double mean = sum / static_cast<double>(n);
+  double num = 0, den = 0;
+  for (size_t i = 0; i < z.size(); ++i) {
+    if (!std::isfinite(z[i])) continue;
+    const double a = z[i] - mean;
+    den += a * a;
+    if (i + 1 < z.size() && std::isfinite(z[i + 1])) num += a * (z[i + 1] - mean);
+  }
+  if (!(den > 0)) return kNaN;
+  return num / den;
+}
+
+// Barnes' bias function B1(N, mu) (NBS TN 375, as summarised in SP1065).
+double b1Theory(double n, int mu) {
+  if (mu == 0) return n * std::log(n) / (2 * (n - 1) * std::log(2.0));
+  return n * (1 - std::pow(n, mu)) / (2 * (n - 1) * (1 - std::pow(2.0, mu)));
+}
+
+// Allan variance at m from phase (tau0 = 1 units, like ybar = dx / m below):
+// overlapping (stride 1) or non-overlapping (stride m); terms with a NaN
+// end are skipped. NaN without any term.
+double avarFromPhase(const double* x, int64_t n, int64_t m, bool overlapping) {
+  const int64_t stride = overlapping ? 1 : m;
+  double sum = 0;
+  int64_t terms = 0;
+  for (int64_t i = 0; i + 2 * m < n; i += stride) {
+    const double d2 = x[i + 2 * m] - 2 * x[i + m] + x[i];
+    if (!std::isfinite(d2)) continue;
+    sum += d2 * d2;
+    ++terms;
+  }
+  if (terms == 0) return kNaN;
+  const double mm = static_cast<double>(m);
+  return sum / (2.0 * static_cast<double>(terms) * mm * mm);
+}
+
+// B1 fallback: ratio of the standard variance of the tau-averaged frequencies
+// ybar (finite values, gaps skipped) to the Allan variance avar of the same
+// tau (overlapping for the overlapping estimators, as Stable32 does: its
+// fallback alpha differs between ADEV and OADEV tables at the same m).
+int b1NoiseId(const std::vector<double>& ybar, double avar, bool* ok) {
+  *ok = false;
+  double sum = 0;
+  int64_t n = 0;
+  for (double v : ybar)
+    if (std::isfinite(v)) {
+      sum += v;
+      ++n;
+    }
+  if (n < 4 || !(avar > 0)) return 0;
+  const double mean = sum / static_cast<double>(n);
+  double var = 0;
+  for (double v : ybar)
+    if (std::isfinite(v)) var += (v - mean) * (v - mean);
+  var /= static_cast<double>(n - 1);
+  if (!(var > 0)) return 0;
+  const double b1 = var / avar;
+  const double nn = static_cast<double>(n);
+  // Candidates alpha = 1 (PM; B1 does not separate white from flicker PM),
+  // 0, -1, -2 with mu = -alpha - 1; boundaries at the geometric means.
+  static constexpr int kAlpha[4] = {1, 0, -1, -2};
+  int best = kAlpha[3];
+  for (int i = 0; i < 3; ++i) {
+    const double here = b1Theory(nn, -kAlpha[i] - 1);
+    const double next = b1Theory(nn, -kAlpha[i + 1] - 1);
+    if (b1 < std::sqrt(here * next)) {
+      best = kAlpha[i];
+      break;
+    }
+  }
+  *ok = true;
+  return best;
+}
+
+// The lag-1 estimate r1 has a standard error of about 1/sqrt(n) for n points,
+// so 2^18 points (0.002) decide the noise type with two orders of margin on
+// the 0.25 decision steps of delta. A longer decimated record is identified
+// from the 2^18 points at its centre: the cost per tau is bounded instead of
+// O(N/m), which for a 48-hour 125 Hz channel was most of the engine's time.
+constexpr int64_t kMaxIdPoints = int64_t(1) << 18;
+
+int identifyNoiseImpl(const double* x_phase, int64_t n_phase, int64_t m, int d, bool overlapping,
+                      bool* identified, double avar_hint = kNaN) {
+  if (identified) *identified = false;
+  d = std::clamp(d, 1, 3);
+  const int alpha_min = 2 - 2 * d;
+  if (x_phase == nullptr || n_phase < 2 || m < 1) return 0;
+  // 1. decimate the phase at m (at most kMaxIdPoints points, centred).
+  const int64_t total = (n_phase - 1) / m + 1;
+  const int64_t take = std::min(total, kMaxIdPoints);
+  const int64_t first = ((total - take) / 2) * m;
+  std::vector<double> z;
+  z.reserve(static_cast<size_t>(take));
+  for (int64_t k = 0, i = first; k < take; ++k, i += m) z.push_back(x_phase[i]);
+  int64_t finite = 0;
+  for (double v : z)
+    if (std::isfinite(v)) ++finite;
+  // [RG2004]: the method needs at least about 30 points.
+  constexpr int64_t kMinPoints = 30;
+  if (finite < kMinPoints) {
+    std::vector<double> ybar;
+    for (size_t i = 0; i + 1 < z.size(); ++i)
+      ybar.push_back((z[i + 1] - z[i]) / static_cast<double>(m));
+    bool ok = false;
+    const double avar =
+        std::isfinite(avar_hint) ? avar_hint : avarFromPhase(x_phase, n_phase, m, overlapping);
+    const int a = b1NoiseId(ybar, avar, &ok);
+    return std::clamp(a, alpha_min, 2);
+  }
+  // 2./3. difference until delta < 0.25 or dd reaches d.
+  for (int dd = 0;; ++dd) {
+    int64_t count = 0;
+    const double r1 = lag1Autocorrelation(z, &count);
+    if (!std::isfinite(r1)) return 0;  // constant data: nothing to identify
+    const double delta = r1 / (1 + r1);
+    if (delta < 0.25 || dd >= d) {
+      if (identified) *identified = true;
+      const int p = -static_cast<int>(std::lround(2 * delta)) - 2 * dd;
+      return std::clamp(p + 2, alpha_min, 2);
+    }
+    for (size_t i = 0; i + 1 < z.size(); ++i) z[i] = z[i + 1] - z[i];
+    z.pop_back();
+  }
+}
+
+}  // namespace
+
+int identifyNoise(const double* x_phase, int64_t n_phase, int64_t m, int d, bool* identified) {
+  return identifyNoiseImpl(x_phase, n_phase, m, d, true, identified);
+}
+
+int identifyNoise(const double* x_phase, int64_t n_phase, int64_t m, int d, bool overlapping,
+                  bool* identified) {
+  return identifyNoiseImpl(x_phase, n_phase, m, d, overlapping, identified);
+}
+
+// --------------------------------------------------------------- bounds ----
+
+void chi2Bounds(double dev, double edf, double confidence, double* lo, double* hi) {
+  double l = kNaN, h = kNaN;
+  if (edf > 0 && std::isfinite(edf) && confidence > 0 && confidence < 1 && dev >= 0) {
+    const double p = 1 - confidence;
+    const double var = dev * dev;
+    l = std::sqrt(edf * var / chi2Quantile(1 - p / 2, edf));  // SP1065 eq. (45)
+    h = std::sqrt(edf * var / chi2Quantile(p / 2, edf));
+  }
+  if (lo) *lo = l;
+  if (hi) *hi = h;
+}
+
+namespace {
+
+struct EstimatorShape {
+  int d;
+  bool overlapping;
+  bool modified;
+};
+
+EstimatorShape shapeOf(DevType t) {
+  switch (t) {
+    case DevType::OADEV:
+      return {2, true, false};
+    case DevType::ADEV:
+      return {2, false, false};
+    case DevType::MDEV:
+      return {2, true, true};
+    case DevType::OHDEV:
+      return {3, true, false};
+  }
+  return {2, true, false};
+}
+
+void boundPoint(DevPoint& p, const EstimatorShape& e, int64_t n_fallback, double confidence) {
+  const int64_t N =
+      p.n > 0 ? edfPhasePointsForTerms(p.n, e.d, p.m, e.overlapping, e.modified) : n_fallback;
+  p.edf = edfGreenhall(p.alpha, e.d, p.m, N, e.overlapping, e.modified);
+  chi2Bounds(p.dev, p.edf, confidence, &p.lo, &p.hi);
+}
+
+}  // namespace
+
+void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double confidence) {
+  const EstimatorShape e = shapeOf(r.type);
+  r.confidence = confidence;
+  int64_t finite = 0;
+  for (int64_t i = 0; x_phase && i < n_phase; ++i)
+    if (std::isfinite(x_phase[i])) ++finite;
+  // The B1 fallback needs the Allan variance at the point's m in phase units
+  // (tau0 = 1); for ADEV/OADEV it is the point's own deviation, already known.
+  const bool allan = r.type == DevType::OADEV || r.type == DevType::ADEV;
+  for (DevPoint& p : r.points) {
+    bool ok = false;
+    const double hint = allan ? p.dev * p.dev * r.tau0_s * r.tau0_s : kNaN;
+    p.alpha = identifyNoiseImpl(x_phase, n_phase, p.m, e.d, e.overlapping, &ok, hint);
+    p.alpha_identified = ok;
+    boundPoint(p, e, finite, confidence);
+  }
+}
+
+void fillConfidenceWithAlpha(DevResult& r, const std::vector<int>& alpha_per_point,
+                             double confidence) {
+  const EstimatorShape e = shapeOf(r.type);
+  r.confidence = confidence;
+  const auto n_fallback = static_cast<int64_t>(r.samples + 1 - std::min(r.gaps, r.samples + 1));
+  for (size_t i = 0; i < r.points.size(); ++i) {
+    DevPoint& p = r.points[i];
+    if (i < alpha_per_point.size()) {
+      p.alpha = alpha_per_point[i];
+      p.alpha_identified = true;
+    }
+    boundPoint(p, e, n_fallback, confidence);
+  }
+}
+
+}  // namespace rimu::allan

@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Confidence intervals of the Allan characterization engine: chi-squared
+// quantiles for non-integer degrees of freedom, the Greenhall & Riley
+// equivalent degrees of freedom (edf), power-law noise identification per tau
+// by the lag-1 autocorrelation, and chi-squared bounds on every DevPoint.
+//
+// Sources:
+//  [SP1065]  W. J. Riley, "Handbook of Frequency Stability Analysis",
+//            NIST Special Publication 1065 (2008).
+//  [GR2003]  C. A. Greenhall, W. J. Riley, "Uncertainty of stability variances
+//            based on finite differences", Proc. 35th PTTI Meeting (2003),
+//            NASA NTRS 20050061319 (the edf algorithm Stable32 uses).
+//  [RG2004]  W. J. Riley, C. A. Greenhall, "Power law noise identification
+//            using the lag 1 autocorrelation", Proc. 18th EFTF (2004).
+//  [Barnes]  J. A. Barnes, "Tables of bias functions, B1 and B2, for variances
+//            based on finite samples of processes with power law spectral
+//            densities", NBS Technical Note 375 (1969).
+//
+// Noise exponent alpha of S_y(f) ~ f^alpha (see Types.h): +2 white PM,
+// +1 flicker PM, 0 white FM, -1 flicker FM, -2 random-walk FM; -3, -4 are
+// accepted for Hadamard (d = 3) only.
+
+#include <cstdint>
+#include <vector>
+
+#include "allan/Types.h"
+
+namespace rimu::allan {
+
+// Regularized lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a),
+// a > 0, x >= 0: power series for x < a + 1, Lentz continued fraction for
+// Q = 1 - P otherwise (the classic split, e.g. Press et al., "Numerical
+// Recipes", section 6.2; own implementation). NaN for invalid arguments.
+double regularizedGammaP(double a, double x);
+
+// Chi-squared cumulative distribution F(q; dof) = P(dof / 2, q / 2).
+double chi2Cdf(double q, double dof);
+
+// Quantile q with F(q; dof) = p of the chi-squared distribution for any real
+// dof > 0 (edf are not integers) and 0 < p < 1. Start: Wilson-Hilferty cube
+// approximation (Wilson & Hilferty 1931); refined by
+// safeguarded Newton steps on chi2Cdf inside a bracket (bisection when a step
+// leaves it) to about 1e-13 relative. NaN for p outside (0, 1) or dof <= 0.
+// E.g. chi2Quantile(0.99, 5) = 15.0863, chi2Quantile(0.999, 1) = 10.8276.
+double chi2Quantile(double p, double dof);
+
+// Equivalent degrees of freedom of a stability variance estimated from N phase
+// points, after [GR2003] sec. 4 ("EDF algorithm"): d = 2 for the Allan family
+// (ADEV, OADEV, MDEV, TDEV), d = 3 for Hadamard (HDEV, OHDEV); filter factor
+// F = 1 for modified (MDEV, TDEV), F = m otherwise; stride factor S = m for
+// overlapping estimators, S = 1 for non-overlapping ones. With L = m/F + m d
+// the filter length, M = 1 + floor(S (N - L) / m) the number of summands (the
+// "#" column of Stable32), J = min(M, (d+1) S), r = M / S and Jmax = 100:
+//   case 1 (modified, all alpha):   J <= Jmax: BasicSum (eq. 10) / (M sz(0)^2);
+//                                   r > d+1: (1/r)(a0 - a1/r), Table 1;
+//                                   else m' = Jmax/r, BasicSum(Jmax, Jmax, m', 1).
+//   case 2 (unmodified, alpha <= 0): as case 1 with F = m when m (d+1) <= Jmax,
+//                                   F = infinity otherwise (sx -> sw(alpha + 2));
+//                                   large r: Table 2.
+//   case 3 (unmodified, alpha = 1): F = m; large r: Table 2 with the ln m
+//                                   normalisation b0 + b1 ln m of Table 3.
+//   case 4 (unmodified, alpha = 2): closed form; the phase second differences
+//                                   are then correlated only at lags of whole
+//                                   tau: 1/edf = (1/M)[1 + 2 sum_{k=1}^{K-1}
+//                                   (1 - k/r) C(2d, d+k)^2 / C(2d, d)^2],
+//                                   K = min(ceil(r), d + 1), which for r > d is
+//                                   [GR2003]'s (1/M)(C(4d,2d)/C(2d,d)^2 - d/(2r)).
+// The functions sw (eq. 7), sx (eq. 8), sz (eq. 9) and BasicSum (eq. 10) are
+// evaluated in long double (F = m up to ~1e7 without visible roundoff).
+// Only M matters, so N enters only through M: callers with gaps pass the N of
+// a gap-free record with the same number of terms (edfPhasePointsForTerms).
+// Returns NaN when m < 1, N < L (no term), d outside 1..3 or alpha outside
+// 1 - 2d < alpha <= 2 (the variance does not converge, [GR2003] sec. 2).
+double edfGreenhall(int alpha, int d, int64_t m, int64_t N, bool overlapping, bool modified);
+
+// The number of phase points of a gap-free record that gives exactly n terms
+// for (d, m, overlapping, modified), i.e. the N with M(N) = n in edfGreenhall.
+// 0 when n == 0 or m < 1.
+int64_t edfPhasePointsForTerms(uint64_t n, int d, int64_t m, bool overlapping, bool modified);
+
+// Simple edf approximations for the overlapping Allan variance, SP1065
+// Table 5 (after Stein 1985); N phase points.
+// alpha 2, 1, 0, -1, -2; NaN for other alpha or too few points. Reference
+// only: fillConfidence uses edfGreenhall.
+double edfSimple(int alpha, int64_t m, int64_t N);
+
+// Dominant power-law noise type at averaging factor m from phase data, by the
+// lag-1 autocorrelation method of [RG2004] (also in SP1065's noise
+// identification section):
+//  1. decimate the phase: z_k = x[k m] (equivalently, averaged frequency at
+//     tau = m tau0 is the first difference of z);
+//  2. remove the mean; r1 = sum (z_k - mean)(z_{k+1} - mean) / sum (z_k - mean)^2,
+//     delta = r1 / (1 + r1);
+//  3. if delta < 0.25 or dd >= d (the deviation's difference order, 2 Allan,
+//     3 Hadamard): p = -round(2 delta) - 2 dd, alpha = p + 2 (phase);
+//     else difference z once more (dd += 1) and go to 2.
+// Gaps: NaN phase points stay NaN through decimation and differencing; the
+// mean and the sums run over the finite values only and the lag-1 sum over
+// pairs of consecutive finite values (the valid segments).
+// The method needs >= 30 finite values after decimation ([RG2004]: at least
+// about 30). With fewer, the fallback is the B1 ratio ([Barnes], summarised
+// in SP1065): the ratio of the standard variance to the Allan variance of the
+// tau-averaged frequencies, compared with B1(N, mu) for mu = -alpha - 1
+// (alpha = 1, 0, -1, -2; geometric-mean boundaries), and *identified is set
+// to false. With fewer than 4 averaged frequencies the result is 0 (white FM)
+// and *identified = false. identified may be null. The result is clamped to
+// the range edfGreenhall accepts for d (alpha >= 2 - 2d).
+// Measured on the Stable32 tables (TestConfidence): the lag-1 result equals
+// Stable32's alpha on every octave row with >= 30 decimated points (OCXO,
+// GPS), on 165-167 of 169 OCXO all-tau rows (601 of 611 rows in all); the
+// B1 fallback is rough (179 of 322 rows).
+// This overload uses the overlapping Allan variance in the B1 ratio.
+int identifyNoise(const double* x_phase, int64_t n_phase, int64_t m, int d, bool* identified);
+// Same, choosing the Allan variance of the B1 fallback: overlapping (OADEV,
+// MDEV, OHDEV) or non-overlapping (ADEV); fillConfidence passes r.type's.
+int identifyNoise(const double* x_phase, int64_t n_phase, int64_t m, int d, bool overlapping,
+                  bool* identified);
+
+// Chi-squared bounds on a deviation, SP1065 eq. (45):
+// var_lo = edf s^2 / chi2Quantile(1 - p/2, edf), var_hi = edf s^2 /
+// chi2Quantile(p/2, edf), p = 1 - confidence; lo, hi are the square roots.
+// NaN bounds when edf is not a positive number or confidence not in (0, 1).
+// Stable32 (1.53, 1.60) evidently takes the quantiles for edf > 100 at tail
+// probabilities 0.16 / 0.84 for its 0.683 confidence factor (its intervals
+// there are 0.62 % narrower); these are exact: against Stable32's tables the
+// bounds differ by at most 4.5e-4 relative (6.5e-5 when that is emulated).
+void chi2Bounds(double dev, double edf, double confidence, double* lo, double* hi);
+
+// Fills alpha, alpha_identified, edf, lo and hi of every point of r (tau_s,
+// m, dev, n already set by the deviation engine) and r.confidence:
+// alpha = identifyNoise(x, n, m, d) per tau, edf = edfGreenhall with
+//   OADEV: d 2, overlapping;  ADEV: d 2, non-overlapping;
+//   MDEV: d 2, overlapping, modified;  OHDEV: d 3, overlapping;
+// and the N of edfPhasePointsForTerms(point.n, ...), which equals the phase
+// count of a gap-free record and, with gaps, is the record length that gives
+// the same number of valid terms (N for the edf = valid terms' equivalent).
+// Points with n == 0 use the number of finite phase points.
+void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase,
+                    double confidence = 0.683);
+
+// As fillConfidence with a given alpha per point (e.g. Stable32's own); the N
+// comes from point.n as above, or from r.samples + 1 - r.gaps when n == 0.
+// alpha_identified is set true (the caller vouches for it). Points beyond the
+// vector's size keep their current alpha.
+void fillConfidenceWithAlpha(DevResult& r, const std::vector<int>& alpha_per_point,
+                             double confidence = 0.683);
+
+}  // namespace rimu::allan

@@ -1,0 +1,714 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "allan/Deviation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+#include "allan/Confidence.h"
+
+namespace rimu::allan {
+
+namespace {
+
+// Which estimator a kernel computes; HDEV is the detail:: non-overlapping
+// Hadamard deviation.
+enum class Est { OADEV, ADEV, MDEV, OHDEV, HDEV };
+
+Est estOf(DevType t) {
+  switch (t) {
+    case DevType::OADEV:
+      return Est::OADEV;
+    case DevType::ADEV:
+      return Est::ADEV;
+    case DevType::MDEV:
+      return Est::MDEV;
+    case DevType::OHDEV:
+      return Est::OHDEV;
+  }
+  return Est::OADEV;
+}
+
+// [Stable32] stop ratios (User Manual, "Run" / max AF = N / stop ratio).
+int stopRatioOf(Est e) {
+  switch (e) {
+    case Est::OADEV:
+    case Est::MDEV:
+    case Est::OHDEV:
+      return 4;
+    case Est::ADEV:
+    case Est::HDEV:
+      return 5;
+  }
+  return 4;
+}
+
+bool strided(Est e) { return e == Est::ADEV || e == Est::HDEV; }
+
+// Number of term starts i of a gap-free record of n_phase points (for strided
+// estimators only the multiples of m among them count).
+int64_t termStarts(Est e, int64_t n_phase, int64_t m) {
+  switch (e) {
+    case Est::OADEV:
+    case Est::ADEV:
+      return n_phase - 2 * m;
+    case Est::MDEV:
+      return n_phase - 3 * m + 1;
+    case Est::OHDEV:
+    case Est::HDEV:
+      return n_phase - 3 * m;
+  }
+  return 0;
+}
+
+// Largest m with at least one term in a gap-free record of `samples` samples.
+int64_t largestUsefulM(Est e, uint64_t samples) {
+  const auto s = static_cast<int64_t>(samples);
+  switch (e) {
+    case Est::OADEV:
+    case Est::ADEV:
+      return s / 2;  // N - 2m >= 1, floor(s/m) - 1 >= 1
+    case Est::MDEV:
+      return (s + 1) / 3;  // N - 3m + 1 >= 1
+    case Est::OHDEV:
+    case Est::HDEV:
+      return s / 3;  // N - 3m >= 1, floor(s/m) - 2 >= 1
+  }
+  return 0;
+}
+
+Result<std::vector<int64_t>> factorsFor(const TauSpec& spec, uint64_t samples, double tau0_s,
+                                        Est est) {
+  if (!(tau0_s > 0) || !std::isfinite(tau0_s)) {
+    return Error{"allan: sample interval tau0 = " + std::to_string(tau0_s) +
+                 " s, expected a positive finite number"};
+  }
+  int64_t mmax = largestUsefulM(est, samples);
+  if (spec.stable32_limit) {
+    mmax = std::min<int64_t>(mmax, static_cast<int64_t>(samples) / stopRatioOf(est));
+  }
+  std::vector<int64_t> ms;
+  switch (spec.kind) {
+    case TauSpec::Octave:
+      for (int64_t m = 1; m <= mmax; m *= 2) ms.push_back(m);
+      break;
+    case TauSpec::Decade:
+      // [Stable32] decade spacing 1, 2, 4, 10, 20, 40, 100, ...
+      for (int64_t d = 1; d <= mmax; d *= 10) {
+        for (const int64_t f : {1, 2, 4}) {
+          if (d * f <= mmax) ms.push_back(d * f);
+        }
+        if (d > std::numeric_limits<int64_t>::max() / 10) break;
+      }
+      break;
+    case TauSpec::LogN: {
+      if (spec.per_decade < 1) {
+        return Error{"allan: tau set log:" + std::to_string(spec.per_decade) +
+                     ", expected at least 1 point per decade"};
+      }
+      for (int k = 0;; ++k) {
+        const double v = std::round(std::pow(10.0, k / static_cast<double>(spec.per_decade)));
+        if (!(v <= static_cast<double>(mmax))) break;
+        const auto m = static_cast<int64_t>(v);
+        if (ms.empty() || ms.back() != m) ms.push_back(m);
+      }
+      break;
+    }
+    case TauSpec::All:
+      ms.reserve(static_cast<size_t>(std::max<int64_t>(mmax, 0)));
+      for (int64_t m = 1; m <= mmax; ++m) ms.push_back(m);
+      break;
+    case TauSpec::List:
+      for (size_t k = 0; k < spec.list_s.size(); ++k) {
+        const double t = spec.list_s[k];
+        if (!std::isfinite(t)) {
+          return Error{"allan: tau list entry " + std::to_string(k + 1) +
+                       " is not a finite number, expected a tau in seconds"};
+        }
+        const double v = std::round(t / tau0_s);
+        if (v >= 1 && v <= static_cast<double>(mmax)) ms.push_back(static_cast<int64_t>(v));
+      }
+      std::sort(ms.begin(), ms.end());
+      ms.erase(std::unique(ms.begin(), ms.end()), ms.end());
+      break;
+  }
+  return ms;
+}
+
+// ---------------------------------------------------------------------------
+// Valid term starts per m, as half-open intervals [s, e).
+struct Seg {
+  int64_t s, e;
+};
+
+void validSegments(const Phase& p, Est est, int64_t m, std::vector<Seg>& out,
+                   std::vector<Seg>& scratch) {
+  out.clear();
+  const int64_t n_phase = static_cast<int64_t>(p.x.size());
+  const int64_t starts = termStarts(est, n_phase, m);
+  if (starts <= 0) return;
+  if (p.runs.empty()) {
+    out.push_back({0, starts});
+    return;
+  }
+  scratch.clear();
+  auto bad = [&](int64_t a, int64_t b) {  // inclusive [a, b]
+    a = std::max<int64_t>(a, 0);
+    b = std::min<int64_t>(b, starts - 1);
+    if (a <= b) scratch.push_back({a, b + 1});
+  };
+  const bool third = est == Est::OHDEV || est == Est::HDEV;
+  for (const auto& r : p.runs) {
+    if (p.point_gaps) {
+      if (est == Est::MDEV) {
+        bad(r.first - 3 * m + 1, r.last);  // uses x[i .. i+3m-1]
+      } else {
+        const int kmax = third ? 3 : 2;  // uses x[i + k m], k = 0..kmax
+        for (int k = 0; k <= kmax; ++k) bad(r.first - k * m, r.last - k * m);
+      }
+    } else {
+      // samples window of a term: OADEV/ADEV 2m, MDEV 3m - 1, (O)HDEV 3m
+      const int64_t w = est == Est::MDEV ? 3 * m - 1 : (third ? 3 * m : 2 * m);
+      bad(r.first - w + 1, r.last);
+    }
+  }
+  std::sort(scratch.begin(), scratch.end(), [](const Seg& u, const Seg& v) { return u.s < v.s; });
+  int64_t pos = 0;
+  for (const auto& b : scratch) {
+    if (b.s > pos) out.push_back({pos, b.s});
+    pos = std::max(pos, b.e);
+  }
+  if (pos < starts) out.push_back({pos, starts});
+}
+
+uint64_t countTerms(const std::vector<Seg>& segs, Est est, int64_t m) {
+  uint64_t n = 0;
+  for (const auto& s : segs) {
+    if (strided(est)) {
+      const int64_t first = (s.s + m - 1) / m * m;
+      if (first < s.e) n += static_cast<uint64_t>((s.e - 1 - first) / m + 1);
+    } else {
+      n += static_cast<uint64_t>(s.e - s.s);
+    }
+  }
+  return n;
+}
+
+// ---------------------------------------------------------------------------
+// Kernels. Plain indexed loops over contiguous doubles with sixteen
+// independent partial sums: vectorised by the compiler at -O2 without
+// -ffast-math (SSE2: 8 vectors of 2). On x86-64 with glibc the compiler also
+// emits AVX2 and AVX-512 clones, chosen at load time by the CPU (ifunc), since
+// the baseline x86-64 target has only 2 doubles per vector.
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+#define RIMU_ALLAN_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define RIMU_ALLAN_CLONES
+#endif
+
+constexpr int kLanes = 16;
+
+inline double addAll(const double* s) {
+  double t[kLanes / 2];
+  for (int j = 0; j < kLanes / 2; ++j) t[j] = s[j] + s[j + kLanes / 2];
+  return ((t[0] + t[4]) + (t[1] + t[5])) + ((t[2] + t[6]) + (t[3] + t[7]));
+}
+
+inline double d2(const double* x, int64_t i, int64_t m) {
+  return (x[i + 2 * m] - x[i + m]) - (x[i + m] - x[i]);
+}
+
+inline double d3(const double* x, int64_t i, int64_t m) {
+  const double u1 = x[i + m] - x[i];
+  const double u2 = x[i + 2 * m] - x[i + m];
+  const double u3 = x[i + 3 * m] - x[i + 2 * m];
+  return (u3 - u2) - (u2 - u1);
+}
+
+RIMU_ALLAN_CLONES
+double sumSq2(const double* x, int64_t m, int64_t i0, int64_t i1) {
+  const double* a = x + i0;
+  const double* b = a + m;
+  const double* c = b + m;
+  const int64_t n = i1 - i0;
+  double s[kLanes] = {};
+  int64_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    for (int j = 0; j < kLanes; ++j) {
+      const double d = (c[k + j] - b[k + j]) - (b[k + j] - a[k + j]);
+      s[j] += d * d;
+    }
+  }
+  double t = 0;
+  for (; k < n; ++k) {
+    const double d = (c[k] - b[k]) - (b[k] - a[k]);
+    t += d * d;
+  }
+  return addAll(s) + t;
+}
+
+RIMU_ALLAN_CLONES
+double sumSq3(const double* x, int64_t m, int64_t i0, int64_t i1) {
+  const double* a = x + i0;
+  const double* b = a + m;
+  const double* c = b + m;
+  const double* e = c + m;
+  const int64_t n = i1 - i0;
+  double s[kLanes] = {};
+  int64_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    for (int j = 0; j < kLanes; ++j) {
+      const double u1 = b[k + j] - a[k + j];
+      const double u2 = c[k + j] - b[k + j];
+      const double u3 = e[k + j] - c[k + j];
+      const double d = (u3 - u2) - (u2 - u1);
+      s[j] += d * d;
+    }
+  }
+  double t = 0;
+  for (; k < n; ++k) {
+    const double u1 = b[k] - a[k];
+    const double u2 = c[k] - b[k];
+    const double u3 = e[k] - c[k];
+    const double d = (u3 - u2) - (u2 - u1);
+    t += d * d;
+  }
+  return addAll(s) + t;
+}
+
+// Sum of D2(i) over [i0, i1) (the start of a running MDEV sum).
+RIMU_ALLAN_CLONES
+double sumD2(const double* x, int64_t m, int64_t i0, int64_t i1) {
+  const double* a = x + i0;
+  const double* b = a + m;
+  const double* c = b + m;
+  const int64_t n = i1 - i0;
+  double s[kLanes] = {};
+  int64_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    for (int j = 0; j < kLanes; ++j) s[j] += (c[k + j] - b[k + j]) - (b[k + j] - a[k + j]);
+  }
+  double t = 0;
+  for (; k < n; ++k) t += (c[k] - b[k]) - (b[k] - a[k]);
+  return addAll(s) + t;
+}
+
+// One averaging factor's state in the fused pass.
+struct Lane {
+  int64_t m = 0;
+  std::vector<Seg> segs;
+  size_t cur = 0;
+  double sum = 0;
+  uint64_t n = 0;
+};
+
+constexpr int64_t kBlock = 1024;  // term starts per block: 8 KiB per stream
+constexpr size_t kGroup = 32;     // factors per pass over memory
+
+// Fused OADEV / OHDEV sums: every lane of a group sums one block before the
+// next block is touched (see "Speed" in Deviation.h).
+void fusedSums(const double* x, std::vector<Lane>& lanes, int order) {
+  for (size_t g0 = 0; g0 < lanes.size(); g0 += kGroup) {
+    const size_t g1 = std::min(lanes.size(), g0 + kGroup);
+    int64_t begin = std::numeric_limits<int64_t>::max(), end = 0;
+    for (size_t l = g0; l < g1; ++l) {
+      if (lanes[l].segs.empty()) continue;
+      begin = std::min(begin, lanes[l].segs.front().s);
+      end = std::max(end, lanes[l].segs.back().e);
+    }
+    for (int64_t i0 = begin; i0 < end; i0 += kBlock) {
+      const int64_t i1 = std::min(end, i0 + kBlock);
+      for (size_t l = g0; l < g1; ++l) {
+        Lane& ln = lanes[l];
+        while (ln.cur < ln.segs.size()) {
+          const Seg& sg = ln.segs[ln.cur];
+          if (sg.s >= i1) break;
+          const int64_t lo = std::max(sg.s, i0), hi = std::min(sg.e, i1);
+          if (lo < hi) ln.sum += order == 2 ? sumSq2(x, ln.m, lo, hi) : sumSq3(x, ln.m, lo, hi);
+          if (sg.e <= i1) {
+            ++ln.cur;
+          } else {
+            break;
+          }
+        }
+      }
+    }
+  }
+}
+
+// Strided (non-overlapping) sums over i = multiples of m within the segments.
+double stridedSum(const double* x, int64_t m, const std::vector<Seg>& segs, int order) {
+  double s0 = 0, s1 = 0;
+  for (const auto& sg : segs) {
+    int64_t i = (sg.s + m - 1) / m * m;
+    for (; i + m < sg.e; i += 2 * m) {
+      const double a = order == 2 ? d2(x, i, m) : d3(x, i, m);
+      const double b = order == 2 ? d2(x, i + m, m) : d3(x, i + m, m);
+      s0 += a * a;
+      s1 += b * b;
+    }
+    if (i < sg.e) {
+      const double a = order == 2 ? d2(x, i, m) : d3(x, i, m);
+      s0 += a * a;
+    }
+  }
+  return s0 + s1;
+}
+
+// MDEV: sum over term starts j in the segments of S_j^2 with the running sum
+// S_j = sum_{i=j}^{j+m-1} D2(i). Pieces of at most max(64m, 65536) starts,
+// each started from a direct sum; four pieces run interleaved.
+double mdevSum(const double* x, int64_t m, const std::vector<Seg>& segs) {
+  double total = 0;
+  const int64_t piece = std::max<int64_t>(64 * m, 65536);
+  for (const auto& sg : segs) {
+    const int64_t len = sg.e - sg.s;
+    const int64_t pieces = (len + piece - 1) / piece;
+    const int64_t plen = (len + pieces - 1) / pieces;  // all pieces but the last
+    int64_t p = 0;
+    // Quads of full-length pieces, lockstep.
+    for (; p + 4 <= pieces && sg.s + (p + 4) * plen <= sg.e; p += 4) {
+      int64_t j[4];
+      double S[4], acc[4];
+      for (int q = 0; q < 4; ++q) {
+        j[q] = sg.s + (p + q) * plen;
+        S[q] = sumD2(x, m, j[q], j[q] + m);
+        acc[q] = S[q] * S[q];
+      }
+      for (int64_t t = 1; t < plen; ++t) {
+        for (int q = 0; q < 4; ++q) {
+          const int64_t jj = j[q] + t;
+          S[q] += d2(x, jj + m - 1, m) - d2(x, jj - 1, m);
+          acc[q] += S[q] * S[q];
+        }
+      }
+      total += (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    }
+    // The rest one by one.
+    for (; p < pieces; ++p) {
+      const int64_t j0 = sg.s + p * plen;
+      const int64_t j1 = std::min(sg.e, j0 + plen);
+      if (j0 >= j1) break;
+      double S = sumD2(x, m, j0, j0 + m);
+      double acc = S * S;
+      for (int64_t jj = j0 + 1; jj < j1; ++jj) {
+        S += d2(x, jj + m - 1, m) - d2(x, jj - 1, m);
+        acc += S * S;
+      }
+      total += acc;
+    }
+  }
+  return total;
+}
+
+Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& taus) {
+  auto factors = factorsFor(taus, p.samples, p.tau0_s, est);
+  if (!factors) return factors.error();
+  DevResult r;
+  r.type = type;
+  r.tau0_s = p.tau0_s;
+  r.samples = p.samples;
+  r.gaps = p.gaps;
+  r.confidence = 0;
+  const std::vector<int64_t>& ms = *factors;
+  std::vector<Lane> lanes(ms.size());
+  std::vector<Seg> scratch;
+  for (size_t k = 0; k < ms.size(); ++k) {
+    lanes[k].m = ms[k];
+    validSegments(p, est, ms[k], lanes[k].segs, scratch);
+    lanes[k].n = countTerms(lanes[k].segs, est, ms[k]);
+  }
+  const double* x = p.x.data();
+  switch (est) {
+    case Est::OADEV:
+      fusedSums(x, lanes, 2);
+      break;
+    case Est::OHDEV:
+      fusedSums(x, lanes, 3);
+      break;
+    case Est::ADEV:
+    case Est::HDEV:
+      for (auto& ln : lanes) ln.sum = stridedSum(x, ln.m, ln.segs, est == Est::ADEV ? 2 : 3);
+      break;
+    case Est::MDEV:
+      for (auto& ln : lanes) ln.sum = mdevSum(x, ln.m, ln.segs);
+      break;
+  }
+  for (const auto& ln : lanes) {
+    if (ln.n < 1) continue;  // no valid term (gaps)
+    const double tau = static_cast<double>(ln.m) * p.tau0_s;
+    const double md = static_cast<double>(ln.m);
+    const double nd = static_cast<double>(ln.n);
+    double var = 0;
+    switch (est) {
+      case Est::OADEV:
+      case Est::ADEV:
+        var = ln.sum / (2.0 * tau * tau * nd);  // [SP1065] eq. (11), (7)
+        break;
+      case Est::MDEV:
+        var = ln.sum / (2.0 * md * md * tau * tau * nd);  // [SP1065] eq. (14)
+        break;
+      case Est::OHDEV:
+      case Est::HDEV:
+        var = ln.sum / (6.0 * tau * tau * nd);  // [SP1065] eq. (18)
+        break;
+    }
+    DevPoint pt;
+    pt.tau_s = tau;
+    pt.m = ln.m;
+    pt.dev = std::sqrt(var);
+    pt.lo = pt.hi = pt.dev;
+    pt.n = ln.n;
+    r.points.push_back(pt);
+  }
+  return r;
+}
+
+void attachConfidence(DevResult& r, const Phase& p, double confidence) {
+  if (confidence > 0) {
+    fillConfidence(r, p.x.data(), static_cast<int64_t>(p.x.size()), confidence);
+  }
+}
+
+RIMU_ALLAN_CLONES
+double plainSum(std::span<const double> v) {
+  const double* p = v.data();
+  const size_t n = v.size();
+  double s[kLanes] = {};
+  size_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    for (int j = 0; j < kLanes; ++j) s[j] += p[k + j];
+  }
+  double t = 0;
+  for (; k < n; ++k) t += p[k];
+  return addAll(s) + t;
+}
+
+// Mean of the finite values, summed in blocks of eight partial sums.
+double finiteMean(std::span<const double> v, uint64_t& count) {
+  double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  uint64_t c[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  const size_t n = v.size();
+  size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    for (int j = 0; j < 8; ++j) {
+      const double y = v[k + j];
+      const bool ok = std::isfinite(y);
+      s[j] += ok ? y : 0.0;
+      c[j] += ok ? 1 : 0;
+    }
+  }
+  double t = 0;
+  uint64_t ct = 0;
+  for (; k < n; ++k) {
+    if (std::isfinite(v[k])) {
+      t += v[k];
+      ++ct;
+    }
+  }
+  count = ct;
+  double sum = t;
+  for (int j = 0; j < 8; ++j) {
+    sum += s[j];
+    count += c[j];
+  }
+  return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+}  // namespace
+
+namespace {
+constexpr size_t kHugeAlign = size_t(2) << 20;  // x86-64 huge page
+constexpr size_t kHugeMin = size_t(4) << 20;
+}  // namespace
+
+template <class T>
+void* PhaseAllocator<T>::allocateBytes(size_t bytes) {
+  if (bytes < kHugeMin) return ::operator new(bytes);
+  const size_t rounded = (bytes + kHugeAlign - 1) / kHugeAlign * kHugeAlign;
+  void* p = ::operator new(rounded, std::align_val_t(kHugeAlign));
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, rounded, MADV_HUGEPAGE);  // a hint: failure is harmless
+#endif
+  return p;
+}
+
+template <class T>
+void PhaseAllocator<T>::deallocateBytes(void* p, size_t bytes) {
+  if (bytes < kHugeMin) {
+    ::operator delete(p);
+  } else {
+    ::operator delete(p, std::align_val_t(kHugeAlign));
+  }
+}
+
+template struct PhaseAllocator<double>;
+
+int stopRatio(DevType type) { return stopRatioOf(estOf(type)); }
+
+Result<std::vector<int64_t>> averagingFactors(const TauSpec& spec, uint64_t samples, double tau0_s,
+                                              DevType type) {
+  return factorsFor(spec, samples, tau0_s, estOf(type));
+}
+
+Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phase& out) {
+  if (!(tau0_s > 0) || !std::isfinite(tau0_s)) {
+    return Error{"allan: sample interval tau0 = " + std::to_string(tau0_s) +
+                 " s, expected a positive finite number"};
+  }
+  out.tau0_s = tau0_s;
+  out.runs.clear();
+  out.gaps = 0;
+  out.point_gaps = kind == InputKind::Integrated;
+  const size_t n = data.size();
+  if (kind == InputKind::Integrated ? n < 2 : n < 1) {
+    return Error{"allan: " + std::to_string(n) +
+                 (kind == InputKind::Integrated ? " phase points" : " samples") +
+                 ", expected at least " + (kind == InputKind::Integrated ? "2" : "1")};
+  }
+  // Fast path: a plain (vectorised) sum is finite exactly when no value is
+  // NaN or infinite (barring overflow, which the slow path then handles).
+  const double total = plainSum(data);
+  double mean = total / static_cast<double>(n);
+  if (!std::isfinite(total)) {
+    // Runs of missing values (NaN or infinite).
+    uint64_t finite = 0;
+    for (size_t i = 0; i < n;) {
+      if (std::isfinite(data[i])) {
+        ++finite;
+        ++i;
+        continue;
+      }
+      size_t j = i;
+      while (j + 1 < n && !std::isfinite(data[j + 1])) ++j;
+      out.runs.push_back({static_cast<int64_t>(i), static_cast<int64_t>(j)});
+      out.gaps += j - i + 1;
+      i = j + 1;
+    }
+    if (finite == 0) return Error{"allan: no finite value in " + std::to_string(n) + " samples"};
+    uint64_t count = 0;
+    mean = finiteMean(data, count);
+  }
+  if (kind == InputKind::Integrated) {
+    out.buffer.clear();
+    out.x = data;
+    out.samples = n - 1;
+    return okStatus();
+  }
+  const double scale = kind == InputKind::Rate ? tau0_s : 1.0;
+  out.buffer.resize(n + 1);
+  double* x = out.buffer.data();
+  double acc = 0;
+  x[0] = 0;
+  if (out.runs.empty()) {
+    // Groups of four: the in-group partial sums do not depend on the running
+    // total, so the loop-carried chain is one addition per four samples.
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      const double v0 = (data[i] - mean) * scale;
+      const double v1 = (data[i + 1] - mean) * scale;
+      const double v2 = (data[i + 2] - mean) * scale;
+      const double v3 = (data[i + 3] - mean) * scale;
+      const double p1 = v0 + v1;
+      const double p2 = p1 + v2;
+      const double p3 = p2 + v3;
+      x[i + 1] = acc + v0;
+      x[i + 2] = acc + p1;
+      x[i + 3] = acc + p2;
+      acc += p3;
+      x[i + 4] = acc;
+    }
+    for (; i < n; ++i) {
+      acc += (data[i] - mean) * scale;
+      x[i + 1] = acc;
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      const double y = data[i];
+      acc += std::isfinite(y) ? (y - mean) * scale : 0.0;
+      x[i + 1] = acc;
+    }
+    // Points strictly inside a run of missing samples are unknown.
+    for (const auto& r : out.runs) {
+      for (int64_t p = r.first + 1; p <= r.last; ++p) {
+        x[p] = std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+  }
+  out.x = std::span<const double>(out.buffer.data(), out.buffer.size());
+  out.samples = n;
+  return okStatus();
+}
+
+Result<DevResult> deviation(const Phase& phase, const Options& options) {
+  auto r = compute(phase, estOf(options.type), options.type, options.taus);
+  if (!r) return r;
+  attachConfidence(*r, phase, options.confidence);
+  return r;
+}
+
+Result<DevResult> deviation(std::span<const double> data, InputKind kind, double tau0_s,
+                            const Options& options) {
+  Phase p;
+  if (auto st = toPhase(data, kind, tau0_s, p); !st) return st.error();
+  return deviation(p, options);
+}
+
+std::vector<DevResult> computeMany(const std::vector<std::span<const double>>& channels,
+                                   InputKind kind, double tau0_s, const Options& options,
+                                   unsigned threads) {
+  std::vector<DevResult> out(channels.size());
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<size_t>(threads, channels.size()));
+  std::atomic<size_t> next{0};
+  auto work = [&]() {
+    Phase p;
+    for (size_t c = next++; c < channels.size(); c = next++) {
+      DevResult& r = out[c];
+      r.type = options.type;
+      r.tau0_s = tau0_s;
+      r.confidence = options.confidence;
+      if (!toPhase(channels[c], kind, tau0_s, p)) {
+        r.samples = kind == InputKind::Integrated && !channels[c].empty() ? channels[c].size() - 1
+                                                                          : channels[c].size();
+        continue;
+      }
+      if (auto res = deviation(p, options)) {
+        r = std::move(*res);
+      } else {
+        r.samples = p.samples;
+        r.gaps = p.gaps;
+      }
+    }
+  };
+  if (threads <= 1) {
+    work();
+    return out;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(threads);
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+namespace detail {
+
+Result<DevResult> hadamardNonOverlapping(const Phase& phase, const TauSpec& taus) {
+  return compute(phase, Est::HDEV, DevType::OHDEV, taus);
+}
+
+double sumSquaredDifferences(const double* x, int64_t m, int64_t i0, int64_t i1, int order) {
+  if (i1 <= i0) return 0;
+  return order == 3 ? sumSq3(x, m, i0, i1) : sumSq2(x, m, i0, i1);
+}
+
+}  // namespace detail
+
+}  // namespace rimu::allan

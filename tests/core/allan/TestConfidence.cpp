@@ -1,0 +1,639 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Confidence intervals of the Allan engine: chi-squared quantiles, the
+// Greenhall & Riley edf, lag-1 autocorrelation noise identification and the
+// chi-squared bounds, against known quantiles and the Stable32 result tables
+// of AllanTools' test suite (tests/data/allan-reference, see its README).
+#include <QTest>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifdef RIMU_HAVE_ZLIB
+#include <zlib.h>
+#endif
+
+#include "allan/Confidence.h"
+
+using namespace rimu::allan;
+
+namespace {
+
+const std::string kRef = std::string(RIMU_TEST_DATA) + "/allan-reference/";
+
+struct S32Row {
+  int64_t m = 0;
+  double tau = 0;
+  uint64_t n = 0;
+  int alpha = 0;
+  double lo = 0, dev = 0, hi = 0;
+};
+
+std::vector<S32Row> readTable(const std::string& path) {
+  std::vector<S32Row> rows;
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    S32Row r;
+    if (s >> r.m >> r.tau >> r.n >> r.alpha >> r.lo >> r.dev >> r.hi) rows.push_back(r);
+  }
+  return rows;
+}
+
+std::vector<double> readColumn(const std::string& path) {
+  std::vector<double> v;
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    v.push_back(std::strtod(line.c_str(), nullptr));
+  }
+  return v;
+}
+
+// OCXO: absolute frequency in Hz -> fractional (f - 1e7) / 1e7 (README) ->
+// phase in s with tau0 = 1 s, x[0] = 0 (19 983 points).
+std::vector<double> ocxoPhase() {
+  const std::vector<double> f = readColumn(kRef + "ocxo/ocxo_frequency.txt");
+  std::vector<double> x;
+  x.reserve(f.size() + 1);
+  x.push_back(0);
+  for (double v : f) x.push_back(x.back() + (v - 1e7) / 1e7);
+  return x;
+}
+
+std::vector<double> gpsPhase() {
+  std::vector<double> x;
+#ifdef RIMU_HAVE_ZLIB
+  gzFile g = gzopen((kRef + "gps/gps_1pps_phase_data.txt.gz").c_str(), "rb");
+  if (!g) return x;
+  char buf[256];
+  while (gzgets(g, buf, sizeof buf)) {
+    if (buf[0] == '#' || buf[0] == '\n') continue;
+    x.push_back(std::strtod(buf, nullptr));
+  }
+  gzclose(g);
+#endif
+  return x;
+}
+
+struct TableSpec {
+  const char* file;
+  DevType type;
+  int64_t n_phase;  // record length in phase points
+};
+
+// Every Stable32 table with bounds. TDEV = tau/sqrt(3) MDEV has the MDEV edf
+// (SP1065's TDEV definition), so its bounds are checked as MDEV's.
+const TableSpec kTables[] = {
+    {"ocxo/adev_octave.txt", DevType::ADEV, 19983},
+    {"ocxo/oadev_octave.txt", DevType::OADEV, 19983},
+    {"ocxo/mdev_octave.txt", DevType::MDEV, 19983},
+    {"ocxo/tdev_octave.txt", DevType::MDEV, 19983},
+    {"ocxo/ohdev_octave.txt", DevType::OHDEV, 19983},
+    {"pink_frequency/s32_oadev_octave.txt", DevType::OADEV, 10001},
+    {"gps/stable32_ADEV_decade.txt", DevType::ADEV, 241218},
+    {"gps/stable32_OADEV_octave.txt", DevType::OADEV, 241218},
+    {"gps/stable32_MDEV_octave.txt", DevType::MDEV, 241218},
+    {"gps/stable32_TDEV_octave.txt", DevType::MDEV, 241218},
+    {"gps/stable32_OHDEV_octave.txt", DevType::OHDEV, 241218},
+};
+
+DevResult resultFromTable(const std::vector<S32Row>& rows, DevType type, int64_t n_phase,
+                          std::vector<int>* alphas) {
+  DevResult r;
+  r.type = type;
+  r.tau0_s = 1;
+  r.samples = static_cast<uint64_t>(n_phase - 1);
+  for (const S32Row& row : rows) {
+    DevPoint p;
+    p.tau_s = row.tau;
+    p.m = row.m;
+    p.dev = row.dev;
+    p.n = row.n;
+    r.points.push_back(p);
+    alphas->push_back(row.alpha);
+  }
+  return r;
+}
+
+double rel(double a, double b) { return std::abs(a / b - 1.0); }
+
+// Deterministic Gaussian noise (mt19937_64 is specified bit-exactly; the
+// Box-Muller transform keeps the stream identical across standard libraries).
+std::vector<double> gaussian(size_t n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<double> v(n);
+  for (size_t i = 0; i < n; i += 2) {
+    const double u1 = (static_cast<double>(rng() >> 11) + 1.0) * 0x1.0p-53;
+    const double u2 = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    const double rr = std::sqrt(-2.0 * std::log(u1));
+    v[i] = rr * std::cos(2 * 3.14159265358979323846 * u2);
+    if (i + 1 < n) v[i + 1] = rr * std::sin(2 * 3.14159265358979323846 * u2);
+  }
+  return v;
+}
+
+// Phase of a pure power-law noise: alpha 2 white PM (x white), 0 white FM
+// (x = cumulative sum of white y), -2 random-walk FM (y a random walk).
+std::vector<double> powerLawPhase(int alpha, size_t n, uint64_t seed) {
+  const std::vector<double> w = gaussian(n, seed);
+  std::vector<double> x(n);
+  if (alpha == 2) return w;
+  double y = 0, acc = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (alpha == 0)
+      y = w[i];
+    else
+      y += w[i];
+    x[i] = acc;
+    acc += y;
+  }
+  return x;
+}
+
+}  // namespace
+
+class TestConfidence : public QObject {
+  Q_OBJECT
+ private slots:
+  // ----------------------------------------------------------- chi^2 -----
+  void chi2QuantileKnownValues_data() {
+    QTest::addColumn<double>("p");
+    QTest::addColumn<double>("dof");
+    QTest::addColumn<double>("q");
+    QTest::addColumn<double>("tol");
+    // Standard tables (e.g. NIST/SEMATECH e-Handbook 1.3.6.7.4), 5 digits.
+    QTest::newRow("dof 5, 0.99") << 0.99 << 5.0 << 15.086 << 5e-4;
+    QTest::newRow("dof 1, 0.999") << 0.999 << 1.0 << 10.828 << 5e-4;
+    QTest::newRow("dof 15, 0.999") << 0.999 << 15.0 << 37.697 << 5e-4;
+    QTest::newRow("dof 10, 0.05") << 0.05 << 10.0 << 3.940 << 5e-4;
+    QTest::newRow("dof 10, 0.975") << 0.975 << 10.0 << 20.483 << 5e-4;
+    QTest::newRow("dof 100, 0.10") << 0.10 << 100.0 << 82.358 << 5e-4;
+    // Closed forms: dof 2 is exponential, q = -2 ln(1 - p); dof 1 is a
+    // squared normal, q(0.95) = 1.959963985^2.
+    QTest::newRow("dof 2, 0.1587") << 0.1587 << 2.0 << -2.0 * std::log(1 - 0.1587) << 1e-12;
+    QTest::newRow("dof 2, 0.9999") << 0.9999 << 2.0 << -2.0 * std::log(1e-4) << 1e-12;
+    QTest::newRow("dof 1, 0.95") << 0.95 << 1.0 << 1.959963985 * 1.959963985 << 1e-9;
+  }
+  void chi2QuantileKnownValues() {
+    QFETCH(double, p);
+    QFETCH(double, dof);
+    QFETCH(double, q);
+    QFETCH(double, tol);
+    const double got = chi2Quantile(p, dof);
+    QVERIFY2(rel(got, q) < tol,
+             qPrintable(QString("q = %1, expected %2").arg(got, 0, 'g', 12).arg(q)));
+    QVERIFY(std::abs(chi2Cdf(got, dof) - p) < 1e-12);
+  }
+
+  void chi2NonIntegerDof() {
+    // dof 0.5: P(a, x) by an independent quadrature, P(a, x) =
+    // 1/Gamma(a+1) int_0^{x^a} exp(-u^(1/a)) du (t = u^(1/a) removes the
+    // t^(a-1) singularity), Simpson with 20000 panels.
+    for (double p : {0.1585, 0.5, 0.8415, 0.99}) {
+      const double dof = 0.5, a = 0.25;
+      const double q = chi2Quantile(p, dof);
+      QVERIFY(q > 0);
+      const double upper = std::pow(0.5 * q, a);
+      const int n = 20000;
+      const double h = upper / n;
+      double s = 0;
+      for (int i = 0; i <= n; ++i) {
+        const double u = i * h;
+        const double f = std::exp(-std::pow(u, 1 / a));
+        s += f * ((i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2));
+      }
+      const double P = s * h / 3 / std::tgamma(a + 1);
+      QVERIFY2(std::abs(P - p) < 1e-9,
+               qPrintable(QString("p %1: quadrature %2").arg(p).arg(P, 0, 'g', 12)));
+    }
+    // dof 1e5 and 1e7: Wilson-Hilferty is accurate to O(1/dof) in the normal
+    // deviate; exact round trip through the incomplete gamma.
+    for (double dof : {1e5, 1e7}) {
+      for (double p : {0.1585, 0.8415, 0.999}) {
+        const double q = chi2Quantile(p, dof);
+        const double h = 2.0 / (9.0 * dof);
+        const double z = p < 0.5 ? -1.00022 : (p < 0.9 ? 1.00022 : 3.090232);
+        const double wh = dof * std::pow(1 - h + z * std::sqrt(h), 3);
+        QVERIFY2(rel(q, wh) < 2e-6, qPrintable(QString("dof %1 p %2: %3 vs WH %4")
+                                                   .arg(dof)
+                                                   .arg(p)
+                                                   .arg(q, 0, 'g', 12)
+                                                   .arg(wh, 0, 'g', 12)));
+        // The prefactor x^a e^-x / Gamma(a) carries ~a eps of rounding.
+        QVERIFY(std::abs(chi2Cdf(q, dof) - p) < 1e-14 * dof);
+      }
+    }
+    // Monotone in p and in dof.
+    QVERIFY(chi2Quantile(0.2, 7.3) < chi2Quantile(0.21, 7.3));
+    QVERIFY(chi2Quantile(0.2, 7.3) < chi2Quantile(0.2, 7.4));
+  }
+
+  void chi2BadInput() {
+    QVERIFY(std::isnan(chi2Quantile(0, 5)));
+    QVERIFY(std::isnan(chi2Quantile(1, 5)));
+    QVERIFY(std::isnan(chi2Quantile(0.5, 0)));
+    QVERIFY(std::isnan(chi2Quantile(0.5, -1)));
+    QVERIFY(std::isnan(chi2Quantile(std::numeric_limits<double>::quiet_NaN(), 3)));
+    QVERIFY(std::isnan(regularizedGammaP(-1, 1)));
+    QCOMPARE(regularizedGammaP(2, 0), 0.0);
+    double lo = 0, hi = 0;
+    chi2Bounds(1.0, std::numeric_limits<double>::quiet_NaN(), 0.683, &lo, &hi);
+    QVERIFY(std::isnan(lo) && std::isnan(hi));
+    chi2Bounds(1.0, 10, 1.5, &lo, &hi);
+    QVERIFY(std::isnan(lo) && std::isnan(hi));
+    chi2Bounds(2.0, 10, 0.683, &lo, &hi);
+    QVERIFY(lo < 2.0 && hi > 2.0);
+  }
+
+  // ------------------------------------------------------------- edf -----
+  void edfRejectsInvalid() {
+    QVERIFY(std::isnan(edfGreenhall(-3, 2, 4, 1000, true, false)));  // alpha + 2d <= 1
+    QVERIFY(std::isnan(edfGreenhall(-1, 1, 4, 1000, true, false)));
+    QVERIFY(std::isnan(edfGreenhall(3, 2, 4, 1000, true, false)));
+    QVERIFY(std::isnan(edfGreenhall(0, 2, 0, 1000, true, false)));
+    QVERIFY(std::isnan(edfGreenhall(0, 4, 4, 1000, true, false)));
+    QVERIFY(std::isnan(edfGreenhall(0, 2, 10, 20, true, false)));  // N < 2m + 2: no term
+    QVERIFY(edfGreenhall(0, 2, 10, 21, true, false) > 0);          // one term
+    QVERIFY(edfGreenhall(-4, 3, 4, 1000, true, false) > 0);
+  }
+
+  void edfCaseBoundariesAreContinuous() {
+    // The algorithm switches from the exact BasicSum (J <= 100) to Greenhall's
+    // large-r Tables 1-3 where (d+1) m crosses 100 (overlapping estimators).
+    // The two sides must agree to the tables' precision: this checks the
+    // transcription of every table entry used.
+    int checked = 0;
+    for (int d = 2; d <= 3; ++d) {
+      const int64_t m_lo = 100 / (d + 1);  // J = (d+1) m <= 100
+      const int64_t m_hi = m_lo + 1;
+      for (int alpha = 2; alpha + 2 * d > 1; --alpha) {
+        for (bool modified : {false, true}) {
+          if (modified && d == 3) continue;
+          if (alpha == 2 && !modified) continue;  // closed form, no table
+          const int64_t N = 200000;
+          const double e_lo = edfGreenhall(alpha, d, m_lo, N, true, modified);
+          const double e_hi = edfGreenhall(alpha, d, m_hi, N, true, modified);
+          // edf ~ r / a0 scales like 1/m between the neighbours.
+          const double ratio =
+              (e_hi * static_cast<double>(m_hi)) / (e_lo * static_cast<double>(m_lo));
+          qInfo("alpha %+d d %d modified %d: edf*m %.1f (BasicSum, m %lld) vs %.1f (table, m %lld)",
+                alpha, d, int(modified), e_lo * double(m_lo), (long long)m_lo, e_hi * double(m_hi),
+                (long long)m_hi);
+          // Measured: within 0.2 % except the unmodified alpha = 0 (3 %, 4.3 %)
+          // and alpha = 1 (1 %, 1.3 %) rows, whose BasicSum side still carries
+          // the O(1/m) effect of the F = m filter.
+          const double tol = (!modified && alpha >= 0) ? 0.05 : 0.005;
+          QVERIFY2(std::abs(ratio - 1) < tol, qPrintable(QString("alpha %1 d %2 mod %3: %4 -> %5")
+                                                             .arg(alpha)
+                                                             .arg(d)
+                                                             .arg(modified)
+                                                             .arg(e_lo)
+                                                             .arg(e_hi)));
+          ++checked;
+        }
+      }
+    }
+    QCOMPARE(checked, 5 * 2 - 1 + 7 - 1);
+  }
+
+  void edfAgreesWithSimpleFormulas() {
+    // SP1065 Table 5 (approximations for OADEV) vs the Greenhall algorithm,
+    // N = 10001 phase points. Measured agreement, asserted loosely.
+    const int64_t N = 10001;
+    struct C {
+      int alpha;
+      int64_t m;
+      double tol;
+    } cases[] = {// Measured: 2.8 %, 17 % (m = 1: Greenhall's unmodified filter
+                 // F = m averages the phase over tau0, the Table 5 white-FM
+                 // formula counts point samples), 7.5 %, 0.14 %, 6.8 %, 4.8 %,
+                 // 7.4 %, 6.1 %.
+                 {2, 10, 0.04},  {0, 1, 0.20},    {0, 10, 0.09},  {0, 100, 0.01},
+                 {-1, 10, 0.08}, {-1, 100, 0.06}, {-2, 10, 0.09}, {-2, 100, 0.07}};
+    for (const C& c : cases) {
+      const double g = edfGreenhall(c.alpha, 2, c.m, N, true, false);
+      const double s = edfSimple(c.alpha, c.m, N);
+      qInfo("alpha %+d m %4lld: Greenhall edf %.2f, SP1065 Table 5 %.2f", c.alpha,
+            static_cast<long long>(c.m), g, s);
+      QVERIFY2(rel(g, s) < c.tol, qPrintable(QString("%1 vs %2").arg(g).arg(s)));
+    }
+    QVERIFY(std::isnan(edfSimple(3, 4, 100)));
+  }
+
+  void edfWhitePmClosedForm() {
+    // Case 4 (alpha = 2, unmodified): 1/edf = (1/M)(C(4d,2d)/C(2d,d)^2 - d/(2r))
+    // for r > d ([GR2003]); a0 = 35/18 (d = 2), 231/100 (d = 3) as in Table 2.
+    const int64_t N = 5000, m = 8;
+    const double M = static_cast<double>(N - 2 * m), r = M / static_cast<double>(m);
+    QVERIFY(rel(edfGreenhall(2, 2, m, N, true, false), 1.0 / ((35.0 / 18 - 1.0 / r) / M)) < 1e-12);
+    const double M3 = static_cast<double>(N - 3 * m), r3 = M3 / static_cast<double>(m);
+    QVERIFY(rel(edfGreenhall(2, 3, m, N, true, false), 1.0 / ((231.0 / 100 - 1.5 / r3) / M3)) <
+            1e-12);
+    // Few terms (r <= d): only lags k < r contribute; M = 2 terms at m = 8
+    // overlapping means r = 1/4: the two terms are correlated only through
+    // lag 0, so edf = M / (1 + 0) = 2.
+    QVERIFY(rel(edfGreenhall(2, 2, 8, 2 * 8 + 2, true, false), 2.0) < 1e-12);
+  }
+
+  void termsToPhasePoints() {
+    // Stable32's "#" column is Greenhall's M; edfPhasePointsForTerms inverts it.
+    for (const TableSpec& t : kTables) {
+      const std::vector<S32Row> rows = readTable(kRef + t.file);
+      QVERIFY2(!rows.empty(), t.file);
+      const bool ov = t.type != DevType::ADEV, mod = t.type == DevType::MDEV;
+      const int d = t.type == DevType::OHDEV ? 3 : 2;
+      for (const S32Row& row : rows) {
+        const int64_t N = edfPhasePointsForTerms(row.n, d, row.m, ov, mod);
+        if (ov)
+          QCOMPARE(N, t.n_phase);
+        else
+          QVERIFY(N <= t.n_phase && t.n_phase - N < row.m);
+      }
+    }
+    QCOMPARE(edfPhasePointsForTerms(0, 2, 4, true, false), int64_t(0));
+  }
+
+  // ------------------------------------------ bounds vs Stable32 tables --
+  void boundsMatchStable32() {
+    int rows_checked = 0, rows_20 = 0;
+    double worst = 0, worst_20 = 0, worst_big = 0, worst_big_emulated = 0;
+    for (const TableSpec& t : kTables) {
+      const std::vector<S32Row> rows = readTable(kRef + t.file);
+      QVERIFY2(rows.size() >= 12, t.file);
+      std::vector<int> alphas;
+      DevResult r = resultFromTable(rows, t.type, t.n_phase, &alphas);
+      fillConfidenceWithAlpha(r, alphas, 0.683);
+      QCOMPARE(r.confidence, 0.683);
+      for (size_t i = 0; i < rows.size(); ++i) {
+        const DevPoint& p = r.points[i];
+        QCOMPARE(p.alpha, rows[i].alpha);
+        QVERIFY(p.edf > 0);
+        const double e = std::max(rel(p.lo, rows[i].lo), rel(p.hi, rows[i].hi));
+        worst = std::max(worst, e);
+        ++rows_checked;
+        const bool enough = static_cast<double>(t.n_phase) / static_cast<double>(p.m) >= 20;
+        if (enough) {
+          ++rows_20;
+          worst_20 = std::max(worst_20, e);
+          QVERIFY2(e < 1e-3, qPrintable(QString("%1 m %2: lo %3 (S32 %4) hi %5 (S32 %6) edf %7")
+                                            .arg(t.file)
+                                            .arg(p.m)
+                                            .arg(p.lo)
+                                            .arg(rows[i].lo)
+                                            .arg(p.hi)
+                                            .arg(rows[i].hi)
+                                            .arg(p.edf)));
+        }
+        // Stable32 (1.53, 1.60) evidently evaluates the quantiles for
+        // edf > 100 at tail probabilities 0.16 / 0.84 (confidence 0.68)
+        // instead of 0.1585 / 0.8415: its intervals there are 0.62 % narrower
+        // than the exact ones. Reproducing that confirms the edf itself.
+        if (p.edf > 100) {
+          double lo = 0, hi = 0;
+          chi2Bounds(p.dev, p.edf, 0.68, &lo, &hi);
+          worst_big = std::max(worst_big, e);
+          worst_big_emulated =
+              std::max(worst_big_emulated, std::max(rel(lo, rows[i].lo), rel(hi, rows[i].hi)));
+        }
+      }
+    }
+    qInfo(
+        "bounds vs Stable32: %d rows (%d with N/m >= 20), worst relative error %.2e (%.2e on "
+        "N/m >= 20); rows with edf > 100: %.2e, %.2e with Stable32's 0.16/0.84 quantiles",
+        rows_checked, rows_20, worst, worst_20, worst_big, worst_big_emulated);
+    QCOMPARE(rows_checked, 12 + 13 + 13 + 13 + 13 + 12 + 15 + 16 + 16 + 16 + 16);
+    QVERIFY(worst < 1e-3);  // every row, not only N/m >= 20
+    QVERIFY(worst_big_emulated < 0.5 * worst_big);
+  }
+
+  void hdevNonOverlappingTable() {
+    // HDEV is not a DevType (the engine reports OHDEV); its edf is d = 3
+    // non-overlapping: check the Stable32 OCXO and GPS tables directly.
+    int n = 0;
+    for (auto [file, N] : {std::pair{"ocxo/hdev_octave.txt", int64_t(19983)},
+                           std::pair{"gps/stable32_HDEV_octave.txt", int64_t(241218)}}) {
+      for (const S32Row& row : readTable(kRef + file)) {
+        const double edf = edfGreenhall(row.alpha, 3, row.m, N, false, false);
+        double lo = 0, hi = 0;
+        chi2Bounds(row.dev, edf, 0.683, &lo, &hi);
+        QVERIFY2(rel(lo, row.lo) < 1e-3 && rel(hi, row.hi) < 1e-3,
+                 qPrintable(QString("%1 m %2").arg(file).arg(row.m)));
+        ++n;
+      }
+    }
+    QCOMPARE(n, 12 + 16);
+  }
+
+  // ------------------------------------------------ noise identification --
+  void noiseIdMatchesStable32() {
+    const std::vector<double> ocxo = ocxoPhase();
+    QCOMPARE(ocxo.size(), size_t(19983));
+    const std::vector<double> gps = gpsPhase();
+#ifdef RIMU_HAVE_ZLIB
+    QCOMPARE(gps.size(), size_t(241218));
+#endif
+    struct Src {
+      const char* file;
+      const std::vector<double>* x;
+      bool overlapping;
+      int min_lag1_match;  // asserted: rows with >= 30 points that match
+      int lag1_rows;
+      int min_fallback_match;  // asserted: measured B1 fallback matches
+    } srcs[] = {
+        // Measured: every octave row with >= 30 points matches; the OCXO
+        // all-tau tables differ at m = 113, 463 (and 672, 685 with exactly 30
+        // points, where Stable32, working on frequency data, has 29 averages
+        // and uses its fallback).
+        {"ocxo/adev_octave.txt", &ocxo, false, 10, 10, 0},
+        {"ocxo/oadev_octave.txt", &ocxo, true, 10, 10, 1},
+        {"ocxo/mdev_octave.txt", &ocxo, true, 10, 10, 1},
+        {"ocxo/ohdev_octave.txt", &ocxo, true, 10, 10, 1},
+        {"ocxo/hdev_octave.txt", &ocxo, false, 10, 10, 0},
+        {"ocxo/stable32_oadev_alltau.txt", &ocxo, true, 165, 169, 51},
+        {"ocxo/stable32_adev_alltau.txt", &ocxo, false, 167, 169, 65},
+        {"ocxo/stable32_mdev_alltau.txt", &ocxo, true, 165, 169, 52},
+        {"gps/stable32_OADEV_octave.txt", &gps, true, 14, 14, 2},
+        {"gps/stable32_ADEV_decade.txt", &gps, false, 12, 12, 2},
+        {"gps/stable32_MDEV_octave.txt", &gps, true, 14, 14, 2},
+        {"gps/stable32_OHDEV_octave.txt", &gps, true, 14, 14, 2},
+    };
+    int total_rows = 0, total_match = 0, total_fb = 0, total_fb_match = 0;
+    for (const Src& s : srcs) {
+      if (s.x->empty()) {
+        qInfo("%s: skipped (no zlib to read the gzip phase file)", s.file);
+        continue;
+      }
+      int lag1 = 0, lag1_match = 0, fb = 0, fb_match = 0;
+      std::string misses;
+      for (const S32Row& row : readTable(kRef + s.file)) {
+        bool identified = true;
+        const int a = identifyNoise(s.x->data(), static_cast<int64_t>(s.x->size()), row.m, 2,
+                                    s.overlapping, &identified);
+        const int64_t points = (static_cast<int64_t>(s.x->size()) - 1) / row.m + 1;
+        // identified exactly when the decimated record holds >= 30 points.
+        QCOMPARE(identified, points >= 30);
+        if (identified) {
+          ++lag1;
+          if (a == row.alpha)
+            ++lag1_match;
+          else
+            misses += " m=" + std::to_string(row.m) + ":" + std::to_string(a) + "/" +
+                      std::to_string(row.alpha);
+        } else {
+          ++fb;
+          fb_match += a == row.alpha;
+        }
+      }
+      qInfo("%-32s lag-1: %3d of %3d rows give Stable32's alpha%s; B1 fallback: %d of %d", s.file,
+            lag1_match, lag1, misses.c_str(), fb_match, fb);
+      QCOMPARE(lag1, s.lag1_rows);
+      QVERIFY(lag1_match >= s.min_lag1_match);
+      QVERIFY(fb_match >= s.min_fallback_match);
+      total_rows += lag1;
+      total_match += lag1_match;
+      total_fb += fb;
+      total_fb_match += fb_match;
+    }
+    qInfo("noise ID: lag-1 %d of %d rows match Stable32, B1 fallback %d of %d", total_match,
+          total_rows, total_fb_match, total_fb);
+  }
+
+  void noiseIdSyntheticAndGaps() {
+    const size_t n = 32768;
+    for (int alpha : {2, 0, -2}) {
+      std::vector<double> x = powerLawPhase(alpha, n, 1000 + static_cast<uint64_t>(alpha + 2));
+      std::vector<double> gappy = x;
+      // 12 gaps of 200 points (7 %): NaN phase, as the deviation engine
+      // marks missing samples.
+      for (int g = 0; g < 12; ++g)
+        for (size_t i = 0; i < 200; ++i)
+          gappy[1000 + static_cast<size_t>(g) * 2600 + i] = std::nan("");
+      for (int64_t m : {1, 4, 16, 64}) {
+        bool id = false, id_gap = false;
+        const int a = identifyNoise(x.data(), static_cast<int64_t>(n), m, 2, &id);
+        const int a_gap = identifyNoise(gappy.data(), static_cast<int64_t>(n), m, 2, &id_gap);
+        QVERIFY(id && id_gap);
+        QVERIFY2(a == alpha, qPrintable(QString("alpha %1 m %2: %3").arg(alpha).arg(m).arg(a)));
+        QVERIFY2(a_gap == alpha,
+                 qPrintable(QString("gaps: alpha %1 m %2: %3").arg(alpha).arg(m).arg(a_gap)));
+      }
+      // Hadamard (d = 3) identifies the same types.
+      QCOMPARE(identifyNoise(x.data(), static_cast<int64_t>(n), 8, 3, nullptr), alpha);
+    }
+    // Too few points: not identified, a B1 value in the valid range.
+    const std::vector<double> x = powerLawPhase(0, 300, 7);
+    bool id = true;
+    const int a = identifyNoise(x.data(), 300, 20, 2, &id);  // 15 points
+    QVERIFY(!id);
+    QVERIFY(a >= -2 && a <= 2);
+    // Garbage in: no crash, not identified.
+    QCOMPARE(identifyNoise(nullptr, 100, 1, 2, &id), 0);
+    QVERIFY(!id);
+    std::vector<double> nan(500, std::nan(""));
+    QCOMPARE(identifyNoise(nan.data(), 500, 1, 2, &id), 0);
+    QVERIFY(!id);
+    std::vector<double> flat(500, 3.0);
+    QCOMPARE(identifyNoise(flat.data(), 500, 1, 2, &id), 0);
+    QVERIFY(!id);
+  }
+
+  // ------------------------------------------------------ fillConfidence --
+  void fillConfidenceEndToEnd() {
+    // White FM phase, OADEV points with the engine's n = N - 2m; with gaps n
+    // counts the valid terms only and the edf N follows n.
+    const size_t n = 20001;
+    std::vector<double> x = powerLawPhase(0, n, 42);
+    for (DevType type : {DevType::OADEV, DevType::ADEV, DevType::MDEV, DevType::OHDEV}) {
+      DevResult r;
+      r.type = type;
+      r.tau0_s = 1;
+      r.samples = n - 1;
+      const int d = type == DevType::OHDEV ? 3 : 2;
+      const bool ov = type != DevType::ADEV, mod = type == DevType::MDEV;
+      for (int64_t m : {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096}) {
+        DevPoint p;
+        p.m = m;
+        p.tau_s = static_cast<double>(m);
+        p.dev = 1e-3;
+        const int64_t N = static_cast<int64_t>(n);
+        const int64_t L = (mod ? m : 1) + d * m;
+        p.n = static_cast<uint64_t>(ov ? N - L + 1 : (N - L) / m + 1);
+        r.points.push_back(p);
+      }
+      fillConfidence(r, x.data(), static_cast<int64_t>(n));
+      QCOMPARE(r.confidence, 0.683);
+      int identified = 0;
+      for (const DevPoint& p : r.points) {
+        const double edf = edfGreenhall(p.alpha, d, p.m, static_cast<int64_t>(n), ov, mod);
+        QCOMPARE(p.edf, edf);
+        QVERIFY(p.lo < p.dev && p.hi > p.dev);
+        identified += p.alpha_identified;
+        // White FM is recognised wherever the decimated record is long
+        // (>= 300 points); near 30 points the lag-1 estimate scatters.
+        if (p.m <= 64) QCOMPARE(p.alpha, 0);
+      }
+      // Wider intervals at larger tau where the type is stable (m <= 128).
+      for (size_t i = 1; i < 8; ++i)
+        QVERIFY(r.points[i].hi - r.points[i].lo > r.points[i - 1].hi - r.points[i - 1].lo);
+      QCOMPARE(identified, 10);  // m <= 512: >= 30 decimated points of 20001
+    }
+    // Gaps: the same record with a NaN block; a point with fewer valid terms
+    // gets the edf of a gap-free record of N = n + 2m points.
+    for (size_t i = 5000; i < 6000; ++i) x[i] = std::nan("");
+    DevResult r;
+    r.type = DevType::OADEV;
+    r.samples = n - 1;
+    r.gaps = 1000;
+    DevPoint p;
+    p.m = 10;
+    p.dev = 1.0;
+    p.n = 19981 - 1020;  // N - 2m terms minus those touching the gap
+    r.points.push_back(p);
+    fillConfidence(r, x.data(), static_cast<int64_t>(n), 0.95);
+    QCOMPARE(r.confidence, 0.95);
+    QVERIFY(r.points[0].alpha_identified);
+    QCOMPARE(r.points[0].alpha, 0);
+    QCOMPARE(r.points[0].edf, edfGreenhall(0, 2, 10, static_cast<int64_t>(p.n) + 20, true, false));
+    QVERIFY(r.points[0].edf < edfGreenhall(0, 2, 10, static_cast<int64_t>(n), true, false));
+    // 95 % is wider than 68.3 %.
+    double lo68 = 0, hi68 = 0;
+    chi2Bounds(1.0, r.points[0].edf, 0.683, &lo68, &hi68);
+    QVERIFY(r.points[0].lo < lo68 && r.points[0].hi > hi68);
+  }
+
+  void fillConfidenceWithAlphaFallbackN() {
+    // n == 0 (not reported): N = samples + 1 - gaps.
+    DevResult r;
+    r.type = DevType::OADEV;
+    r.samples = 999;
+    DevPoint p;
+    p.m = 4;
+    p.dev = 2.0;
+    r.points.push_back(p);
+    r.points.push_back(p);
+    fillConfidenceWithAlpha(r, {-1});
+    QCOMPARE(r.points[0].alpha, -1);
+    QVERIFY(r.points[0].alpha_identified);
+    QCOMPARE(r.points[0].edf, edfGreenhall(-1, 2, 4, 1000, true, false));
+    QCOMPARE(r.points[1].alpha, 0);  // beyond the vector: kept
+    QCOMPARE(r.points[1].edf, edfGreenhall(0, 2, 4, 1000, true, false));
+    // An alpha the estimator cannot take gives no interval (NaN), no crash.
+    fillConfidenceWithAlpha(r, {-3, 2});
+    QVERIFY(std::isnan(r.points[0].edf) && std::isnan(r.points[0].lo) &&
+            std::isnan(r.points[0].hi));
+    QVERIFY(r.points[1].edf > 0);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestConfidence)
+#include "TestConfidence.moc"
