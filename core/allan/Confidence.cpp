@@ -523,10 +523,19 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
   // The B1 fallback needs the Allan variance at the point's m in phase units
   // (tau0 = 1); for ADEV/OADEV it is the point's own deviation, already known.
   const bool allan = r.type == DevType::OADEV || r.type == DevType::ADEV;
+  // Power-law noise types dominate from white PM at short tau towards random
+  // walk at long tau, so alpha does not rise with tau. The B1 fallback (fewer
+  // than 30 decimated points) is noisy; a fallback alpha above the last one
+  // the lag-1 method identified is replaced by that one. Without this a
+  // 10-cluster point of IMU data could be read as flicker PM and get an edf
+  // of 300 instead of 20.
+  int last_identified = 2;
   for (DevPoint& p : r.points) {
     bool ok = false;
     const double hint = allan ? p.dev * p.dev * r.tau0_s * r.tau0_s : kNaN;
     p.alpha = identifyNoiseImpl(x_phase, n_phase, p.m, e.d, e.overlapping, &ok, hint);
+    if (ok) last_identified = p.alpha;
+    else p.alpha = std::min(p.alpha, last_identified);
     p.alpha_identified = ok;
     boundPoint(p, e, finite, confidence);
   }

@@ -18,7 +18,7 @@ Rng::Rng(uint64_t seed, uint64_t stream) {
   if ((s_[0] | s_[1] | s_[2] | s_[3]) == 0) s_[0] = 1;
 }
 
-double flickerTimeConstant_s(int j) { return std::pow(10.0, 0.5 * (j - 1)); }
+double flickerTimeConstant_s(int j) { return std::pow(10.0, 0.5 * (j - 3)); }
 
 double gaussMarkovAllanVariance(double s2, double T_s, double tau_s) {
   const double r = T_s / tau_s;

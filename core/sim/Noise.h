@@ -20,20 +20,23 @@
 //   rate RW     b_k = b_{k-1} + K sqrt(dt) n_k    (K: unit/s/sqrt(s))
 //
 // Flicker band and approximation. The bank has 2 processes per decade with
-// time constants T_j = 10^(j/2) s, j = -1 .. 9 (0.316 s .. 31 623 s). The
+// time constants T_j = 10^(j/2) s, j = -3 .. 9 (0.0316 s .. 31 623 s). The
 // Allan variance of a GM process of variance s^2 and time constant T is
 //   sigma_A^2(tau) = (2 s^2 T / tau) [1 - (T/(2 tau)) (3 - 4 e^{-tau/T} + e^{-2 tau/T})]
 // The variances s_j^2 are fitted once (non-negative least squares on 81
 // log-spaced taus, by construction independent of B) so that the summed Allan
-// deviation equals 0.664 B over the band  tau = 1 s .. 10^4 s  to within
-// +-0.5 % (kFlickerRipple; checked by the unit test). Below 1 s the floor rolls
-// off (hidden under the white noise for every realistic N); beyond ~3x10^4 s it
+// deviation equals 0.664 B over the band  tau = 0.1 s .. 10^4 s  to within
+// +-0.5 % (kFlickerRipple; checked by the unit test). The band reaches down
+// to 0.1 s because the IEEE model's flicker term is flat at every tau: a floor
+// that rolled off below 1 s biased fitted white-noise levels low by a few per
+// cent on boards whose flicker meets the white noise near 1 s. Below 0.1 s
+// the floor rolls off (far under the white noise); beyond ~3x10^4 s it
 // falls as tau^-1/2. Each process starts in its stationary distribution (so a
 // random turn-on component of the bias is part of the flicker).
 // A process with T_j > 50 dt is updated only every k_j = floor(T_j / (50 dt))
 // samples (exact AR(1) step over k_j dt, value held in between); that
 // changes its Allan variance only at tau < k_j dt, where it is < 2 % of its
-// peak. On average ~1.7 updates per sample instead of 11.
+// peak. On average ~3.7 updates per sample instead of 13 at 125 Hz.
 
 #include <array>
 #include <cmath>
@@ -110,8 +113,8 @@ struct ChannelNoise {
 };
 
 // The flicker bank's layout (see above).
-inline constexpr int kFlickerProcesses = 11;
-inline constexpr double kFlickerBandLow_s = 1.0;
+inline constexpr int kFlickerProcesses = 13;
+inline constexpr double kFlickerBandLow_s = 0.1;
 inline constexpr double kFlickerBandHigh_s = 1.0e4;
 inline constexpr double kFlickerRipple = 0.005;
 inline constexpr double kAllanFloorFactor = 0.664;  // sqrt(2 ln2 / pi), IEEE Std 952-1997

@@ -92,14 +92,14 @@ class TestNoise : public QObject {
   void flickerBankIsFlatOverTheBand() {
     const double B = 7.0;
     double worst = 0;
-    for (int i = 0; i <= 400; ++i) {
-      const double tau = std::pow(10.0, i / 100.0);  // 1 .. 1e4 s
+    for (int i = 0; i <= 500; ++i) {
+      const double tau = std::pow(10.0, i / 100.0 - 1.0);  // 0.1 .. 1e4 s
       const double r = std::sqrt(flickerAllanVariance(B, tau)) / (kAllanFloorFactor * B) - 1;
       worst = std::max(worst, std::abs(r));
     }
     QVERIFY2(worst <= kFlickerRipple, qPrintable(QString::number(worst)));
-    // Outside the band it rolls off: well below the floor at 0.05 s and 1e6 s.
-    QVERIFY(std::sqrt(flickerAllanVariance(B, 0.05)) < 0.5 * kAllanFloorFactor * B);
+    // Outside the band it rolls off: well below the floor at 2 ms and 1e6 s.
+    QVERIFY(std::sqrt(flickerAllanVariance(B, 0.002)) < 0.5 * kAllanFloorFactor * B);
     QVERIFY(std::sqrt(flickerAllanVariance(B, 1e6)) < 0.5 * kAllanFloorFactor * B);
     for (double v : flickerUnitVariances()) QVERIFY(v >= 0);
   }
