@@ -58,8 +58,8 @@ Result<std::vector<std::string>> parseGlobs(const std::string& list) {
   size_t start = 0;
   while (true) {
     const size_t comma = list.find(',', start);
-    std::string g = list.substr(start, comma == std::string::npos ? std::string::npos
-                                                                  : comma - start);
+    std::string g =
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const size_t a = g.find_first_not_of(" \t"), b = g.find_last_not_of(" \t");
     g = a == std::string::npos ? std::string() : g.substr(a, b - a + 1);
     if (g.empty())
@@ -97,8 +97,7 @@ ChannelCollector::~ChannelCollector() {
   for (Source* s : sources_) delete s;
 }
 
-ChannelCollector::Source& ChannelCollector::source(int which,
-                                                   const std::vector<std::string>& names,
+ChannelCollector::Source& ChannelCollector::source(int which, const std::vector<std::string>& names,
                                                    const std::vector<std::string>& units,
                                                    double nominal_hz) {
   for (Source* s : sources_)

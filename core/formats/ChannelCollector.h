@@ -44,16 +44,16 @@ inline constexpr const char* kDefaultRateChannels = "*.gyr.*,*.acc.*,*.dang.*,*.
 
 struct CollectorOptions {
   std::string channels = kDefaultRateChannels;  // comma-separated globs
-  double skip_s = 0;         // drop the first skip_s seconds
-  double rate_hz = 0;        // nominal rate of every source; 0: from the stream
-  double max_gap_s = 86400;  // a larger time jump ends the source
+  double skip_s = 0;                            // drop the first skip_s seconds
+  double rate_hz = 0;                           // nominal rate of every source; 0: from the stream
+  double max_gap_s = 86400;                     // a larger time jump ends the source
 };
 
 struct Column {
-  std::string name;   // b1.gyr.x
-  std::string unit;   // SI unit of the values: rad/s, m/s^2, rad, m/s, uT, degC, deg
-  double rate_hz = 0; // grid rate (tau0 = 1 / rate_hz)
-  double t0_s = 0;    // time of values[0]
+  std::string name;            // b1.gyr.x
+  std::string unit;            // SI unit of the values: rad/s, m/s^2, rad, m/s, uT, degC, deg
+  double rate_hz = 0;          // grid rate (tau0 = 1 / rate_hz)
+  double t0_s = 0;             // time of values[0]
   std::vector<double> values;  // NaN = missing
   uint64_t missing = 0;        // NaN slots inserted for missing samples
 };

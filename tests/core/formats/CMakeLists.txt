@@ -2,3 +2,4 @@
 rimu_test(test_st_datalog SOURCES TestStDatalogDecoder.cpp LABELS unit)
 rimu_test(test_csv_decoder SOURCES TestCsvDecoder.cpp LABELS unit)
 rimu_test(test_frame_table SOURCES TestFrameTable.cpp)
+rimu_test(test_channel_collector SOURCES TestChannelCollector.cpp LABELS unit)

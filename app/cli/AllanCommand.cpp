@@ -1,0 +1,460 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// rimu allan: Allan deviations with confidence intervals and IEEE 952 noise
+// parameters of any recording the decoders read (docs/allan-json.md).
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "Args.h"
+#include "Commands.h"
+#include "allan/Deviation.h"
+#include "allan/NoiseParams.h"
+#include "formats/ChannelCollector.h"
+#include "formats/FormatDetect.h"
+
+namespace rimu::cli {
+namespace {
+
+using namespace rimu::allan;
+
+const std::vector<OptionSpec> kSpecs = {
+    {"--channels", "GLOB",
+     "channels to analyse, comma-separated globs (default *.gyr.*,*.acc.*,*.dang.*,*.dvel.*), "
+     "e.g. b*.gyr.*,stim.gyr.z"},
+    {"--skip", "S", "drop the first S seconds (warm-up; default 0)"},
+    {"--rate", "HZ",
+     "sample rate in Hz (default: the stream's DEVICE_INFO, else the time stamps; needed for a "
+     "CSV without a time column)"},
+    {"--input-kind", "K",
+     "rate, integrated (angle / velocity) or increments (dtheta, dv per sample); default: "
+     "increments for stim.dang / stim.dvel, rate otherwise"},
+    {"--taus", "SET",
+     "octave (default), decade, log:N (N per decade), all, or a list of tau in seconds "
+     "t1,t2,..."},
+    {"--dev", "D", "oadev (default), adev, mdev or hdev (overlapping Hadamard)"},
+    {"--confidence", "P", "confidence level of the intervals, 0 < P < 1 (default 0.683)"},
+    {"--csv", "OUT", "write channel,tau,dev,dev_lo,dev_hi,edf,n to OUT ('-' = stdout)"},
+    {"--json", "OUT", "write curves and noise parameters as JSON to OUT ('-' = stdout)"},
+    {"--params", "", "print the noise parameter table (IEEE 952 fit, with units)"},
+};
+
+Result<std::filesystem::path> resolveInput(const std::string& arg) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(arg);
+  if (!fs::exists(p, ec)) return Error{"rimu allan: " + arg + ": no such file or directory"};
+  if (!fs::is_directory(p, ec)) return p;
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(p, ec))
+    if (e.is_regular_file() && e.path().extension() == ".rimu") found.push_back(e.path());
+  if (found.size() == 1) return found.front();
+  return Error{"rimu allan: " + arg +
+               ": a directory must hold exactly one .rimu recording (found " +
+               std::to_string(found.size()) + ")"};
+}
+
+Result<TauSpec> parseTaus(const std::string& s) {
+  TauSpec t;
+  const std::string bad = "rimu allan: --taus '" + s +
+                          "' is not octave, decade, all, log:N (N per decade, 1 to 1000) or a "
+                          "list of tau values in seconds like 1,10,100";
+  if (s == "octave") return t;
+  if (s == "decade") {
+    t.kind = TauSpec::Decade;
+    return t;
+  }
+  if (s == "all") {
+    t.kind = TauSpec::All;
+    return t;
+  }
+  if (s.rfind("log:", 0) == 0) {
+    int n = 0;
+    const char* b = s.data() + 4;
+    auto [p, ec] = std::from_chars(b, s.data() + s.size(), n);
+    if (ec != std::errc() || p != s.data() + s.size() || n < 1 || n > 1000) return Error{bad};
+    t.kind = TauSpec::LogN;
+    t.per_decade = n;
+    return t;
+  }
+  t.kind = TauSpec::List;
+  size_t start = 0;
+  while (start <= s.size()) {
+    const size_t comma = std::min(s.find(',', start), s.size());
+    double v = 0;
+    auto [p, ec] = std::from_chars(s.data() + start, s.data() + comma, v);
+    if (ec != std::errc() || p != s.data() + comma || !(v > 0) || !std::isfinite(v))
+      return Error{bad};
+    t.list_s.push_back(v);
+    start = comma + 1;
+  }
+  return t;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string sig(double v, int digits = 5) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+// gyro / accel from the channel name; params only for these.
+enum class Kind { Gyro, Accel, Other };
+Kind kindOf(const std::string& name) {
+  auto has = [&](const char* s) { return name.find(s) != std::string::npos; };
+  if (has(".gyr.") || has(".dang.")) return Kind::Gyro;
+  if (has(".acc.") || has(".dvel.") || has(".incl.")) return Kind::Accel;
+  return Kind::Other;
+}
+
+// The unit of a deviation: the rate's unit.
+std::string devUnit(const formats::Column& c, InputKind k) {
+  if (k == InputKind::Rate) return c.unit;
+  if (c.unit == "rad") return "rad/s";
+  if (c.unit == "m/s") return "m/s^2";
+  return c.unit + "/s";
+}
+
+const char* kindName(InputKind k) {
+  return k == InputKind::Rate ? "rate" : k == InputKind::Integrated ? "integrated" : "increments";
+}
+
+struct ChannelResult {
+  const formats::Column* col = nullptr;
+  InputKind kind = InputKind::Rate;
+  std::string unit;
+  DevResult dev;
+  bool haveParams = false;
+  SensorKind sensor = SensorKind::Gyro;
+  NoiseParams params;
+  std::string paramsError;  // why there are no parameters at all
+};
+
+class Output {
+ public:
+  Status open(const std::string& path) {
+    if (path == "-") {
+      f_ = stdout;
+      return okStatus();
+    }
+    owned_.reset(std::fopen(path.c_str(), "wb"));
+    if (!owned_) return Error{"rimu allan: cannot create " + path + ": " + std::strerror(errno)};
+    f_ = owned_.get();
+    path_ = path;
+    return okStatus();
+  }
+  void write(const std::string& s) {
+    if (std::fwrite(s.data(), 1, s.size(), f_) != s.size()) failed_ = true;
+  }
+  Status close() {
+    if (std::fflush(f_) != 0 || failed_ || std::ferror(f_))
+      return Error{"rimu allan: cannot write " + (path_.empty() ? "stdout" : path_) + ": " +
+                   std::strerror(errno)};
+    return okStatus();
+  }
+
+ private:
+  std::FILE* f_ = nullptr;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> owned_{nullptr, std::fclose};
+  std::string path_;
+  bool failed_ = false;
+};
+
+nlohmann::json paramsJson(const ChannelResult& r) {
+  using nlohmann::json;
+  json params = json::object(), readout = json::object(), reasons = json::object();
+  for (Term t : kAllTerms) {
+    const char* k = termName(t);
+    if (!r.haveParams) {
+      params[k] = nullptr;
+      readout[k] = nullptr;
+      reasons[k] = r.paramsError;
+      continue;
+    }
+    const TermUnit& u = termUnit(r.sensor, t);
+    const FittedParam& p = r.params[t];
+    if (p.determined) {
+      params[k] = {{"value", p.value * u.display_per_si},
+                   {"lo", p.lo * u.display_per_si},
+                   {"hi", p.hi * u.display_per_si},
+                   {"unit", u.display},
+                   {"value_si", p.value},
+                   {"unit_si", u.si}};
+    } else {
+      params[k] = nullptr;
+      reasons[k] = p.reason;
+    }
+    const SlopeReadout& l = r.params.line(t);
+    if (l.determined)
+      readout[k] = {{"value", l.value * u.display_per_si}, {"unit", u.display}, {"tau", l.tau_s}};
+    else
+      readout[k] = nullptr;
+  }
+  return json{{"params", params}, {"readout", readout}, {"not_determined", reasons}};
+}
+
+std::string devName(DevType t) {
+  switch (t) {
+    case DevType::OADEV:
+      return "oadev";
+    case DevType::ADEV:
+      return "adev";
+    case DevType::MDEV:
+      return "mdev";
+    default:
+      return "hdev";
+  }
+}
+
+}  // namespace
+
+int runAllan(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0) {
+      std::fputs(
+          formatHelp("rimu allan INPUT [OPTIONS]",
+                     "Allan deviation (overlapping by default) of every selected channel "
+                     "of a recording (RIMU, STIM300, ST DataLog, CSV), with chi-squared "
+                     "confidence intervals (Greenhall edf) and the IEEE 952 noise "
+                     "parameters Q, N, B, K, R (fit, with slope-line read-outs). "
+                     "Deviations are in the rate's SI unit (rad/s, m/s^2), tau in s. "
+                     "Without --csv, --json or --params the CSV goes to stdout.",
+                     kSpecs, "rimu allan run.rimu --skip 1800 --channels 'b*.gyr.*' --params")
+              .c_str(),
+          stdout);
+      return 0;
+    }
+  auto args = Args::parse("allan", kSpecs, argc, argv, first);
+  if (!args) return fail(args.error().message, 2);
+  if (args->positional().size() != 1)
+    return fail("rimu allan: expected exactly one INPUT (see 'rimu allan --help')", 2);
+  auto skip = args->number("--skip", 0, 0, 1e9);
+  if (!skip) return fail(skip.error().message, 2);
+  auto rate = args->number("--rate", 0, 1e-6, 1e7);
+  if (!rate) return fail(rate.error().message, 2);
+  auto kindArg = args->choice("--input-kind", "auto", {"auto", "rate", "integrated", "increments"});
+  if (!kindArg) return fail(kindArg.error().message, 2);
+  auto taus = parseTaus(args->get("--taus").value_or("octave"));
+  if (!taus) return fail(taus.error().message, 2);
+  auto devArg = args->choice("--dev", "oadev", {"oadev", "adev", "mdev", "hdev"});
+  if (!devArg) return fail(devArg.error().message, 2);
+  auto conf = args->number("--confidence", 0.683, 0, 1);
+  if (!conf) return fail(conf.error().message, 2);
+  if (!(*conf > 0 && *conf < 1))
+    return fail("rimu allan: --confidence " + *args->get("--confidence") +
+                    " is out of range (expected a probability strictly between 0 and 1, e.g. "
+                    "0.683 or 0.95)",
+                2);
+  const auto csvPath = args->get("--csv"), jsonPath = args->get("--json");
+  if (csvPath && jsonPath && *csvPath == "-" && *jsonPath == "-")
+    return fail("rimu allan: --csv and --json cannot both write to stdout ('-')", 2);
+  auto globs = formats::parseGlobs(args->get("--channels").value_or(formats::kDefaultRateChannels));
+  if (!globs) return fail("rimu allan: --channels: " + globs.error().message, 2);
+
+  Options opt;
+  opt.type = *devArg == "oadev"  ? DevType::OADEV
+             : *devArg == "adev" ? DevType::ADEV
+             : *devArg == "mdev" ? DevType::MDEV
+                                 : DevType::OHDEV;
+  opt.taus = *taus;
+  opt.confidence = *conf;
+
+  // Decode.
+  auto path = resolveInput(args->positional()[0]);
+  if (!path) return fail(path.error().message);
+  const std::string name = path->string();
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(name.c_str(), "rb"), std::fclose);
+  if (!in) return fail("rimu allan: cannot open " + name + ": " + std::strerror(errno));
+  std::vector<uint8_t> buf(1 << 20);
+  size_t n = std::fread(buf.data(), 1, buf.size(), in.get());
+  if (std::ferror(in.get()))
+    return fail("rimu allan: cannot read " + name + ": " + std::strerror(errno));
+  if (n == 0) return fail("rimu allan: " + name + " is empty");
+  const formats::Format fmt = formats::detectFormat(buf.data(), std::min<size_t>(n, 64 << 10));
+  if (fmt == formats::Format::Auto)
+    return fail("rimu allan: " + name +
+                ": format not recognised (no RIMU packet, STIM300 datagram or CSV header found "
+                "in the first 64 KiB)");
+  formats::DecoderOptions dopt;
+  auto csvOpt = CsvDecoder::makeOptions("", "", *rate);
+  if (!csvOpt) return fail("rimu allan: " + csvOpt.error().message, 2);
+  dopt.csv = *csvOpt;
+  auto decoder = formats::makeDecoder(fmt, dopt);
+  formats::CollectorOptions copt;
+  copt.channels = args->get("--channels").value_or(formats::kDefaultRateChannels);
+  copt.skip_s = *skip;
+  copt.rate_hz = *rate;
+  formats::ChannelCollector collector(copt);
+  while (n > 0) {
+    decoder->feed(buf.data(), n, collector);
+    if (!decoder->error().empty()) break;
+    n = std::fread(buf.data(), 1, buf.size(), in.get());
+  }
+  if (std::ferror(in.get()))
+    return fail("rimu allan: cannot read " + name + ": " + std::strerror(errno));
+  decoder->finish(collector);
+  if (!decoder->error().empty()) return fail("rimu allan: " + name + ": " + decoder->error());
+  const DecodeStats& st = decoder->stats();
+  if (!st.first_problem.empty())
+    std::fprintf(stderr, "rimu allan: warning: %s: %s\n", name.c_str(), st.first_problem.c_str());
+  if (auto s = collector.finish(); !s) {
+    if (st.frames == 0)
+      return fail("rimu allan: " + name + ": no frames decoded (is it really " +
+                  formats::formatName(fmt) + "?)");
+    return fail("rimu allan: " + name + ": " + s.error().message);
+  }
+  for (const auto& w : collector.warnings())
+    std::fprintf(stderr, "rimu allan: warning: %s: %s\n", name.c_str(), w.c_str());
+
+  // Deviations: one computeMany per (tau0, input kind) group.
+  const auto& cols = collector.columns();
+  std::vector<ChannelResult> results(cols.size());
+  std::map<std::pair<double, int>, std::vector<size_t>> groups;
+  for (size_t i = 0; i < cols.size(); ++i) {
+    ChannelResult& r = results[i];
+    r.col = &cols[i];
+    if (*kindArg == "rate")
+      r.kind = InputKind::Rate;
+    else if (*kindArg == "integrated")
+      r.kind = InputKind::Integrated;
+    else if (*kindArg == "increments")
+      r.kind = InputKind::Increments;
+    else
+      r.kind = (cols[i].name.find(".dang.") != std::string::npos ||
+                cols[i].name.find(".dvel.") != std::string::npos)
+                   ? InputKind::Increments
+                   : InputKind::Rate;
+    r.unit = devUnit(cols[i], r.kind);
+    groups[{1.0 / cols[i].rate_hz, static_cast<int>(r.kind)}].push_back(i);
+  }
+  for (const auto& [key, idx] : groups) {
+    const double tau0 = key.first;
+    uint64_t longest = 0;
+    for (size_t i : idx) longest = std::max<uint64_t>(longest, cols[i].values.size());
+    if (auto f = averagingFactors(opt.taus, longest, tau0, opt.type); !f)
+      return fail("rimu allan: --taus: " + f.error().message, 2);
+    std::vector<std::span<const double>> data;
+    for (size_t i : idx) data.emplace_back(cols[i].values);
+    auto devs = computeMany(data, static_cast<InputKind>(key.second), tau0, opt);
+    for (size_t j = 0; j < idx.size(); ++j) results[idx[j]].dev = std::move(devs[j]);
+  }
+  size_t withPoints = 0;
+  for (ChannelResult& r : results) {
+    if (r.dev.points.empty()) {
+      std::fprintf(stderr, "rimu allan: warning: %s: no tau could be computed (%llu samples)\n",
+                   r.col->name.c_str(), static_cast<unsigned long long>(r.col->values.size()));
+      continue;
+    }
+    ++withPoints;
+    const Kind k = kindOf(r.col->name);
+    if (k == Kind::Other) {
+      r.paramsError = "noise parameters are defined for gyroscopes and accelerometers only";
+      continue;
+    }
+    r.sensor = k == Kind::Gyro ? SensorKind::Gyro : SensorKind::Accel;
+    auto p = estimateNoiseParams(r.dev, r.sensor);
+    if (p) {
+      r.params = std::move(*p);
+      r.haveParams = true;
+    } else {
+      r.paramsError = p.error().message;
+    }
+  }
+  if (withPoints == 0)
+    return fail("rimu allan: " + name + ": no channel is long enough for any tau (after --skip)");
+
+  // Outputs.
+  const bool toStdout = !csvPath && !jsonPath && !args->has("--params");
+  if (csvPath || toStdout) {
+    Output out;
+    if (auto s = out.open(csvPath.value_or("-")); !s) return fail(s.error().message);
+    out.write("channel,tau,dev,dev_lo,dev_hi,edf,n\n");
+    for (const ChannelResult& r : results)
+      for (const DevPoint& p : r.dev.points)
+        out.write(r.col->name + "," + num(p.tau_s) + "," + num(p.dev) + "," + num(p.lo) + "," +
+                  num(p.hi) + "," + num(p.edf) + "," + std::to_string(p.n) + "\n");
+    if (auto s = out.close(); !s) return fail(s.error().message);
+  }
+  if (jsonPath) {
+    using nlohmann::json;
+    json chans = json::array();
+    for (const ChannelResult& r : results) {
+      json pts = json::array();
+      for (const DevPoint& p : r.dev.points)
+        pts.push_back({{"tau", p.tau_s},
+                       {"dev", p.dev},
+                       {"lo", p.lo},
+                       {"hi", p.hi},
+                       {"edf", p.edf},
+                       {"n", p.n},
+                       {"m", p.m},
+                       {"alpha", p.alpha},
+                       {"alpha_identified", p.alpha_identified}});
+      json c = {
+          {"name", r.col->name},       {"unit", r.unit},      {"input_kind", kindName(r.kind)},
+          {"rate_hz", r.col->rate_hz}, {"t0_s", r.col->t0_s}, {"samples", r.col->values.size()},
+          {"gaps", r.dev.gaps},        {"points", pts}};
+      c.update(paramsJson(r));
+      chans.push_back(c);
+    }
+    json doc = {{"input", name},
+                {"format", formats::formatName(fmt)},
+                {"dev", devName(opt.type)},
+                {"confidence", opt.confidence},
+                {"skip_s", *skip},
+                {"channels", chans}};
+    Output out;
+    if (auto s = out.open(*jsonPath); !s) return fail(s.error().message);
+    out.write(doc.dump(1) + "\n");
+    if (auto s = out.close(); !s) return fail(s.error().message);
+  }
+  if (args->has("--params")) {
+    const bool stdoutTaken = (csvPath && *csvPath == "-") || (jsonPath && *jsonPath == "-");
+    std::FILE* f = stdoutTaken ? stderr : stdout;
+    std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s %s\n", "channel", "term",
+                 "value", "lo", "hi", "unit", "readout", "tau_s", "note");
+    for (const ChannelResult& r : results) {
+      if (r.dev.points.empty()) continue;
+      for (Term t : kAllTerms) {
+        if (!r.haveParams) {
+          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s %s\n",
+                       r.col->name.c_str(), termName(t), "-", "-", "-", "-", "-", "-",
+                       ("not determined: " + r.paramsError).c_str());
+          continue;
+        }
+        const TermUnit& u = termUnit(r.sensor, t);
+        const FittedParam& p = r.params[t];
+        const SlopeReadout& l = r.params.line(t);
+        const std::string ro = l.determined ? sig(l.value * u.display_per_si) : "-";
+        const std::string rt = l.determined ? sig(l.tau_s, 4) : "-";
+        if (p.determined)
+          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s\n", r.col->name.c_str(),
+                       termName(t), sig(p.value * u.display_per_si).c_str(),
+                       sig(p.lo * u.display_per_si).c_str(), sig(p.hi * u.display_per_si).c_str(),
+                       u.display, ro.c_str(), rt.c_str());
+        else
+          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s %s\n",
+                       r.col->name.c_str(), termName(t), "-", "-", "-", u.display, ro.c_str(),
+                       rt.c_str(), ("not determined: " + p.reason).c_str());
+      }
+    }
+    if (std::fflush(f) != 0) return fail("rimu allan: cannot write the parameter table");
+  }
+  return 0;
+}
+
+}  // namespace rimu::cli
