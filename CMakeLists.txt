@@ -42,12 +42,13 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test SerialPort)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test SerialPort Widgets Charts Svg)
 qt_standard_project_setup()
 
 include(GNUInstallDirs)
 
 add_subdirectory(core)
+add_subdirectory(widgets)
 add_subdirectory(app)
 
 if(RIMU_BUILD_TESTS)

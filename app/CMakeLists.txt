@@ -1,2 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 add_subdirectory(cli)
+add_subdirectory(link)
+add_subdirectory(session)
+add_subdirectory(station)

@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "link/Source.h"
+
+#include "link/DemoSource.h"
+#include "link/ReplaySource.h"
+#include "link/SerialSource.h"
+
+namespace rimu::link {
+
+std::unique_ptr<Source> makeSource(const SourceSpec& spec) {
+  switch (spec.kind) {
+    case SourceSpec::Demo:
+      return std::make_unique<DemoSource>(spec);
+    case SourceSpec::Serial:
+      return std::make_unique<SerialSource>(spec);
+    case SourceSpec::Replay:
+      return std::make_unique<ReplaySource>(spec);
+  }
+  return nullptr;
+}
+
+}  // namespace rimu::link

@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "station/DevicePanel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSettings>
+#include <QStackedWidget>
+#include <QVBoxLayout>
+
+#include "link/SerialSource.h"
+
+namespace rimu::station {
+
+namespace {
+const char* faceName(int face) {
+  static const char* names[] = {"?", "+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+  return face >= 0 && face <= 6 ? names[face] : "?";
+}
+}  // namespace
+
+DevicePanel::DevicePanel(QWidget* parent) : QWidget(parent) {
+  auto* v = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  kind_ = new QComboBox;
+  kind_->setObjectName("sourceKind");
+  kind_->addItems({tr("Demo device"), tr("Serial port"), tr("Replay file")});
+  form->addRow(tr("Source"), kind_);
+
+  pages_ = new QStackedWidget;
+  pages_->addWidget(new QLabel(tr("The virtual cube, in process")));
+  auto* serialPage = new QWidget;
+  auto* sv = new QVBoxLayout(serialPage);
+  sv->setContentsMargins(0, 0, 0, 0);
+  auto* sh = new QHBoxLayout;
+  sv->addLayout(sh);
+  port_ = new QComboBox;
+  port_->setObjectName("port");
+  port_->setEditable(true);  // pseudo-terminals are not listed: type the path
+  port_->setInsertPolicy(QComboBox::NoInsert);
+  port_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+  port_->setToolTip(tr("Pick a port or type a path (e.g. a pty link from rimu simulate --pty)"));
+  auto* refresh = new QPushButton(tr("Refresh"));
+  connect(refresh, &QPushButton::clicked, this, &DevicePanel::refreshPorts);
+  sh->addWidget(port_);
+  sh->addWidget(refresh);
+  reconnect_ = new QCheckBox(tr("Reconnect when the device comes back"));
+  reconnect_->setObjectName("reconnect");
+  reconnect_->setChecked(true);
+  sv->addWidget(reconnect_);
+  pages_->addWidget(serialPage);
+  auto* replayPage = new QWidget;
+  auto* rh = new QHBoxLayout(replayPage);
+  rh->setContentsMargins(0, 0, 0, 0);
+  replay_ = new QLineEdit;
+  replay_->setObjectName("replayPath");
+  replay_->setPlaceholderText(tr("RIMU recording (.bin)"));
+  auto* browse = new QPushButton(tr("Browse..."));
+  connect(browse, &QPushButton::clicked, this, [this] {
+    const QString f =
+        QFileDialog::getOpenFileName(this, tr("Replay a recording"), replay_->text(),
+                                     tr("RIMU recordings (*.bin *.rimu);;All files (*)"));
+    if (!f.isEmpty()) replay_->setText(f);
+  });
+  rh->addWidget(replay_);
+  rh->addWidget(browse);
+  pages_->addWidget(replayPage);
+  form->addRow(QString(), pages_);
+  connect(kind_, &QComboBox::currentIndexChanged, pages_, &QStackedWidget::setCurrentIndex);
+
+  speed_ = new QDoubleSpinBox;
+  speed_->setObjectName("speed");
+  speed_->setRange(0.1, 1000);
+  speed_->setDecimals(1);
+  speed_->setValue(1);
+  speed_->setSuffix(QStringLiteral(" x"));
+  form->addRow(tr("Speed"), speed_);
+  v->addLayout(form);
+
+  connect_ = new QPushButton(tr("Connect"));
+  connect_->setObjectName("connect");
+  connect(connect_, &QPushButton::clicked, this, [this] {
+    if (connected_)
+      emit disconnectRequested();
+    else
+      emit connectRequested(spec());
+  });
+  v->addWidget(connect_);
+
+  auto* info = new QFormLayout;
+  auto label = [&](const char* name) {
+    auto* l = new QLabel(QStringLiteral("-"));
+    l->setObjectName(name);
+    l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    l->setWordWrap(true);
+    return l;
+  };
+  info->addRow(tr("State"), state_ = label("state"));
+  info->addRow(tr("Firmware"), firmware_ = label("firmware"));
+  info->addRow(tr("Device"), serial_ = label("deviceSerial"));
+  info->addRow(tr("Boards"), boards_ = label("boards"));
+  info->addRow(tr("Rate"), rate_ = label("rate"));
+  info->addRow(tr("References"), refs_ = label("references"));
+  v->addLayout(info);
+  v->addStretch(1);
+  refreshPorts();
+}
+
+void DevicePanel::refreshPorts() {
+  const QString typed = port_->currentText();
+  port_->clear();
+  for (const link::PortEntry& p : link::listPorts()) port_->addItem(p.label, p.path);
+  port_->setEditText(typed);
+}
+
+link::SourceSpec DevicePanel::spec() const {
+  link::SourceSpec s;
+  s.kind = link::SourceSpec::Kind(kind_->currentIndex());
+  if (s.kind == link::SourceSpec::Serial) {
+    // A listed port carries its path as data; a typed text is the path.
+    const int i = port_->findText(port_->currentText());
+    s.path = i >= 0 ? port_->itemData(i).toString() : port_->currentText().trimmed();
+  } else if (s.kind == link::SourceSpec::Replay) {
+    s.path = replay_->text().trimmed();
+  }
+  s.speed = speed_->value();
+  s.reconnect = reconnect_->isChecked();
+  return s;
+}
+
+void DevicePanel::setSpec(const link::SourceSpec& s) {
+  kind_->setCurrentIndex(int(s.kind));
+  if (s.kind == link::SourceSpec::Serial) {
+    port_->setEditText(s.path);
+    reconnect_->setChecked(s.reconnect);
+  }
+  if (s.kind == link::SourceSpec::Replay) replay_->setText(s.path);
+  speed_->setValue(s.speed);
+}
+
+void DevicePanel::showHealth(const session::HealthSnapshot& h) {
+  const bool active = h.state == session::HealthSnapshot::Connecting ||
+                      h.state == session::HealthSnapshot::Streaming;
+  if (active != connected_) {
+    connected_ = active;
+    connect_->setText(active ? tr("Disconnect") : tr("Connect"));
+    kind_->setEnabled(!active);
+    pages_->setEnabled(!active);
+  }
+  state_->setText(QString::fromLatin1(session::stateName(h.state)) +
+                  (h.source.isEmpty() ? QString() : QStringLiteral(": ") + h.source));
+  if (!h.have_info) {
+    if (infoSeq_ != ~0u) {
+      for (QLabel* l : {firmware_, serial_, boards_, rate_, refs_}) l->setText(QStringLiteral("-"));
+      infoSeq_ = ~0u;
+    }
+    return;
+  }
+  if (h.info.seq == infoSeq_) return;
+  infoSeq_ = h.info.seq;
+  const DeviceInfo& i = h.info;
+  firmware_->setText(QStringLiteral("%1.%2.%3 (%4)")
+                         .arg(i.fw_major)
+                         .arg(i.fw_minor)
+                         .arg(i.fw_patch)
+                         .arg(QString::fromStdString(i.fw_build)));
+  serial_->setText(QString::fromStdString(i.device_serial));
+  QStringList b;
+  for (size_t k = 0; k < i.boards.size(); ++k)
+    b << QStringLiteral("b%1 %2 %3")
+             .arg(k + 1)
+             .arg(faceName(i.boards[k].face))
+             .arg(QString::fromStdString(i.boards[k].serial));
+  boards_->setText(QStringLiteral("%1: ").arg(i.boards.size()) + b.join(QStringLiteral(", ")));
+  rate_->setText(tr("%1 Hz%2").arg(i.rate_hz).arg(
+      (i.flags & RIMU_INFO_STREAMING) ? QString() : tr(", stopped")));
+  QStringList refs;
+  if (i.hasStim()) refs << tr("STIM300 (acc %1 g)").arg(i.stim_acc_range_g);
+  if (i.hasAhrs()) refs << tr("AHRS %1 Hz").arg(i.ahrs_rate_hz);
+  refs_->setText(refs.isEmpty() ? tr("none") : refs.join(QStringLiteral(", ")));
+}
+
+void DevicePanel::save(QSettings& s) const {
+  s.setValue("device/kind", kind_->currentIndex());
+  s.setValue("device/port", port_->currentText());
+  s.setValue("device/replay", replay_->text());
+  s.setValue("device/speed", speed_->value());
+  s.setValue("device/reconnect", reconnect_->isChecked());
+}
+
+void DevicePanel::restore(QSettings& s) {
+  kind_->setCurrentIndex(std::clamp(s.value("device/kind", 0).toInt(), 0, 2));
+  port_->setEditText(s.value("device/port").toString());
+  replay_->setText(s.value("device/replay").toString());
+  speed_->setValue(s.value("device/speed", 1.0).toDouble());
+  reconnect_->setChecked(s.value("device/reconnect", true).toBool());
+}
+
+}  // namespace rimu::station

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "station/StationOptions.h"
+
+#include <cmath>
+
+namespace rimu::station {
+
+namespace {
+// QGuiApplication's options that take a value (Qt 6.4 QGuiApplication docs).
+const QStringList kQtWithValue = {"-platform",        "-platformpluginpath",
+                                  "-platformtheme",   "-plugin",
+                                  "-qwindowgeometry", "-qwindowicon",
+                                  "-qwindowtitle",    "-style",
+                                  "-stylesheet",      "-display",
+                                  "-geometry",        "-title",
+                                  "-session"};
+
+Error err(const QString& what) {
+  return Error{("rimu-station: " + what + " (see rimu-station --help)").toStdString()};
+}
+}  // namespace
+
+QString stationUsage() {
+  return QStringLiteral(
+      "Usage: rimu-station [--demo | --port PATH | --replay FILE] [OPTIONS]\n"
+      "RIMU Station: live view, health and device panels for the RIMU cube.\n\n"
+      "  --demo                 connect to the built-in demo device (the virtual cube)\n"
+      "  --port PATH            connect to a serial port or pseudo-terminal by path\n"
+      "  --replay FILE          play a RIMU recording back\n"
+      "  --speed X              demo and replay: X times real time (0.01..1000, default 1)\n"
+      "  --settings FILE        keep preferences and layout in this INI file\n"
+      "  --benchmark-live S     fill a 10 min window from the demo device, run the live\n"
+      "                         view for S seconds at 1600x1000, print fps= ui_busy=\n"
+      "  --version              print the version\n"
+      "  --help                 this text\n");
+}
+
+Result<StationOptions> parseStationOptions(const QStringList& args) {
+  StationOptions o;
+  int sources = 0;
+  for (int i = 0; i < args.size(); ++i) {
+    const QString& a = args[i];
+    auto value = [&](QString* out) -> bool {
+      if (i + 1 >= args.size() || args[i + 1].startsWith("--")) return false;
+      *out = args[++i];
+      return true;
+    };
+    auto number = [&](double lo, double hi, double* out) -> Status {
+      QString v;
+      if (!value(&v)) return err(a + " needs a value");
+      bool ok = false;
+      const double x = v.toDouble(&ok);
+      if (!ok || !std::isfinite(x) || x < lo || x > hi)
+        return err(QStringLiteral("%1: expected a number from %2 to %3, got '%4'")
+                       .arg(a)
+                       .arg(lo)
+                       .arg(hi)
+                       .arg(v));
+      *out = x;
+      return okStatus();
+    };
+    if (a == "--demo") {
+      o.start = StationOptions::Start::Demo;
+      ++sources;
+    } else if (a == "--port" || a == "--replay") {
+      if (!value(&o.path) || o.path.isEmpty()) return err(a + " needs a path");
+      o.start = a == "--port" ? StationOptions::Start::Port : StationOptions::Start::Replay;
+      ++sources;
+    } else if (a == "--speed") {
+      if (auto s = number(0.01, 1000, &o.speed); !s) return s.error();
+      o.speed_given = true;
+    } else if (a == "--settings") {
+      if (!value(&o.settings) || o.settings.isEmpty()) return err("--settings needs a file");
+    } else if (a == "--benchmark-live") {
+      if (auto s = number(1, 3600, &o.benchmark_s); !s) return s.error();
+    } else if (a == "--version") {
+      o.version = true;
+    } else if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (!a.startsWith("--") && a.startsWith('-') && a.size() > 1) {
+      if (kQtWithValue.contains(a)) ++i;  // Qt's option and its value: QApplication's
+    } else if (a.startsWith("--")) {
+      return err(QStringLiteral("unknown option '%1'").arg(a));
+    } else {
+      return err(QStringLiteral("unexpected argument '%1'").arg(a));
+    }
+  }
+  if (sources > 1) return err("give only one of --demo, --port and --replay");
+  if (o.benchmark_s > 0 && o.start != StationOptions::Start::None &&
+      o.start != StationOptions::Start::Demo)
+    return err("--benchmark-live runs on the demo device; drop --port/--replay");
+  if (o.speed_given && (o.start == StationOptions::Start::Port))
+    return err("--speed applies to --demo and --replay, not to a serial port");
+  return o;
+}
+
+}  // namespace rimu::station

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// rimu-station: the desktop ground station. Options are parsed before the
+// QApplication exists, so --help, --version and bad options need no display.
+#include <QApplication>
+#include <QSettings>
+#include <QTemporaryDir>
+#include <cstdio>
+#include <memory>
+
+#include "station/Benchmark.h"
+#include "station/MainWindow.h"
+#include "station/StationOptions.h"
+
+using namespace rimu::station;
+
+int main(int argc, char** argv) {
+  QStringList args;
+  for (int i = 1; i < argc; ++i) args << QString::fromLocal8Bit(argv[i]);
+  auto opt = parseStationOptions(args);
+  if (!opt) {
+    std::fprintf(stderr, "%s\n", opt.error().message.c_str());
+    return 2;
+  }
+  if (opt->help) {
+    std::fputs(stationUsage().toUtf8().constData(), stdout);
+    return 0;
+  }
+  if (opt->version) {
+    std::printf("rimu-station %s\n", RIMU_VERSION);
+    return 0;
+  }
+
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName(QStringLiteral("RIMU"));
+  QApplication::setApplicationName(QStringLiteral("RIMU Station"));
+  QApplication::setApplicationVersion(QStringLiteral(RIMU_VERSION));
+
+  // The benchmark starts from the default layout unless told otherwise.
+  QTemporaryDir tmp;
+  std::unique_ptr<QSettings> settings;
+  if (!opt->settings.isEmpty())
+    settings = std::make_unique<QSettings>(opt->settings, QSettings::IniFormat);
+  else if (opt->benchmark_s > 0)
+    settings = std::make_unique<QSettings>(tmp.filePath("bench.ini"), QSettings::IniFormat);
+  else
+    settings = std::make_unique<QSettings>();
+
+  if (opt->benchmark_s > 0) {
+    const BenchmarkResult r = runLiveBenchmark(opt->benchmark_s, *settings);
+    if (!r.ok) return 1;
+    std::fprintf(stderr, "series=%d window=600s size=1600x1000 platform=%s\n", r.series,
+                 qPrintable(QApplication::platformName()));
+    std::printf("fps=%.1f ui_busy=%.1f\n", r.fps, r.ui_busy_pct);
+    return 0;
+  }
+
+  MainWindow w(*settings);
+  w.show();
+  rimu::link::SourceSpec spec;
+  spec.speed = opt->speed;
+  spec.path = opt->path;
+  switch (opt->start) {
+    case StationOptions::Start::None:
+      break;
+    case StationOptions::Start::Demo:
+      spec.kind = rimu::link::SourceSpec::Demo;
+      w.connectTo(spec);
+      break;
+    case StationOptions::Start::Port:
+      spec.kind = rimu::link::SourceSpec::Serial;
+      w.connectTo(spec);
+      break;
+    case StationOptions::Start::Replay:
+      spec.kind = rimu::link::SourceSpec::Replay;
+      w.connectTo(spec);
+      break;
+  }
+  return QApplication::exec();
+}

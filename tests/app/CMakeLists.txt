@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+add_subdirectory(link)
+add_subdirectory(session)
+add_subdirectory(station)

@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The main window on the demo device: it connects, the live view draws
+// data, the panels show the device and its health, the shortcuts work, and
+// the layout comes back from QSettings.
+#include <QDockWidget>
+#include <QLabel>
+#include <QSettings>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "live/LiveView.h"
+#include "session/Session.h"
+#include "station/DevicePanel.h"
+#include "station/HealthPanel.h"
+#include "station/MainWindow.h"
+
+using namespace rimu;
+using station::MainWindow;
+
+namespace {
+// Pixels in a series colour: saturated (grid, axes and background are grey or white).
+int colouredPixels(const QImage& img) {
+  int n = 0;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const QColor c(img.pixel(x, y));
+      n += c.hsvSaturation() > 120 && c.value() > 60;
+    }
+  return n;
+}
+
+link::SourceSpec demo() {
+  link::SourceSpec s;
+  s.kind = link::SourceSpec::Demo;
+  s.speed = 20;
+  return s;
+}
+}  // namespace
+
+class TestMainWindow : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+
+ private slots:
+  void opensOnTheDemoDeviceAndPlots() {
+    QSettings settings(dir_.filePath("a.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QCOMPARE(w.statusText(), QString("Not connected. Choose a source in the device panel."));
+    w.connectTo(demo());
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > 400, 30000);
+    QTRY_VERIFY(w.statusText().startsWith("connected to demo device"));
+    QTest::qWait(500);  // a few ticks of the UI (panels refresh at ~4 Hz)
+
+    widgets::PlotView* gyr = w.liveView()->plotFor("gyr");
+    QVERIFY(gyr->isVisible());
+    QVERIFY(gyr->paintCount() > 0);
+    const int coloured = colouredPixels(gyr->grab().toImage());
+    QVERIFY2(coloured > 300, qPrintable(QString::number(coloured)));
+    QCOMPARE(w.liveView()->visibleSeries(), 6 * 10 + 7 + 6);
+
+    auto* fw = w.devicePanel()->findChild<QLabel*>("firmware");
+    QVERIFY(fw && fw->text().startsWith("1.0.0"));
+    auto* boards = w.devicePanel()->findChild<QLabel*>("boards");
+    QVERIFY(boards && boards->text().startsWith("6: b1 +X"));
+    station::HealthPanel* h = w.healthPanel();
+    QTRY_COMPARE(h->cell(0, 0), QString("125.0"));  // frames per device second
+    QVERIFY(h->cell(5, 1).toULongLong() > 100);
+    QCOMPARE(h->counter("crc_errors"), QString("0"));
+    QCOMPARE(h->cell(2, 4), QString("ok"));
+
+    // Shortcuts: Space pauses, Ctrl+K disconnects.
+    QTest::keyClick(&w, Qt::Key_Space);
+    QVERIFY(w.liveView()->paused());
+    QTest::keyClick(&w, Qt::Key_Space);
+    QVERIFY(!w.liveView()->paused());
+    QTest::keyClick(&w, Qt::Key_K, Qt::ControlModifier);
+    QTRY_COMPARE(w.session().health().state, session::HealthSnapshot::Idle);
+    QTRY_VERIFY(w.statusText().startsWith("disconnected from demo device"));
+    QTRY_VERIFY(!w.devicePanel()->connected());
+  }
+
+  void layoutComesBackFromSettings() {
+    const QString ini = dir_.filePath("b.ini");
+    {
+      QSettings settings(ini, QSettings::IniFormat);
+      MainWindow w(settings);
+      w.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&w));
+      w.findChild<QDockWidget*>("healthDock")->hide();
+      w.liveView()->setWindow_s(300);
+      w.liveView()->setEnabled("source", "stim", false);
+      link::SourceSpec s;
+      s.kind = link::SourceSpec::Serial;
+      s.path = "/tmp/cube";
+      s.speed = 3;
+      w.devicePanel()->setSpec(s);
+      w.close();
+    }
+    QSettings settings(ini, QSettings::IniFormat);
+    MainWindow w(settings);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.findChild<QDockWidget*>("healthDock")->isHidden());
+    QVERIFY(!w.findChild<QDockWidget*>("deviceDock")->isHidden());
+    QCOMPARE(w.liveView()->window_s(), 300.0);
+    QVERIFY(!w.liveView()->isEnabled("source", "stim"));
+    const link::SourceSpec s = w.devicePanel()->spec();
+    QCOMPARE(int(s.kind), int(link::SourceSpec::Serial));
+    QCOMPARE(s.path, QString("/tmp/cube"));
+    QCOMPARE(s.speed, 3.0);
+  }
+
+  void aFailedConnectionIsOneStatusLine() {
+    QSettings settings(dir_.filePath("c.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.show();
+    link::SourceSpec s;
+    s.kind = link::SourceSpec::Replay;
+    s.path = dir_.filePath("missing.bin");
+    w.connectTo(s);
+    QTRY_VERIFY(w.statusText().startsWith("replay " + s.path + ": cannot open"));
+    QVERIFY(!w.devicePanel()->connected());
+    QVERIFY(QApplication::topLevelWidgets().size() >= 1);
+    for (QWidget* t : QApplication::topLevelWidgets())  // no dialog popped up
+      QVERIFY(!t->isVisible() || t == &w || !t->isWindow() || t->windowType() != Qt::Dialog);
+  }
+};
+
+QTEST_MAIN(TestMainWindow)
+#include "TestMainWindow.moc"

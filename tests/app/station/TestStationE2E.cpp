@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// End to end: `rimu simulate --pty --link PATH` on a real pseudo-terminal,
+// the station's serial source connects by the typed path (QSerialPortInfo
+// does not list ptys), frames arrive and are drawn; when the simulator goes
+// away the station says so in one status line and, when a new simulator
+// takes the same link, reconnects by itself.
+#include <QProcess>
+#include <QSettings>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "live/LiveView.h"
+#include "session/Session.h"
+#include "station/HealthPanel.h"
+#include "station/MainWindow.h"
+
+using namespace rimu;
+
+class TestStationE2E : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+
+  static bool startSim(QProcess& sim, const QString& link) {
+    sim.start(QStringLiteral(RIMU_CLI),
+              {"simulate", "--pty", "--link", link, "--profile", "static", "--seed", "5"});
+    return sim.waitForStarted(5000) && sim.waitForReadyRead(10000) &&
+           QString::fromUtf8(sim.readLine()).startsWith("/dev/pts/");
+  }
+
+ private slots:
+  void connectsToASimulatorByTypedPath() {
+    const QString link = dir_.filePath("cube");
+    QProcess sim;
+    QVERIFY(startSim(sim, link));
+
+    QSettings settings(dir_.filePath("e2e.ini"), QSettings::IniFormat);
+    station::MainWindow w(settings);
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    link::SourceSpec spec;
+    spec.kind = link::SourceSpec::Serial;
+    spec.path = link;
+    w.connectTo(spec);
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > 150, 20000);
+    QCOMPARE(w.statusText(), "connected to serial " + link);
+    const session::HealthSnapshot h = w.session().health();
+    QCOMPARE(h.n_boards, 6);
+    QCOMPARE(h.info.boards.size(), size_t(6));
+    QCOMPARE(h.stats.crc_errors, uint64_t(0));
+    QVERIFY(h.stim_samples > 0);
+    QTest::qWait(400);
+    QVERIFY(w.liveView()->visibleSeries() > 60);
+    QVERIFY(w.liveView()->plotFor("acc")->paintCount() > 0);
+
+    sim.terminate();
+    QVERIFY(sim.waitForFinished(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(w.statusText().startsWith("serial " + link + ": "), 10000);
+    QVERIFY2(w.statusText().endsWith("; reconnecting"), qPrintable(w.statusText()));
+    QVERIFY(!w.statusText().contains('\n'));
+    QCOMPARE(w.session().health().state, session::HealthSnapshot::Connecting);
+
+    // A new simulator behind the same link: the station picks it up.
+    const uint64_t before = w.session().health().stats.frames;
+    QProcess sim2;
+    QVERIFY(startSim(sim2, link));
+    QTRY_COMPARE_WITH_TIMEOUT(w.statusText(), "connected to serial " + link, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > before + 100, 10000);
+    QCOMPARE(w.session().health().state, session::HealthSnapshot::Streaming);
+    w.disconnectSource();
+    QTRY_COMPARE(w.session().health().state, session::HealthSnapshot::Idle);
+    sim2.terminate();
+    QVERIFY(sim2.waitForFinished(5000));
+  }
+
+  void withoutReconnectALostLinkFails() {
+    const QString link = dir_.filePath("cube3");
+    QProcess sim;
+    QVERIFY(startSim(sim, link));
+    session::Session s;
+    link::SourceSpec spec;
+    spec.kind = link::SourceSpec::Serial;
+    spec.path = link;
+    spec.reconnect = false;
+    s.connectTo(spec);
+    QTRY_VERIFY_WITH_TIMEOUT(s.health().stats.frames > 50, 20000);
+    sim.terminate();
+    QVERIFY(sim.waitForFinished(5000));
+    QTRY_COMPARE_WITH_TIMEOUT(s.health().state, session::HealthSnapshot::Failed, 10000);
+    QCOMPARE(s.health().message, "serial " + link + ": the device went away (unplugged?)");
+  }
+};
+
+QTEST_MAIN(TestStationE2E)
+#include "TestStationE2E.moc"

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// rimu-station's command line: every option, every refusal as one line,
+// and the executable's exit codes.
+#include <QProcess>
+#include <QTest>
+
+#include "station/StationOptions.h"
+
+using namespace rimu::station;
+
+class TestStationOptions : public QObject {
+  Q_OBJECT
+
+  static QString errorOf(const QStringList& a) {
+    auto r = parseStationOptions(a);
+    return r ? QString() : QString::fromStdString(r.error().message);
+  }
+
+ private slots:
+  void parsesEveryOption() {
+    auto r = parseStationOptions({"--replay", "/tmp/x.bin", "--speed", "4", "--settings", "s.ini"});
+    QVERIFY(r);
+    QCOMPARE(int(r->start), int(StationOptions::Start::Replay));
+    QCOMPARE(r->path, QString("/tmp/x.bin"));
+    QCOMPARE(r->speed, 4.0);
+    QCOMPARE(r->settings, QString("s.ini"));
+    r = parseStationOptions({"--port", "/dev/pts/3"});
+    QVERIFY(r && r->start == StationOptions::Start::Port && r->path == "/dev/pts/3");
+    r = parseStationOptions({"--benchmark-live", "20"});
+    QVERIFY(r && r->benchmark_s == 20.0);
+    r = parseStationOptions({"--demo", "-platform", "offscreen", "-style", "fusion"});
+    QVERIFY(r && r->start == StationOptions::Start::Demo);  // Qt's options are Qt's
+    r = parseStationOptions({});
+    QVERIFY(r && r->start == StationOptions::Start::None && r->speed == 1.0);
+  }
+
+  void refusesBadOptionsWithOneLine() {
+    const QString tail = " (see rimu-station --help)";
+    QCOMPARE(errorOf({"--bogus"}), "rimu-station: unknown option '--bogus'" + tail);
+    QCOMPARE(errorOf({"extra"}), "rimu-station: unexpected argument 'extra'" + tail);
+    QCOMPARE(errorOf({"--port"}), "rimu-station: --port needs a path" + tail);
+    QCOMPARE(errorOf({"--speed", "fast"}),
+             "rimu-station: --speed: expected a number from 0.01 to 1000, got 'fast'" + tail);
+    QCOMPARE(errorOf({"--speed", "0"}),
+             "rimu-station: --speed: expected a number from 0.01 to 1000, got '0'" + tail);
+    QCOMPARE(errorOf({"--speed"}), "rimu-station: --speed needs a value" + tail);
+    QCOMPARE(errorOf({"--demo", "--port", "/dev/ttyACM0"}),
+             "rimu-station: give only one of --demo, --port and --replay" + tail);
+    QCOMPARE(errorOf({"--benchmark-live", "5", "--replay", "f"}),
+             "rimu-station: --benchmark-live runs on the demo device; drop --port/--replay" + tail);
+    QCOMPARE(errorOf({"--port", "/dev/ttyACM0", "--speed", "2"}),
+             "rimu-station: --speed applies to --demo and --replay, not to a serial port" + tail);
+  }
+
+  void executableExitCodes() {
+    QProcess p;
+    p.start(QStringLiteral(RIMU_STATION), {"--speed", "-3"});
+    QVERIFY(p.waitForFinished(30000));
+    QCOMPARE(p.exitCode(), 2);
+    const QString err = QString::fromUtf8(p.readAllStandardError());
+    QCOMPARE(err, QString("rimu-station: --speed: expected a number from 0.01 to 1000, got '-3' "
+                          "(see rimu-station --help)\n"));
+    p.start(QStringLiteral(RIMU_STATION), {"--version"});
+    QVERIFY(p.waitForFinished(30000));
+    QCOMPARE(p.exitCode(), 0);
+    QCOMPARE(QString::fromUtf8(p.readAllStandardOutput()),
+             QString("rimu-station " RIMU_VERSION "\n"));
+    p.start(QStringLiteral(RIMU_STATION), {"--help"});
+    QVERIFY(p.waitForFinished(30000));
+    QCOMPARE(p.exitCode(), 0);
+    QVERIFY(QString::fromUtf8(p.readAllStandardOutput()).contains("--benchmark-live S"));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestStationOptions)
+#include "TestStationOptions.moc"

@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+rimu_test(test_painter_plot SOURCES TestPainterPlot.cpp LIBS rimu_widgets LABELS widget)
+rimu_test(test_live_view SOURCES TestLiveView.cpp LIBS rimu_widgets LABELS widget)

@@ -1,0 +1,305 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "live/LiveView.h"
+
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSignalBlocker>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "plot/PainterPlot.h"
+
+namespace rimu::widgets {
+
+namespace {
+// Standard gravity, 9.80665 m/s^2 (3rd CGPM 1901; ISO 80000-3): the "g" of
+// accelerometer datasheets.
+constexpr double kStandardGravity = 9.80665;
+
+QString key(const QString& group, const QString& name) { return group + ':' + name; }
+
+const char* const kAxes[] = {"x", "y", "z"};
+}  // namespace
+
+const std::vector<LiveView::SensorKind>& LiveView::sensorKinds() {
+  static const std::vector<SensorKind> k = {
+      {"gyr", "Angular rate", "deg/s", 180.0 / std::numbers::pi},
+      {"acc", "Specific force", "g", 1.0 / kStandardGravity},
+      {"mag", "Magnetic field", "uT", 1.0},
+      {"temp", "Temperature", "degC", 1.0},
+      {"att", "AHRS attitude", "deg", 1.0},
+  };
+  return k;
+}
+
+const std::vector<double>& LiveView::windowChoices() {
+  static const std::vector<double> w = {10, 30, 60, 300, 600, 1800, 3600};
+  return w;
+}
+
+LiveView::LiveView(QWidget* parent) : QWidget(parent) {
+  auto* top = new QVBoxLayout(this);
+  top->setContentsMargins(4, 4, 4, 4);
+  top->setSpacing(2);
+
+  auto* bar = new QHBoxLayout;
+  bar->setSpacing(2);
+  bar->addWidget(new QLabel(tr("Sources")));
+  sourceRow_ = new QHBoxLayout;
+  sourceRow_->setSpacing(2);
+  bar->addLayout(sourceRow_);
+  bar->addSpacing(10);
+  bar->addWidget(new QLabel(tr("Sensors")));
+  for (const SensorKind& s : sensorKinds()) addToggle(bar, "sensor", s.sensor);
+  bar->addSpacing(10);
+  bar->addWidget(new QLabel(tr("Axes")));
+  for (const char* a : kAxes) addToggle(bar, "axis", a);
+  bar->addStretch(1);
+  bar->addWidget(new QLabel(tr("Window")));
+  window_ = new QComboBox;
+  window_->setObjectName("window");
+  for (double s : windowChoices())
+    window_->addItem(s < 60     ? tr("%1 s").arg(s)
+                     : s < 3600 ? tr("%1 min").arg(s / 60)
+                                : tr("1 h"),
+                     s);
+  window_->setCurrentIndex(2);
+  bar->addWidget(window_);
+  pause_ = new QToolButton;
+  pause_->setObjectName("pause");
+  pause_->setText(tr("Pause"));
+  pause_->setCheckable(true);
+  connect(pause_, &QToolButton::toggled, this, &LiveView::setPaused);
+  bar->addWidget(pause_);
+  autoscaleBtn_ = new QToolButton;
+  autoscaleBtn_->setObjectName("autoscale");
+  autoscaleBtn_->setText(tr("Autoscale"));
+  autoscaleBtn_->setCheckable(true);
+  autoscaleBtn_->setChecked(true);
+  connect(autoscaleBtn_, &QToolButton::toggled, this, &LiveView::setAutoscale);
+  bar->addWidget(autoscaleBtn_);
+  top->addLayout(bar);
+
+  for (const SensorKind& s : sensorKinds()) {
+    auto* plot = new PainterPlot;
+    plot->setObjectName(QStringLiteral("plot_") + s.sensor);
+    plot->setTitle(tr(s.title) + QStringLiteral(" [") + s.unit + ']');
+    plot->setMessage(tr("waiting for data"));
+    plot->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+    top->addWidget(plot, std::string(s.sensor) == "temp" || std::string(s.sensor) == "att" ? 2 : 3);
+    plots_.push_back(plot);
+  }
+}
+
+QToolButton* LiveView::addToggle(QHBoxLayout* row, const QString& group, const QString& name) {
+  auto* b = new QToolButton;
+  b->setObjectName(group + '_' + name);
+  b->setText(name);
+  b->setCheckable(true);
+  b->setChecked(isEnabled(group, name));
+  b->setAutoRaise(false);
+  connect(b, &QToolButton::toggled, this, [this, group, name](bool on) {
+    setEnabled(group, name, on);
+    tick();
+  });
+  row->addWidget(b);
+  return b;
+}
+
+void LiveView::setData(const LiveData* source) {
+  data_ = source;
+  generation_ = ~uint64_t(0);
+  channels_.clear();
+}
+
+void LiveView::rebuildSources() {
+  for (QToolButton* b : sourceButtons_) b->deleteLater();
+  sourceButtons_.clear();
+  sources_.clear();
+  for (const ChannelDesc& c : channels_) {
+    const QString s = QString::fromStdString(c.source);
+    if (!sources_.contains(s)) sources_ << s;
+  }
+  for (const QString& s : sources_) {
+    QToolButton* b = addToggle(sourceRow_, "source", s);
+    QPalette pal = b->palette();
+    pal.setColor(QPalette::ButtonText, colorOf(ChannelDesc{"", s.toStdString(), "", "y"}));
+    b->setPalette(pal);
+    sourceButtons_.push_back(b);
+  }
+}
+
+void LiveView::setWindow_s(double s) {
+  const auto& w = windowChoices();
+  int best = 0;
+  for (int i = 0; i < int(w.size()); ++i)
+    if (std::abs(std::log(w[i] / s)) < std::abs(std::log(w[best] / s))) best = i;
+  window_->setCurrentIndex(best);
+}
+
+double LiveView::window_s() const { return window_->currentData().toDouble(); }
+
+void LiveView::setPaused(bool on) {
+  if (on == paused_) return;
+  paused_ = on;
+  if (on && data_) pausedEnd_s_ = data_->latestTime_s();
+  pause_->setChecked(on);
+  emit pausedChanged(on);
+}
+
+void LiveView::setAutoscale(bool on) {
+  autoscale_ = on;
+  autoscaleBtn_->setChecked(on);
+}
+
+void LiveView::selectAll() {
+  disabled_.clear();
+  for (QToolButton* b : findChildren<QToolButton*>())
+    if (b->isCheckable() && b != pause_ && b != autoscaleBtn_) {
+      const QSignalBlocker block(b);
+      b->setChecked(true);
+    }
+}
+
+void LiveView::setEnabled(const QString& group, const QString& name, bool on) {
+  if (on)
+    disabled_.erase(key(group, name));
+  else
+    disabled_.insert(key(group, name));
+  if (auto* b = findChild<QToolButton*>(group + '_' + name)) {
+    const QSignalBlocker block(b);
+    b->setChecked(on);
+  }
+}
+
+bool LiveView::isEnabled(const QString& group, const QString& name) const {
+  return disabled_.count(key(group, name)) == 0;
+}
+
+PlotView* LiveView::plotFor(const QString& sensor) const {
+  const auto& k = sensorKinds();
+  for (size_t i = 0; i < k.size(); ++i)
+    if (sensor == k[i].sensor) return plots_[i];
+  return nullptr;
+}
+
+uint64_t LiveView::framesPainted() const {
+  uint64_t n = 0;
+  for (PlotView* p : plots_) n = std::max(n, p->paintCount());
+  return n;
+}
+
+QColor LiveView::colorOf(const ChannelDesc& c) const {
+  QColor base;
+  if (c.source == "stim")
+    base = QColor(20, 20, 20);
+  else if (c.source == "ahrs")
+    base = QColor(130, 90, 40);
+  else {
+    // Boards: well separated hues (b1 red, b2 orange, b3 green, b4 blue, ...).
+    static const int hues[] = {0, 30, 120, 210, 275, 320, 180, 60};
+    const int b = std::max(0, std::atoi(c.source.c_str() + 1) - 1);
+    base = QColor::fromHsv(hues[b % 8], 230, b >= 8 ? 150 : 210);
+  }
+  if (c.axis == "x" || c.axis == "heading") return base.darker(135);
+  if (c.axis == "z" || c.axis == "roll") return base.lighter(140);
+  return base;
+}
+
+void LiveView::tick() {
+  const auto& kinds = sensorKinds();
+  if (!data_) return;
+  if (data_->layoutGeneration() != generation_) {
+    generation_ = data_->layoutGeneration();
+    channels_ = data_->channels();
+    rebuildSources();
+  }
+  const double latest = data_->latestTime_s();
+  const double end = paused_ ? pausedEnd_s_ : latest;
+  const double window = window_s();
+  visibleSeries_ = 0;
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    PlotView* plot = plots_[k];
+    const bool sensorOn = isEnabled("sensor", kinds[k].sensor);
+    ids_.clear();
+    if (sensorOn)
+      for (size_t i = 0; i < channels_.size(); ++i) {
+        const ChannelDesc& c = channels_[i];
+        if (c.sensor != kinds[k].sensor) continue;
+        if (!isEnabled("source", QString::fromStdString(c.source))) continue;
+        if ((c.axis == "x" || c.axis == "y" || c.axis == "z") &&
+            !isEnabled("axis", QString::fromStdString(c.axis)))
+          continue;
+        ids_.push_back(int(i));
+      }
+    bool hasChannels = false;
+    for (const ChannelDesc& c : channels_) hasChannels |= c.sensor == kinds[k].sensor;
+    plot->setVisible(sensorOn && (hasChannels || channels_.empty()));
+    if (!plot->isVisible()) continue;
+    if (std::isnan(end) || ids_.empty()) {
+      plot->setSeries({});
+      plot->setMessage(std::isnan(end) ? tr("waiting for data") : tr("no channel selected"));
+      plot->update();
+      continue;
+    }
+    // Buckets on a grid of multiples of dt: a bucket keeps its samples from
+    // one frame to the next, so the envelope does not shimmer while scrolling.
+    const int n = plot->bucketsWanted();
+    const double dt = window / n;
+    const double t0 = std::floor((end - window) / dt) * dt + dt;
+    data_->envelopes(ids_, t0, dt, n, envs_);
+    std::vector<PlotView::Series> series;
+    series.reserve(ids_.size());
+    float lo = INFINITY, hi = -INFINITY;
+    const float scale = float(kinds[k].scale);
+    for (size_t j = 0; j < ids_.size() && j < envs_.size(); ++j) {
+      const ChannelDesc& c = channels_[size_t(ids_[j])];
+      PlotView::Series s{QString::fromStdString(c.name), colorOf(c), std::move(envs_[j])};
+      for (size_t i = 0; i < s.env.size(); ++i) {
+        s.env.lo[i] *= scale;
+        s.env.hi[i] *= scale;
+        lo = std::fmin(lo, s.env.lo[i]);
+        hi = std::fmax(hi, s.env.hi[i]);
+      }
+      series.push_back(std::move(s));
+    }
+    visibleSeries_ += int(series.size());
+    PlotView::Viewport v = plot->viewport();
+    v.x0 = t0;
+    v.x1 = t0 + n * dt;
+    if (autoscale_ && std::isfinite(lo) && std::isfinite(hi)) {
+      const double pad =
+          std::max(double(hi - lo) * 0.05, std::max(1e-6, std::abs(double(hi)) * 1e-3));
+      v.y0 = double(lo) - pad;
+      v.y1 = double(hi) + pad;
+    }
+    plot->setSeries(std::move(series));
+    plot->setViewport(v);
+    plot->setMessage(std::isfinite(lo) ? QString() : tr("no samples in this window"));
+    plot->update();
+  }
+}
+
+QVariantMap LiveView::saveState() const {
+  QStringList off;
+  for (const QString& k : disabled_) off << k;
+  return {{"window_s", window_s()}, {"autoscale", autoscale_}, {"disabled", off}};
+}
+
+void LiveView::restoreState(const QVariantMap& state) {
+  if (state.contains("window_s")) setWindow_s(state.value("window_s").toDouble());
+  if (state.contains("autoscale")) setAutoscale(state.value("autoscale").toBool());
+  if (state.contains("disabled")) {
+    selectAll();
+    for (const QString& k : state.value("disabled").toStringList()) {
+      const int colon = k.indexOf(':');
+      if (colon > 0) setEnabled(k.left(colon), k.mid(colon + 1), false);
+    }
+  }
+}
+
+}  // namespace rimu::widgets
