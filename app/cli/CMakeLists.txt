@@ -7,6 +7,11 @@ add_executable(rimu
   SimulateCommand.cpp
   Pty.cpp
   MonitorCommand.cpp
+  AllanCommand.cpp
+  WeightsCommand.cpp
+  ExportCommand.cpp
+  CheckCommand.cpp
+  FuseCommand.cpp
 )
 target_link_libraries(rimu PRIVATE rimu_core)
 install(TARGETS rimu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,4 +6,9 @@ namespace rimu::cli {
 int runDecode(int argc, char** argv, int first);
 int runSimulate(int argc, char** argv, int first);
 int runMonitor(int argc, char** argv, int first);
+int runAllan(int argc, char** argv, int first);
+int runWeights(int argc, char** argv, int first);
+int runExport(int argc, char** argv, int first);
+int runCheck(int argc, char** argv, int first);
+int runFuse(int argc, char** argv, int first);
 }  // namespace rimu::cli

@@ -18,6 +18,15 @@ const Command kCommands[] = {
     {"simulate", rimu::cli::runSimulate,
      "run the virtual cube: write a recording or serve a pseudo-terminal"},
     {"monitor", rimu::cli::runMonitor, "live text view of a stream (the demo device for now)"},
+    {"allan", rimu::cli::runAllan,
+     "Allan deviations with confidence intervals and IEEE 952 noise parameters"},
+    {"weights", rimu::cli::runWeights,
+     "fusion weights from Allan noise parameters, with the predicted fused noise"},
+    {"export", rimu::cli::runExport,
+     "a weight table as JSON, C header, RIMW blob or Kalibr imu.yaml"},
+    {"check", rimu::cli::runCheck, "validate a weight file of any format"},
+    {"fuse", rimu::cli::runFuse,
+     "fuse the boards into one IMU with fault detection; events, Fig. 8 / Table 5 comparisons"},
 };
 
 void usage(FILE* out) {

@@ -369,6 +369,110 @@ static inline size_t rimu_build_command(uint8_t *out, size_t cap, uint32_t seq, 
   return rimu_build_packet(out, cap, cmd_type, seq, t_us, args, args_len);
 }
 
+/* ==== Fusion weight blob reader (docs/fusion.md "Binary blob") ============
+ * A weight table for the firmware, written by `rimu export --format blob`:
+ *
+ *     offset  size        field
+ *     0       4           magic "RIMW"
+ *     4       2           u16 version RIMU_WBLOB_VERSION (1)
+ *     6       2           u16 n_boards, 1 .. RIMU_MAX_BOARDS
+ *     8       1           u8 sensors, RIMU_WBLOB_SENSORS (3: gyr, acc, mag)
+ *     9       3           reserved, 0
+ *     12      36 n_boards float32 weights [sensor][board][body axis x, y, z]
+ *     12+36n  4           CRC-32/ISO-HDLC (rimu_crc32) of bytes 0 .. 11+36n
+ * all little-endian; size RIMU_WBLOB_SIZE(n_boards). Every weight is finite
+ * and positive (a normal float32) and every sensor's body axis sums to 1 over the boards within
+ * RIMU_WBLOB_SUM_TOL. rimu_weights_parse checks all of it (in this order)
+ * and returns RIMU_WBLOB_OK or the first problem; `out` is written only on
+ * success. No malloc, no stdio, no libm. */
+#define RIMU_WBLOB_VERSION 1u
+#define RIMU_WBLOB_SENSORS 3u
+#define RIMU_WBLOB_HEADER_SIZE 12u
+#define RIMU_WBLOB_SIZE(n_boards) \
+  (RIMU_WBLOB_HEADER_SIZE + (size_t)(n_boards) * (RIMU_WBLOB_SENSORS * 3u * 4u) + RIMU_CRC_SIZE)
+#define RIMU_WBLOB_MAX_SIZE RIMU_WBLOB_SIZE(RIMU_MAX_BOARDS)
+#define RIMU_WBLOB_SUM_TOL 1e-6
+
+enum rimu_wblob_status {
+  RIMU_WBLOB_OK = 0,
+  RIMU_WBLOB_ERR_ARG = 1,      /* NULL pointer                              */
+  RIMU_WBLOB_ERR_SHORT = 2,    /* fewer bytes than a one-board blob         */
+  RIMU_WBLOB_ERR_MAGIC = 3,    /* not "RIMW"                                */
+  RIMU_WBLOB_ERR_VERSION = 4,  /* version other than RIMU_WBLOB_VERSION     */
+  RIMU_WBLOB_ERR_BOARDS = 5,   /* n_boards outside 1 .. RIMU_MAX_BOARDS     */
+  RIMU_WBLOB_ERR_SENSORS = 6,  /* sensors other than RIMU_WBLOB_SENSORS     */
+  RIMU_WBLOB_ERR_RESERVED = 7, /* reserved bytes not 0                      */
+  RIMU_WBLOB_ERR_LENGTH = 8,   /* size != RIMU_WBLOB_SIZE(n_boards)         */
+  RIMU_WBLOB_ERR_CRC = 9,      /* CRC-32 mismatch                           */
+  RIMU_WBLOB_ERR_VALUE = 10,   /* a weight not finite or not positive       */
+  RIMU_WBLOB_ERR_SUM = 11      /* an axis does not sum to 1                 */
+};
+
+typedef struct {
+  uint16_t version;
+  uint16_t n_boards;
+  float w[RIMU_WBLOB_SENSORS][RIMU_MAX_BOARDS][3]; /* [sensor][board][axis] */
+  uint32_t crc;                                    /* the blob's CRC field   */
+} rimu_weights;
+
+static inline uint32_t rimu_wblob_u32(const uint8_t *p) {
+  return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+
+static inline int rimu_weights_parse(const uint8_t *p, size_t n, rimu_weights *out) {
+  unsigned s, b, k, boards;
+  size_t off;
+  if (!p || !out) return RIMU_WBLOB_ERR_ARG;
+  if (n < RIMU_WBLOB_SIZE(1u)) return RIMU_WBLOB_ERR_SHORT;
+  if (p[0] != 'R' || p[1] != 'I' || p[2] != 'M' || p[3] != 'W') return RIMU_WBLOB_ERR_MAGIC;
+  if (((unsigned)p[4] | ((unsigned)p[5] << 8)) != RIMU_WBLOB_VERSION) return RIMU_WBLOB_ERR_VERSION;
+  boards = (unsigned)p[6] | ((unsigned)p[7] << 8);
+  if (boards < 1u || boards > RIMU_MAX_BOARDS) return RIMU_WBLOB_ERR_BOARDS;
+  if (p[8] != RIMU_WBLOB_SENSORS) return RIMU_WBLOB_ERR_SENSORS;
+  if (p[9] != 0u || p[10] != 0u || p[11] != 0u) return RIMU_WBLOB_ERR_RESERVED;
+  if (n != RIMU_WBLOB_SIZE(boards)) return RIMU_WBLOB_ERR_LENGTH;
+  if (rimu_crc32(p, n - RIMU_CRC_SIZE) != rimu_wblob_u32(p + n - RIMU_CRC_SIZE))
+    return RIMU_WBLOB_ERR_CRC;
+  /* Finite, positive and normal from the bits: sign 0, exponent neither all
+   * ones (inf, NaN) nor 0 (zero, subnormal). */
+  for (off = RIMU_WBLOB_HEADER_SIZE; off + RIMU_CRC_SIZE < n; off += 4u) {
+    uint32_t u = rimu_wblob_u32(p + off);
+    if ((u >> 31) != 0u || ((u >> 23) & 0xFFu) == 0xFFu || ((u >> 23) & 0xFFu) == 0u)
+      return RIMU_WBLOB_ERR_VALUE;
+  }
+  for (s = 0; s < RIMU_WBLOB_SENSORS; ++s)
+    for (k = 0; k < 3u; ++k) {
+      double sum = 0.0;
+      for (b = 0; b < boards; ++b) {
+        union {
+          uint32_t u;
+          float f;
+        } c;
+        c.u = rimu_wblob_u32(p + RIMU_WBLOB_HEADER_SIZE + 4u * ((s * boards + b) * 3u + k));
+        sum += (double)c.f;
+      }
+      if (sum - 1.0 > RIMU_WBLOB_SUM_TOL || 1.0 - sum > RIMU_WBLOB_SUM_TOL)
+        return RIMU_WBLOB_ERR_SUM;
+    }
+  out->version = (uint16_t)RIMU_WBLOB_VERSION;
+  out->n_boards = (uint16_t)boards;
+  for (s = 0; s < RIMU_WBLOB_SENSORS; ++s)
+    for (b = 0; b < RIMU_MAX_BOARDS; ++b)
+      for (k = 0; k < 3u; ++k) {
+        union {
+          uint32_t u;
+          float f;
+        } c;
+        c.u = 0u;
+        if (b < boards)
+          c.u = rimu_wblob_u32(p + RIMU_WBLOB_HEADER_SIZE + 4u * ((s * boards + b) * 3u + k));
+        out->w[s][b][k] = c.f;
+      }
+  out->crc = rimu_wblob_u32(p + n - RIMU_CRC_SIZE);
+  return RIMU_WBLOB_OK;
+}
+/* ==== end of the fusion weight blob reader ================================ */
+
 #ifdef __cplusplus
 }
 #endif

@@ -41,5 +41,34 @@ int main(void) {
   bad |= expect(rimu_build_sensor_frame(pkt, sizeof pkt, 0, 0, b, 17u) == 0);
   bad |= expect(rimu_build_sensor_frame(pkt, 10, 0, 0, b, 1u) == 0);
   bad |= expect(rimu_frame_packet(pkt, n, wire, n) == 0);
+  {
+    /* The fusion weight blob reader on a one-board blob (weights all 1.0f):
+     * accepted as written, refused with any single byte changed. */
+    uint8_t blob[RIMU_WBLOB_SIZE(1)];
+    rimu_weights wt;
+    size_t k;
+    for (k = 0; k < sizeof blob; ++k) blob[k] = 0;
+    blob[0] = 'R';
+    blob[1] = 'I';
+    blob[2] = 'M';
+    blob[3] = 'W';
+    rimu_put_u16(blob + 4, (uint16_t)RIMU_WBLOB_VERSION);
+    rimu_put_u16(blob + 6, 1u);
+    blob[8] = (uint8_t)RIMU_WBLOB_SENSORS;
+    for (k = 0; k < 9u; ++k) rimu_put_f32(blob + RIMU_WBLOB_HEADER_SIZE + 4u * k, 1.0f);
+    rimu_put_u32(blob + sizeof blob - 4u, rimu_crc32(blob, sizeof blob - 4u));
+    bad |= expect(sizeof blob == 52u);
+    bad |= expect(rimu_weights_parse(blob, sizeof blob, &wt) == RIMU_WBLOB_OK);
+    bad |= expect(wt.n_boards == 1u && wt.w[2][0][2] == 1.0f && wt.w[0][1][0] == 0.0f);
+    bad |= expect(rimu_weights_parse(blob, sizeof blob - 1u, &wt) == RIMU_WBLOB_ERR_SHORT);
+    bad |= expect(rimu_weights_parse(0, sizeof blob, &wt) == RIMU_WBLOB_ERR_ARG);
+    bad |= expect(rimu_weights_parse(blob, 3u, &wt) == RIMU_WBLOB_ERR_SHORT);
+    for (k = 0; k < sizeof blob; ++k) {
+      blob[k] ^= 0x01u;
+      bad |= expect(rimu_weights_parse(blob, sizeof blob, &wt) != RIMU_WBLOB_OK);
+      blob[k] ^= 0x01u;
+    }
+    bad |= expect(rimu_weights_parse(blob, sizeof blob, &wt) == RIMU_WBLOB_OK);
+  }
   return bad;
 }

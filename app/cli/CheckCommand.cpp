@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// rimu check: validates a weight file of any format (JSON, C header, RIMW
+// blob, Kalibr imu.yaml; detected from the content). Exit 0 when valid,
+// otherwise 1 and the first problem.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "Args.h"
+#include "Commands.h"
+#include "fusion/WeightFiles.h"
+
+namespace rimu::cli {
+
+int runCheck(int argc, char** argv, int first) {
+  const std::vector<OptionSpec> specs;
+  for (int i = first; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0) {
+      std::fputs(formatHelp("rimu check FILE",
+                            "Validates a weight file of any format (weights JSON, C header, RIMW "
+                            "blob, Kalibr imu.yaml; detected from the content): structure, board "
+                            "count, finite positive weights summing to 1 per axis, CRC. Exit 0 "
+                            "when valid, otherwise 1 and the first problem.",
+                            specs, "rimu check rimu_weights.bin")
+                     .c_str(),
+                 stdout);
+      return 0;
+    }
+  auto args = Args::parse("check", specs, argc, argv, first);
+  if (!args) return fail(args.error().message, 2);
+  if (args->positional().size() != 1)
+    return fail("rimu check: expected exactly one FILE (see 'rimu check --help')", 2);
+  const std::string path = args->positional()[0];
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return fail("rimu check: " + path + ": cannot open: " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  auto c = fusion::checkWeightFile(ss.str());
+  if (!c) return fail("rimu check: " + path + ": " + c.error().message);
+  std::printf("%s: %s (%s)\n", path.c_str(), c->summary.c_str(), fusion::formatName(c->format));
+  return 0;
+}
+
+}  // namespace rimu::cli

@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// rimu fuse: a recording through the redundant-IMU fusion with fault
+// detection and isolation (core/fusion/Fuser.h); fused CSV, FDI events and
+// the paper's Figure 8 / Table 5 comparisons.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "Args.h"
+#include "Commands.h"
+#include "formats/FormatDetect.h"
+#include "formats/FrameTable.h"
+#include "fusion/Comparison.h"
+#include "fusion/Fuser.h"
+#include "fusion/WeightFiles.h"
+
+namespace rimu::cli {
+namespace {
+
+const std::vector<OptionSpec> kSpecs = {
+    {"--weights", "W", "weight table (JSON, C header or blob from rimu weights / rimu export)"},
+    {"--mounting", "M", "mounting JSON (docs/fusion.md); default: the reference cube"},
+    {"--csv", "OUT", "write the fused samples as CSV (t_s,seq,fused.gyr.x ...; '-' = stdout)"},
+    {"--events", "OUT", "write isolations/restorations as CSV t_s,board,sensor,axis,event,reason"},
+    {"--distribution", "",
+     "print the Figure 8 (weighted / plain mean / best board) and Table 5 (vs STIM300) "
+     "comparisons"},
+    {"--skip", "S", "leave the first S seconds out of --distribution (warm-up; default 0)"},
+    {"--format", "F", "input format: auto (default), rimu, stim300, st-datalog, csv"},
+    {"--no-lever-arm", "", "do not compensate the accelerometer lever arm"},
+    {"--no-fdi", "", "no consistency test (dropout, clipping and stuck values still excluded)"},
+    {"--false-alarm", "P", "false-alarm probability of one window test (default 1e-9)"},
+    {"--restore", "S", "seconds an isolated board axis must behave before it returns (default 5)"},
+};
+
+const char* const kSensorNames[3] = {"gyr", "acc", "mag"};
+
+Result<std::string> readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{"cannot open " + path + ": " + std::strerror(errno)};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Result<std::filesystem::path> resolveInput(const std::string& arg) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(arg);
+  if (!fs::exists(p, ec)) return Error{"rimu fuse: " + arg + ": no such file or directory"};
+  if (!fs::is_directory(p, ec)) return p;
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(p, ec))
+    if (e.is_regular_file() && e.path().extension() == ".rimu") found.push_back(e.path());
+  if (found.size() == 1) return found.front();
+  return Error{"rimu fuse: " + arg + ": a directory must hold exactly one .rimu recording (found " +
+               std::to_string(found.size()) + ")"};
+}
+
+// Decoder output -> fusion and comparison.
+struct InSink : FrameSink {
+  fusion::Fuser* fuser = nullptr;
+  fusion::Comparison* cmp = nullptr;
+  uint64_t frames = 0;
+  void onDeviceInfo(const DeviceInfo& i) override {
+    fuser->onDeviceInfo(i);
+    if (cmp) cmp->onDeviceInfo(i);
+  }
+  void onSensorFrame(const SensorFrame& f) override {
+    ++frames;
+    fuser->onSensorFrame(f);
+    if (cmp) cmp->onSensorFrame(f);
+  }
+  void onStimSample(const StimSample& s) override {
+    if (cmp) cmp->onStimSample(s);
+  }
+};
+
+// Fusion output -> CSV and comparison.
+struct OutSink : FrameSink {
+  formats::CsvFrameWriter* csv = nullptr;
+  fusion::Comparison* cmp = nullptr;
+  void onFusedSample(const FusedSample& s) override {
+    if (csv) csv->onFusedSample(s);
+    if (cmp) cmp->onFusedSample(s);
+  }
+};
+
+}  // namespace
+
+int runFuse(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0) {
+      std::fputs(
+          formatHelp("rimu fuse INPUT --weights W [OPTIONS]",
+                     "Fuses the cube's boards into one body-frame IMU (source 'fused') "
+                     "with the weight table W, lever-arm compensation and fault detection "
+                     "and isolation (docs/fusion.md). Prints fused=N events=N; the "
+                     "events and the fused CSV on request.",
+                     kSpecs, "rimu fuse run.rimu --weights w.json --csv fused.csv --events ev.csv")
+              .c_str(),
+          stdout);
+      return 0;
+    }
+  auto args = Args::parse("fuse", kSpecs, argc, argv, first);
+  if (!args) return fail(args.error().message, 2);
+  if (args->positional().size() != 1)
+    return fail("rimu fuse: expected exactly one INPUT (see 'rimu fuse --help')", 2);
+  const auto wPath = args->get("--weights");
+  if (!wPath) return fail("rimu fuse: --weights W is required (make one with rimu weights)", 2);
+  auto skip = args->number("--skip", 0, 0, 1e9);
+  if (!skip) return fail(skip.error().message, 2);
+  auto pfa = args->number("--false-alarm", 1e-9, 1e-300, 0.5);
+  if (!pfa) return fail(pfa.error().message, 2);
+  auto restore = args->number("--restore", 5, 0, 1e6);
+  if (!restore) return fail(restore.error().message, 2);
+  auto fmtName = args->choice("--format", "auto", {"auto", "rimu", "stim300", "st-datalog", "csv"});
+  if (!fmtName) return fail(fmtName.error().message, 2);
+
+  auto wText = readAll(*wPath);
+  if (!wText) return fail("rimu fuse: " + wText.error().message);
+  auto table = fusion::readWeightTable(*wText);
+  if (!table) return fail("rimu fuse: " + *wPath + ": " + table.error().message);
+  fusion::Mounting mounting = fusion::Mounting::defaultCube(int(table->boards()));
+  if (const auto mPath = args->get("--mounting")) {
+    auto mText = readAll(*mPath);
+    if (!mText) return fail("rimu fuse: " + mText.error().message);
+    auto m = fusion::Mounting::parse(*mText);
+    if (!m) return fail("rimu fuse: " + *mPath + ": " + m.error().message);
+    mounting = *m;
+  }
+
+  auto path = resolveInput(args->positional()[0]);
+  if (!path) return fail(path.error().message);
+  const std::string name = path->string();
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(name.c_str(), "rb"), std::fclose);
+  if (!in) return fail("rimu fuse: cannot open " + name + ": " + std::strerror(errno));
+  std::vector<uint8_t> buf(1 << 20);
+  size_t n = std::fread(buf.data(), 1, buf.size(), in.get());
+  if (std::ferror(in.get()))
+    return fail("rimu fuse: cannot read " + name + ": " + std::strerror(errno));
+  if (n == 0) return fail("rimu fuse: " + name + " is empty");
+  formats::Format fmt = *formats::parseFormat(*fmtName);
+  if (fmt == formats::Format::Auto) {
+    fmt = formats::detectFormat(buf.data(), std::min<size_t>(n, 64 << 10));
+    if (fmt == formats::Format::Auto)
+      return fail("rimu fuse: " + name +
+                  ": format not recognised (no RIMU packet, STIM300 datagram or CSV header "
+                  "found in the first 64 KiB); name it with --format");
+  }
+  auto decoder = formats::makeDecoder(fmt, formats::DecoderOptions{});
+
+  std::FILE* out = nullptr;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> outFile(nullptr, std::fclose);
+  const auto csvPath = args->get("--csv");
+  if (csvPath) {
+    if (*csvPath == "-") {
+      out = stdout;
+    } else {
+      outFile.reset(std::fopen(csvPath->c_str(), "wb"));
+      if (!outFile)
+        return fail("rimu fuse: cannot create " + *csvPath + ": " + std::strerror(errno));
+      out = outFile.get();
+    }
+    std::setvbuf(out, nullptr, _IOFBF, 1 << 20);
+  }
+  formats::CsvFrameWriter writer(out);
+  std::unique_ptr<fusion::Comparison> cmp;
+  if (args->has("--distribution")) {
+    fusion::ComparisonOptions co;
+    co.skip_s = *skip;
+    cmp = std::make_unique<fusion::Comparison>(mounting, co);
+  }
+  OutSink os;
+  os.csv = csvPath ? &writer : nullptr;
+  os.cmp = cmp.get();
+  fusion::FuserOptions fo;
+  fo.lever_arm = !args->has("--no-lever-arm");
+  fo.fdi.enabled = !args->has("--no-fdi");
+  fo.fdi.false_alarm = *pfa;
+  fo.fdi.restore_s = *restore;
+  auto fuser = fusion::Fuser::create(mounting, *table, fo, &os);
+  if (!fuser) return fail("rimu fuse: " + fuser.error().message);
+  InSink is;
+  is.fuser = fuser->get();
+  is.cmp = cmp.get();
+  while (n > 0) {
+    decoder->feed(buf.data(), n, is);
+    if (!decoder->error().empty()) break;
+    n = std::fread(buf.data(), 1, buf.size(), in.get());
+  }
+  if (std::ferror(in.get()))
+    return fail("rimu fuse: cannot read " + name + ": " + std::strerror(errno));
+  decoder->finish(is);
+  if (!decoder->error().empty()) return fail("rimu fuse: " + name + ": " + decoder->error());
+  (*fuser)->finish();
+  if (auto st = writer.flush(csvPath ? *csvPath : "output"); !st)
+    return fail("rimu fuse: " + st.error().message);
+  const DecodeStats& ds = decoder->stats();
+  if (!ds.first_problem.empty())
+    std::fprintf(stderr, "rimu fuse: warning: %s: %s\n", name.c_str(), ds.first_problem.c_str());
+  if (is.frames == 0)
+    return fail("rimu fuse: " + name + ": no sensor frames (is it a cube recording? format " +
+                formats::formatName(fmt) + ")");
+
+  const auto& ev = (*fuser)->events();
+  if (const auto evPath = args->get("--events")) {
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> ef(
+        *evPath == "-" ? nullptr : std::fopen(evPath->c_str(), "wb"), std::fclose);
+    std::FILE* f = *evPath == "-" ? stdout : ef.get();
+    if (!f) return fail("rimu fuse: cannot create " + *evPath + ": " + std::strerror(errno));
+    std::fputs("t_s,board,sensor,axis,event,reason\n", f);
+    for (const auto& e : ev) {
+      const std::string id = size_t(e.board) < mounting.boards.size()
+                                 ? mounting.boards[size_t(e.board)].id
+                                 : "b" + std::to_string(e.board + 1);
+      std::fprintf(f, "%.6f,%s,%s,%c,%s,%s\n", e.t_s, id.c_str(), kSensorNames[int(e.sensor)],
+                   "xyz"[e.axis], e.isolated ? "isolated" : "restored",
+                   fusion::faultReasonName(e.reason));
+    }
+    if (std::fflush(f) != 0 || std::ferror(f))
+      return fail("rimu fuse: cannot write " + *evPath + ": " + std::strerror(errno));
+  }
+  std::FILE* so = out == stdout ? stderr : stdout;
+  if (cmp) std::fputs(cmp->report().c_str(), so);
+  size_t isolations = 0;
+  for (const auto& e : ev) isolations += e.isolated ? 1 : 0;
+  std::fprintf(so, "fused=%llu events=%zu isolations=%zu\n",
+               (unsigned long long)(*fuser)->samples(), ev.size(), isolations);
+  return 0;
+}
+
+}  // namespace rimu::cli

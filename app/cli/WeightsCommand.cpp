@@ -1,0 +1,169 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// rimu weights: fusion weights from `rimu allan --json` noise parameters, with
+// the predicted fused noise of every method beside the best single board and
+// the sqrt(n) bound (docs/fusion.md "Weights").
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "Args.h"
+#include "Commands.h"
+#include "allan/NoiseParams.h"
+#include "fusion/Mounting.h"
+#include "fusion/WeightFiles.h"
+#include "fusion/WeightTable.h"
+
+namespace rimu::cli {
+namespace {
+
+using namespace rimu::fusion;
+
+const std::vector<OptionSpec> kSpecs = {
+    {"--method", "M",
+     "paper (w ~ 1/(B N), the paper's Eq. 4), inverse-variance (w ~ 1/N^2) or equal"},
+    {"--mounting", "M.json", "mounting file (docs/fusion.md); default: the reference cube"},
+    {"--batch", "NAME", "batch name stored in the weight file"},
+    {"--out", "W.json", "write the weight table (canonical JSON) to W.json"},
+};
+
+Result<std::string> readText(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return Error{path + ": cannot open: " + std::strerror(errno)};
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string cell(const std::optional<double>& v, double scale) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", *v * scale);
+  return buf;
+}
+
+std::string pad(std::string s, size_t w) {
+  if (s.size() < w) s.resize(w, ' ');
+  return s + " ";
+}
+
+}  // namespace
+
+int runWeights(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0) {
+      std::fputs(
+          formatHelp("rimu weights ALLAN.json --method M [OPTIONS]",
+                     "Fusion weights per board, sensor and body axis from the noise parameters "
+                     "of `rimu allan --json` (board sensor axes mapped to body axes through the "
+                     "mounting). Prints the predicted fused white noise N and bias instability "
+                     "B of every method per body axis, the best single board and the sqrt(n) "
+                     "bound, in deg/sqrt(h), m/s/sqrt(h), deg/h and mg. A method whose inputs "
+                     "are not determined is refused with the reason.",
+                     kSpecs,
+                     "rimu weights allan.json --method inverse-variance --batch B7 --out w.json")
+              .c_str(),
+          stdout);
+      return 0;
+    }
+  auto args = Args::parse("weights", kSpecs, argc, argv, first);
+  if (!args) return fail(args.error().message, 2);
+  if (args->positional().size() != 1)
+    return fail("rimu weights: expected exactly one ALLAN.json (see 'rimu weights --help')", 2);
+  if (!args->has("--method"))
+    return fail("rimu weights: --method is required: paper, inverse-variance or equal", 2);
+  auto method = parseMethod(*args->get("--method"));
+  if (!method) return fail("rimu weights: --" + method.error().message, 2);
+
+  const std::string allanPath = args->positional()[0];
+  auto text = readText(allanPath);
+  if (!text) return fail("rimu weights: " + text.error().message);
+  auto noise = parseAllanJson(*text, std::filesystem::path(allanPath).filename().string());
+  if (!noise) return fail("rimu weights: " + noise.error().message);
+
+  Mounting mounting = Mounting::defaultCube(static_cast<int>(noise->boards.size()));
+  if (auto mp = args->get("--mounting")) {
+    auto mt = readText(*mp);
+    if (!mt) return fail("rimu weights: " + mt.error().message);
+    auto m = Mounting::parse(*mt);
+    if (!m) return fail("rimu weights: " + *mp + ": " + m.error().message);
+    mounting = std::move(*m);
+  } else if (noise->boards.size() > 6) {
+    return fail("rimu weights: " + std::to_string(noise->boards.size()) +
+                " boards but the default cube has 6 faces: give --mounting");
+  }
+
+  const Method methods[3] = {Method::Paper, Method::InverseVariance, Method::Equal};
+  std::optional<WeightTable> tables[3];
+  std::string refused[3];
+  for (int i = 0; i < 3; ++i) {
+    auto t = computeWeights(*noise, mounting, methods[i], args->get("--batch").value_or(""));
+    if (t)
+      tables[i] = std::move(*t);
+    else
+      refused[i] = t.error().message;
+  }
+  // A mounting that does not fit the noise set fails every method alike.
+  if (!tables[0] && !tables[1] && !tables[2]) return fail("rimu weights: " + refused[2]);
+
+  const WeightTable& any = tables[2] ? *tables[2] : tables[1] ? *tables[1] : *tables[0];
+  std::string out = "predicted fused noise per body axis (" + std::to_string(any.boards()) +
+                    " boards, " + noise->source + "; * = --method)\n";
+  for (int term = 0; term < 2; ++term) {
+    out += term == 0 ? "white noise N\n" : "bias instability B\n";
+    out += pad("sensor", 6) + pad("axis", 4);
+    for (int i = 0; i < 3; ++i)
+      out += pad(std::string(methodName(methods[i])) + (methods[i] == *method ? "*" : ""), 17);
+    out += pad("best board", 16) + pad("sqrt(n) bound", 13) + "unit\n";
+    for (Sensor s : {Sensor::Gyr, Sensor::Acc}) {
+      const auto kind = s == Sensor::Gyr ? allan::SensorKind::Gyro : allan::SensorKind::Accel;
+      const auto& u = allan::termUnit(kind, term == 0 ? allan::Term::N : allan::Term::B);
+      for (int k = 0; k < 3; ++k) {
+        out += pad(sensorName(s), 6) + pad(std::string(1, "xyz"[k]), 4);
+        for (int i = 0; i < 3; ++i) {
+          std::optional<double> v;
+          if (tables[i]) {
+            const auto f = predictFused(*tables[i])[static_cast<size_t>(s)][static_cast<size_t>(k)];
+            v = term == 0 ? f.N : f.B;
+          }
+          out += pad(tables[i] ? cell(v, u.display_per_si) : "refused", 17);
+        }
+        const SingleBest best = bestSingleBoard(axisNoise(any, s, k), term);
+        std::string bestCell = "-";
+        if (best.board >= 0)
+          bestCell = cell(best.value, u.display_per_si) + " (" +
+                     any.board_ids[static_cast<size_t>(best.board)] + ")";
+        out += pad(bestCell, 16) + pad(cell(best.sqrt_n_bound, u.display_per_si), 13) + u.display +
+               "\n";
+      }
+    }
+  }
+  for (int i = 0; i < 3; ++i)
+    if (!tables[i]) out += std::string("refused: ") + refused[i] + "\n";
+  if (tables[1] && !tables[1]->note[static_cast<size_t>(Sensor::Mag)].empty())
+    out += "mag: " + tables[1]->note[static_cast<size_t>(Sensor::Mag)] + "\n";
+  std::fputs(out.c_str(), stdout);
+
+  const int chosen = *method == Method::Paper ? 0 : *method == Method::InverseVariance ? 1 : 2;
+  if (!tables[chosen]) return fail("rimu weights: " + refused[chosen]);
+  if (auto outPath = args->get("--out")) {
+    WeightTable t = *tables[chosen];
+    t.created_utc = nowUtcIso8601();
+    std::ofstream f(*outPath, std::ios::binary);
+    if (!f) return fail("rimu weights: cannot create " + *outPath + ": " + std::strerror(errno));
+    f << toJson(t);
+    f.close();
+    if (!f) return fail("rimu weights: cannot write " + *outPath);
+    std::printf("wrote %s: %s weights, %zu boards\n", outPath->c_str(), methodName(t.method),
+                t.boards());
+  }
+  return 0;
+}
+
+}  // namespace rimu::cli
