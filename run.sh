@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The two commands of the README, and a few more for developers.
-#   ./run.sh demo    install what is missing, build (release), start RIMU on the built-in demo device
+#   ./run.sh demo    install what is missing, build (release), start RIMU Station on the built-in
+#                    demo device (without a display: rimu monitor --demo)
 #   ./run.sh test    install what is missing, build (clang, ASan+UBSan, fuzzers, -Werror), run every test
 #   ./run.sh build   release build only
 #   ./run.sh bench   release build, then every benchmark
@@ -16,6 +17,11 @@ case "$what" in
   demo)
     cmake --preset release >/dev/null
     cmake --build --preset release -j "$jobs"
+    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+      exec build/release/app/station/rimu-station --demo "$@"
+    fi
+    # No display (SSH, a lab PC's console): the same demo device, in text.
+    echo "rimu: no display; showing the demo device with 'rimu monitor' (rimu-station needs a display)" >&2
     exec build/release/app/cli/rimu monitor --demo "$@"
     ;;
   test)
