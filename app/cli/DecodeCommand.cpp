@@ -15,7 +15,7 @@ namespace rimu::cli {
 namespace {
 
 const std::vector<OptionSpec> kSpecs = {
-    {"--format", "F", "input format: auto (default), rimu, stim300, st-datalog, csv"},
+    {"--format", "F", "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
     {"--stim300-acc-range", "G",
      "STIM300 accelerometer range in g (5, 10, 30, 80; default 10) when the stream has no "
      "configuration datagram"},
@@ -62,7 +62,7 @@ int runDecode(int argc, char** argv, int first) {
   if (!args) return fail(args.error().message, 2);
   if (args->positional().size() != 1)
     return fail("rimu decode: expected exactly one FILE (see 'rimu decode --help')", 2);
-  auto fmtName = args->choice("--format", "auto", {"auto", "rimu", "stim300", "st-datalog", "csv"});
+  auto fmtName = args->choice("--format", "auto", formats::formatChoices());
   if (!fmtName) return fail(fmtName.error().message, 2);
   auto range = args->integer("--stim300-acc-range", 10, 5, 80);
   if (!range) return fail(range.error().message, 2);

@@ -31,7 +31,7 @@ const std::vector<OptionSpec> kSpecs = {
      "print the Figure 8 (weighted / plain mean / best board) and Table 5 (vs STIM300) "
      "comparisons"},
     {"--skip", "S", "leave the first S seconds out of --distribution (warm-up; default 0)"},
-    {"--format", "F", "input format: auto (default), rimu, stim300, st-datalog, csv"},
+    {"--format", "F", "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
     {"--no-lever-arm", "", "do not compensate the accelerometer lever arm"},
     {"--no-fdi", "", "no consistency test (dropout, clipping and stuck values still excluded)"},
     {"--false-alarm", "P", "false-alarm probability of one window test (default 1e-9)"},
@@ -119,7 +119,7 @@ int runFuse(int argc, char** argv, int first) {
   if (!pfa) return fail(pfa.error().message, 2);
   auto restore = args->number("--restore", 5, 0, 1e6);
   if (!restore) return fail(restore.error().message, 2);
-  auto fmtName = args->choice("--format", "auto", {"auto", "rimu", "stim300", "st-datalog", "csv"});
+  auto fmtName = args->choice("--format", "auto", formats::formatChoices());
   if (!fmtName) return fail(fmtName.error().message, 2);
 
   auto wText = readAll(*wPath);

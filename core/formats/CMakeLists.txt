@@ -8,3 +8,4 @@ rimu_core_library(rimu_formats
 )
 target_link_libraries(rimu_formats PUBLIC rimu_protocol)
 target_sources(rimu_formats PRIVATE ChannelCollector.cpp)
+target_sources(rimu_formats PRIVATE TableDecoder.cpp)

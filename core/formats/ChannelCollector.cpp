@@ -14,8 +14,8 @@ namespace {
 const char* const kAxes[3] = {"x", "y", "z"};
 constexpr int kRateProbe = 17;  // time stamps used to estimate an unknown rate
 
-enum Which { kCube = 0, kStim = 1, kAhrs = 2, kImu = 3 };
-const char* const kSourceName[4] = {"cube boards", "STIM300", "AHRS", "IMU"};
+enum Which { kCube = 0, kStim = 1, kAhrs = 2, kImu = 3, kFused = 4 };
+const char* const kSourceName[5] = {"cube boards", "STIM300", "AHRS", "IMU", "fused IMU"};
 
 void triad(std::vector<std::string>& names, std::vector<std::string>& units,
            const std::string& prefix, const char* unit) {
@@ -217,7 +217,13 @@ void ChannelCollector::onDeviceInfo(const DeviceInfo& info) {
 }
 
 void ChannelCollector::onSensorFrame(const SensorFrame& f) {
-  if (!haveInfo_) return;  // RimuDecoder holds frames until DEVICE_INFO
+  if (!haveInfo_) {
+    // Formats without DEVICE_INFO (ST DataLog, RIMU tables): the boards the
+    // frame has; the rate comes from the time stamps.
+    info_ = DeviceInfo{};
+    info_.boards.resize(static_cast<size_t>(f.n_boards));
+    haveInfo_ = true;
+  }
   const int nb = static_cast<int>(info_.boards.size());
   Source* s = nullptr;
   for (Source* q : sources_)
@@ -315,6 +321,27 @@ void ChannelCollector::onImuSample(const ImuSample& im) {
   }
   row[9] = im.temp_degC;
   add(*s, im.t_s, row);
+}
+
+void ChannelCollector::onFusedSample(const FusedSample& fs) {
+  Source* s = nullptr;
+  for (Source* q : sources_)
+    if (q->which == kFused) s = q;
+  if (!s) {
+    std::vector<std::string> names, units;
+    triad(names, units, "fused.gyr", "rad/s");
+    triad(names, units, "fused.acc", "m/s^2");
+    triad(names, units, "fused.mag", "uT");
+    s = &source(kFused, names, units, haveInfo_ ? info_.rate_hz : 0.0);
+    for (const auto& n : names) available_.push_back(n);
+  }
+  double row[9];
+  for (int k = 0; k < 3; ++k) {
+    row[k] = fs.gyr_radps[static_cast<size_t>(k)];
+    row[3 + k] = fs.acc_mps2[static_cast<size_t>(k)];
+    row[6 + k] = fs.mag_uT[static_cast<size_t>(k)];
+  }
+  add(*s, fs.t_s, row);
 }
 
 Status ChannelCollector::finish() {

@@ -71,6 +71,7 @@ class ChannelCollector : public FrameSink {
   void onStimSample(const StimSample& s) override;
   void onAhrsSample(const AhrsSample& a) override;
   void onImuSample(const ImuSample& s) override;
+  void onFusedSample(const FusedSample& s) override;
 
   // End of input: flushes what is held; Error if the globs are invalid, no
   // channel of the stream matches them, or no sample was left after skip_s.

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "formats/StDatalogDecoder.h"
+#include "formats/TableDecoder.h"
 #include "protocol/RimuDecoder.h"
 
 namespace rimu::formats {
@@ -31,7 +32,15 @@ Result<Format> parseFormat(const std::string& name) {
   if (name == "stim300") return Format::Stim300;
   if (name == "st-datalog") return Format::StDatalog;
   if (name == "csv") return Format::Csv;
-  return Error{"unknown format '" + name + "' (expected auto, rimu, stim300, st-datalog or csv)"};
+  if (name == "rimu-csv") return Format::Table;
+  return Error{"unknown format '" + name +
+               "' (expected auto, rimu, stim300, st-datalog, csv or rimu-csv)"};
+}
+
+const std::vector<std::string>& formatChoices() {
+  static const std::vector<std::string> v = {"auto", "rimu", "stim300", "st-datalog", "csv",
+                                             "rimu-csv"};
+  return v;
 }
 
 std::string formatName(Format f) {
@@ -40,6 +49,7 @@ std::string formatName(Format f) {
     case Format::Stim300: return "stim300";
     case Format::StDatalog: return "st-datalog";
     case Format::Csv: return "csv";
+    case Format::Table: return "rimu-csv";
     case Format::Auto: break;
   }
   return "auto";
@@ -62,6 +72,9 @@ Format detectFormat(const uint8_t* p, size_t n) {
     };
     if (starts("T [ms],AccX") || starts("hh:mm:ss ,AccX") || starts("hh:mm:ss,AccX"))
       return Format::StDatalog;
+    const char* nl = static_cast<const char*>(std::memchr(s, '\n', m));
+    if (TableDecoder::looksLikeTable(std::string_view(s, nl ? size_t(nl - s) : m)))
+      return Format::Table;
     return Format::Csv;
   }
   RimuDecoder rimu;
@@ -78,6 +91,7 @@ std::unique_ptr<Decoder> makeDecoder(Format f, const DecoderOptions& opt) {
     case Format::Stim300: return std::make_unique<stim300::Stim300Decoder>(opt.stim300);
     case Format::StDatalog: return std::make_unique<StDatalogDecoder>();
     case Format::Csv: return std::make_unique<CsvDecoder>(opt.csv);
+    case Format::Table: return std::make_unique<TableDecoder>();
     case Format::Auto: break;
   }
   return nullptr;

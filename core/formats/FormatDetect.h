@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/Result.h"
 #include "formats/CsvDecoder.h"
@@ -13,13 +14,17 @@
 
 namespace rimu::formats {
 
-enum class Format { Auto, Rimu, Stim300, StDatalog, Csv };
+enum class Format { Auto, Rimu, Stim300, StDatalog, Csv, Table };
 
-Result<Format> parseFormat(const std::string& name);  // auto|rimu|stim300|st-datalog|csv
+// auto|rimu|stim300|st-datalog|csv|rimu-csv (rimu-csv: RIMU's own CSV table,
+// formats/TableDecoder.h)
+Result<Format> parseFormat(const std::string& name);
+const std::vector<std::string>& formatChoices();  // for --format
 std::string formatName(Format f);
 
 // Looks at the first bytes of a file (64 KiB is plenty). Text files are
-// st-datalog when the header is the DataLog one, csv otherwise; binary files
+// st-datalog when the header is the DataLog one, rimu-csv when it is RIMU's
+// own table (t_s,seq,b1.gyr.x,...), csv otherwise; binary files
 // are whichever of rimu / stim300 finds more valid packets. Auto = unknown.
 Format detectFormat(const uint8_t* p, size_t n);
 

@@ -33,6 +33,14 @@ std::vector<std::string> imuChannelNames() {
   return v;
 }
 
+std::vector<std::string> fusedChannelNames() {
+  std::vector<std::string> v;
+  triad(v, "fused.gyr");
+  triad(v, "fused.acc");
+  triad(v, "fused.mag");
+  return v;
+}
+
 std::vector<std::string> cubeChannelNames(const DeviceInfo& info) {
   std::vector<std::string> v;
   for (size_t b = 0; b < info.boards.size(); ++b) {
@@ -180,6 +188,20 @@ void CsvFrameWriter::onImuSample(const ImuSample& s) {
   for (double v : s.acc_mps2) num(v);
   for (double v : s.mag_uT) num(v);
   num(s.temp_degC);
+  endRow();
+}
+
+void CsvFrameWriter::onFusedSample(const FusedSample& s) {
+  if (mode_ == Mode::None) begin(Mode::Fused, fusedChannelNames());
+  if (mode_ != Mode::Fused) return;
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, s.t_s);
+  line_.append(buf, r.ptr);
+  line_ += ',';
+  line_ += std::to_string(s.seq);
+  for (double v : s.gyr_radps) num(v);
+  for (double v : s.acc_mps2) num(v);
+  for (double v : s.mag_uT) num(v);
   endRow();
 }
 

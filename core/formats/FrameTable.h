@@ -20,6 +20,8 @@ namespace rimu::formats {
 std::vector<std::string> cubeChannelNames(const DeviceInfo& info);
 std::vector<std::string> stimChannelNames(bool increments_gyr, bool increments_acc, bool incl);
 std::vector<std::string> imuChannelNames();
+// fused.gyr.x ... fused.acc.z, fused.mag.x ... fused.mag.z (body frame).
+std::vector<std::string> fusedChannelNames();
 
 class CsvFrameWriter : public FrameSink {
  public:
@@ -30,13 +32,16 @@ class CsvFrameWriter : public FrameSink {
   void onStimSample(const StimSample& s) override;
   void onAhrsSample(const AhrsSample& a) override;
   void onImuSample(const ImuSample& s) override;
+  // A table of fused samples (`rimu fuse --csv`): t_s,seq,fused.gyr.x ...
+  // fused.mag.z, when fused samples are the first thing the writer sees.
+  void onFusedSample(const FusedSample& s) override;
   const std::vector<std::string>& columns() const { return columns_; }
   uint64_t rows() const { return rows_; }
   // Flushes; a write error (disk full, closed pipe) becomes an Error.
   Status flush(const std::string& what);
 
  private:
-  enum class Mode { None, Cube, Stim, Imu };
+  enum class Mode { None, Cube, Stim, Imu, Fused };
   void begin(Mode m, std::vector<std::string> cols);
   void num(double v);
   void endRow();

@@ -139,6 +139,19 @@ struct Ack {
   std::vector<uint8_t> data;
 };
 
+// One fused sample of the redundant IMU (core/fusion/Fuser.h), body frame,
+// SI units; channel names fused.gyr.x ... fused.mag.z. A channel no board
+// could contribute to is NaN. used[sensor][body axis] has bit b set when
+// board b (0-based, DEVICE_INFO order) took part; sensor 0 gyr, 1 acc, 2 mag.
+struct FusedSample {
+  double t_s = 0;
+  uint32_t seq = 0;
+  Vec3 gyr_radps = kNaN3;
+  Vec3 acc_mps2 = kNaN3;
+  Vec3 mag_uT = kNaN3;
+  std::array<std::array<uint32_t, 3>, 3> used{};
+};
+
 struct DeviceEvent {
   double t_s = 0;
   uint32_t seq = 0;
@@ -158,6 +171,7 @@ class FrameSink {
   virtual void onImuSample(const ImuSample&) {}
   virtual void onAck(const Ack&) {}
   virtual void onEvent(const DeviceEvent&) {}
+  virtual void onFusedSample(const FusedSample&) {}
 };
 
 // What a decoder counted. The CLI prints the first six as

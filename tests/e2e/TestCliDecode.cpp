@@ -135,7 +135,7 @@ class TestCliDecode : public QObject {
 
     r = runCli({"decode", clean_, "--format", "nmea"});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY(r.err.contains("--format 'nmea' is not one of auto|rimu|stim300|st-datalog|csv"));
+    QVERIFY(r.err.contains("--format 'nmea' is not one of auto|rimu|stim300|st-datalog|csv|rimu-csv"));
 
     r = runCli({"decode", clean_, "--bogus"});
     QCOMPARE(r.exitCode, 2);
