@@ -12,6 +12,10 @@ what="${1:-demo}"
 shift || true
 packaging/install-deps.sh
 
+# ccache across clones: CI builds a fresh clone in another folder each time;
+# relative paths let it reuse the cache (debug info included).
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
+
 jobs=$(nproc 2>/dev/null || echo 2)
 case "$what" in
   demo)

@@ -1,0 +1,54 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Installation of the desktop integration and the Debian package (CPack DEB,
+# dependencies computed by dpkg-shlibdeps). `cmake --build --preset release
+# --target package` writes build/release/rimu_<version>_<arch>.deb.
+
+set(RIMU_APP_ID org.rimu.Station)
+install(FILES ${CMAKE_SOURCE_DIR}/packaging/${RIMU_APP_ID}.desktop
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES ${CMAKE_SOURCE_DIR}/packaging/${RIMU_APP_ID}.metainfo.xml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+install(FILES ${CMAKE_SOURCE_DIR}/resources/icons/${RIMU_APP_ID}.svg
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+foreach(size 48 64 128 256)
+  install(FILES ${CMAKE_SOURCE_DIR}/resources/icons/hicolor/${size}x${size}/apps/${RIMU_APP_ID}.png
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/${size}x${size}/apps)
+endforeach()
+# udev rules belong in /usr/lib/udev/rules.d whatever the prefix (Debian policy 10.x)
+install(FILES ${CMAKE_SOURCE_DIR}/packaging/60-rimu.rules DESTINATION lib/udev/rules.d)
+
+# man page and Debian changelog, gzipped as Debian wants them
+find_program(RIMU_GZIP gzip)
+if(RIMU_GZIP)
+  foreach(f rimu.1 changelog)
+    add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/packaging/${f}.gz
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/packaging
+      COMMAND ${RIMU_GZIP} -9 -n -c ${CMAKE_SOURCE_DIR}/packaging/${f} > ${CMAKE_BINARY_DIR}/packaging/${f}.gz
+      DEPENDS ${CMAKE_SOURCE_DIR}/packaging/${f} VERBATIM)
+  endforeach()
+  add_custom_target(rimu_packaging_files ALL DEPENDS ${CMAKE_BINARY_DIR}/packaging/rimu.1.gz
+                                                    ${CMAKE_BINARY_DIR}/packaging/changelog.gz)
+  install(FILES ${CMAKE_BINARY_DIR}/packaging/rimu.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  install(FILES ${CMAKE_BINARY_DIR}/packaging/changelog.gz
+          DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME changelog.Debian.gz)
+endif()
+install(FILES ${CMAKE_SOURCE_DIR}/packaging/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME rimu)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_VENDOR "RIMU developers")
+set(CPACK_PACKAGE_CONTACT "RIMU developers <rimu@example.org>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "ground station and lab bench for redundant MEMS IMUs")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
+  "RIMU Station connects to a redundant MEMS IMU (several boards on a cube) over USB\n serial, plots live data, runs Allan characterisations, computes fusion weights for\n the firmware and compares attitude against a reference. Includes the rimu command\n line and a built-in virtual cube.")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "udev")
+set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.org/rimu")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+include(CPack)
