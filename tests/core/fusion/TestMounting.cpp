@@ -2,6 +2,7 @@
 // Mounting geometry: the default cube (hardware.md 3.1), the magnetometer
 // swap, signed-permutation look-ups, DEVICE_INFO faces and the JSON file with
 // every refusal.
+#include <Eigen/LU>  // determinant() is defined in the LU module
 #include <QTest>
 
 #include "fusion/Mounting.h"
