@@ -166,7 +166,8 @@ void TableDecoder::row(uint64_t number, bool terminated, FrameSink& sink) {
     badLine(number, terminated, "t_s '" + csv::printable(fields_[0]) + "' is not a number");
     return;
   }
-  if (csv::parseNumber(fields_[1], seq) != csv::NumberParse::Ok || seq < 0) {
+  if (csv::parseNumber(fields_[1], seq) != csv::NumberParse::Ok || !(seq >= 0) ||
+      seq > 4294967295.0 || seq != std::floor(seq)) {
     badLine(number, terminated, "seq '" + csv::printable(fields_[1]) + "' is not a count");
     return;
   }
@@ -189,7 +190,7 @@ void TableDecoder::row(uint64_t number, bool terminated, FrameSink& sink) {
   std::fill(std::begin(fused), std::end(fused), kNaN);
   SensorFrame f;
   f.t_s = t;
-  f.t_us = uint64_t(std::llround(std::max(0.0, t) * 1e6));
+  f.t_us = t >= 0 && t < 1.8e13 ? uint64_t(std::llround(t * 1e6)) : 0;  // 1.8e13 s ~ 2^64 us
   f.seq = useq;
   f.n_boards = boards_;
   for (size_t i = 0; i < cols_.size(); ++i) {

@@ -120,6 +120,9 @@ class TestTableDecoder : public QObject {
     QCOMPARE(st.malformed, uint64_t(2));
     QVERIFY2(st.first_problem.find("line 3: column 3: 'abc' is not a number") == 0,
              st.first_problem.c_str());
+    const DecodeStats big = readTable("t_s,seq,b1.gyr.x\n0,4.4e117,1\n0,1.5,1\n1e300,2,1\n", sink, &err);
+    QCOMPARE(big.malformed, uint64_t(2));  // seq beyond 32 bits, seq not whole
+    QCOMPARE(big.frames, uint64_t(1));
     readTable("", sink, &err);
     QVERIFY(err.find("empty file") == 0);
   }
