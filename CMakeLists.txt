@@ -63,3 +63,5 @@ if(RIMU_BUILD_BENCH)
     message(STATUS "Google Benchmark not found: benchmarks are not built")
   endif()
 endif()
+
+include(packaging/Packaging.cmake)

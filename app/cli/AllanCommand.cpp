@@ -16,6 +16,7 @@
 
 #include "Args.h"
 #include "Commands.h"
+#include "InputFile.h"
 #include "allan/Deviation.h"
 #include "allan/NoiseParams.h"
 #include "formats/ChannelCollector.h"
@@ -47,20 +48,6 @@ const std::vector<OptionSpec> kSpecs = {
     {"--params", "", "print the noise parameter table (IEEE 952 fit, with units)"},
 };
 
-Result<std::filesystem::path> resolveInput(const std::string& arg) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path p(arg);
-  if (!fs::exists(p, ec)) return Error{"rimu allan: " + arg + ": no such file or directory"};
-  if (!fs::is_directory(p, ec)) return p;
-  std::vector<fs::path> found;
-  for (const auto& e : fs::directory_iterator(p, ec))
-    if (e.is_regular_file() && e.path().extension() == ".rimu") found.push_back(e.path());
-  if (found.size() == 1) return found.front();
-  return Error{"rimu allan: " + arg +
-               ": a directory must hold exactly one .rimu recording (found " +
-               std::to_string(found.size()) + ")"};
-}
 
 Result<TauSpec> parseTaus(const std::string& s) {
   TauSpec t;
@@ -274,41 +261,21 @@ int runAllan(int argc, char** argv, int first) {
   opt.confidence = *conf;
 
   // Decode.
-  auto path = resolveInput(args->positional()[0]);
-  if (!path) return fail(path.error().message);
-  const std::string name = path->string();
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(name.c_str(), "rb"), std::fclose);
-  if (!in) return fail("rimu allan: cannot open " + name + ": " + std::strerror(errno));
-  std::vector<uint8_t> buf(1 << 20);
-  size_t n = std::fread(buf.data(), 1, buf.size(), in.get());
-  if (std::ferror(in.get()))
-    return fail("rimu allan: cannot read " + name + ": " + std::strerror(errno));
-  if (n == 0) return fail("rimu allan: " + name + " is empty");
-  const formats::Format fmt = formats::detectFormat(buf.data(), std::min<size_t>(n, 64 << 10));
-  if (fmt == formats::Format::Auto)
-    return fail("rimu allan: " + name +
-                ": format not recognised (no RIMU packet, STIM300 datagram or CSV header found "
-                "in the first 64 KiB)");
   formats::DecoderOptions dopt;
   auto csvOpt = CsvDecoder::makeOptions("", "", *rate);
   if (!csvOpt) return fail("rimu allan: " + csvOpt.error().message, 2);
   dopt.csv = *csvOpt;
-  auto decoder = formats::makeDecoder(fmt, dopt);
+  auto input = InputFile::open("allan", args->positional()[0], formats::Format::Auto, dopt);
+  if (!input) return fail(input.error().message);
+  const std::string name = input->path();
+  const formats::Format fmt = input->format();
   formats::CollectorOptions copt;
   copt.channels = args->get("--channels").value_or(formats::kDefaultRateChannels);
   copt.skip_s = *skip;
   copt.rate_hz = *rate;
   formats::ChannelCollector collector(copt);
-  while (n > 0) {
-    decoder->feed(buf.data(), n, collector);
-    if (!decoder->error().empty()) break;
-    n = std::fread(buf.data(), 1, buf.size(), in.get());
-  }
-  if (std::ferror(in.get()))
-    return fail("rimu allan: cannot read " + name + ": " + std::strerror(errno));
-  decoder->finish(collector);
-  if (!decoder->error().empty()) return fail("rimu allan: " + name + ": " + decoder->error());
-  const DecodeStats& st = decoder->stats();
+  if (auto st = input->decodeInto(collector); !st) return fail(st.error().message);
+  const DecodeStats& st = input->decoder().stats();
   if (!st.first_problem.empty())
     std::fprintf(stderr, "rimu allan: warning: %s: %s\n", name.c_str(), st.first_problem.c_str());
   if (auto s = collector.finish(); !s) {

@@ -3,6 +3,7 @@
 add_executable(rimu
   main.cpp
   Args.cpp
+  InputFile.cpp
   DecodeCommand.cpp
   SimulateCommand.cpp
   Pty.cpp

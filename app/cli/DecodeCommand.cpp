@@ -2,12 +2,12 @@
 // rimu decode: any recording to CSV in SI units, with the decoder's counters.
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 #include <vector>
 
 #include "Args.h"
 #include "Commands.h"
+#include "InputFile.h"
 #include "formats/FormatDetect.h"
 #include "formats/FrameTable.h"
 
@@ -28,21 +28,6 @@ const std::vector<OptionSpec> kSpecs = {
      "generic CSV: group=unit pairs, e.g. time=ms,gyr=deg/s,acc=g,mag=uT (default SI)"},
     {"--rate", "HZ", "generic CSV without a time column: sample rate in Hz"},
 };
-
-// A session directory holds one recording; accept it wherever a file is.
-Result<std::filesystem::path> resolveInput(const std::string& arg) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path p(arg);
-  if (!fs::exists(p, ec)) return Error{"rimu decode: " + arg + ": no such file or directory"};
-  if (!fs::is_directory(p, ec)) return p;
-  std::vector<fs::path> found;
-  for (const auto& e : fs::directory_iterator(p, ec))
-    if (e.is_regular_file() && e.path().extension() == ".rimu") found.push_back(e.path());
-  if (found.size() == 1) return found.front();
-  return Error{"rimu decode: " + arg + ": a directory must hold exactly one .rimu recording (found " +
-               std::to_string(found.size()) + ")"};
-}
 
 }  // namespace
 
@@ -78,25 +63,11 @@ int runDecode(int argc, char** argv, int first) {
   if (!csvOpt) return fail("rimu decode: " + csvOpt.error().message, 2);
   dopt.csv = *csvOpt;
 
-  auto path = resolveInput(args->positional()[0]);
-  if (!path) return fail(path.error().message);
-  const std::string name = path->string();
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(name.c_str(), "rb"), std::fclose);
-  if (!in) return fail("rimu decode: cannot open " + name + ": " + std::strerror(errno));
-
-  std::vector<uint8_t> buf(1 << 20);
-  size_t n = std::fread(buf.data(), 1, buf.size(), in.get());
-  if (std::ferror(in.get())) return fail("rimu decode: cannot read " + name + ": " + std::strerror(errno));
-  if (n == 0) return fail("rimu decode: " + name + " is empty");
-  formats::Format fmt = *formats::parseFormat(*fmtName);
-  if (fmt == formats::Format::Auto) {
-    fmt = formats::detectFormat(buf.data(), std::min<size_t>(n, 64 << 10));
-    if (fmt == formats::Format::Auto)
-      return fail("rimu decode: " + name +
-                  ": format not recognised (no RIMU packet, STIM300 datagram or CSV header "
-                  "found in the first 64 KiB); name it with --format");
-  }
-  auto decoder = formats::makeDecoder(fmt, dopt);
+  auto input = InputFile::open("decode", args->positional()[0], *formats::parseFormat(*fmtName),
+                               dopt);
+  if (!input) return fail(input.error().message);
+  const std::string name = input->path();
+  const formats::Format fmt = input->format();
 
   std::FILE* out = nullptr;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> outFile(nullptr, std::fclose);
@@ -112,21 +83,14 @@ int runDecode(int argc, char** argv, int first) {
     std::setvbuf(out, nullptr, _IOFBF, 1 << 20);
   }
   formats::CsvFrameWriter writer(out);
-  while (n > 0) {
-    decoder->feed(buf.data(), n, writer);
-    if (!decoder->error().empty()) break;
-    n = std::fread(buf.data(), 1, buf.size(), in.get());
-  }
-  if (std::ferror(in.get())) return fail("rimu decode: cannot read " + name + ": " + std::strerror(errno));
-  decoder->finish(writer);
-  if (!decoder->error().empty()) return fail("rimu decode: " + name + ": " + decoder->error());
+  if (auto st = input->decodeInto(writer); !st) return fail(st.error().message);
   if (auto st = writer.flush(csvPath ? *csvPath : "output"); !st)
     return fail("rimu decode: " + st.error().message);
 
-  const DecodeStats& s = decoder->stats();
+  const DecodeStats& s = input->decoder().stats();
   if (!s.first_problem.empty())
     std::fprintf(stderr, "rimu decode: warning: %s: %s\n", name.c_str(), s.first_problem.c_str());
-  if (auto* csv = dynamic_cast<CsvDecoder*>(decoder.get()); csv && !csv->ignoredColumns().empty()) {
+  if (auto* csv = dynamic_cast<CsvDecoder*>(&input->decoder()); csv && !csv->ignoredColumns().empty()) {
     std::string cols;
     for (const auto& c : csv->ignoredColumns()) cols += (cols.empty() ? "" : ", ") + c;
     std::fprintf(stderr, "rimu decode: warning: %s: columns not used: %s\n", name.c_str(), cols.c_str());

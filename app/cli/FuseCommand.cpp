@@ -13,6 +13,7 @@
 
 #include "Args.h"
 #include "Commands.h"
+#include "InputFile.h"
 #include "formats/FormatDetect.h"
 #include "formats/FrameTable.h"
 #include "fusion/Comparison.h"
@@ -48,19 +49,6 @@ Result<std::string> readAll(const std::string& path) {
   return ss.str();
 }
 
-Result<std::filesystem::path> resolveInput(const std::string& arg) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path p(arg);
-  if (!fs::exists(p, ec)) return Error{"rimu fuse: " + arg + ": no such file or directory"};
-  if (!fs::is_directory(p, ec)) return p;
-  std::vector<fs::path> found;
-  for (const auto& e : fs::directory_iterator(p, ec))
-    if (e.is_regular_file() && e.path().extension() == ".rimu") found.push_back(e.path());
-  if (found.size() == 1) return found.front();
-  return Error{"rimu fuse: " + arg + ": a directory must hold exactly one .rimu recording (found " +
-               std::to_string(found.size()) + ")"};
-}
 
 // Decoder output -> fusion and comparison.
 struct InSink : FrameSink {
@@ -135,25 +123,11 @@ int runFuse(int argc, char** argv, int first) {
     mounting = *m;
   }
 
-  auto path = resolveInput(args->positional()[0]);
-  if (!path) return fail(path.error().message);
-  const std::string name = path->string();
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(name.c_str(), "rb"), std::fclose);
-  if (!in) return fail("rimu fuse: cannot open " + name + ": " + std::strerror(errno));
-  std::vector<uint8_t> buf(1 << 20);
-  size_t n = std::fread(buf.data(), 1, buf.size(), in.get());
-  if (std::ferror(in.get()))
-    return fail("rimu fuse: cannot read " + name + ": " + std::strerror(errno));
-  if (n == 0) return fail("rimu fuse: " + name + " is empty");
-  formats::Format fmt = *formats::parseFormat(*fmtName);
-  if (fmt == formats::Format::Auto) {
-    fmt = formats::detectFormat(buf.data(), std::min<size_t>(n, 64 << 10));
-    if (fmt == formats::Format::Auto)
-      return fail("rimu fuse: " + name +
-                  ": format not recognised (no RIMU packet, STIM300 datagram or CSV header "
-                  "found in the first 64 KiB); name it with --format");
-  }
-  auto decoder = formats::makeDecoder(fmt, formats::DecoderOptions{});
+  auto input = InputFile::open("fuse", args->positional()[0], *formats::parseFormat(*fmtName),
+                               formats::DecoderOptions{});
+  if (!input) return fail(input.error().message);
+  const std::string name = input->path();
+  const formats::Format fmt = input->format();
 
   std::FILE* out = nullptr;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> outFile(nullptr, std::fclose);
@@ -189,19 +163,11 @@ int runFuse(int argc, char** argv, int first) {
   InSink is;
   is.fuser = fuser->get();
   is.cmp = cmp.get();
-  while (n > 0) {
-    decoder->feed(buf.data(), n, is);
-    if (!decoder->error().empty()) break;
-    n = std::fread(buf.data(), 1, buf.size(), in.get());
-  }
-  if (std::ferror(in.get()))
-    return fail("rimu fuse: cannot read " + name + ": " + std::strerror(errno));
-  decoder->finish(is);
-  if (!decoder->error().empty()) return fail("rimu fuse: " + name + ": " + decoder->error());
+  if (auto st = input->decodeInto(is); !st) return fail(st.error().message);
   (*fuser)->finish();
   if (auto st = writer.flush(csvPath ? *csvPath : "output"); !st)
     return fail("rimu fuse: " + st.error().message);
-  const DecodeStats& ds = decoder->stats();
+  const DecodeStats& ds = input->decoder().stats();
   if (!ds.first_problem.empty())
     std::fprintf(stderr, "rimu fuse: warning: %s: %s\n", name.c_str(), ds.first_problem.c_str());
   if (is.frames == 0)

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The INPUT of every command that reads data (decode, allan, fuse): a file or
+// a session directory holding one .rimu recording, its format named or
+// detected from the first 64 KiB, streamed through its decoder in 1 MiB
+// reads. Errors are one line, prefixed "rimu <command>: ".
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/Result.h"
+#include "formats/FormatDetect.h"
+
+namespace rimu::cli {
+
+class InputFile {
+ public:
+  static Result<InputFile> open(const std::string& command, const std::string& arg,
+                                formats::Format requested, const formats::DecoderOptions& opt);
+  // Feeds the whole input to the decoder and finishes it.
+  Status decodeInto(FrameSink& sink);
+  const std::string& path() const { return path_; }
+  formats::Format format() const { return format_; }
+  Decoder& decoder() { return *decoder_; }
+
+ private:
+  InputFile() = default;
+  std::string command_, path_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_{nullptr, std::fclose};
+  std::vector<uint8_t> buf_;
+  size_t n_ = 0;
+  formats::Format format_ = formats::Format::Auto;
+  std::unique_ptr<Decoder> decoder_;
+};
+
+}  // namespace rimu::cli
