@@ -20,17 +20,20 @@ install(FILES ${CMAKE_SOURCE_DIR}/packaging/60-rimu.rules DESTINATION lib/udev/r
 # man page and Debian changelog, gzipped as Debian wants them
 find_program(RIMU_GZIP gzip)
 if(RIMU_GZIP)
-  foreach(f rimu.1 changelog)
+  foreach(f rimu.1 rimu-station.1 changelog)
     add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/packaging/${f}.gz
       COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/packaging
       COMMAND ${RIMU_GZIP} -9 -n -c ${CMAKE_SOURCE_DIR}/packaging/${f} > ${CMAKE_BINARY_DIR}/packaging/${f}.gz
       DEPENDS ${CMAKE_SOURCE_DIR}/packaging/${f} VERBATIM)
   endforeach()
   add_custom_target(rimu_packaging_files ALL DEPENDS ${CMAKE_BINARY_DIR}/packaging/rimu.1.gz
-                                                    ${CMAKE_BINARY_DIR}/packaging/changelog.gz)
-  install(FILES ${CMAKE_BINARY_DIR}/packaging/rimu.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
-  install(FILES ${CMAKE_BINARY_DIR}/packaging/changelog.gz
-          DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME changelog.Debian.gz)
+                    ${CMAKE_BINARY_DIR}/packaging/rimu-station.1.gz
+                    ${CMAKE_BINARY_DIR}/packaging/changelog.gz)
+  install(FILES ${CMAKE_BINARY_DIR}/packaging/rimu.1.gz
+                ${CMAKE_BINARY_DIR}/packaging/rimu-station.1.gz
+          DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  # a native package (no Debian revision): changelog.gz, not changelog.Debian.gz
+  install(FILES ${CMAKE_BINARY_DIR}/packaging/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 endif()
 install(FILES ${CMAKE_SOURCE_DIR}/packaging/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
@@ -41,7 +44,7 @@ set(CPACK_PACKAGE_VENDOR "RIMU developers")
 set(CPACK_PACKAGE_CONTACT "RIMU developers <rimu@example.org>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "ground station and lab bench for redundant MEMS IMUs")
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-  "RIMU Station connects to a redundant MEMS IMU (several boards on a cube) over USB\n serial, plots live data, runs Allan characterisations, computes fusion weights for\n the firmware and compares attitude against a reference. Includes the rimu command\n line and a built-in virtual cube.")
+  "RIMU Station connects to a redundant MEMS IMU (boards on a cube) over USB\n serial, plots live data, runs Allan characterisations, computes fusion\n weights for the firmware and compares attitude against a reference. It\n includes the rimu command line and a built-in virtual cube.")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
