@@ -8,8 +8,8 @@
 
 namespace rimu::cli {
 
-Result<Args> Args::parse(const std::string& command, const std::vector<OptionSpec>& specs,
-                         int argc, char** argv, int first) {
+Result<Args> Args::parse(const std::string& command, const std::vector<OptionSpec>& specs, int argc,
+                         char** argv, int first) {
   Args a;
   a.command_ = command;
   for (int i = first; i < argc; ++i) {
@@ -116,8 +116,10 @@ std::string formatHelp(const std::string& usage, const std::string& summary,
   s << "usage: " << usage << "\n\n" << summary << "\n\noptions:\n";
   for (const auto& o : specs) {
     std::string left = "  " + o.name + (o.value.empty() ? "" : " " + o.value);
-    if (left.size() < 28) left.resize(28, ' ');
-    else left += "\n" + std::string(28, ' ');
+    if (left.size() < 28)
+      left.resize(28, ' ');
+    else
+      left += "\n" + std::string(28, ' ');
     s << left << o.help << (o.repeatable ? " (repeatable)" : "") << "\n";
   }
   s << "  --help                    show this help\n";

@@ -13,9 +13,9 @@
 namespace rimu::cli {
 
 struct OptionSpec {
-  std::string name;      // "--csv"
-  std::string value;     // "OUT" (empty: a flag without value)
-  std::string help;      // one line, with units
+  std::string name;   // "--csv"
+  std::string value;  // "OUT" (empty: a flag without value)
+  std::string help;   // one line, with units
   bool repeatable = false;
 };
 

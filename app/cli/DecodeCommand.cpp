@@ -15,7 +15,8 @@ namespace rimu::cli {
 namespace {
 
 const std::vector<OptionSpec> kSpecs = {
-    {"--format", "F", "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
+    {"--format", "F",
+     "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
     {"--stim300-acc-range", "G",
      "STIM300 accelerometer range in g (5, 10, 30, 80; default 10) when the stream has no "
      "configuration datagram"},
@@ -63,8 +64,8 @@ int runDecode(int argc, char** argv, int first) {
   if (!csvOpt) return fail("rimu decode: " + csvOpt.error().message, 2);
   dopt.csv = *csvOpt;
 
-  auto input = InputFile::open("decode", args->positional()[0], *formats::parseFormat(*fmtName),
-                               dopt);
+  auto input =
+      InputFile::open("decode", args->positional()[0], *formats::parseFormat(*fmtName), dopt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   const formats::Format fmt = input->format();
@@ -77,7 +78,8 @@ int runDecode(int argc, char** argv, int first) {
       out = stdout;
     } else {
       outFile.reset(std::fopen(csvPath->c_str(), "wb"));
-      if (!outFile) return fail("rimu decode: cannot create " + *csvPath + ": " + std::strerror(errno));
+      if (!outFile)
+        return fail("rimu decode: cannot create " + *csvPath + ": " + std::strerror(errno));
       out = outFile.get();
     }
     std::setvbuf(out, nullptr, _IOFBF, 1 << 20);
@@ -90,10 +92,12 @@ int runDecode(int argc, char** argv, int first) {
   const DecodeStats& s = input->decoder().stats();
   if (!s.first_problem.empty())
     std::fprintf(stderr, "rimu decode: warning: %s: %s\n", name.c_str(), s.first_problem.c_str());
-  if (auto* csv = dynamic_cast<CsvDecoder*>(&input->decoder()); csv && !csv->ignoredColumns().empty()) {
+  if (auto* csv = dynamic_cast<CsvDecoder*>(&input->decoder());
+      csv && !csv->ignoredColumns().empty()) {
     std::string cols;
     for (const auto& c : csv->ignoredColumns()) cols += (cols.empty() ? "" : ", ") + c;
-    std::fprintf(stderr, "rimu decode: warning: %s: columns not used: %s\n", name.c_str(), cols.c_str());
+    std::fprintf(stderr, "rimu decode: warning: %s: columns not used: %s\n", name.c_str(),
+                 cols.c_str());
   }
   if (args->has("--stats") || !csvPath) {
     std::FILE* so = out == stdout ? stderr : stdout;

@@ -161,11 +161,12 @@ int runMonitor(int argc, char** argv, int first) {
   }
   decoder.finish(win);
   const DecodeStats& s = decoder.stats();
-  std::printf("frames=%llu crc_errors=%llu gaps=%llu skipped_bytes=%llu unknown_packets=%llu "
-              "truncated=%llu\n",
-              (unsigned long long)s.frames, (unsigned long long)s.crc_errors,
-              (unsigned long long)s.gaps, (unsigned long long)s.skipped_bytes,
-              (unsigned long long)s.unknown_packets, (unsigned long long)s.truncated);
+  std::printf(
+      "frames=%llu crc_errors=%llu gaps=%llu skipped_bytes=%llu unknown_packets=%llu "
+      "truncated=%llu\n",
+      (unsigned long long)s.frames, (unsigned long long)s.crc_errors, (unsigned long long)s.gaps,
+      (unsigned long long)s.skipped_bytes, (unsigned long long)s.unknown_packets,
+      (unsigned long long)s.truncated);
   return 0;
 }
 

@@ -36,7 +36,8 @@ Result<Pty> Pty::open(const std::string& link) {
     // Replace the link atomically: a client never sees it missing.
     const std::string tmp = link + ".tmp" + std::to_string(getpid());
     ::unlink(tmp.c_str());
-    if (::symlink(p.path_.c_str(), tmp.c_str()) != 0 || std::rename(tmp.c_str(), link.c_str()) != 0) {
+    if (::symlink(p.path_.c_str(), tmp.c_str()) != 0 ||
+        std::rename(tmp.c_str(), link.c_str()) != 0) {
       const std::string why = std::strerror(errno);
       ::unlink(tmp.c_str());
       return Error{"cannot create the link " + link + " -> " + p.path_ + ": " + why};

@@ -28,7 +28,8 @@ namespace {
 
 const std::vector<OptionSpec> kSpecs = {
     {"--config", "FILE", "simulator configuration (JSON, docs/sim-config.md); default: built in"},
-    {"--print-config", "", "print the full default configuration (or FILE's, with --config) and exit"},
+    {"--print-config", "",
+     "print the full default configuration (or FILE's, with --config) and exit"},
     {"--profile", "P", "motion: static (default), turntable, tumble, flight"},
     {"--duration", "S",
      "simulated seconds (default: the profile's own length; static 120 s; with --pty: until "
@@ -116,14 +117,15 @@ int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
 int runSimulate(int argc, char** argv, int first) {
   for (int i = first; i < argc; ++i)
     if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(formatHelp("rimu simulate [OPTIONS] (--out FILE | --pty [--link PATH] [--speed X])",
-                            "Runs the virtual cube (six SensorTile boards, a STIM300 and an AHRS "
-                            "by default) and emits exactly the bytes its firmware would.",
-                            kSpecs,
-                            "rimu simulate --profile tumble --seed 7 --out tumble.rimu --truth "
-                            "tumble-truth.csv")
-                     .c_str(),
-                 stdout);
+      std::fputs(
+          formatHelp("rimu simulate [OPTIONS] (--out FILE | --pty [--link PATH] [--speed X])",
+                     "Runs the virtual cube (six SensorTile boards, a STIM300 and an AHRS "
+                     "by default) and emits exactly the bytes its firmware would.",
+                     kSpecs,
+                     "rimu simulate --profile tumble --seed 7 --out tumble.rimu --truth "
+                     "tumble-truth.csv")
+              .c_str(),
+          stdout);
       return 0;
     }
   auto args = Args::parse("simulate", kSpecs, argc, argv, first);
@@ -153,7 +155,8 @@ int runSimulate(int argc, char** argv, int first) {
   auto duration = args->number("--duration", 0, 1e-3, 1e7);
   if (!duration) return fail(duration.error().message, 2);
   opt.duration_s = args->has("--duration") ? *duration
-                   : pty ? 1e9 : 0.0;  // --pty: until stopped (31 years)
+                   : pty                   ? 1e9
+                                           : 0.0;  // --pty: until stopped (31 years)
   auto rate = args->number("--rate", 125, 1, 2000);
   if (!rate) return fail(rate.error().message, 2);
   opt.rate_hz = *rate;
@@ -169,7 +172,8 @@ int runSimulate(int argc, char** argv, int first) {
 
   const auto out = args->get("--out");
   if (bool(out) == pty)
-    return fail("rimu simulate: give exactly one of --out FILE or --pty (see 'rimu simulate --help')", 2);
+    return fail(
+        "rimu simulate: give exactly one of --out FILE or --pty (see 'rimu simulate --help')", 2);
   if (args->has("--link") && !pty) return fail("rimu simulate: --link needs --pty", 2);
   if (args->has("--speed") && !pty) return fail("rimu simulate: --speed needs --pty", 2);
 
@@ -181,15 +185,17 @@ int runSimulate(int argc, char** argv, int first) {
     auto w = sim::TruthWriter::open(*tpath);
     if (!w) return fail("rimu simulate: " + w.error().message);
     truth = std::move(*w);
-    (*simulator)->setTruthCallback(
-        [t = truth.get()](double t_s, const sim::Kinematics& k) { t->write(t_s, k); });
+    (*simulator)->setTruthCallback([t = truth.get()](double t_s, const sim::Kinematics& k) {
+      t->write(t_s, k);
+    });
   }
   sim::VirtualDevice dev(std::move(*simulator), cfg, opt);
 
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   std::signal(SIGPIPE, SIG_IGN);
-  const int rc = pty ? runOnPty(dev, args->get("--link").value_or(""), *speed) : runToFile(dev, *out);
+  const int rc =
+      pty ? runOnPty(dev, args->get("--link").value_or(""), *speed) : runToFile(dev, *out);
   if (truth) {
     if (auto st = truth->close(); !st) return fail("rimu simulate: " + st.error().message);
   }

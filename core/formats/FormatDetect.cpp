@@ -38,19 +38,25 @@ Result<Format> parseFormat(const std::string& name) {
 }
 
 const std::vector<std::string>& formatChoices() {
-  static const std::vector<std::string> v = {"auto", "rimu", "stim300", "st-datalog", "csv",
-                                             "rimu-csv"};
+  static const std::vector<std::string> v = {"auto",       "rimu", "stim300",
+                                             "st-datalog", "csv",  "rimu-csv"};
   return v;
 }
 
 std::string formatName(Format f) {
   switch (f) {
-    case Format::Rimu: return "rimu";
-    case Format::Stim300: return "stim300";
-    case Format::StDatalog: return "st-datalog";
-    case Format::Csv: return "csv";
-    case Format::Table: return "rimu-csv";
-    case Format::Auto: break;
+    case Format::Rimu:
+      return "rimu";
+    case Format::Stim300:
+      return "stim300";
+    case Format::StDatalog:
+      return "st-datalog";
+    case Format::Csv:
+      return "csv";
+    case Format::Table:
+      return "rimu-csv";
+    case Format::Auto:
+      break;
   }
   return "auto";
 }
@@ -87,12 +93,18 @@ Format detectFormat(const uint8_t* p, size_t n) {
 
 std::unique_ptr<Decoder> makeDecoder(Format f, const DecoderOptions& opt) {
   switch (f) {
-    case Format::Rimu: return std::make_unique<RimuDecoder>();
-    case Format::Stim300: return std::make_unique<stim300::Stim300Decoder>(opt.stim300);
-    case Format::StDatalog: return std::make_unique<StDatalogDecoder>();
-    case Format::Csv: return std::make_unique<CsvDecoder>(opt.csv);
-    case Format::Table: return std::make_unique<TableDecoder>();
-    case Format::Auto: break;
+    case Format::Rimu:
+      return std::make_unique<RimuDecoder>();
+    case Format::Stim300:
+      return std::make_unique<stim300::Stim300Decoder>(opt.stim300);
+    case Format::StDatalog:
+      return std::make_unique<StDatalogDecoder>();
+    case Format::Csv:
+      return std::make_unique<CsvDecoder>(opt.csv);
+    case Format::Table:
+      return std::make_unique<TableDecoder>();
+    case Format::Auto:
+      break;
   }
   return nullptr;
 }

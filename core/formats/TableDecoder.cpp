@@ -87,21 +87,27 @@ bool TableDecoder::header(std::string_view s) {
       c.kind = Column::Stim;
       hasStim_ = true;
       const int k = axisOf(axis);
-      if (sensor == "temp" && axis.empty()) c.field = 9;
+      if (sensor == "temp" && axis.empty())
+        c.field = 9;
       else if (k >= 0 && (sensor == "gyr" || sensor == "dang")) {
         c.field = k;
         stimDang_ = sensor == "dang";
       } else if (k >= 0 && (sensor == "acc" || sensor == "dvel")) {
         c.field = 3 + k;
         stimDvel_ = sensor == "dvel";
-      } else if (k >= 0 && sensor == "incl") c.field = 6 + k;
+      } else if (k >= 0 && sensor == "incl")
+        c.field = 6 + k;
     } else if (src == "ahrs") {
       c.kind = Column::Ahrs;
       hasAhrs_ = true;
-      if (sensor == "heading" && axis.empty()) c.field = 0;
-      else if (sensor == "pitch" && axis.empty()) c.field = 1;
-      else if (sensor == "roll" && axis.empty()) c.field = 2;
-      else if (sensor == "mag" && axisOf(axis) >= 0) c.field = 3 + axisOf(axis);
+      if (sensor == "heading" && axis.empty())
+        c.field = 0;
+      else if (sensor == "pitch" && axis.empty())
+        c.field = 1;
+      else if (sensor == "roll" && axis.empty())
+        c.field = 2;
+      else if (sensor == "mag" && axisOf(axis) >= 0)
+        c.field = 3 + axisOf(axis);
     }
     if (c.field < 0) {
       error_ = "line 1, column " + std::to_string(i + 1) + ": unknown channel '" +
@@ -173,7 +179,8 @@ void TableDecoder::row(uint64_t number, bool terminated, FrameSink& sink) {
   }
   for (size_t i = 0; i < cols_.size(); ++i) {
     const auto r = csv::parseNumber(fields_[i + 2], values_[i]);
-    if (r == csv::NumberParse::Empty) values_[i] = kNaN;
+    if (r == csv::NumberParse::Empty)
+      values_[i] = kNaN;
     else if (r == csv::NumberParse::Bad) {
       badLine(number, terminated,
               "column " + std::to_string(i + 3) + ": '" + csv::printable(fields_[i + 2]) +
@@ -199,19 +206,33 @@ void TableDecoder::row(uint64_t number, bool terminated, FrameSink& sink) {
     switch (c.kind) {
       case Column::Board: {
         BoardSample& b = f.boards[size_t(c.board)];
-        if (c.field < 3) b.gyr_radps[size_t(c.field)] = v;
-        else if (c.field < 6) b.acc_mps2[size_t(c.field - 3)] = v;
-        else if (c.field < 9) b.mag_uT[size_t(c.field - 6)] = v;
-        else b.temp_degC = v;
+        if (c.field < 3)
+          b.gyr_radps[size_t(c.field)] = v;
+        else if (c.field < 6)
+          b.acc_mps2[size_t(c.field - 3)] = v;
+        else if (c.field < 9)
+          b.mag_uT[size_t(c.field - 6)] = v;
+        else
+          b.temp_degC = v;
         if (!std::isnan(v))
-          b.status |= c.field < 3 ? kGyrFresh : c.field < 6 ? kAccFresh : c.field < 9 ? kMagFresh
-                                                                                       : kTempFresh;
+          b.status |= c.field < 3   ? kGyrFresh
+                      : c.field < 6 ? kAccFresh
+                      : c.field < 9 ? kMagFresh
+                                    : kTempFresh;
         break;
       }
-      case Column::Stim: stim[c.field] = v; break;
-      case Column::Ahrs: ahrs[c.field] = v; break;
-      case Column::Imu: imu[c.field] = v; break;
-      case Column::Fused: fused[c.field] = v; break;
+      case Column::Stim:
+        stim[c.field] = v;
+        break;
+      case Column::Ahrs:
+        ahrs[c.field] = v;
+        break;
+      case Column::Imu:
+        imu[c.field] = v;
+        break;
+      case Column::Fused:
+        fused[c.field] = v;
+        break;
     }
   }
   if (hasStim_ && differs(prevStim_, stim, kStimFields)) {

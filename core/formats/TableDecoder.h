@@ -31,8 +31,8 @@ class TableDecoder : public Decoder {
  private:
   struct Column {
     enum Kind { Board, Stim, Ahrs, Imu, Fused } kind;
-    int board = 0;   // Board: 0-based
-    int field = 0;   // see TableDecoder.cpp
+    int board = 0;  // Board: 0-based
+    int field = 0;  // see TableDecoder.cpp
   };
   void line(std::string_view s, uint64_t number, bool overlong, bool terminated, FrameSink& sink);
   bool header(std::string_view s);

@@ -64,7 +64,6 @@ struct StimForward final : FrameSink {
 
 }  // namespace
 
-
 RimuDecoder::RimuDecoder() : RimuDecoder(Options{}) {}
 RimuDecoder::RimuDecoder(Options opt) : opt_(opt) {
   pending_.reserve(RIMU_MAX_WIRE);
@@ -151,8 +150,8 @@ void RimuDecoder::packet(const uint8_t* p, size_t n, FrameSink& sink) {
   have_seq_ = true;
   last_seq_ = seq;
 
-  const bool data = type == RIMU_PKT_SENSOR_FRAME || type == RIMU_PKT_STIM300 ||
-                    type == RIMU_PKT_AHRS;
+  const bool data =
+      type == RIMU_PKT_SENSOR_FRAME || type == RIMU_PKT_STIM300 || type == RIMU_PKT_AHRS;
   if (data && !info_) {
     if (held_.size() >= opt_.max_held_packets) {
       held_.pop_front();
@@ -172,11 +171,21 @@ void RimuDecoder::packet(const uint8_t* p, size_t n, FrameSink& sink) {
 void RimuDecoder::dispatch(const uint8_t* p, size_t n, FrameSink& sink) {
   const uint8_t type = p[1];
   switch (type) {
-    case RIMU_PKT_SENSOR_FRAME: decodeSensorFrame(p, n, sink); return;
-    case RIMU_PKT_STIM300: decodeStim(p, n, sink); return;
-    case RIMU_PKT_AHRS: decodeAhrs(p, n, sink); return;
-    case RIMU_PKT_ACK: decodeAck(p, n, sink); return;
-    case RIMU_PKT_EVENT: decodeEvent(p, n, sink); return;
+    case RIMU_PKT_SENSOR_FRAME:
+      decodeSensorFrame(p, n, sink);
+      return;
+    case RIMU_PKT_STIM300:
+      decodeStim(p, n, sink);
+      return;
+    case RIMU_PKT_AHRS:
+      decodeAhrs(p, n, sink);
+      return;
+    case RIMU_PKT_ACK:
+      decodeAck(p, n, sink);
+      return;
+    case RIMU_PKT_EVENT:
+      decodeEvent(p, n, sink);
+      return;
     case RIMU_PKT_DEVICE_INFO: {
       DeviceInfo info;
       if (!decodeDeviceInfo(p, n, info)) return;
@@ -197,7 +206,8 @@ void RimuDecoder::dispatch(const uint8_t* p, size_t n, FrameSink& sink) {
       return;
     }
     default:
-      if (type >= RIMU_CMD_GET_INFO && opt_.accept_commands) {  // any command, even unknown: the device answers UNSUPPORTED
+      if (type >= RIMU_CMD_GET_INFO &&
+          opt_.accept_commands) {  // any command, even unknown: the device answers UNSUPPORTED
         if (onCommand_) {
           Command c{type, u32(p + 4), u64(p + 8),
                     std::vector<uint8_t>(p + RIMU_HEADER_SIZE, p + n)};
@@ -391,8 +401,10 @@ void RimuDecoder::finish(FrameSink&) {
     discarding_ = false;
     discard_count_ = 0;
   } else if (!pending_.empty()) {
-    if (synced_) ++stats_.truncated;
-    else stats_.skipped_bytes += pending_.size();
+    if (synced_)
+      ++stats_.truncated;
+    else
+      stats_.skipped_bytes += pending_.size();
     pending_.clear();
   }
   if (!held_.empty()) {

@@ -80,10 +80,10 @@ class RimuDecoder : public Decoder {
   void malformed(const char* what, uint32_t seq);
 
   Options opt_;
-  std::vector<uint8_t> pending_;   // encoded bytes of an unfinished chunk
-  std::vector<uint8_t> decoded_;   // scratch for COBS output
-  bool synced_ = false;            // a delimiter has been seen
-  bool discarding_ = false;        // inside an oversized chunk
+  std::vector<uint8_t> pending_;  // encoded bytes of an unfinished chunk
+  std::vector<uint8_t> decoded_;  // scratch for COBS output
+  bool synced_ = false;           // a delimiter has been seen
+  bool discarding_ = false;       // inside an oversized chunk
   uint64_t discard_count_ = 0;
   bool have_seq_ = false;
   uint32_t last_seq_ = 0;

@@ -16,7 +16,9 @@ struct NullSink final : FrameSink {};
 }  // namespace
 
 VirtualDevice::VirtualDevice(std::unique_ptr<Simulator> sim, SimConfig cfg, SimOptions opt)
-    : sim_(std::move(sim)), cfg_(std::move(cfg)), opt_(std::move(opt)),
+    : sim_(std::move(sim)),
+      cfg_(std::move(cfg)),
+      opt_(std::move(opt)),
       decoder_(RimuDecoder::Options{64, true}) {
   decoder_.setCommandHandler([this](const Command& c) { pending_.push_back(c); });
 }
@@ -98,7 +100,8 @@ void VirtualDevice::handle(const Command& c, std::vector<uint8_t>& out) {
       const auto& l = log();
       std::vector<uint8_t> d(4);
       rimu_put_u32(d.data(), off);
-      if (off < l.size()) d.insert(d.end(), l.begin() + off, l.begin() + off + std::min(want, l.size() - off));
+      if (off < l.size())
+        d.insert(d.end(), l.begin() + off, l.begin() + off + std::min(want, l.size() - off));
       return ack(RIMU_ACK_OK, d.data(), d.size());
     }
     case RIMU_CMD_SET_CLOCK: {

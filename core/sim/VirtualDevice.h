@@ -30,7 +30,9 @@ class VirtualDevice {
 
   const std::vector<uint8_t>& storedWeights() const { return weights_; }
   uint64_t commandsAnswered() const { return answered_; }
-  uint64_t commandErrors() const { return decoder_.stats().crc_errors + decoder_.stats().malformed; }
+  uint64_t commandErrors() const {
+    return decoder_.stats().crc_errors + decoder_.stats().malformed;
+  }
 
   // The virtual microSD card holds one log: the first kLogSeconds of a static
   // run of the same cube (seed + 1000), as the firmware would have written it.

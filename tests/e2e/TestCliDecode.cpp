@@ -58,11 +58,14 @@ class TestCliDecode : public QObject {
 
   void sameSeedSameBytes() {
     const auto r = runCli({"simulate", "--duration", "5", "--seed", "42", "--out", path("a.rimu")});
-    const auto r2 = runCli({"simulate", "--duration", "5", "--seed", "42", "--out", path("b.rimu")});
-    const auto r3 = runCli({"simulate", "--duration", "5", "--seed", "43", "--out", path("c.rimu")});
+    const auto r2 =
+        runCli({"simulate", "--duration", "5", "--seed", "42", "--out", path("b.rimu")});
+    const auto r3 =
+        runCli({"simulate", "--duration", "5", "--seed", "43", "--out", path("c.rimu")});
     QCOMPARE(r.exitCode + r2.exitCode + r3.exitCode, 0);
     QFile a(path("a.rimu")), b(path("b.rimu")), c(path("c.rimu"));
-    QVERIFY(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly) && c.open(QIODevice::ReadOnly));
+    QVERIFY(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly) &&
+            c.open(QIODevice::ReadOnly));
     const QByteArray ba = a.readAll();
     QVERIFY(ba.size() > 100000);
     QCOMPARE(ba, b.readAll());
@@ -84,7 +87,8 @@ class TestCliDecode : public QObject {
     out.write(bytes);
     out.close();
 
-    const auto r = runCli({"decode", path("damaged.rimu"), "--stats", "--csv", path("damaged.csv")});
+    const auto r =
+        runCli({"decode", path("damaged.rimu"), "--stats", "--csv", path("damaged.csv")});
     QCOMPARE(r.exitCode, 0);
     const auto s = statsOf(r.out);
     QVERIFY(s.value("frames") > 10000);
@@ -135,7 +139,8 @@ class TestCliDecode : public QObject {
 
     r = runCli({"decode", clean_, "--format", "nmea"});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY(r.err.contains("--format 'nmea' is not one of auto|rimu|stim300|st-datalog|csv|rimu-csv"));
+    QVERIFY(
+        r.err.contains("--format 'nmea' is not one of auto|rimu|stim300|st-datalog|csv|rimu-csv"));
 
     r = runCli({"decode", clean_, "--bogus"});
     QCOMPARE(r.exitCode, 2);
@@ -165,7 +170,8 @@ class TestCliDecode : public QObject {
     QCOMPARE(r.exitCode, 2);
     QVERIFY(r.err.contains("exactly one of --out FILE or --pty"));
 
-    r = runCli({"simulate", "--duration", "1", "--fault", "b9.gyr.q:melt@x", "--out", path("f.rimu")});
+    r = runCli(
+        {"simulate", "--duration", "1", "--fault", "b9.gyr.q:melt@x", "--out", path("f.rimu")});
     QCOMPARE(r.exitCode, 2);
     QVERIFY(r.err.contains("b9.gyr.q:melt@x"));
 
@@ -185,7 +191,8 @@ class TestCliDecode : public QObject {
     QVERIFY(cfg.open(QIODevice::WriteOnly));
     cfg.write(r.out.toUtf8());
     cfg.close();
-    const auto a = runCli({"simulate", "--config", path("default.json"), "--duration", "3", "--out", path("cfg.rimu")});
+    const auto a = runCli({"simulate", "--config", path("default.json"), "--duration", "3", "--out",
+                           path("cfg.rimu")});
     const auto b = runCli({"simulate", "--duration", "3", "--out", path("nocfg.rimu")});
     QCOMPARE(a.exitCode + b.exitCode, 0);
     QFile x(path("cfg.rimu")), y(path("nocfg.rimu"));
@@ -199,7 +206,8 @@ class TestCliDecode : public QObject {
     QCOMPARE(r.exitCode, 0);
     QFile f(path("tt.truth.csv"));
     QVERIFY(f.open(QIODevice::ReadOnly));
-    QCOMPARE(QString::fromUtf8(f.readLine()).trimmed(), QString("t_s,qw,qx,qy,qz,heading,pitch,roll"));
+    QCOMPARE(QString::fromUtf8(f.readLine()).trimmed(),
+             QString("t_s,qw,qx,qy,qz,heading,pitch,roll"));
     int rows = 0;
     double maxRoll = 0;
     while (!f.atEnd()) {

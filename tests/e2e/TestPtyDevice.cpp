@@ -169,7 +169,8 @@ class TestPtyDevice : public QObject {
     logDec.feed(log.data(), log.size(), logSink);
     logDec.finish(logSink);
     QCOMPARE(logDec.stats().frames, uint64_t(1250));  // 10 s at 125 Hz
-    QCOMPARE(logDec.stats().crc_errors + logDec.stats().gaps + logDec.stats().truncated, uint64_t(0));
+    QCOMPARE(logDec.stats().crc_errors + logDec.stats().gaps + logDec.stats().truncated,
+             uint64_t(0));
 
     QCOMPARE(c.dec_.stats().crc_errors, uint64_t(0));
     sim.terminate();

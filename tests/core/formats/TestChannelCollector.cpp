@@ -107,6 +107,34 @@ class TestChannelCollector : public QObject {
     QCOMPARE(cols[0].values[31], 31.0);
   }
 
+  // ST DataLog files and RIMU tables have no DEVICE_INFO: the frame's boards
+  // and the time stamps' rate are used. Fused samples are a source too.
+  void framesWithoutDeviceInfoAndFusedSamples() {
+    CollectorOptions o;
+    o.channels = "b2.gyr.x,fused.gyr.z";
+    ChannelCollector c(o);
+    for (int k = 0; k < 40; ++k) {
+      SensorFrame f;
+      f.t_s = k * 0.02;  // 50 Hz
+      f.n_boards = 2;
+      f.boards[1].gyr_radps = {0.5 * k, 0, 0};
+      c.onSensorFrame(f);
+      FusedSample fs;
+      fs.t_s = f.t_s;
+      fs.gyr_radps = {0, 0, -1.0 * k};
+      c.onFusedSample(fs);
+    }
+    QVERIFY(c.finish().ok());
+    const auto& cols = c.columns();
+    QCOMPARE(cols.size(), size_t{2});
+    QCOMPARE(QString::fromStdString(cols[0].name), QString("b2.gyr.x"));
+    QCOMPARE(QString::fromStdString(cols[1].name), QString("fused.gyr.z"));
+    QVERIFY(std::abs(cols[0].rate_hz - 50) < 1e-6);
+    QCOMPARE(cols[0].values.size(), size_t{40});
+    QCOMPARE(cols[0].values[7], 3.5);
+    QCOMPARE(cols[1].values[39], -39.0);
+  }
+
   void hugeTimeJumpEndsTheSource() {
     CollectorOptions o;
     o.channels = "imu.gyr.x";

@@ -24,7 +24,8 @@ std::string readAll(std::FILE* f) {
 std::vector<std::string> split(const std::string& s, char d) {
   std::vector<std::string> v;
   size_t a = 0;
-  for (size_t b; (b = s.find(d, a)) != std::string::npos; a = b + 1) v.push_back(s.substr(a, b - a));
+  for (size_t b; (b = s.find(d, a)) != std::string::npos; a = b + 1)
+    v.push_back(s.substr(a, b - a));
   v.push_back(s.substr(a));
   return v;
 }
@@ -82,9 +83,9 @@ class TestFrameTable : public QObject {
     QCOMPARE(std::stod(r1[4]), 1.0 / 3.0);  // shortest form that reads back exactly
     QCOMPARE(r1[8], std::string(""));       // NaN (no magnetometer sample) -> empty
     QCOMPARE(r1[11], std::string("25.5"));
-    QCOMPARE(r1[22], std::string(""));      // no STIM300 sample yet
+    QCOMPARE(r1[22], std::string(""));  // no STIM300 sample yet
     QCOMPARE(r2[22], std::string("1e-05"));
-    QCOMPARE(r2[31], std::string("21"));    // mean of the gyro temperatures present
+    QCOMPARE(r2[31], std::string("21"));  // mean of the gyro temperatures present
     QCOMPARE(r2[32], std::string("359.5"));
     QCOMPARE(r2[37], std::string("40"));
   }

@@ -30,12 +30,13 @@ std::string tableOf(const std::vector<uint8_t>& stream) {
   std::fclose(f);
   return s;
 }
-DecodeStats readTable(const std::string& text, test::CollectingSink& sink, std::string* err = nullptr,
-                      size_t chunk = 0) {
+DecodeStats readTable(const std::string& text, test::CollectingSink& sink,
+                      std::string* err = nullptr, size_t chunk = 0) {
   formats::TableDecoder d;
   const auto* p = reinterpret_cast<const uint8_t*>(text.data());
   if (chunk == 0) chunk = text.size();
-  for (size_t i = 0; i < text.size(); i += chunk) d.feed(p + i, std::min(chunk, text.size() - i), sink);
+  for (size_t i = 0; i < text.size(); i += chunk)
+    d.feed(p + i, std::min(chunk, text.size() - i), sink);
   d.finish(sink);
   if (err) *err = d.error();
   return d.stats();
@@ -76,7 +77,8 @@ class TestTableDecoder : public QObject {
         QCOMPARE(b.n_boards, 6);
         for (int k = 0; k < 6; ++k)
           for (int j = 0; j < 3; ++j) {
-            QCOMPARE(b.boards[k].gyr_radps[j], a.boards[k].gyr_radps[j]);  // exact: shortest round trip
+            QCOMPARE(b.boards[k].gyr_radps[j],
+                     a.boards[k].gyr_radps[j]);  // exact: shortest round trip
             QCOMPARE(b.boards[k].acc_mps2[j], a.boards[k].acc_mps2[j]);
           }
       }
@@ -92,7 +94,8 @@ class TestTableDecoder : public QObject {
   void fusedAndImuColumns() {
     const std::string t =
         "t_s,seq,fused.gyr.x,fused.gyr.y,fused.gyr.z,fused.acc.x,fused.acc.y,fused.acc.z,"
-        "fused.mag.x,fused.mag.y,fused.mag.z\n0,1,0.1,0.2,0.3,0,0,-9.8,,,\n0.008,2,1,2,3,4,5,6,7,8,9\n";
+        "fused.mag.x,fused.mag.y,fused.mag.z\n0,1,0.1,0.2,0.3,0,0,-9.8,,,\n0.008,2,1,2,3,4,5,6,7,8,"
+        "9\n";
     struct Fused : test::CollectingSink {
       std::vector<FusedSample> fused;
       void onFusedSample(const FusedSample& s) override { fused.push_back(s); }
@@ -114,13 +117,15 @@ class TestTableDecoder : public QObject {
     QVERIFY2(err.find("line 1, column 3: unknown channel 'b1.gyr.w'") == 0, err.c_str());
     QCOMPARE(sink.frames.size(), size_t(0));
 
-    const DecodeStats st = readTable("t_s,seq,b1.gyr.x\n0,0,1\n0.008,1,abc\n0.016,2\n0.024,3,4\n0.032,4,", sink, &err);
+    const DecodeStats st =
+        readTable("t_s,seq,b1.gyr.x\n0,0,1\n0.008,1,abc\n0.016,2\n0.024,3,4\n0.032,4,", sink, &err);
     QVERIFY(err.empty());
     QCOMPARE(st.frames, uint64_t(3));  // rows 0, 3 and the last (empty value = NaN)
     QCOMPARE(st.malformed, uint64_t(2));
     QVERIFY2(st.first_problem.find("line 3: column 3: 'abc' is not a number") == 0,
              st.first_problem.c_str());
-    const DecodeStats big = readTable("t_s,seq,b1.gyr.x\n0,4.4e117,1\n0,1.5,1\n1e300,2,1\n", sink, &err);
+    const DecodeStats big =
+        readTable("t_s,seq,b1.gyr.x\n0,4.4e117,1\n0,1.5,1\n1e300,2,1\n", sink, &err);
     QCOMPARE(big.malformed, uint64_t(2));  // seq beyond 32 bits, seq not whole
     QCOMPARE(big.frames, uint64_t(1));
     readTable("", sink, &err);

@@ -24,8 +24,13 @@ DecodeStats decodeAll(const std::vector<uint8_t>& bytes, CollectingSink& sink,
 }
 QString statsLine(const DecodeStats& s) {
   return QString("frames=%1 crc=%2 gaps=%3 skipped=%4 unknown=%5 trunc=%6 malformed=%7")
-      .arg(s.frames).arg(s.crc_errors).arg(s.gaps).arg(s.skipped_bytes).arg(s.unknown_packets)
-      .arg(s.truncated).arg(s.malformed);
+      .arg(s.frames)
+      .arg(s.crc_errors)
+      .arg(s.gaps)
+      .arg(s.skipped_bytes)
+      .arg(s.unknown_packets)
+      .arg(s.truncated)
+      .arg(s.malformed);
 }
 }  // namespace
 
