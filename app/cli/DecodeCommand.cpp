@@ -70,20 +70,10 @@ int runDecode(int argc, char** argv, int first) {
   const std::string name = input->path();
   const formats::Format fmt = input->format();
 
-  std::FILE* out = nullptr;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> outFile(nullptr, std::fclose);
   const auto csvPath = args->get("--csv");
-  if (csvPath) {
-    if (*csvPath == "-") {
-      out = stdout;
-    } else {
-      outFile.reset(std::fopen(csvPath->c_str(), "wb"));
-      if (!outFile)
-        return fail("rimu decode: cannot create " + *csvPath + ": " + std::strerror(errno));
-      out = outFile.get();
-    }
-    std::setvbuf(out, nullptr, _IOFBF, 1 << 20);
-  }
+  auto csvOut = OutputFile::open("decode", csvPath);
+  if (!csvOut) return fail(csvOut.error().message);
+  std::FILE* out = csvOut->get();
   formats::CsvFrameWriter writer(out);
   if (auto st = input->decodeInto(writer); !st) return fail(st.error().message);
   if (auto st = writer.flush(csvPath ? *csvPath : "output"); !st)

@@ -32,7 +32,8 @@ const std::vector<OptionSpec> kSpecs = {
      "print the Figure 8 (weighted / plain mean / best board) and Table 5 (vs STIM300) "
      "comparisons"},
     {"--skip", "S", "leave the first S seconds out of --distribution (warm-up; default 0)"},
-    {"--format", "F", "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
+    {"--format", "F",
+     "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
     {"--no-lever-arm", "", "do not compensate the accelerometer lever arm"},
     {"--no-fdi", "", "no consistency test (dropout, clipping and stuck values still excluded)"},
     {"--false-alarm", "P", "false-alarm probability of one window test (default 1e-9)"},
@@ -48,7 +49,6 @@ Result<std::string> readAll(const std::string& path) {
   ss << in.rdbuf();
   return ss.str();
 }
-
 
 // Decoder output -> fusion and comparison.
 struct InSink : FrameSink {
@@ -129,20 +129,14 @@ int runFuse(int argc, char** argv, int first) {
   const std::string name = input->path();
   const formats::Format fmt = input->format();
 
-  std::FILE* out = nullptr;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> outFile(nullptr, std::fclose);
   const auto csvPath = args->get("--csv");
-  if (csvPath) {
-    if (*csvPath == "-") {
-      out = stdout;
-    } else {
-      outFile.reset(std::fopen(csvPath->c_str(), "wb"));
-      if (!outFile)
-        return fail("rimu fuse: cannot create " + *csvPath + ": " + std::strerror(errno));
-      out = outFile.get();
-    }
-    std::setvbuf(out, nullptr, _IOFBF, 1 << 20);
-  }
+  auto csvOut = OutputFile::open("fuse", csvPath);
+  if (!csvOut) return fail(csvOut.error().message);
+  // Opened before the run, so a bad path is reported before a long decode.
+  const auto evPath = args->get("--events");
+  auto evOut = OutputFile::open("fuse", evPath);
+  if (!evOut) return fail(evOut.error().message);
+  std::FILE* out = csvOut->get();
   formats::CsvFrameWriter writer(out);
   std::unique_ptr<fusion::Comparison> cmp;
   if (args->has("--distribution")) {
@@ -175,11 +169,7 @@ int runFuse(int argc, char** argv, int first) {
                 formats::formatName(fmt) + ")");
 
   const auto& ev = (*fuser)->events();
-  if (const auto evPath = args->get("--events")) {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> ef(
-        *evPath == "-" ? nullptr : std::fopen(evPath->c_str(), "wb"), std::fclose);
-    std::FILE* f = *evPath == "-" ? stdout : ef.get();
-    if (!f) return fail("rimu fuse: cannot create " + *evPath + ": " + std::strerror(errno));
+  if (std::FILE* f = evOut->get()) {
     std::fputs("t_s,board,sensor,axis,event,reason\n", f);
     for (const auto& e : ev) {
       const std::string id = size_t(e.board) < mounting.boards.size()

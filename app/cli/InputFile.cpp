@@ -60,4 +60,20 @@ Status InputFile::decodeInto(FrameSink& sink) {
   return okStatus();
 }
 
+Result<OutputFile> OutputFile::open(const std::string& command,
+                                    const std::optional<std::string>& path) {
+  OutputFile o;
+  if (!path) return o;
+  if (*path == "-") {
+    o.out_ = stdout;
+  } else {
+    o.owned_.reset(std::fopen(path->c_str(), "wb"));
+    if (!o.owned_)
+      return Error{"rimu " + command + ": cannot create " + *path + ": " + std::strerror(errno)};
+    o.out_ = o.owned_.get();
+  }
+  std::setvbuf(o.out_, nullptr, _IOFBF, 1 << 20);
+  return o;
+}
+
 }  // namespace rimu::cli

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,21 @@ class InputFile {
   size_t n_ = 0;
   formats::Format format_ = formats::Format::Auto;
   std::unique_ptr<Decoder> decoder_;
+};
+
+// An output named on the command line: a file, or "-" for stdout; buffered
+// in 1 MiB. nullptr from get() when no path was given.
+class OutputFile {
+ public:
+  static Result<OutputFile> open(const std::string& command,
+                                 const std::optional<std::string>& path);
+  std::FILE* get() const { return out_; }
+  bool isStdout() const { return out_ == stdout; }
+
+ private:
+  OutputFile() = default;
+  std::FILE* out_ = nullptr;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> owned_{nullptr, std::fclose};
 };
 
 }  // namespace rimu::cli
