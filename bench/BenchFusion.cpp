@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "FusionSim.h"  // the simulator cube as a Mounting, shared with the tests
 #include "fusion/Fuser.h"
 #include "protocol/RimuDecoder.h"
 #include "sim/SimConfig.h"
@@ -22,22 +23,6 @@ struct Sum final : rimu::FrameSink {
   double acc = 0;
   void onFusedSample(const rimu::FusedSample& s) override { acc += s.acc_mps2[2]; }
 };
-
-rimu::fusion::Mounting mountingOf(const rimu::sim::SimConfig& cfg) {
-  rimu::fusion::Mounting m;
-  for (const auto& b : cfg.boards) {
-    rimu::fusion::BoardMounting bm;
-    bm.id = b.id;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        bm.R_bs(i, j) = b.rotation[size_t(i)][size_t(j)];
-        bm.R_bm(i, j) = b.mag_rotation[size_t(i)][size_t(j)];
-      }
-    bm.r_m = Eigen::Vector3d(b.position_m[0], b.position_m[1], b.position_m[2]);
-    m.boards.push_back(bm);
-  }
-  return m;
-}
 
 void BM_FuseWithFdi(benchmark::State& state) {
   auto cfg = rimu::sim::defaultConfig();
@@ -60,7 +45,7 @@ void BM_FuseWithFdi(benchmark::State& state) {
   Sum sink;
   rimu::fusion::FuserOptions fo;
   fo.rate_hz = 125;
-  auto fuser = rimu::fusion::Fuser::create(mountingOf(cfg), w, fo, &sink);
+  auto fuser = rimu::fusion::Fuser::create(rimu::test::mountingOf(cfg), w, fo, &sink);
   const double span = frames.v.back().t_s + 1.0 / 125;
   uint64_t n = 0;
   for (auto _ : state) {

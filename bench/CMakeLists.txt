@@ -10,3 +10,4 @@ target_include_directories(bench_decode PRIVATE ${CMAKE_SOURCE_DIR}/tests/suppor
 rimu_bench(bench_simulator BenchSimulator.cpp)
 rimu_bench(bench_allan BenchAllan.cpp)
 rimu_bench(bench_fusion BenchFusion.cpp)
+target_include_directories(bench_fusion PRIVATE ${CMAKE_SOURCE_DIR}/tests/core/fusion)

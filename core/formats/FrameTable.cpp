@@ -83,6 +83,14 @@ void CsvFrameWriter::num(double v) {
   line_.append(buf, r.ptr);
 }
 
+void CsvFrameWriter::rowStart(double t_s, uint64_t seq) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, t_s);
+  line_.append(buf, r.ptr);
+  line_ += ',';
+  line_ += std::to_string(seq);
+}
+
 void CsvFrameWriter::endRow() {
   line_ += '\n';
   ++rows_;
@@ -121,11 +129,7 @@ void CsvFrameWriter::onSensorFrame(const SensorFrame& f) {
     begin(Mode::Cube, cubeChannelNames(info_));
   }
   if (mode_ != Mode::Cube) return;
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, f.t_s);
-  line_.append(buf, r.ptr);
-  line_ += ',';
-  line_ += std::to_string(f.seq);
+  rowStart(f.t_s, f.seq);
   const int n = std::min<int>(f.n_boards, int(info_.boards.size()));
   for (int b = 0; b < int(info_.boards.size()); ++b) {
     const BoardSample& s = b < n ? f.boards[b] : BoardSample{};
@@ -158,11 +162,7 @@ void CsvFrameWriter::onStimSample(const StimSample& s) {
                                        s.acc_output == StimOutput::Increment, stimIncl_));
   }
   if (mode_ == Mode::Stim) {
-    char buf[32];
-    auto r = std::to_chars(buf, buf + sizeof buf, s.t_s);
-    line_.append(buf, r.ptr);
-    line_ += ',';
-    line_ += std::to_string(s.seq);
+    rowStart(s.t_s, s.seq);
     stimFields(s);
     endRow();
     return;
@@ -179,11 +179,7 @@ void CsvFrameWriter::onAhrsSample(const AhrsSample& a) {
 void CsvFrameWriter::onImuSample(const ImuSample& s) {
   if (mode_ == Mode::None) begin(Mode::Imu, imuChannelNames());
   if (mode_ != Mode::Imu) return;
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, s.t_s);
-  line_.append(buf, r.ptr);
-  line_ += ',';
-  line_ += std::to_string(s.index);
+  rowStart(s.t_s, s.index);
   for (double v : s.gyr_radps) num(v);
   for (double v : s.acc_mps2) num(v);
   for (double v : s.mag_uT) num(v);
@@ -194,11 +190,7 @@ void CsvFrameWriter::onImuSample(const ImuSample& s) {
 void CsvFrameWriter::onFusedSample(const FusedSample& s) {
   if (mode_ == Mode::None) begin(Mode::Fused, fusedChannelNames());
   if (mode_ != Mode::Fused) return;
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, s.t_s);
-  line_.append(buf, r.ptr);
-  line_ += ',';
-  line_ += std::to_string(s.seq);
+  rowStart(s.t_s, s.seq);
   for (double v : s.gyr_radps) num(v);
   for (double v : s.acc_mps2) num(v);
   for (double v : s.mag_uT) num(v);

@@ -44,6 +44,7 @@ class CsvFrameWriter : public FrameSink {
   enum class Mode { None, Cube, Stim, Imu, Fused };
   void begin(Mode m, std::vector<std::string> cols);
   void num(double v);
+  void rowStart(double t_s, uint64_t seq);  // "t_s,seq"
   void endRow();
   void stimFields(const StimSample& s);
 
