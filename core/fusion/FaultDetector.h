@@ -54,7 +54,8 @@
 // Every isolation and restoration is an FdiEvent.
 //
 // No allocation per frame: all state is sized at construction (an event
-// that is recorded appends to a vector).
+// that is recorded appends to a vector). The hot state is laid out per
+// sensor axis over the boards (Lane), with the board flags as bitmasks.
 
 #include <array>
 #include <cstdint>
@@ -158,9 +159,15 @@ class FaultDetector {
                std::array<uint32_t, 3>& used, uint32_t fresh = ~0u);
 
   int boards() const { return n_; }
-  bool isolated(Sensor s, int board, int axis) const { return st(s, board, axis).isolated; }
-  double relativeBias(Sensor s, int board, int axis) const { return st(s, board, axis).bias; }
-  double residualVariance(Sensor s, int board, int axis) const { return st(s, board, axis).var; }
+  bool isolated(Sensor s, int board, int axis) const {
+    return (lane(s, axis).isolated >> board) & 1u;
+  }
+  double relativeBias(Sensor s, int board, int axis) const {
+    return lane(s, axis).bias[size_t(board)];
+  }
+  double residualVariance(Sensor s, int board, int axis) const {
+    return lane(s, axis).var[size_t(board)];
+  }
   const std::vector<FdiEvent>& events() const { return events_; }
   std::vector<FdiEvent> takeEvents();
   const FdiConfig& config() const { return cfg_; }
@@ -168,31 +175,55 @@ class FaultDetector {
   double threshold(int m) const { return thr_[size_t(m)]; }  // T for m samples, 1..M
 
  private:
-  struct AxisState {
-    double w = 0;     // table weight
-    double bias = 0;  // relative bias
-    double var = 0;   // residual variance
-    uint64_t n = 0;   // samples in the bias filter
+  // The hot state of one sensor and body axis, structure-of-arrays over the
+  // boards, with the per-board flags as bitmasks: one frame walks the set
+  // bits of a mask instead of testing each board's flags (issue 5's
+  // 1 M frames/s).
+  struct Lane {
+    std::array<double, kMaxBoards> w{};      // table weight
+    std::array<double, kMaxBoards> bias{};   // relative bias
+    std::array<double, kMaxBoards> var{};    // residual variance
+    std::array<double, kMaxBoards> sum{};    // window sum of z^2
+    std::array<uint64_t, kMaxBoards> n{};    // samples in the bias filter
+    std::array<int32_t, kMaxBoards> m{};     // samples in the window
+    std::array<int32_t, kMaxBoards> head{};  // ring position
+    std::array<double, kMaxBoards> old{};    // the z^2 the next push drops (0 while filling)
+    std::array<double, kMaxBoards> Tn{};     // T for the window after the next push
+    uint32_t wpos = 0;                       // w > 0
+    uint32_t seen = 0;                       // ever valid
+    uint32_t isolated = 0;
+    uint32_t learned = 0;  // n >= learnN_
+    uint32_t relearn = 0;  // back from a dropout: learning its bias again
+    uint32_t good = 0;     // isolated and clean since good_since
+    // W and W / (W - w_b) for the active set `fmask` (the weights are
+    // constant, so they change only when a board leaves or returns).
+    uint32_t fmask = ~0u;
+    int nact = 0;            // boards in fmask
+    double* ring = nullptr;  // board b's z^2 ring: ring + b * M
+    double W = 0;
+    std::array<double, kMaxBoards> f{};
+  };
+  // The cold state of one board axis.
+  struct Cold {
     uint64_t nvar = 0;
     double var_mean = 0, var_m2 = 0;  // Welford sums of the learning phase
-    double sum = 0;                   // window sum of z^2
-    int m = 0;                        // samples in the window
-    int head = 0;                     // ring position
-    bool seen = false;                // ever valid
-    bool isolated = false;
     FaultReason reason = FaultReason::None;
-    bool relearn = false;   // back from a dropout: learning its bias again
     double good_since = 0;  // start of the current clean run (isolated boards)
-    bool good = false;
   };
-  AxisState& st(Sensor s, int b, int k) { return ax_[idx(s, b, k)]; }
-  const AxisState& st(Sensor s, int b, int k) const { return ax_[idx(s, b, k)]; }
+  Lane& lane(Sensor s, int k) { return lanes_[size_t(s) * 3 + size_t(k)]; }
+  const Lane& lane(Sensor s, int k) const { return lanes_[size_t(s) * 3 + size_t(k)]; }
   size_t idx(Sensor s, int b, int k) const {
     return (size_t(s) * size_t(n_) + size_t(b)) * 3 + size_t(k);
   }
-  double* ring(Sensor s, int b, int k) { return ring_.data() + idx(s, b, k) * size_t(M_); }
+  Cold& cold(Sensor s, int b, int k) { return cold_[idx(s, b, k)]; }
+  double* ring(const Lane& L, int b) const { return L.ring + size_t(b) * size_t(M_); }
   void record(double t_s, int b, Sensor s, int k, bool iso, FaultReason r);
-  void push(AxisState& a, double* ring, double z2);
+  void push(Lane& L, int b, double* ring, double z2);
+  void resum(Lane& L, int b, const double* ring);
+  void resetWindow(Lane& L, int b);
+  void hardFault(Sensor s, int k, int b, double t_s, FaultReason h);
+  void setActive(Lane& L, uint32_t act);
+  void watchIsolated(Sensor s, int k, int b, double t_s, double x, double c, double tol2);
   // Growing memory 1/(n+1), then the steady-state gain.
   double gain(uint64_t n) const { return n + 1 < biasSwitch_ ? 1.0 / double(n + 1) : gBias_; }
 
@@ -203,7 +234,8 @@ class FaultDetector {
   uint64_t learnN_ = 0;          // samples of the learning phase
   double gBias_ = 0, gVar_ = 0;  // steady-state filter gains
   uint64_t biasSwitch_ = 1;      // 1 / gBias_
-  std::vector<AxisState> ax_;
+  std::array<Lane, size_t(kSensors) * 3> lanes_{};
+  std::vector<Cold> cold_;
   std::vector<double> ring_;
   std::vector<double> thr_;  // thr_[m], m = 0..M
   std::array<Vec3, kSensors> cslow_{};

@@ -28,17 +28,6 @@ bool finite3(const Vec3& v) {
 }
 }  // namespace
 
-Vec3 Fuser::toBody(const M33& R, const Vec3& y) {
-  if (R.perm)
-    return {R.sign[0] * y[size_t(R.axis[0])], R.sign[1] * y[size_t(R.axis[1])],
-            R.sign[2] * y[size_t(R.axis[2])]};
-  Vec3 v{0, 0, 0};
-  for (int k = 0; k < 3; ++k)
-    for (int a = 0; a < 3; ++a)
-      if (R.a[k][a] != 0) v[size_t(k)] += R.a[k][a] * y[size_t(a)];
-  return v;
-}
-
 Fuser::Fuser(const Mounting& m, const FuserOptions& opt, FrameSink* out)
     : m_(m), opt_(opt), out_(out) {}
 

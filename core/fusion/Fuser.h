@@ -80,7 +80,16 @@ class Fuser : public FrameSink {
   // Body-frame values of one board (no bias removal, no lever-arm correction):
   // v_b = R y, skipping zero entries of R (a NaN sensor axis only spoils the
   // body axes it feeds).
-  static Vec3 toBody(const M33& R, const Vec3& y);
+  static Vec3 toBody(const M33& R, const Vec3& y) {
+    if (R.perm)
+      return {R.sign[0] * y[size_t(R.axis[0])], R.sign[1] * y[size_t(R.axis[1])],
+              R.sign[2] * y[size_t(R.axis[2])]};
+    Vec3 v{0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a)
+        if (R.a[k][a] != 0) v[size_t(k)] += R.a[k][a] * y[size_t(a)];
+    return v;
+  }
 
  private:
   Fuser(const Mounting& m, const FuserOptions& opt, FrameSink* out);
