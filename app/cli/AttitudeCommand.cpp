@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// rimu attitude: one IMU of a recording (or the fused cube, fused on the fly)
+// through the ESKF (core/attitude/Eskf.h); one estimate per input sample.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "Args.h"
+#include "CalibrationOption.h"
+#include "Commands.h"
+#include "InputFile.h"
+#include "ReadText.h"
+#include "attitude/AttitudeFeeder.h"
+#include "formats/FormatDetect.h"
+#include "fusion/Fuser.h"
+#include "fusion/WeightFiles.h"
+
+namespace rimu::cli {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+const std::vector<OptionSpec> kSpecs = {
+    calibrationOptionSpec(),
+    {"--input", "FILE", "recording or CSV to read (any format the decoders read)"},
+    {"--output", "OUT",
+     "estimates as CSV t_s,qw,qx,qy,qz,heading,pitch,roll,bgx,bgy,bgz "
+     "(angles deg, bias rad/s; '-' = stdout)"},
+    {"--source", "S",
+     "fused | bN | imu | stim (default: fused with --weights, else the only IMU in the input)"},
+    {"--weights", "W", "weight table: fuse the cube's boards on the fly (source fused)"},
+    {"--mounting", "M", "mounting JSON for fused / bN (default: the reference cube)"},
+    {"--latitude", "DEG", "latitude [deg, -90..90]: Earth-rate compensation and WGS-84 gravity"},
+    {"--height", "M", "height above the ellipsoid [m] for gravity (default 0)"},
+    {"--declination", "DEG", "magnetic declination [deg, east positive] (default 0)"},
+    {"--mag-cal", "CAL", "magnetometer calibration JSON from rimu magcal"},
+    {"--frame", "F", "output quaternion frame: ned (body->NED, default) or enu (body->ENU)"},
+    {"--noise", "ARW,BI,RRW",
+     "gyro Allan parameters: ARW [deg/sqrt(h)], BI [deg/h], RRW [deg/h/sqrt(h)] "
+     "(default 0.23,10,0.4: a consumer MEMS gyro)"},
+    {"--acc-noise", "D", "gravity-update noise density [m/s^2/sqrt(Hz)] (default 0.5)"},
+    {"--mag-noise", "D", "heading-update noise density [rad/sqrt(Hz)] (default 0.5)"},
+    {"--scale-noise", "K", "rate-proportional gyro noise [1/sqrt(Hz)] (default 0.005)"},
+    {"--format", "F",
+     "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
+};
+
+}  // namespace
+
+int runAttitude(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0) {
+      std::fputs(
+          formatHelp("rimu attitude --input FILE --output EST.csv [OPTIONS]",
+                     "Estimates the attitude (body->NED quaternion, heading/pitch/roll, gyro bias) "
+                     "with the error-state Kalman filter of docs/attitude.md: one row per input "
+                     "sample. Heading in [0, 360) deg, ZYX Euler angles of the body->NED "
+                     "quaternion whatever --frame says.",
+                     kSpecs,
+                     "rimu attitude --input run.rimu --weights w.json --latitude 40.85 "
+                     "--output est.csv")
+              .c_str(),
+          stdout);
+      return 0;
+    }
+  auto args = Args::parse("attitude", kSpecs, argc, argv, first);
+  if (!args) return fail(args.error().message, 2);
+  if (!args->positional().empty())
+    return fail("rimu attitude: unexpected argument \"" + args->positional()[0] +
+                    "\" (the input is --input FILE; see 'rimu attitude --help')",
+                2);
+  const auto inPath = args->get("--input");
+  if (!inPath) return fail("rimu attitude: --input FILE is required", 2);
+  const auto outPath = args->get("--output");
+  if (!outPath) return fail("rimu attitude: --output OUT is required ('-' = stdout)", 2);
+  auto frame = args->choice("--frame", "ned", {"ned", "enu"});
+  if (!frame) return fail(frame.error().message, 2);
+  auto fmtName = args->choice("--format", "auto", formats::formatChoices());
+  if (!fmtName) return fail(fmtName.error().message, 2);
+  auto lat = args->number("--latitude", std::nan(""), -90, 90);
+  if (!lat) return fail(lat.error().message, 2);
+  auto height = args->number("--height", 0, -1e4, 1e5);
+  if (!height) return fail(height.error().message, 2);
+  auto decl = args->number("--declination", 0, -180, 180);
+  if (!decl) return fail(decl.error().message, 2);
+
+  attitude::EskfParams p;
+  if (const auto n = args->get("--noise")) {
+    auto v = parseNumberList("--noise", *n, 3, "ARW,BI,RRW");
+    if (!v) return fail("rimu attitude: " + v.error().message, 2);
+    if (!((*v)[0] > 0) || (*v)[1] < 0 || (*v)[2] < 0)
+      return fail("rimu attitude: --noise: expected ARW > 0, BI >= 0, RRW >= 0", 2);
+    // deg/sqrt(h) -> rad/sqrt(s); deg/h -> rad/s; deg/h/sqrt(h) -> rad/s/sqrt(s).
+    p = attitude::EskfParams::fromNoise((*v)[0] / 60 * kDeg, (*v)[1] / 3600 * kDeg,
+                                        (*v)[2] / 3600 / 60 * kDeg);
+  }
+  auto accN = args->number("--acc-noise", p.acc_noise_mps2_rthz, 1e-6, 1e3);
+  if (!accN) return fail(accN.error().message, 2);
+  auto magN = args->number("--mag-noise", p.mag_noise_rad_rthz, 1e-6, 1e3);
+  if (!magN) return fail(magN.error().message, 2);
+  auto scN = args->number("--scale-noise", p.gyr_motion_noise_rthz, 0, 10);
+  if (!scN) return fail(scN.error().message, 2);
+  p.acc_noise_mps2_rthz = *accN;
+  p.mag_noise_rad_rthz = *magN;
+  p.gyr_motion_noise_rthz = *scN;
+  p.declination_rad = *decl * kDeg;
+  p.height_m = *height;
+  if (std::isfinite(*lat)) {
+    p.latitude_rad = *lat * kDeg;
+    p.earth_rate = true;
+  }
+  if (auto st = p.validate(); !st) return fail("rimu attitude: " + st.error().message, 2);
+
+  const auto wPath = args->get("--weights");
+  std::string source = wPath ? "fused" : "auto";
+  if (const auto s = args->get("--source")) source = *s;
+  if (auto s = attitude::AttitudeFeeder::checkSource(source); !s)
+    return fail("rimu attitude: --source: " + s.error().message, 2);
+  if (source == "fused" && !wPath)
+    return fail("rimu attitude: --source fused needs --weights W (the fusion weights)", 2);
+
+  fusion::Mounting mounting = fusion::Mounting::defaultCube(6);
+  if (const auto mPath = args->get("--mounting")) {
+    auto mText = readTextFile(*mPath);
+    if (!mText) return fail("rimu attitude: " + mText.error().message);
+    auto m = fusion::Mounting::parse(*mText);
+    if (!m) return fail("rimu attitude: " + *mPath + ": " + m.error().message);
+    mounting = *m;
+  }
+  std::unique_ptr<attitude::AttitudeFeeder> feeder;
+  std::unique_ptr<fusion::Fuser> fuser;
+  if (wPath) {
+    auto wText = readTextFile(*wPath);
+    if (!wText) return fail("rimu attitude: " + wText.error().message);
+    auto table = fusion::readWeightTable(*wText);
+    if (!table) return fail("rimu attitude: " + *wPath + ": " + table.error().message);
+    if (!args->get("--mounting")) mounting = fusion::Mounting::defaultCube(int(table->boards()));
+    feeder = std::make_unique<attitude::AttitudeFeeder>(p, source, mounting);
+    if (source == "fused") {
+      auto f = fusion::Fuser::create(mounting, *table, {}, feeder.get());
+      if (!f) return fail("rimu attitude: " + f.error().message);
+      fuser = std::move(*f);
+    }
+  } else {
+    feeder = std::make_unique<attitude::AttitudeFeeder>(p, source, mounting);
+  }
+  if (const auto cPath = args->get("--mag-cal")) {
+    auto cText = readTextFile(*cPath);
+    if (!cText) return fail("rimu attitude: " + cText.error().message);
+    auto cal = attitude::MagCalibration::fromJson(*cText);
+    if (!cal) return fail("rimu attitude: " + *cPath + ": " + cal.error().message);
+    feeder->setMagCalibration(*cal);
+  }
+  // --calibration (core/calib) acts on the boards' frames before fusion; a
+  // correction of the samples themselves would go into feeder->setCorrection().
+
+  auto boardCal = loadCalibration("attitude", *args);
+  if (!boardCal) return fail(boardCal.error().message);
+  auto input = InputFile::open("attitude", *inPath, *formats::parseFormat(*fmtName),
+                               formats::DecoderOptions{});
+  if (!input) return fail(input.error().message);
+  auto out = OutputFile::open("attitude", outPath);
+  if (!out) return fail(out.error().message);
+  std::FILE* f = out->get();
+  std::fputs("t_s,qw,qx,qy,qz,heading,pitch,roll,bgx,bgy,bgz\n", f);
+  const bool enu = *frame == "enu";
+  feeder->setEstimateCallback([f, enu](const attitude::AttitudeEstimate& e) {
+    if (!e.valid) {
+      std::fprintf(f, "%.6f,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan\n", e.t_s);
+      return;
+    }
+    Eigen::Quaterniond q = enu ? attitude::nedToEnu(e.q_nb) : e.q_nb;
+    if (q.w() < 0) q.coeffs() = -q.coeffs();
+    Eigen::Vector3d hpr = attitude::headingPitchRoll(e.q_nb) / kDeg;
+    if (hpr[0] < 0) hpr[0] += 360;
+    std::fprintf(f, "%.6f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f,%.9e,%.9e,%.9e\n", e.t_s, q.w(), q.x(),
+                 q.y(), q.z(), hpr[0], hpr[1], hpr[2], e.bias_radps[0], e.bias_radps[1],
+                 e.bias_radps[2]);
+  });
+  attitude::FeederInput is(fuser.get(), feeder.get());
+  // Board calibration (core/calib) between the decoder and everything else.
+  std::unique_ptr<calib::Applier> calHolder;
+  FrameSink* sink = withCalibration(*boardCal, mounting, &is, calHolder);
+  if (auto st = input->decodeInto(*sink); !st) return fail(st.error().message);
+  if (fuser) fuser->finish();
+  if (std::fflush(f) != 0 || std::ferror(f))
+    return fail("rimu attitude: cannot write " + *outPath + ": " + std::strerror(errno));
+  const std::string name = input->path();
+  const DecodeStats& ds = input->decoder().stats();
+  if (!ds.first_problem.empty())
+    std::fprintf(stderr, "rimu attitude: warning: %s: %s\n", name.c_str(),
+                 ds.first_problem.c_str());
+  if (!feeder->error().empty()) return fail("rimu attitude: " + name + ": " + feeder->error());
+  if (feeder->samples() == 0)
+    return fail("rimu attitude: " + name + ": no samples of source " + feeder->source() +
+                " (format " + formats::formatName(input->format()) + ")");
+  if (feeder->timeErrors() > 0)
+    std::fprintf(stderr,
+                 "rimu attitude: warning: %s: %llu samples whose time did not increase "
+                 "(not propagated)\n",
+                 name.c_str(), (unsigned long long)feeder->timeErrors());
+  const auto& c = feeder->filter().counters();
+  const Eigen::Vector3d b = feeder->filter().gyroBias() / kDeg;
+  std::FILE* so = out->isStdout() ? stderr : stdout;
+  std::fprintf(so,
+               "samples=%llu source=%s gravity_updates=%llu gravity_rejected=%llu "
+               "mag_updates=%llu mag_rejected=%llu rest_updates=%llu bias_dps=%.4f,%.4f,%.4f\n",
+               (unsigned long long)feeder->samples(), feeder->source().c_str(),
+               (unsigned long long)c.gravity_updates, (unsigned long long)c.gravity_rejected,
+               (unsigned long long)c.mag_updates, (unsigned long long)c.mag_rejected,
+               (unsigned long long)c.rest_updates, b[0], b[1], b[2]);
+  return 0;
+}
+
+}  // namespace rimu::cli

@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "attitude/AttitudeFeeder.h"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace rimu::attitude {
+
+namespace {
+
+Eigen::Vector3d v3(const Vec3& v) { return {v[0], v[1], v[2]}; }
+const Eigen::Vector3d kNanV(kNaN, kNaN, kNaN);
+
+int boardIndex(const std::string& s) {
+  if (s.size() < 2 || s[0] != 'b') return -1;
+  for (size_t i = 1; i < s.size(); ++i)
+    if (s[i] < '0' || s[i] > '9') return -1;
+  const long n = std::strtol(s.c_str() + 1, nullptr, 10);
+  return n >= 1 && n <= kMaxBoards ? int(n - 1) : -1;
+}
+
+}  // namespace
+
+Result<std::string> AttitudeFeeder::checkSource(const std::string& s) {
+  if (s == "auto" || s == "fused" || s == "imu" || s == "stim" || boardIndex(s) >= 0) return s;
+  return Error{"unknown source \"" + s + "\": expected auto, fused, imu, stim or b1..b" +
+               std::to_string(kMaxBoards)};
+}
+
+AttitudeFeeder::AttitudeFeeder(const EskfParams& p, std::string source, fusion::Mounting m)
+    : p_(p), eskf_(p), source_(std::move(source)), m_(std::move(m)) {
+  board_ = boardIndex(source_);
+}
+
+bool AttitudeFeeder::accept(const std::string& kind, int n_boards, bool stim) {
+  if (!error_.empty()) return false;
+  if (source_ == "auto") {
+    if (kind == "cube" && (n_boards + (stim ? 1 : 0)) > 1) {
+      std::string list;
+      for (int b = 0; b < n_boards; ++b) list += (b ? ", b" : "b") + std::to_string(b + 1);
+      if (stim) list += ", stim";
+      error_ = "the input holds several IMUs (" + list +
+               "); choose one with --source, or give --weights to fuse them (source fused)";
+      return false;
+    }
+    source_ = kind == "cube" ? (n_boards == 1 ? "b1" : "stim") : kind;
+    board_ = boardIndex(source_);
+  }
+  return true;
+}
+
+void AttitudeFeeder::onDeviceInfo(const DeviceInfo& info) {
+  if (source_ == "auto") accept("cube", int(info.boards.size()), info.hasStim());
+}
+
+void AttitudeFeeder::onSensorFrame(const SensorFrame& f) {
+  if (source_ == "auto" && !accept("cube", f.n_boards, false)) return;
+  if (board_ < 0 || !error_.empty()) return;
+  if (board_ >= f.n_boards) {
+    error_ = "source " + source_ + ": the recording has " + std::to_string(f.n_boards) + " boards";
+    return;
+  }
+  const BoardSample& b = f.boards[size_t(board_)];
+  Eigen::Matrix3d Rs = Eigen::Matrix3d::Identity(), Rm = Eigen::Matrix3d::Identity();
+  if (size_t(board_) < m_.boards.size()) {
+    Rs = m_.boards[size_t(board_)].R_bs;
+    Rm = m_.boards[size_t(board_)].R_bm;
+  }
+  MotionSample s;
+  s.t_s = f.t_s;
+  s.gyr_radps = Rs * v3(b.gyr_radps);
+  s.acc_mps2 = Rs * v3(b.acc_mps2);
+  // Held (not fresh) magnetometer values are repeats of the last sample: skip them.
+  s.mag_uT = b.has(kMagFresh) ? Eigen::Vector3d(Rm * v3(b.mag_uT)) : kNanV;
+  process(s);
+}
+
+void AttitudeFeeder::onStimSample(const StimSample& st) {
+  if (source_ == "auto" && !accept("stim", 0, true)) return;
+  if (source_ != "stim" || !error_.empty()) return;
+  MotionSample s;
+  s.t_s = st.t_s;
+  s.gyr_radps = v3(st.gyr);
+  s.acc_mps2 = v3(st.acc);
+  s.mag_uT = kNanV;
+  // Increment outputs are per sample: divide by the interval.
+  if (haveT_ && st.t_s > tPrev_) {
+    const double dt = st.t_s - tPrev_;
+    if (st.gyr_output == StimOutput::Increment) s.gyr_radps /= dt;
+    if (st.acc_output == StimOutput::Increment) s.acc_mps2 /= dt;
+  } else if (st.gyr_output == StimOutput::Increment) {
+    s.gyr_radps = kNanV;
+  }
+  if (!st.gyr_valid) s.gyr_radps = kNanV;
+  if (!st.acc_valid) s.acc_mps2 = kNanV;
+  process(s);
+}
+
+void AttitudeFeeder::onImuSample(const ImuSample& i) {
+  if (source_ == "auto" && !accept("imu", 0, false)) return;
+  if (source_ != "imu" || !error_.empty()) return;
+  process({i.t_s, v3(i.gyr_radps), v3(i.acc_mps2), v3(i.mag_uT)});
+}
+
+void AttitudeFeeder::onFusedSample(const FusedSample& f) {
+  if (source_ == "auto" && !accept("fused", 0, false)) return;
+  if (source_ != "fused" || !error_.empty()) return;
+  process({f.t_s, v3(f.gyr_radps), v3(f.acc_mps2), v3(f.mag_uT)});
+}
+
+void AttitudeFeeder::prepare(MotionSample& s) const {
+  if (magCal_ && s.mag_uT.allFinite()) s.mag_uT = magCal_->apply(s.mag_uT);
+  if (correction_) correction_(s);  // core/calib's --calibration goes here
+}
+
+void AttitudeFeeder::process(MotionSample s) {
+  prepare(s);
+  ++samples_;
+  if (onSample_) onSample_(s);
+  if (!onEstimate_) return;
+  double dt = 0;
+  if (haveT_) {
+    dt = s.t_s - tPrev_;
+    if (!(dt > 0)) ++timeErrors_;
+  }
+  if (!haveT_ || dt > 0) {
+    tPrev_ = s.t_s;
+    haveT_ = true;
+  }
+  if (!eskf_.initialised()) {
+    eskf_.step(0, s.gyr_radps, s.acc_mps2, s.mag_uT);
+  } else if (dt > 0) {
+    eskf_.step(dt, s.gyr_radps, s.acc_mps2, s.mag_uT);
+  }
+  AttitudeEstimate e;
+  e.t_s = s.t_s;
+  e.q_nb = eskf_.q_nb();
+  e.bias_radps = eskf_.gyroBias();
+  e.valid = eskf_.initialised();
+  onEstimate_(e);
+}
+
+}  // namespace rimu::attitude

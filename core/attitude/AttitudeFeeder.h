@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Decoder output -> one IMU's samples -> the ESKF -> one estimate per sample.
+//
+// Sources: "fused" (FusedSample from a Fuser placed in front), "imu" (a
+// generic single-IMU CSV), "bN" (board N of a cube recording, rotated to the
+// body frame with the mounting's R_bs / R_bm), "stim" (the STIM300: no
+// magnetometer, so heading is gyro-only after init), or "auto" (the only IMU
+// in the input; with several, error() lists them).
+//
+// Every sample passes through prepare() before the filter: the one place for
+// input corrections (the magnetometer calibration now; the sensor
+// calibration of core/calib, `--calibration`, is one more line there).
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "attitude/Eskf.h"
+#include "attitude/MagCalibration.h"
+#include "fusion/Fuser.h"
+#include "fusion/Mounting.h"
+#include "protocol/Frames.h"
+
+namespace rimu::attitude {
+
+struct MotionSample {
+  double t_s = 0;
+  Eigen::Vector3d gyr_radps, acc_mps2, mag_uT;  // body axes, NaN = absent
+};
+
+struct AttitudeEstimate {
+  double t_s = 0;
+  Eigen::Quaterniond q_nb;  // body -> NED
+  Eigen::Vector3d bias_radps;
+  bool valid = false;  // false before initialisation
+};
+
+class AttitudeFeeder : public FrameSink {
+ public:
+  // Error for an unknown source name (lists the accepted forms).
+  static Result<std::string> checkSource(const std::string& source);
+  AttitudeFeeder(const EskfParams& p, std::string source, fusion::Mounting mounting);
+
+  // Input corrections, applied in this order in prepare().
+  void setMagCalibration(const MagCalibration& c) { magCal_ = c; }
+  void setCorrection(std::function<void(MotionSample&)> f) { correction_ = std::move(f); }
+  // Called with every prepared sample (e.g. to collect magnetometer data).
+  void setSampleCallback(std::function<void(const MotionSample&)> f) { onSample_ = std::move(f); }
+  // Called with every estimate; without one, no filter runs.
+  void setEstimateCallback(std::function<void(const AttitudeEstimate&)> f) {
+    onEstimate_ = std::move(f);
+  }
+
+  void onDeviceInfo(const DeviceInfo& info) override;
+  void onSensorFrame(const SensorFrame& f) override;
+  void onStimSample(const StimSample& s) override;
+  void onImuSample(const ImuSample& s) override;
+  void onFusedSample(const FusedSample& s) override;
+
+  // The one place input samples pass before the filter.
+  void prepare(MotionSample& s) const;
+  void process(MotionSample s);
+
+  const std::string& error() const { return error_; }
+  const std::string& source() const { return source_; }
+  const Eskf& filter() const { return eskf_; }
+  uint64_t samples() const { return samples_; }
+  uint64_t timeErrors() const { return timeErrors_; }
+
+ private:
+  bool accept(const std::string& kind, int n_boards, bool stim);
+  EskfParams p_;
+  Eskf eskf_;
+  std::string source_;
+  fusion::Mounting m_;
+  std::optional<MagCalibration> magCal_;
+  std::function<void(MotionSample&)> correction_;
+  std::function<void(const MotionSample&)> onSample_;
+  std::function<void(const AttitudeEstimate&)> onEstimate_;
+  std::string error_;
+  bool haveT_ = false;
+  double tPrev_ = 0;
+  uint64_t samples_ = 0, timeErrors_ = 0;
+  int board_ = -1;
+};
+
+// Decoder output -> an optional Fuser (whose output sink is the feeder, for
+// source "fused") and the feeder itself (every other source).
+class FeederInput : public FrameSink {
+ public:
+  FeederInput(fusion::Fuser* fuser, AttitudeFeeder* feeder) : fuser_(fuser), feeder_(feeder) {}
+  void onDeviceInfo(const DeviceInfo& i) override {
+    if (fuser_) fuser_->onDeviceInfo(i);
+    feeder_->onDeviceInfo(i);
+  }
+  void onSensorFrame(const SensorFrame& f) override {
+    if (fuser_) fuser_->onSensorFrame(f);
+    feeder_->onSensorFrame(f);
+  }
+  void onStimSample(const StimSample& s) override { feeder_->onStimSample(s); }
+  void onImuSample(const ImuSample& s) override { feeder_->onImuSample(s); }
+  void onFusedSample(const FusedSample& s) override { feeder_->onFusedSample(s); }
+
+ private:
+  fusion::Fuser* fuser_;
+  AttitudeFeeder* feeder_;
+};
+
+}  // namespace rimu::attitude

@@ -1,0 +1,416 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "attitude/Eskf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "sim/Earth.h"
+
+namespace rimu::attitude {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+constexpr double kPi = std::numbers::pi;
+
+Mat3 skew(const Vec3& v) {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Exp of a rotation vector as a unit quaternion (Sola eq. 101).
+Eigen::Quaterniond expq(const Vec3& th) {
+  const double a = th.norm();
+  if (a < 1e-9) return Eigen::Quaterniond(1, 0.5 * th.x(), 0.5 * th.y(), 0.5 * th.z()).normalized();
+  const double s = std::sin(0.5 * a) / a;
+  return Eigen::Quaterniond(std::cos(0.5 * a), s * th.x(), s * th.y(), s * th.z());
+}
+
+bool finite3(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+double wrapPi(double a) {
+  a = std::fmod(a + kPi, 2 * kPi);
+  if (a < 0) a += 2 * kPi;
+  return a - kPi;
+}
+
+}  // namespace
+
+EskfParams EskfParams::fromNoise(double arw, double bi, double rrw) {
+  EskfParams p;
+  p.gyr_arw_radps_rthz = arw;
+  p.gyr_bi_radps = bi;
+  p.gyr_rrw_radps2_rthz = rrw;
+  return p;
+}
+
+Status EskfParams::validate() const {
+  struct R {
+    const char* name;
+    double v, lo, hi;
+  };
+  const R rs[] = {
+      {"gyr_arw_radps_rthz", gyr_arw_radps_rthz, 1e-9, 1},
+      {"gyr_bi_radps", gyr_bi_radps, 0, 1},
+      {"gyr_rrw_radps2_rthz", gyr_rrw_radps2_rthz, 0, 1},
+      {"gyr_motion_noise_rthz", gyr_motion_noise_rthz, 0, 10},
+      {"bias_correlation_s", bias_correlation_s, 1e-3, 1e9},
+      {"bias_init_sigma_radps", bias_init_sigma_radps, 0, 10},
+      {"bias_clip_radps", bias_clip_radps, 0, 10},
+      {"acc_noise_mps2_rthz", acc_noise_mps2_rthz, 1e-9, 1e3},
+      {"acc_lp_tau_s", acc_lp_tau_s, 0, 1e3},
+      {"acc_norm_gain", acc_norm_gain, 0, 1e6},
+      {"acc_gate_chi2", acc_gate_chi2, 0, 1e12},
+      {"acc_reject_max_s", acc_reject_max_s, 0, 1e9},
+      {"mag_noise_rad_rthz", mag_noise_rad_rthz, 1e-9, 1e3},
+      {"mag_norm_tol", mag_norm_tol, 0, 10},
+      {"mag_dip_tol_rad", mag_dip_tol_rad, 0, kPi},
+      {"mag_ref_tau_s", mag_ref_tau_s, 1e-3, 1e9},
+      {"mag_new_field_s", mag_new_field_s, 0, 1e9},
+      {"mag_init_s", mag_init_s, 0, 1e6},
+      {"mag_gate_chi2", mag_gate_chi2, 0, 1e12},
+      {"mag_gate_floor_rad", mag_gate_floor_rad, 0, kPi},
+      {"mag_reject_max_s", mag_reject_max_s, 0, 1e9},
+      {"mag_bias_gain", mag_bias_gain, 0, 1},
+      {"mag_min_horizontal", mag_min_horizontal, 0, 1},
+      {"declination_rad", declination_rad, -kPi, kPi},
+      {"rest_gyr_radps", rest_gyr_radps, 0, 100},
+      {"rest_acc_mps2", rest_acc_mps2, 0, 1e3},
+      {"rest_time_s", rest_time_s, 0, 1e9},
+      {"rest_lp_tau_s", rest_lp_tau_s, 0, 1e3},
+      {"rest_noise_floor_radps_rthz", rest_noise_floor_radps_rthz, 0, 1},
+      {"latitude_rad", latitude_rad, -kPi / 2, kPi / 2},
+      {"gravity_mps2", gravity_mps2, 0, 100},
+      {"height_m", height_m, -1e4, 1e5},
+      {"init_tilt_sigma_rad", init_tilt_sigma_rad, 1e-6, kPi},
+      {"init_heading_sigma_rad", init_heading_sigma_rad, 1e-6, 2 * kPi},
+  };
+  for (const auto& r : rs)
+    if (!(r.v >= r.lo && r.v <= r.hi))
+      return Error{std::string("ESKF parameter ") + r.name + " = " + std::to_string(r.v) +
+                   ": expected " + std::to_string(r.lo) + " .. " + std::to_string(r.hi)};
+  return okStatus();
+}
+
+Eskf::Eskf(const EskfParams& p) : p_(p) {
+  sim::EarthModel earth;
+  earth.latitude_deg = p.latitude_rad * 180 / kPi;
+  earth.height_m = p.height_m;
+  // WGS-84 Somigliana normal gravity (core/sim/Earth, NIMA TR8350.2 eq. 4-1).
+  // Without a latitude (earth_rate off): standard gravity 9.80665 (CGPM 1901).
+  g_ = p.gravity_mps2 > 0 ? p.gravity_mps2
+       : p.earth_rate     ? earth.gravity_mps2()
+                          : sim::kStandardGravity_mps2;
+  if (p.earth_rate) wie_n_ = earth.earthRate_n();
+  qTheta_ = p.gyr_arw_radps_rthz * p.gyr_arw_radps_rthz;
+  // Bias instability as a first-order Gauss-Markov of std BI over the
+  // correlation time T: driving density^2 = 2 BI^2 / T; plus the RRW.
+  qBias_ = p.gyr_rrw_radps2_rthz * p.gyr_rrw_radps2_rthz +
+           2 * p.gyr_bi_radps * p.gyr_bi_radps / p.bias_correlation_s;
+}
+
+void Eskf::setState(const Eigen::Quaterniond& q, const Vec3& bias) {
+  q_ = q.normalized();
+  qg_ = q_;
+  b_ = bias;
+  accLpInit_ = false;
+  if (!init_) {
+    P_.setZero();
+    P_.topLeftCorner<3, 3>() = Mat3::Identity() * p_.init_tilt_sigma_rad * p_.init_tilt_sigma_rad;
+    P_.bottomRightCorner<3, 3>() =
+        Mat3::Identity() * p_.bias_init_sigma_radps * p_.bias_init_sigma_radps;
+  }
+  init_ = true;
+}
+
+bool Eskf::init(const Vec3& acc, const Vec3& mag) {
+  if (!finite3(acc) || acc.norm() < 1e-6) return false;
+  const Vec3 d = -acc.normalized();  // down, body axes
+  Vec3 n;
+  bool haveMag = false;
+  if (finite3(mag)) {
+    const Vec3 mh = mag - mag.dot(d) * d;
+    if (mh.norm() > p_.mag_min_horizontal * mag.norm() && mh.norm() > 1e-9) {
+      // True north = magnetic north turned by -declination about down.
+      n = Eigen::AngleAxisd(-p_.declination_rad, d) * mh.normalized();
+      haveMag = true;
+    }
+  }
+  if (!haveMag) {
+    // No heading information: the body x axis projected on the horizontal.
+    Vec3 x = Vec3::UnitX() - d.x() * d;
+    if (x.norm() < 0.1) x = Vec3::UnitY() - d.y() * d;
+    n = x.normalized();
+  }
+  const Vec3 e = d.cross(n);
+  Mat3 R_nb;
+  R_nb.row(0) = n.transpose();
+  R_nb.row(1) = e.transpose();
+  R_nb.row(2) = d.transpose();
+  q_ = Eigen::Quaterniond(R_nb).normalized();
+  qg_ = q_;
+  P_.setZero();
+  const double st = p_.init_tilt_sigma_rad, sh = p_.init_heading_sigma_rad;
+  // Tilt about the NED x, y axes, heading about z; in body axes R^T D R.
+  const Mat3 Dn = Vec3(st * st, st * st, sh * sh).asDiagonal();
+  P_.topLeftCorner<3, 3>() = R_nb.transpose() * Dn * R_nb;
+  P_.bottomRightCorner<3, 3>() =
+      Mat3::Identity() * p_.bias_init_sigma_radps * p_.bias_init_sigma_radps;
+  init_ = true;
+  magInitT_ = 0;
+  magInitN_ = 0;
+  accLpInit_ = false;
+  return true;
+}
+
+void Eskf::step(double dt, const Vec3& gyr, const Vec3& acc, const Vec3& mag) {
+  if (!init_) {
+    if (!init(acc, mag)) ++c_.nan_samples;
+    return;
+  }
+  if (!finite3(gyr) || !(dt > 0) || dt > 1.0) {
+    ++c_.nan_samples;
+    return;
+  }
+  predict(gyr, dt);
+  // Slower sensors: the noise of an update scales with the time since the last one.
+  accDt_ = std::min(accDt_ + dt, 1.0);
+  magDt_ = std::min(magDt_ + dt, 1.0);
+  if (finite3(acc)) {
+    detectRest(gyr, acc, accDt_);
+    if (rest_) updateRest(gyr, dt);
+    updateGravity(acc, accDt_);
+    accDt_ = 0;
+  }
+  if (finite3(mag)) {
+    updateMagHeading(mag, magDt_);
+    magDt_ = 0;
+  }
+}
+
+void Eskf::predict(const Vec3& gyr, double dt) {
+  ++c_.predictions;
+  const Mat3 R = q_.toRotationMatrix();
+  const Vec3 w = gyr - b_ - R.transpose() * wie_n_;
+  const Vec3 th = w * dt;
+  q_ = (q_ * expq(th)).normalized();
+  qg_ = (qg_ * expq(th)).normalized();
+  // F = [[A, -I dt], [0, I]] with A = R{th}^T (Sola eq. 269).
+  const Mat3 A = expq(-th).toRotationMatrix();
+  const Mat3 Ptt = P_.topLeftCorner<3, 3>();
+  const Mat3 Ptb = P_.topRightCorner<3, 3>();
+  const Mat3 Pbb = P_.bottomRightCorner<3, 3>();
+  // P' = F P F^T, by blocks.
+  const Mat3 X = A * Ptt - dt * Ptb.transpose();  // rows of F_theta times P (theta cols)
+  const Mat3 Y = A * Ptb - dt * Pbb;              // rows of F_theta times P (bias cols)
+  Mat3 nTT = X * A.transpose() - dt * Y;
+  const double qm = p_.gyr_motion_noise_rthz * w.norm();
+  nTT.diagonal().array() += (qTheta_ + qm * qm) * dt;
+  P_.topLeftCorner<3, 3>() = 0.5 * (nTT + nTT.transpose());
+  P_.topRightCorner<3, 3>() = Y;
+  P_.bottomLeftCorner<3, 3>() = Y.transpose();
+  P_.bottomRightCorner<3, 3>().diagonal().array() += qBias_ * dt;
+}
+
+void Eskf::inject(const Eigen::Matrix<double, 6, 1>& dx) {
+  const Vec3 dth = dx.head<3>();
+  q_ = (q_ * expq(dth)).normalized();
+  b_ += dx.tail<3>();
+  for (int i = 0; i < 3; ++i) b_[i] = std::clamp(b_[i], -p_.bias_clip_radps, p_.bias_clip_radps);
+  // Reset (Sola sec. 7.2, eq. 287): G = blockdiag(I - [dth/2]x, I).
+  const Mat3 G = Mat3::Identity() - skew(0.5 * dth);
+  P_.topLeftCorner<3, 3>() = G * P_.topLeftCorner<3, 3>() * G.transpose();
+  P_.topRightCorner<3, 3>() = G * P_.topRightCorner<3, 3>();
+  P_.bottomLeftCorner<3, 3>() = P_.topRightCorner<3, 3>().transpose();
+}
+
+void Eskf::scalarUpdate(const Eigen::Matrix<double, 1, 6>& H, double innov, double r,
+                        const Eigen::Matrix<double, 6, 1>& K) {
+  // Joseph form, valid for any gain: P <- (I - K H) P (I - K H)^T + K r K^T.
+  const Eigen::Matrix<double, 6, 1> PHt = P_ * H.transpose();
+  const double s = H.dot(PHt) + r;
+  P_ += -K * PHt.transpose() - PHt * K.transpose() + s * K * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  inject(K * innov);
+}
+
+void Eskf::detectRest(const Vec3& gyr, const Vec3& acc, double dt) {
+  if (!restLpInit_) {
+    restGyrLp_ = gyr;
+    restAccLp_ = acc;
+    restLpInit_ = true;
+  }
+  const double a = p_.rest_lp_tau_s > 0 ? dt / (p_.rest_lp_tau_s + dt) : 1.0;
+  restGyrLp_ += a * (gyr - restGyrLp_);
+  restAccLp_ += a * (acc - restAccLp_);
+  const bool still = (gyr - restGyrLp_).norm() < p_.rest_gyr_radps &&
+                     (acc - restAccLp_).norm() < p_.rest_acc_mps2 &&
+                     (gyr - b_).norm() < p_.rest_gyr_radps;
+  restFor_ = still ? restFor_ + dt : 0;
+  rest_ = restFor_ >= p_.rest_time_s;
+}
+
+void Eskf::updateRest(const Vec3& gyr, double dt) {
+  ++c_.rest_updates;
+  const Mat3 R = q_.toRotationMatrix();
+  const Vec3 y = gyr - R.transpose() * wie_n_;
+  const double d = p_.gyr_arw_radps_rthz + p_.rest_noise_floor_radps_rthz;
+  const double r = d * d / dt;
+  // H = [0 I]: S = P_bb + r I, K = P H^T S^-1, P <- P - K H P (one update, one reset).
+  Mat3 S = P_.bottomRightCorner<3, 3>();
+  S.diagonal().array() += r;
+  const Eigen::Matrix<double, 6, 3> K = P_.rightCols<3>() * S.inverse();
+  const Eigen::Matrix<double, 6, 6> KHP = K * P_.bottomRows<3>();
+  P_ -= KHP;
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  inject(K * (y - b_));
+}
+
+void Eskf::updateGravity(const Vec3& acc, double dt) {
+  // Low-pass in the gyro-propagated frame, then back to body axes.
+  const Mat3 Rg = qg_.toRotationMatrix();
+  const Vec3 aI = Rg * acc;
+  if (!accLpInit_) {
+    accLpI_ = aI;
+    accLpInit_ = true;
+  }
+  const double a = p_.acc_lp_tau_s > 0 ? dt / (p_.acc_lp_tau_s + dt) : 1.0;
+  accLpI_ += a * (aI - accLpI_);
+  const Vec3 yb = Rg.transpose() * accLpI_;
+  const double n = yb.norm();
+  if (!(n > 1e-6)) return;
+  const Vec3 y = yb * (g_ / n);
+  const Mat3 R = q_.toRotationMatrix();
+  const Vec3 h = R.transpose() * Vec3(0, 0, -g_);
+  const Vec3 nu = y - h;
+  const double dev = std::abs(n - g_) * p_.acc_norm_gain;
+  const double dens2 = p_.acc_noise_mps2_rthz * p_.acc_noise_mps2_rthz + dev * dev;
+  const double r = dens2 / dt;
+  const Mat3 Hth = skew(h);  // dh/d(dth) = [h]x
+  const Mat3 Ptt = P_.topLeftCorner<3, 3>();
+  Eigen::Matrix<double, 6, 3> PHt;
+  PHt.topRows<3>() = Ptt * Hth.transpose();
+  PHt.bottomRows<3>() = P_.bottomLeftCorner<3, 3>() * Hth.transpose();
+  Mat3 S = Hth * PHt.topRows<3>();
+  S.diagonal().array() += r;
+  const Mat3 Si = S.inverse();
+  if (p_.acc_gate_chi2 > 0) {
+    const double d2 = nu.dot(Si * nu);
+    if (d2 > p_.acc_gate_chi2 && accRejectedFor_ < p_.acc_reject_max_s) {
+      accRejectedFor_ += dt;
+      accRejected_ = true;
+      ++c_.gravity_rejected;
+      return;
+    }
+  }
+  accRejectedFor_ = 0;
+  accRejected_ = false;
+  ++c_.gravity_updates;
+  const Eigen::Matrix<double, 6, 3> K = PHt * Si;
+  // P <- P - K H P (symmetric form: P - K S K^T).
+  P_ -= K * S * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  inject(K * nu);
+}
+
+void Eskf::updateMagHeading(const Vec3& mag, double dt) {
+  const double mn = mag.norm();
+  if (!(mn > 1e-9)) return;
+  const Mat3 R = q_.toRotationMatrix();
+  const Vec3 m_n = R * mag;
+  const double horiz = std::hypot(m_n.x(), m_n.y());
+  const double dip = std::atan2(m_n.z(), horiz);
+  if (!magRef_) {
+    magRefNorm_ = magCandNorm_ = mn;
+    magRefDip_ = magCandDip_ = dip;
+    magRef_ = true;
+  }
+  const bool off = std::abs(mn / magRefNorm_ - 1) > p_.mag_norm_tol ||
+                   std::abs(dip - magRefDip_) > p_.mag_dip_tol_rad;
+  if (off) {
+    // Is the new field steady? Track a candidate reference.
+    const bool nearCand = std::abs(mn / magCandNorm_ - 1) < p_.mag_norm_tol &&
+                          std::abs(dip - magCandDip_) < p_.mag_dip_tol_rad;
+    if (!nearCand) {
+      magCandNorm_ = mn;
+      magCandDip_ = dip;
+      magCandFor_ = 0;
+    } else {
+      const double a = dt / (p_.mag_ref_tau_s * 0.1 + dt);
+      magCandNorm_ += a * (mn - magCandNorm_);
+      magCandDip_ += a * (dip - magCandDip_);
+      magCandFor_ += dt;
+    }
+    if (magCandFor_ >= p_.mag_new_field_s) {
+      magRefNorm_ = magCandNorm_;
+      magRefDip_ = magCandDip_;
+    } else {
+      magDist_ = true;
+      ++c_.mag_rejected;
+      return;
+    }
+  }
+  magDist_ = false;
+  magCandNorm_ = mn;
+  magCandDip_ = dip;
+  magCandFor_ = 0;
+  const double a = dt / (p_.mag_ref_tau_s + dt);
+  magRefNorm_ += a * (mn - magRefNorm_);
+  magRefDip_ += a * (dip - magRefDip_);
+  if (horiz < p_.mag_min_horizontal * mn) return;
+  const double innov = wrapPi(p_.declination_rad - std::atan2(m_n.y(), m_n.x()));
+  if (magInitT_ < p_.mag_init_s) {
+    // Initial heading: the running mean of the first samples' headings (gain
+    // 1/k, as VQF's kMagInit), so one noisy first sample does not linger.
+    magInitT_ += dt;
+    ++magInitN_;
+    q_ = (Eigen::Quaterniond(Eigen::AngleAxisd(innov / double(magInitN_), Vec3::UnitZ())) * q_)
+             .normalized();
+    return;
+  }
+  Eigen::Matrix<double, 1, 6> H = Eigen::Matrix<double, 1, 6>::Zero();
+  H.head<3>() = R.row(2);
+  const double r = p_.mag_noise_rad_rthz * p_.mag_noise_rad_rthz / dt;
+  const Eigen::Matrix<double, 6, 1> PHt = P_ * H.transpose();
+  const double s = H.dot(PHt) + r;
+  if (p_.mag_gate_chi2 > 0 &&
+      innov * innov > p_.mag_gate_chi2 * (s - r + p_.mag_gate_floor_rad * p_.mag_gate_floor_rad) &&
+      magGatedFor_ < p_.mag_reject_max_s) {
+    magGatedFor_ += dt;
+    ++c_.mag_rejected;
+    return;
+  }
+  magGatedFor_ = 0;
+  Eigen::Matrix<double, 6, 1> K = PHt / s;
+  // Heading only: project the attitude and bias gains on the vertical (body
+  // axes: u = R^T e_z), so a disturbed field never tilts the estimate.
+  const Vec3 u = R.row(2).transpose();
+  K.head<3>() = u * u.dot(K.head<3>());
+  K.tail<3>() = u * (u.dot(K.tail<3>()) * p_.mag_bias_gain);
+  ++c_.mag_updates;
+  scalarUpdate(H, innov, r, K);
+}
+
+Eigen::Vector3d headingPitchRoll(const Eigen::Quaterniond& q) {
+  const Mat3 R = q.normalized().toRotationMatrix();
+  return {std::atan2(R(1, 0), R(0, 0)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)),
+          std::atan2(R(2, 1), R(2, 2))};
+}
+
+namespace {
+// NED -> ENU: x_e = y_n, y_e = x_n, z_e = -z_n; 180 deg about (1, 1, 0)/sqrt(2).
+const Eigen::Quaterniond kEnuFromNed(0, std::sqrt(0.5), std::sqrt(0.5), 0);
+}  // namespace
+
+Eigen::Quaterniond nedToEnu(const Eigen::Quaterniond& q_nb) { return kEnuFromNed * q_nb; }
+Eigen::Quaterniond enuToNed(const Eigen::Quaterniond& q_eb) {
+  return kEnuFromNed.conjugate() * q_eb;
+}
+
+}  // namespace rimu::attitude

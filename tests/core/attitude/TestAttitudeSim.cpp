@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The accuracy anchors of issue #6 on the simulated cube (fused, six boards):
+// static heading trend < 0.1 mdeg/s with the latitude given; the flight
+// profile against the simulator's truth: heading < 0.5 deg and inclination
+// < 0.3 deg RMSE (BROAD decomposition of the error quaternion).
+#include <QtTest>
+#include <cmath>
+
+#include "AttitudeSim.h"
+
+using namespace rimu;
+using namespace rimu::attitude;
+
+namespace {
+
+EskfParams simParams() {
+  // The fused gyro of the default cube: ARW ~0.07 deg/sqrt(h), BI ~2 deg/h.
+  EskfParams p = EskfParams::fromNoise(0.07 / 60 * test::kDeg, 2.0 / 3600 * test::kDeg, 0);
+  // Scale-factor / misalignment class of the fused cube (the boards' scale
+  // errors are 600-3100 ppm, misalignments 1-4 mrad): 0.2 % instead of the
+  // default 0.5 % of a single consumer IMU.
+  p.gyr_motion_noise_rthz = 0.002;
+  // A homogeneous lab field: the fused magnetometer's heading noise is
+  // ~4e-4 rad/sqrt(Hz) (0.12 uT over 25.7 uT horizontal at 125 Hz); 0.1
+  // leaves room for residual inhomogeneity (the default 0.5 is BROAD's).
+  p.mag_noise_rad_rthz = 0.1;
+  p.latitude_rad = 40.85 * test::kDeg;  // the simulator's default latitude
+  p.earth_rate = true;
+  return p;
+}
+
+struct Errs {
+  double heading_rmse = 0, incl_rmse = 0, total_rmse = 0;
+  std::vector<double> t, heading_deg;
+};
+
+Errs errors(const test::AttitudeRun& r, double skip_s) {
+  Errs e;
+  std::vector<double> h, i, tot;
+  for (size_t k = 0; k < r.t.size(); ++k) {
+    if (r.t[k] < skip_s || !r.truth[k].coeffs().allFinite()) continue;
+    const ErrorAngles a = errorAngles(r.est[k], r.truth[k]);
+    h.push_back(a.heading_deg);
+    i.push_back(a.inclination_deg);
+    tot.push_back(a.total_deg);
+    e.t.push_back(r.t[k]);
+    e.heading_deg.push_back(headingPitchRoll(r.est[k])[0] / test::kDeg);
+  }
+  e.heading_rmse = diffStats(h).rmse;
+  e.incl_rmse = diffStats(i).rmse;
+  e.total_rmse = diffStats(tot).rmse;
+  return e;
+}
+
+}  // namespace
+
+class TestAttitudeSim : public QObject {
+  Q_OBJECT
+ private slots:
+  void flightAgainstTruth() {
+    auto r = test::runAttitude("flight", 0, simParams());
+    QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
+    QVERIFY(r->t.size() > 15000);
+    const Errs e = errors(*r, 1.0);
+    qInfo("flight: heading RMSE %.3f deg, inclination RMSE %.3f deg, total %.3f deg",
+          e.heading_rmse, e.incl_rmse, e.total_rmse);
+    QVERIFY2(e.heading_rmse < 0.5, qPrintable(QString::number(e.heading_rmse)));
+    QVERIFY2(e.incl_rmse < 0.3, qPrintable(QString::number(e.incl_rmse)));
+  }
+  void staticHeadingTrend() {
+    auto r = test::runAttitude("static", 300, simParams());
+    QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
+    const Errs e = errors(*r, 20.0);
+    const double trend_mdps = linearTrend(e.t, unwrapDeg(e.heading_deg)) * 1000;
+    qInfo("static: heading trend %.4f mdeg/s, heading RMSE %.3f deg", trend_mdps, e.heading_rmse);
+    QVERIFY2(std::abs(trend_mdps) < 0.1, qPrintable(QString::number(trend_mdps)));
+    QVERIFY(e.heading_rmse < 0.5);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestAttitudeSim)
+#include "TestAttitudeSim.moc"
