@@ -443,6 +443,14 @@ std::vector<Eigen::Vector3d> tumblePoses_hpr_deg() {
       {0, -90, 0},        // +x down
       {0, -corner, 45},   // body (1,1,1) down
       {0, corner, -135},  // body (-1,-1,-1) down
+      // Poses that couple body x and y (the accelerometer x-y non-orthogonality
+      // of the +-Z boards is otherwise seen by the two corner poses only).
+      {0, -45, 90},       // body (1,1,0) down
+      {0, 45, -90},       // body (-1,-1,0) down
+      {0, 45, 90},        // body (-1,1,0) down
+      {0, -45, -90},      // body (1,-1,0) down
+      {0, -corner, -45},  // body (1,-1,1) down
+      {0, corner, 135},   // body (-1,1,-1) down
       {90, 0, 0},         // level, heading 90
   };
 }

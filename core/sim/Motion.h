@@ -93,14 +93,19 @@ inline constexpr double kTurntablePlateau_s = 10.0;
 inline constexpr double kTurntableRest_s = 5.0;
 
 // The documented tumble poses as (heading, pitch, roll) in degrees, ZYX Euler,
-// before the initial heading is applied (15 poses, 207 s in all):
+// before the initial heading is applied (21 poses, 293 s in all):
 //   0 (0, 0, 0) level, +z down    1 (0, 0, 45)     2 (0, 0, 90) +y down
 //   3 (0, 0, 135)                 4 (0, 0, 180) +z up
 //   5 (0, 0, -135)                6 (0, 0, -90) +y up    7 (0, 0, -45)
 //   8 (0, 45, 0)                  9 (0, 90, 0) +x up
 //  10 (0, -45, 0)                11 (0, -90, 0) +x down
 //  12 (0, -35.26, 45) body (1,1,1) down  13 (0, 35.26, -135) body (-1,-1,-1) down
-//  14 (90, 0, 0) level, heading 90; then back to pose 0.
+//  14 (0, -45, 90) body (1,1,0) down     15 (0, 45, -90) body (-1,-1,0) down
+//  16 (0, 45, 90) body (-1,1,0) down     17 (0, -45, -90) body (1,-1,0) down
+//  18 (0, -35.26, -45) body (1,-1,1) down  19 (0, 35.26, 135) body (-1,1,-1) down
+//  20 (90, 0, 0) level, heading 90; then back to pose 0.
+// (Poses 14-19 were added for the accelerometer calibration, docs/calibration.md:
+// they couple body x and y.)
 // (35.26 deg = atan(1/sqrt(2)).)
 std::vector<Eigen::Vector3d> tumblePoses_hpr_deg();
 inline constexpr double kTumbleRest_s = 10.0;

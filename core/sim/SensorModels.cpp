@@ -64,6 +64,19 @@ BoardModel::BoardModel(const BoardConfig& b, const SensorSettings& s, const Temp
   Rg_T_ = (mis * toEigen(b.rotation)).transpose();
   Rm_T_ = (mis * toEigen(b.mag_rotation)).transpose();
   soft_ = toEigen(b.mag.soft_iron);
+  {
+    // Tedaldi, Pretto & Menegatti, ICRA 2014, eq. 1: T maps the skewed sensor
+    // axes to an orthogonal frame whose x is the sensor x and whose y lies in
+    // the sensor x-y plane; the sensor senses T^-1 f.
+    const auto& a = b.acc.nonorth_mrad;
+    Eigen::Matrix3d T;
+    T << 1, -a[0] * 1e-3, a[1] * 1e-3, 0, 1, -a[2] * 1e-3, 0, 0, 1;
+    Eigen::Matrix3d Ti = Eigen::Matrix3d::Identity();  // unit upper triangular: back substitution
+    Ti(0, 1) = -T(0, 1);
+    Ti(1, 2) = -T(1, 2);
+    Ti(0, 2) = T(0, 1) * T(1, 2) - T(0, 2);
+    acc_Tinv_ = Ti;
+  }
   r_ = Eigen::Vector3d(b.position_m[0], b.position_m[1], b.position_m[2]);
   hard_ = Eigen::Vector3d(b.mag.hard_iron_uT[0], b.mag.hard_iron_uT[1], b.mag.hard_iron_uT[2]);
   for (int k = 0; k < 3; ++k) {
@@ -130,7 +143,7 @@ void BoardModel::sample(double t_s, double warm, bool mag_due, bool temp_due,
   // True inputs in sensor axes.
   const Eigen::Vector3d wg = Rg_T_ * in.w_meas_b;
   const Eigen::Vector3d f_i = in.f_b + in.dw_b.cross(r_) + in.w_b.cross(in.w_b.cross(r_));
-  const Eigen::Vector3d fa = Rg_T_ * f_i;
+  const Eigen::Vector3d fa = acc_Tinv_ * (Rg_T_ * f_i);
 
   double g[3], a[3];
   NoiseChannel::Sample gn[3], an[3];

@@ -5,8 +5,11 @@
 // reference. True inputs in SI, outputs exactly as the device sends them.
 //
 // Board model, per axis (sensor axes; R = Exp(misalignment) R_bs):
-//   y = (1 + 1e-6 (scale_ppm + scale_ppm_per_degC (T - 25))) (R^T v)
+//   y = (1 + 1e-6 (scale_ppm + scale_ppm_per_degC (T - 25))) (N R^T v)
 //       + bias + bias_per_degC (T - 25) + noise   [+ fault]
+// with N = I for the gyro and N = T^-1 (acc.nonorth_mrad, Tedaldi et al. 2014,
+// SimConfig.h) for the accelerometer; a board with latency_ms samples the
+// inputs of t - latency (the Simulator passes them).
 //   raw = round(y / LSB), clamped to int16 (clip status bit when clamped)
 // with v = w_b + C_bn w_ie (gyro) or f_b + dw x r + w x (w x r) (acc) and
 // T(t) = ambient + offset - warmup_amplitude exp(-t / warmup_tau).
@@ -63,7 +66,7 @@ class BoardModel {
   bool active(ActiveFault& f, double t_s, double frame_dt_s) const;
 
   uint32_t index_;
-  Eigen::Matrix3d Rg_T_, Rm_T_, soft_;
+  Eigen::Matrix3d Rg_T_, Rm_T_, soft_, acc_Tinv_;
   Eigen::Vector3d r_, hard_;
   double gyr_scale_[3], gyr_scale_tc_[3], gyr_bias_[3], gyr_bias_tc_[3];
   double acc_scale_[3], acc_scale_tc_[3], acc_bias_[3], acc_bias_tc_[3];

@@ -553,6 +553,7 @@ void walk(V& v, SimConfig& c) {
     v.vec3("position_m", b.position_m, VecKind::Any);
     v.mat3("mag_rotation", b.mag_rotation);
     v.vec3("misalignment_mrad", b.misalignment_mrad, VecKind::Any);
+    v.num("latency_ms", b.latency_ms, 0, 100);
     v.section("gyr", [&] {
       v.vec3("arw", b.gyr.arw, VecKind::NonNeg);
       v.vec3("bi", b.gyr.bi, VecKind::NonNeg);
@@ -570,6 +571,7 @@ void walk(V& v, SimConfig& c) {
       v.vec3("scale_ppm", b.acc.scale_ppm, VecKind::Any);
       v.vec3("bias_per_degC", b.acc.bias_per_degC, VecKind::Any);
       v.vec3("scale_ppm_per_degC", b.acc.scale_ppm_per_degC, VecKind::Any);
+      v.vec3("nonorth_mrad", b.acc.nonorth_mrad, VecKind::Any);
     });
     v.section("mag", [&] {
       v.vec3("hard_iron_uT", b.mag.hard_iron_uT, VecKind::Any);
@@ -660,6 +662,10 @@ Status crossChecks(const SimConfig& c) {
     const auto& m = b.misalignment_mrad;
     if (std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]) > 100)
       return Error{p + ".misalignment_mrad: expected a small rotation vector (norm <= 100 mrad)"};
+    for (double a : b.acc.nonorth_mrad)
+      if (std::abs(a) > 100)
+        return Error{p + ".acc.nonorth_mrad: expected angles of at most 100 mrad, got " +
+                     fmtNum(a)};
   }
   const std::string e = checkRotation(c.stim300.rotation, false);
   if (!e.empty()) return Error{"stim300.rotation: " + e};
@@ -679,6 +685,11 @@ Result<SimConfig> parseConfig(const std::string& text) {
     why = at == std::string::npos ? why : why.substr(at + 12);
     if (why.size() > 200) why = why.substr(0, 200) + "...";
     return Error{"config: invalid JSON " + why};
+  } catch (const Json::exception& e) {  // out_of_range: a number like 1e999 (found by fuzzing)
+    std::string why = e.what();
+    const size_t at = why.find("] ");
+    why = at == std::string::npos ? why : why.substr(at + 2);
+    return Error{"config: invalid JSON: " + why};
   }
   if (!root.is_object()) return Error{"config: expected a JSON object, got " + describe(root)};
   SimConfig c = defaultConfig();

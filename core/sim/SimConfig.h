@@ -53,6 +53,10 @@ struct AccTruth {
   Vec3 scale_ppm{};
   Vec3 bias_per_degC{};       // mg per degC
   Vec3 scale_ppm_per_degC{};  // ppm per degC
+  // Non-orthogonality of the accelerometer triad (Tedaldi et al., ICRA 2014):
+  // (alpha_yz, alpha_zy, alpha_zx) in mrad; the sensed vector is T^-1 f with
+  // T = [[1, -a_yz, a_zy], [0, 1, -a_zx], [0, 0, 1]] (docs/sim-config.md).
+  Vec3 nonorth_mrad{};
   bool operator==(const AccTruth&) const = default;
 };
 
@@ -77,6 +81,7 @@ struct BoardConfig {
   Vec3 position_m{};               // sensor position from the cube centre, body axes
   Mat3 mag_rotation = kIdentity3;  // R_bm: magnetometer axes -> body (det -1 allowed)
   Vec3 misalignment_mrad{};        // small rotation vector (body axes): R_true = Exp(m) R
+  double latency_ms = 0;           // the board samples its inputs this long before t_s
   GyrTruth gyr;
   AccTruth acc;
   MagTruth mag;

@@ -2,6 +2,7 @@
 #include "sim/Simulator.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -163,6 +164,17 @@ class SimulatorImpl final : public Simulator {
     out.resize(old + w);
   }
 
+  SensorInputs inputsOf(const Kinematics& kin) const {
+    const Eigen::Matrix3d C_bn = kin.q_nb.toRotationMatrix().transpose();
+    SensorInputs in;
+    in.w_b = kin.w_b_radps;
+    in.w_meas_b = kin.w_b_radps + C_bn * we_n_;
+    in.dw_b = kin.dw_b_radps2;
+    in.f_b = C_bn * (kin.a_n_mps2 - g_n_);
+    in.m_b_uT = C_bn * m_n_;
+    return in;
+  }
+
   static bool due(uint64_t& count, double rate_hz, uint64_t t_us) {
     bool d = false;
     while (static_cast<double>(count) * 1e6 / rate_hz <= static_cast<double>(t_us) + 0.5) {
@@ -183,19 +195,21 @@ class SimulatorImpl final : public Simulator {
     }
 
     const Kinematics kin = motion_->at(t_s);
-    const Eigen::Matrix3d C_bn = kin.q_nb.toRotationMatrix().transpose();
-    SensorInputs in;
-    in.w_b = kin.w_b_radps;
-    in.w_meas_b = kin.w_b_radps + C_bn * we_n_;
-    in.dw_b = kin.dw_b_radps2;
-    in.f_b = C_bn * (kin.a_n_mps2 - g_n_);
-    in.m_b_uT = C_bn * m_n_;
+    const SensorInputs in = inputsOf(kin);
 
     const bool mag_due = due(n_mag_, cfg_.sensors.mag_rate_hz, t_us);
     const bool temp_due = due(n_temp_, cfg_.sensors.temp_rate_hz, t_us);
     const double warm = std::exp(-t_s / cfg_.temperature.warmup_tau_s);
-    for (size_t i = 0; i < boards_.size(); ++i)
-      boards_[i].sample(t_s, warm, mag_due, temp_due, in, dt, raw_[i]);
+    for (size_t i = 0; i < boards_.size(); ++i) {
+      // A board with a latency samples the inputs of an earlier instant.
+      const double lat_s = cfg_.boards[i].latency_ms * 1e-3;
+      if (lat_s > 0) {
+        const SensorInputs late = inputsOf(motion_->at(std::max(0.0, t_s - lat_s)));
+        boards_[i].sample(t_s, warm, mag_due, temp_due, late, dt, raw_[i]);
+      } else {
+        boards_[i].sample(t_s, warm, mag_due, temp_due, in, dt, raw_[i]);
+      }
+    }
     if (streaming_)
       emit(rimu_build_sensor_frame(pkt_.data(), pkt_.size(), seq_++, t_us, raw_.data(),
                                    static_cast<unsigned>(boards_.size())),

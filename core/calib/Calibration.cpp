@@ -1,0 +1,525 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "calib/Calibration.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
+
+namespace rimu::calib {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr double kG0 = 9.80665;  // standard gravity (CGPM 1901): mg <-> m/s^2
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string describe(const Json& j) {
+  if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
+  if (j.is_object()) return "an object";
+  if (j.is_string()) {
+    std::string s = j.get<std::string>();
+    if (s.size() > 40) s = s.substr(0, 40) + "...";
+    return "\"" + s + "\"";
+  }
+  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
+  if (j.is_null()) return "null";
+  if (j.is_number()) return fmt(j.get<double>());
+  return "a value";
+}
+
+// Strict reader: every key known, every value checked; the first error wins.
+class Reader {
+ public:
+  std::string error;
+  bool failed() const { return !error.empty(); }
+  void fail(const std::string& path, const std::string& why) {
+    if (error.empty()) error = path + ": " + why;
+  }
+  // Unknown keys of an object.
+  void keys(const Json& j, const std::string& path, const std::set<std::string>& allowed) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (!allowed.count(it.key())) return fail(path + "." + it.key(), "unknown key");
+  }
+  bool num(const Json& o, const char* key, const std::string& path, double& v, double lo, double hi,
+           bool required) {
+    if (failed()) return false;
+    auto it = o.find(key);
+    const std::string p = path + "." + key;
+    if (it == o.end()) {
+      if (required) fail(p, "missing (expected a number in [" + fmt(lo) + ", " + fmt(hi) + "])");
+      return false;
+    }
+    if (!it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < lo ||
+        it->get<double>() > hi) {
+      fail(p, "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + describe(*it));
+      return false;
+    }
+    v = it->get<double>();
+    return true;
+  }
+  bool vec3(const Json& o, const char* key, const std::string& path, Vec3& v, double lim,
+            bool required) {
+    if (failed()) return false;
+    auto it = o.find(key);
+    const std::string p = path + "." + key;
+    const std::string want =
+        "expected an array of 3 numbers in [-" + fmt(lim) + ", " + fmt(lim) + "]";
+    if (it == o.end()) {
+      if (required) fail(p, "missing (" + want + ")");
+      return false;
+    }
+    if (!it->is_array() || it->size() != 3) {
+      fail(p, want + ", got " + describe(*it));
+      return false;
+    }
+    for (size_t k = 0; k < 3; ++k) {
+      const Json& e = (*it)[k];
+      if (!e.is_number() || !std::isfinite(e.get<double>()) || std::abs(e.get<double>()) > lim) {
+        fail(p + "[" + std::to_string(k) + "]", want + ", got " + describe(e));
+        return false;
+      }
+      v[k] = e.get<double>();
+    }
+    return true;
+  }
+  void temp(const Json& o, const std::string& path, double& v) {
+    auto it = o.find("temp_degC");
+    if (it != o.end() && it->is_null()) return;  // unknown
+    num(o, "temp_degC", path, v, -60, 150, false);
+  }
+};
+
+void readAcc(Reader& r, const Json& j, const std::string& p, AccCal& a) {
+  if (!j.is_object()) return r.fail(p, "expected an object, got " + describe(j));
+  r.keys(j, p,
+         {"bias_mg", "scale_ppm", "nonorth_mrad", "bias_sigma_mg", "scale_sigma_ppm",
+          "nonorth_sigma_mrad", "temp_degC", "poses", "residual_mg"});
+  r.vec3(j, "bias_mg", p, a.bias_mg, 2000, true);
+  r.vec3(j, "scale_ppm", p, a.scale_ppm, 1e5, true);
+  r.vec3(j, "nonorth_mrad", p, a.nonorth_mrad, 100, true);
+  r.vec3(j, "bias_sigma_mg", p, a.bias_sigma_mg, 2000, false);
+  r.vec3(j, "scale_sigma_ppm", p, a.scale_sigma_ppm, 1e5, false);
+  r.vec3(j, "nonorth_sigma_mrad", p, a.nonorth_sigma_mrad, 100, false);
+  r.temp(j, p, a.temp_degC);
+  double n = 0;
+  if (r.num(j, "poses", p, n, 0, 1e6, false)) {
+    if (n != std::floor(n)) r.fail(p + ".poses", "expected a whole number, got " + fmt(n));
+    a.poses = static_cast<int>(n);
+  }
+  r.num(j, "residual_mg", p, a.residual_mg, 0, 1e4, false);
+}
+
+void readGyr(Reader& r, const Json& j, const std::string& p, GyrCal& g) {
+  if (!j.is_object()) return r.fail(p, "expected an object, got " + describe(j));
+  r.keys(
+      j, p,
+      {"bias_dps", "scale_ppm", "bias_sigma_dps", "scale_sigma_ppm", "temp_degC", "residual_dps"});
+  r.vec3(j, "bias_dps", p, g.bias_dps, 100, true);
+  g.has_scale = r.vec3(j, "scale_ppm", p, g.scale_ppm, 1e5, false);
+  r.vec3(j, "bias_sigma_dps", p, g.bias_sigma_dps, 100, false);
+  r.vec3(j, "scale_sigma_ppm", p, g.scale_sigma_ppm, 1e5, false);
+  r.temp(j, p, g.temp_degC);
+  r.num(j, "residual_dps", p, g.residual_dps, 0, 1e4, false);
+}
+
+void readPoly(Reader& r, const Json& j, const char* key, const std::string& path, int order,
+              double lim, std::array<std::vector<double>, 3>& c) {
+  auto it = j.find(key);
+  const std::string p = path + "." + key;
+  if (it == j.end()) return;
+  const std::string want = "expected 3 arrays (x, y, z) of " + std::to_string(order) +
+                           " coefficients (order) in [-" + fmt(lim) + ", " + fmt(lim) + "]";
+  if (!it->is_array() || it->size() != 3) return r.fail(p, want + ", got " + describe(*it));
+  for (size_t k = 0; k < 3; ++k) {
+    const Json& a = (*it)[k];
+    const std::string pk = p + "[" + std::to_string(k) + "]";
+    if (!a.is_array() || a.size() != size_t(order))
+      return r.fail(pk, want + ", got " + describe(a));
+    c[k].clear();
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (!a[i].is_number() || !std::isfinite(a[i].get<double>()) ||
+          std::abs(a[i].get<double>()) > lim)
+        return r.fail(pk + "[" + std::to_string(i) + "]", want + ", got " + describe(a[i]));
+      c[k].push_back(a[i].get<double>());
+    }
+  }
+}
+
+void readThermal(Reader& r, const Json& j, const std::string& p, ThermalCal& t) {
+  if (!j.is_object()) return r.fail(p, "expected an object, got " + describe(j));
+  r.keys(j, p,
+         {"ref_degC", "order", "span_degC", "acc_mg", "gyr_dps", "acc_residual_mg",
+          "gyr_residual_dps"});
+  r.num(j, "ref_degC", p, t.ref_degC, -60, 150, true);
+  double order = 1;
+  if (r.num(j, "order", p, order, 1, 3, true) && order != std::floor(order))
+    r.fail(p + ".order", "expected 1, 2 or 3, got " + fmt(order));
+  t.order = static_cast<int>(order);
+  r.num(j, "span_degC", p, t.span_degC, 0, 300, false);
+  if (r.failed()) return;
+  if (!j.contains("acc_mg") && !j.contains("gyr_dps"))
+    return r.fail(p, "expected acc_mg or gyr_dps (or both)");
+  readPoly(r, j, "acc_mg", p, t.order, 1e3, t.acc_mg);
+  readPoly(r, j, "gyr_dps", p, t.order, 10, t.gyr_dps);
+  r.vec3(j, "acc_residual_mg", p, t.acc_residual_mg, 1e4, false);
+  r.vec3(j, "gyr_residual_dps", p, t.gyr_residual_dps, 1e4, false);
+}
+
+bool validId(const std::string& s) {
+  if (s.empty() || s.size() > 15) return false;
+  for (char c : s)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_'))
+      return false;
+  return true;
+}
+
+Json arr(const Vec3& v) { return Json::array({v[0], v[1], v[2]}); }
+
+}  // namespace
+
+double ThermalCal::eval(const std::vector<double>& c, double dT) {
+  double p = 0, x = dT;
+  for (double ck : c) {
+    p += ck * x;
+    x *= dT;
+  }
+  return p;
+}
+
+BoardCal& Calibration::board(const std::string& id) {
+  for (auto& b : boards)
+    if (b.id == id) return b;
+  boards.push_back(BoardCal{});
+  boards.back().id = id;
+  return boards.back();
+}
+
+const BoardCal* Calibration::find(const std::string& id) const {
+  for (const auto& b : boards)
+    if (b.id == id) return &b;
+  return nullptr;
+}
+
+void Calibration::merge(const Calibration& o) {
+  if (!o.reference.empty()) reference = o.reference;
+  if (!std::isnan(o.latitude_deg)) latitude_deg = o.latitude_deg;
+  if (!std::isnan(o.gravity_mps2)) gravity_mps2 = o.gravity_mps2;
+  if (!o.source.empty()) source = source.empty() ? o.source : source + "; " + o.source;
+  for (const auto& ob : o.boards) {
+    BoardCal& b = board(ob.id);
+    if (ob.acc) b.acc = ob.acc;
+    if (ob.gyr) b.gyr = ob.gyr;
+    if (ob.alignment_mrad) {
+      b.alignment_mrad = ob.alignment_mrad;
+      b.alignment_residual_mrad = ob.alignment_residual_mrad;
+      b.alignment_vectors = ob.alignment_vectors;
+    }
+    if (ob.latency_ms) {
+      b.latency_ms = ob.latency_ms;
+      b.latency_sigma_ms = ob.latency_sigma_ms;
+    }
+    if (ob.thermal) b.thermal = ob.thermal;
+  }
+}
+
+Result<Calibration> parseCalibration(const std::string& text) {
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
+    std::string why = e.what();
+    const size_t at = why.find("parse error ");
+    why = at == std::string::npos ? why : why.substr(at + 12);
+    if (why.size() > 200) why = why.substr(0, 200) + "...";
+    return Error{"calibration: invalid JSON " + why};
+  }
+  Reader r;
+  const std::string P = "calibration";
+  if (!root.is_object()) return Error{P + ": expected an object, got " + describe(root)};
+  r.keys(root, P,
+         {"format", "version", "reference", "latitude_deg", "gravity_mps2", "source", "boards"});
+  if (auto it = root.find("format");
+      it != root.end() && !(it->is_string() && it->get<std::string>() == "rimu-calibration"))
+    r.fail(P + ".format", "expected \"rimu-calibration\", got " + describe(*it));
+  double version = Calibration::kVersion;
+  r.num(root, "version", P, version, 1, 1e6, true);
+  if (!r.failed() && version != Calibration::kVersion)
+    r.fail(P + ".version",
+           "expected " + std::to_string(Calibration::kVersion) + ", got " + fmt(version));
+  Calibration c;
+  for (const char* key : {"reference", "source"}) {
+    auto it = root.find(key);
+    if (it == root.end() || r.failed()) continue;
+    if (!it->is_string()) {
+      r.fail(P + "." + key, "expected a string, got " + describe(*it));
+      continue;
+    }
+    (std::string(key) == "reference" ? c.reference : c.source) = it->get<std::string>();
+  }
+  r.num(root, "latitude_deg", P, c.latitude_deg, -90, 90, false);
+  r.num(root, "gravity_mps2", P, c.gravity_mps2, 9.7, 9.9, false);
+  if (r.failed()) return Error{r.error};
+  auto bit = root.find("boards");
+  if (bit == root.end()) return Error{P + ".boards: missing (expected an array of board objects)"};
+  if (!bit->is_array() || bit->size() > size_t(kMaxBoards))
+    return Error{P + ".boards: expected an array of at most " + std::to_string(kMaxBoards) +
+                 " board objects, got " + describe(*bit)};
+  std::set<std::string> ids;
+  for (size_t i = 0; i < bit->size() && !r.failed(); ++i) {
+    const Json& j = (*bit)[i];
+    const std::string p = P + ".boards[" + std::to_string(i) + "]";
+    if (!j.is_object()) return Error{p + ": expected an object, got " + describe(j)};
+    r.keys(j, p,
+           {"id", "acc", "gyr", "alignment_mrad", "alignment_residual_mrad", "alignment_vectors",
+            "latency_ms", "latency_sigma_ms", "thermal"});
+    if (r.failed()) break;
+    BoardCal b;
+    auto id = j.find("id");
+    if (id == j.end() || !id->is_string() || !validId(id->get<std::string>()))
+      return Error{p + ".id: expected 1-15 letters, digits or '_', got " +
+                   (id == j.end() ? std::string("nothing") : describe(*id))};
+    b.id = id->get<std::string>();
+    if (!ids.insert(b.id).second) return Error{p + ".id: duplicate board id \"" + b.id + "\""};
+    if (auto a = j.find("acc"); a != j.end()) readAcc(r, *a, p + ".acc", b.acc.emplace());
+    if (auto g = j.find("gyr"); g != j.end()) readGyr(r, *g, p + ".gyr", b.gyr.emplace());
+    Vec3 m{};
+    if (r.vec3(j, "alignment_mrad", p, m, 200, false)) b.alignment_mrad = m;
+    r.num(j, "alignment_residual_mrad", p, b.alignment_residual_mrad, 0, 1e4, false);
+    double nv = 0;
+    if (r.num(j, "alignment_vectors", p, nv, 0, 1e9, false)) {
+      if (nv != std::floor(nv))
+        r.fail(p + ".alignment_vectors", "expected a whole number, got " + fmt(nv));
+      b.alignment_vectors = static_cast<int>(nv);
+    }
+    double lat = 0;
+    if (r.num(j, "latency_ms", p, lat, -1000, 1000, false)) b.latency_ms = lat;
+    r.num(j, "latency_sigma_ms", p, b.latency_sigma_ms, 0, 1000, false);
+    if (auto t = j.find("thermal"); t != j.end())
+      readThermal(r, *t, p + ".thermal", b.thermal.emplace());
+    c.boards.push_back(std::move(b));
+  }
+  if (r.failed()) return Error{r.error};
+  return c;
+}
+
+std::string toJson(const Calibration& c) {
+  Json root;
+  root["format"] = "rimu-calibration";
+  root["version"] = Calibration::kVersion;
+  if (!c.reference.empty()) root["reference"] = c.reference;
+  if (!std::isnan(c.latitude_deg)) root["latitude_deg"] = c.latitude_deg;
+  if (!std::isnan(c.gravity_mps2)) root["gravity_mps2"] = c.gravity_mps2;
+  if (!c.source.empty()) root["source"] = c.source;
+  root["boards"] = Json::array();
+  for (const auto& b : c.boards) {
+    Json j;
+    j["id"] = b.id;
+    if (b.acc) {
+      const AccCal& a = *b.acc;
+      Json o;
+      o["bias_mg"] = arr(a.bias_mg);
+      o["scale_ppm"] = arr(a.scale_ppm);
+      o["nonorth_mrad"] = arr(a.nonorth_mrad);
+      o["bias_sigma_mg"] = arr(a.bias_sigma_mg);
+      o["scale_sigma_ppm"] = arr(a.scale_sigma_ppm);
+      o["nonorth_sigma_mrad"] = arr(a.nonorth_sigma_mrad);
+      if (!std::isnan(a.temp_degC)) o["temp_degC"] = a.temp_degC;
+      o["poses"] = a.poses;
+      o["residual_mg"] = a.residual_mg;
+      j["acc"] = o;
+    }
+    if (b.gyr) {
+      const GyrCal& g = *b.gyr;
+      Json o;
+      o["bias_dps"] = arr(g.bias_dps);
+      if (g.has_scale) o["scale_ppm"] = arr(g.scale_ppm);
+      o["bias_sigma_dps"] = arr(g.bias_sigma_dps);
+      if (g.has_scale) o["scale_sigma_ppm"] = arr(g.scale_sigma_ppm);
+      if (!std::isnan(g.temp_degC)) o["temp_degC"] = g.temp_degC;
+      o["residual_dps"] = g.residual_dps;
+      j["gyr"] = o;
+    }
+    if (b.alignment_mrad) {
+      j["alignment_mrad"] = arr(*b.alignment_mrad);
+      j["alignment_residual_mrad"] = b.alignment_residual_mrad;
+      j["alignment_vectors"] = b.alignment_vectors;
+    }
+    if (b.latency_ms) {
+      j["latency_ms"] = *b.latency_ms;
+      j["latency_sigma_ms"] = b.latency_sigma_ms;
+    }
+    if (b.thermal) {
+      const ThermalCal& t = *b.thermal;
+      Json o;
+      o["ref_degC"] = t.ref_degC;
+      o["order"] = t.order;
+      o["span_degC"] = t.span_degC;
+      auto poly = [&](const std::array<std::vector<double>, 3>& p) {
+        Json a = Json::array();
+        for (const auto& v : p) a.push_back(v);
+        return a;
+      };
+      if (!t.acc_mg[0].empty()) o["acc_mg"] = poly(t.acc_mg);
+      if (!t.gyr_dps[0].empty()) o["gyr_dps"] = poly(t.gyr_dps);
+      o["acc_residual_mg"] = arr(t.acc_residual_mg);
+      o["gyr_residual_dps"] = arr(t.gyr_residual_dps);
+      j["thermal"] = o;
+    }
+    root["boards"].push_back(j);
+  }
+  return root.dump(2) + "\n";
+}
+
+std::string toCHeader(const Calibration& c) {
+  std::string s =
+      "/* SPDX-License-Identifier: GPL-3.0-or-later */\n"
+      "/* Board calibration generated by `rimu calibrate` (docs/calibration.md).\n"
+      " * Per board: f = T diag(1/(1+s)) (y - b), T = [[1,-a0,a1],[0,1,-a2],[0,0,1]],\n"
+      " * units as in the JSON (mg, ppm, mrad, deg/s, ms). */\n"
+      "#ifndef RIMU_CALIBRATION_H\n#define RIMU_CALIBRATION_H\n\n"
+      "typedef struct {\n  const char *id;\n  float acc_bias_mg[3], acc_scale_ppm[3], "
+      "acc_nonorth_mrad[3];\n  float gyr_bias_dps[3], gyr_scale_ppm[3];\n  float "
+      "alignment_mrad[3];\n  float latency_ms;\n  float temp_cal_degC;\n  float "
+      "acc_mg_per_degC[3], gyr_dps_per_degC[3];\n} rimu_board_calibration;\n\n";
+  s += "#define RIMU_CALIBRATION_BOARDS " + std::to_string(c.boards.size()) + "\n";
+  s += "static const rimu_board_calibration rimu_calibration[" +
+       std::to_string(c.boards.empty() ? 1 : c.boards.size()) + "] = {\n";
+  auto f3 = [](const Vec3& v) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "{%.9gf, %.9gf, %.9gf}", v[0], v[1], v[2]);
+    return std::string(buf);
+  };
+  for (const auto& b : c.boards) {
+    const AccCal a = b.acc.value_or(AccCal{});
+    const GyrCal g = b.gyr.value_or(GyrCal{});
+    Vec3 ta{}, tg{};
+    if (b.thermal)
+      for (int k = 0; k < 3; ++k) {
+        if (!b.thermal->acc_mg[size_t(k)].empty()) ta[size_t(k)] = b.thermal->acc_mg[size_t(k)][0];
+        if (!b.thermal->gyr_dps[size_t(k)].empty())
+          tg[size_t(k)] = b.thermal->gyr_dps[size_t(k)][0];
+      }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9gf, %.9gf", b.latency_ms.value_or(0.0),
+                  std::isnan(a.temp_degC) ? 25.0 : a.temp_degC);
+    s += "  {\"" + b.id + "\", " + f3(a.bias_mg) + ", " + f3(a.scale_ppm) + ", " +
+         f3(a.nonorth_mrad) + ", " + f3(g.bias_dps) + ", " + f3(g.scale_ppm) + ", " +
+         f3(b.alignment_mrad.value_or(Vec3{})) + ", " + buf + ", " + f3(ta) + ", " + f3(tg) +
+         "},\n";
+  }
+  if (c.boards.empty()) s += "  {0}\n";
+  s += "};\n\n#endif /* RIMU_CALIBRATION_H */\n";
+  return s;
+}
+
+Eigen::Matrix3d expRotation(const Eigen::Vector3d& v) {
+  const double a = v.norm();
+  if (a < 1e-15) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(a, v / a).toRotationMatrix();
+}
+
+Eigen::Vector3d logRotation(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.axis() * aa.angle();
+}
+
+BoardCorrection correctionFor(const BoardCal& c, const Eigen::Matrix3d& R_nom) {
+  BoardCorrection k;
+  k.active = c.acc || c.gyr || c.alignment_mrad || c.thermal;
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+  if (c.alignment_mrad) {
+    const Vec3& m = *c.alignment_mrad;
+    rot = R_nom.transpose() * expRotation(Eigen::Vector3d(m[0], m[1], m[2]) * 1e-3) * R_nom;
+  }
+  Eigen::Matrix3d Ta = Eigen::Matrix3d::Identity(), Sa = Eigen::Matrix3d::Identity(),
+                  Sg = Eigen::Matrix3d::Identity();
+  if (c.acc) {
+    const AccCal& a = *c.acc;
+    Ta << 1, -a.nonorth_mrad[0] * 1e-3, a.nonorth_mrad[1] * 1e-3, 0, 1, -a.nonorth_mrad[2] * 1e-3,
+        0, 0, 1;
+    for (int i = 0; i < 3; ++i) {
+      Sa(i, i) = 1.0 / (1.0 + 1e-6 * a.scale_ppm[size_t(i)]);
+      k.acc_b[i] = a.bias_mg[size_t(i)] * 1e-3 * kG0;
+    }
+    k.acc_Tcal = a.temp_degC;
+  }
+  if (c.gyr) {
+    const GyrCal& g = *c.gyr;
+    for (int i = 0; i < 3; ++i) {
+      Sg(i, i) = 1.0 / (1.0 + 1e-6 * g.scale_ppm[size_t(i)]);
+      k.gyr_b[i] = g.bias_dps[size_t(i)] * kDeg;
+    }
+    k.gyr_Tcal = g.temp_degC;
+  }
+  k.acc_M = rot * Ta * Sa;
+  k.gyr_M = rot * Sg;
+  if (c.thermal) {
+    k.thermal = true;
+    k.th = *c.thermal;
+  }
+  return k;
+}
+
+void apply(const BoardCorrection& c, BoardSample& s) {
+  if (!c.active) return;
+  Eigen::Vector3d ba = c.acc_b, bg = c.gyr_b;
+  if (c.thermal && std::isfinite(s.temp_degC)) {
+    // b(T) = b + p(T) - p(T_cal); T_cal unknown: the thermal model's reference.
+    const double dT = s.temp_degC - c.th.ref_degC;
+    const double dA = (std::isnan(c.acc_Tcal) ? c.th.ref_degC : c.acc_Tcal) - c.th.ref_degC;
+    const double dG = (std::isnan(c.gyr_Tcal) ? c.th.ref_degC : c.gyr_Tcal) - c.th.ref_degC;
+    for (int k = 0; k < 3; ++k) {
+      const auto& pa = c.th.acc_mg[size_t(k)];
+      const auto& pg = c.th.gyr_dps[size_t(k)];
+      if (!pa.empty()) ba[k] += (ThermalCal::eval(pa, dT) - ThermalCal::eval(pa, dA)) * 1e-3 * kG0;
+      if (!pg.empty()) bg[k] += (ThermalCal::eval(pg, dT) - ThermalCal::eval(pg, dG)) * kDeg;
+    }
+  }
+  auto fix = [](const Eigen::Matrix3d& M, const Eigen::Vector3d& b, Vec3& v) {
+    if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]))) return;
+    const Eigen::Vector3d out = M * (Eigen::Vector3d(v[0], v[1], v[2]) - b);
+    v = {out[0], out[1], out[2]};
+  };
+  fix(c.acc_M, ba, s.acc_mps2);
+  fix(c.gyr_M, bg, s.gyr_radps);
+}
+
+Applier::Applier(const Calibration& c, const std::vector<std::string>& ids,
+                 const std::vector<Eigen::Matrix3d>& R_nom, FrameSink* out)
+    : out_(out) {
+  for (size_t b = 0; b < ids.size(); ++b) {
+    const BoardCal* bc = c.find(ids[b]);
+    corr_.push_back(bc && b < R_nom.size() ? correctionFor(*bc, R_nom[b]) : BoardCorrection{});
+  }
+}
+
+Applier::Applier(const Calibration& c, const fusion::Mounting& m, FrameSink* out) : out_(out) {
+  for (const auto& bm : m.boards) {
+    const BoardCal* bc = c.find(bm.id);
+    corr_.push_back(bc ? correctionFor(*bc, bm.R_bs) : BoardCorrection{});
+  }
+}
+
+int Applier::calibratedBoards() const {
+  int n = 0;
+  for (const auto& c : corr_) n += c.active ? 1 : 0;
+  return n;
+}
+
+void Applier::onSensorFrame(const SensorFrame& f) {
+  work_ = f;
+  const int n = std::min(f.n_boards, static_cast<int>(corr_.size()));
+  for (int b = 0; b < n; ++b) apply(corr_[size_t(b)], work_.boards[size_t(b)]);
+  out_->onSensorFrame(work_);
+}
+
+}  // namespace rimu::calib

@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The calibration fits against the simulator's truth (issue #10 "done
+// means"): accelerometer bias / scale / non-orthogonality from a tumble run,
+// board alignment, gyro bias and scale and board latency from a turntable
+// run, the thermal coefficient from a warm-up, and the refusals when a
+// recording lacks poses, motion or temperature change.
+#include <QtTest>
+#include <cmath>
+
+#include "CalibSim.h"
+#include "calib/Fits.h"
+
+using namespace rimu;
+
+namespace {
+
+constexpr double kG0 = 9.80665;
+
+// Calibration is done after the warm-up: the default cube, settled.
+sim::SimConfig settledCube() {
+  sim::SimConfig c = sim::defaultConfig();
+  c.temperature.warmup_amplitude_degC = 0;
+  const double no[6][3] = {{0.8, -1.2, 0.5},  {-0.6, 0.9, 1.4}, {1.1, 0.3, -0.7},
+                           {-1.5, -0.4, 0.6}, {0.2, 1.6, -1.0}, {0.7, -0.8, -0.3}};
+  for (size_t b = 0; b < c.boards.size(); ++b)
+    for (size_t k = 0; k < 3; ++k) c.boards[b].acc.nonorth_mrad[k] = no[b][k];
+  return c;
+}
+
+}  // namespace
+
+class TestCalibFits : public QObject {
+  Q_OBJECT
+  sim::SimConfig tumbleCfg_ = settledCube();
+  calib::Recording tumble_;
+  std::vector<calib::Pose> poses_;
+
+ private slots:
+  void initTestCase() {
+    tumble_ = test::record(tumbleCfg_, "tumble", 0, 11);
+    auto p = calib::detectPoses(tumble_, calib::StaticOptions{});
+    QVERIFY2(p.ok(), p.ok() ? "" : p.error().message.c_str());
+    poses_ = *p;
+  }
+
+  void detectsTheTumblePoses() {
+    // 15 documented poses plus the final return to level.
+    QCOMPARE(int(poses_.size()), int(sim::tumblePoses_hpr_deg().size()) + 1);
+    for (const auto& p : poses_) QVERIFY(p.t1_s - p.t0_s > 5.0);
+    QVERIFY(tumble_.has_ref);
+  }
+
+  void accelWithinTolerances() {
+    calib::Calibration cal;
+    auto rep = calib::fitAccel(tumble_, poses_, calib::FitOptions{}, cal);
+    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
+    qInfo("%s", rep->c_str());
+    double worstB = 0, worstS = 0, worstN = 0;
+    for (size_t b = 0; b < tumbleCfg_.boards.size(); ++b) {
+      const auto& t = tumbleCfg_.boards[b].acc;
+      const auto* bc = cal.find(tumbleCfg_.boards[b].id);
+      QVERIFY(bc && bc->acc);
+      const double dT = test::steadyTemp(tumbleCfg_, b) - 25;
+      QVERIFY(std::abs(bc->acc->temp_degC - 25 - dT) < 0.1);
+      for (size_t k = 0; k < 3; ++k) {
+        const double bias = t.bias[k] + t.bias_per_degC[k] * dT;
+        const double scale = t.scale_ppm[k] + t.scale_ppm_per_degC[k] * dT;
+        worstB = std::max(worstB, std::abs(bc->acc->bias_mg[k] - bias));
+        worstS = std::max(worstS, std::abs(bc->acc->scale_ppm[k] - scale));
+        worstN = std::max(worstN, std::abs(bc->acc->nonorth_mrad[k] - t.nonorth_mrad[k]));
+        QVERIFY(bc->acc->bias_sigma_mg[k] > 0 && bc->acc->bias_sigma_mg[k] < 0.5);
+      }
+      QVERIFY(bc->acc->residual_mg < 0.5);
+    }
+    qInfo("worst errors: bias %.4f mg, scale %.1f ppm, nonorth %.4f mrad", worstB, worstS, worstN);
+    QVERIFY(worstB < 0.5);
+    QVERIFY(worstS < 300);
+    QVERIFY(worstN < 0.3);
+  }
+
+  void alignmentWithinHalfMrad() {
+    calib::Calibration cal;
+    QVERIFY(calib::fitAccel(tumble_, poses_, calib::FitOptions{}, cal).ok());
+    auto rep = calib::fitAlign(tumble_, poses_, calib::FitOptions{}, cal);
+    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
+    qInfo("%s", rep->c_str());
+    double worst = 0;
+    for (const auto& b : tumbleCfg_.boards) {
+      const auto* bc = cal.find(b.id);
+      QVERIFY(bc && bc->alignment_mrad);
+      const Eigen::Vector3d d =
+          Eigen::Vector3d((*bc->alignment_mrad)[0], (*bc->alignment_mrad)[1],
+                          (*bc->alignment_mrad)[2]) -
+          Eigen::Vector3d(b.misalignment_mrad[0], b.misalignment_mrad[1], b.misalignment_mrad[2]);
+      worst = std::max(worst, d.norm());
+      QVERIFY(bc->alignment_residual_mrad < 0.5);
+    }
+    qInfo("worst alignment error %.4f mrad", worst);
+    QVERIFY(worst < 0.5);
+    // Against a master board instead: relative alignment b2 vs b1.
+    calib::FitOptions o;
+    o.reference = "b1";
+    calib::Calibration rel;
+    QVERIFY(calib::fitAccel(tumble_, poses_, o, rel).ok());
+    QVERIFY(calib::fitAlign(tumble_, poses_, o, rel).ok());
+    const auto& m1 = tumbleCfg_.boards[0].misalignment_mrad;
+    const auto& m2 = tumbleCfg_.boards[1].misalignment_mrad;
+    const Eigen::Matrix3d Rrel =
+        calib::expRotation(Eigen::Vector3d(m2[0], m2[1], m2[2]) * 1e-3) *
+        calib::expRotation(Eigen::Vector3d(m1[0], m1[1], m1[2]) * 1e-3).transpose();
+    // b1 defines the body: b2's fitted rotation is Exp(m1)^T Exp(m2) to first order.
+    const Vec3 f = *rel.find("b2")->alignment_mrad;
+    const Eigen::Vector3d want = calib::logRotation(Rrel) * 1e3;
+    QVERIFY((Eigen::Vector3d(f[0], f[1], f[2]) - want).norm() < 0.7);
+    QCOMPARE((*rel.find("b1")->alignment_mrad)[0], 0.0);
+  }
+
+  void gyroAndLatencyFromTurntable() {
+    sim::SimConfig c = settledCube();
+    c.boards[0].latency_ms = 3;
+    c.boards[1].latency_ms = 11;
+    c.boards[3].latency_ms = 20;
+    const calib::Recording r = test::record(c, "turntable", 0, 5);
+    auto poses = calib::detectPoses(r, calib::StaticOptions{});
+    QVERIFY(poses.ok());
+    QVERIFY(poses->size() >= 10);
+    calib::Calibration cal;
+    auto rep = calib::fitGyro(r, *poses, calib::FitOptions{}, cal);
+    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
+    qInfo("%s", rep->c_str());
+    double worstB = 0, worstS = 0;
+    for (size_t b = 0; b < c.boards.size(); ++b) {
+      const auto& t = c.boards[b].gyr;
+      const auto* bc = cal.find(c.boards[b].id);
+      QVERIFY(bc && bc->gyr && bc->gyr->has_scale);
+      const double dT = test::steadyTemp(c, b) - 25;
+      for (size_t k = 0; k < 3; ++k) {
+        worstB = std::max(worstB,
+                          std::abs(bc->gyr->bias_dps[k] - (t.bias[k] + t.bias_per_degC[k] * dT)));
+        worstS = std::max(worstS, std::abs(bc->gyr->scale_ppm[k] -
+                                           (t.scale_ppm[k] + t.scale_ppm_per_degC[k] * dT)));
+      }
+    }
+    qInfo("worst gyro errors: bias %.5f deg/s, scale %.1f ppm", worstB, worstS);
+    QVERIFY(worstB < 0.005);  // 18 deg/h: well below the 0.1-0.5 deg/s turn-on biases
+    QVERIFY(worstS < 300);
+
+    auto lrep = calib::fitLatency(r, calib::FitOptions{}, cal);
+    QVERIFY2(lrep.ok(), lrep.ok() ? "" : lrep.error().message.c_str());
+    qInfo("%s", lrep->c_str());
+    const double period_ms = 1000.0 / 125;
+    for (size_t b = 0; b < c.boards.size(); ++b) {
+      const auto* bc = cal.find(c.boards[b].id);
+      QVERIFY(bc->latency_ms);
+      QVERIFY2(std::abs(*bc->latency_ms - c.boards[b].latency_ms) < period_ms,
+               c.boards[b].id.c_str());
+      // Much better than the requirement in practice.
+      QVERIFY(std::abs(*bc->latency_ms - c.boards[b].latency_ms) < 1.0);
+    }
+  }
+
+  void thermalCoefficientFromWarmup() {
+    sim::SimConfig c = sim::defaultConfig();
+    // A cold start (the cube brought in from a 5 degC store): 20 degC of warm-up.
+    c.temperature.warmup_amplitude_degC = 20;
+    c.temperature.warmup_tau_s = 120;
+    const calib::Recording r = test::record(c, "static", 480, 3);
+    auto poses = calib::detectPoses(r, calib::StaticOptions{});
+    QVERIFY(poses.ok());
+    QCOMPARE(int(poses->size()), 1);
+    calib::Calibration cal;
+    auto rep = calib::fitThermal(r, *poses, calib::FitOptions{}, cal);
+    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
+    qInfo("%s", rep->c_str());
+    // Level, at rest: specific force -g along body z (z down), in sensor axes.
+    const double g = calib::localGravity(c.earth.latitude_deg, 0);
+    double worstA = 0, worstG = 0;
+    for (size_t b = 0; b < c.boards.size(); ++b) {
+      const auto& bd = c.boards[b];
+      const auto* bc = cal.find(bd.id);
+      QVERIFY(bc && bc->thermal);
+      for (size_t k = 0; k < 3; ++k) {
+        // Sensor axis k's share of the specific force: R_bs column k . (0, 0, -g).
+        const double fk = -g * bd.rotation[2][k];
+        const double wantA =
+            bd.acc.bias_per_degC[k] + bd.acc.scale_ppm_per_degC[k] * 1e-6 * fk / (1e-3 * kG0);
+        const double wantG = bd.gyr.bias_per_degC[k];
+        worstA = std::max(worstA, std::abs(bc->thermal->acc_mg[k][0] / wantA - 1));
+        worstG = std::max(worstG, std::abs(bc->thermal->gyr_dps[k][0] / wantG - 1));
+        qInfo("%s %c acc %.4f (true %.4f) gyr %.5f (true %.5f)", bd.id.c_str(), "xyz"[k],
+              bc -> thermal -> acc_mg[k][0], wantA, bc -> thermal -> gyr_dps[k][0], wantG);
+      }
+    }
+    qInfo("worst relative thermal error: acc %.3f, gyr %.3f", worstA, worstG);
+    QVERIFY(worstA < 0.10);
+    // The gyro coefficient of one warm-up is limited by the bias instability
+    // (2..10 deg/h flicker drifts ~3e-4 deg/s/degC over 20 degC on the worst
+    // board, docs/calibration.md): 25 %, not 10 %.
+    QVERIFY(worstG < 0.25);
+  }
+
+  void refusesWhatIsMissing() {
+    // A static run: one pose.
+    sim::SimConfig c = settledCube();
+    const calib::Recording st = test::record(c, "static", 20, 2);
+    auto poses = calib::detectPoses(st, calib::StaticOptions{});
+    QVERIFY(poses.ok());
+    calib::Calibration cal;
+    auto a = calib::fitAccel(st, *poses, calib::FitOptions{}, cal);
+    QVERIFY(!a.ok());
+    QVERIFY2(a.error().message.find("1 static poses found, need at least 9") != std::string::npos,
+             a.error().message.c_str());
+    auto l = calib::fitLatency(st, calib::FitOptions{}, cal);
+    QVERIFY(!l.ok());
+    QVERIFY(l.error().message.find("not enough motion") != std::string::npos);
+    auto t = calib::fitThermal(st, *poses, calib::FitOptions{}, cal);
+    QVERIFY(!t.ok());
+    QVERIFY2(t.error().message.find("spans only") != std::string::npos, t.error().message.c_str());
+    auto al = calib::fitAlign(st, *poses, calib::FitOptions{}, cal);
+    QVERIFY(!al.ok());
+    QVERIFY(al.error().message.find("no accelerometer calibration") != std::string::npos);
+    auto gs = calib::fitGyro(tumble_, poses_, calib::FitOptions{}, cal);
+    // The tumble turns about all axes: scale is possible there; a static run has no motion.
+    QVERIFY(gs.ok());
+    calib::FitOptions none;
+    none.reference = "stim";
+    auto g2 = calib::fitGyro(st, *poses, none, cal);
+    QVERIFY(!g2.ok());
+    QVERIFY(g2.error().message.find("rotations about all three axes") != std::string::npos);
+
+    // The first 9 tumble poses only (roll about x): 9 poses, but axis x never
+    // pointed up or down on the boards whose x is the body x.
+    std::vector<calib::Pose> rollOnly(poses_.begin(), poses_.begin() + 9);
+    auto r2 = calib::fitAccel(tumble_, rollOnly, calib::FitOptions{}, cal);
+    QVERIFY(!r2.ok());
+    QVERIFY2(r2.error().message.find("never pointed") != std::string::npos,
+             r2.error().message.c_str());
+    // No STIM300 in the recording.
+    calib::Recording noRef = tumble_;
+    noRef.has_ref = false;
+    auto g3 = calib::fitAlign(noRef, poses_, calib::FitOptions{}, cal);
+    QVERIFY(!g3.ok());
+    QVERIFY(g3.error().message.find("no STIM300") != std::string::npos);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCalibFits)
+#include "TestCalibFits.moc"
