@@ -5,6 +5,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include "record/AtomicFile.h"
+#include "record/Manifest.h"
+
 namespace rimu::cli {
 
 Result<InputFile> InputFile::open(const std::string& command, const std::string& arg,
@@ -14,8 +17,20 @@ Result<InputFile> InputFile::open(const std::string& command, const std::string&
   std::error_code ec;
   fs::path p(arg);
   if (!fs::exists(p, ec)) return Error{who + arg + ": no such file or directory"};
-  if (fs::is_directory(p, ec)) {
-    // A session directory holds one recording; accept it wherever a file is.
+  if (fs::is_directory(p, ec) && fs::exists(p / record::kManifestName, ec)) {
+    // A session directory (docs/recording.md): its manifest names the stream.
+    const std::string mpath = (p / record::kManifestName).string();
+    auto text = record::readWholeFile(mpath, 16u << 20);
+    if (!text) return Error{who + text.error().message};
+    auto m = record::parseManifest(*text, mpath);
+    if (!m)
+      return Error{who + m.error().message + "; to read the recording anyway, name " +
+                   (p / record::kStreamName).string() + " itself"};
+    p /= m->stream;
+    if (!fs::exists(p, ec))
+      return Error{who + mpath + " names " + m->stream + ", which is not in " + arg};
+  } else if (fs::is_directory(p, ec)) {
+    // A directory holding one recording; accept it wherever a file is.
     std::vector<fs::path> found;
     for (const auto& e : fs::directory_iterator(p, ec))
       if (e.is_regular_file() && e.path().extension() == ".rimu") found.push_back(e.path());

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The INPUT of every command that reads data (decode, allan, fuse): a file or
-// a session directory holding one .rimu recording, its format named or
+// The INPUT of every command that reads data (decode, allan, fuse,
+// characterize): a file, a session directory (its manifest.json is checked and
+// names the stream, docs/recording.md) or a directory holding one .rimu
+// recording, its format named or
 // detected from the first 64 KiB, streamed through its decoder in 1 MiB
 // reads. Errors are one line, prefixed "rimu <command>: ".
 

@@ -1,30 +1,70 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "link/ReplaySource.h"
 
+#include <QDir>
 #include <QFileInfo>
+#include <algorithm>
 
 #include "formats/FormatDetect.h"
+#include "protocol/RimuDecoder.h"
 
 namespace rimu::link {
 
 namespace {
-constexpr qint64 kChunk = 16 * 1024;
+constexpr qint64 kChunk = 4 * 1024;
 constexpr qint64 kMaxPerTick = 4 * 1024 * 1024;  // bytes per 10 ms tick at most
+constexpr qint64 kProbe = 256 * 1024;
+
+// The device times of what a decoder emits.
+class TimeSink final : public FrameSink {
+ public:
+  double first = std::numeric_limits<double>::quiet_NaN();
+  double last = std::numeric_limits<double>::quiet_NaN();
+  void see(double t) {
+    if (!(t >= first)) first = std::isnan(first) ? t : std::min(first, t);
+    if (!(t <= last)) last = std::isnan(last) ? t : std::max(last, t);
+  }
+  void onDeviceInfo(const DeviceInfo& i) override { see(i.t_s); }
+  void onSensorFrame(const SensorFrame& f) override { see(f.t_s); }
+  void onStimSample(const StimSample& s) override { see(s.t_s); }
+  void onAhrsSample(const AhrsSample& a) override { see(a.t_s); }
+};
+
+QString resolve(const QString& path) {
+  // A session directory holds stream.rimu.
+  if (QFileInfo(path).isDir()) return QDir(path).filePath(QStringLiteral("stream.rimu"));
+  return path;
+}
 }  // namespace
 
 ReplaySource::ReplaySource(const SourceSpec& spec, QObject* parent)
-    : Source(parent), spec_(spec), file_(spec.path) {
+    : Source(parent), spec_(spec), path_(resolve(spec.path)), file_(path_), speed_(spec.speed) {
   timer_.setInterval(10);
   connect(&timer_, &QTimer::timeout, this, &ReplaySource::tick);
 }
 
+ReplaySource::~ReplaySource() = default;
+
 QString ReplaySource::describe() const {
-  return tr("replay %1 (x%2)").arg(QFileInfo(spec_.path).fileName()).arg(spec_.speed);
+  const QString x = speed_ > 0 && std::isfinite(speed_) ? QStringLiteral("x%1").arg(speed_)
+                                                        : QStringLiteral("max speed");
+  return tr("replay %1 (%2)").arg(QFileInfo(path_).fileName(), x);
+}
+
+double ReplaySource::probe(qint64 offset, bool last) {
+  QFile f(path_);
+  if (!f.open(QIODevice::ReadOnly) || !f.seek(offset)) return std::nan("");
+  const QByteArray b = f.read(kProbe);
+  RimuDecoder d;
+  TimeSink s;
+  d.feed(reinterpret_cast<const uint8_t*>(b.constData()), size_t(b.size()), s);
+  d.finish(s);
+  return last ? s.last : s.first;
 }
 
 void ReplaySource::open() {
   if (!file_.open(QIODevice::ReadOnly)) {
-    emit failed(tr("replay %1: cannot open: %2").arg(spec_.path, file_.errorString()));
+    emit failed(tr("replay %1: cannot open: %2").arg(path_, file_.errorString()));
     return;
   }
   const QByteArray head = file_.peek(64 * 1024);
@@ -33,14 +73,17 @@ void ReplaySource::open() {
   if (fmt != formats::Format::Rimu) {
     file_.close();
     emit failed(tr("replay %1: not a RIMU recording (looks like %2); convert it with rimu decode")
-                    .arg(spec_.path, QString::fromStdString(formats::formatName(fmt))));
+                    .arg(path_, QString::fromStdString(formats::formatName(fmt))));
     return;
   }
-  t0_s_ = std::numeric_limits<double>::quiet_NaN();
+  start_s_ = probe(0, false);
+  end_s_ = probe(std::max<qint64>(0, file_.size() - kProbe), true);
+  clockDec_ = std::make_unique<RimuDecoder>();
+  t_s_ = anchor_s_ = std::numeric_limits<double>::quiet_NaN();
   clock_.start();
-  timer_.start();
+  if (!paused_) timer_.start();
   emit opened();
-  tick();
+  if (!paused_) tick();
 }
 
 void ReplaySource::close() {
@@ -48,25 +91,68 @@ void ReplaySource::close() {
   file_.close();
 }
 
+void ReplaySource::reanchor() {
+  anchor_s_ = t_s_;
+  clock_.restart();
+}
+
+void ReplaySource::play() {
+  if (!paused_) return;
+  paused_ = false;
+  reanchor();
+  if (file_.isOpen()) timer_.start();
+}
+
+void ReplaySource::pause() {
+  paused_ = true;
+  timer_.stop();
+}
+
+void ReplaySource::setSpeed(double x) {
+  speed_ = x;
+  reanchor();
+}
+
+void ReplaySource::seek(double t_s) {
+  if (!file_.isOpen() || std::isnan(t_s)) return;
+  // The last offset whose first packet is at or before t_s.
+  qint64 lo = 0, hi = file_.size();
+  while (hi - lo > 4096) {
+    const qint64 mid = lo + (hi - lo) / 2;
+    const double t = probe(mid, false);
+    if (std::isnan(t) || t > t_s)
+      hi = mid;
+    else
+      lo = mid;
+  }
+  file_.seek(lo);
+  clockDec_ = std::make_unique<RimuDecoder>();
+  t_s_ = std::nan("");
+  anchor_s_ = std::nan("");
+  emit seeked(t_s);
+  if (!paused_) timer_.start();
+}
+
 void ReplaySource::tick() {
-  if (!file_.isOpen() || !sink_) return;
+  if (!file_.isOpen() || !sink_ || paused_) return;
+  const bool paced = speed_ > 0 && std::isfinite(speed_);
   qint64 sent = 0;
   char buf[kChunk];
+  TimeSink ts;
   while (sent < kMaxPerTick) {
-    const double t = sink_->deviceTime_s();
-    if (std::isnan(t0_s_) && !std::isnan(t)) {
-      t0_s_ = t;
-      clock_.restart();
-    }
-    if (!std::isnan(t0_s_) && t >= t0_s_ + double(clock_.nsecsElapsed()) * 1e-9 * spec_.speed)
+    if (std::isnan(anchor_s_) && !std::isnan(t_s_)) reanchor();
+    if (paced && !std::isnan(anchor_s_) &&
+        t_s_ >= anchor_s_ + double(clock_.nsecsElapsed()) * 1e-9 * speed_)
       return;  // ahead of the clock
     const qint64 n = file_.read(buf, kChunk);
     if (n <= 0) {
       timer_.stop();
       file_.close();
-      emit finished(tr("replay %1: end of file").arg(QFileInfo(spec_.path).fileName()));
+      emit finished(tr("replay %1: end of file").arg(QFileInfo(path_).fileName()));
       return;
     }
+    clockDec_->feed(reinterpret_cast<const uint8_t*>(buf), size_t(n), ts);
+    if (!std::isnan(ts.last)) t_s_ = ts.last;
     sink_->onBytes(reinterpret_cast<const uint8_t*>(buf), size_t(n));
     sent += n;
   }

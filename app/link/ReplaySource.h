@@ -1,15 +1,29 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// A RIMU recording (rimu simulate --out, the recorder, the microSD log)
-// played back at x speed on its own device time: bytes are read ahead only
-// while the decoded time is behind first_time + elapsed * speed.
+// A RIMU recording (rimu simulate --out, a session directory's stream.rimu,
+// the microSD log) played back through the same pipeline as live data, paced
+// on its own device time: bytes are read ahead only while the device time
+// decoded so far is behind anchor + elapsed * speed. The source keeps its own
+// small decoder for the clock, so pacing does not depend on the sink.
+//
+// Controls for the GUI (queued calls on the pipeline thread are fine):
+// play()/pause(), setSpeed(x) from 1x to as fast as possible (x <= 0 or
+// infinite), seek(t_s) to a device time (a binary search over the file by
+// byte offset, each probe decoding at most 256 KiB; the bytes then continue
+// from the packet boundary found; seeked() tells the pipeline to reset its
+// decoder). A session directory is accepted as the path.
 #include <QElapsedTimer>
 #include <QFile>
 #include <QTimer>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "link/Source.h"
+
+namespace rimu {
+class RimuDecoder;
+}
 
 namespace rimu::link {
 
@@ -17,17 +31,44 @@ class ReplaySource final : public Source {
   Q_OBJECT
  public:
   explicit ReplaySource(const SourceSpec& spec, QObject* parent = nullptr);
+  ~ReplaySource() override;
   void open() override;
   void close() override;
   QString describe() const override;
 
+  bool isPaused() const { return paused_; }
+  double speed() const { return speed_; }
+  // Device time of the newest packet delivered; NaN before the first.
+  double position_s() const { return t_s_; }
+  // Device times of the first and last packet of the file (after open()).
+  double start_s() const { return start_s_; }
+  double end_s() const { return end_s_; }
+
+ public slots:
+  void play();
+  void pause();
+  void setSpeed(double x);
+  void seek(double t_s);
+
+ signals:
+  void seeked(double t_s);  // bytes continue from t_s; reset the decoder
+
  private:
   void tick();
+  void reanchor();
+  double probe(qint64 offset, bool last);
   SourceSpec spec_;
+  QString path_;
   QFile file_;
   QTimer timer_;
   QElapsedTimer clock_;
-  double t0_s_ = std::numeric_limits<double>::quiet_NaN();  // device time of the first frame
+  std::unique_ptr<RimuDecoder> clockDec_;
+  double speed_ = 1;
+  bool paused_ = false;
+  double anchor_s_ = std::numeric_limits<double>::quiet_NaN();
+  double t_s_ = std::numeric_limits<double>::quiet_NaN();
+  double start_s_ = std::numeric_limits<double>::quiet_NaN();
+  double end_s_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace rimu::link

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "link/SerialSource.h"
 
+#include <QFileInfo>
 #include <QLoggingCategory>
 #include <QSerialPortInfo>
 #include <algorithm>
@@ -12,9 +13,7 @@ Q_LOGGING_CATEGORY(lcSerial, "rimu.link.serial")
 namespace {
 constexpr quint16 kStVid = 0x0483;
 constexpr quint16 kStVcpPid = 0x5740;
-// Reopen attempts after the device went away: often enough to catch a
-// board's USB re-enumeration (about a second), rarely enough to cost nothing.
-constexpr int kRetryMs = 1000;
+constexpr int kWatchdogMs = 250;
 }  // namespace
 
 bool isStVcp(quint16 vid, quint16 pid) { return vid == kStVid && pid == kStVcpPid; }
@@ -43,39 +42,64 @@ SerialSource::SerialSource(const SourceSpec& spec, QObject* parent)
     : Source(parent), spec_(spec), port_(this) {
   connect(&port_, &QSerialPort::readyRead, this, [this] {
     const QByteArray b = port_.readAll();
+    if (!b.isEmpty()) lastData_.restart();
     if (sink_ && !b.isEmpty())
       sink_->onBytes(reinterpret_cast<const uint8_t*>(b.constData()), size_t(b.size()));
   });
   connect(&port_, &QSerialPort::errorOccurred, this, &SerialSource::onError);
+  // Reopen attempts after the device went away: often enough to catch a
+  // board's USB re-enumeration (about a second), rarely enough to cost nothing.
   retry_.setInterval(kRetryMs);
   connect(&retry_, &QTimer::timeout, this, [this] {
     if (tryOpen()) {
       qCInfo(lcSerial, "%s: open again", qPrintable(spec_.path));
       retry_.stop();
+      ++reconnects_;
+      status_ = tr("serial %1: connected again").arg(spec_.path);
       emit opened();
     }
+  });
+  watchdog_.setInterval(kWatchdogMs);
+  connect(&watchdog_, &QTimer::timeout, this, [this] {
+    if (port_.isOpen() && spec_.silence_s > 0 && lastData_.isValid() &&
+        double(lastData_.elapsed()) > spec_.silence_s * 1000.0)
+      linkDown(tr("no data for %1 s").arg(spec_.silence_s));
   });
 }
 
 QString SerialSource::describe() const { return tr("serial %1").arg(spec_.path); }
 
 bool SerialSource::tryOpen() {
-  port_.setPortName(spec_.path);
+  // Qt reads a name without a leading '/' as one in /dev ("ttyACM0"); a
+  // relative path typed by the user ("cube", "./cube", "run/cube") is a file
+  // here: make it absolute.
+  QString name = spec_.path;
+  if (!name.startsWith('/') && (name.contains('/') || QFileInfo::exists(name)))
+    name = QFileInfo(name).absoluteFilePath();
+  port_.setPortName(name);
   if (!port_.open(QIODevice::ReadWrite)) return false;
   port_.setBaudRate(spec_.baud);  // pty and USB VCP ignore it
+  // What the OS queued before we listened is stale (a pty keeps its last
+  // few KiB while nobody reads): start with what the device sends now.
+  port_.clear(QSerialPort::Input);
+  lastData_.start();
+  watchdog_.start();
   return true;
 }
 
 void SerialSource::open() {
   if (!tryOpen()) {
-    emit failed(tr("serial %1: cannot open: %2").arg(spec_.path, port_.errorString()));
+    status_ = tr("serial %1: cannot open: %2").arg(spec_.path, port_.errorString());
+    emit failed(status_);
     return;
   }
+  status_ = tr("serial %1: connected").arg(spec_.path);
   emit opened();
 }
 
 void SerialSource::close() {
   retry_.stop();
+  watchdog_.stop();
   if (port_.isOpen()) port_.close();
 }
 
@@ -95,12 +119,20 @@ void SerialSource::onError(QSerialPort::SerialPortError e) {
   const QString why = gone ? tr("the device went away (unplugged?)") : port_.errorString();
   qCInfo(lcSerial, "%s: error %d (%s)", qPrintable(spec_.path), int(e),
          qPrintable(port_.errorString()));
-  port_.close();
+  linkDown(why);
+}
+
+void SerialSource::linkDown(const QString& why) {
+  watchdog_.stop();
+  if (port_.isOpen()) port_.close();
   if (spec_.reconnect) {
     retry_.start();
-    emit reconnecting(tr("serial %1: %2; reconnecting").arg(spec_.path, why));
+    status_ =
+        tr("serial %1: %2; reconnecting every %3 s").arg(spec_.path, why).arg(kRetryMs / 1000.0);
+    emit reconnecting(status_);
   } else {
-    emit failed(tr("serial %1: %2").arg(spec_.path, why));
+    status_ = tr("serial %1: %2").arg(spec_.path, why);
+    emit failed(status_);
   }
 }
 

@@ -7,9 +7,14 @@
 // but means nothing to a USB VCP or a pty.
 //
 // When the device goes away (USB unplugged, the simulator restarted: a
-// ResourceError) the source says so once and, with SourceSpec::reconnect,
-// tries the same path again every second, quietly, until it opens; a pty
-// link re-created behind the same name is picked up the same way.
+// ResourceError or ReadError) or goes silent (no byte for
+// SourceSpec::silence_s: the data-silence watchdog; the device sends
+// DEVICE_INFO at least once a second) the source says so once
+// (reconnecting()) and, with SourceSpec::reconnect, tries the same path again
+// every 0.5 s, quietly, until it opens (opened()); a pty link re-created
+// behind the same name is picked up the same way. One status message per
+// loss, never a storm.
+#include <QElapsedTimer>
 #include <QSerialPort>
 #include <QTimer>
 
@@ -26,12 +31,22 @@ class SerialSource final : public Source {
   QString describe() const override;
   void write(const QByteArray& bytes) override;
 
+  // One line: "serial /dev/ttyACM0: connected", "...: reconnecting (no data for 3 s)".
+  QString status() const { return status_; }
+  int reconnects() const { return reconnects_; }
+  static constexpr int kRetryMs = 500;
+
  private:
   void onError(QSerialPort::SerialPortError e);
+  void linkDown(const QString& why);
   bool tryOpen();
   SourceSpec spec_;
   QSerialPort port_;
   QTimer retry_;
+  QTimer watchdog_;
+  QElapsedTimer lastData_;
+  QString status_;
+  int reconnects_ = 0;
 };
 
 // One entry of the port list.

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "record/AllanJson.h"
+
+namespace rimu::record {
+
+using nlohmann::json;
+using namespace rimu::allan;
+
+ChannelSensor channelSensor(const std::string& name) {
+  auto has = [&](const char* s) { return name.find(s) != std::string::npos; };
+  if (has(".gyr.") || has(".dang.")) return ChannelSensor::Gyro;
+  if (has(".acc.") || has(".dvel.") || has(".incl.")) return ChannelSensor::Accel;
+  return ChannelSensor::Other;
+}
+
+const char* inputKindName(InputKind k) {
+  return k == InputKind::Rate ? "rate" : k == InputKind::Integrated ? "integrated" : "increments";
+}
+
+std::string devTypeName(DevType t) {
+  switch (t) {
+    case DevType::OADEV:
+      return "oadev";
+    case DevType::ADEV:
+      return "adev";
+    case DevType::MDEV:
+      return "mdev";
+    default:
+      return "hdev";
+  }
+}
+
+void estimateParams(AllanChannel& c) {
+  c.haveParams = false;
+  const ChannelSensor k = channelSensor(c.name);
+  if (k == ChannelSensor::Other) {
+    c.paramsError = "noise parameters are defined for gyroscopes and accelerometers only";
+    return;
+  }
+  c.sensor = k == ChannelSensor::Gyro ? SensorKind::Gyro : SensorKind::Accel;
+  auto p = estimateNoiseParams(c.dev, c.sensor);
+  if (p) {
+    c.params = std::move(*p);
+    c.haveParams = true;
+  } else {
+    c.paramsError = p.error().message;
+  }
+}
+
+json paramsJson(const AllanChannel& r) {
+  json params = json::object(), readout = json::object(), reasons = json::object();
+  for (Term t : kAllTerms) {
+    const char* k = termName(t);
+    if (!r.haveParams) {
+      params[k] = nullptr;
+      readout[k] = nullptr;
+      reasons[k] = r.paramsError;
+      continue;
+    }
+    const TermUnit& u = termUnit(r.sensor, t);
+    const FittedParam& p = r.params[t];
+    if (p.determined) {
+      params[k] = {{"value", p.value * u.display_per_si},
+                   {"lo", p.lo * u.display_per_si},
+                   {"hi", p.hi * u.display_per_si},
+                   {"unit", u.display},
+                   {"value_si", p.value},
+                   {"unit_si", u.si}};
+    } else {
+      params[k] = nullptr;
+      reasons[k] = p.reason;
+    }
+    const SlopeReadout& l = r.params.line(t);
+    if (l.determined)
+      readout[k] = {{"value", l.value * u.display_per_si}, {"unit", u.display}, {"tau", l.tau_s}};
+    else
+      readout[k] = nullptr;
+  }
+  return json{{"params", params}, {"readout", readout}, {"not_determined", reasons}};
+}
+
+json channelJson(const AllanChannel& r) {
+  json pts = json::array();
+  for (const DevPoint& p : r.dev.points)
+    pts.push_back({{"tau", p.tau_s},
+                   {"dev", p.dev},
+                   {"lo", p.lo},
+                   {"hi", p.hi},
+                   {"edf", p.edf},
+                   {"n", p.n},
+                   {"m", p.m},
+                   {"alpha", p.alpha},
+                   {"alpha_identified", p.alpha_identified}});
+  json c = {{"name", r.name},       {"unit", r.unit}, {"input_kind", inputKindName(r.kind)},
+            {"rate_hz", r.rate_hz}, {"t0_s", r.t0_s}, {"samples", r.samples},
+            {"gaps", r.dev.gaps},   {"points", pts}};
+  c.update(paramsJson(r));
+  return c;
+}
+
+json allanDocument(const std::string& input, const std::string& format, DevType dev,
+                   double confidence, double skip_s, const std::vector<AllanChannel>& channels) {
+  json chans = json::array();
+  for (const AllanChannel& c : channels) chans.push_back(channelJson(c));
+  return json{{"input", input},           {"format", format}, {"dev", devTypeName(dev)},
+              {"confidence", confidence}, {"skip_s", skip_s}, {"channels", chans}};
+}
+
+}  // namespace rimu::record

@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// manifest.json: written and read back field for field; every malformed
+// manifest is refused with one line naming the field; the atomic replace
+// leaves no temporary file.
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "record/AtomicFile.h"
+#include "record/Manifest.h"
+
+using namespace rimu;
+using namespace rimu::record;
+
+class TestManifest : public QObject {
+  Q_OBJECT
+
+  static Manifest sample() {
+    Manifest m;
+    m.source = {{"kind", "serial"}, {"path", "/dev/ttyACM0"}, {"baud", 115200}};
+    m.configuration = {{"duration_s", 10}};
+    m.start_s = 1.8e9;
+    m.stop_s = 1.8e9 + 10;
+    m.stop_reason = "SIGINT";
+    m.updated_s = 1.8e9 + 10;
+    m.complete = true;
+    m.bytes = 123456;
+    m.frames = 1250;
+    m.lost_packets = 3;
+    DeviceSummary d;
+    d.firmware = "1.2.3";
+    d.serial = "CUBE-1";
+    d.rate_hz = 125;
+    d.boards = {{"ST-A", 1, 16, 2000}, {"ST-B", 2, 16, 2000}};
+    m.device = d;
+    m.events = {{1.8e9, "connected", "serial /dev/ttyACM0: connected"}};
+    m.gaps = {{1.8e9 + 2, 1.8e9 + 3.5, "the device went away (unplugged?)", 4096}};
+    return m;
+  }
+
+ private slots:
+  void roundTrip() {
+    const Manifest m = sample();
+    auto back = parseManifest(toJson(m));
+    QVERIFY2(back, back ? "" : back.error().message.c_str());
+    QCOMPARE(back->bytes, m.bytes);
+    QCOMPARE(back->frames, m.frames);
+    QVERIFY(back->stop_s && *back->stop_s == *m.stop_s);
+    QCOMPARE(back->stop_reason, m.stop_reason);
+    QVERIFY(back->complete);
+    QVERIFY(back->device && *back->device == *m.device);
+    QCOMPARE(back->gaps.size(), size_t(1));
+    QCOMPARE(back->gaps[0].start_s, m.gaps[0].start_s);
+    QCOMPARE(back->gaps[0].end_s, m.gaps[0].end_s);
+    QCOMPARE(back->gaps[0].reason, m.gaps[0].reason);
+    QCOMPARE(back->gaps[0].stream_offset, uint64_t(4096));
+    QCOMPARE(back->events.size(), size_t(1));
+    QCOMPARE(back->source["path"].get<std::string>(), std::string("/dev/ttyACM0"));
+    // A running session: stop_s null, no device yet.
+    Manifest r;
+    r.start_s = 5;
+    auto rb = parseManifest(toJson(r));
+    QVERIFY(rb);
+    QVERIFY(!rb->stop_s);
+    QVERIFY(!rb->device);
+    QVERIFY(!rb->complete);
+  }
+
+  void malformedIsRefusedWithTheField_data() {
+    QTest::addColumn<QString>("edit");  // a JSON Pointer and a replacement value
+    QTest::addColumn<QString>("value");
+    QTest::addColumn<QString>("expect");
+    QTest::newRow("format") << "/format"
+                            << "\"csv\""
+                            << "'format'";
+    QTest::newRow("version") << "/version"
+                             << "2"
+                             << "version 1";
+    QTest::newRow("stream path") << "/stream"
+                                 << "\"../etc/passwd\""
+                                 << "'stream'";
+    QTest::newRow("bytes negative") << "/bytes"
+                                    << "-4"
+                                    << "'bytes' expected a non-negative";
+    QTest::newRow("start string") << "/start_s"
+                                  << "\"noon\""
+                                  << "'start_s' expected a finite";
+    QTest::newRow("gap end") << "/gaps/0/end_s"
+                             << "\"x\""
+                             << "'gaps[0].end_s'";
+    QTest::newRow("gap order") << "/gaps/0/end_s"
+                               << "1"
+                               << "before start_s";
+    QTest::newRow("gap reason") << "/gaps/0/reason"
+                                << "null"
+                                << "'gaps[0].reason' expected a string, got null";
+    QTest::newRow("gaps kind") << "/gaps"
+                               << "{}"
+                               << "'gaps' expected an array";
+    QTest::newRow("gap entry") << "/gaps/0"
+                               << "3"
+                               << "'gaps[0]' expected an object";
+    QTest::newRow("board serial") << "/device/boards/1/serial"
+                                  << "7"
+                                  << "device.boards[1].serial";
+    QTest::newRow("events") << "/events/0/kind"
+                            << "[]"
+                            << "'events[0].kind'";
+    QTest::newRow("complete") << "/complete"
+                              << "\"yes\""
+                              << "'complete' expected true or false";
+  }
+  void malformedIsRefusedWithTheField() {
+    QFETCH(QString, edit);
+    QFETCH(QString, value);
+    QFETCH(QString, expect);
+    nlohmann::json j = nlohmann::json::parse(toJson(sample()));
+    j[nlohmann::json::json_pointer(edit.toStdString())] =
+        nlohmann::json::parse(value.toStdString());
+    auto r = parseManifest(j.dump(), "S/manifest.json");
+    QVERIFY(!r);
+    const QString msg = QString::fromStdString(r.error().message);
+    QVERIFY2(msg.startsWith("S/manifest.json: ") && msg.contains(expect), qPrintable(msg));
+    QVERIFY(!msg.contains('\n'));
+  }
+
+  void truncatedOrNotJson() {
+    const std::string full = toJson(sample());
+    for (size_t n : {size_t(0), size_t(1), full.size() / 3, full.size() - 3}) {
+      auto r = parseManifest(full.substr(0, n), "m.json");
+      QVERIFY(!r);
+      QVERIFY2(QString::fromStdString(r.error().message).contains("truncated or corrupted"),
+               r.error().message.c_str());
+    }
+    auto r = parseManifest("[1, 2]", "m.json");
+    QVERIFY(!r);
+    QVERIFY(QString::fromStdString(r.error().message).contains("expected a JSON object"));
+  }
+
+  void atomicReplace() {
+    QTemporaryDir d;
+    const std::string p = d.filePath("manifest.json").toStdString();
+    QVERIFY(writeFileAtomically(p, "one"));
+    QVERIFY(writeFileAtomically(p, "two"));
+    auto text = readWholeFile(p);
+    QVERIFY(text);
+    QCOMPARE(*text, std::string("two"));
+    QVERIFY(!QFile::exists(d.filePath("manifest.json.tmp")));
+    auto bad = writeFileAtomically(d.filePath("no/such/dir/m.json").toStdString(), "x");
+    QVERIFY(!bad);
+    QVERIFY(QString::fromStdString(bad.error().message).contains("cannot create"));
+    QCOMPARE(isoTime(0.5), std::string("1970-01-01T00:00:00.500Z"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestManifest)
+#include "TestManifest.moc"
