@@ -1,0 +1,365 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "catalog/AllanImport.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "formats/FormatDetect.h"
+#include "protocol/rimu_protocol.h"
+
+namespace rimu::catalog {
+
+using nlohmann::json;
+
+bool ChannelResult::isBoard() const {
+  if (source.size() < 2 || source[0] != 'b') return false;
+  for (size_t i = 1; i < source.size(); ++i)
+    if (source[i] < '0' || source[i] > '9') return false;
+  return true;
+}
+
+bool sensorKindOf(const std::string& s, allan::SensorKind* kind) {
+  if (s == "gyr" || s == "dang") {
+    *kind = allan::SensorKind::Gyro;
+    return true;
+  }
+  if (s == "acc" || s == "dvel" || s == "incl") {
+    *kind = allan::SensorKind::Accel;
+    return true;
+  }
+  return false;
+}
+
+std::string faceName(int face) {
+  switch (face) {
+    case RIMU_FACE_PX:
+      return "+X";
+    case RIMU_FACE_NX:
+      return "-X";
+    case RIMU_FACE_PY:
+      return "+Y";
+    case RIMU_FACE_NY:
+      return "-Y";
+    case RIMU_FACE_PZ:
+      return "+Z";
+    case RIMU_FACE_NZ:
+      return "-Z";
+    default:
+      return "";
+  }
+}
+
+namespace {
+
+struct Ctx {
+  const std::string& source;
+  std::string err;
+  bool fail(const std::string& path, const std::string& what) {
+    if (err.empty()) err = source + ": " + path + ": " + what;
+    return false;
+  }
+};
+
+bool number(Ctx& c, const json& o, const char* key, const std::string& path, double* out,
+            bool required = true) {
+  auto it = o.find(key);
+  if (it == o.end() || it->is_null()) {
+    if (required) return c.fail(path, std::string("missing number \"") + key + "\"");
+    return true;
+  }
+  if (!it->is_number()) return c.fail(path + "." + key, "expected a number");
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) return c.fail(path + "." + key, "expected a finite number");
+  *out = v;
+  return true;
+}
+
+// The factor display -> SI for a value given in `unit`.
+bool siFactor(Ctx& c, allan::SensorKind kind, allan::Term t, const std::string& unit,
+              const std::string& path, double* f) {
+  const allan::TermUnit& u = allan::termUnit(kind, t);
+  if (unit == u.si) {
+    *f = 1;
+  } else if (unit == u.display) {
+    *f = 1.0 / u.display_per_si;
+  } else {
+    return c.fail(path + ".unit", "unit '" + unit + "': expected '" + u.display + "' or '" + u.si +
+                                      "' for " + allan::termName(t));
+  }
+  return true;
+}
+
+bool parseChannel(Ctx& c, const json& ch, const std::string& path, ChannelResult* out) {
+  if (!ch.is_object()) return c.fail(path, "expected an object");
+  auto name = ch.find("name");
+  if (name == ch.end() || !name->is_string()) return c.fail(path, "missing string \"name\"");
+  out->name = name->get<std::string>();
+  const auto d1 = out->name.find('.');
+  const auto d2 = d1 == std::string::npos ? d1 : out->name.find('.', d1 + 1);
+  if (d1 == std::string::npos || d2 == std::string::npos || d1 == 0 || d2 == d1 + 1 ||
+      d2 + 1 >= out->name.size())
+    return c.fail(path + ".name",
+                  "'" + out->name + "': expected SOURCE.SENSOR.AXIS, e.g. b1.gyr.x");
+  out->source = out->name.substr(0, d1);
+  out->sensor = out->name.substr(d1 + 1, d2 - d1 - 1);
+  out->axis = out->name.substr(d2 + 1);
+  out->has_params = sensorKindOf(out->sensor, &out->kind);
+  if (auto u = ch.find("unit"); u != ch.end() && u->is_string()) out->unit = u->get<std::string>();
+  if (!number(c, ch, "rate_hz", path, &out->rate_hz, false)) return false;
+  double samples = 0;
+  if (!number(c, ch, "samples", path, &samples, false)) return false;
+  if (samples < 0 || samples > 1e18) return c.fail(path + ".samples", "expected 0 .. 1e18");
+  out->samples = uint64_t(samples);
+
+  if (auto pts = ch.find("points"); pts != ch.end() && !pts->is_null()) {
+    if (!pts->is_array()) return c.fail(path + ".points", "expected an array");
+    out->points.reserve(pts->size());
+    for (size_t i = 0; i < pts->size(); ++i) {
+      const json& p = (*pts)[i];
+      const std::string pp = path + ".points[" + std::to_string(i) + "]";
+      if (!p.is_object()) return c.fail(pp, "expected an object");
+      CurvePoint cp;
+      if (!number(c, p, "tau", pp, &cp.tau_s) || !number(c, p, "dev", pp, &cp.dev)) return false;
+      cp.lo = cp.hi = cp.dev;
+      if (!number(c, p, "lo", pp, &cp.lo, false) || !number(c, p, "hi", pp, &cp.hi, false))
+        return false;
+      if (!(cp.tau_s > 0)) return c.fail(pp + ".tau", "expected tau > 0 s");
+      out->points.push_back(cp);
+    }
+  }
+  if (!out->has_params) return true;
+
+  const json* params = nullptr;
+  if (auto it = ch.find("params"); it != ch.end() && !it->is_null()) {
+    if (!it->is_object()) return c.fail(path + ".params", "expected an object");
+    params = &*it;
+  }
+  const json* readout = nullptr;
+  if (auto it = ch.find("readout"); it != ch.end() && !it->is_null()) {
+    if (!it->is_object()) return c.fail(path + ".readout", "expected an object");
+    readout = &*it;
+  }
+  const json* why = nullptr;
+  if (auto it = ch.find("not_determined"); it != ch.end() && it->is_object()) why = &*it;
+
+  for (allan::Term t : allan::kAllTerms) {
+    const int k = int(t);
+    const char* tn = allan::termName(t);
+    TermValue& tv = out->params[size_t(k)];
+    if (params) {
+      auto it = params->find(tn);
+      if (it != params->end() && !it->is_null()) {
+        const std::string pp = path + ".params." + tn;
+        if (!it->is_object()) return c.fail(pp, "expected an object or null");
+        double f = 1;
+        double v = 0;
+        if (auto si = it->find("value_si"); si != it->end() && !si->is_null()) {
+          if (!number(c, *it, "value_si", pp, &v)) return false;
+          double disp = 0;
+          if (!number(c, *it, "value", pp, &disp, false)) return false;
+          auto u = it->find("unit");
+          if (u != it->end() && u->is_string()) {
+            if (!siFactor(c, out->kind, t, u->get<std::string>(), pp, &f)) return false;
+          } else {
+            f = 1.0 / allan::termUnit(out->kind, t).display_per_si;
+          }
+        } else {
+          if (!number(c, *it, "value", pp, &v)) return false;
+          auto u = it->find("unit");
+          if (u == it->end() || !u->is_string()) return c.fail(pp, "missing string \"unit\"");
+          if (!siFactor(c, out->kind, t, u->get<std::string>(), pp, &f)) return false;
+          v *= f;
+        }
+        double lo = v / f, hi = v / f;
+        if (!number(c, *it, "lo", pp, &lo, false) || !number(c, *it, "hi", pp, &hi, false))
+          return false;
+        tv.determined = true;
+        tv.value_si = v;
+        tv.lo_si = lo * f;
+        tv.hi_si = hi * f;
+      }
+    }
+    if (!tv.determined && why) {
+      auto it = why->find(tn);
+      if (it != why->end() && it->is_string()) tv.reason = it->get<std::string>();
+    }
+    if (readout) {
+      auto it = readout->find(tn);
+      if (it != readout->end() && !it->is_null()) {
+        const std::string pp = path + ".readout." + tn;
+        if (!it->is_object()) return c.fail(pp, "expected an object or null");
+        double v = 0, tau = 0, f = 1;
+        if (!number(c, *it, "value", pp, &v) || !number(c, *it, "tau", pp, &tau)) return false;
+        auto u = it->find("unit");
+        if (u != it->end() && u->is_string()) {
+          if (!siFactor(c, out->kind, t, u->get<std::string>(), pp, &f)) return false;
+        } else {
+          f = 1.0 / allan::termUnit(out->kind, t).display_per_si;
+        }
+        TermReadout& r = out->readout[size_t(k)];
+        r.determined = true;
+        r.value_si = v * f;
+        r.tau_s = tau;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+Result<AllanResult> parseAllanResult(const std::string& text, const std::string& source) {
+  json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded())
+    return Error{source + ": not valid JSON (expected the output of `rimu allan --json`)"};
+  if (!j.is_object()) return Error{source + ": expected a JSON object with \"channels\""};
+  Ctx c{source, {}};
+  AllanResult r;
+  if (auto it = j.find("input"); it != j.end() && it->is_string()) r.input = it->get<std::string>();
+  if (auto it = j.find("format"); it != j.end() && it->is_string())
+    r.format = it->get<std::string>();
+  if (auto it = j.find("dev"); it != j.end() && it->is_string()) r.dev = it->get<std::string>();
+  if (!number(c, j, "confidence", "$", &r.confidence, false) ||
+      !number(c, j, "skip_s", "$", &r.skip_s, false))
+    return Error{c.err};
+  auto ch = j.find("channels");
+  if (ch == j.end() || !ch->is_array())
+    return Error{source +
+                 ": $: missing array \"channels\" (is this an Allan JSON of `rimu allan "
+                 "--json`?)"};
+  r.channels.resize(ch->size());
+  for (size_t i = 0; i < ch->size(); ++i)
+    if (!parseChannel(c, (*ch)[i], "$.channels[" + std::to_string(i) + "]", &r.channels[i]))
+      return Error{c.err};
+  if (r.channels.empty()) return Error{source + ": $.channels: empty"};
+  return r;
+}
+
+// --- Recordings ---------------------------------------------------------------
+namespace {
+
+struct Welford {
+  uint64_t n = 0;
+  double mean = 0, m2 = 0, mn = 0, mx = 0;
+  void add(double x) {
+    if (n == 0) mn = mx = x;
+    mn = std::min(mn, x);
+    mx = std::max(mx, x);
+    ++n;
+    const double d = x - mean;
+    mean += d / double(n);
+    m2 += d * (x - mean);
+  }
+  TempStats stats() const {
+    TempStats s;
+    s.n = n;
+    if (n == 0) return s;
+    s.min_degC = mn;
+    s.max_degC = mx;
+    s.mean_degC = mean;
+    s.std_degC = n > 1 ? std::sqrt(m2 / double(n - 1)) : 0.0;
+    return s;
+  }
+};
+
+class ScanSink : public FrameSink {
+ public:
+  explicit ScanSink(RecordingScan* s) : s_(s) {}
+  void onDeviceInfo(const DeviceInfo& info) override {
+    if (!s_->have_info) {
+      s_->have_info = true;
+      s_->info = info;
+    }
+  }
+  void onSensorFrame(const SensorFrame& f) override {
+    seen(f.t_s);
+    ++s_->frames;
+    if (board_.size() < f.boards.size()) {
+      board_.resize(f.boards.size());
+      raw_.resize(f.boards.size());
+    }
+    for (size_t b = 0; b < f.boards.size(); ++b) {
+      const double T = f.boards[b].temp_degC;
+      if (!std::isfinite(T)) continue;
+      all_.add(T);
+      board_[b].add(T);
+      auto& h = raw_[b];
+      // One point a second at most; thinned to kHistoryPoints at the end.
+      if (h.empty() || f.t_s >= h.back().t_s + 1.0) h.push_back({f.t_s, T});
+      if (h.size() >= 4 * kHistoryPoints) thin(h);
+    }
+  }
+  void onStimSample(const StimSample& s) override { seen(s.t_s); }
+  void onAhrsSample(const AhrsSample& a) override { seen(a.t_s); }
+  void onImuSample(const ImuSample& i) override {
+    seen(i.t_s);
+    ++s_->frames;
+  }
+  void finish() {
+    s_->all = all_.stats();
+    for (auto& w : board_) s_->board.push_back(w.stats());
+    for (auto& h : raw_) {
+      while (h.size() > kHistoryPoints) thin(h);
+      s_->history.push_back(std::move(h));
+    }
+  }
+
+ private:
+  static void thin(std::vector<TempPoint>& h) {
+    size_t j = 0;
+    for (size_t i = 0; i < h.size(); i += 2) h[j++] = h[i];
+    h.resize(j);
+  }
+  void seen(double t) {
+    if (!std::isfinite(t)) return;
+    if (!any_) {
+      s_->t_first_s = s_->t_last_s = t;
+      any_ = true;
+    }
+    s_->t_first_s = std::min(s_->t_first_s, t);
+    s_->t_last_s = std::max(s_->t_last_s, t);
+  }
+  RecordingScan* s_;
+  bool any_ = false;
+  Welford all_;
+  std::vector<Welford> board_;
+  std::vector<std::vector<TempPoint>> raw_;
+};
+
+}  // namespace
+
+Result<RecordingScan> scanRecording(const std::string& path) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), std::fclose);
+  if (!f) return Error{path + ": cannot open: " + std::strerror(errno)};
+  std::vector<uint8_t> buf(1 << 20);
+  size_t n = std::fread(buf.data(), 1, buf.size(), f.get());
+  const size_t head = std::min<size_t>(n, 65536);
+  const formats::Format fmt = formats::detectFormat(buf.data(), head);
+  if (fmt == formats::Format::Auto)
+    return Error{path + ": unknown format (expected a RIMU recording, STIM300 stream or CSV)"};
+  auto dec = formats::makeDecoder(fmt, formats::DecoderOptions{});
+  if (!dec) return Error{path + ": no decoder for format " + formats::formatName(fmt)};
+  RecordingScan scan;
+  scan.path = path;
+  scan.format = formats::formatName(fmt);
+  ScanSink sink(&scan);
+  while (n > 0) {
+    dec->feed(buf.data(), n, sink);
+    if (!dec->error().empty()) return Error{path + ": " + dec->error()};
+    n = std::fread(buf.data(), 1, buf.size(), f.get());
+  }
+  if (std::ferror(f.get())) return Error{path + ": read error: " + std::strerror(errno)};
+  dec->finish(sink);
+  if (!dec->error().empty()) return Error{path + ": " + dec->error()};
+  sink.finish();
+  scan.stats = dec->stats();
+  if (scan.frames == 0 && !(scan.t_last_s > scan.t_first_s))
+    return Error{path + ": no data frames decoded"};
+  return scan;
+}
+
+}  // namespace rimu::catalog

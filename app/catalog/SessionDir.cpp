@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "catalog/SessionDir.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fusion/WeightFiles.h"
+
+namespace rimu::catalog {
+
+Result<std::string> readWholeFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return Error{path + ": cannot open: " + std::strerror(errno)};
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) return Error{path + ": read error"};
+  return ss.str();
+}
+
+namespace {
+enum class JsonKind { Allan, Weights, Other };
+JsonKind kindOf(const std::string& text) {
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (!j.is_object()) return JsonKind::Other;
+  if (j.contains("channels")) return JsonKind::Allan;
+  // docs/fusion.md: "format": "rimu-weights".
+  if (j.contains("format") && j["format"] == "rimu-weights") return JsonKind::Weights;
+  return JsonKind::Other;
+}
+
+Status addAllan(SessionFiles& s, const std::string& file, const std::string& text) {
+  auto r = parseAllanResult(text, file);
+  if (!r) return r.error();
+  for (auto& c : r->channels) {
+    const bool dup = std::any_of(s.allan.channels.begin(), s.allan.channels.end(),
+                                 [&](const ChannelResult& m) { return m.name == c.name; });
+    if (!dup) s.allan.channels.push_back(std::move(c));
+  }
+  if (s.allan.input.empty()) {
+    s.allan.input = r->input;
+    s.allan.dev = r->dev;
+    s.allan.confidence = r->confidence;
+    s.allan.skip_s = r->skip_s;
+  }
+  return okStatus();
+}
+}  // namespace
+
+Result<SessionFiles> loadSession(const std::string& path) {
+  SessionFiles s;
+  s.path = path;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return Error{path + ": no such file or directory"};
+  if (!std::filesystem::is_directory(path, ec)) {
+    auto text = readWholeFile(path);
+    if (!text) return text.error();
+    if (kindOf(*text) != JsonKind::Allan) {
+      if (auto st = addAllan(s, path, *text); !st) return st.error();  // the parser's message
+      return Error{path + ": not an Allan JSON"};
+    }
+    if (auto st = addAllan(s, path, *text); !st) return st.error();
+    return s;
+  }
+  s.is_dir = true;
+  const std::filesystem::path dir(path);
+  if (std::filesystem::exists(dir / "stream.rimu", ec)) {
+    auto scan = scanRecording((dir / "stream.rimu").string());
+    if (!scan) return scan.error();
+    s.scan = std::move(*scan);
+    s.duration_s = s.scan->duration_s();
+  }
+  if (std::filesystem::exists(dir / "manifest.json", ec)) {
+    const std::string mpath = (dir / "manifest.json").string();
+    auto m = readWholeFile(mpath);
+    if (!m) return m.error();
+    nlohmann::json j = nlohmann::json::parse(*m, nullptr, false);
+    if (!j.is_object())
+      return Error{mpath + ": not valid JSON (expected the recorder's manifest object)"};
+    for (const char* k : {"start_utc", "start"})
+      if (j.contains(k) && j[k].is_string() && s.start_utc.empty())
+        s.start_utc = j[k].get<std::string>();
+    if (j.contains("kind") && j["kind"].is_string()) s.kind = j["kind"].get<std::string>();
+    if (j.contains("duration_s") && j["duration_s"].is_number())
+      s.duration_s = j["duration_s"].get<double>();
+  }
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".json" && e.path().filename() != "manifest.json")
+      files.push_back(e.path().string());
+  if (ec) return Error{path + ": cannot list the directory: " + ec.message()};
+  std::sort(files.begin(), files.end());
+  for (const std::string& f : files) {
+    auto text = readWholeFile(f);
+    if (!text) return text.error();
+    switch (kindOf(*text)) {
+      case JsonKind::Allan:
+        if (auto st = addAllan(s, f, *text); !st) return st.error();
+        break;
+      case JsonKind::Weights: {
+        auto t = fusion::parseWeightsJson(*text);
+        if (!t) return Error{f + ": " + t.error().message};
+        s.weights.emplace_back(f, std::move(*t));
+        break;
+      }
+      case JsonKind::Other:
+        break;
+    }
+  }
+  if (s.allan.channels.empty())
+    return Error{path + ": no Allan result (*.json with \"channels\") in the session directory"};
+  return s;
+}
+
+}  // namespace rimu::catalog

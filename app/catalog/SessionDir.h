@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// What a session directory (or a single Allan JSON) holds, read once for
+// `rimu catalog import` and `rimu report`: the recorder's manifest.json
+// (start, kind, duration), stream.rimu (scanned: DEVICE_INFO serials and
+// faces, temperatures), every Allan JSON (*.json with "channels", merged) and
+// every weight table (*.json with "format": "rimu-weights").
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "catalog/AllanImport.h"
+#include "common/Result.h"
+#include "fusion/WeightTable.h"
+
+namespace rimu::catalog {
+
+struct SessionFiles {
+  std::string path;
+  bool is_dir = false;
+  std::string start_utc, kind;  // from the manifest (may be empty)
+  double duration_s = 0;        // manifest, else the recording's span
+  std::optional<RecordingScan> scan;
+  AllanResult allan;
+  std::vector<std::pair<std::string, fusion::WeightTable>> weights;  // file, table
+};
+
+// A directory or an Allan JSON file. Errors: unreadable files, a manifest or
+// JSON that does not parse, no Allan result at all.
+Result<SessionFiles> loadSession(const std::string& path);
+
+Result<std::string> readWholeFile(const std::string& path);
+
+}  // namespace rimu::catalog

@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `rimu report` end to end: a simulated session directory (recording,
+// manifest, Allan JSON, weight table) becomes a PDF that pdfinfo opens with
+// the right number of pages, and pdftoppm renders a board page whose plot
+// area holds the coloured curves; the batch report from the catalog too.
+// Bad thresholds and a missing session are one clear line.
+#include <QDir>
+#include <QFile>
+#include <QImage>
+#include <QProcess>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "CliRunner.h"
+
+using rimu::test::runCli;
+
+namespace {
+QString run(const QString& program, const QStringList& args, int* code) {
+  QProcess p;
+  p.start(program, args);
+  p.waitForFinished(60000);
+  *code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+  return QString::fromUtf8(p.readAllStandardOutput());
+}
+int pdfPages(const QString& pdf) {
+  int code = 0;
+  const QString info = run("pdfinfo", {pdf}, &code);
+  if (code != 0) return -1;
+  for (const QString& line : info.split('\n'))
+    if (line.startsWith("Pages:")) return line.mid(6).trimmed().toInt();
+  return -1;
+}
+// Strongly coloured pixels (curves, bands, markers) in a region given as
+// fractions of the page.
+int colouredPixels(const QImage& img, double x0, double y0, double x1, double y1) {
+  int n = 0;
+  for (int y = int(y0 * img.height()); y < int(y1 * img.height()); ++y)
+    for (int x = int(x0 * img.width()); x < int(x1 * img.width()); ++x) {
+      const QColor c = img.pixelColor(x, y);
+      const int mx = std::max({c.red(), c.green(), c.blue()});
+      const int mn = std::min({c.red(), c.green(), c.blue()});
+      if (mx - mn > 60) ++n;
+    }
+  return n;
+}
+}  // namespace
+
+class TestReport : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+  QString session_;
+
+ private slots:
+  void initTestCase() {
+    if (QStandardPaths::findExecutable("pdfinfo").isEmpty() ||
+        QStandardPaths::findExecutable("pdftoppm").isEmpty())
+      QFAIL("pdfinfo/pdftoppm missing: install poppler-utils (packaging/install-deps.sh)");
+    session_ = tmp_.filePath("sess");
+    QVERIFY(QDir().mkpath(session_));
+    auto s =
+        runCli({"simulate", "--duration", "60", "--seed", "5", "--out", session_ + "/stream.rimu"});
+    QVERIFY2(s.exitCode == 0, qPrintable(s.err));
+    auto a = runCli({"allan", session_ + "/stream.rimu", "--channels", "b*.gyr.*,b*.acc.*",
+                     "--json", session_ + "/allan.json"});
+    QVERIFY2(a.exitCode == 0, qPrintable(a.err));
+    auto w = runCli({"weights", session_ + "/allan.json", "--method", "equal", "--batch", "R1",
+                     "--out", session_ + "/weights.json"});
+    QVERIFY2(w.exitCode == 0, qPrintable(w.err));
+    QFile m(session_ + "/manifest.json");
+    QVERIFY(m.open(QIODevice::WriteOnly));
+    m.write(R"json({"start_utc": "2026-12-14T10:00:00Z", "kind": "characterization"})json");
+  }
+
+  void sessionReportHasItsPagesAndPlots() {
+    const QString pdf = tmp_.filePath("session.pdf");
+    auto r = runCli({"report", session_, "--pdf", pdf});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    // summary + 6 boards + weights + temperature history
+    QCOMPARE(pdfPages(pdf), 9);
+    QVERIFY(r.out.contains("9 pages, 6 boards"));
+    int code = 0;
+    const QString png = tmp_.filePath("page2");
+    run("pdftoppm", {"-f", "2", "-l", "2", "-r", "50", "-png", "-singlefile", pdf, png}, &code);
+    QCOMPARE(code, 0);
+    QImage img(png + ".png");
+    QVERIFY(!img.isNull());
+    QVERIFY(img.width() > 300 && img.height() > 400);
+    // The gyroscope plot (left) and the accelerometer plot (right) are drawn.
+    const int left = colouredPixels(img, 0.08, 0.12, 0.48, 0.38);
+    const int right = colouredPixels(img, 0.55, 0.12, 0.95, 0.38);
+    QVERIFY2(left > 300, qPrintable(QString::number(left)));
+    QVERIFY2(right > 300, qPrintable(QString::number(right)));
+    // The lower half of the page (the table) has text but no plot colours
+    // beyond the PASS/FAIL words: a blank plot would not pass the test above.
+    // The temperature page (last) shows its curves.
+    const QString png9 = tmp_.filePath("page9");
+    run("pdftoppm", {"-f", "9", "-l", "9", "-r", "50", "-png", "-singlefile", pdf, png9}, &code);
+    QImage t(png9 + ".png");
+    QVERIFY(!t.isNull());
+    QVERIFY(colouredPixels(t, 0.08, 0.1, 0.95, 0.4) > 300);
+  }
+
+  void batchReportFromTheCatalog() {
+    const QString db = tmp_.filePath("cat.sqlite");
+    auto imp = runCli({"catalog", "import", session_, "--batch", "R1", "--db", db});
+    QVERIFY2(imp.exitCode == 0, qPrintable(imp.err));
+    QVERIFY(imp.out.contains("weight table version 1"));
+    const QString pdf = tmp_.filePath("batch.pdf");
+    auto r = runCli({"report", "--batch", "R1", "--db", db, "--pdf", pdf});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QCOMPARE(pdfPages(pdf), 9);
+  }
+
+  void thresholdsDecidePassAndFail() {
+    const QString strict = tmp_.filePath("strict.json");
+    QFile f(strict);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(R"json({"gyr": {"N": 0.001}})json");
+    f.close();
+    auto r =
+        runCli({"report", session_, "--pdf", tmp_.filePath("strict.pdf"), "--thresholds", strict});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("0 of 6 judged boards pass"), qPrintable(r.out));
+    const QString lax = tmp_.filePath("lax.json");
+    QFile g(lax);
+    QVERIFY(g.open(QIODevice::WriteOnly));
+    g.write(R"json({"gyr": {"N": 100}, "acc": {"N": 100}})json");
+    g.close();
+    r = runCli({"report", session_, "--pdf", tmp_.filePath("lax.pdf"), "--thresholds", lax});
+    QVERIFY(r.out.contains("6 of 6 judged boards pass"));
+  }
+
+  void badInputIsOneClearLine() {
+    const QString bad = tmp_.filePath("bad.json");
+    QFile f(bad);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(R"json({"gyr": {"W": 1}})json");
+    f.close();
+    auto r = runCli({"report", session_, "--pdf", tmp_.filePath("x.pdf"), "--thresholds", bad});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.err.contains("gyr.W: expected Q, N, B, K or R"));
+    r = runCli({"report", tmp_.filePath("nowhere"), "--pdf", tmp_.filePath("x.pdf")});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.err.contains("no such file or directory"));
+    r = runCli({"report", session_});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY(r.err.contains("--pdf OUT is required"));
+    r = runCli({"report", "--batch", "NOPE", "--db", tmp_.filePath("empty.sqlite"), "--pdf",
+                tmp_.filePath("x.pdf")});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.err.contains("no batch named 'NOPE'"));
+    QCOMPARE(r.err.count('\n'), 1);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestReport)
+#include "TestReport.moc"
