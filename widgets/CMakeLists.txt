@@ -5,10 +5,21 @@
 add_library(rimu_widgets STATIC
   plot/Envelope.cpp
   plot/PlotView.h
+  plot/PlotView.cpp
+  plot/PlotExport.h
+  plot/CurvePlot.h
+  plot/Colors.cpp
+  allan/SlopeFit.cpp
+  allan/CharacterizationData.h
+  allan/CharacterizationView.cpp
+  weights/WeightsView.cpp
+  psd/Welch.cpp
+  psd/PsdView.cpp
+  plot/ChartsCurvePlot.cpp
   plot/PainterPlot.cpp
   live/LiveData.h
   live/LiveView.cpp
 )
 target_include_directories(rimu_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rimu_widgets PUBLIC rimu_core Qt6::Widgets Qt6::Charts)
+target_link_libraries(rimu_widgets PUBLIC rimu_core Qt6::Widgets Qt6::Charts Qt6::Svg)
 set_target_properties(rimu_widgets PROPERTIES AUTOMOC ON)

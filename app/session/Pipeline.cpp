@@ -2,6 +2,7 @@
 #include "session/Pipeline.h"
 
 #include <QLoggingCategory>
+#include <algorithm>
 
 namespace rimu::session {
 
@@ -104,6 +105,7 @@ void Pipeline::onDeviceInfo(const DeviceInfo& info) {
   live_.have_info = true;
   live_.info = info;
   store_.setLayout(info);
+  for (FrameSink* t : taps_) t->onDeviceInfo(info);
 }
 
 void Pipeline::onSensorFrame(const SensorFrame& f) {
@@ -121,6 +123,7 @@ void Pipeline::onSensorFrame(const SensorFrame& f) {
     if (!std::isnan(s.temp_degC)) h.temp_degC = s.temp_degC;
   }
   store_.addFrame(f);
+  for (FrameSink* t : taps_) t->onSensorFrame(f);
 }
 
 void Pipeline::onStimSample(const StimSample& s) {
@@ -136,6 +139,17 @@ void Pipeline::onAhrsSample(const AhrsSample& a) {
 void Pipeline::onEvent(const DeviceEvent& e) {
   ++live_.events;
   live_.last_event = QString::fromStdString(e.text);
+  for (FrameSink* t : taps_) t->onEvent(e);
 }
+
+void Pipeline::onAck(const Ack& a) {
+  for (FrameSink* t : taps_) t->onAck(a);
+}
+
+void Pipeline::addTap(FrameSink* tap) {
+  if (std::find(taps_.begin(), taps_.end(), tap) == taps_.end()) taps_.push_back(tap);
+}
+
+void Pipeline::removeTap(FrameSink* tap) { std::erase(taps_, tap); }
 
 }  // namespace rimu::session

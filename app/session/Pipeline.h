@@ -25,6 +25,10 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   void stop();
   void write(const QByteArray& bytes);  // to the device (commands)
   HealthSnapshot health() const;        // any thread
+  // Extra consumers of the decoded frames (the station's characterization
+  // and weight upload), called on this thread after the store; not owned.
+  void addTap(FrameSink* tap);
+  void removeTap(FrameSink* tap);
 
   // ByteSink
   void onBytes(const uint8_t* p, size_t n) override;
@@ -41,12 +45,14 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   void onStimSample(const StimSample& s) override;
   void onAhrsSample(const AhrsSample& a) override;
   void onEvent(const DeviceEvent& e) override;
+  void onAck(const Ack& a) override;
 
   void setState(HealthSnapshot::State s, const QString& message);
   void publish();
   void endSource();
 
   LiveStore& store_;
+  std::vector<FrameSink*> taps_;
   std::unique_ptr<link::Source> source_;
   std::unique_ptr<RimuDecoder> decoder_;
   HealthSnapshot live_;  // pipeline thread only

@@ -41,6 +41,16 @@ void Session::write(const QByteArray& bytes) {
       pipeline_, [p = pipeline_, bytes] { p->write(bytes); }, Qt::QueuedConnection);
 }
 
+void Session::addTap(FrameSink* tap) {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, tap] { p->addTap(tap); }, Qt::QueuedConnection);
+}
+
+void Session::removeTap(FrameSink* tap) {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, tap] { p->removeTap(tap); }, Qt::BlockingQueuedConnection);
+}
+
 HealthSnapshot Session::health() const { return pipeline_->health(); }
 
 }  // namespace rimu::session

@@ -23,6 +23,10 @@ class Session final : public QObject {
   void connectTo(const link::SourceSpec& spec);
   void disconnect();
   void write(const QByteArray& bytes);
+  // A consumer of the decoded frames on the pipeline thread (Pipeline::addTap);
+  // removeTap() returns once the pipeline no longer calls it.
+  void addTap(FrameSink* tap);
+  void removeTap(FrameSink* tap);
   HealthSnapshot health() const;
   LiveStore& store() { return store_; }
   const LiveStore& store() const { return store_; }

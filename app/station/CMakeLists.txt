@@ -7,6 +7,10 @@ add_library(rimu_station STATIC
   HealthPanel.cpp
   MainWindow.cpp
   Benchmark.cpp
+  Translations.cpp
+  CharacterizationRunner.cpp
+  DeviceCommands.cpp
+  SampleRing.cpp
 )
 target_include_directories(rimu_station PUBLIC ${CMAKE_SOURCE_DIR}/app)
 target_link_libraries(rimu_station PUBLIC rimu_session rimu_link rimu_widgets rimu_core
@@ -15,4 +19,12 @@ set_target_properties(rimu_station PROPERTIES AUTOMOC ON)
 
 add_executable(rimu-station main.cpp)
 target_link_libraries(rimu-station PRIVATE rimu_station)
+
+# The Italian translation (translations/rimu_it.ts, refreshed with
+# `lupdate -locations none -I app -I widgets -I core widgets app/station -ts
+# translations/rimu_it.ts`), compiled by lrelease and embedded under :/i18n.
+qt_add_lrelease(rimu-station TS_FILES ${CMAKE_SOURCE_DIR}/translations/rimu_it.ts
+  QM_FILES_OUTPUT_VARIABLE RIMU_QM_FILES)
+qt_add_resources(rimu-station "rimu_translations" PREFIX "/i18n" BASE ${CMAKE_CURRENT_BINARY_DIR}
+  FILES ${RIMU_QM_FILES})
 install(TARGETS rimu-station RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -16,14 +16,23 @@ class QSettings;
 namespace rimu::session {
 class Session;
 }
+class QTabWidget;
+
 namespace rimu::widgets {
 class LiveView;
-}
+class CharacterizationView;
+class WeightsView;
+class PsdView;
+struct CharacterizationRequest;
+}  // namespace rimu::widgets
 
 namespace rimu::station {
 
 class DevicePanel;
 class HealthPanel;
+class CharacterizationRunner;
+class DeviceCommands;
+class SampleRing;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -40,6 +49,18 @@ class MainWindow : public QMainWindow {
 
   session::Session& session() { return *session_; }
   widgets::LiveView* liveView() const { return live_; }
+  widgets::CharacterizationView* characterizationView() const { return charView_; }
+  CharacterizationRunner& characterization() { return *runner_; }
+  widgets::WeightsView* weightsView() const { return weightsView_; }
+  DeviceCommands& commands() { return *commands_; }
+  widgets::PsdView* psdView() const { return psdView_; }
+  // Computes the weights from the characterization's parameters (on its
+  // worker) and shows them in the weights view.
+  void computeWeights();
+  // Opens a view by name (live, characterization, weights, psd); false if unknown.
+  bool showView(const QString& name);
+  void startCharacterization(const widgets::CharacterizationRequest& r);
+  QTabWidget* tabs() const { return tabs_; }
   DevicePanel* devicePanel() const { return device_; }
   HealthPanel* healthPanel() const { return health_; }
   QString statusText() const;
@@ -52,10 +73,18 @@ class MainWindow : public QMainWindow {
   void tick();
   void onState(int state, const QString& message);
   void showStatus(const QString& text, bool error);
+  void onAllanJson(bool ok, const QString& text);
 
   QSettings& settings_;
   std::unique_ptr<session::Session> session_;
+  std::unique_ptr<CharacterizationRunner> runner_;
+  std::unique_ptr<DeviceCommands> commands_;
+  std::unique_ptr<SampleRing> samples_;
+  QTabWidget* tabs_;
   widgets::LiveView* live_;
+  widgets::CharacterizationView* charView_;
+  widgets::WeightsView* weightsView_;
+  widgets::PsdView* psdView_;
   DevicePanel* device_;
   HealthPanel* health_;
   QLabel* status_;

@@ -29,6 +29,10 @@ QString stationUsage() {
       "  --replay FILE          play a RIMU recording back\n"
       "  --speed X              demo and replay: X times real time (0.01..1000, default 1)\n"
       "  --settings FILE        keep preferences and layout in this INI file\n"
+      "  --view NAME            open on a view: live, characterization, weights, psd\n"
+      "                         (e.g. --demo --view psd)\n"
+      "  --characterize H       start an Allan session of H hours (0.001..240) at once,\n"
+      "                         warm-up skipped (e.g. --demo --speed 50 --characterize 1)\n"
       "  --benchmark-live S     fill a 10 min window from the demo device, run the live\n"
       "                         view for S seconds at 1600x1000, print fps= ui_busy=\n"
       "  --version              print the version\n"
@@ -71,6 +75,12 @@ Result<StationOptions> parseStationOptions(const QStringList& args) {
       o.speed_given = true;
     } else if (a == "--settings") {
       if (!value(&o.settings) || o.settings.isEmpty()) return err("--settings needs a file");
+    } else if (a == "--view") {
+      if (!value(&o.view) ||
+          !QStringList{"live", "characterization", "weights", "psd"}.contains(o.view))
+        return err("--view: expected live, characterization, weights or psd");
+    } else if (a == "--characterize") {
+      if (auto s = number(0.001, 240, &o.characterize_h); !s) return s.error();
     } else if (a == "--benchmark-live") {
       if (auto s = number(1, 3600, &o.benchmark_s); !s) return s.error();
     } else if (a == "--version") {

@@ -2,7 +2,8 @@
 #pragma once
 // rimu-station's command line:
 //   rimu-station [--demo | --port PATH | --replay FILE] [--speed X]
-//                [--settings FILE] [--benchmark-live SECONDS] [--version] [--help]
+//                [--settings FILE] [--view NAME] [--characterize HOURS]
+//                [--benchmark-live SECONDS] [--version] [--help]
 // Qt's own single-dash options (-platform offscreen, -style ...) are left
 // to QApplication. A bad option is one line on stderr and exit code 2.
 #include <QString>
@@ -18,8 +19,10 @@ struct StationOptions {
   QString path;      // --port PATH or --replay FILE
   double speed = 1;  // --speed, demo and replay
   bool speed_given = false;
-  QString settings;        // --settings FILE: an INI file instead of the user's settings
-  double benchmark_s = 0;  // --benchmark-live
+  QString settings;           // --settings FILE: an INI file instead of the user's settings
+  double benchmark_s = 0;     // --benchmark-live
+  QString view;               // --view: the tab to open on
+  double characterize_h = 0;  // --characterize: start a session of this many hours
   bool help = false, version = false;
 };
 

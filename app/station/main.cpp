@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <memory>
 
+#include "allan/CharacterizationData.h"
 #include "station/Benchmark.h"
 #include "station/MainWindow.h"
 #include "station/StationOptions.h"
+#include "station/Translations.h"
 
 using namespace rimu::station;
 
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName(QStringLiteral("RIMU"));
   QApplication::setApplicationName(QStringLiteral("RIMU Station"));
   QApplication::setApplicationVersion(QStringLiteral(RIMU_VERSION));
+  installTranslators(app, QLocale());  // Italian under LANG=it_IT.UTF-8
 
   // The benchmark starts from the default layout unless told otherwise.
   QTemporaryDir tmp;
@@ -74,6 +77,13 @@ int main(int argc, char** argv) {
       spec.kind = rimu::link::SourceSpec::Replay;
       w.connectTo(spec);
       break;
+  }
+  if (!opt->view.isEmpty()) w.showView(opt->view);
+  if (opt->characterize_h > 0) {
+    rimu::widgets::CharacterizationRequest r;
+    r.duration_s = opt->characterize_h * 3600.0;
+    r.skip_warmup = true;
+    w.startCharacterization(r);
   }
   return QApplication::exec();
 }

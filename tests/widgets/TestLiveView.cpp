@@ -1,11 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The live view over a fake LiveData: channel picking, display units,
 // pause, window, bucket requests at pixel width on an aligned grid, state.
+#include <QAction>
+#include <QApplication>
+#include <QFileInfo>
+#include <QImage>
+#include <QTemporaryDir>
 #include <QTest>
+#include <QWheelEvent>
 #include <cmath>
 #include <numbers>
 
 #include "live/LiveView.h"
+#include "plot/PainterPlot.h"
 
 using namespace rimu::widgets;
 
@@ -99,6 +106,116 @@ class TestLiveView : public QObject {
     g = v.plotFor("gyr")->viewport();
     QVERIFY(g.x1 >= 150 && g.x1 < 151.5);
     QVERIFY(std::abs(g.x1 - g.x0 - 600) < 1e-9);
+  }
+
+  void zoomInTimeHoldsTheRangeForEveryPlotUntilFollowLive() {
+    FakeData d;
+    LiveView v;
+    v.resize(1000, 700);
+    v.show();
+    v.setData(&d);
+    v.tick();
+    auto* gyr = static_cast<PainterPlot*>(v.plotFor("gyr"));
+    const QRect r = gyr->plotRect();
+    const QPointF at(r.left() + r.width() * 0.5, r.center().y());
+    QWheelEvent in(at, gyr->mapToGlobal(at), {}, {0, 240}, Qt::NoButton, Qt::NoModifier,
+                   Qt::NoScrollPhase, false);
+    QApplication::sendEvent(gyr, &in);
+    QVERIFY(v.paused());
+    QVERIFY(v.holding());
+    const PlotView::Viewport g = gyr->viewport();
+    QVERIFY2(std::abs((g.x1 - g.x0) - 60 * 0.64) < 1e-6, qPrintable(QString::number(g.x1 - g.x0)));
+    // The other plots follow the same time range; new data does not move it.
+    d.latest = 130;
+    v.tick();
+    const PlotView::Viewport a = v.plotFor("acc")->viewport();
+    QVERIFY(std::abs(a.x0 - g.x0) < 1e-6 && std::abs(a.x1 - g.x1) < 1e-6);
+    QCOMPARE(d.lastDt, (g.x1 - g.x0) / d.lastN);
+    QVERIFY(v.autoscale());  // a time zoom keeps autoscale
+    // Ctrl+wheel zooms the values: autoscale off.
+    QWheelEvent ctrl(at, gyr->mapToGlobal(at), {}, {0, 120}, Qt::NoButton, Qt::ControlModifier,
+                     Qt::NoScrollPhase, false);
+    QApplication::sendEvent(gyr, &ctrl);
+    QVERIFY(!v.autoscale());
+    v.followLive();
+    QVERIFY(!v.paused() && !v.holding() && v.autoscale());
+    QVERIFY(gyr->viewport().x1 >= 130 &&
+            std::abs(gyr->viewport().x1 - gyr->viewport().x0 - 60) < 1e-9);
+  }
+
+  void keysZoomPanAndToggle() {
+    FakeData d;
+    LiveView v;
+    v.resize(1000, 700);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setData(&d);
+    v.tick();
+    v.plotFor("gyr")->setFocus();
+    QTest::keyClick(v.plotFor("gyr"), Qt::Key_Plus);
+    QVERIFY(v.holding());
+    PlotView::Viewport g = v.plotFor("gyr")->viewport();
+    QVERIFY(std::abs(g.x1 - g.x0 - 30) < 1e-6);
+    const double x0 = g.x0;
+    QTest::keyClick(v.plotFor("gyr"), Qt::Key_Left);
+    g = v.plotFor("gyr")->viewport();
+    QVERIFY(std::abs(g.x0 - (x0 - 6)) < 1e-6);
+    QTest::keyClick(v.plotFor("gyr"), Qt::Key_A);
+    QVERIFY(!v.autoscale());
+    QTest::keyClick(v.plotFor("gyr"), Qt::Key_Home);
+    QVERIFY(!v.holding() && v.autoscale());
+    QTest::keyClick(v.plotFor("gyr"), Qt::Key_BracketRight);
+    QCOMPARE(v.window_s(), 300.0);
+    QTest::keyClick(v.plotFor("gyr"), Qt::Key_BracketLeft);
+    QTest::keyClick(v.plotFor("gyr"), Qt::Key_BracketLeft);
+    QCOMPARE(v.window_s(), 30.0);
+    // Every action has a shortcut (the menus show them).
+    for (QAction* a : v.viewActions()) QVERIFY2(!a->shortcut().isEmpty(), qPrintable(a->text()));
+  }
+
+  void oneCursorForAllPlotsWithReadouts() {
+    FakeData d;
+    LiveView v;
+    v.resize(1000, 700);
+    v.show();
+    v.setData(&d);
+    v.tick();
+    v.setCursorTime(90);
+    QCOMPARE(v.plotFor("acc")->cursorX(), 90.0);
+    const auto r = v.plotFor("gyr")->readoutAt(90);
+    QCOMPARE(int(r.size()), 4);  // b1.gyr.x/y/z, b2.gyr.x
+    QCOMPARE(r[0].name, QString("b1.gyr.x"));
+    QVERIFY(std::abs(r[0].lo - 180) < 1e-3);  // display unit: deg/s
+    const auto t = v.plotFor("temp")->readoutAt(90);
+    QVERIFY(std::abs(t[0].lo - 25) < 1e-6);
+  }
+
+  void windowsFromOneSecondToOneHour() {
+    const auto& w = LiveView::windowChoices();
+    QCOMPARE(w.front(), 1.0);
+    QCOMPARE(w.back(), 3600.0);
+    FakeData d;
+    LiveView v;
+    QCOMPARE(v.window_s(), 60.0);  // the default
+    v.setWindow_s(1.2);
+    QCOMPARE(v.window_s(), 1.0);
+  }
+
+  void exportsAPlot() {
+    FakeData d;
+    LiveView v;
+    v.resize(900, 600);
+    v.show();
+    v.setData(&d);
+    v.tick();
+    QTemporaryDir dir;
+    QString error;
+    QVERIFY2(v.exportPlot("gyr", dir.filePath("gyr.svg"), &error), qPrintable(error));
+    QVERIFY(QFileInfo(dir.filePath("gyr.svg")).size() > 500);
+    QVERIFY(v.exportPlot("acc", dir.filePath("acc.png"), &error));
+    QCOMPARE(QImage(dir.filePath("acc.png")).size(), v.plotFor("acc")->size());
+    QVERIFY(!v.exportPlot("nope", dir.filePath("x.png"), &error));
+    QVERIFY(error.contains("nope"));
   }
 
   void waitsForData() {

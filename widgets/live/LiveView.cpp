@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "live/LiveView.h"
 
+#include <QAction>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "plot/Colors.h"
 #include "plot/PainterPlot.h"
 
 namespace rimu::widgets {
@@ -27,17 +29,19 @@ const char* const kAxes[] = {"x", "y", "z"};
 
 const std::vector<LiveView::SensorKind>& LiveView::sensorKinds() {
   static const std::vector<SensorKind> k = {
-      {"gyr", "Angular rate", "deg/s", 180.0 / std::numbers::pi},
-      {"acc", "Specific force", "g", 1.0 / kStandardGravity},
-      {"mag", "Magnetic field", "uT", 1.0},
-      {"temp", "Temperature", "degC", 1.0},
-      {"att", "AHRS attitude", "deg", 1.0},
+      {"gyr", QT_TRANSLATE_NOOP("rimu::widgets::LiveView", "Angular rate"), "deg/s",
+       180.0 / std::numbers::pi},
+      {"acc", QT_TRANSLATE_NOOP("rimu::widgets::LiveView", "Specific force"), "g",
+       1.0 / kStandardGravity},
+      {"mag", QT_TRANSLATE_NOOP("rimu::widgets::LiveView", "Magnetic field"), "uT", 1.0},
+      {"temp", QT_TRANSLATE_NOOP("rimu::widgets::LiveView", "Temperature"), "degC", 1.0},
+      {"att", QT_TRANSLATE_NOOP("rimu::widgets::LiveView", "AHRS attitude"), "deg", 1.0},
   };
   return k;
 }
 
 const std::vector<double>& LiveView::windowChoices() {
-  static const std::vector<double> w = {10, 30, 60, 300, 600, 1800, 3600};
+  static const std::vector<double> w = {1, 2, 5, 10, 30, 60, 300, 600, 1800, 3600};
   return w;
 }
 
@@ -67,12 +71,17 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
                      : s < 3600 ? tr("%1 min").arg(s / 60)
                                 : tr("1 h"),
                      s);
-  window_->setCurrentIndex(2);
+  window_->setCurrentIndex(window_->findData(60.0));
+  window_->setToolTip(tr("Time window on the device clock ([ shorter, ] longer)"));
+  connect(window_, &QComboBox::currentIndexChanged, this, [this] {
+    if (hold_) followLive();
+  });
   bar->addWidget(window_);
   pause_ = new QToolButton;
   pause_->setObjectName("pause");
   pause_->setText(tr("Pause"));
   pause_->setCheckable(true);
+  pause_->setToolTip(tr("Freeze the plots (Space); the recorder keeps going"));
   connect(pause_, &QToolButton::toggled, this, &LiveView::setPaused);
   bar->addWidget(pause_);
   autoscaleBtn_ = new QToolButton;
@@ -80,8 +89,15 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
   autoscaleBtn_->setText(tr("Autoscale"));
   autoscaleBtn_->setCheckable(true);
   autoscaleBtn_->setChecked(true);
+  autoscaleBtn_->setToolTip(tr("Fit the value axes to the data (A)"));
   connect(autoscaleBtn_, &QToolButton::toggled, this, &LiveView::setAutoscale);
   bar->addWidget(autoscaleBtn_);
+  auto* follow = new QToolButton;
+  follow->setObjectName("follow");
+  follow->setText(tr("Follow live"));
+  follow->setToolTip(tr("Back to the newest window with autoscale (Home, double click)"));
+  connect(follow, &QToolButton::clicked, this, &LiveView::followLive);
+  bar->addWidget(follow);
   top->addLayout(bar);
 
   for (const SensorKind& s : sensorKinds()) {
@@ -91,8 +107,105 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
     plot->setMessage(tr("waiting for data"));
     plot->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
     top->addWidget(plot, std::string(s.sensor) == "temp" || std::string(s.sensor) == "att" ? 2 : 3);
+    plot->setToolTip(
+        tr("Wheel: zoom time; Ctrl+wheel: zoom values; drag: pan; Shift+drag: zoom to area; "
+           "double click: follow live; right click: export"));
+    connect(
+        plot, &PlotView::viewportEdited, this,
+        [this, plot](const PlotView::Viewport& v, bool x, bool y) { onPlotEdited(plot, v, x, y); });
+    connect(plot, &PlotView::cursorMoved, this, [this, plot](double x) {
+      if (std::isfinite(x)) current_ = plot;
+      setCursorTime(x);
+    });
+    connect(plot, &PlotView::resetRequested, this, &LiveView::followLive);
     plots_.push_back(plot);
   }
+  current_ = plots_.front();
+
+  makeAction(tr("&Autoscale"), QKeySequence(Qt::Key_A), "actionAutoscale")->setCheckable(true);
+  actions_.back()->setChecked(true);
+  connect(actions_.back(), &QAction::toggled, this, &LiveView::setAutoscale);
+  connect(makeAction(tr("&Follow live"), QKeySequence(Qt::Key_Home), "actionFollow"),
+          &QAction::triggered, this, &LiveView::followLive);
+  connect(makeAction(tr("Zoom &in (time)"), QKeySequence(Qt::Key_Plus), "actionZoomIn"),
+          &QAction::triggered, this, [this] { zoomTime(0.5); });
+  connect(makeAction(tr("Zoom &out (time)"), QKeySequence(Qt::Key_Minus), "actionZoomOut"),
+          &QAction::triggered, this, [this] { zoomTime(2.0); });
+  connect(makeAction(tr("Pan &left"), QKeySequence(Qt::Key_Left), "actionPanLeft"),
+          &QAction::triggered, this, [this] { panTime(-0.2); });
+  connect(makeAction(tr("Pan &right"), QKeySequence(Qt::Key_Right), "actionPanRight"),
+          &QAction::triggered, this, [this] { panTime(0.2); });
+  connect(makeAction(tr("&Shorter window"), QKeySequence(Qt::Key_BracketLeft), "actionShorter"),
+          &QAction::triggered, this,
+          [this] { window_->setCurrentIndex(std::max(0, window_->currentIndex() - 1)); });
+  connect(makeAction(tr("&Longer window"), QKeySequence(Qt::Key_BracketRight), "actionLonger"),
+          &QAction::triggered, this, [this] {
+            window_->setCurrentIndex(std::min(window_->count() - 1, window_->currentIndex() + 1));
+          });
+  connect(makeAction(tr("&Export plot…"), QKeySequence(Qt::CTRL | Qt::Key_E), "actionExportPlot"),
+          &QAction::triggered, this, [this] { currentPlot()->exportInteractively(); });
+}
+
+QAction* LiveView::makeAction(const QString& text, const QKeySequence& key, const char* name) {
+  auto* a = new QAction(text, this);
+  a->setObjectName(QString::fromLatin1(name));
+  a->setShortcut(key);
+  a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+  QWidget::addAction(a);
+  actions_.push_back(a);
+  return a;
+}
+
+void LiveView::onPlotEdited(PlotView* plot, const PlotView::Viewport& v, bool x, bool y) {
+  current_ = plot;
+  if (x) holdRange(v.x0, v.x1);
+  if (y) setAutoscale(false);
+  tick();
+}
+
+void LiveView::holdRange(double x0_s, double x1_s) {
+  if (!(x1_s > x0_s)) return;
+  if (!paused_) setPaused(true);
+  hold_ = true;
+  holdX0_ = x0_s;
+  holdX1_ = std::max(x1_s, x0_s + PainterPlot::kMinSpan_s);
+}
+
+void LiveView::followLive() {
+  hold_ = false;
+  setAutoscale(true);
+  setPaused(false);
+  tick();
+}
+
+void LiveView::zoomTime(double factor) {
+  const PlotView::Viewport v = current_->viewport();
+  const double mid = 0.5 * (v.x0 + v.x1);
+  const double span = std::max(PainterPlot::kMinSpan_s, (v.x1 - v.x0) * factor);
+  holdRange(mid - span / 2, mid + span / 2);
+  tick();
+}
+
+void LiveView::panTime(double fraction) {
+  const PlotView::Viewport v = current_->viewport();
+  const double d = fraction * (v.x1 - v.x0);
+  holdRange(v.x0 + d, v.x1 + d);
+  tick();
+}
+
+void LiveView::setCursorTime(double t_s) {
+  for (PlotView* p : plots_) p->setCursorX(t_s);
+}
+
+PlotView* LiveView::currentPlot() const { return current_; }
+
+bool LiveView::exportPlot(const QString& sensor, const QString& path, QString* error) {
+  PlotView* p = plotFor(sensor);
+  if (!p) {
+    if (error) *error = tr("No plot named \"%1\"").arg(sensor);
+    return false;
+  }
+  return p->exportTo(path, error);
 }
 
 QToolButton* LiveView::addToggle(QHBoxLayout* row, const QString& group, const QString& name) {
@@ -147,19 +260,22 @@ void LiveView::setPaused(bool on) {
   if (on == paused_) return;
   paused_ = on;
   if (on && data_) pausedEnd_s_ = data_->latestTime_s();
+  if (!on) hold_ = false;
   pause_->setChecked(on);
   emit pausedChanged(on);
 }
 
 void LiveView::setAutoscale(bool on) {
+  if (on == autoscale_) return;
   autoscale_ = on;
   autoscaleBtn_->setChecked(on);
+  if (!actions_.isEmpty()) actions_.front()->setChecked(on);
 }
 
 void LiveView::selectAll() {
   disabled_.clear();
   for (QToolButton* b : findChildren<QToolButton*>())
-    if (b->isCheckable() && b != pause_ && b != autoscaleBtn_) {
+    if (b->isCheckable() && b != pause_ && b != autoscaleBtn_ && !b->objectName().isEmpty()) {
       const QSignalBlocker block(b);
       b->setChecked(true);
     }
@@ -193,22 +309,7 @@ uint64_t LiveView::framesPainted() const {
   return n;
 }
 
-QColor LiveView::colorOf(const ChannelDesc& c) const {
-  QColor base;
-  if (c.source == "stim")
-    base = QColor(20, 20, 20);
-  else if (c.source == "ahrs")
-    base = QColor(130, 90, 40);
-  else {
-    // Boards: well separated hues (b1 red, b2 orange, b3 green, b4 blue, ...).
-    static const int hues[] = {0, 30, 120, 210, 275, 320, 180, 60};
-    const int b = std::max(0, std::atoi(c.source.c_str() + 1) - 1);
-    base = QColor::fromHsv(hues[b % 8], 230, b >= 8 ? 150 : 210);
-  }
-  if (c.axis == "x" || c.axis == "heading") return base.darker(135);
-  if (c.axis == "z" || c.axis == "roll") return base.lighter(140);
-  return base;
-}
+QColor LiveView::colorOf(const ChannelDesc& c) const { return channelColor(c.source, c.axis); }
 
 void LiveView::tick() {
   const auto& kinds = sensorKinds();
@@ -249,8 +350,9 @@ void LiveView::tick() {
     // Buckets on a grid of multiples of dt: a bucket keeps its samples from
     // one frame to the next, so the envelope does not shimmer while scrolling.
     const int n = plot->bucketsWanted();
-    const double dt = window / n;
-    const double t0 = std::floor((end - window) / dt) * dt + dt;
+    const double span = hold_ ? holdX1_ - holdX0_ : window;
+    const double dt = span / n;
+    const double t0 = hold_ ? holdX0_ : std::floor((end - window) / dt) * dt + dt;
     data_->envelopes(ids_, t0, dt, n, envs_);
     std::vector<PlotView::Series> series;
     series.reserve(ids_.size());

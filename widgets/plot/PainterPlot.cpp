@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "plot/PainterPlot.h"
 
+#include <QMouseEvent>
 #include <QPaintEvent>
 #include <QPainter>
+#include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 
@@ -12,10 +14,18 @@ namespace {
 // Fixed margins keep the plot area still while labels change (PlotJuggler
 // #1380: axis label re-layout stalls a streaming plot).
 constexpr int kLeft = 62, kRight = 8, kTop = 18, kBottom = 18;
+// Pixels the mouse must move before a press becomes a drag.
+constexpr int kDragThreshold = 4;
 
 QString tickLabel(double v, double step) {
   const int decimals = step >= 1 ? 0 : std::min(6, int(std::ceil(-std::log10(step))));
   return QString::number(v, 'f', decimals);
+}
+
+QString valueText(double lo, double hi) {
+  if (std::isnan(lo)) return QStringLiteral("–");
+  if (lo == hi) return QString::number(lo, 'g', 5);
+  return QString::number(lo, 'g', 4) + QStringLiteral(" … ") + QString::number(hi, 'g', 4);
 }
 }  // namespace
 
@@ -35,14 +45,59 @@ std::vector<double> niceTicks(double lo, double hi, int max_ticks) {
   return out;
 }
 
+std::vector<double> timeTicks(double lo, double hi, int max_ticks) {
+  if (!(hi > lo) || max_ticks < 1 || !std::isfinite(lo) || !std::isfinite(hi)) return {};
+  const double raw = (hi - lo) / max_ticks;
+  if (raw <= 30) return niceTicks(lo, hi, max_ticks);
+  static const double steps[] = {60,   120,  300,   600,   900,   1800,
+                                 3600, 7200, 21600, 43200, 86400, 172800};
+  double step = steps[std::size(steps) - 1];
+  for (double s : steps)
+    if (s >= raw) {
+      step = s;
+      break;
+    }
+  std::vector<double> out;
+  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push_back(v);
+  return out;
+}
+
+QString timeLabel(double t_s, double step_s) {
+  if (step_s < 60) return tickLabel(t_s, step_s) + QStringLiteral(" s");
+  const bool neg = t_s < 0;
+  const long long t = std::llround(std::abs(t_s));
+  const long long h = t / 3600, m = (t / 60) % 60, s = t % 60;
+  const QString sign = neg ? QStringLiteral("-") : QString();
+  if (h == 0) return sign + QStringLiteral("%1:%2").arg(m).arg(s, 2, 10, QLatin1Char('0'));
+  return sign + QStringLiteral("%1:%2:%3")
+                    .arg(h)
+                    .arg(m, 2, 10, QLatin1Char('0'))
+                    .arg(s, 2, 10, QLatin1Char('0'));
+}
+
+int bridgeFor(const Envelope& e) {
+  const size_t n = e.size();
+  size_t filled = 0;
+  for (size_t i = 0; i < n; ++i) filled += !std::isnan(e.lo[i]);
+  if (filled < 2 || filled * 10 >= n * 9) return 0;
+  return int(std::ceil(2.0 * double(n) / double(filled)));
+}
+
 PainterPlot::PainterPlot(QWidget* parent) : PlotView(parent) {
   setAttribute(Qt::WA_OpaquePaintEvent);  // we fill every pixel: no background erase
+  setMouseTracking(true);
+  setFocusPolicy(Qt::ClickFocus);
 }
 
 void PainterPlot::setSeries(std::vector<Series> series) { series_ = std::move(series); }
 void PainterPlot::setViewport(const Viewport& v) { view_ = v; }
 void PainterPlot::setTitle(const QString& title) { title_ = title; }
 void PainterPlot::setMessage(const QString& message) { message_ = message; }
+void PainterPlot::setCursorX(double x) {
+  if (x == cursor_ || (std::isnan(x) && std::isnan(cursor_))) return;
+  cursor_ = x;
+  update();
+}
 
 QRect PainterPlot::plotRect() const {
   return QRect(kLeft, kTop, std::max(1, width() - kLeft - kRight),
@@ -51,6 +106,150 @@ QRect PainterPlot::plotRect() const {
 
 int PainterPlot::bucketsWanted() const {
   return std::max(1, int(std::lround(plotRect().width() * devicePixelRatioF())));
+}
+
+double PainterPlot::xAt(double px) const {
+  const QRect r = plotRect();
+  return view_.x0 + (px - r.left()) / r.width() * (view_.x1 - view_.x0);
+}
+
+double PainterPlot::yAt(double py) const {
+  const QRect r = plotRect();
+  return view_.y0 + (r.bottom() + 1 - py) / r.height() * (view_.y1 - view_.y0);
+}
+
+std::vector<PlotView::Readout> PainterPlot::readoutAt(double x) const {
+  std::vector<Readout> out;
+  out.reserve(series_.size());
+  for (const Series& s : series_) {
+    Readout r{s.name, s.color};
+    const Envelope& e = s.env;
+    if (e.size() > 0 && e.dt_s > 0 && std::isfinite(x)) {
+      const double fi = std::floor((x - e.t0_s) / e.dt_s);
+      if (fi >= 0 && fi < double(e.size())) {
+        // The bucket under x, or the nearest filled one within the bridge
+        // (zoomed in below the sample period most buckets are empty).
+        const long i = long(fi);
+        const long reach = bridgeFor(e);
+        for (long d = 0; d <= reach; ++d) {
+          for (long j : {i - d, i + d}) {
+            if (j < 0 || j >= long(e.size()) || std::isnan(e.lo[size_t(j)])) continue;
+            r.lo = double(e.lo[size_t(j)]);
+            r.hi = double(e.hi[size_t(j)]);
+            break;
+          }
+          if (!std::isnan(r.lo)) break;
+        }
+      }
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+void PainterPlot::edited(const Viewport& v, bool x, bool y) {
+  view_ = v;
+  update();
+  emit viewportEdited(v, x, y);
+}
+
+void PainterPlot::zoomBy(double factor, bool x, bool y, double cx, double cy) {
+  Viewport v = view_;
+  if (x) {
+    const double span = std::max(kMinSpan_s, (v.x1 - v.x0) * factor);
+    const double f = (v.x1 > v.x0) ? (cx - v.x0) / (v.x1 - v.x0) : 0.5;
+    v.x0 = cx - f * span;
+    v.x1 = v.x0 + span;
+  }
+  if (y) {
+    const double span = std::max(1e-12, (v.y1 - v.y0) * factor);
+    const double f = (v.y1 > v.y0) ? (cy - v.y0) / (v.y1 - v.y0) : 0.5;
+    v.y0 = cy - f * span;
+    v.y1 = v.y0 + span;
+  }
+  edited(v, x, y);
+}
+
+void PainterPlot::panBy(double fx, double fy) {
+  Viewport v = view_;
+  const double dx = fx * (v.x1 - v.x0), dy = fy * (v.y1 - v.y0);
+  v.x0 += dx;
+  v.x1 += dx;
+  v.y0 += dy;
+  v.y1 += dy;
+  edited(v, fx != 0, fy != 0);
+}
+
+void PainterPlot::wheelEvent(QWheelEvent* e) {
+  const double steps = e->angleDelta().y() / 120.0;
+  if (steps == 0) return;
+  const QPointF pos = e->position();
+  const bool valueAxis = e->modifiers() & Qt::ControlModifier;
+  zoomBy(std::pow(0.8, steps), !valueAxis, valueAxis, xAt(pos.x()), yAt(pos.y()));
+  e->accept();
+}
+
+void PainterPlot::mousePressEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton) return PlotView::mousePressEvent(e);
+  pressPos_ = dragPos_ = e->position().toPoint();
+  pressView_ = view_;
+  drag_ = (e->modifiers() & Qt::ShiftModifier) ? Drag::Band : Drag::Pan;
+  e->accept();
+}
+
+void PainterPlot::mouseMoveEvent(QMouseEvent* e) {
+  const QPoint pos = e->position().toPoint();
+  const double x = xAt(pos.x());
+  if (plotRect().contains(pos)) {
+    setCursorX(x);
+    emit cursorMoved(x);
+  }
+  if (drag_ == Drag::None) return;
+  dragPos_ = pos;
+  if (drag_ == Drag::Pan && (pos - pressPos_).manhattanLength() >= kDragThreshold) {
+    const QRect r = plotRect();
+    const double dx = double(pos.x() - pressPos_.x()) / r.width() * (pressView_.x1 - pressView_.x0);
+    const double dy =
+        double(pos.y() - pressPos_.y()) / r.height() * (pressView_.y1 - pressView_.y0);
+    Viewport v = pressView_;
+    v.x0 -= dx;
+    v.x1 -= dx;
+    v.y0 += dy;
+    v.y1 += dy;
+    edited(v, dx != 0, dy != 0);
+  } else if (drag_ == Drag::Band) {
+    update();
+  }
+}
+
+void PainterPlot::mouseReleaseEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton || drag_ == Drag::None) return PlotView::mouseReleaseEvent(e);
+  const QPoint pos = e->position().toPoint();
+  if (drag_ == Drag::Band) {
+    const QRect band = QRect(pressPos_, pos).normalized().intersected(plotRect());
+    if (band.width() >= kDragThreshold && band.height() >= kDragThreshold) {
+      Viewport v;
+      v.x0 = xAt(band.left());
+      v.x1 = std::max(v.x0 + kMinSpan_s, xAt(band.right() + 1));
+      v.y0 = yAt(band.bottom() + 1);
+      v.y1 = yAt(band.top());
+      edited(v, true, true);
+    }
+  }
+  drag_ = Drag::None;
+  update();
+}
+
+void PainterPlot::mouseDoubleClickEvent(QMouseEvent* e) {
+  drag_ = Drag::None;
+  emit resetRequested();
+  e->accept();
+}
+
+void PainterPlot::leaveEvent(QEvent* e) {
+  setCursorX(std::numeric_limits<double>::quiet_NaN());
+  emit cursorMoved(std::numeric_limits<double>::quiet_NaN());
+  PlotView::leaveEvent(e);
 }
 
 void PainterPlot::paintEvent(QPaintEvent*) {
@@ -78,7 +277,7 @@ void PainterPlot::paintEvent(QPaintEvent*) {
     p.drawText(QRect(0, y - fm.height() / 2, kLeft - 4, fm.height()),
                Qt::AlignRight | Qt::AlignVCenter, tickLabel(v, yStep));
   }
-  const auto xTicks = niceTicks(view_.x0, view_.x1, std::max(2, r.width() / 110));
+  const auto xTicks = timeTicks(view_.x0, view_.x1, std::max(2, r.width() / 110));
   const double xStep = xTicks.size() > 1 ? xTicks[1] - xTicks[0] : 1;
   for (double v : xTicks) {
     const int x = r.left() + int(std::lround((v - view_.x0) * sx));
@@ -86,7 +285,7 @@ void PainterPlot::paintEvent(QPaintEvent*) {
     p.drawLine(x, r.top(), x, r.bottom());
     p.setPen(pal.text().color());
     p.drawText(QRect(x - 60, r.bottom() + 1, 120, kBottom - 1), Qt::AlignCenter,
-               tickLabel(v, xStep) + QStringLiteral(" s"));
+               timeLabel(v, xStep));
   }
 
   // The series, in device pixels: bucket i is pixel column i of the plot area.
@@ -105,18 +304,21 @@ void PainterPlot::paintEvent(QPaintEvent*) {
     p.setPen(pen);
     const double x0 = left + (e.t0_s - view_.x0) * kx;
     const double colW = e.dt_s * kx;  // pixels per bucket (1 when the caller asked bucketsWanted())
+    const size_t bridge = size_t(bridgeFor(e));
     points_.clear();
     auto flush = [&] {
       if (points_.size() == 1) points_.push_back(points_.back());
       if (!points_.empty()) p.drawPolyline(points_.data(), int(points_.size()));
       points_.clear();
     };
+    size_t empty = 0;  // empty buckets since the last filled one
     for (size_t i = 0; i < e.size(); ++i) {
       const float lo = e.lo[i], hi = e.hi[i];
       if (std::isnan(lo)) {
-        flush();
+        if (++empty > bridge) flush();
         continue;
       }
+      empty = 0;
       const int x = int(std::lround(x0 + double(i) * colW));
       // Clamp far outside values so integer coordinates cannot overflow.
       const auto ypix = [&](float v) {
@@ -134,8 +336,63 @@ void PainterPlot::paintEvent(QPaintEvent*) {
     p.setPen(pal.placeholderText().color());
     p.drawText(r, Qt::AlignCenter, message_);
   }
+  if (drag_ == Drag::Band) {
+    p.setPen(QPen(pal.highlight().color(), 0, Qt::DashLine));
+    p.setBrush(QColor(pal.highlight().color().red(), pal.highlight().color().green(),
+                      pal.highlight().color().blue(), 40));
+    p.drawRect(QRect(pressPos_, dragPos_).normalized());
+    p.setBrush(Qt::NoBrush);
+  }
+  if (std::isfinite(cursor_) && cursor_ >= view_.x0 && cursor_ <= view_.x1) drawReadout(p, r);
   p.setPen(pal.mid().color());
   p.drawRect(r.adjusted(0, 0, -1, -1));
+}
+
+void PainterPlot::drawReadout(QPainter& p, const QRect& r) {
+  const QPalette& pal = palette();
+  const int cx =
+      r.left() + int(std::lround((cursor_ - view_.x0) / (view_.x1 - view_.x0) * r.width()));
+  p.setPen(QPen(pal.text().color(), 0, Qt::DotLine));
+  p.drawLine(cx, r.top(), cx, r.bottom());
+  const std::vector<Readout> values = readoutAt(cursor_);
+  const QFontMetrics fm = p.fontMetrics();
+  const int lineH = fm.height();
+  const double span = view_.x1 - view_.x0;
+  const QString head = tr("t = %1 s")
+                           .arg(QString::number(cursor_, 'f',
+                                                span < 1     ? 3
+                                                : span < 100 ? 2
+                                                             : 1));
+  // Lines flow into as many columns as the plot's height needs.
+  const int rows = std::max(1, r.height() / lineH - 2);
+  const int n = int(values.size());
+  const int cols = std::max(1, (n + rows - 1) / rows);
+  std::vector<QString> texts;
+  int colW = 0;
+  texts.reserve(values.size());
+  for (const Readout& v : values) {
+    texts.push_back(v.name + QStringLiteral("  ") + valueText(v.lo, v.hi));
+    colW = std::max(colW, fm.horizontalAdvance(texts.back()) + 14);
+  }
+  colW = std::max(colW, fm.horizontalAdvance(head) + 6);
+  const int usedRows = std::min(rows, std::max(1, n));
+  QRect box(0, r.top() + 4, cols * colW + 8, (usedRows + 1) * lineH + 6);
+  box.moveLeft(cx + 8 + box.width() < r.right() ? cx + 8
+                                                : std::max(r.left() + 2, cx - 8 - box.width()));
+  QColor bg = pal.base().color();
+  bg.setAlpha(225);
+  p.fillRect(box, bg);
+  p.setPen(pal.mid().color());
+  p.drawRect(box.adjusted(0, 0, -1, -1));
+  p.setPen(pal.text().color());
+  p.drawText(box.left() + 4, box.top() + 3 + fm.ascent(), head);
+  for (int i = 0; i < n; ++i) {
+    const int col = i / rows, row = i % rows;
+    const int x = box.left() + 4 + col * colW, y = box.top() + 3 + (row + 1) * lineH;
+    p.fillRect(QRect(x, y + lineH / 2 - 4, 8, 8), values[size_t(i)].color);
+    p.setPen(pal.text().color());
+    p.drawText(x + 12, y + fm.ascent(), texts[size_t(i)]);
+  }
 }
 
 }  // namespace rimu::widgets

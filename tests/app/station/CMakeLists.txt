@@ -5,3 +5,9 @@ add_dependencies(test_station_options rimu-station)
 rimu_test(test_main_window SOURCES TestMainWindow.cpp LIBS rimu_station LABELS widget)
 rimu_test(test_e2e_station SOURCES TestStationE2E.cpp LIBS rimu_station LABELS e2e)
 add_dependencies(test_e2e_station rimu)
+rimu_test(test_characterization_runner SOURCES TestCharacterizationRunner.cpp LIBS rimu_station LABELS e2e slow)
+rimu_test(test_translations SOURCES TestTranslations.cpp LIBS rimu_station LABELS widget)
+target_compile_definitions(test_translations PRIVATE
+  RIMU_TS_FILE="${CMAKE_SOURCE_DIR}/translations/rimu_it.ts"
+  RIMU_QM_DIR="${CMAKE_BINARY_DIR}/app/station")
+add_dependencies(test_translations rimu-station)

@@ -56,7 +56,8 @@ class TestStationE2E : public QObject {
     sim.terminate();
     QVERIFY(sim.waitForFinished(5000));
     QTRY_VERIFY_WITH_TIMEOUT(w.statusText().startsWith("serial " + link + ": "), 10000);
-    QVERIFY2(w.statusText().endsWith("; reconnecting"), qPrintable(w.statusText()));
+    // One status line saying what happened and that it retries by itself.
+    QVERIFY2(w.statusText().contains("; reconnecting every 0.5 s"), qPrintable(w.statusText()));
     QVERIFY(!w.statusText().contains('\n'));
     QCOMPARE(w.session().health().state, session::HealthSnapshot::Connecting);
 

@@ -1,0 +1,184 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The characterization view over synthetic snapshots: curves per board and
+// axis with bands, the slope markers read the terms of a known curve, a drag
+// of a marker moves its fit region and updates the read-out table, the
+// parameter table is in display units, progress/ETA and the warm-up
+// indicator say what the snapshot says, start/stop are requested.
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTest>
+#include <cmath>
+
+#include "allan/CharacterizationView.h"
+#include "allan/SlopeFit.h"
+#include "plot/CurvePlot.h"
+
+using namespace rimu;
+using namespace rimu::widgets;
+
+namespace {
+// sigma(tau) = sqrt(N^2 / tau + (0.664 B)^2 + K^2 tau / 3) on octave taus.
+allan::DevResult modelCurve(double N, double B, double K) {
+  allan::DevResult r;
+  r.tau0_s = 0.008;
+  r.samples = 1 << 24;
+  for (int64_t m = 1; m <= (1 << 20); m *= 2) {
+    allan::DevPoint p;
+    p.m = m;
+    p.tau_s = double(m) * r.tau0_s;
+    const double fb = allan::kFlickerFloor * B;
+    p.dev = std::sqrt(N * N / p.tau_s + fb * fb + K * K * p.tau_s / 3);
+    p.lo = p.dev * 0.9;
+    p.hi = p.dev * 1.1;
+    p.edf = 100;
+    r.points.push_back(p);
+  }
+  return r;
+}
+
+CharacterizationSnapshot snapshot() {
+  CharacterizationSnapshot s;
+  s.phase = CharacterizationSnapshot::Phase::Measuring;
+  s.duration_s = 7200;
+  s.measured_s = 1800;
+  s.fraction = 0.25;
+  s.remaining_s = 5400;
+  s.speed = 60;  // ETA 90 s
+  s.warmup_s = 900;
+  for (int b = 1; b <= 2; ++b)
+    for (const char* sensor : {"gyr", "acc"})
+      for (const char* axis : {"x", "y", "z"}) {
+        s.channels.push_back("b" + std::to_string(b) + "." + sensor + "." + axis);
+        s.curves.push_back(modelCurve(1e-4 * b, 1e-5, 1e-7));
+        auto p = allan::estimateNoiseParams(s.curves.back(), std::string(sensor) == "acc"
+                                                                 ? allan::SensorKind::Accel
+                                                                 : allan::SensorKind::Gyro);
+        s.params.emplace_back(p ? std::optional(*p) : std::nullopt);
+      }
+  s.temp_t_s = {0, 10, 20};
+  s.temp_degC = {{30, 31, 31.1}, {29, 30, 30.2}};
+  s.drift_degC_per_min = {0.01, 0.2};
+  s.settled_degC = {31, std::nan("")};
+  s.version = 1;
+  return s;
+}
+}  // namespace
+
+class TestCharacterizationView : public QObject {
+  Q_OBJECT
+ private slots:
+  void slopeFitReadsTheModelTerms() {
+    const allan::DevResult c = modelCurve(2e-4, 0, 0);  // pure white noise
+    const SlopeFitResult n = fitSlope(c, regionAround(allan::Term::N, 1.0));
+    QVERIFY(n.ok);
+    QVERIFY2(std::abs(n.value_si / 2e-4 - 1) < 1e-9, qPrintable(QString::number(n.value_si)));
+    QCOMPARE(n.points, 2);  // 0.512 and 1.024 s in [0.5, 2]
+    QVERIFY(n.lo_si < n.value_si && n.hi_si > n.value_si);
+    const allan::DevResult flat = modelCurve(0, 3e-5, 0);  // flicker floor only
+    const SlopeFitResult b = fitSlope(flat, regionAround(allan::Term::B, 100));
+    QVERIFY(std::abs(b.value_si / 3e-5 - 1) < 1e-9);
+    QVERIFY(!fitSlope(c, {allan::Term::K, 1e6, 2e6}).ok);
+  }
+
+  void showsCurvesMarkersAndTables() {
+    CharacterizationView v;
+    v.resize(1400, 900);
+    v.show();
+    v.showSnapshot(snapshot());
+    // gyr x of two boards, with the four marker lines of the marker channel.
+    QCOMPARE(v.allanPlot()->curveCount(), 2 + 4);
+    QCOMPARE(v.markerChannel(), QString("b1.gyr.x"));
+    // The N read-out at its default region is close to the model's N (1e-4
+    // rad/s/sqrt(Hz) = 0.344 deg/sqrt(h)), in display units.
+    const SlopeFitResult n = v.markerFit(allan::Term::N);
+    QVERIFY(n.ok);
+    const QString shown = v.markerTable()->item(1, 3)->text();
+    QCOMPARE(v.markerTable()->item(1, 5)->text(), QString("deg/sqrt(h)"));
+    QVERIFY2(std::abs(shown.toDouble() - n.value_si * 60 * 180 / M_PI) < 0.01, qPrintable(shown));
+    // Parameter table: the gyro channels of both boards, N in deg/sqrt(h).
+    QTableWidget* t = v.parameterTable();
+    QCOMPARE(t->rowCount(), 6);
+    QVERIFY(t->horizontalHeaderItem(1)->text().contains("deg/sqrt(h)"));
+    const double n1 = t->item(0, 1)->text().toDouble();
+    QVERIFY2(std::abs(n1 / (1e-4 * 60 * 180 / M_PI) - 1) < 0.05, qPrintable(t->item(0, 1)->text()));
+    QVERIFY(t->item(0, 2)->text().startsWith('['));
+    v.setSensor("acc");
+    QVERIFY(t->horizontalHeaderItem(1)->text().contains("m/s/sqrt(h)"));
+    QCOMPARE(v.markerChannel(), QString("b1.acc.x"));
+    // Progress, ETA at the measured speed, warm-up indicator.
+    QVERIFY2(v.progressText().contains("25.0") && v.progressText().contains("90 s"),
+             qPrintable(v.progressText()));
+    QVERIFY(v.warmupText().contains("Settled"));
+    QVERIFY(v.warmupText().contains("green") && v.warmupText().contains("#c06000"));
+    QCOMPARE(v.temperaturePlot()->curveCount(), 2 + 2);  // two boards, b1's band
+    QTemporaryDir dir;
+    QVERIFY(v.allanPlot()->exportTo(dir.filePath("allan.svg")));
+    QVERIFY(v.temperaturePlot()->exportTo(dir.filePath("temp.png")));
+  }
+
+  void draggingAMarkerMovesItsRegionAndTheReadout() {
+    CharacterizationView v;
+    v.resize(1400, 900);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    CharacterizationSnapshot s = snapshot();
+    s.curves[0] = modelCurve(1e-4, 1e-5, 0);
+    v.showSnapshot(s);
+    CurvePlot* plot = v.allanPlot();
+    v.setMarkerRegion(regionAround(allan::Term::N, 20.0));  // where the floor biases N
+    const SlopeRegion r0 = v.markerRegion(allan::Term::N);
+    const SlopeFitResult f0 = v.markerFit(allan::Term::N);
+    const QString before = v.markerTable()->item(1, 3)->text();
+    // Drag the N read-out point from its place to tau = 0.05 s.
+    QTest::qWait(50);  // the chart lays itself out
+    const QPointF from = plot->toWidget(r0.center_s(), lineAt(f0, r0.center_s()));
+    const QPointF to = plot->toWidget(0.05, lineAt(f0, 0.05));
+    QWidget* vp = plot->childAt(from.toPoint());
+    QVERIFY2(vp, qPrintable(QStringLiteral("%1,%2").arg(from.x()).arg(from.y())));
+    const QPoint a = vp->mapFrom(plot, from.toPoint()), b = vp->mapFrom(plot, to.toPoint());
+    QTest::mousePress(vp, Qt::LeftButton, {}, a);
+    QTest::mouseMove(vp, b);
+    QTest::mouseRelease(vp, Qt::LeftButton, {}, b);
+    const SlopeRegion r1 = v.markerRegion(allan::Term::N);
+    QVERIFY2(std::abs(std::log(r1.center_s() / 0.05)) < 0.2,
+             qPrintable(QString::number(r1.center_s())));
+    // Far from the flicker floor the N read-out is closer to the model's N.
+    const SlopeFitResult f1 = v.markerFit(allan::Term::N);
+    QVERIFY(std::abs(f1.value_si - 1e-4) < std::abs(f0.value_si - 1e-4));
+    QVERIFY(v.markerTable()->item(1, 3)->text() != before);
+    QVERIFY2(v.markerTable()->item(1, 2)->text().startsWith("0.02"),
+             qPrintable(v.markerTable()->item(1, 2)->text()));
+    // Another channel keeps its own default region.
+    v.setMarkerChannel("b2.gyr.x");
+    QVERIFY(std::abs(v.markerRegion(allan::Term::N).center_s() - 0.05) > 0.01);
+  }
+
+  void startAndStopAreRequested() {
+    CharacterizationView v;
+    QSignalSpy start(&v, &CharacterizationView::startRequested);
+    QSignalSpy stop(&v, &CharacterizationView::stopRequested);
+    auto* startBtn = v.findChild<QPushButton*>("start");
+    auto* stopBtn = v.findChild<QPushButton*>("stop");
+    QVERIFY(startBtn->isEnabled() && !stopBtn->isEnabled());
+    startBtn->click();
+    QCOMPARE(start.count(), 1);
+    QCOMPARE(start.at(0).at(0).value<CharacterizationRequest>().duration_s, 48 * 3600.0);
+    v.showSnapshot(snapshot());  // measuring
+    QVERIFY(!startBtn->isEnabled() && stopBtn->isEnabled());
+    stopBtn->click();
+    QCOMPARE(stop.count(), 1);
+    CharacterizationSnapshot failed;
+    failed.phase = CharacterizationSnapshot::Phase::Failed;
+    failed.error = "the board count changed";
+    failed.version = 2;
+    v.showSnapshot(failed);
+    QVERIFY(v.progressText().contains("board count"));
+    QVERIFY(startBtn->isEnabled());
+  }
+};
+
+QTEST_MAIN(TestCharacterizationView)
+#include "TestCharacterizationView.moc"

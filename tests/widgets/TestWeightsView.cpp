@@ -1,0 +1,188 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The weights view over a known noise set: every method computed with its
+// predicted fused noise, editing with undo/redo and normalise, validity,
+// the difference against a file, save in every format (read back by core),
+// and the upload request / result.
+#include <QFile>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUndoStack>
+#include <cmath>
+
+#include "fusion/WeightFiles.h"
+#include "weights/WeightsView.h"
+
+using namespace rimu;
+using namespace rimu::widgets;
+using fusion::Method;
+using fusion::Sensor;
+
+namespace {
+// Board i has N = (i + 1) * 1e-4 and B = 1e-5 on gyro and accelerometer.
+fusion::NoiseSet noiseSet(int boards) {
+  fusion::NoiseSet n;
+  n.source = "test";
+  n.rate_hz = 125;
+  n.present = {true, true, false};
+  for (int b = 0; b < boards; ++b) {
+    fusion::BoardSensorNoise bs;
+    bs.id = "b" + std::to_string(b + 1);
+    for (int s = 0; s < 2; ++s)
+      for (int a = 0; a < 3; ++a) {
+        bs.axes[size_t(s)][size_t(a)].N = (b + 1) * 1e-4;
+        bs.axes[size_t(s)][size_t(a)].B = 1e-5;
+        bs.axes[size_t(s)][size_t(a)].K = 1e-6;
+      }
+    n.boards.push_back(bs);
+  }
+  return n;
+}
+
+std::string readAll(const QString& path) {
+  QFile f(path);
+  f.open(QIODevice::ReadOnly);
+  const QByteArray b = f.readAll();
+  return std::string(b.constData(), size_t(b.size()));
+}
+}  // namespace
+
+class TestWeightsView : public QObject {
+  Q_OBJECT
+ private slots:
+  void computesEveryMethodWithItsPrediction() {
+    WeightsView v;
+    v.setNoise(noiseSet(6), fusion::Mounting::defaultCube(6));
+    QVERIFY(v.hasTable());
+    QCOMPARE(v.method(), Method::InverseVariance);
+    QTableWidget* g = v.weightTable();
+    QCOMPARE(g->rowCount(), 7);  // six boards and the sum
+    // Inverse variance: w_i ~ 1/N_i^2, so b1 gets the most.
+    const double w1 = g->item(0, 0)->data(Qt::EditRole).toDouble();
+    const double w6 = g->item(5, 0)->data(Qt::EditRole).toDouble();
+    QVERIFY(std::abs(w1 / w6 - 36) < 1e-6);
+    QCOMPARE(g->item(6, 0)->text(), QString("1.000000"));
+    QVERIFY(v.valid());
+    // Predicted fused N per method: inverse variance <= paper <= equal.
+    QTableWidget* m = v.methodTable();
+    const double iv = m->item(1, 0)->text().toDouble(), eq = m->item(2, 0)->text().toDouble();
+    const double paper = m->item(0, 0)->text().toDouble();
+    QVERIFY(iv > 0 && iv <= paper + 1e-12 && paper <= eq + 1e-12);
+    // Inverse variance: N_fused = (sum N_i^-2)^-1/2, shown in deg/sqrt(h).
+    double s = 0;
+    for (int i = 1; i <= 6; ++i) s += 1.0 / (i * 1e-4 * i * 1e-4);
+    QVERIFY2(std::abs(iv / (std::sqrt(1 / s) * 60 * 180 / M_PI) - 1) < 1e-3,
+             qPrintable(m->item(1, 0)->text()));
+    QVERIFY(m->horizontalHeaderItem(0)->text().contains("deg/sqrt(h)"));
+    v.setMethod(Method::Equal);
+    QVERIFY(std::abs(g->item(3, 4)->data(Qt::EditRole).toDouble() - 1.0 / 6) < 1e-12);
+  }
+
+  void refusesAMethodWithoutItsInputs() {
+    fusion::NoiseSet n = noiseSet(3);
+    for (auto& b : n.boards)
+      for (auto& s : b.axes)
+        for (auto& a : s) {
+          a.B.reset();
+          a.B_why = "flicker floor not reached";
+        }
+    WeightsView v;
+    v.setMethod(Method::Paper);
+    v.setNoise(n, fusion::Mounting::defaultCube(3));
+    QVERIFY(v.predictionText(Method::Paper).contains("not determined") ||
+            v.predictionText(Method::Paper).contains("B"));
+    QVERIFY(v.method() != Method::Paper);  // fell back to a method that works
+    QVERIFY(!v.predictionText(Method::InverseVariance).isEmpty());
+  }
+
+  void editsUndoRedoAndNormalise() {
+    WeightsView v;
+    v.setNoise(noiseSet(4), fusion::Mounting::defaultCube(4));
+    v.setMethod(Method::Equal);
+    QTableWidget* g = v.weightTable();
+    // A user types into a cell: the axis no longer sums to 1.
+    g->item(0, 0)->setData(Qt::EditRole, 0.5);
+    QCOMPARE(v.table().weights[0][0][0], 0.5);
+    QCOMPARE(v.undoStack()->count(), 1);
+    QString why;
+    QVERIFY(!v.valid(&why));
+    QVERIFY2(why.contains("sum"), qPrintable(why));
+    QVERIFY(!v.findChild<QPushButton*>("upload")->isEnabled());
+    QCOMPARE(g->item(4, 0)->text(), QString("1.250000"));
+    v.undoStack()->undo();
+    QCOMPARE(v.table().weights[0][0][0], 0.25);
+    QVERIFY(v.valid());
+    v.undoStack()->redo();
+    QCOMPARE(v.table().weights[0][0][0], 0.5);
+    v.normalize();
+    QVERIFY(std::abs(v.table().weights[0][0][0] - 0.4) < 1e-12);
+    QVERIFY(v.valid());
+    QCOMPARE(v.undoStack()->count(), 2);
+    v.undoStack()->undo();
+    QCOMPARE(v.table().weights[0][0][0], 0.5);
+    QVERIFY(!v.editWeight(Sensor::Gyr, 9, 0, 0.1));  // no such board
+  }
+
+  void savesEveryFormatAndDiffsAgainstAFile() {
+    WeightsView v;
+    v.setNoise(noiseSet(6), fusion::Mounting::defaultCube(6));
+    QTemporaryDir dir;
+    QString error;
+    QVERIFY2(v.saveTo(dir.filePath("w.json"), fusion::WeightFormat::Json, &error),
+             qPrintable(error));
+    QVERIFY(v.saveTo(dir.filePath("w.h"), fusion::WeightFormat::CHeader, &error));
+    QVERIFY(v.saveTo(dir.filePath("w.bin"), fusion::WeightFormat::Blob, &error));
+    QVERIFY2(v.saveTo(dir.filePath("w.yaml"), fusion::WeightFormat::Kalibr, &error),
+             qPrintable(error));
+    auto json = fusion::parseWeightsJson(readAll(dir.filePath("w.json")));
+    QVERIFY(json);
+    QCOMPARE(json->weights, v.table().weights);
+    QVERIFY(fusion::parseCHeader(readAll(dir.filePath("w.h"))));
+    const std::string blob = readAll(dir.filePath("w.bin"));
+    QCOMPARE(blob.size(), fusion::blobSize(6));
+    QVERIFY(fusion::parseKalibrYaml(readAll(dir.filePath("w.yaml"))));
+    QVERIFY(!v.saveTo("/nonexistent/w.json", fusion::WeightFormat::Json, &error));
+    QVERIFY(error.contains("/nonexistent/w.json"));
+
+    // Compare with the saved equal-weights table after switching method.
+    v.setMethod(Method::Equal);
+    QVERIFY(v.saveTo(dir.filePath("equal.json"), fusion::WeightFormat::Json, &error));
+    v.setMethod(Method::InverseVariance);
+    QVERIFY2(v.loadReference(dir.filePath("equal.json"), &error), qPrintable(error));
+    const double d = v.maxDifference();
+    QVERIFY(std::abs(d - std::abs(v.table().weights[0][0][0] - 1.0 / 6)) < 1e-9);
+    QCOMPARE(v.differenceTable()->rowCount(), 6);
+    QVERIFY(v.findChild<QLabel*>("diffLabel")->text().contains("equal.json"));
+    // A corrupt file: one clear message, nothing changes.
+    QFile bad(dir.filePath("bad.json"));
+    bad.open(QIODevice::WriteOnly);
+    bad.write("{\"schema_version\": 1, \"weights\": ");
+    bad.close();
+    QVERIFY(!v.loadReference(dir.filePath("bad.json"), &error));
+    QVERIFY2(error.contains("bad.json"), qPrintable(error));
+    QCOMPARE(v.maxDifference(), d);
+  }
+
+  void uploadIsRequestedWithTheBlob() {
+    WeightsView v;
+    v.setNoise(noiseSet(6), fusion::Mounting::defaultCube(6));
+    QSignalSpy spy(&v, &WeightsView::uploadRequested);
+    v.findChild<QPushButton*>("upload")->click();
+    QCOMPARE(spy.count(), 1);
+    const QByteArray blob = spy.at(0).at(0).toByteArray();
+    auto back =
+        fusion::parseBlob(reinterpret_cast<const uint8_t*>(blob.constData()), size_t(blob.size()));
+    QVERIFY(back);
+    QVERIFY(std::abs(back->weights[0][0][0] - v.table().weights[0][0][0]) < 1e-6);
+    v.showUploadResult(true, "CRC 0x1234 read back");
+    QVERIFY(v.uploadText().contains("verified"));
+    v.showUploadResult(false, "timed out");
+    QVERIFY(v.uploadText().contains("failed") && v.uploadText().contains("timed out"));
+  }
+};
+
+QTEST_MAIN(TestWeightsView)
+#include "TestWeightsView.moc"

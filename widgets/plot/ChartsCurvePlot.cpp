@@ -1,0 +1,399 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "plot/ChartsCurvePlot.h"
+
+#include <QAreaSeries>
+#include <QChart>
+#include <QChartView>
+#include <QFileDialog>
+#include <QGraphicsLayout>
+#include <QLabel>
+#include <QLegendMarker>
+#include <QLineSeries>
+#include <QLogValueAxis>
+#include <QMenu>
+#include <QMessageBox>
+#include <QMouseEvent>
+#include <QScatterSeries>
+#include <QVBoxLayout>
+#include <QValueAxis>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "plot/PlotExport.h"
+
+namespace rimu::widgets {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kHandleRadius_px = 9;
+
+bool usable(double v, CurvePlot::Scale s) {
+  return std::isfinite(v) && (s == CurvePlot::Scale::Linear || v > 0);
+}
+
+void setAxisRange(QAbstractAxis* a, double lo, double hi) {
+  if (auto* v = qobject_cast<QValueAxis*>(a)) v->setRange(lo, hi);
+  if (auto* l = qobject_cast<QLogValueAxis*>(a)) l->setRange(lo, hi);
+}
+
+void axisRange(const QAbstractAxis* a, double& lo, double& hi) {
+  if (auto* v = qobject_cast<const QValueAxis*>(a)) {
+    lo = v->min();
+    hi = v->max();
+  } else if (auto* l = qobject_cast<const QLogValueAxis*>(a)) {
+    lo = l->min();
+    hi = l->max();
+  }
+}
+
+// Fits [lo, hi] with a margin: whole decades on a log axis, 5 % on a linear one.
+void padded(double& lo, double& hi, CurvePlot::Scale s) {
+  if (s == CurvePlot::Scale::Log) {
+    lo = std::pow(10.0, std::floor(std::log10(lo)));
+    hi = std::pow(10.0, std::ceil(std::log10(hi)));
+    if (hi <= lo) hi = lo * 10;
+    return;
+  }
+  const double pad = hi > lo ? (hi - lo) * 0.05 : std::max(1e-9, std::abs(hi) * 0.05 + 0.5);
+  lo -= pad;
+  hi += pad;
+}
+}  // namespace
+
+bool CurvePlot::exportTo(const QString& path, QString* error) {
+  return renderWidgetTo(this, path, objectName(), error);
+}
+
+void CurvePlot::exportInteractively() {
+  const QString path =
+      QFileDialog::getSaveFileName(this, tr("Export plot"), objectName() + QStringLiteral(".png"),
+                                   tr("PNG image (*.png);;SVG drawing (*.svg)"));
+  if (path.isEmpty()) return;
+  QString error;
+  if (!exportTo(path, &error)) QMessageBox::warning(this, tr("Export plot"), error);
+}
+
+ChartsCurvePlot::ChartsCurvePlot(QWidget* parent) : CurvePlot(parent) {
+  chart_ = new QChart;
+  chart_->legend()->setAlignment(Qt::AlignRight);
+  chart_->setMargins(QMargins(4, 4, 4, 4));
+  chart_->layout()->setContentsMargins(0, 0, 0, 0);
+  view_ = new QChartView(chart_, this);
+  view_->setRenderHint(QPainter::Antialiasing, true);
+  view_->setRubberBand(QChartView::RectangleRubberBand);
+  view_->viewport()->installEventFilter(this);
+  view_->setToolTip(
+      tr("Drag a marker to move its fit region; drag elsewhere to zoom; wheel: zoom; double click: "
+         "fit; right click: export"));
+  auto* lay = new QVBoxLayout(this);
+  lay->setContentsMargins(0, 0, 0, 0);
+  lay->addWidget(view_);
+  auto* msg = new QLabel(view_);
+  msg->setObjectName("message");
+  msg->setAlignment(Qt::AlignCenter);
+  msg->setAttribute(Qt::WA_TransparentForMouseEvents);
+  msg->hide();
+  view_->installEventFilter(this);
+  setAxes(QString(), Scale::Linear, QString(), Scale::Linear);
+}
+
+QAbstractAxis* ChartsCurvePlot::makeAxis(Scale s, const QString& title) {
+  QAbstractAxis* a;
+  if (s == Scale::Log) {
+    auto* l = new QLogValueAxis;
+    l->setBase(10);
+    l->setLabelFormat(QStringLiteral("%.0e"));
+    l->setMinorTickCount(8);
+    a = l;
+  } else {
+    auto* v = new QValueAxis;
+    v->setTickCount(6);
+    v->setLabelFormat(QStringLiteral("%.4g"));
+    a = v;
+  }
+  a->setTitleText(title);
+  return a;
+}
+
+void ChartsCurvePlot::setAxes(const QString& xTitle, Scale x, const QString& yTitle, Scale y) {
+  chart_->removeAllSeries();
+  handleSeries_ = nullptr;
+  if (ax_) {
+    chart_->removeAxis(ax_);
+    delete ax_;
+  }
+  if (ay_) {
+    chart_->removeAxis(ay_);
+    delete ay_;
+  }
+  sx_ = x;
+  sy_ = y;
+  ax_ = makeAxis(x, xTitle);
+  ay_ = makeAxis(y, yTitle);
+  chart_->addAxis(ax_, Qt::AlignBottom);
+  chart_->addAxis(ay_, Qt::AlignLeft);
+  for (QAbstractAxis* a : {ax_, ay_}) {
+    auto mark = [this] {
+      if (!settingRange_) userRange_ = true;
+    };
+    if (auto* v = qobject_cast<QValueAxis*>(a)) connect(v, &QValueAxis::rangeChanged, this, mark);
+    if (auto* l = qobject_cast<QLogValueAxis*>(a))
+      connect(l, &QLogValueAxis::rangeChanged, this, mark);
+  }
+  userRange_ = false;
+  rebuild();
+}
+
+void ChartsCurvePlot::setTitle(const QString& title) { chart_->setTitle(title); }
+
+void ChartsCurvePlot::setMessage(const QString& message) {
+  auto* msg = view_->findChild<QLabel*>("message");
+  msg->setText(message);
+  msg->setGeometry(view_->rect());
+  msg->setVisible(!message.isEmpty());
+}
+
+void ChartsCurvePlot::setCurves(std::vector<Curve> curves) {
+  curves_ = std::move(curves);
+  rebuild();
+}
+
+void ChartsCurvePlot::setHandles(std::vector<Handle> handles) {
+  handles_ = std::move(handles);
+  rebuildHandles();
+}
+
+void ChartsCurvePlot::rebuild() {
+  // Attaching series moves the axes by themselves: not the user's doing.
+  double x0, x1, y0, y1;
+  range(x0, x1, y0, y1);
+  const bool keep = userRange_;
+  settingRange_ = true;
+  chart_->removeAllSeries();
+  handleSeries_ = nullptr;
+  for (const Curve& c : curves_) {
+    const size_t n = std::min(c.x.size(), c.y.size());
+    if (c.lo.size() == n && c.hi.size() == n && n > 0) {
+      auto* upper = new QLineSeries;
+      auto* lower = new QLineSeries;
+      for (size_t i = 0; i < n; ++i)
+        if (usable(c.x[i], sx_) && usable(c.lo[i], sy_) && usable(c.hi[i], sy_)) {
+          upper->append(c.x[i], c.hi[i]);
+          lower->append(c.x[i], c.lo[i]);
+        }
+      auto* band = new QAreaSeries(upper, lower);
+      upper->setParent(band);
+      lower->setParent(band);
+      QColor fill = c.color;
+      fill.setAlpha(45);
+      band->setBrush(fill);
+      band->setPen(Qt::NoPen);
+      band->setName(c.name + tr(" (interval)"));
+      chart_->addSeries(band);
+      band->attachAxis(ax_);
+      band->attachAxis(ay_);
+    }
+    auto* line = new QLineSeries;
+    line->setName(c.name);
+    QPen pen(c.color);
+    pen.setWidthF(1.6);
+    if (c.dashed) pen.setStyle(Qt::DashLine);
+    line->setPen(pen);
+    QList<QPointF> pts;
+    pts.reserve(qsizetype(n));
+    for (size_t i = 0; i < n; ++i)
+      if (usable(c.x[i], sx_) && usable(c.y[i], sy_)) pts.append({c.x[i], c.y[i]});
+    line->replace(pts);
+    chart_->addSeries(line);
+    line->attachAxis(ax_);
+    line->attachAxis(ay_);
+  }
+  // Only the curves go into the legend.
+  const auto markers = chart_->legend()->markers();
+  for (QLegendMarker* m : markers) {
+    auto* s = qobject_cast<QLineSeries*>(m->series());
+    bool show = s != nullptr;
+    if (s)
+      for (const Curve& c : curves_)
+        if (c.name == s->name()) show = c.legend;
+    m->setVisible(show);
+  }
+  rebuildHandles();
+  settingRange_ = false;
+  if (keep)
+    setRange(x0, x1, y0, y1);
+  else
+    fitRange();
+}
+
+void ChartsCurvePlot::rebuildHandles() {
+  const bool wasSetting = settingRange_;
+  settingRange_ = true;
+  if (!handleSeries_) {
+    handleSeries_ = new QScatterSeries;
+    handleSeries_->setName(tr("markers"));
+    handleSeries_->setMarkerSize(2 * kHandleRadius_px - 4);
+    handleSeries_->setBorderColor(Qt::black);
+    chart_->addSeries(handleSeries_);
+    handleSeries_->attachAxis(ax_);
+    handleSeries_->attachAxis(ay_);
+    for (QLegendMarker* m : chart_->legend()->markers(handleSeries_)) m->setVisible(false);
+  }
+  QList<QPointF> pts;
+  for (const Handle& h : handles_)
+    if (usable(h.x, sx_) && usable(h.y, sy_)) pts.append({h.x, h.y});
+  handleSeries_->replace(pts);
+  handleSeries_->setColor(handles_.empty() ? Qt::black : handles_.front().color);
+  settingRange_ = wasSetting;
+}
+
+void ChartsCurvePlot::fitRange() {
+  double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
+  for (const Curve& c : curves_)
+    for (size_t i = 0; i < std::min(c.x.size(), c.y.size()); ++i) {
+      if (!usable(c.x[i], sx_) || !usable(c.y[i], sy_)) continue;
+      x0 = std::min(x0, c.x[i]);
+      x1 = std::max(x1, c.x[i]);
+      const double lo = c.lo.size() > i && usable(c.lo[i], sy_) ? c.lo[i] : c.y[i];
+      const double hi = c.hi.size() > i && usable(c.hi[i], sy_) ? c.hi[i] : c.y[i];
+      if (!c.dashed) {  // guides do not set the range
+        y0 = std::min(y0, lo);
+        y1 = std::max(y1, hi);
+      }
+    }
+  if (!(x1 >= x0)) {
+    x0 = sx_ == Scale::Log ? 0.01 : 0;
+    x1 = sx_ == Scale::Log ? 1000 : 1;
+  }
+  if (!(y1 >= y0)) {
+    y0 = sy_ == Scale::Log ? 1e-5 : 0;
+    y1 = sy_ == Scale::Log ? 1 : 1;
+  }
+  padded(x0, x1, sx_);
+  padded(y0, y1, sy_);
+  settingRange_ = true;
+  setAxisRange(ax_, x0, x1);
+  setAxisRange(ay_, y0, y1);
+  settingRange_ = false;
+  userRange_ = false;
+}
+
+void ChartsCurvePlot::setRange(double x0, double x1, double y0, double y1) {
+  settingRange_ = true;
+  setAxisRange(ax_, x0, x1);
+  setAxisRange(ay_, y0, y1);
+  settingRange_ = false;
+  userRange_ = true;
+}
+
+void ChartsCurvePlot::range(double& x0, double& x1, double& y0, double& y1) const {
+  axisRange(ax_, x0, x1);
+  axisRange(ay_, y0, y1);
+}
+
+QPointF ChartsCurvePlot::toWidget(double x, double y) const {
+  const QPointF scene = chart_->mapToScene(chart_->mapToPosition({x, y}, handleSeries_));
+  return view_->viewport()->mapTo(this, view_->mapFromScene(scene));
+}
+
+QPointF ChartsCurvePlot::toData(const QPointF& widgetPos) const {
+  const QPoint vp = view_->viewport()->mapFrom(this, widgetPos.toPoint());
+  return chart_->mapToValue(chart_->mapFromScene(view_->mapToScene(vp)), handleSeries_);
+}
+
+int ChartsCurvePlot::handleAt(const QPointF& viewPos) const {
+  const QPointF w = view_->viewport()->mapTo(this, viewPos.toPoint());
+  int best = -1;
+  double bestD = kHandleRadius_px;
+  for (size_t i = 0; i < handles_.size(); ++i) {
+    if (!usable(handles_[i].x, sx_) || !usable(handles_[i].y, sy_)) continue;
+    const QPointF d = toWidget(handles_[i].x, handles_[i].y) - w;
+    const double dist = std::hypot(d.x(), d.y());
+    if (dist <= bestD) {
+      bestD = dist;
+      best = int(i);
+    }
+  }
+  return best;
+}
+
+bool ChartsCurvePlot::eventFilter(QObject* o, QEvent* e) {
+  if (o == view_ && e->type() == QEvent::Resize) {
+    if (auto* msg = view_->findChild<QLabel*>("message")) msg->setGeometry(view_->rect());
+    return false;
+  }
+  if (o != view_->viewport()) return false;
+  switch (e->type()) {
+    case QEvent::MouseButtonPress: {
+      auto* m = static_cast<QMouseEvent*>(e);
+      if (m->button() == Qt::RightButton) return true;  // the menu comes on release
+      if (m->button() == Qt::LeftButton) {
+        dragging_ = handleAt(m->position());
+        if (dragging_ >= 0) return true;
+      }
+      return false;
+    }
+    case QEvent::MouseMove: {
+      if (dragging_ < 0) return false;
+      auto* m = static_cast<QMouseEvent*>(e);
+      const QPointF d = toData(view_->viewport()->mapTo(this, m->position().toPoint()));
+      Handle& h = handles_[size_t(dragging_)];
+      h.x = d.x();
+      h.y = d.y();
+      rebuildHandles();
+      emit handleMoved(h.id, h.x, h.y);
+      return true;
+    }
+    case QEvent::MouseButtonRelease: {
+      auto* m = static_cast<QMouseEvent*>(e);
+      if (m->button() == Qt::RightButton) {
+        QMenu menu(this);
+        menu.addAction(tr("Export as PNG or SVG…"), this, &CurvePlot::exportInteractively);
+        menu.addAction(tr("Fit to data"), this, &ChartsCurvePlot::fitRange);
+        menu.exec(m->globalPosition().toPoint());
+        return true;
+      }
+      if (dragging_ >= 0) {
+        const Handle h = handles_[size_t(dragging_)];
+        dragging_ = -1;
+        emit handleReleased(h.id, h.x, h.y);
+        return true;
+      }
+      return false;
+    }
+    case QEvent::MouseButtonDblClick:
+      fitRange();
+      return true;
+    case QEvent::Wheel: {
+      auto* w = static_cast<QWheelEvent*>(e);
+      const double steps = w->angleDelta().y() / 120.0;
+      if (steps == 0) return true;
+      const double f = std::pow(0.8, steps);
+      const QPointF c = toData(view_->viewport()->mapTo(this, w->position().toPoint()));
+      double x0, x1, y0, y1;
+      range(x0, x1, y0, y1);
+      auto zoom = [f](double& lo, double& hi, double at, Scale s) {
+        if (s == Scale::Log) {
+          const double l = std::log10(at);
+          lo = std::pow(10.0, l - (l - std::log10(lo)) * f);
+          hi = std::pow(10.0, l + (std::log10(hi) - l) * f);
+        } else {
+          lo = at - (at - lo) * f;
+          hi = at + (hi - at) * f;
+        }
+      };
+      if (usable(c.x(), sx_) && usable(c.y(), sy_)) {
+        zoom(x0, x1, c.x(), sx_);
+        zoom(y0, y1, c.y(), sy_);
+        setRange(x0, x1, y0, y1);
+      }
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+}  // namespace rimu::widgets

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// CurvePlot with Qt Charts: QLineSeries per curve, a QAreaSeries per band,
+// a QScatterSeries for the handles, QValueAxis / QLogValueAxis. Mouse:
+// drag a handle; elsewhere the rubber band zooms, double click fits the
+// range, the wheel zooms about the cursor; right click: export / fit.
+#include <QPointer>
+
+#include "plot/CurvePlot.h"
+
+QT_BEGIN_NAMESPACE
+class QChart;
+class QChartView;
+class QAbstractAxis;
+class QScatterSeries;
+QT_END_NAMESPACE
+
+namespace rimu::widgets {
+
+class ChartsCurvePlot : public CurvePlot {
+  Q_OBJECT
+ public:
+  explicit ChartsCurvePlot(QWidget* parent = nullptr);
+  void setAxes(const QString& xTitle, Scale x, const QString& yTitle, Scale y) override;
+  void setTitle(const QString& title) override;
+  void setCurves(std::vector<Curve> curves) override;
+  void setHandles(std::vector<Handle> handles) override;
+  void setMessage(const QString& message) override;
+  int curveCount() const override { return int(curves_.size()); }
+  void setRange(double x0, double x1, double y0, double y1) override;
+  void fitRange() override;
+  void range(double& x0, double& x1, double& y0, double& y1) const override;
+  QPointF toWidget(double x, double y) const override;
+  QPointF toData(const QPointF& widgetPos) const override;
+  QSize minimumSizeHint() const override { return {300, 200}; }
+
+ protected:
+  bool eventFilter(QObject* o, QEvent* e) override;
+
+ private:
+  void rebuild();
+  void rebuildHandles();
+  QAbstractAxis* makeAxis(Scale s, const QString& title);
+  int handleAt(const QPointF& viewPos) const;
+
+  QChart* chart_;
+  QChartView* view_;
+  QAbstractAxis* ax_ = nullptr;
+  QAbstractAxis* ay_ = nullptr;
+  Scale sx_ = Scale::Linear, sy_ = Scale::Linear;
+  std::vector<Curve> curves_;
+  std::vector<Handle> handles_;
+  QScatterSeries* handleSeries_ = nullptr;
+  QString message_;
+  bool userRange_ = false;
+  bool settingRange_ = false;
+  int dragging_ = -1;
+};
+
+}  // namespace rimu::widgets
