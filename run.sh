@@ -3,7 +3,9 @@
 # The two commands of the README, and a few more for developers.
 #   ./run.sh demo    install what is missing, build (release), start RIMU Station on the built-in
 #                    demo device (without a display: rimu monitor --demo)
-#   ./run.sh test    install what is missing, build (clang, ASan+UBSan, fuzzers, -Werror), run every test
+#   ./run.sh test    install what is missing, build (clang, ASan+UBSan, fuzzers, -Werror), run every test,
+#                    then build, install (into a temporary prefix), run and lint the Debian package
+#   ./run.sh package the package step alone (packaging/ci-package.sh)
 #   ./run.sh build   release build only
 #   ./run.sh bench   release build, then every benchmark
 set -euo pipefail
@@ -32,6 +34,12 @@ case "$what" in
     cmake --preset ci >/dev/null
     cmake --build --preset ci -j "$jobs"
     ctest --preset ci -j "$jobs" "$@"
+    # then the Debian package: lean release build, cpack, unpacked into a temporary prefix, run,
+    # validated and linted (packaging/ci-package.sh; RIMU_SKIP_PACKAGE=1 leaves it out)
+    [ "${RIMU_SKIP_PACKAGE:-0}" = 1 ] || packaging/ci-package.sh
+    ;;
+  package)
+    packaging/ci-package.sh
     ;;
   build)
     cmake --preset release >/dev/null
@@ -43,7 +51,7 @@ case "$what" in
     for b in build/release/bench/bench_*; do "$b" "$@"; done
     ;;
   *)
-    echo "usage: ./run.sh demo|test|build|bench" >&2
+    echo "usage: ./run.sh demo|test|build|bench|package" >&2
     exit 2
     ;;
 esac

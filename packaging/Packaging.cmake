@@ -36,6 +36,25 @@ if(RIMU_GZIP)
   install(FILES ${CMAKE_BINARY_DIR}/packaging/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 endif()
 install(FILES ${CMAKE_SOURCE_DIR}/packaging/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The guides (user guide, troubleshooting, file formats, firmware, ...) with their images,
+# schemas and the firmware example; the example's header goes beside it so it builds from there.
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}
+        FILES_MATCHING PATTERN "*.md" PATTERN "*.schema.json" PATTERN "*.png" PATTERN "*.c")
+install(FILES ${CMAKE_SOURCE_DIR}/core/protocol/rimu_protocol.h
+        DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+
+# Translations. Qt 6.4's qt_add_translations embeds the .qm files in the executable by default
+# (resource prefix /i18n): then there is nothing to install and this block does nothing. When
+# they are kept as files instead, hand them over with
+#   qt_add_translations(rimu-station TS_FILES ... QM_FILES_OUTPUT_VARIABLE qm)
+#   set_property(GLOBAL APPEND PROPERTY RIMU_QM_FILES ${qm})
+# and they are installed to /usr/share/rimu/translations (the station then loads them from
+# QCoreApplication::applicationDirPath() + "/../share/rimu/translations").
+# This file is included after add_subdirectory(app), so the property is complete here.
+get_property(RIMU_QM_FILES GLOBAL PROPERTY RIMU_QM_FILES)
+if(RIMU_QM_FILES)
+  install(FILES ${RIMU_QM_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/rimu/translations)
+endif()
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME rimu)

@@ -15,10 +15,17 @@ packages=(
   libeigen3-dev nlohmann-json3-dev
   # tests: zlib reads the gzipped GPS reference record (tests/data/allan-reference/gps)
   zlib1g-dev
+  # sessions (issue 7): Qt Network for the UDP/TCP source (in qt6-base-dev), the HDF5 export
+  # (C API) with h5dump for its test, poppler-utils (pdfinfo, pdftoppm) for the PDF report test
+  libhdf5-dev hdf5-tools poppler-utils
   # benchmarks, headless GUI runs and screenshots
   libbenchmark-dev xvfb xauth
   # the NumPy reference of the Allan benchmark (bench/allantools_numpy.py)
   python3-numpy
+  # the package step of ./run.sh test (packaging/ci-package.sh) and test_packaging_files:
+  # dpkg-shlibdeps, the validators of the desktop entry and the AppStream metainfo, lintian,
+  # groff for the man pages
+  dpkg-dev desktop-file-utils appstream lintian groff-base
 )
 
 missing=()

@@ -12,16 +12,27 @@ struct CliResult {
   QString out, err;
 };
 
-inline CliResult runCli(const QStringList& args, int timeout_ms = 120000) {
+// Any program (a compiled example, a validator); exitCode -1 when it did not start, crashed or
+// timed out.
+inline CliResult runProgram(const QString& program, const QStringList& args,
+                            int timeout_ms = 120000) {
   QProcess p;
-  p.start(QStringLiteral(RIMU_CLI), args);
+  p.start(program, args);
   CliResult r;
   if (!p.waitForStarted(10000)) return r;
-  p.waitForFinished(timeout_ms);
-  r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+  const bool finished = p.waitForFinished(timeout_ms);
+  if (!finished) {  // still running: a timeout, not a result
+    p.kill();
+    p.waitForFinished(5000);
+  }
+  r.exitCode = finished && p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
   r.out = QString::fromUtf8(p.readAllStandardOutput());
   r.err = QString::fromUtf8(p.readAllStandardError());
   return r;
+}
+
+inline CliResult runCli(const QStringList& args, int timeout_ms = 120000) {
+  return runProgram(QStringLiteral(RIMU_CLI), args, timeout_ms);
 }
 
 // The `frames=N crc_errors=N ...` line as a map.
