@@ -42,7 +42,11 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test SerialPort Widgets Charts Svg)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test SerialPort Widgets Charts Svg LinguistTools)
+# catalog (Qt SQL), network source (Qt Network), PDF reports (Qt Gui: QPdfWriter)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Network Sql Gui)
+# HDF5 export (Debian libhdf5-dev, C API)
+find_package(HDF5 REQUIRED COMPONENTS C)
 qt_standard_project_setup()
 
 include(GNUInstallDirs)

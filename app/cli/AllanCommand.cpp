@@ -10,11 +10,14 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+
+#include "record/AllanJson.h"
 #include <span>
 #include <string>
 #include <vector>
 
 #include "Args.h"
+#include "CalibrationOption.h"
 #include "Commands.h"
 #include "InputFile.h"
 #include "allan/Deviation.h"
@@ -46,6 +49,7 @@ const std::vector<OptionSpec> kSpecs = {
     {"--csv", "OUT", "write channel,tau,dev,dev_lo,dev_hi,edf,n to OUT ('-' = stdout)"},
     {"--json", "OUT", "write curves and noise parameters as JSON to OUT ('-' = stdout)"},
     {"--params", "", "print the noise parameter table (IEEE 952 fit, with units)"},
+    calibrationOptionSpec(),
 };
 
 
@@ -161,37 +165,15 @@ class Output {
   bool failed_ = false;
 };
 
+// The one writer of the parameter objects (core/record/AllanJson.h), shared
+// with the characterization sessions.
 nlohmann::json paramsJson(const ChannelResult& r) {
-  using nlohmann::json;
-  json params = json::object(), readout = json::object(), reasons = json::object();
-  for (Term t : kAllTerms) {
-    const char* k = termName(t);
-    if (!r.haveParams) {
-      params[k] = nullptr;
-      readout[k] = nullptr;
-      reasons[k] = r.paramsError;
-      continue;
-    }
-    const TermUnit& u = termUnit(r.sensor, t);
-    const FittedParam& p = r.params[t];
-    if (p.determined) {
-      params[k] = {{"value", p.value * u.display_per_si},
-                   {"lo", p.lo * u.display_per_si},
-                   {"hi", p.hi * u.display_per_si},
-                   {"unit", u.display},
-                   {"value_si", p.value},
-                   {"unit_si", u.si}};
-    } else {
-      params[k] = nullptr;
-      reasons[k] = p.reason;
-    }
-    const SlopeReadout& l = r.params.line(t);
-    if (l.determined)
-      readout[k] = {{"value", l.value * u.display_per_si}, {"unit", u.display}, {"tau", l.tau_s}};
-    else
-      readout[k] = nullptr;
-  }
-  return json{{"params", params}, {"readout", readout}, {"not_determined", reasons}};
+  record::AllanChannel c;
+  c.haveParams = r.haveParams;
+  c.sensor = r.sensor;
+  c.params = r.params;
+  c.paramsError = r.paramsError;
+  return record::paramsJson(c);
 }
 
 std::string devName(DevType t) {
@@ -260,6 +242,9 @@ int runAllan(int argc, char** argv, int first) {
   opt.taus = *taus;
   opt.confidence = *conf;
 
+  auto calibration = loadCalibration("allan", *args);
+  if (!calibration) return fail(calibration.error().message);
+
   // Decode.
   formats::DecoderOptions dopt;
   auto csvOpt = CsvDecoder::makeOptions("", "", *rate);
@@ -274,7 +259,10 @@ int runAllan(int argc, char** argv, int first) {
   copt.skip_s = *skip;
   copt.rate_hz = *rate;
   formats::ChannelCollector collector(copt);
-  if (auto st = input->decodeInto(collector); !st) return fail(st.error().message);
+  std::unique_ptr<calib::Applier> applier;
+  FrameSink* decodeSink =
+      withCalibration(*calibration, fusion::Mounting::defaultCube(kMaxBoards), &collector, applier);
+  if (auto st = input->decodeInto(*decodeSink); !st) return fail(st.error().message);
   const DecodeStats& st = input->decoder().stats();
   if (!st.first_problem.empty())
     std::fprintf(stderr, "rimu allan: warning: %s: %s\n", name.c_str(), st.first_problem.c_str());

@@ -13,6 +13,19 @@ add_executable(rimu
   ExportCommand.cpp
   CheckCommand.cpp
   FuseCommand.cpp
+  CalibrateCommand.cpp
+  RecordCommand.cpp
+  CharacterizeCommand.cpp
+  LiveRecording.cpp
+  CatalogCommand.cpp
+  ReportCommand.cpp
+  ExportHdf5Command.cpp
+  AttitudeCommand.cpp
+  CompareCommand.cpp
+  MagcalCommand.cpp
 )
 target_link_libraries(rimu PRIVATE rimu_core)
+# record, characterize --port: Qt Core + SerialPort (a QCoreApplication only in those).
+target_link_libraries(rimu PRIVATE rimu_recorder rimu_link)
+target_link_libraries(rimu PRIVATE rimu_catalog rimu_report hdf5::hdf5)
 install(TARGETS rimu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

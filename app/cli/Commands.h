@@ -11,4 +11,13 @@ int runWeights(int argc, char** argv, int first);
 int runExport(int argc, char** argv, int first);
 int runCheck(int argc, char** argv, int first);
 int runFuse(int argc, char** argv, int first);
+int runCalibrate(int argc, char** argv, int first);
+int runRecord(int argc, char** argv, int first);
+int runCharacterize(int argc, char** argv, int first);
+int runCatalog(int argc, char** argv, int first);
+int runReport(int argc, char** argv, int first);
+int runExportHdf5(int argc, char** argv, int first);
+int runAttitude(int argc, char** argv, int first);
+int runCompare(int argc, char** argv, int first);
+int runMagcal(int argc, char** argv, int first);
 }  // namespace rimu::cli

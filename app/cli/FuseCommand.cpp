@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "Args.h"
+#include "CalibrationOption.h"
 #include "Commands.h"
 #include "InputFile.h"
 #include "formats/FormatDetect.h"
@@ -38,6 +39,7 @@ const std::vector<OptionSpec> kSpecs = {
     {"--no-fdi", "", "no consistency test (dropout, clipping and stuck values still excluded)"},
     {"--false-alarm", "P", "false-alarm probability of one window test (default 1e-9)"},
     {"--restore", "S", "seconds an isolated board axis must behave before it returns (default 5)"},
+    calibrationOptionSpec(),
 };
 
 const char* const kSensorNames[3] = {"gyr", "acc", "mag"};
@@ -123,6 +125,9 @@ int runFuse(int argc, char** argv, int first) {
     mounting = *m;
   }
 
+  auto calibration = loadCalibration("fuse", *args);
+  if (!calibration) return fail(calibration.error().message);
+
   auto input = InputFile::open("fuse", args->positional()[0], *formats::parseFormat(*fmtName),
                                formats::DecoderOptions{});
   if (!input) return fail(input.error().message);
@@ -157,7 +162,9 @@ int runFuse(int argc, char** argv, int first) {
   InSink is;
   is.fuser = fuser->get();
   is.cmp = cmp.get();
-  if (auto st = input->decodeInto(is); !st) return fail(st.error().message);
+  std::unique_ptr<calib::Applier> applier;
+  FrameSink* decodeSink = withCalibration(*calibration, mounting, &is, applier);
+  if (auto st = input->decodeInto(*decodeSink); !st) return fail(st.error().message);
   (*fuser)->finish();
   if (auto st = writer.flush(csvPath ? *csvPath : "output"); !st)
     return fail("rimu fuse: " + st.error().message);

@@ -27,6 +27,21 @@ const Command kCommands[] = {
     {"check", rimu::cli::runCheck, "validate a weight file of any format"},
     {"fuse", rimu::cli::runFuse,
      "fuse the boards into one IMU with fault detection; events, Fig. 8 / Table 5 comparisons"},
+    {"calibrate", rimu::cli::runCalibrate,
+     "per-board accel / gyro / alignment / latency / thermal calibration (CAL.json)"},
+    {"record", rimu::cli::runRecord,
+     "record a serial port / pty into a crash-safe session directory, reconnecting"},
+    {"characterize", rimu::cli::runCharacterize,
+     "Allan characterization session: warm-up, temperature check, noise parameters"},
+    {"catalog", rimu::cli::runCatalog,
+     "the catalog of boards and batches: import, list, show (outliers), compare"},
+    {"report", rimu::cli::runReport, "PDF characterization report of a session or a batch"},
+    {"export-hdf5", rimu::cli::runExportHdf5, "a recording as HDF5 (SI channels, units, time)"},
+    {"attitude", rimu::cli::runAttitude,
+     "attitude (ESKF) of the fused cube or one IMU: quaternion, heading/pitch/roll, gyro bias"},
+    {"compare", rimu::cli::runCompare,
+     "two tables channel against channel: RMSE/mean/STD, trends, windows, BROAD errors"},
+    {"magcal", rimu::cli::runMagcal, "magnetometer hard/soft-iron calibration with its quality"},
 };
 
 void usage(FILE* out) {

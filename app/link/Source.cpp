@@ -2,6 +2,7 @@
 #include "link/Source.h"
 
 #include "link/DemoSource.h"
+#include "link/NetworkSource.h"
 #include "link/ReplaySource.h"
 #include "link/SerialSource.h"
 
@@ -15,6 +16,8 @@ std::unique_ptr<Source> makeSource(const SourceSpec& spec) {
       return std::make_unique<SerialSource>(spec);
     case SourceSpec::Replay:
       return std::make_unique<ReplaySource>(spec);
+    case SourceSpec::Network:
+      return std::make_unique<NetworkSource>(spec);
   }
   return nullptr;
 }

@@ -50,13 +50,15 @@ class Source : public QObject {
 
 // What the user chose.
 struct SourceSpec {
-  enum Kind { Demo, Serial, Replay } kind = Demo;
-  QString path;        // serial port path or replay file
-  double speed = 1.0;  // demo and replay: times real time
+  enum Kind { Demo, Serial, Replay, Network } kind = Demo;  // Network: path = tcp:// or udp:// URL
+  QString path;                                             // serial port path or replay file
+  double speed = 1.0;                                       // demo and replay: times real time
   qint32 baud = 115200;
-  bool reconnect = true;                       // serial: reopen by path after the device went away
-  double prefill_s = 0;                        // demo: device seconds produced at once when opening
-  double duration_s = 0;                       // demo: device seconds in all (0: 24 h)
+  bool reconnect = true;   // serial: reopen by path after the device went away
+  double silence_s = 3.0;  // serial: no byte for this long means the link is dead (the device
+                           // sends DEVICE_INFO at least once a second, docs/protocol.md 2)
+  double prefill_s = 0;    // demo: device seconds produced at once when opening
+  double duration_s = 0;   // demo: device seconds in all (0: 24 h)
   QString profile = QStringLiteral("flight");  // demo motion
   quint64 seed = 1;
   std::vector<std::string> faults;  // demo: as `rimu simulate --fault`

@@ -2,3 +2,5 @@
 add_subdirectory(link)
 add_subdirectory(session)
 add_subdirectory(station)
+add_subdirectory(catalog)
+add_subdirectory(report)
