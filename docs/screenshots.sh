@@ -31,6 +31,6 @@ shot() {
 }
 
 shot live 8 --demo
-shot characterization 40 --demo --speed 200 --characterize 2
+shot characterization 40 --demo --profile static --speed 200 --characterize 2
 shot weights 3 --demo
 shot psd 12 --demo --speed 4

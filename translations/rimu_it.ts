@@ -62,8 +62,28 @@
         <translation>Sorgente</translation>
     </message>
     <message>
-        <source>The virtual cube, in process</source>
-        <translation>Il cubo virtuale, nel processo</translation>
+        <source>The virtual cube, in process; motion:</source>
+        <translation>Il cubo virtuale, nel processo; moto:</translation>
+    </message>
+    <message>
+        <source>Motion of the demo cube: static for characterization, flight to watch it move</source>
+        <translation>Moto del cubo dimostrativo: statico per la caratterizzazione, volo per vederlo muoversi</translation>
+    </message>
+    <message>
+        <source>static</source>
+        <translation>statico</translation>
+    </message>
+    <message>
+        <source>turntable</source>
+        <translation>tavola rotante</translation>
+    </message>
+    <message>
+        <source>tumble</source>
+        <translation>capriola</translation>
+    </message>
+    <message>
+        <source>flight</source>
+        <translation>volo</translation>
     </message>
     <message>
         <source>Pick a port or type a path (e.g. a pty link from rimu simulate --pty)</source>

@@ -34,7 +34,22 @@ DevicePanel::DevicePanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Source"), kind_);
 
   pages_ = new QStackedWidget;
-  pages_->addWidget(new QLabel(tr("The virtual cube, in process")));
+  auto* demoPage = new QWidget;
+  auto* dv = new QHBoxLayout(demoPage);
+  dv->setContentsMargins(0, 0, 0, 0);
+  dv->addWidget(new QLabel(tr("The virtual cube, in process; motion:")));
+  profile_ = new QComboBox;
+  profile_->setObjectName("demoProfile");
+  // Characterize on "static": an Allan deviation of a moving cube measures
+  // the motion, not the sensors.
+  for (const char* p :
+       {QT_TR_NOOP("static"), QT_TR_NOOP("turntable"), QT_TR_NOOP("tumble"), QT_TR_NOOP("flight")})
+    profile_->addItem(tr(p), QString::fromLatin1(p));
+  profile_->setCurrentIndex(3);
+  profile_->setToolTip(
+      tr("Motion of the demo cube: static for characterization, flight to watch it move"));
+  dv->addWidget(profile_, 1);
+  pages_->addWidget(demoPage);
   auto* serialPage = new QWidget;
   auto* sv = new QVBoxLayout(serialPage);
   sv->setContentsMargins(0, 0, 0, 0);
@@ -131,6 +146,7 @@ link::SourceSpec DevicePanel::spec() const {
   }
   s.speed = speed_->value();
   s.reconnect = reconnect_->isChecked();
+  s.profile = profile_->currentData().toString();
   return s;
 }
 
@@ -142,6 +158,7 @@ void DevicePanel::setSpec(const link::SourceSpec& s) {
   }
   if (s.kind == link::SourceSpec::Replay) replay_->setText(s.path);
   speed_->setValue(s.speed);
+  if (const int i = profile_->findData(s.profile); i >= 0) profile_->setCurrentIndex(i);
 }
 
 void DevicePanel::showHealth(const session::HealthSnapshot& h) {
@@ -192,6 +209,7 @@ void DevicePanel::save(QSettings& s) const {
   s.setValue("device/replay", replay_->text());
   s.setValue("device/speed", speed_->value());
   s.setValue("device/reconnect", reconnect_->isChecked());
+  s.setValue("device/profile", profile_->currentData().toString());
 }
 
 void DevicePanel::restore(QSettings& s) {
@@ -200,6 +218,8 @@ void DevicePanel::restore(QSettings& s) {
   replay_->setText(s.value("device/replay").toString());
   speed_->setValue(s.value("device/speed", 1.0).toDouble());
   reconnect_->setChecked(s.value("device/reconnect", true).toBool());
+  if (const int i = profile_->findData(s.value("device/profile", "flight").toString()); i >= 0)
+    profile_->setCurrentIndex(i);
 }
 
 }  // namespace rimu::station

@@ -43,6 +43,7 @@ class DevicePanel : public QWidget {
   QCheckBox* reconnect_;
   QLineEdit* replay_;
   QDoubleSpinBox* speed_;
+  QComboBox* profile_;  // demo motion
   QPushButton* connect_;
   QLabel *state_, *firmware_, *serial_, *boards_, *rate_, *refs_;
   bool connected_ = false;

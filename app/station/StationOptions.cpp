@@ -28,6 +28,8 @@ QString stationUsage() {
       "  --port PATH            connect to a serial port or pseudo-terminal by path\n"
       "  --replay FILE          play a RIMU recording back\n"
       "  --speed X              demo and replay: X times real time (0.01..1000, default 1)\n"
+      "  --profile P            demo motion: static, turntable, tumble, flight (default);\n"
+      "                         characterize on static (e.g. --demo --profile static)\n"
       "  --settings FILE        keep preferences and layout in this INI file\n"
       "  --view NAME            open on a view: live, characterization, weights, psd\n"
       "                         (e.g. --demo --view psd)\n"
@@ -73,6 +75,10 @@ Result<StationOptions> parseStationOptions(const QStringList& args) {
     } else if (a == "--speed") {
       if (auto s = number(0.01, 1000, &o.speed); !s) return s.error();
       o.speed_given = true;
+    } else if (a == "--profile") {
+      if (!value(&o.profile) ||
+          !QStringList{"static", "turntable", "tumble", "flight"}.contains(o.profile))
+        return err("--profile: expected static, turntable, tumble or flight");
     } else if (a == "--settings") {
       if (!value(&o.settings) || o.settings.isEmpty()) return err("--settings needs a file");
     } else if (a == "--view") {
@@ -99,6 +105,8 @@ Result<StationOptions> parseStationOptions(const QStringList& args) {
   if (o.benchmark_s > 0 && o.start != StationOptions::Start::None &&
       o.start != StationOptions::Start::Demo)
     return err("--benchmark-live runs on the demo device; drop --port/--replay");
+  if (!o.profile.isEmpty() && o.start != StationOptions::Start::Demo)
+    return err("--profile applies to --demo only");
   if (o.speed_given && (o.start == StationOptions::Start::Port))
     return err("--speed applies to --demo and --replay, not to a serial port");
   return o;

@@ -19,6 +19,7 @@ struct StationOptions {
   QString path;      // --port PATH or --replay FILE
   double speed = 1;  // --speed, demo and replay
   bool speed_given = false;
+  QString profile;  // --profile, demo motion (empty: the default, flight)
   QString settings;           // --settings FILE: an INI file instead of the user's settings
   double benchmark_s = 0;     // --benchmark-live
   QString view;               // --view: the tab to open on

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   rimu::link::SourceSpec spec;
   spec.speed = opt->speed;
   spec.path = opt->path;
+  if (!opt->profile.isEmpty()) spec.profile = opt->profile;
   switch (opt->start) {
     case StationOptions::Start::None:
       break;

@@ -175,6 +175,8 @@ Result<Manifest> parseManifest(const std::string& text, const std::string& where
   } catch (const json::parse_error& e) {
     return Error{where + ": not valid JSON (byte " + std::to_string(e.byte) +
                  "): is the file truncated or corrupted?"};
+  } catch (const json::exception& e) {  // out_of_range 406: a number beyond double (fuzzer)
+    return Error{where + ": not valid JSON (" + e.what() + "): is the file corrupted?"};
   }
   if (!doc.is_object()) return Error{where + ": expected a JSON object"};
   Reader r(where);

@@ -171,6 +171,10 @@ CharacterizationView::CharacterizationView(QWidget* parent) : QWidget(parent) {
   params_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   params_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   tl->addWidget(params_, 2);
+  // The tables scroll; the plot keeps the room (long "n/d" reasons must not
+  // squeeze it to a strip).
+  tables->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  allan->setMinimumWidth(420);
   upper->addWidget(tables);
   upper->setStretchFactor(0, 3);
   upper->setStretchFactor(1, 2);

@@ -32,6 +32,9 @@ class TestStationOptions : public QObject {
     QVERIFY(r && r->start == StationOptions::Start::Demo);  // Qt's options are Qt's
     r = parseStationOptions({});
     QVERIFY(r && r->start == StationOptions::Start::None && r->speed == 1.0);
+    QVERIFY(r->profile.isEmpty());
+    r = parseStationOptions({"--demo", "--profile", "static"});
+    QVERIFY(r && r->profile == "static");
   }
 
   void refusesBadOptionsWithOneLine() {
@@ -48,6 +51,10 @@ class TestStationOptions : public QObject {
              "rimu-station: give only one of --demo, --port and --replay" + tail);
     QCOMPARE(errorOf({"--benchmark-live", "5", "--replay", "f"}),
              "rimu-station: --benchmark-live runs on the demo device; drop --port/--replay" + tail);
+    QCOMPARE(errorOf({"--demo", "--profile", "walk"}),
+             "rimu-station: --profile: expected static, turntable, tumble or flight" + tail);
+    QCOMPARE(errorOf({"--replay", "f", "--profile", "static"}),
+             "rimu-station: --profile applies to --demo only" + tail);
     QCOMPARE(errorOf({"--port", "/dev/ttyACM0", "--speed", "2"}),
              "rimu-station: --speed applies to --demo and --replay, not to a serial port" + tail);
   }
