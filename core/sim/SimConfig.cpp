@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "sim/SimConfig.h"
 
+#include "common/JsonDescribe.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -268,19 +270,7 @@ std::string fmtNum(double v) {
   return buf;
 }
 
-std::string describe(const Json& j) {
-  if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
-  if (j.is_object()) return "an object";
-  if (j.is_string()) {
-    std::string s = j.get<std::string>();
-    if (s.size() > 40) s = s.substr(0, 40) + "...";
-    return "\"" + s + "\"";
-  }
-  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
-  if (j.is_null()) return "null";
-  if (j.is_number()) return fmtNum(j.get<double>());
-  return "a value";
-}
+std::string describe(const Json& j) { return describeJson(j); }
 
 enum class VecKind { Any, NonNeg };
 

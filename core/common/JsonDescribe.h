@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// How a strict JSON reader names a value it did not expect, in its one-line
+// error message: "an array of 4 elements", "an object", "\"rimu-calibratio\\n\"",
+// "true", "null", "12.5". Strings are shown JSON-escaped (a newline in a
+// corrupt file must not break the one line) and cut at 40 characters.
+#include <cstdio>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace rimu {
+
+template <class Json>
+std::string describeJson(const Json& j) {
+  if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
+  if (j.is_object()) return "an object";
+  if (j.is_string()) {
+    std::string s = j.template get<std::string>();
+    const bool cut = s.size() > 40;
+    if (cut) s = s.substr(0, 40);
+    // dump() escapes control characters; invalid UTF-8 is replaced, not thrown.
+    std::string q = Json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    if (cut) q.insert(q.size() - 1, "...");
+    return q;
+  }
+  if (j.is_boolean()) return j.template get<bool>() ? "true" : "false";
+  if (j.is_null()) return "null";
+  if (j.is_number()) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.10g", j.template get<double>());
+    return buf;
+  }
+  return "a value";
+}
+
+}  // namespace rimu
