@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "catalog/AllanImport.h"
 
+#include "common/JsonDescribe.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -59,7 +61,7 @@ struct Ctx {
   const std::string& source;
   std::string err;
   bool fail(const std::string& path, const std::string& what) {
-    if (err.empty()) err = source + ": " + path + ": " + what;
+    if (err.empty()) err = oneLine(source + ": " + path + ": " + what);
     return false;
   }
 };

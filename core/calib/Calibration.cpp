@@ -32,7 +32,7 @@ class Reader {
   std::string error;
   bool failed() const { return !error.empty(); }
   void fail(const std::string& path, const std::string& why) {
-    if (error.empty()) error = path + ": " + why;
+    if (error.empty()) error = oneLine(path + ": " + why);
   }
   // Unknown keys of an object.
   void keys(const Json& j, const std::string& path, const std::set<std::string>& allowed) {

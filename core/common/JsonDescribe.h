@@ -11,6 +11,28 @@
 
 namespace rimu {
 
+// An error message as one printable line: control characters from a corrupt
+// file (a newline in a key, say) are written as escapes.
+inline std::string oneLine(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 template <class Json>
 std::string describeJson(const Json& j) {
   if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";

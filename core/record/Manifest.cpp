@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "record/Manifest.h"
 
+#include "common/JsonDescribe.h"
+
 #include <cmath>
 
 #include "record/AtomicFile.h"
@@ -97,7 +99,7 @@ class Reader {
     return v;
   }
   void fail(const std::string& field, const std::string& what) {
-    if (error_.empty()) error_ = where_ + ": '" + field + "' " + what;
+    if (error_.empty()) error_ = oneLine(where_ + ": '" + field + "' " + what);
   }
 
  private:

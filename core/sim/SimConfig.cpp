@@ -281,7 +281,8 @@ class Reader {
   bool failed() const { return !error_.empty(); }
   const std::string& error() const { return error_; }
   void fail(const std::string& path, const std::string& why) {
-    if (error_.empty()) error_ = (path.empty() ? std::string("config") : path) + ": " + why;
+    if (error_.empty())
+      error_ = oneLine((path.empty() ? std::string("config") : path) + ": " + why);
   }
   std::string path(const char* key) const {
     const std::string& p = stack_.back().path;
