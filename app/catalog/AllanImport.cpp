@@ -179,6 +179,9 @@ bool parseChannel(Ctx& c, const json& ch, const std::string& path, ChannelResult
         double lo = v / f, hi = v / f;
         if (!number(c, *it, "lo", pp, &lo, false) || !number(c, *it, "hi", pp, &hi, false))
           return false;
+        // A finite number in display units can still overflow in SI (fuzzer).
+        if (!std::isfinite(v) || !std::isfinite(lo * f) || !std::isfinite(hi * f))
+          return c.fail(pp, "value or interval out of range once converted to SI");
         tv.determined = true;
         tv.value_si = v;
         tv.lo_si = lo * f;
@@ -203,6 +206,7 @@ bool parseChannel(Ctx& c, const json& ch, const std::string& path, ChannelResult
           f = 1.0 / allan::termUnit(out->kind, t).display_per_si;
         }
         TermReadout& r = out->readout[size_t(k)];
+        if (!std::isfinite(v * f)) return c.fail(pp, "value out of range once converted to SI");
         r.determined = true;
         r.value_si = v * f;
         r.tau_s = tau;
