@@ -51,13 +51,19 @@ rimu::calib::Calibration fullCalibration() {
   return cal;
 }
 
-void BM_ApplyCalibration(benchmark::State& state) {
+// 10 s of six-board frames, decoded.
+Frames tenSeconds() {
   auto sim = rimu::sim::Simulator::create(settled(), {});
   std::vector<uint8_t> bytes;
   (*sim)->run(10, bytes);
   Frames frames;
   rimu::RimuDecoder dec;
   dec.feed(bytes.data(), bytes.size(), frames);
+  return frames;
+}
+
+void BM_ApplyCalibration(benchmark::State& state) {
+  const Frames frames = tenSeconds();
   const auto cal = fullCalibration();
   Sum sink;
   rimu::calib::Applier ap(cal, rimu::fusion::Mounting::defaultCube(6), &sink);
@@ -71,6 +77,36 @@ void BM_ApplyCalibration(benchmark::State& state) {
   state.counters["frames/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ApplyCalibration)->Unit(benchmark::kMicrosecond);
+
+// The same with latencies on three boards (3, 11, 20 ms): the Applier holds
+// the stream back by 20 ms and interpolates those boards. Each pass moves
+// the frames' time on by 10 s so time keeps increasing (the copy is timed too).
+void BM_ApplyCalibrationWithLatency(benchmark::State& state) {
+  const Frames frames = tenSeconds();
+  auto cal = fullCalibration();
+  cal.board("b1").latency_ms = 3;
+  cal.board("b2").latency_ms = 11;
+  cal.board("b4").latency_ms = 20;
+  Sum sink;
+  rimu::calib::Applier ap(cal, rimu::fusion::Mounting::defaultCube(6), &sink);
+  uint64_t n = 0;
+  double offset = 0;
+  rimu::SensorFrame g;
+  for (auto _ : state) {
+    for (const auto& f : frames.v) {
+      g = f;
+      g.t_s += offset;
+      ap.onSensorFrame(g);
+    }
+    offset += 10;
+    n += frames.v.size();
+  }
+  ap.finish();
+  benchmark::DoNotOptimize(sink.acc);
+  state.SetItemsProcessed(int64_t(n));
+  state.counters["frames/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ApplyCalibrationWithLatency)->Unit(benchmark::kMicrosecond);
 
 void BM_DetectPoses(benchmark::State& state) {
   const auto& r = tumble();

@@ -34,3 +34,21 @@ shot live 8 --demo
 shot characterization 40 --demo --profile static --speed 200 --characterize 2
 shot weights 3 --demo
 shot psd 12 --demo --speed 4
+# The tumble profile turns the cube through 21 poses: the coverage map fills, the fits pass.
+shot magcal 20 --demo --profile tumble --speed 20
+# Two minutes of the flight against the AHRS.
+shot attitude 20 --demo --speed 8
+
+# The catalog view on a catalog the CLI fills from the reference Allan JSON:
+# two sessions of one batch (board b5 is the outlier), a second batch, a
+# calibration; the view opens it from its settings.
+rimu=$build/app/cli/rimu
+db=$tmp/catalog.sqlite
+data=$here/../tests/data/fusion
+"$rimu" catalog import "$data/allan-cube.json" --batch B2026-11 --db "$db" >/dev/null
+"$rimu" catalog import "$data/allan-cube.json" --batch B2026-11 --kind characterization --db "$db" >/dev/null
+"$rimu" catalog import "$data/allan-cube.json" --batch B2026-12 --serial b1=ST-1201,b2=ST-1202,b3=ST-1203,b4=ST-1204,b5=ST-1205,b6=ST-1206 --db "$db" >/dev/null
+printf '{"format": "rimu-calibration", "version": 1, "reference": "stim", "source": "tumble.rimu", "boards": [{"id": "b1", "latency_ms": 2}]}\n' >"$tmp/cal.json"
+"$rimu" catalog import-calibration "$tmp/cal.json" --cube CUBE-01 --session 1 --db "$db" >/dev/null
+printf '[catalog]\nlocation=%s\n' "$db" >"$tmp/catalog.ini"
+shot catalog 6

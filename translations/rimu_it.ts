@@ -44,6 +44,417 @@
     </message>
 </context>
 <context>
+    <name>rimu::station::CatalogView</name>
+    <message>
+        <source>No catalog open.</source>
+        <translation>Nessun catalogo aperto.</translation>
+    </message>
+    <message>
+        <source>&amp;Open catalog…</source>
+        <translation>&amp;Apri catalogo…</translation>
+    </message>
+    <message>
+        <source>Open or create an SQLite catalog file (kept in the preferences)</source>
+        <translation>Apri o crea un file di catalogo SQLite (memorizzato nelle preferenze)</translation>
+    </message>
+    <message>
+        <source>&amp;Reload</source>
+        <translation>&amp;Ricarica</translation>
+    </message>
+    <message>
+        <source>Read the catalog again (e.g. after a `rimu catalog import`)</source>
+        <translation>Rileggi il catalogo (ad es. dopo un `rimu catalog import`)</translation>
+    </message>
+    <message>
+        <source>Import current &amp;characterization…</source>
+        <translation>Importa la &amp;caratterizzazione corrente…</translation>
+    </message>
+    <message>
+        <source>Import the noise parameters and Allan curves of this station&apos;s characterization session</source>
+        <translation>Importa i parametri di rumore e le curve di Allan della sessione di caratterizzazione di questa stazione</translation>
+    </message>
+    <message>
+        <source>Import &amp;Allan JSON…</source>
+        <translation>Importa JSON di &amp;Allan…</translation>
+    </message>
+    <message>
+        <source>Import an Allan JSON (rimu allan --json) or a session directory</source>
+        <translation>Importa un JSON di Allan (rimu allan --json) o una cartella di sessione</translation>
+    </message>
+    <message>
+        <source>&amp;Generate report…</source>
+        <translation>&amp;Genera rapporto…</translation>
+    </message>
+    <message>
+        <source>PDF report of the selected batch (each board&apos;s newest session)</source>
+        <translation>Rapporto PDF del lotto selezionato (la sessione più recente di ogni scheda)</translation>
+    </message>
+    <message>
+        <source>Batch</source>
+        <translation>Lotto</translation>
+    </message>
+    <message>
+        <source>Boards</source>
+        <translation>Schede</translation>
+    </message>
+    <message>
+        <source>Sessions</source>
+        <translation>Sessioni</translation>
+    </message>
+    <message>
+        <source>Weight tables</source>
+        <translation>Tabelle dei pesi</translation>
+    </message>
+    <message>
+        <source>Created (UTC)</source>
+        <translation>Creato (UTC)</translation>
+    </message>
+    <message>
+        <source> σ</source>
+        <translation> σ</translation>
+    </message>
+    <message>
+        <source>A value further than k robust sigmas (1.4826·MAD) from the batch median is an outlier</source>
+        <translation>Un valore distante più di k sigma robuste (1,4826·MAD) dalla mediana del lotto è anomalo</translation>
+    </message>
+    <message>
+        <source>Choose a batch.</source>
+        <translation>Scegli un lotto.</translation>
+    </message>
+    <message>
+        <source>Outliers beyond</source>
+        <translation>Anomali oltre</translation>
+    </message>
+    <message>
+        <source>Each board&apos;s newest session; select a board for its history.</source>
+        <translation>La sessione più recente di ogni scheda; seleziona una scheda per la sua storia.</translation>
+    </message>
+    <message>
+        <source>&amp;Boards</source>
+        <translation>&amp;Schede</translation>
+    </message>
+    <message>
+        <source>Select a board in the Boards page.</source>
+        <translation>Seleziona una scheda nella pagina Schede.</translation>
+    </message>
+    <message>
+        <source>The term plotted over the board&apos;s sessions</source>
+        <translation>Il termine tracciato sulle sessioni della scheda</translation>
+    </message>
+    <message>
+        <source>no board selected</source>
+        <translation>nessuna scheda selezionata</translation>
+    </message>
+    <message>
+        <source>Term</source>
+        <translation>Termine</translation>
+    </message>
+    <message>
+        <source>&amp;History</source>
+        <translation>S&amp;toria</translation>
+    </message>
+    <message>
+        <source>Batch A</source>
+        <translation>Lotto A</translation>
+    </message>
+    <message>
+        <source>Batch B</source>
+        <translation>Lotto B</translation>
+    </message>
+    <message>
+        <source>Per sensor and term, axes and boards pooled; DIFFERS when the medians are more than two combined standard errors apart (a screening test).</source>
+        <translation>Per sensore e termine, assi e schede raggruppati; DIVERSO quando le mediane distano più di due errori standard combinati (un test di screening).</translation>
+    </message>
+    <message>
+        <source>Co&amp;mpare</source>
+        <translation>Co&amp;nfronta</translation>
+    </message>
+    <message>
+        <source>Id</source>
+        <translation>Id</translation>
+    </message>
+    <message>
+        <source>Cube</source>
+        <translation>Cubo</translation>
+    </message>
+    <message>
+        <source>Version</source>
+        <translation>Versione</translation>
+    </message>
+    <message>
+        <source>Calibrated (UTC)</source>
+        <translation>Calibrato (UTC)</translation>
+    </message>
+    <message>
+        <source>Session</source>
+        <translation>Sessione</translation>
+    </message>
+    <message>
+        <source>Reference</source>
+        <translation>Riferimento</translation>
+    </message>
+    <message>
+        <source>Source</source>
+        <translation>Origine</translation>
+    </message>
+    <message>
+        <source>File</source>
+        <translation>File</translation>
+    </message>
+    <message>
+        <source>&amp;Export calibration…</source>
+        <translation>&amp;Esporta calibrazione…</translation>
+    </message>
+    <message>
+        <source>Write the selected calibration&apos;s file, byte for byte as imported</source>
+        <translation>Scrivi il file della calibrazione selezionata, byte per byte come importato</translation>
+    </message>
+    <message>
+        <source>Calibration files (rimu catalog import-calibration), versioned per cube.</source>
+        <translation>File di calibrazione (rimu catalog import-calibration), con versioni per cubo.</translation>
+    </message>
+    <message>
+        <source>Ca&amp;librations</source>
+        <translation>Ca&amp;librazioni</translation>
+    </message>
+    <message>
+        <source>Opening %1 …</source>
+        <translation>Apertura di %1 …</translation>
+    </message>
+    <message>
+        <source>Catalog: %1 (schema version %2)</source>
+        <translation>Catalogo: %1 (versione dello schema %2)</translation>
+    </message>
+    <message>
+        <source>Catalog %1 opened.</source>
+        <translation>Catalogo %1 aperto.</translation>
+    </message>
+    <message>
+        <source>Open or create a catalog</source>
+        <translation>Apri o crea un catalogo</translation>
+    </message>
+    <message>
+        <source>SQLite catalogs (*.sqlite *.db);;All files (*)</source>
+        <translation>Cataloghi SQLite (*.sqlite *.db);;Tutti i file (*)</translation>
+    </message>
+    <message>
+        <source>Serial</source>
+        <translation>Numero di serie</translation>
+    </message>
+    <message>
+        <source>Face</source>
+        <translation>Faccia</translation>
+    </message>
+    <message>
+        <source>median %1, robust sigma %2 %3 (n = %4)</source>
+        <translation>mediana %1, sigma robusta %2 %3 (n = %4)</translation>
+    </message>
+    <message>
+        <source>z = %1 robust sigmas from the batch median</source>
+        <translation>z = %1 sigma robuste dalla mediana del lotto</translation>
+    </message>
+    <message>
+        <source>OUTLIER: z = %1 (beyond %2 robust sigmas)</source>
+        <translation>ANOMALO: z = %1 (oltre %2 sigma robuste)</translation>
+    </message>
+    <message>
+        <source>%1 — boards: %2, sessions: %3, weight tables: %4; outliers: %5</source>
+        <translation>%1 — schede: %2, sessioni: %3, tabelle dei pesi: %4; anomali: %5</translation>
+    </message>
+    <message>
+        <source>Board %1 — batch %2, face %3, sessions: %4</source>
+        <translation>Scheda %1 — lotto %2, faccia %3, sessioni: %4</translation>
+    </message>
+    <message>
+        <source>Kind</source>
+        <translation>Tipo</translation>
+    </message>
+    <message>
+        <source>Start (UTC)</source>
+        <translation>Inizio (UTC)</translation>
+    </message>
+    <message>
+        <source>Slot</source>
+        <translation>Posizione</translation>
+    </message>
+    <message>
+        <source>Temperature</source>
+        <translation>Temperatura</translation>
+    </message>
+    <message>
+        <source>no determined term in this board&apos;s sessions</source>
+        <translation>nessun termine determinato nelle sessioni di questa scheda</translation>
+    </message>
+    <message>
+        <source>%1 %2 %3 over sessions</source>
+        <translation>%1 %2 %3 nelle sessioni</translation>
+    </message>
+    <message>
+        <source>session</source>
+        <translation>sessione</translation>
+    </message>
+    <message>
+        <source>Sensor</source>
+        <translation>Sensore</translation>
+    </message>
+    <message>
+        <source>Unit</source>
+        <translation>Unità</translation>
+    </message>
+    <message>
+        <source>n A</source>
+        <translation>n A</translation>
+    </message>
+    <message>
+        <source>Median A</source>
+        <translation>Mediana A</translation>
+    </message>
+    <message>
+        <source>Sigma A</source>
+        <translation>Sigma A</translation>
+    </message>
+    <message>
+        <source>n B</source>
+        <translation>n B</translation>
+    </message>
+    <message>
+        <source>Median B</source>
+        <translation>Mediana B</translation>
+    </message>
+    <message>
+        <source>Sigma B</source>
+        <translation>Sigma B</translation>
+    </message>
+    <message>
+        <source>B/A</source>
+        <translation>B/A</translation>
+    </message>
+    <message>
+        <source>Verdict</source>
+        <translation>Esito</translation>
+    </message>
+    <message>
+        <source>only one batch</source>
+        <translation>un solo lotto</translation>
+    </message>
+    <message>
+        <source>DIFFERS</source>
+        <translation>DIVERSO</translation>
+    </message>
+    <message>
+        <source>same</source>
+        <translation>uguale</translation>
+    </message>
+    <message>
+        <source>Import an Allan JSON</source>
+        <translation>Importa un JSON di Allan</translation>
+    </message>
+    <message>
+        <source>Allan JSON (*.json);;All files (*)</source>
+        <translation>JSON di Allan (*.json);;Tutti i file (*)</translation>
+    </message>
+    <message>
+        <source>No catalog is open.</source>
+        <translation>Nessun catalogo è aperto.</translation>
+    </message>
+    <message>
+        <source>This station has no characterization session.</source>
+        <translation>Questa stazione non ha una sessione di caratterizzazione.</translation>
+    </message>
+    <message>
+        <source>Computing the noise parameters of the characterization…</source>
+        <translation>Calcolo dei parametri di rumore della caratterizzazione…</translation>
+    </message>
+    <message>
+        <source>%1: no board gyroscope or accelerometer channels (b&lt;N&gt;.gyr.*, b&lt;N&gt;.acc.*)</source>
+        <translation>%1: nessun canale di giroscopio o accelerometro delle schede (b&lt;N&gt;.gyr.*, b&lt;N&gt;.acc.*)</translation>
+    </message>
+    <message>
+        <source>Import into the catalog</source>
+        <translation>Importa nel catalogo</translation>
+    </message>
+    <message>
+        <source>e.g. B2025-03</source>
+        <translation>ad es. B2025-03</translation>
+    </message>
+    <message>
+        <source>Face (+X … −Z)</source>
+        <translation>Faccia (+X … −Z)</translation>
+    </message>
+    <message>
+        <source>An empty serial becomes BATCH-bN. A board already in another batch is refused; nothing is imported then.</source>
+        <translation>Un numero di serie vuoto diventa LOTTO-bN. Una scheda già in un altro lotto viene rifiutata; in tal caso non si importa nulla.</translation>
+    </message>
+    <message>
+        <source>&amp;Import</source>
+        <translation>&amp;Importa</translation>
+    </message>
+    <message>
+        <source>&amp;Batch</source>
+        <translation>&amp;Lotto</translation>
+    </message>
+    <message>
+        <source>Session &amp;kind</source>
+        <translation>&amp;Tipo di sessione</translation>
+    </message>
+    <message>
+        <source>%1 — boards: %2</source>
+        <translation>%1 — schede: %2</translation>
+    </message>
+    <message>
+        <source>%1: face &apos;%2&apos;: expected one of +X -X +Y -Y +Z -Z</source>
+        <translation>%1: faccia &apos;%2&apos;: atteso uno tra +X -X +Y -Y +Z -Z</translation>
+    </message>
+    <message>
+        <source>Catalog: %1 into batch %2.</source>
+        <translation>Catalogo: %1 nel lotto %2.</translation>
+    </message>
+    <message>
+        <source>Report of batch %1</source>
+        <translation>Rapporto del lotto %1</translation>
+    </message>
+    <message>
+        <source>PDF (*.pdf)</source>
+        <translation>PDF (*.pdf)</translation>
+    </message>
+    <message>
+        <source>Choose a batch for the report.</source>
+        <translation>Scegli un lotto per il rapporto.</translation>
+    </message>
+    <message>
+        <source>Writing the report of batch %1…</source>
+        <translation>Scrittura del rapporto del lotto %1…</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Annulla</translation>
+    </message>
+    <message>
+        <source>Report written: %1 (%2 pages).</source>
+        <translation>Rapporto scritto: %1 (%2 pagine).</translation>
+    </message>
+    <message>
+        <source>Report cancelled.</source>
+        <translation>Rapporto annullato.</translation>
+    </message>
+    <message>
+        <source>Select a calibration to export.</source>
+        <translation>Seleziona una calibrazione da esportare.</translation>
+    </message>
+    <message>
+        <source>Export calibration</source>
+        <translation>Esporta calibrazione</translation>
+    </message>
+    <message>
+        <source>Calibration (*.json)</source>
+        <translation>Calibrazione (*.json)</translation>
+    </message>
+    <message>
+        <source>Calibration %1 written to %2 (%3 bytes).</source>
+        <translation>Calibrazione %1 scritta in %2 (%3 byte).</translation>
+    </message>
+</context>
+<context>
     <name>rimu::station::DevicePanel</name>
     <message>
         <source>Demo device</source>
@@ -169,6 +580,42 @@
         <source>none</source>
         <translation>nessuno</translation>
     </message>
+    <message>
+        <source>Pause</source>
+        <translation>Pausa</translation>
+    </message>
+    <message>
+        <source>as fast as possible</source>
+        <translation>alla massima velocità</translation>
+    </message>
+    <message>
+        <source>Drag to seek (device time)</source>
+        <translation>Trascina per spostarti (tempo del dispositivo)</translation>
+    </message>
+    <message>
+        <source>Fusion</source>
+        <translation>Fusione</translation>
+    </message>
+    <message>
+        <source>Calibration</source>
+        <translation>Calibrazione</translation>
+    </message>
+    <message>
+        <source>%1, %2 boards</source>
+        <translation>%1, %2 schede</translation>
+    </message>
+    <message>
+        <source>Play</source>
+        <translation>Riproduci</translation>
+    </message>
+    <message>
+        <source>%1 s of %2 s (device time)</source>
+        <translation>%1 s di %2 s (tempo del dispositivo)</translation>
+    </message>
+    <message>
+        <source>equal weights (no table yet)</source>
+        <translation>pesi uguali (ancora nessuna tabella)</translation>
+    </message>
 </context>
 <context>
     <name>rimu::station::HealthPanel</name>
@@ -207,6 +654,18 @@
     <message>
         <source>&lt;br&gt;first problem: %1</source>
         <translation>&lt;br&gt;primo problema: %1</translation>
+    </message>
+    <message>
+        <source>Isolation</source>
+        <translation>Isolamento</translation>
+    </message>
+    <message>
+        <source>%1 axes out: %2 (%3 events)</source>
+        <translation>%1 assi esclusi: %2 (%3 eventi)</translation>
+    </message>
+    <message>
+        <source>in (%1 events, last %2)</source>
+        <translation>inclusa (%1 eventi, ultimo %2)</translation>
     </message>
 </context>
 <context>
@@ -302,6 +761,550 @@
     <message>
         <source>Characterization started: %1 h of Allan data after warm-up.</source>
         <translation>Caratterizzazione avviata: %1 h di dati Allan dopo il riscaldamento.</translation>
+    </message>
+    <message>
+        <source>&amp;Attitude</source>
+        <translation>&amp;Assetto</translation>
+    </message>
+    <message>
+        <source>Open &amp;log</source>
+        <translation>Apri il &amp;log</translation>
+    </message>
+    <message>
+        <source>No log file: messages go to standard error only.</source>
+        <translation>Nessun file di log: i messaggi vanno solo sullo standard error.</translation>
+    </message>
+    <message>
+        <source>Cannot open the log with a desktop program; it is %1</source>
+        <translation>Impossibile aprire il log con un programma del desktop; si trova in %1</translation>
+    </message>
+    <message>
+        <source>Log: %1</source>
+        <translation>Log: %1</translation>
+    </message>
+    <message>
+        <source>Ca&amp;talog</source>
+        <translation>Ca&amp;talogo</translation>
+    </message>
+    <message>
+        <source>&amp;Magnetometer</source>
+        <translation>&amp;Magnetometro</translation>
+    </message>
+    <message>
+        <source>&amp;Tools</source>
+        <translation>St&amp;rumenti</translation>
+    </message>
+    <message>
+        <source>Check &amp;mounting and axis signs…</source>
+        <translation>Verifica &amp;montaggio e segni degli assi…</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::station::MountingWizard</name>
+    <message>
+        <source>Step %1 of 3: turn about %2</source>
+        <translation>Passo %1 di 3: ruota attorno a %2</translation>
+    </message>
+    <message>
+        <source>Hold the cube still, then turn it about body %1 by about 90° (right hand: thumb along %1, the fingers show the turn) and hold it still again.</source>
+        <translation>Tieni fermo il cubo, poi ruotalo attorno all&apos;asse %1 del corpo di circa 90° (mano destra: pollice lungo %1, le dita indicano la rotazione) e tienilo di nuovo fermo.</translation>
+    </message>
+    <message>
+        <source>Done: %1° about +%2</source>
+        <translation>Fatto: %1° attorno a +%2</translation>
+    </message>
+    <message>
+        <source>Waiting for data from the device…</source>
+        <translation>In attesa di dati dal dispositivo…</translation>
+    </message>
+    <message>
+        <source>Hold the cube still…</source>
+        <translation>Tieni fermo il cubo…</translation>
+    </message>
+    <message>
+        <source>Still. Turn about +%1 now.</source>
+        <translation>Fermo. Ora ruota attorno a +%1.</translation>
+    </message>
+    <message>
+        <source>Turning: %1° (x %2°, y %3°, z %4°)</source>
+        <translation>Rotazione: %1° (x %2°, y %3°, z %4°)</translation>
+    </message>
+    <message>
+        <source>Check mounting and axis signs</source>
+        <translation>Verifica montaggio e segni degli assi</translation>
+    </message>
+    <message>
+        <source>Mounting and axis-sign check</source>
+        <translation>Verifica del montaggio e dei segni degli assi</translation>
+    </message>
+    <message>
+        <source>This check turns the cube about body +X, +Y and +Z in turn (body frame: x forward, y right, z down) and compares every board&apos;s gyro, accelerometer and magnetometer with the mounting the device reports (its faces in DEVICE_INFO).
+
+Hold the cube still for a second before and after each turn. Turn by about 90° (at least 45°). Turns about another axis are ignored and shown.
+
+On the demo device, start it with --profile turntable: it turns about x, y and z by itself.</source>
+        <translation>Questa verifica ruota il cubo attorno agli assi +X, +Y e +Z del corpo, uno alla volta (sistema corpo: x avanti, y a destra, z in basso) e confronta giroscopio, accelerometro e magnetometro di ogni scheda con il montaggio dichiarato dal dispositivo (le sue facce in DEVICE_INFO).
+
+Tieni fermo il cubo per un secondo prima e dopo ogni rotazione. Ruota di circa 90° (almeno 45°). Le rotazioni attorno a un altro asse vengono ignorate e mostrate.
+
+Sul dispositivo demo, avvialo con --profile turntable: ruota da solo attorno a x, y e z.</translation>
+    </message>
+    <message>
+        <source>Result</source>
+        <translation>Risultato</translation>
+    </message>
+    <message>
+        <source>Board</source>
+        <translation>Scheda</translation>
+    </message>
+    <message>
+        <source>Verdict</source>
+        <translation>Esito</translation>
+    </message>
+    <message>
+        <source>Gyro</source>
+        <translation>Giroscopio</translation>
+    </message>
+    <message>
+        <source>Accelerometer</source>
+        <translation>Accelerometro</translation>
+    </message>
+    <message>
+        <source>Magnetometer</source>
+        <translation>Magnetometro</translation>
+    </message>
+    <message>
+        <source>expected (sensor → body):
+%1
+measured:
+%2
+worst angle %3°</source>
+        <translation>atteso (sensore → corpo):
+%1
+misurato:
+%2
+angolo peggiore %3°</translation>
+    </message>
+    <message>
+        <source>The check did not finish.</source>
+        <translation>La verifica non è terminata.</translation>
+    </message>
+    <message>
+        <source>Every board matches its mounting (%1 boards). Hover a cell for the expected and measured rotation matrices.</source>
+        <translation>Ogni scheda corrisponde al suo montaggio (%1 schede). Passa sopra una cella per le matrici di rotazione attesa e misurata.</translation>
+    </message>
+    <message>
+        <source>%1 of %2 boards do not match their mounting. Hover a cell for the expected and measured rotation matrices.</source>
+        <translation>%1 schede su %2 non corrispondono al loro montaggio. Passa sopra una cella per le matrici di rotazione attesa e misurata.</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::station::SessionControls</name>
+    <message>
+        <source>&amp;Record…</source>
+        <translation>&amp;Registra…</translation>
+    </message>
+    <message>
+        <source>Record the raw stream to a new session directory (Ctrl+R)</source>
+        <translation>Registra il flusso grezzo in una nuova cartella di sessione (Ctrl+R)</translation>
+    </message>
+    <message>
+        <source>Load &amp;calibration…</source>
+        <translation>Carica &amp;calibrazione…</translation>
+    </message>
+    <message>
+        <source>Remove calibration</source>
+        <translation>Rimuovi calibrazione</translation>
+    </message>
+    <message>
+        <source>Session</source>
+        <translation>Sessione</translation>
+    </message>
+    <message>
+        <source>Flight note: type and press Enter to mark (Ctrl+M)</source>
+        <translation>Nota di volo: scrivi e premi Invio per marcare (Ctrl+M)</translation>
+    </message>
+    <message>
+        <source>&amp;Mark</source>
+        <translation>&amp;Marca</translation>
+    </message>
+    <message>
+        <source>Type a flight note stamped with the device and host time (Ctrl+M)</source>
+        <translation>Scrivi una nota di volo con il tempo del dispositivo e del computer (Ctrl+M)</translation>
+    </message>
+    <message>
+        <source>Annotations</source>
+        <translation>Annotazioni</translation>
+    </message>
+    <message>
+        <source>New session directory</source>
+        <translation>Nuova cartella di sessione</translation>
+    </message>
+    <message>
+        <source>Stop &amp;recording</source>
+        <translation>Ferma &amp;registrazione</translation>
+    </message>
+    <message>
+        <source>not recording (error)</source>
+        <translation>registrazione ferma (errore)</translation>
+    </message>
+    <message>
+        <source>cannot open %1: %2</source>
+        <translation>impossibile aprire %1: %2</translation>
+    </message>
+    <message>
+        <source>Calibration %1 loaded: %2 boards.</source>
+        <translation>Calibrazione %1 caricata: %2 schede.</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>Cannot load the calibration: %1</source>
+        <translation>Impossibile caricare la calibrazione: %1</translation>
+    </message>
+    <message>
+        <source>Load a board calibration</source>
+        <translation>Carica una calibrazione delle schede</translation>
+    </message>
+    <message>
+        <source>Calibrations (*.json);;All files (*)</source>
+        <translation>Calibrazioni (*.json);;Tutti i file (*)</translation>
+    </message>
+    <message>
+        <source>Calibration removed: raw board values.</source>
+        <translation>Calibrazione rimossa: valori grezzi delle schede.</translation>
+    </message>
+    <message>
+        <source>t = %1 s · %2 · %3%4</source>
+        <translation>t = %1 s · %2 · %3%4</translation>
+    </message>
+    <message>
+        <source> (recorded)</source>
+        <translation> (registrata)</translation>
+    </message>
+    <message>
+        <source>● REC %1 · %2</source>
+        <translation>● REG %1 · %2</translation>
+    </message>
+    <message>
+        <source>weights view table (%1)</source>
+        <translation>tabella della vista pesi (%1)</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::widgets::AttitudeIndicator</name>
+    <message>
+        <source>no attitude</source>
+        <translation>nessun assetto</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::widgets::AttitudeView</name>
+    <message>
+        <source>Source</source>
+        <translation>Sorgente</translation>
+    </message>
+    <message>
+        <source>fused</source>
+        <translation>fusa</translation>
+    </message>
+    <message>
+        <source>fused: the weights view&apos;s table, else equal weights; bN: one board; stim: the STIM300 (no magnetometer: heading from the gyro only)</source>
+        <translation>fusa: la tabella della vista pesi, altrimenti pesi uguali; bN: una sola scheda; stim: lo STIM300 (senza magnetometro: prua dal solo giroscopio)</translation>
+    </message>
+    <message>
+        <source>Latitude</source>
+        <translation>Latitudine</translation>
+    </message>
+    <message>
+        <source>unknown</source>
+        <translation>sconosciuta</translation>
+    </message>
+    <message>
+        <source>Latitude [deg, north positive]: Earth-rate compensation and WGS-84 gravity; unknown: neither</source>
+        <translation>Latitudine [deg, positiva a nord]: compensazione della rotazione terrestre e gravità WGS-84; sconosciuta: nessuna delle due</translation>
+    </message>
+    <message>
+        <source>Declination</source>
+        <translation>Declinazione</translation>
+    </message>
+    <message>
+        <source>Magnetic declination [deg, east positive]</source>
+        <translation>Declinazione magnetica [deg, positiva a est]</translation>
+    </message>
+    <message>
+        <source>Mag. calibration…</source>
+        <translation>Calibrazione mag.…</translation>
+    </message>
+    <message>
+        <source>Load a magnetometer calibration (the JSON of rimu magcal --out); cancel to clear it</source>
+        <translation>Carica una calibrazione del magnetometro (il JSON di rimu magcal --out); annulla per rimuoverla</translation>
+    </message>
+    <message>
+        <source>no mag. calibration</source>
+        <translation>nessuna calibrazione mag.</translation>
+    </message>
+    <message>
+        <source>Reset</source>
+        <translation>Reimposta</translation>
+    </message>
+    <message>
+        <source>Restart the filters and the statistics (takes the weights view&apos;s table now)</source>
+        <translation>Riavvia i filtri e le statistiche (adotta ora la tabella della vista pesi)</translation>
+    </message>
+    <message>
+        <source>Plot</source>
+        <translation>Grafico</translation>
+    </message>
+    <message>
+        <source>1 min</source>
+        <translation>1 min</translation>
+    </message>
+    <message>
+        <source>5 min</source>
+        <translation>5 min</translation>
+    </message>
+    <message>
+        <source>30 min</source>
+        <translation>30 min</translation>
+    </message>
+    <message>
+        <source>all kept</source>
+        <translation>tutti i dati conservati</translation>
+    </message>
+    <message>
+        <source>Windows</source>
+        <translation>Finestre</translation>
+    </message>
+    <message>
+        <source>%1 s</source>
+        <translation>%1 s</translation>
+    </message>
+    <message>
+        <source>Heading</source>
+        <translation>Prua</translation>
+    </message>
+    <message>
+        <source>Pitch</source>
+        <translation>Beccheggio</translation>
+    </message>
+    <message>
+        <source>Roll</source>
+        <translation>Rollio</translation>
+    </message>
+    <message>
+        <source>device time [s]</source>
+        <translation>tempo del dispositivo [s]</translation>
+    </message>
+    <message>
+        <source>angle [deg]</source>
+        <translation>angolo [deg]</translation>
+    </message>
+    <message>
+        <source>ESKF − reference</source>
+        <translation>ESKF − riferimento</translation>
+    </message>
+    <message>
+        <source>difference [deg]</source>
+        <translation>differenza [deg]</translation>
+    </message>
+    <message>
+        <source>n</source>
+        <translation>n</translation>
+    </message>
+    <message>
+        <source>RMSE [deg]</source>
+        <translation>RMSE [deg]</translation>
+    </message>
+    <message>
+        <source>mean [deg]</source>
+        <translation>media [deg]</translation>
+    </message>
+    <message>
+        <source>STD [deg]</source>
+        <translation>dev. std [deg]</translation>
+    </message>
+    <message>
+        <source>max |d| [deg]</source>
+        <translation>max |d| [deg]</translation>
+    </message>
+    <message>
+        <source>trend ESKF [mdeg/s]</source>
+        <translation>tendenza ESKF [mdeg/s]</translation>
+    </message>
+    <message>
+        <source>trend reference [mdeg/s]</source>
+        <translation>tendenza riferimento [mdeg/s]</translation>
+    </message>
+    <message>
+        <source>Statistics</source>
+        <translation>Statistiche</translation>
+    </message>
+    <message>
+        <source>window [s]</source>
+        <translation>finestra [s]</translation>
+    </message>
+    <message>
+        <source>heading mean [deg]</source>
+        <translation>media prua [deg]</translation>
+    </message>
+    <message>
+        <source>heading STD [deg]</source>
+        <translation>dev. std prua [deg]</translation>
+    </message>
+    <message>
+        <source>pitch mean [deg]</source>
+        <translation>media beccheggio [deg]</translation>
+    </message>
+    <message>
+        <source>pitch STD [deg]</source>
+        <translation>dev. std beccheggio [deg]</translation>
+    </message>
+    <message>
+        <source>roll mean [deg]</source>
+        <translation>media rollio [deg]</translation>
+    </message>
+    <message>
+        <source>roll STD [deg]</source>
+        <translation>dev. std rollio [deg]</translation>
+    </message>
+    <message>
+        <source>Error distribution</source>
+        <translation>Distribuzione dell&apos;errore</translation>
+    </message>
+    <message>
+        <source>ESKF − reference [deg]</source>
+        <translation>ESKF − riferimento [deg]</translation>
+    </message>
+    <message>
+        <source>share [%]</source>
+        <translation>quota [%]</translation>
+    </message>
+    <message>
+        <source>heading RMSE [deg]</source>
+        <translation>RMSE prua [deg]</translation>
+    </message>
+    <message>
+        <source>pitch RMSE [deg]</source>
+        <translation>RMSE beccheggio [deg]</translation>
+    </message>
+    <message>
+        <source>roll RMSE [deg]</source>
+        <translation>RMSE rollio [deg]</translation>
+    </message>
+    <message>
+        <source>Distribution</source>
+        <translation>Distribuzione</translation>
+    </message>
+    <message>
+        <source>Magnetometer calibration</source>
+        <translation>Calibrazione del magnetometro</translation>
+    </message>
+    <message>
+        <source>Calibration (*.json);;All files (*)</source>
+        <translation>Calibrazione (*.json);;Tutti i file (*)</translation>
+    </message>
+    <message>
+        <source>mag. calibration: %1</source>
+        <translation>calibrazione mag.: %1</translation>
+    </message>
+    <message>
+        <source>ESKF    heading %1  pitch %2  roll %3
+reference heading %4  pitch %5  roll %6
+gyro bias %7, %8, %9 deg/s</source>
+        <translation>ESKF        prua %1  beccheggio %2  rollio %3
+riferimento prua %4  beccheggio %5  rollio %6
+bias giroscopio %7, %8, %9 deg/s</translation>
+    </message>
+    <message>
+        <source>Waiting for data: connect a source in the device panel.</source>
+        <translation>In attesa di dati: connetti una sorgente nel pannello dispositivo.</translation>
+    </message>
+    <message>
+        <source>Source %1 is not in the stream: choose another.</source>
+        <translation>La sorgente %1 non è nel flusso: scegline un&apos;altra.</translation>
+    </message>
+    <message>
+        <source>Initialising the filter on %1…</source>
+        <translation>Inizializzazione del filtro su %1…</translation>
+    </message>
+    <message>
+        <source>No AHRS in the stream: the %1 estimate runs, but there is no reference to compare it with.</source>
+        <translation>Nessun AHRS nel flusso: la stima %1 è in corso, ma non c&apos;è un riferimento con cui confrontarla.</translation>
+    </message>
+    <message>
+        <source>%1 against the AHRS: %2 samples over %3 s.</source>
+        <translation>%1 rispetto all&apos;AHRS: %2 campioni su %3 s.</translation>
+    </message>
+    <message>
+        <source>Fused with %1.</source>
+        <translation>Fusione con %1.</translation>
+    </message>
+    <message>
+        <source>Not run: %1</source>
+        <translation>Non eseguito: %1</translation>
+    </message>
+    <message>
+        <source>no estimate against the reference yet</source>
+        <translation>ancora nessuna stima rispetto al riferimento</translation>
+    </message>
+    <message>
+        <source>ESKF (%1)</source>
+        <translation>ESKF (%1)</translation>
+    </message>
+    <message>
+        <source>AHRS</source>
+        <translation>AHRS</translation>
+    </message>
+    <message>
+        <source>heading</source>
+        <translation>prua</translation>
+    </message>
+    <message>
+        <source>pitch</source>
+        <translation>beccheggio</translation>
+    </message>
+    <message>
+        <source>roll</source>
+        <translation>rollio</translation>
+    </message>
+    <message>
+        <source>Constant heading offset (ESKF − reference): %1 deg over %2 s kept.</source>
+        <translation>Scostamento costante di prua (ESKF − riferimento): %1 deg sui %2 s conservati.</translation>
+    </message>
+    <message>
+        <source>Constant heading offset: no comparison yet.</source>
+        <translation>Scostamento costante di prua: ancora nessun confronto.</translation>
+    </message>
+    <message>
+        <source>Best board: not known yet.</source>
+        <translation>Scheda migliore: non ancora nota.</translation>
+    </message>
+    <message>
+        <source>Best board: %1, the lowest gyro white noise N in the weights table (%2 deg/sqrt(h)).</source>
+        <translation>Scheda migliore: %1, con il rumore bianco N del giroscopio più basso nella tabella dei pesi (%2 deg/sqrt(h)).</translation>
+    </message>
+    <message>
+        <source>Best board: %1, the lowest heading RMSE against the reference so far (no weights table: chosen after the fact, so its figure is optimistic).</source>
+        <translation>Scheda migliore: %1, con l&apos;RMSE di prua più basso finora rispetto al riferimento (nessuna tabella dei pesi: scelta a posteriori, quindi il suo valore è ottimistico).</translation>
+    </message>
+    <message>
+        <source>weighted fused</source>
+        <translation>fusa pesata</translation>
+    </message>
+    <message>
+        <source>mean fused</source>
+        <translation>fusa a pesi uguali</translation>
+    </message>
+    <message>
+        <source>%1 (best board)</source>
+        <translation>%1 (scheda migliore)</translation>
+    </message>
+    <message>
+        <source>no comparison yet</source>
+        <translation>ancora nessun confronto</translation>
     </message>
 </context>
 <context>
@@ -507,6 +1510,13 @@
     </message>
 </context>
 <context>
+    <name>rimu::widgets::Compass</name>
+    <message>
+        <source>ESKF %1   reference %2</source>
+        <translation>ESKF %1   riferimento %2</translation>
+    </message>
+</context>
+<context>
     <name>rimu::widgets::CurvePlot</name>
     <message>
         <source>Export plot</source>
@@ -653,10 +1663,172 @@
     </message>
 </context>
 <context>
+    <name>rimu::widgets::MagCalView</name>
+    <message>
+        <source>Source</source>
+        <translation>Sorgente</translation>
+    </message>
+    <message>
+        <source>Points</source>
+        <translation>Punti</translation>
+    </message>
+    <message>
+        <source>Coverage [%]</source>
+        <translation>Copertura [%]</translation>
+    </message>
+    <message>
+        <source>Fit error [%]</source>
+        <translation>Errore di fit [%]</translation>
+    </message>
+    <message>
+        <source>Verdict</source>
+        <translation>Esito</translation>
+    </message>
+    <message>
+        <source>Rotate the cube slowly through every orientation: the map fills as the field directions are seen.</source>
+        <translation>Ruota lentamente il cubo in ogni orientamento: la mappa si riempie man mano che le direzioni del campo vengono viste.</translation>
+    </message>
+    <message>
+        <source>&amp;Fit now</source>
+        <translation>&amp;Fit ora</translation>
+    </message>
+    <message>
+        <source>C&amp;lear</source>
+        <translation>&amp;Azzera</translation>
+    </message>
+    <message>
+        <source>&amp;Save CAL.json…</source>
+        <translation>&amp;Salva CAL.json…</translation>
+    </message>
+    <message>
+        <source>pass</source>
+        <translation>superato</translation>
+    </message>
+    <message>
+        <source>fail</source>
+        <translation>non superato</translation>
+    </message>
+    <message>
+        <source>no fit</source>
+        <translation>nessun fit</translation>
+    </message>
+    <message>
+        <source>No magnetometer data yet: connect a device.</source>
+        <translation>Ancora nessun dato del magnetometro: collega un dispositivo.</translation>
+    </message>
+    <message>
+        <source>AHRS axes</source>
+        <translation>assi dell&apos;AHRS</translation>
+    </message>
+    <message>
+        <source>body axes (board R_bm)</source>
+        <translation>assi del corpo (R_bm della scheda)</translation>
+    </message>
+    <message>
+        <source>%1 points, coverage %2 % (live).</source>
+        <translation>%1 punti, copertura %2 % (dal vivo).</translation>
+    </message>
+    <message>
+        <source>%1: no fit yet. Rotate the cube through every orientation, then press Fit now.</source>
+        <translation>%1: ancora nessun fit. Ruota il cubo in ogni orientamento, poi premi Fit ora.</translation>
+    </message>
+    <message>
+        <source>Hard iron [µT]: %1, %2, %3</source>
+        <translation>Hard iron [µT]: %1, %2, %3</translation>
+    </message>
+    <message>
+        <source>Soft iron:</source>
+        <translation>Soft iron:</translation>
+    </message>
+    <message>
+        <source>Field: %1 µT (%2–%3)</source>
+        <translation>Campo: %1 µT (%2–%3)</translation>
+    </message>
+    <message>
+        <source>Fit error: %1 % (≤ %2 %)</source>
+        <translation>Errore di fit: %1 % (≤ %2 %)</translation>
+    </message>
+    <message>
+        <source>Coverage: %1 % (≥ %2 %)</source>
+        <translation>Copertura: %1 % (≥ %2 %)</translation>
+    </message>
+    <message>
+        <source>Largest gap: %1° (≤ %2°)</source>
+        <translation>Lacuna massima: %1° (≤ %2°)</translation>
+    </message>
+    <message>
+        <source>Samples: %1 (≥ %2)</source>
+        <translation>Campioni: %1 (≥ %2)</translation>
+    </message>
+    <message>
+        <source>Verdict: pass</source>
+        <translation>Esito: superato</translation>
+    </message>
+    <message>
+        <source>Verdict: fail — %1</source>
+        <translation>Esito: non superato — %1</translation>
+    </message>
+    <message>
+        <source>%1: calibration passes; save it as CAL.json for rimu attitude --mag-cal.</source>
+        <translation>%1: la calibrazione è superata; salvala come CAL.json per rimu attitude --mag-cal.</translation>
+    </message>
+    <message>
+        <source>%1: %2 — keep rotating, especially towards the empty cells.</source>
+        <translation>%1: %2 — continua a ruotare, soprattutto verso le celle vuote.</translation>
+    </message>
+    <message>
+        <source>Cannot save %1: %2</source>
+        <translation>Impossibile salvare %1: %2</translation>
+    </message>
+    <message>
+        <source>no fit for this magnetometer yet</source>
+        <translation>ancora nessun fit per questo magnetometro</translation>
+    </message>
+    <message>
+        <source>Save magnetometer calibration</source>
+        <translation>Salva la calibrazione del magnetometro</translation>
+    </message>
+    <message>
+        <source>JSON files (*.json)</source>
+        <translation>File JSON (*.json)</translation>
+    </message>
+    <message>
+        <source>Saved %1 (rimu attitude --source %2 --mag-cal %1).</source>
+        <translation>Salvato %1 (rimu attitude --source %2 --mag-cal %1).</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::widgets::MagSphereWidget</name>
+    <message>
+        <source>No magnetometer data</source>
+        <translation>Nessun dato del magnetometro</translation>
+    </message>
+    <message>
+        <source>Coverage map (azimuth across, z from +1 at the top to -1): %1 % of the cells</source>
+        <translation>Mappa di copertura (azimut in orizzontale, z da +1 in alto a -1): %1 % delle celle</translation>
+    </message>
+    <message>
+        <source>%1 [µT]</source>
+        <translation>%1 [µT]</translation>
+    </message>
+</context>
+<context>
     <name>rimu::widgets::PainterPlot</name>
     <message>
         <source>t = %1 s</source>
         <translation>t = %1 s</translation>
+    </message>
+    <message>
+        <source>time to the newest sample [%1]</source>
+        <translation>tempo rispetto al campione più recente [%1]</translation>
+    </message>
+    <message>
+        <source>device time [%1]</source>
+        <translation>tempo del dispositivo [%1]</translation>
+    </message>
+    <message>
+        <source>t = %1 s (device %2 s)</source>
+        <translation>t = %1 s (dispositivo %2 s)</translation>
     </message>
 </context>
 <context>
@@ -719,6 +1891,14 @@
     <message>
         <source>%1 samples at %2 Hz, %3 segments, resolution %4 Hz</source>
         <translation>%1 campioni a %2 Hz, %3 segmenti, risoluzione %4 Hz</translation>
+    </message>
+    <message>
+        <source>Reset zoom</source>
+        <translation>Ripristina zoom</translation>
+    </message>
+    <message>
+        <source>Fit the plot to the spectrum again (or double click the plot)</source>
+        <translation>Adatta di nuovo il grafico allo spettro (o doppio clic sul grafico)</translation>
     </message>
 </context>
 <context>
@@ -870,6 +2050,10 @@
     <message>
         <source>Upload failed: %1</source>
         <translation>Caricamento non riuscito: %1</translation>
+    </message>
+    <message>
+        <source>Write the table in the chosen format (Ctrl+S)</source>
+        <translation>Scrive la tabella nel formato scelto (Ctrl+S)</translation>
     </message>
 </context>
 </TS>

@@ -15,10 +15,16 @@ add_library(rimu_widgets STATIC
   weights/WeightsView.cpp
   psd/Welch.cpp
   psd/PsdView.cpp
+  attitude/AttitudeData.h
+  attitude/AttitudeIndicator.cpp
+  attitude/Compass.cpp
+  attitude/AttitudeView.cpp
   plot/ChartsCurvePlot.cpp
   plot/PainterPlot.cpp
   live/LiveData.h
   live/LiveView.cpp
+  magcal/MagCalData.h
+  magcal/MagCalView.cpp
 )
 target_include_directories(rimu_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rimu_widgets PUBLIC rimu_core Qt6::Widgets Qt6::Charts Qt6::Svg)

@@ -30,11 +30,13 @@
 
 namespace rimu::catalog {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 // Where the catalog is: the --db PATH if given, else RIMU_CATALOG, else the
 // default file. Returned as a location string ("sqlite:PATH" or a URL).
 QString resolveLocation(const QString& db_option);
+// QStandardPaths::GenericDataLocation/rimu/catalog.sqlite
+// (~/.local/share/rimu/catalog.sqlite): the same for rimu and rimu-station.
 QString defaultLocation();
 
 struct BatchRow {
@@ -109,6 +111,30 @@ struct TermComparison {
   bool differs = false;
 };
 
+// A calibration file (core/calib, docs/calibration.md) kept in the catalog:
+// versioned per cube (1, 2, ... in import order), with the date it was made,
+// the session it came from and the boards it calibrates. The file's bytes
+// are kept exactly (body, with their length and SHA-256).
+struct CalibrationBoardRow {
+  std::string board;  // the calibration's board id ("b1")
+  std::string kinds;  // what it calibrates: "acc,gyr,align,mag_align,latency,thermal"
+};
+struct CalibrationRow {
+  int64_t id = 0;
+  std::string cube;
+  int version = 0;
+  int64_t session_id = 0;  // 0: none
+  std::string calibrated_utc, imported_utc, reference, source, file, sha256;
+  int64_t bytes = 0;
+  std::vector<CalibrationBoardRow> boards;
+};
+struct CalibrationImport {
+  std::string cube;           // required
+  int64_t session_id = 0;     // the session it came from (0: none)
+  std::string calibrated_utc;  // when it was made (empty: now)
+  std::string file;           // where it was read from
+};
+
 struct ImportOptions {
   std::string batch;                          // required unless the table names one
   std::map<std::string, std::string> serial;  // slot "b1" -> serial
@@ -142,6 +168,15 @@ class Catalog {
   // A weight table: version = the batch's last + 1. session_id 0 = none.
   Result<int> importWeights(const fusion::WeightTable& t, const std::string& batch,
                             int64_t session_id, const std::string& file);
+
+  // A calibration file's exact bytes; refused with calib::parseCalibration's
+  // one-line error when it is not a valid calibration. Version = the
+  // cube's last + 1.
+  Result<CalibrationRow> importCalibration(const std::string& bytes, const CalibrationImport& in);
+  // Oldest first; one cube when given.
+  Result<std::vector<CalibrationRow>> calibrations(const std::string& cube = {});
+  // The bytes imported as calibration `id`, checked against their SHA-256.
+  Result<std::string> calibrationBytes(int64_t id);
 
   Result<std::vector<BatchRow>> batches();
   Result<std::vector<BoardRow>> boards(const std::string& batch = {});

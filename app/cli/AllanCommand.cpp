@@ -103,15 +103,6 @@ std::string sig(double v, int digits = 5) {
   return buf;
 }
 
-// gyro / accel from the channel name; params only for these.
-enum class Kind { Gyro, Accel, Other };
-Kind kindOf(const std::string& name) {
-  auto has = [&](const char* s) { return name.find(s) != std::string::npos; };
-  if (has(".gyr.") || has(".dang.")) return Kind::Gyro;
-  if (has(".acc.") || has(".dvel.") || has(".incl.")) return Kind::Accel;
-  return Kind::Other;
-}
-
 // The unit of a deviation: the rate's unit.
 std::string devUnit(const formats::Column& c, InputKind k) {
   if (k == InputKind::Rate) return c.unit;
@@ -120,20 +111,10 @@ std::string devUnit(const formats::Column& c, InputKind k) {
   return c.unit + "/s";
 }
 
-const char* kindName(InputKind k) {
-  return k == InputKind::Rate ? "rate" : k == InputKind::Integrated ? "integrated" : "increments";
-}
-
-struct ChannelResult {
-  const formats::Column* col = nullptr;
-  InputKind kind = InputKind::Rate;
-  std::string unit;
-  DevResult dev;
-  bool haveParams = false;
-  SensorKind sensor = SensorKind::Gyro;
-  NoiseParams params;
-  std::string paramsError;  // why there are no parameters at all
-};
+// One channel's result: the record format's own channel object
+// (core/record/AllanJson.h), so the JSON written here and by the station's
+// characterization sessions is one writer's.
+using ChannelResult = record::AllanChannel;
 
 class Output {
  public:
@@ -164,30 +145,6 @@ class Output {
   std::string path_;
   bool failed_ = false;
 };
-
-// The one writer of the parameter objects (core/record/AllanJson.h), shared
-// with the characterization sessions.
-nlohmann::json paramsJson(const ChannelResult& r) {
-  record::AllanChannel c;
-  c.haveParams = r.haveParams;
-  c.sensor = r.sensor;
-  c.params = r.params;
-  c.paramsError = r.paramsError;
-  return record::paramsJson(c);
-}
-
-std::string devName(DevType t) {
-  switch (t) {
-    case DevType::OADEV:
-      return "oadev";
-    case DevType::ADEV:
-      return "adev";
-    case DevType::MDEV:
-      return "mdev";
-    default:
-      return "hdev";
-  }
-}
 
 }  // namespace
 
@@ -281,7 +238,10 @@ int runAllan(int argc, char** argv, int first) {
   std::map<std::pair<double, int>, std::vector<size_t>> groups;
   for (size_t i = 0; i < cols.size(); ++i) {
     ChannelResult& r = results[i];
-    r.col = &cols[i];
+    r.name = cols[i].name;
+    r.rate_hz = cols[i].rate_hz;
+    r.t0_s = cols[i].t0_s;
+    r.samples = cols[i].values.size();
     if (*kindArg == "rate")
       r.kind = InputKind::Rate;
     else if (*kindArg == "integrated")
@@ -311,23 +271,11 @@ int runAllan(int argc, char** argv, int first) {
   for (ChannelResult& r : results) {
     if (r.dev.points.empty()) {
       std::fprintf(stderr, "rimu allan: warning: %s: no tau could be computed (%llu samples)\n",
-                   r.col->name.c_str(), static_cast<unsigned long long>(r.col->values.size()));
+                   r.name.c_str(), static_cast<unsigned long long>(r.samples));
       continue;
     }
     ++withPoints;
-    const Kind k = kindOf(r.col->name);
-    if (k == Kind::Other) {
-      r.paramsError = "noise parameters are defined for gyroscopes and accelerometers only";
-      continue;
-    }
-    r.sensor = k == Kind::Gyro ? SensorKind::Gyro : SensorKind::Accel;
-    auto p = estimateNoiseParams(r.dev, r.sensor);
-    if (p) {
-      r.params = std::move(*p);
-      r.haveParams = true;
-    } else {
-      r.paramsError = p.error().message;
-    }
+    record::estimateParams(r);
   }
   if (withPoints == 0)
     return fail("rimu allan: " + name + ": no channel is long enough for any tau (after --skip)");
@@ -340,38 +288,13 @@ int runAllan(int argc, char** argv, int first) {
     out.write("channel,tau,dev,dev_lo,dev_hi,edf,n\n");
     for (const ChannelResult& r : results)
       for (const DevPoint& p : r.dev.points)
-        out.write(r.col->name + "," + num(p.tau_s) + "," + num(p.dev) + "," + num(p.lo) + "," +
+        out.write(r.name + "," + num(p.tau_s) + "," + num(p.dev) + "," + num(p.lo) + "," +
                   num(p.hi) + "," + num(p.edf) + "," + std::to_string(p.n) + "\n");
     if (auto s = out.close(); !s) return fail(s.error().message);
   }
   if (jsonPath) {
-    using nlohmann::json;
-    json chans = json::array();
-    for (const ChannelResult& r : results) {
-      json pts = json::array();
-      for (const DevPoint& p : r.dev.points)
-        pts.push_back({{"tau", p.tau_s},
-                       {"dev", p.dev},
-                       {"lo", p.lo},
-                       {"hi", p.hi},
-                       {"edf", p.edf},
-                       {"n", p.n},
-                       {"m", p.m},
-                       {"alpha", p.alpha},
-                       {"alpha_identified", p.alpha_identified}});
-      json c = {
-          {"name", r.col->name},       {"unit", r.unit},      {"input_kind", kindName(r.kind)},
-          {"rate_hz", r.col->rate_hz}, {"t0_s", r.col->t0_s}, {"samples", r.col->values.size()},
-          {"gaps", r.dev.gaps},        {"points", pts}};
-      c.update(paramsJson(r));
-      chans.push_back(c);
-    }
-    json doc = {{"input", name},
-                {"format", formats::formatName(fmt)},
-                {"dev", devName(opt.type)},
-                {"confidence", opt.confidence},
-                {"skip_s", *skip},
-                {"channels", chans}};
+    const auto doc = record::allanDocument(name, formats::formatName(fmt), opt.type,
+                                           opt.confidence, *skip, results);
     Output out;
     if (auto s = out.open(*jsonPath); !s) return fail(s.error().message);
     out.write(doc.dump(1) + "\n");
@@ -387,7 +310,7 @@ int runAllan(int argc, char** argv, int first) {
       for (Term t : kAllTerms) {
         if (!r.haveParams) {
           std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s %s\n",
-                       r.col->name.c_str(), termName(t), "-", "-", "-", "-", "-", "-",
+                       r.name.c_str(), termName(t), "-", "-", "-", "-", "-", "-",
                        ("not determined: " + r.paramsError).c_str());
           continue;
         }
@@ -397,13 +320,13 @@ int runAllan(int argc, char** argv, int first) {
         const std::string ro = l.determined ? sig(l.value * u.display_per_si) : "-";
         const std::string rt = l.determined ? sig(l.tau_s, 4) : "-";
         if (p.determined)
-          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s\n", r.col->name.c_str(),
+          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s\n", r.name.c_str(),
                        termName(t), sig(p.value * u.display_per_si).c_str(),
                        sig(p.lo * u.display_per_si).c_str(), sig(p.hi * u.display_per_si).c_str(),
                        u.display, ro.c_str(), rt.c_str());
         else
           std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s %s\n",
-                       r.col->name.c_str(), termName(t), "-", "-", "-", u.display, ro.c_str(),
+                       r.name.c_str(), termName(t), "-", "-", "-", u.display, ro.c_str(),
                        rt.c_str(), ("not determined: " + p.reason).c_str());
       }
     }

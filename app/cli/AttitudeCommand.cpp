@@ -6,6 +6,7 @@
 #include <cstring>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "Args.h"
@@ -39,8 +40,11 @@ const std::vector<OptionSpec> kSpecs = {
     {"--mag-cal", "CAL", "magnetometer calibration JSON from rimu magcal"},
     {"--frame", "F", "output quaternion frame: ned (body->NED, default) or enu (body->ENU)"},
     {"--noise", "ARW,BI,RRW",
-     "gyro Allan parameters: ARW [deg/sqrt(h)], BI [deg/h], RRW [deg/h/sqrt(h)] "
-     "(default 0.23,10,0.4: a consumer MEMS gyro)"},
+     "gyro Allan parameters: ARW [deg/sqrt(h)], BI [deg/h], RRW [deg/h/sqrt(h)] (default: from "
+     "--allan, else from --weights' noise, else 0.23,10,0.4: a consumer MEMS gyro)"},
+    {"--allan", "A.json",
+     "per-board Allan result (rimu allan --json): the gyro noise of the source (board bN, or the "
+     "fused cube predicted with --weights) sets the filter's process noise"},
     {"--acc-noise", "D", "gravity-update noise density [m/s^2/sqrt(Hz)] (default 0.5)"},
     {"--mag-noise", "D", "heading-update noise density [rad/sqrt(Hz)] (default 0.5)"},
     {"--scale-noise", "K", "rate-proportional gyro noise [1/sqrt(Hz)] (default 0.005)"},
@@ -60,8 +64,8 @@ int runAttitude(int argc, char** argv, int first) {
                      "sample. Heading in [0, 360) deg, ZYX Euler angles of the body->NED "
                      "quaternion whatever --frame says.",
                      kSpecs,
-                     "rimu attitude --input run.rimu --weights w.json --latitude 40.85 "
-                     "--output est.csv")
+                     "rimu attitude --input run.rimu --weights w.json --allan allan.json "
+                     "--latitude 40.85 --output est.csv")
               .c_str(),
           stdout);
       return 0;
@@ -88,6 +92,7 @@ int runAttitude(int argc, char** argv, int first) {
   if (!decl) return fail(decl.error().message, 2);
 
   attitude::EskfParams p;
+  const bool noiseGiven = args->has("--noise");
   if (const auto n = args->get("--noise")) {
     auto v = parseNumberList("--noise", *n, 3, "ARW,BI,RRW");
     if (!v) return fail("rimu attitude: " + v.error().message, 2);
@@ -132,20 +137,53 @@ int runAttitude(int argc, char** argv, int first) {
   }
   std::unique_ptr<attitude::AttitudeFeeder> feeder;
   std::unique_ptr<fusion::Fuser> fuser;
+  std::optional<fusion::WeightTable> table;
   if (wPath) {
     auto wText = readTextFile(*wPath);
     if (!wText) return fail("rimu attitude: " + wText.error().message);
-    auto table = fusion::readWeightTable(*wText);
-    if (!table) return fail("rimu attitude: " + *wPath + ": " + table.error().message);
+    auto t = fusion::readWeightTable(*wText);
+    if (!t) return fail("rimu attitude: " + *wPath + ": " + t.error().message);
+    table = std::move(*t);
     if (!args->get("--mounting")) mounting = fusion::Mounting::defaultCube(int(table->boards()));
-    feeder = std::make_unique<attitude::AttitudeFeeder>(p, source, mounting);
-    if (source == "fused") {
-      auto f = fusion::Fuser::create(mounting, *table, {}, feeder.get());
-      if (!f) return fail("rimu attitude: " + f.error().message);
-      fuser = std::move(*f);
+  }
+  // The gyro process noise: --noise, else the Allan parameters of the source
+  // (--allan, or the noise the weight table carries), else the defaults.
+  std::string noiseFrom = noiseGiven ? "--noise" : "the defaults (a consumer MEMS gyro)";
+  if (!noiseGiven) {
+    std::optional<attitude::GyroNoise> gn;
+    if (const auto aPath = args->get("--allan")) {
+      auto aText = readTextFile(*aPath);
+      if (!aText) return fail("rimu attitude: " + aText.error().message);
+      auto set = fusion::parseAllanJson(*aText, *aPath);
+      if (!set) return fail("rimu attitude: " + set.error().message);
+      auto n = attitude::gyroNoiseOfAllan(*set, source, mounting, table ? &*table : nullptr);
+      if (!n) return fail("rimu attitude: --allan: " + n.error().message, 2);
+      gn = *n;
+    } else if (table && source == "fused") {
+      gn = attitude::gyroNoiseOfTable(*table, *wPath);
+    } else if (table) {
+      for (size_t b = 0; b < table->boards(); ++b)
+        if (table->board_ids[b] == source)
+          gn = attitude::gyroNoiseOf(table->noise[size_t(fusion::Sensor::Gyr)][b],
+                                     "board " + source + " of " + *wPath);
     }
-  } else {
-    feeder = std::make_unique<attitude::AttitudeFeeder>(p, source, mounting);
+    if (gn && gn->arw_rad_rts > 0) {
+      attitude::applyGyroNoise(p, *gn);
+      noiseFrom = gn->from;
+      if (!(gn->bi_radps > 0) || !(gn->rrw_radps_rts > 0))
+        noiseFrom += " (a term it does not determine keeps its default)";
+    } else if (gn) {
+      noiseFrom = "the defaults (" + gn->from + " has no gyro ARW)";
+    }
+    if (auto st = p.validate(); !st) return fail("rimu attitude: " + st.error().message, 2);
+  } else if (args->has("--allan")) {
+    return fail("rimu attitude: give either --noise or --allan, not both", 2);
+  }
+  feeder = std::make_unique<attitude::AttitudeFeeder>(p, source, mounting);
+  if (table && source == "fused") {
+    auto f = fusion::Fuser::create(mounting, *table, {}, feeder.get());
+    if (!f) return fail("rimu attitude: " + f.error().message);
+    fuser = std::move(*f);
   }
   if (const auto cPath = args->get("--mag-cal")) {
     auto cText = readTextFile(*cPath);
@@ -165,6 +203,14 @@ int runAttitude(int argc, char** argv, int first) {
   auto out = OutputFile::open("attitude", outPath);
   if (!out) return fail(out.error().message);
   std::FILE* f = out->get();
+  {
+    std::FILE* so = out->isStdout() ? stderr : stdout;
+    // rad/sqrt(s) -> deg/sqrt(h); rad/s -> deg/h; rad/s/sqrt(s) -> deg/h/sqrt(h).
+    std::fprintf(so,
+                 "gyro noise: ARW %.4g deg/sqrt(h), BI %.4g deg/h, RRW %.4g deg/h/sqrt(h) from %s\n",
+                 p.gyr_arw_radps_rthz / kDeg * 60, p.gyr_bi_radps / kDeg * 3600,
+                 p.gyr_rrw_radps2_rthz / kDeg * 3600 * 60, noiseFrom.c_str());
+  }
   std::fputs("t_s,qw,qx,qy,qz,heading,pitch,roll,bgx,bgy,bgz\n", f);
   const bool enu = *frame == "enu";
   feeder->setEstimateCallback([f, enu](const attitude::AttitudeEstimate& e) {

@@ -41,9 +41,13 @@ const std::vector<OptionSpec> kSpecs = {
     {"--rest-gyr", "DPS", "rest detector: gyro standard deviation limit in deg/s (default 0.3)"},
     {"--rest-acc", "MG", "rest detector: accelerometer standard deviation limit in mg (default 6)"},
     {"--min-pose", "S", "shortest static pose in seconds (default 3)"},
+    {"--turntable", "",
+     "gyro without a reference: scale ppm, non-orthogonality and alignment mrad from the known "
+     "rates of the turntable procedure (body x, y, z at +10, -10, +50, -50, +150, -150 deg/s, "
+     "as rimu simulate --profile turntable), matched in order to the constant-rate plateaus"},
 };
 
-const std::vector<std::string> kKinds = {"accel", "gyro", "align", "latency", "thermal"};
+const std::vector<std::string> kKinds = {"accel", "gyro", "align", "mag", "latency", "thermal"};
 
 Result<std::string> readAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -76,14 +80,20 @@ int runCalibrate(int argc, char** argv, int first) {
               "rimu calibrate KIND[,KIND...] INPUT --out CAL.json [OPTIONS]",
               "Calibrates every board of a recording. KIND: accel (bias mg, scale ppm, "
               "non-orthogonality mrad from >= 9 static poses, e.g. a tumble), gyro (bias deg/s "
-              "from rest; scale ppm against the reference during rotations, e.g. a turntable), "
-              "align (board-to-body rotation in mrad by Wahba/SVD; needs accel), latency (ms, "
-              "cross-correlation of rates against the reference) and thermal (bias per degC "
-              "from a warm-up). Several kinds run in that order on the same recording and go "
+              "from rest; scale ppm against the reference during rotations, or with --turntable "
+              "scale, non-orthogonality and alignment from known rates without a reference), "
+              "align (board-to-body rotation in mrad by Wahba/SVD; needs accel), mag "
+              "(magnetometer-to-body rotation in mrad against the AHRS field, or a master "
+              "board's with --reference bN, at the static poses), latency (ms, "
+              "cross-correlation of rates against the reference; consumers shift each board by "
+              "it) and thermal (bias per degC from a warm-up or a temperature sweep, with its "
+              "sigma). Several kinds run in that order on the same recording and go "
               "into one file. Prints the static poses found and each fit with its residuals; "
               "a recording without enough poses, motion or temperature change is refused with "
               "what is missing (docs/calibration.md).",
-              kSpecs, "rimu calibrate accel,align tumble.rimu --out cal.json")
+              kSpecs,
+              "rimu calibrate accel,align tumble.rimu --out cal.json\n"
+              "  rimu calibrate gyro turntable.rimu --turntable --in cal.json --out cal.json")
               .c_str(),
           stdout);
       return 0;
@@ -106,7 +116,7 @@ int runCalibrate(int argc, char** argv, int first) {
       for (const auto& n : kKinds) known = known || n == k;
       if (!known)
         return fail("rimu calibrate: unknown kind '" + k +
-                        "' (expected accel, gyro, align, latency or thermal, comma-separated)",
+                        "' (expected accel, gyro, align, mag, latency or thermal, comma-separated)",
                     2);
       kinds.insert(k);
       start = comma + 1;
@@ -135,6 +145,11 @@ int runCalibrate(int argc, char** argv, int first) {
     return fail(
         "rimu calibrate: --reference '" + refName + "' is not stim, none or a board id like b1", 2);
 
+  const bool turntable = args->has("--turntable");
+  if (turntable && !kinds.count("gyro"))
+    return fail("rimu calibrate: --turntable is for the gyro kind (rimu calibrate gyro INPUT "
+                "--turntable)",
+                2);
   calib::Calibration cal;
   if (const auto inPath = args->get("--in")) {
     auto text = readAll(*inPath);
@@ -194,8 +209,18 @@ int runCalibrate(int argc, char** argv, int first) {
     if (!kinds.count(k)) continue;
     Result<std::string> rep = Error{""};
     if (k == "accel") rep = calib::fitAccel(r, *poses, fo, fresh);
-    if (k == "gyro") rep = calib::fitGyro(r, *poses, fo, fresh);
+    if (k == "gyro" && !turntable) rep = calib::fitGyro(r, *poses, fo, fresh);
+    if (k == "gyro" && turntable) {
+      calib::PlateauOptions po;
+      po.gyr_std_dps = *restG;
+      po.min_s = *minPose;
+      auto plateaus = calib::detectPlateaus(r, po);
+      if (!plateaus) return fail("rimu calibrate: " + name + ": " + plateaus.error().message);
+      std::printf("%zu constant-rate plateaus\n", plateaus->size());
+      rep = calib::fitGyroRates(r, *poses, *plateaus, calib::turntableRates(), fo, fresh);
+    }
     if (k == "align") rep = calib::fitAlign(r, *poses, fo, fresh);
+    if (k == "mag") rep = calib::fitMagAlign(r, *poses, fo, fresh);
     if (k == "latency") rep = calib::fitLatency(r, fo, fresh);
     if (k == "thermal") rep = calib::fitThermal(r, *poses, fo, fresh);
     if (!rep) return fail("rimu calibrate: " + name + ": " + rep.error().message);

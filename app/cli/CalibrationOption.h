@@ -6,7 +6,7 @@
 // the decoder and the consumer:
 //   auto cal = loadCalibration("fuse", *args);            // before decoding
 //   calib::Applier ap(*cal->value, mounting, &sink);      // if cal->value
-//   input->decodeInto(ap);
+//   input->decodeInto(ap);   // also calls ap.finish() (latency shift, see Applier)
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -24,7 +24,8 @@ namespace rimu::cli {
 inline OptionSpec calibrationOptionSpec() {
   return {"--calibration", "CAL",
           "apply the board calibration CAL.json from rimu calibrate (bias mg / deg/s, scale ppm, "
-          "non-orthogonality and alignment mrad, thermal model) before anything else"};
+          "non-orthogonality and alignment mrad, thermal model, latency ms as a time shift) before "
+          "anything else"};
 }
 
 // The file named by --calibration, parsed; nullopt without the option.

@@ -4,6 +4,7 @@
 //   list batches|boards|sessions
 //   show board SERIAL | show batch NAME (outliers flagged)
 //   compare BATCH_A BATCH_B
+//   import-calibration CAL.json --cube ID, calibrations, show-calibration ID
 #include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
@@ -40,8 +41,14 @@ const std::vector<OptionSpec> kSpecs = {
     {"--face", "b1=+X,...", "import: mounting faces +X -X +Y -Y +Z -Z (default: DEVICE_INFO)"},
     {"--kind", "K", "import: session kind (default: allan for a file, characterization for a DIR)"},
     {"--start", "UTC", "import: session start, ISO 8601 (default: the manifest's)"},
-    {"--session", "ID", "import of a weight table: the session it came from"},
+    {"--session", "ID", "import of a weight table or a calibration: the session it came from"},
     {"--sigma", "K", "show batch: outlier threshold in robust sigmas (default 2)"},
+    {"--cube", "ID",
+     "import-calibration: the cube the calibration belongs to (required); calibrations: only "
+     "this cube"},
+    {"--date", "UTC",
+     "import-calibration: when the calibration was made, ISO 8601 (default: the time of import)"},
+    {"--out", "FILE", "show-calibration: write the calibration's exact bytes here (default: stdout)"},
 };
 
 const char* kHelpText =
@@ -56,7 +63,13 @@ const char* kHelpText =
     "(1.4826 MAD); outliers (> K sigma) flagged\n"
     "  compare A B          two batches per sensor and term (display units: gyroscope N "
     "deg/sqrt(h), "
-    "B deg/h, K deg/h/sqrt(h); accelerometer N m/s/sqrt(h), B mg, K m/s^2/sqrt(h))";
+    "B deg/h, K deg/h/sqrt(h); accelerometer N m/s/sqrt(h), B mg, K m/s^2/sqrt(h))\n"
+    "  import-calibration CAL.json --cube ID [--session ID] [--date UTC]\n"
+    "                       a calibration file (rimu calibrate), checked by the calibration "
+    "reader and kept byte-exact as the cube's next version\n"
+    "  calibrations [--cube ID]  every calibration: id, cube, version, date, session, boards "
+    "and what each board calibrates (acc gyr align mag_align latency thermal)\n"
+    "  show-calibration ID [--out CAL.json]  the calibration's bytes as imported";
 
 Result<std::map<std::string, std::string>> slotMap(const Args& a, const std::string& opt) {
   std::map<std::string, std::string> m;
@@ -263,13 +276,93 @@ int doCompare(Catalog& cat, const Args& a) {
   return 0;
 }
 
+int doImportCalibration(Catalog& cat, const Args& a) {
+  if (a.positional().size() != 2)
+    return fail("rimu catalog import-calibration: expected one CAL.json (see 'rimu catalog --help')",
+                2);
+  const auto cube = a.get("--cube");
+  if (!cube) return fail("rimu catalog import-calibration: --cube ID is required", 2);
+  auto session = a.integer("--session", 0, 0, 1LL << 40);
+  if (!session) return fail(session.error().message, 2);
+  const std::string file = a.positional()[1];
+  auto text = readWholeFile(file);
+  if (!text) return fail("rimu catalog import-calibration: " + text.error().message);
+  CalibrationImport in;
+  in.cube = *cube;
+  in.session_id = *session;
+  in.calibrated_utc = a.get("--date").value_or("");
+  in.file = file;
+  auto r = cat.importCalibration(*text, in);
+  if (!r) return fail("rimu " + r.error().message);
+  std::printf("imported calibration %lld: cube %s version %d, %zu boards, %lld bytes\n",
+              static_cast<long long>(r->id), r->cube.c_str(), r->version, r->boards.size(),
+              static_cast<long long>(r->bytes));
+  return 0;
+}
+
+std::string boardsText(const CalibrationRow& c) {
+  std::string t;
+  for (const auto& b : c.boards) {
+    if (!t.empty()) t += ' ';
+    t += b.board + "(" + b.kinds + ")";
+  }
+  return t.empty() ? "-" : t;
+}
+
+int doCalibrations(Catalog& cat, const Args& a) {
+  if (a.positional().size() != 1)
+    return fail("rimu catalog calibrations: takes no argument (--cube ID selects a cube)", 2);
+  auto r = cat.calibrations(a.get("--cube").value_or(""));
+  if (!r) return fail("rimu " + r.error().message);
+  std::printf("%5s %-16s %7s %-20s %7s %-5s %s | %s\n", "id", "cube", "version", "calibrated",
+              "session", "ref", "boards", "source");
+  for (const auto& c : *r)
+    std::printf("%5lld %-16s %7d %-20s %7s %-5s %s | %s\n", static_cast<long long>(c.id),
+                c.cube.c_str(), c.version, c.calibrated_utc.c_str(),
+                c.session_id ? std::to_string(c.session_id).c_str() : "-",
+                c.reference.empty() ? "-" : c.reference.c_str(), boardsText(c).c_str(),
+                c.source.empty() ? "-" : c.source.c_str());
+  return 0;
+}
+
+int doShowCalibration(Catalog& cat, const Args& a) {
+  if (a.positional().size() != 2)
+    return fail("rimu catalog show-calibration: expected one calibration ID (see 'rimu catalog "
+                "calibrations')",
+                2);
+  const std::string idText = a.positional()[1];
+  char* end = nullptr;
+  errno = 0;
+  const long long id = std::strtoll(idText.c_str(), &end, 10);
+  if (idText.empty() || *end != '\0' || errno != 0 || id <= 0)
+    return fail("rimu catalog show-calibration: '" + idText + "': expected a positive integer id",
+                2);
+  auto bytes = cat.calibrationBytes(id);
+  if (!bytes) return fail("rimu " + bytes.error().message);
+  if (auto out = a.get("--out")) {
+    std::ofstream f(*out, std::ios::binary | std::ios::trunc);
+    if (!f) return fail("rimu catalog show-calibration: cannot write " + *out + ": " +
+                        std::strerror(errno));
+    f.write(bytes->data(), std::streamsize(bytes->size()));
+    f.close();
+    if (!f) return fail("rimu catalog show-calibration: writing " + *out + " failed");
+    std::fprintf(stderr, "wrote calibration %lld (%zu bytes) to %s\n", id, bytes->size(),
+                 out->c_str());
+    return 0;
+  }
+  std::fwrite(bytes->data(), 1, bytes->size(), stdout);
+  return 0;
+}
+
 }  // namespace
 
 int runCatalog(int argc, char** argv, int first) {
   for (int i = first; i < argc; ++i)
     if (std::strcmp(argv[i], "--help") == 0) {
       std::fputs(
-          formatHelp("rimu catalog import|list|show|compare ... [--db PATH]", kHelpText, kSpecs,
+          formatHelp("rimu catalog import|list|show|compare|import-calibration|calibrations|"
+                     "show-calibration ... [--db PATH]",
+                     kHelpText, kSpecs,
                      "rimu catalog import allan.json --batch B2025-03 --serial "
                      "b1=ST0001,b2=ST0002")
               .c_str(),
@@ -279,12 +372,17 @@ int runCatalog(int argc, char** argv, int first) {
   auto args = Args::parse("catalog", kSpecs, argc, argv, first);
   if (!args) return fail(args.error().message, 2);
   if (args->positional().empty())
-    return fail("rimu catalog: expected import, list, show or compare (see 'rimu catalog --help')",
-                2);
-  const std::string sub = args->positional()[0];
-  if (sub != "import" && sub != "list" && sub != "show" && sub != "compare")
     return fail(
-        "rimu catalog: unknown action '" + sub + "': expected import, list, show or compare", 2);
+        "rimu catalog: expected import, list, show, compare, import-calibration, calibrations or "
+        "show-calibration (see 'rimu catalog --help')",
+        2);
+  const std::string sub = args->positional()[0];
+  if (sub != "import" && sub != "list" && sub != "show" && sub != "compare" &&
+      sub != "import-calibration" && sub != "calibrations" && sub != "show-calibration")
+    return fail("rimu catalog: unknown action '" + sub +
+                    "': expected import, list, show, compare, import-calibration, calibrations or "
+                    "show-calibration",
+                2);
   int qargc = 1;
   char* qargv[] = {argv[0], nullptr};
   QCoreApplication app(qargc, qargv);
@@ -294,6 +392,9 @@ int runCatalog(int argc, char** argv, int first) {
   if (sub == "import") return doImport(*cat, *args);
   if (sub == "list") return doList(*cat, *args);
   if (sub == "show") return doShow(*cat, *args);
+  if (sub == "import-calibration") return doImportCalibration(*cat, *args);
+  if (sub == "calibrations") return doCalibrations(*cat, *args);
+  if (sub == "show-calibration") return doShowCalibration(*cat, *args);
   return doCompare(*cat, *args);
 }
 

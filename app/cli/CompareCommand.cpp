@@ -14,8 +14,11 @@
 
 #include "Args.h"
 #include "Commands.h"
+#include "InputFile.h"
 #include "ReadText.h"
+#include "attitude/Alignment.h"
 #include "attitude/AttitudeCompare.h"
+#include "formats/FormatDetect.h"
 
 namespace rimu::cli {
 namespace {
@@ -37,6 +40,13 @@ const std::vector<OptionSpec> kSpecs = {
      "remove the constant heading offset (circular mean of the heading differences)"},
     {"--mounting", "QW,QX,QY,QZ",
      "constant mounting rotation: B's quaternion q_B is compared as q_B (x) q_m"},
+    {"--remove-mounting", "",
+     "remove the estimated constant mounting rotation q_m (the mean of q_B^-1 (x) q_A over the "
+     "aligned samples; always printed in deg when both tables have quaternions)"},
+    {"--stim", "REC",
+     "the recording B's time stamps come from: print the STIM300 timing from its datagrams "
+     "(latency field [ms], sample counter against the device clock: drift [ppm], jitter [ms])"},
+    {"--stim-align", "", "shift B's time by -latency of the --stim recording (its sampling instants)"},
     {"--skip", "S", "leave out the first S seconds of A (default 0)"},
 };
 
@@ -71,6 +81,12 @@ struct Pair {
   std::string a, b;
 };
 
+// The STIM300 datagrams' time stamps, counters and latency fields of a recording.
+struct StimCollector : FrameSink {
+  std::vector<attitude::StimTimingSample> s;
+  void onStimSample(const StimSample& x) override { s.push_back({x.t_s, x.counter, x.latency_s}); }
+};
+
 }  // namespace
 
 int runCompare(int argc, char** argv, int first) {
@@ -84,8 +100,10 @@ int runCompare(int argc, char** argv, int first) {
                      "BROAD's total / heading / inclination errors when both tables have "
                      "qw,qx,qy,qz, and per channel RMSE, mean, STD, max |diff| of the "
                      "differences (angles in deg, heading wrapped to +-180) and each table's "
-                     "linear trend (units/s; mdeg/s for angles). Tables: CSV with a header "
-                     "row and a time column t_s.",
+                     "linear trend (units/s; mdeg/s for angles). With quaternions it also "
+                     "prints the constant mounting rotation between the two (deg); with --stim "
+                     "the STIM300's own timing (ms). Tables: CSV with a header row and a time "
+                     "column t_s.",
                      kSpecs,
                      "rimu compare est.csv trial.truth.csv --remove-heading-offset --window 60")
               .c_str(),
@@ -104,8 +122,12 @@ int runCompare(int argc, char** argv, int first) {
   if (!fixedOffset) return fail(fixedOffset.error().message, 2);
   auto skip = args->number("--skip", 0, 0, 1e12);
   if (!skip) return fail(skip.error().message, 2);
-  if (args->has("--align") && args->has("--time-offset"))
-    return fail("rimu compare: give either --align or --time-offset, not both", 2);
+  if (int(args->has("--align")) + int(args->has("--time-offset")) + int(args->has("--stim-align")) > 1)
+    return fail("rimu compare: give one of --align, --time-offset and --stim-align", 2);
+  if (args->has("--stim-align") && !args->has("--stim"))
+    return fail("rimu compare: --stim-align needs --stim REC (the recording with the STIM300)", 2);
+  if (args->has("--mounting") && args->has("--remove-mounting"))
+    return fail("rimu compare: give either --mounting or --remove-mounting, not both", 2);
   Eigen::Quaterniond qm = Eigen::Quaterniond::Identity();
   if (const auto m = args->get("--mounting")) {
     auto v = parseNumberList("--mounting", *m, 4, "qw,qx,qy,qz");
@@ -186,6 +208,23 @@ int runCompare(int argc, char** argv, int first) {
     }
     if (args->has("--time-offset")) std::printf("time offset applied: %+.4f s\n", offset);
   }
+  if (const auto rec = args->get("--stim")) {
+    auto input = InputFile::open("compare", *rec, formats::Format::Auto, formats::DecoderOptions{});
+    if (!input) return fail(input.error().message);
+    StimCollector sc;
+    if (auto st = input->decodeInto(sc); !st) return fail(st.error().message);
+    auto tm = attitude::stimTiming(sc.s);
+    if (!tm) return fail("rimu compare: --stim " + *rec + ": " + tm.error().message);
+    std::printf(
+        "time offset (STIM300 latency field and sample counter of %s, %zu datagrams): %+.3f ms%s\n"
+        "  latency %.3f ms mean (STD %.3f, %.3f..%.3f ms); counter step %d (%.1f Hz), %llu gaps; "
+        "device clock against the counter: drift %+.1f ppm, jitter %.3f ms RMS (max %.3f ms)\n",
+        rec->c_str(), tm->n, tm->offset_s * 1e3, args->has("--stim-align") ? " (applied)" : "",
+        tm->latency_mean_s * 1e3, tm->latency_std_s * 1e3, tm->latency_min_s * 1e3,
+        tm->latency_max_s * 1e3, tm->counter_step, 2000.0 / tm->counter_step,
+        (unsigned long long)tm->gaps, tm->drift_ppm, tm->jitter_rms_s * 1e3, tm->jitter_max_s * 1e3);
+    if (args->has("--stim-align")) offset = tm->offset_s;
+  }
   for (double& t : tb) t += offset;
 
   // Rows of A used: in time, after --skip, mask true.
@@ -230,6 +269,25 @@ int runCompare(int argc, char** argv, int first) {
   const bool removeH = args->has("--remove-heading-offset");
   if (quats) {
     auto qbi = attitude::interpolateQuat(tb, *qb, ta);
+    {
+      std::vector<Eigen::Quaterniond> ua, ub;
+      for (size_t i = 0; i < ta.size(); ++i)
+        if (use[i] && (*qa)[i].coeffs().allFinite() && qbi[i].coeffs().allFinite())
+          ua.push_back((*qa)[i]), ub.push_back(qbi[i]);
+      auto me = attitude::estimateMounting(ua, ub);
+      if (me) {
+        std::printf(
+            "constant mounting rotation q_m (q_A ~ q_B (x) q_m, mean of q_B^-1 (x) q_A, %zu "
+            "samples): %.3f deg, rotation vector (%+.3f, %+.3f, %+.3f) deg, q_m = "
+            "(%.6f, %.6f, %.6f, %.6f), residual %.3f deg RMS%s\n",
+            me->n, me->angle_deg, me->rotvec_deg.x(), me->rotvec_deg.y(), me->rotvec_deg.z(),
+            me->q_m.w(), me->q_m.x(), me->q_m.y(), me->q_m.z(), me->residual_rms_deg,
+            args->has("--remove-mounting") ? " (removed)" : "");
+        if (args->has("--remove-mounting")) qm = me->q_m;
+      } else if (args->has("--remove-mounting")) {
+        return fail("rimu compare: --remove-mounting: " + me.error().message);
+      }
+    }
     for (auto& q : qbi)
       if (q.coeffs().allFinite()) q = q * qm;
     std::vector<double> hs;

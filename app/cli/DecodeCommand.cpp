@@ -21,7 +21,8 @@ const std::vector<OptionSpec> kSpecs = {
      "STIM300 accelerometer range in g (5, 10, 30, 80; default 10) when the stream has no "
      "configuration datagram"},
     {"--csv", "OUT", "write the frames as CSV (SI units) to OUT ('-' = stdout)"},
-    {"--stats", "", "print the decoder's counters; the last line is frames=N crc_errors=N ..."},
+    {"--stats", "", "print the decoder's counters (and a session directory's flight annotations, "
+                    "one line each); the last line is frames=N crc_errors=N ..."},
     {"--csv-columns", "MAP",
      "generic CSV: field=column pairs, e.g. t_s=time,gyr_x=wx (fields t_s, gyr_x..z, acc_x..z, "
      "mag_x..z, temp)"},
@@ -91,6 +92,11 @@ int runDecode(int argc, char** argv, int first) {
   }
   if (args->has("--stats") || !csvPath) {
     std::FILE* so = out == stdout ? stderr : stdout;
+    // A session directory's flight notes (rimu-station), text JSON-quoted.
+    for (const auto& a : input->annotations())
+      std::fprintf(so, "annotation device_t_s=%s host_t_s=%.3f text=%s\n",
+                   a.device_t_s ? std::to_string(*a.device_t_s).c_str() : "-", a.t_s,
+                   nlohmann::json(a.text).dump().c_str());
     std::fprintf(so, "format=%s\n", formats::formatName(fmt).c_str());
     std::fprintf(so,
                  "details: lost_packets=%llu malformed=%llu held_dropped=%llu "

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "InputFile.h"
 
+#include "calib/Calibration.h"
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -16,6 +18,7 @@ Result<InputFile> InputFile::open(const std::string& command, const std::string&
   const std::string who = "rimu " + command + ": ";
   std::error_code ec;
   fs::path p(arg);
+  std::vector<record::SessionEvent> notes;
   if (!fs::exists(p, ec)) return Error{who + arg + ": no such file or directory"};
   if (fs::is_directory(p, ec) && fs::exists(p / record::kManifestName, ec)) {
     // A session directory (docs/recording.md): its manifest names the stream.
@@ -26,6 +29,8 @@ Result<InputFile> InputFile::open(const std::string& command, const std::string&
     if (!m)
       return Error{who + m.error().message + "; to read the recording anyway, name " +
                    (p / record::kStreamName).string() + " itself"};
+    for (const auto& e : m->events)
+      if (e.kind == "annotation") notes.push_back(e);
     p /= m->stream;
     if (!fs::exists(p, ec))
       return Error{who + mpath + " names " + m->stream + ", which is not in " + arg};
@@ -40,6 +45,7 @@ Result<InputFile> InputFile::open(const std::string& command, const std::string&
     p = found.front();
   }
   InputFile in;
+  in.annotations_ = std::move(notes);
   in.command_ = command;
   in.path_ = p.string();
   in.file_.reset(std::fopen(in.path_.c_str(), "rb"));
@@ -71,6 +77,8 @@ Status InputFile::decodeInto(FrameSink& sink) {
   if (std::ferror(file_.get()))
     return Error{who + "cannot read " + path_ + ": " + std::strerror(errno)};
   decoder_->finish(sink);
+  // A calibration with latencies holds frames back (docs/calibration.md): let them out.
+  if (auto* applier = dynamic_cast<calib::Applier*>(&sink)) applier->finish();
   if (!decoder_->error().empty()) return Error{who + path_ + ": " + decoder_->error()};
   return okStatus();
 }

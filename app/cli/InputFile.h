@@ -15,6 +15,7 @@
 
 #include "common/Result.h"
 #include "formats/FormatDetect.h"
+#include "record/Manifest.h"
 
 namespace rimu::cli {
 
@@ -27,6 +28,9 @@ class InputFile {
   const std::string& path() const { return path_; }
   formats::Format format() const { return format_; }
   Decoder& decoder() { return *decoder_; }
+  // A session directory's flight annotations (manifest events of kind
+  // "annotation", rimu-station), in their order; empty for plain files.
+  const std::vector<record::SessionEvent>& annotations() const { return annotations_; }
 
  private:
   InputFile() = default;
@@ -36,6 +40,7 @@ class InputFile {
   size_t n_ = 0;
   formats::Format format_ = formats::Format::Auto;
   std::unique_ptr<Decoder> decoder_;
+  std::vector<record::SessionEvent> annotations_;
 };
 
 // An output named on the command line: a file, or "-" for stdout; buffered

@@ -13,6 +13,7 @@
 #include "catalog/Catalog.h"
 #include "catalog/SessionDir.h"
 #include "fusion/WeightFiles.h"
+#include "report/CatalogReport.h"
 #include "report/Report.h"
 
 namespace rimu::cli {
@@ -41,37 +42,12 @@ std::string fmt(double v, int decimals) {
   return b;
 }
 
-std::vector<report::ReportBoard> boardsOf(const std::vector<ChannelResult>& channels) {
-  std::vector<report::ReportBoard> out;
-  for (const ChannelResult& c : channels) {
-    if (!c.isBoard() || !c.has_params) continue;
-    auto it = std::find_if(out.begin(), out.end(),
-                           [&](const report::ReportBoard& b) { return b.slot == c.source; });
-    if (it == out.end()) {
-      out.push_back({});
-      out.back().slot = c.source;
-      it = out.end() - 1;
-    }
-    it->channels.push_back(c);
-  }
-  std::sort(out.begin(), out.end(), [](const report::ReportBoard& a, const report::ReportBoard& b) {
-    return std::stoi(a.slot.substr(1)) < std::stoi(b.slot.substr(1));
-  });
-  for (auto& b : out)
-    std::stable_sort(b.channels.begin(), b.channels.end(),
-                     [](const ChannelResult& x, const ChannelResult& y) {
-                       if (x.kind != y.kind) return x.kind == allan::SensorKind::Gyro;
-                       return x.axis < y.axis;
-                     });
-  return out;
-}
-
 Result<report::ReportInput> fromSession(const std::string& path) {
   auto s = loadSession(path);
   if (!s) return s.error();
   report::ReportInput in;
   in.title = "Session " + path;
-  in.boards = boardsOf(s->allan.channels);
+  in.boards = report::reportBoards(s->allan.channels);
   if (in.boards.empty())
     return Error{path + ": no board gyroscope or accelerometer channels (b<N>.gyr.*, b<N>.acc.*)"};
   in.info.push_back({"session", path});
@@ -110,55 +86,7 @@ Result<report::ReportInput> fromSession(const std::string& path) {
 Result<report::ReportInput> fromBatch(const std::string& name, const QString& db) {
   auto cat = Catalog::open(resolveLocation(db));
   if (!cat) return cat.error();
-  auto view = cat->batch(name);
-  if (!view) return view.error();
-  auto newest = cat->newestSessions(name);
-  if (!newest) return newest.error();
-  report::ReportInput in;
-  in.title = "Batch " + name;
-  in.info.push_back({"batch", name});
-  in.info.push_back({"catalog", cat->location().toStdString()});
-  in.info.push_back({"boards", std::to_string(view->boards.size())});
-  in.info.push_back({"sessions", std::to_string(view->batch.sessions)});
-  in.info.push_back(
-      {"outliers (> 2 robust sigma from the batch median)", std::to_string(view->outliers())});
-  for (const auto& [board, session] : *newest) {
-    if (session == 0) continue;
-    auto chs = cat->sessionChannels(session);
-    if (!chs) return chs.error();
-    auto hist = cat->boardHistory(board.serial);
-    if (!hist) return hist.error();
-    std::string slot;
-    std::optional<TempStats> temp;
-    for (const auto& bs : hist->sessions)
-      if (bs.session.id == session) {
-        slot = bs.slot;
-        temp = bs.temp;
-      }
-    std::vector<ChannelResult> mine;
-    for (auto& c : *chs)
-      if (c.source == slot) mine.push_back(c);
-    auto bl = boardsOf(mine);
-    if (bl.empty()) continue;
-    report::ReportBoard b = std::move(bl[0]);
-    b.slot = slot;
-    b.serial = board.serial;
-    b.face = board.face;
-    b.temp = temp;
-    auto temps = cat->sessionTemperatures(session);
-    if (!temps) return temps.error();
-    const int i = std::stoi(slot.substr(1)) - 1;
-    if (i >= 0 && size_t(i) < temps->size()) b.temperature = (*temps)[size_t(i)];
-    in.boards.push_back(std::move(b));
-  }
-  if (in.boards.empty()) return Error{"catalog: batch '" + name + "' has no characterized boards"};
-  auto w = cat->latestWeights(name);
-  if (!w) return w.error();
-  if (*w) {
-    in.weights = (*w)->second;
-    in.weights_label = "weight table version " + std::to_string((*w)->first) + " of batch " + name;
-  }
-  return in;
+  return report::batchReport(*cat, name);
 }
 
 }  // namespace

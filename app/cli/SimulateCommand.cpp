@@ -89,7 +89,9 @@ int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
   while (more && !gStop) {
     const double t = std::chrono::duration<double>(clock::now() - start).count() * speed;
     more = dev.produce(t, out);
-    // Write what the port takes. When nobody reads, the firmware's USB FIFO
+    // Write what the port takes. A reader that is only slow (a loaded host
+    // at a high --speed) gets back-pressure, so frames are never cut in the
+    // middle; when nobody reads for 250 ms the firmware's USB FIFO
     // overflows: drop, and discard what is stale so a new client sees now.
     while (sent < out.size()) {
       const ssize_t w = ::write(pty->fd(), out.data() + sent, out.size() - sent);
@@ -98,6 +100,9 @@ int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
         continue;
       }
       if (w < 0 && errno == EINTR) continue;
+      pollfd wp{pty->fd(), POLLOUT, 0};
+      if (w < 0 && errno == EAGAIN && !gStop && ::poll(&wp, 1, 250) > 0 && (wp.revents & POLLOUT))
+        continue;
       tcflush(pty->fd(), TCOFLUSH);
       sent = out.size();
     }

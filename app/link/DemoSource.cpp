@@ -28,6 +28,15 @@ QString DemoSource::describe() const {
 
 void DemoSource::open() {
   sim::SimConfig cfg = sim::defaultConfig();
+  if (!spec_.sim_config_json.empty()) {
+    auto c = sim::parseConfig(spec_.sim_config_json);
+    if (!c) {
+      emit failed(tr("demo device: simulator configuration: %1")
+                      .arg(QString::fromStdString(c.error().message)));
+      return;
+    }
+    cfg = std::move(*c);
+  }
   sim::SimOptions opt;
   opt.profile = spec_.profile.toStdString();
   opt.seed = spec_.seed;

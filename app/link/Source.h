@@ -62,6 +62,8 @@ struct SourceSpec {
   QString profile = QStringLiteral("flight");  // demo motion
   quint64 seed = 1;
   std::vector<std::string> faults;  // demo: as `rimu simulate --fault`
+  std::string sim_config_json;      // demo: a simulator configuration (docs/sim-config.md)
+                                    // instead of the defaults, e.g. one board mounted wrong
 };
 
 std::unique_ptr<Source> makeSource(const SourceSpec& spec);

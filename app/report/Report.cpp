@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "report/Report.h"
 
+#include <QFile>
+
 #include <QFont>
 #include <QFontMetricsF>
 #include <QPageLayout>
@@ -424,7 +426,7 @@ std::optional<double> worst(const ReportBoard& b, const std::string& sensor, Ter
 
 }  // namespace
 
-Result<int> writeReport(const ReportInput& in, const QString& pdf_path) {
+Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Progress& progress) {
   QPdfWriter w(pdf_path);
   w.setPageSize(QPageSize(QPageSize::A4));
   w.setResolution(300);
@@ -436,6 +438,14 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path) {
   Doc d(w, p);
   const int pages = pageCount(in);
   int pageNo = 1;
+  // Before each page: the caller may stop; the half-written file is removed.
+  auto goOn = [&](int page) { return !progress || progress(page - 1, pages); };
+  auto cancelled = [&]() -> Result<int> {
+    p.end();
+    QFile::remove(pdf_path);
+    return Error{pdf_path.toStdString() + ": cancelled"};
+  };
+  if (!goOn(pageNo)) return cancelled();
   const QString title = QString::fromStdString(in.title);
   const QString footer = QStringLiteral("RIMU %1 characterization report \u2014 %2")
                              .arg(QStringLiteral(RIMU_VERSION), title);
@@ -515,6 +525,7 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path) {
   for (const auto& b : in.boards) {
     w.newPage();
     ++pageNo;
+    if (!goOn(pageNo)) return cancelled();
     y = d.header(
         QStringLiteral("Board %1 \u2014 %2")
             .arg(QString::fromStdString(b.slot), QString::fromStdString(b.serial)),
@@ -585,6 +596,7 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path) {
     const fusion::WeightTable& t = *in.weights;
     w.newPage();
     ++pageNo;
+    if (!goOn(pageNo)) return cancelled();
     y = d.header(
         QStringLiteral("Fusion weights"),
         QStringLiteral("%1  \u00b7  %2").arg(title, QString::fromStdString(in.weights_label)),
@@ -630,6 +642,7 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path) {
   if (temps) {
     w.newPage();
     ++pageNo;
+    if (!goOn(pageNo)) return cancelled();
     y = d.header(QStringLiteral("Temperature history"), title, pageNo, pages, footer);
     double t0 = kInf, t1 = -kInf, lo = kInf, hi = -kInf, sum = 0;
     size_t n = 0;
@@ -735,6 +748,7 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path) {
     d.table(y, {1, 1, 1, 1, 1, 1.3}, rows);
   }
   if (!p.end()) return Error{pdf_path.toStdString() + ": writing the PDF failed"};
+  if (progress) progress(pageNo, pages);
   return pageNo;
 }
 

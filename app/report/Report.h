@@ -10,6 +10,7 @@
 // table with intervals, units and pass/fail), the weight table when there is
 // one, the temperature history when there is one.
 #include <QString>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -56,7 +57,12 @@ struct ReportInput {
 
 int pageCount(const ReportInput& in);
 bool passes(const ReportBoard& b, const Thresholds& t, int* judged = nullptr);
+// Called before each page with the pages done and the total, and once at the
+// end with (total, total); returning false stops the report (the partial file
+// is removed and the result is an Error "...: cancelled"). Any thread.
+using Progress = std::function<bool(int done, int total)>;
 // Writes the PDF; returns the number of pages written.
-Result<int> writeReport(const ReportInput& in, const QString& pdf_path);
+Result<int> writeReport(const ReportInput& in, const QString& pdf_path,
+                        const Progress& progress = {});
 
 }  // namespace rimu::report

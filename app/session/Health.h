@@ -17,6 +17,11 @@ struct BoardHealth {
   uint64_t errors = 0;   // frames in which it reported an error (RIMU_ST_ERROR)
   bool error_now = false;
   double temp_degC = kNaN;
+  // Fault detection (fusion/FaultDetector): sensor axes isolated now (of 9),
+  // isolations so far and the latest ("acc.z spike").
+  int isolated_axes = 0;
+  uint64_t isolations = 0;
+  QString last_isolation;
 };
 
 struct HealthSnapshot {
@@ -33,8 +38,32 @@ struct HealthSnapshot {
   std::array<BoardHealth, kMaxBoards> boards{};
   uint64_t stim_samples = 0, ahrs_samples = 0, events = 0;
   QString last_event;
+  // Fusion on the pipeline thread: which weights, fused samples, isolations.
+  QString weights;       // the table's name; empty: equal weights (no table yet)
+  QString fusion_error;  // why the table is not used (empty: it is)
+  uint64_t fused_samples = 0, isolation_events = 0;
+  // Board calibration (calib::Applier before everything else); empty: none.
+  QString calibration;
+  int calibrated_boards = 0;  // boards of the device the calibration corrects
+  // Recording (app/session/Recorder): host Unix start time, bytes written.
+  bool recording = false;
+  QString record_dir, record_error;
+  double record_start_s = 0;
+  uint64_t record_bytes = 0;
+  // Replay: position is device_t_s; start and end of the file (device s).
+  bool replay = false, replay_paused = false;
+  double replay_speed = 1, replay_start_s = kNaN, replay_end_s = kNaN;
 };
 
 const char* stateName(HealthSnapshot::State s);
+
+// A flight tester's note: device time (NaN before the first frame), host
+// Unix time, text; from_recording when it was read from a replayed session.
+struct Annotation {
+  double device_t_s = kNaN;
+  double host_s = 0;
+  QString text;
+  bool from_recording = false;
+};
 
 }  // namespace rimu::session

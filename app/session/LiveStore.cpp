@@ -35,6 +35,14 @@ void LiveStore::setLayout(const DeviceInfo& info) {
     desc_.push_back({src + ".temp", src, "temp", ""});
     map_.push_back({kCube, b * 10 + 9});
   }
+  if (boards > 0) {
+    int i = 0;
+    for (const char* sensor : {"gyr", "acc", "mag"})
+      for (const char* a : axes) {
+        desc_.push_back({std::string("fused.") + sensor + '.' + a, "fused", sensor, a});
+        map_.push_back({kFused, i++});
+      }
+  }
   if (stim_) {
     int i = 0;
     for (const char* sensor : {"gyr", "acc"})
@@ -67,6 +75,7 @@ void LiveStore::setLayout(const DeviceInfo& info) {
   const double rate = info.rate_hz > 0 ? info.rate_hz : 125;
   streams_[kCube] = boards > 0 ? make(boards * 10, rate) : nullptr;
   streams_[kStim] = stim_ ? make(7, rate) : nullptr;
+  streams_[kFused] = boards > 0 ? make(9, rate) : nullptr;
   streams_[kAhrs] = ahrs_ ? make(6, info.ahrs_rate_hz > 0 ? info.ahrs_rate_hz : rate) : nullptr;
   ++generation_;
 }
@@ -122,6 +131,17 @@ void LiveStore::addAhrs(const AhrsSample& a) {
   const float v[6] = {float(a.mag_uT[0]), float(a.mag_uT[1]), float(a.mag_uT[2]), heading,
                       float(a.pitch_deg), float(a.roll_deg)};
   push(kAhrs, a.t_s, v);
+}
+
+void LiveStore::addFused(const FusedSample& s) {
+  std::lock_guard lock(mu_);
+  float v[9];
+  for (int a = 0; a < 3; ++a) {
+    v[a] = float(s.gyr_radps[size_t(a)]);
+    v[3 + a] = float(s.acc_mps2[size_t(a)]);
+    v[6 + a] = float(s.mag_uT[size_t(a)]);
+  }
+  push(kFused, s.t_s, v);
 }
 
 void LiveStore::clear() {

@@ -4,7 +4,8 @@
 // thread, the live view pulls envelopes on the UI thread (LiveData). Three
 // streams, each a MinMaxPyramid with its own time base: the cube (per board
 // gyr x/y/z, acc x/y/z, mag x/y/z, temp), the STIM300 (gyr, acc, mean gyro
-// temperature) and the AHRS (mag, heading in [-180, 180], pitch, roll).
+// temperature), the AHRS (mag, heading in [-180, 180], pitch, roll) and the
+// fused cube (gyr, acc, mag in the body frame, from the pipeline's Fuser).
 // Values in SI, times on the device clock. What the plots keep is
 // independent of the recorder.
 #include <array>
@@ -33,6 +34,8 @@ class LiveStore final : public widgets::LiveData {
   void addFrame(const SensorFrame& f);
   void addStim(const StimSample& s);
   void addAhrs(const AhrsSample& a);
+  // The fusion's output (source "fused": gyr, acc, mag x/y/z, body frame).
+  void addFused(const FusedSample& s);
   void clear();
 
   // LiveData, from any thread.
@@ -42,7 +45,7 @@ class LiveStore final : public widgets::LiveData {
   void envelopes(const std::vector<int>& ids, double t0_s, double dt_s, int n,
                  std::vector<widgets::Envelope>& out) const override;
 
-  enum Stream { kCube, kStim, kAhrs, kStreams };
+  enum Stream { kCube, kStim, kAhrs, kFused, kStreams };
   uint64_t samples(Stream s) const;  // pushed since the last reset
   uint64_t restarts() const;         // streams emptied because time went backwards
   size_t memoryBytes() const;

@@ -1,8 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "session/Pipeline.h"
 
+#include <QDateTime>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
 #include <QLoggingCategory>
 #include <algorithm>
+
+#include "link/ReplaySource.h"
+#include "record/Manifest.h"
+#include "session/Recorder.h"
 
 namespace rimu::session {
 
@@ -25,33 +33,93 @@ const char* stateName(HealthSnapshot::State s) {
   return "?";
 }
 
-Pipeline::Pipeline(LiveStore& store, QObject* parent) : QObject(parent), store_(store) {}
+namespace {
+// Equal weights 1/n for every board, sensor and body axis: the fusion before
+// the user has a table (docs/fusion.md, method "equal").
+fusion::WeightTable equalWeights(const fusion::Mounting& m) {
+  fusion::WeightTable t;
+  t.method = fusion::Method::Equal;
+  t.sensor_method = {fusion::Method::Equal, fusion::Method::Equal, fusion::Method::Equal};
+  const size_t n = m.boards.size();
+  for (const auto& b : m.boards) t.board_ids.push_back(b.id);
+  for (auto& w : t.weights) w.assign(n, {1.0 / double(n), 1.0 / double(n), 1.0 / double(n)});
+  for (auto& v : t.noise) v.assign(n, {});
+  return t;
+}
+}  // namespace
 
-Pipeline::~Pipeline() { endSource(); }
+Pipeline::Pipeline(LiveStore& store, QObject* parent) : QObject(parent), store_(store) {
+  calibrated_.p = this;
+  fusedOut_.p = this;
+  // The recorder's writes, syncs and manifest are due at most every 0.25 s;
+  // a 100 ms poll keeps them on time without a byte arriving (rimu record's).
+  recPoll_.setInterval(100);
+  connect(&recPoll_, &QTimer::timeout, this, &Pipeline::pollRecorder);
+}
+
+Pipeline::~Pipeline() {
+  if (recorder_) finishRecording(tr("station closed"), {});
+  endSource();
+}
+
+double Pipeline::hostNow_s() { return double(QDateTime::currentMSecsSinceEpoch()) * 1e-3; }
 
 void Pipeline::start(const link::SourceSpec& spec) {
   endSource();
   store_.clear();
   decoder_ = std::make_unique<RimuDecoder>();
   source_ = link::makeSource(spec);
+  const bool keepRecording = bool(recorder_);
+  const QString recDir = live_.record_dir;
+  const double recStart = live_.record_start_s;
+  const QString weights = live_.weights, calibration = live_.calibration;
   live_ = HealthSnapshot{};
+  live_.weights = weights;
+  live_.calibration = calibration;
+  live_.recording = keepRecording;
+  live_.record_dir = recDir;
+  live_.record_start_s = recStart;
+  live_.record_bytes = recorder_ ? recorder_->bytes() : 0;
   live_.source = source_->describe();
+  info_.reset();
+  applier_.reset();
+  fuser_.reset();
+  eventsSeen_ = 0;
+  seekFloor_s_ = -std::numeric_limits<double>::infinity();
+  {
+    std::lock_guard lock(annMu_);
+    std::erase_if(annotations_, [](const Annotation& a) { return a.from_recording; });
+    ++annGen_;
+  }
   source_->setSink(this);
-  connect(source_.get(), &link::Source::opened, this,
-          [this] { setState(HealthSnapshot::Streaming, tr("connected to %1").arg(live_.source)); });
+  connect(source_.get(), &link::Source::opened, this, [this] {
+    if (recorder_) recorder_->linkBack(hostNow_s(), live_.source.toStdString());
+    setState(HealthSnapshot::Streaming, tr("connected to %1").arg(live_.source));
+  });
   connect(source_.get(), &link::Source::failed, this, [this](const QString& m) {
     if (decoder_) decoder_->finish(*this);
+    if (recorder_) finishRecording(tr("the source failed: %1").arg(m), {});
     setState(HealthSnapshot::Failed, m);
     // Not endSource(): we are inside the source's signal. Close it now, delete it later.
     source_->close();
     source_.release()->deleteLater();
   });
-  connect(source_.get(), &link::Source::reconnecting, this,
-          [this](const QString& m) { setState(HealthSnapshot::Connecting, m); });
+  connect(source_.get(), &link::Source::reconnecting, this, [this](const QString& m) {
+    if (recorder_) recorder_->linkLost(hostNow_s(), m.toStdString());
+    setState(HealthSnapshot::Connecting, m);
+  });
   connect(source_.get(), &link::Source::finished, this, [this](const QString& m) {
     if (decoder_) decoder_->finish(*this);
+    if (fuser_) fuser_->finish();
+    if (recorder_) finishRecording(m, {});
     setState(HealthSnapshot::Finished, m);
   });
+  if (auto* replay = qobject_cast<link::ReplaySource*>(source_.get())) {
+    live_.replay = true;
+    live_.replay_speed = spec.speed;
+    connect(replay, &link::ReplaySource::seeked, this, &Pipeline::onSeeked);
+    loadRecordedAnnotations(spec.path);
+  }
   setState(HealthSnapshot::Connecting, tr("connecting to %1").arg(live_.source));
   source_->open();
 }
@@ -68,6 +136,8 @@ void Pipeline::stop() {
     return;
   endSource();
   if (decoder_) decoder_->finish(*this);
+  if (fuser_) fuser_->finish();
+  if (recorder_) finishRecording(tr("disconnected"), {});
   setState(HealthSnapshot::Idle, tr("disconnected from %1").arg(live_.source));
 }
 
@@ -78,12 +148,33 @@ void Pipeline::write(const QByteArray& bytes) {
 void Pipeline::onBytes(const uint8_t* p, size_t n) {
   if (!decoder_) return;
   live_.bytes += n;
+  // The recorder gets the bytes as received, before and whatever the decoder does.
+  if (recorder_) {
+    if (auto s = recorder_->append(p, n, hostNow_s()); !s)
+      finishRecording({}, QString::fromStdString(s.error().message));
+    else
+      live_.record_bytes = recorder_->bytes();
+  }
   decoder_->feed(p, n, *this);
   publish();
 }
 
 void Pipeline::publish() {
   if (decoder_) live_.stats = decoder_->stats();
+  if (const fusion::FaultDetector* d = fuser_ ? fuser_->detector() : nullptr) {
+    for (int b = 0; b < std::min(d->boards(), kMaxBoards); ++b) {
+      int n = 0;
+      for (int s = 0; s < fusion::kSensors; ++s)
+        for (int k = 0; k < 3; ++k) n += d->isolated(fusion::Sensor(s), b, k);
+      live_.boards[size_t(b)].isolated_axes = n;
+    }
+  }
+  if (auto* replay = qobject_cast<link::ReplaySource*>(source_.get())) {
+    live_.replay_paused = replay->isPaused();
+    live_.replay_speed = replay->speed();
+    live_.replay_start_s = replay->start_s();
+    live_.replay_end_s = replay->end_s();
+  }
   std::lock_guard lock(mu_);
   published_ = live_;
 }
@@ -105,10 +196,58 @@ void Pipeline::onDeviceInfo(const DeviceInfo& info) {
   live_.have_info = true;
   live_.info = info;
   store_.setLayout(info);
+  const bool changed = !info_ || info_->boards.size() != info.boards.size() ||
+                       !std::equal(info.boards.begin(), info.boards.end(), info_->boards.begin(),
+                                   [](const BoardInfo& a, const BoardInfo& b) {
+                                     return a.face == b.face && a.serial == b.serial;
+                                   });
+  info_ = info;
+  if (changed || !fuser_) rebuildChain();
+  if (fuser_) fuser_->onDeviceInfo(info);
   for (FrameSink* t : taps_) t->onDeviceInfo(info);
 }
 
+void Pipeline::rebuildChain() {
+  if (!info_ || info_->boards.empty()) return;
+  fusion::Mounting m = fusion::Mounting::defaultCube(int(info_->boards.size()));
+  if (auto fromDevice = fusion::Mounting::fromDeviceInfo(*info_)) m = *fromDevice;
+  applier_.reset();
+  live_.calibrated_boards = 0;
+  if (cal_) {
+    // NoLatency: the live view must not lag behind the device; latencies are
+    // applied by the offline commands (rimu fuse --calibration), docs/calibration.md.
+    applier_ = std::make_unique<calib::Applier>(*cal_, m, &calibrated_, calib::Applier::NoLatency{});
+    live_.calibrated_boards = applier_->calibratedBoards();
+  }
+  if (fuser_) takeFusionEvents();
+  fuser_.reset();
+  eventsSeen_ = 0;
+  live_.fusion_error.clear();
+  if (table_) {
+    auto f = fusion::Fuser::create(m, *table_, {}, &fusedOut_);
+    if (f) {
+      fuser_ = std::move(*f);
+      return;
+    }
+    live_.fusion_error = tr("the weight table does not fit this device (%1); equal weights")
+                             .arg(QString::fromStdString(f.error().message));
+  }
+  auto f = fusion::Fuser::create(m, equalWeights(m), {}, &fusedOut_);
+  if (f)
+    fuser_ = std::move(*f);
+  else
+    live_.fusion_error = QString::fromStdString(f.error().message);
+}
+
 void Pipeline::onSensorFrame(const SensorFrame& f) {
+  if (f.t_s < seekFloor_s_) return;  // before the replay position sought
+  if (applier_)
+    applier_->onSensorFrame(f);  // -> calibrated_ -> consumeFrame()
+  else
+    consumeFrame(f);
+}
+
+void Pipeline::consumeFrame(const SensorFrame& f) {
   live_.device_t_s = f.t_s;
   live_.n_boards = f.n_boards;
   for (int b = 0; b < f.n_boards; ++b) {
@@ -123,17 +262,49 @@ void Pipeline::onSensorFrame(const SensorFrame& f) {
     if (!std::isnan(s.temp_degC)) h.temp_degC = s.temp_degC;
   }
   store_.addFrame(f);
+  if (fuser_) {
+    fuser_->onSensorFrame(f);
+    takeFusionEvents();
+  }
   for (FrameSink* t : taps_) t->onSensorFrame(f);
 }
 
+void Pipeline::FusedOut::onFusedSample(const FusedSample& s) {
+  ++p->live_.fused_samples;
+  p->store_.addFused(s);
+}
+
+void Pipeline::takeFusionEvents() {
+  const auto& ev = fuser_->events();
+  for (; eventsSeen_ < ev.size(); ++eventsSeen_) {
+    const fusion::FdiEvent& e = ev[eventsSeen_];
+    if (e.board < 0 || e.board >= kMaxBoards) continue;
+    BoardHealth& h = live_.boards[size_t(e.board)];
+    static const char* axes[] = {"x", "y", "z"};
+    const QString what = QStringLiteral("%1.%2 %3")
+                             .arg(QString::fromLatin1(fusion::sensorName(e.sensor)),
+                                  QString::fromLatin1(axes[std::clamp(e.axis, 0, 2)]),
+                                  QString::fromLatin1(fusion::faultReasonName(e.reason)));
+    if (e.isolated) {
+      ++h.isolations;
+      h.last_isolation = what;
+      ++live_.isolation_events;
+    }
+  }
+}
+
 void Pipeline::onStimSample(const StimSample& s) {
+  if (s.t_s < seekFloor_s_) return;
   ++live_.stim_samples;
   store_.addStim(s);
+  for (FrameSink* t : taps_) t->onStimSample(s);
 }
 
 void Pipeline::onAhrsSample(const AhrsSample& a) {
+  if (a.t_s < seekFloor_s_) return;
   ++live_.ahrs_samples;
   store_.addAhrs(a);
+  for (FrameSink* t : taps_) t->onAhrsSample(a);  // the references (attitude, magnetometer)
 }
 
 void Pipeline::onEvent(const DeviceEvent& e) {
@@ -151,5 +322,164 @@ void Pipeline::addTap(FrameSink* tap) {
 }
 
 void Pipeline::removeTap(FrameSink* tap) { std::erase(taps_, tap); }
+
+// --- fusion table and calibration -------------------------------------------
+
+void Pipeline::setWeightTable(const std::optional<fusion::WeightTable>& table,
+                              const QString& name) {
+  table_ = table;
+  live_.weights = table ? name : QString();  // empty: equal weights (the panel says so)
+  if (info_) rebuildChain();
+  publish();
+}
+
+void Pipeline::setCalibration(const std::optional<calib::Calibration>& cal, const QString& name) {
+  cal_ = cal;
+  live_.calibration = cal ? name : QString();
+  live_.calibrated_boards = 0;
+  if (info_) rebuildChain();
+  publish();
+}
+
+// --- recording ----------------------------------------------------------------
+
+void Pipeline::startRecording(const QString& dir) {
+  if (recorder_) {
+    emit recordingChanged(true, tr("already recording to %1").arg(live_.record_dir), true);
+    return;
+  }
+  RecorderOptions opt;
+  opt.dir = QDir::cleanPath(dir).toStdString();
+  opt.source = {{"kind", "rimu-station"}, {"describe", live_.source.toStdString()}};
+  opt.configuration = {{"tool", "rimu-station"}, {"tool_version", RIMU_VERSION}};
+  const double now = hostNow_s();
+  auto r = Recorder::create(opt, now);
+  if (!r) {
+    const QString why = QString::fromStdString(r.error().message);
+    live_.record_error = why;
+    publish();
+    emit recordingChanged(false, tr("Cannot record: %1").arg(why), true);
+    return;
+  }
+  recorder_ = std::move(*r);
+  if (live_.state == HealthSnapshot::Streaming)
+    recorder_->linkBack(now, live_.source.toStdString());
+  live_.recording = true;
+  live_.record_dir = QString::fromStdString(opt.dir);
+  live_.record_start_s = now;
+  live_.record_bytes = 0;
+  live_.record_error.clear();
+  recPoll_.start();
+  publish();
+  emit recordingChanged(true, tr("Recording to %1").arg(live_.record_dir), false);
+}
+
+void Pipeline::stopRecording(const QString& reason) {
+  if (recorder_) finishRecording(reason.isEmpty() ? tr("stopped by the user") : reason, {});
+}
+
+void Pipeline::pollRecorder() {
+  if (!recorder_) return;
+  if (auto s = recorder_->poll(hostNow_s()); !s)
+    finishRecording({}, QString::fromStdString(s.error().message));
+}
+
+void Pipeline::finishRecording(const QString& reason, const QString& error) {
+  if (!recorder_) return;
+  recPoll_.stop();
+  const Status st = recorder_->close(hostNow_s(), reason.toStdString());
+  QString failure = error;
+  if (failure.isEmpty() && !st) failure = QString::fromStdString(st.error().message);
+  live_.record_bytes = recorder_->bytes();
+  recorder_.reset();
+  live_.recording = false;
+  live_.record_error = failure;
+  publish();
+  if (failure.isEmpty())
+    emit recordingChanged(false, tr("Recording finished: %1 (%2)").arg(live_.record_dir, reason),
+                          false);
+  else
+    emit recordingChanged(false, tr("Recording stopped: %1").arg(failure), true);
+}
+
+// --- annotations --------------------------------------------------------------
+
+void Pipeline::annotate(const QString& text, double host_s) {
+  Annotation a;
+  a.device_t_s = live_.device_t_s;
+  a.host_s = host_s;
+  a.text = text;
+  if (recorder_) recorder_->annotate(host_s, a.device_t_s, text.toStdString());
+  std::lock_guard lock(annMu_);
+  annotations_.push_back(a);
+  ++annGen_;
+}
+
+std::vector<Annotation> Pipeline::annotations() const {
+  std::lock_guard lock(annMu_);
+  return annotations_;
+}
+
+uint64_t Pipeline::annotationGeneration() const {
+  std::lock_guard lock(annMu_);
+  return annGen_;
+}
+
+void Pipeline::loadRecordedAnnotations(const QString& path) {
+  // A session directory (or its stream.rimu) has a manifest with the notes.
+  const QFileInfo fi(path);
+  const QString dir = fi.isDir() ? fi.absoluteFilePath() : fi.absolutePath();
+  const QString manifest = QDir(dir).filePath(QString::fromLatin1(record::kManifestName));
+  QFile f(manifest);
+  if (!f.open(QIODevice::ReadOnly)) return;  // a plain recording: no notes
+  auto m = record::parseManifest(f.readAll().toStdString(), manifest.toStdString());
+  if (!m) {
+    qCWarning(lcPipeline, "%s", m.error().message.c_str());
+    return;
+  }
+  std::lock_guard lock(annMu_);
+  for (const record::SessionEvent& e : m->events)
+    if (e.kind == "annotation")
+      annotations_.push_back(
+          {e.device_t_s.value_or(kNaN), e.t_s, QString::fromStdString(e.text), true});
+  ++annGen_;
+}
+
+// --- replay -------------------------------------------------------------------
+
+void Pipeline::replayPlay() {
+  if (auto* r = qobject_cast<link::ReplaySource*>(source_.get())) r->play();
+  publish();
+}
+
+void Pipeline::replayPause() {
+  if (auto* r = qobject_cast<link::ReplaySource*>(source_.get())) r->pause();
+  publish();
+}
+
+void Pipeline::replaySetSpeed(double x) {
+  if (auto* r = qobject_cast<link::ReplaySource*>(source_.get()))
+    r->setSpeed(x > 0 ? x : std::numeric_limits<double>::infinity());
+  publish();
+}
+
+void Pipeline::replaySeek(double t_s) {
+  if (auto* r = qobject_cast<link::ReplaySource*>(source_.get())) r->seek(t_s);
+}
+
+void Pipeline::onSeeked(double t_s) {
+  // The bytes continue from a packet boundary at or before t_s: a fresh
+  // decoder (it waits for the next DEVICE_INFO, at least once a second),
+  // empty plots, a fresh fuser, and nothing shown from before t_s.
+  decoder_ = std::make_unique<RimuDecoder>();
+  store_.clear();
+  if (fuser_) takeFusionEvents();
+  fuser_.reset();
+  info_.reset();
+  eventsSeen_ = 0;
+  seekFloor_s_ = t_s;
+  live_.device_t_s = kNaN;
+  publish();
+}
 
 }  // namespace rimu::session

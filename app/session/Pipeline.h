@@ -2,12 +2,28 @@
 #pragma once
 // The pipeline thread's work: a Source's bytes into one RimuDecoder, its
 // frames into the LiveStore and the health counters. Lives on the session's
-// worker thread; everything but health() is called there (Session queues the
-// calls). The UI thread never decodes.
+// worker thread; everything but health() and annotations() is called there
+// (Session queues the calls). The UI thread never decodes.
+//
+// Per frame, in this order (docs/station.md "Session features"):
+//   decoder -> [calib::Applier, when a calibration is loaded] -> LiveStore
+//           -> fusion::Fuser (the user's weight table, else equal weights)
+//              -> LiveStore "fused" stream; its isolation events -> health
+//           -> taps (characterization, PSD, weight upload)
+// and, beside the decoder, the raw bytes as received to a Recorder while
+// recording (exactly what `rimu record` writes). Annotations (flight notes)
+// are stamped with the newest device time and the host time.
 #include <QObject>
+#include <QTimer>
+#include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <vector>
 
+#include "calib/Calibration.h"
+#include "fusion/Fuser.h"
+#include "fusion/WeightTable.h"
 #include "link/Source.h"
 #include "protocol/RimuDecoder.h"
 #include "session/Health.h"
@@ -15,11 +31,13 @@
 
 namespace rimu::session {
 
+class Recorder;
+
 class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   Q_OBJECT
  public:
   explicit Pipeline(LiveStore& store, QObject* parent = nullptr);
-  ~Pipeline() override;
+  ~Pipeline() override;  // finishes a recording cleanly
 
   void start(const link::SourceSpec& spec);  // stops a running source first
   void stop();
@@ -30,6 +48,26 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   void addTap(FrameSink* tap);
   void removeTap(FrameSink* tap);
 
+  // Fusion: the weight table to use (nullopt: equal weights). `name` says
+  // where it came from, for the UI.
+  void setWeightTable(const std::optional<fusion::WeightTable>& table, const QString& name);
+  // Board calibration (nullopt: none), applied before everything else.
+  void setCalibration(const std::optional<calib::Calibration>& cal, const QString& name);
+  // Recording: a new session directory `dir` (it must not hold a recording).
+  // The result comes as recordingChanged().
+  void startRecording(const QString& dir);
+  void stopRecording(const QString& reason);
+  // A note, stamped now (host time host_s, the newest device time).
+  void annotate(const QString& text, double host_s);
+  // Any thread: the notes so far and a counter that changes with them.
+  std::vector<Annotation> annotations() const;
+  uint64_t annotationGeneration() const;
+  // Replay controls (no-ops for other sources). Speed <= 0: as fast as possible.
+  void replayPlay();
+  void replayPause();
+  void replaySetSpeed(double x);
+  void replaySeek(double t_s);
+
   // ByteSink
   void onBytes(const uint8_t* p, size_t n) override;
   double deviceTime_s() const override { return live_.device_t_s; }
@@ -37,9 +75,11 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
  signals:
   // Queued to the UI: the state and its one-line message.
   void stateChanged(int state, const QString& message);
+  // Recording started (on) or ended (off); message: where, or why it ended.
+  void recordingChanged(bool on, const QString& message, bool error);
 
  private:
-  // FrameSink
+  // FrameSink (from the decoder)
   void onDeviceInfo(const DeviceInfo& info) override;
   void onSensorFrame(const SensorFrame& f) override;
   void onStimSample(const StimSample& s) override;
@@ -47,9 +87,26 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   void onEvent(const DeviceEvent& e) override;
   void onAck(const Ack& a) override;
 
+  // After the calibration: the store, the fuser and the taps.
+  void consumeFrame(const SensorFrame& f);
+  struct Calibrated final : FrameSink {
+    Pipeline* p = nullptr;
+    void onSensorFrame(const SensorFrame& f) override { p->consumeFrame(f); }
+  };
+  struct FusedOut final : FrameSink {
+    Pipeline* p = nullptr;
+    void onFusedSample(const FusedSample& s) override;
+  };
+  void rebuildChain();  // mounting, applier and fuser from the latest DEVICE_INFO
+  void takeFusionEvents();
   void setState(HealthSnapshot::State s, const QString& message);
   void publish();
   void endSource();
+  void onSeeked(double t_s);
+  void pollRecorder();
+  void finishRecording(const QString& reason, const QString& error);
+  void loadRecordedAnnotations(const QString& path);
+  static double hostNow_s();
 
   LiveStore& store_;
   std::vector<FrameSink*> taps_;
@@ -58,6 +115,26 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   HealthSnapshot live_;  // pipeline thread only
   mutable std::mutex mu_;
   HealthSnapshot published_;
+
+  // Calibration and fusion (pipeline thread).
+  std::optional<DeviceInfo> info_;
+  std::optional<calib::Calibration> cal_;
+  std::optional<fusion::WeightTable> table_;
+  std::unique_ptr<calib::Applier> applier_;
+  std::unique_ptr<fusion::Fuser> fuser_;
+  Calibrated calibrated_;
+  FusedOut fusedOut_;
+  size_t eventsSeen_ = 0;
+  double seekFloor_s_ = -std::numeric_limits<double>::infinity();  // after a seek: frames before it are not shown
+
+  // Recording (pipeline thread).
+  std::unique_ptr<Recorder> recorder_;
+  QTimer recPoll_;
+
+  // Annotations (any thread, under annMu_).
+  mutable std::mutex annMu_;
+  std::vector<Annotation> annotations_;
+  uint64_t annGen_ = 0;
 };
 
 }  // namespace rimu::session

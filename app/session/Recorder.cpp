@@ -302,6 +302,13 @@ void Recorder::event(double now_s, const std::string& kind, const std::string& t
   addEvent(now_s, kind, text);
 }
 
+void Recorder::annotate(double now_s, double device_t_s, const std::string& text) {
+  const size_t before = m_.events.size();
+  addEvent(now_s, "annotation", text);
+  if (std::isfinite(device_t_s) && m_.events.size() > before)
+    m_.events.back().device_t_s = device_t_s;
+}
+
 Status Recorder::close(double now_s, const std::string& reason) {
   if (lost_) {
     if (m_.gaps.size() < record::Manifest::kMaxEvents)

@@ -61,6 +61,9 @@ class Recorder final : private FrameSink {
   void linkLost(double now_s, const std::string& reason);
   void linkBack(double now_s, const std::string& text = "link back");
   void event(double now_s, const std::string& kind, const std::string& text);
+  // A flight annotation: event kind "annotation" with its device time
+  // (manifest events[].device_t_s; NaN: none yet, left out).
+  void annotate(double now_s, double device_t_s, const std::string& text);
   // Writes, syncs and rewrites the manifest when due; call every ~100 ms.
   Status poll(double now_s);
   // The clean end: everything written and synced, manifest complete.

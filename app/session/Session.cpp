@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "session/Session.h"
 
+#include <QDateTime>
+
 #include "session/Pipeline.h"
 
 namespace rimu::session {
@@ -10,6 +12,8 @@ Session::Session(LiveStore::Options opt, QObject* parent)
   thread_.setObjectName(QStringLiteral("rimu.pipeline"));
   pipeline_->moveToThread(&thread_);
   connect(pipeline_, &Pipeline::stateChanged, this, &Session::stateChanged, Qt::QueuedConnection);
+  connect(pipeline_, &Pipeline::recordingChanged, this, &Session::recordingChanged,
+          Qt::QueuedConnection);
   thread_.start();
 }
 
@@ -18,6 +22,7 @@ Session::~Session() {
   QMetaObject::invokeMethod(
       pipeline_,
       [p = pipeline_] {
+        p->stopRecording(QStringLiteral("station closed"));  // a clean manifest first
         p->stop();
         delete p;
       },
@@ -52,5 +57,58 @@ void Session::removeTap(FrameSink* tap) {
 }
 
 HealthSnapshot Session::health() const { return pipeline_->health(); }
+
+void Session::setWeightTable(const std::optional<fusion::WeightTable>& table,
+                             const QString& name) {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, table, name] { p->setWeightTable(table, name); },
+      Qt::QueuedConnection);
+}
+
+void Session::setCalibration(const std::optional<calib::Calibration>& cal, const QString& name) {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, cal, name] { p->setCalibration(cal, name); },
+      Qt::QueuedConnection);
+}
+
+void Session::startRecording(const QString& dir) {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, dir] { p->startRecording(dir); }, Qt::QueuedConnection);
+}
+
+void Session::stopRecording() {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_] { p->stopRecording({}); }, Qt::QueuedConnection);
+}
+
+void Session::annotate(const QString& text) {
+  const double now_s = double(QDateTime::currentMSecsSinceEpoch()) * 1e-3;
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, text, now_s] { p->annotate(text, now_s); },
+      Qt::QueuedConnection);
+}
+
+std::vector<Annotation> Session::annotations() const { return pipeline_->annotations(); }
+uint64_t Session::annotationGeneration() const { return pipeline_->annotationGeneration(); }
+
+void Session::replayPlay() {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_] { p->replayPlay(); }, Qt::QueuedConnection);
+}
+
+void Session::replayPause() {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_] { p->replayPause(); }, Qt::QueuedConnection);
+}
+
+void Session::replaySetSpeed(double x) {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, x] { p->replaySetSpeed(x); }, Qt::QueuedConnection);
+}
+
+void Session::replaySeek(double t_s) {
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, t_s] { p->replaySeek(t_s); }, Qt::QueuedConnection);
+}
 
 }  // namespace rimu::session

@@ -5,6 +5,11 @@
 // health() and the store on its own tick.
 #include <QObject>
 #include <QThread>
+#include <optional>
+#include <vector>
+
+#include "calib/Calibration.h"
+#include "fusion/WeightTable.h"
 
 #include "link/Source.h"
 #include "session/Health.h"
@@ -28,11 +33,27 @@ class Session final : public QObject {
   void addTap(FrameSink* tap);
   void removeTap(FrameSink* tap);
   HealthSnapshot health() const;
+  // Session features (docs/station.md), each queued to the pipeline thread:
+  // the fusion's weight table (nullopt: equal weights), the board
+  // calibration (nullopt: none), recording to a new session directory
+  // (recordingChanged() tells the outcome), a flight annotation, replay.
+  void setWeightTable(const std::optional<fusion::WeightTable>& table, const QString& name);
+  void setCalibration(const std::optional<calib::Calibration>& cal, const QString& name);
+  void startRecording(const QString& dir);
+  void stopRecording();
+  void annotate(const QString& text);  // stamped with the host time now
+  std::vector<Annotation> annotations() const;  // any thread
+  uint64_t annotationGeneration() const;
+  void replayPlay();
+  void replayPause();
+  void replaySetSpeed(double x);  // <= 0: as fast as possible
+  void replaySeek(double t_s);
   LiveStore& store() { return store_; }
   const LiveStore& store() const { return store_; }
 
  signals:
   void stateChanged(int state, const QString& message);  // HealthSnapshot::State
+  void recordingChanged(bool on, const QString& message, bool error);
 
  private:
   LiveStore store_;

@@ -8,12 +8,20 @@ add_library(rimu_station STATIC
   MainWindow.cpp
   Benchmark.cpp
   Translations.cpp
+  Log.cpp
   CharacterizationRunner.cpp
   DeviceCommands.cpp
   SampleRing.cpp
+  MagCalCollector.cpp
+  MountingWizard.cpp
+  SessionControls.cpp
+  AttitudeRunner.cpp
+  CatalogService.cpp
+  CatalogView.cpp
 )
 target_include_directories(rimu_station PUBLIC ${CMAKE_SOURCE_DIR}/app)
 target_link_libraries(rimu_station PUBLIC rimu_session rimu_link rimu_widgets rimu_core
+  rimu_catalog rimu_report
   Qt6::Widgets Qt6::SerialPort)
 set_target_properties(rimu_station PROPERTIES AUTOMOC ON)
 

@@ -8,6 +8,7 @@
 
 #include "record/Characterization.h"
 #include "session/Session.h"
+#include "station/Log.h"
 
 namespace rimu::station {
 
@@ -105,6 +106,8 @@ Status CharacterizationRunner::start(const widgets::CharacterizationRequest& req
     lastWall_ms_ = nowMs();
     speed_ = 1;
   }
+  qCInfo(lcCharacterization, "session started: %g s of Allan data, warm-up %s",
+         request.duration_s, request.skip_warmup ? "skipped" : "detected");
   QMetaObject::invokeMethod(worker_, [this] { publish(true); });
   return okStatus();
 }
@@ -115,12 +118,14 @@ void CharacterizationRunner::stop() {
     stopped_ = true;
   }
   tap_->active = false;
+  qCInfo(lcCharacterization, "session stopped by the user");
   QMetaObject::invokeMethod(worker_, [this] { publish(true); });
 }
 
 void CharacterizationRunner::requestAllanJson() {
   QMetaObject::invokeMethod(worker_, [this] {
     const Result<std::string> r = allanJson();
+    if (!r) qCWarning(lcCharacterization, "no parameters: %s", r.error().message.c_str());
     emit allanJsonReady(bool(r),
                         r ? QString::fromStdString(*r) : QString::fromStdString(r.error().message));
   });

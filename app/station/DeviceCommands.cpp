@@ -4,6 +4,7 @@
 #include <QPointer>
 
 #include "session/Session.h"
+#include "station/Log.h"
 
 namespace rimu::station {
 
@@ -43,7 +44,12 @@ DeviceCommands::~DeviceCommands() {
 void DeviceCommands::uploadWeights(const QByteArray& blob) {
   const std::vector<uint8_t> bytes(blob.begin(), blob.end());
   QPointer<DeviceCommands> self(this);
+  qCInfo(lcCommands, "uploading %d bytes of weights", int(bytes.size()));
   commander_.uploadWeights(bytes, now_s(), [self](const link::CommandResult& r) {
+    if (r.ok)
+      qCInfo(lcCommands, "weights uploaded: %s", r.message.c_str());
+    else
+      qCWarning(lcCommands, "weight upload failed: %s", r.message.c_str());
     if (self) emit self->uploadDone(r.ok, QString::fromStdString(r.message));
   });
 }

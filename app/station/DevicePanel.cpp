@@ -11,8 +11,11 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSettings>
+#include <QSlider>
+#include <QAbstractItemView>
 #include <QStackedWidget>
 #include <QVBoxLayout>
+#include <cmath>
 
 #include "link/SerialSource.h"
 
@@ -108,6 +111,47 @@ DevicePanel::DevicePanel(QWidget* parent) : QWidget(parent) {
   });
   v->addWidget(connect_);
 
+  // Replay controls: shown while a recording plays.
+  replayBox_ = new QWidget;
+  replayBox_->setObjectName("replayControls");
+  auto* rv = new QVBoxLayout(replayBox_);
+  rv->setContentsMargins(0, 0, 0, 0);
+  auto* rrow = new QHBoxLayout;
+  playPause_ = new QPushButton(tr("Pause"));
+  playPause_->setObjectName("replayPlayPause");
+  connect(playPause_, &QPushButton::clicked, this, [this] {
+    if (replayPaused_)
+      emit replayPlayRequested();
+    else
+      emit replayPauseRequested();
+  });
+  replaySpeed_ = new QComboBox;
+  replaySpeed_->setObjectName("replaySpeed");
+  for (double x : replaySpeeds())
+    replaySpeed_->addItem(x > 0 ? QStringLiteral("%1 x").arg(x) : tr("as fast as possible"), x);
+  replaySpeed_->setCurrentIndex(2);  // 1 x
+  connect(replaySpeed_, &QComboBox::activated, this,
+          [this](int i) { emit replaySpeedRequested(replaySpeed_->itemData(i).toDouble()); });
+  rrow->addWidget(playPause_);
+  rrow->addWidget(new QLabel(tr("Speed")));
+  rrow->addWidget(replaySpeed_, 1);
+  rv->addLayout(rrow);
+  seek_ = new QSlider(Qt::Horizontal);
+  seek_->setObjectName("replaySeek");
+  seek_->setRange(0, 1000);
+  seek_->setToolTip(tr("Drag to seek (device time)"));
+  connect(seek_, &QSlider::sliderReleased, this, [this] {
+    if (replayEnd_s_ > replayStart_s_)
+      emit replaySeekRequested(replayStart_s_ +
+                               (replayEnd_s_ - replayStart_s_) * seek_->value() / 1000.0);
+  });
+  rv->addWidget(seek_);
+  position_ = new QLabel(QStringLiteral("-"));
+  position_->setObjectName("replayPosition");
+  rv->addWidget(position_);
+  replayBox_->setVisible(false);
+  v->addWidget(replayBox_);
+
   auto* info = new QFormLayout;
   auto label = [&](const char* name) {
     auto* l = new QLabel(QStringLiteral("-"));
@@ -122,6 +166,8 @@ DevicePanel::DevicePanel(QWidget* parent) : QWidget(parent) {
   info->addRow(tr("Boards"), boards_ = label("boards"));
   info->addRow(tr("Rate"), rate_ = label("rate"));
   info->addRow(tr("References"), refs_ = label("references"));
+  info->addRow(tr("Fusion"), fusion_ = label("fusion"));
+  info->addRow(tr("Calibration"), calibration_ = label("calibration"));
   v->addLayout(info);
   v->addStretch(1);
   refreshPorts();
@@ -172,6 +218,13 @@ void DevicePanel::showHealth(const session::HealthSnapshot& h) {
   }
   state_->setText(QString::fromLatin1(session::stateName(h.state)) +
                   (h.source.isEmpty() ? QString() : QStringLiteral(": ") + h.source));
+  const QString weights = h.weights.isEmpty() ? tr("equal weights (no table yet)") : h.weights;
+  fusion_->setText(h.fusion_error.isEmpty() ? weights
+                                            : weights + QStringLiteral(" — ") + h.fusion_error);
+  calibration_->setText(h.calibration.isEmpty()
+                            ? tr("none")
+                            : tr("%1, %2 boards").arg(h.calibration).arg(h.calibrated_boards));
+  showReplay(h);
   if (!h.have_info) {
     if (infoSeq_ != ~0u) {
       for (QLabel* l : {firmware_, serial_, boards_, rate_, refs_}) l->setText(QStringLiteral("-"));
@@ -201,6 +254,31 @@ void DevicePanel::showHealth(const session::HealthSnapshot& h) {
   if (i.hasStim()) refs << tr("STIM300 (acc %1 g)").arg(i.stim_acc_range_g);
   if (i.hasAhrs()) refs << tr("AHRS %1 Hz").arg(i.ahrs_rate_hz);
   refs_->setText(refs.isEmpty() ? tr("none") : refs.join(QStringLiteral(", ")));
+}
+
+const std::vector<double>& DevicePanel::replaySpeeds() {
+  static const std::vector<double> x{0.25, 0.5, 1, 2, 5, 10, 25, 50, 100, 0};
+  return x;
+}
+
+void DevicePanel::showReplay(const session::HealthSnapshot& h) {
+  const bool on = h.replay && (h.state == session::HealthSnapshot::Streaming ||
+                               h.state == session::HealthSnapshot::Connecting);
+  replayBox_->setVisible(on);
+  if (!on) return;
+  replayPaused_ = h.replay_paused;
+  playPause_->setText(h.replay_paused ? tr("Play") : tr("Pause"));
+  replayStart_s_ = std::isfinite(h.replay_start_s) ? h.replay_start_s : 0;
+  replayEnd_s_ = std::isfinite(h.replay_end_s) ? h.replay_end_s : replayStart_s_;
+  const double span = replayEnd_s_ - replayStart_s_;
+  if (!seek_->isSliderDown() && span > 0 && std::isfinite(h.device_t_s))
+    seek_->setValue(int(std::lround(1000.0 * (h.device_t_s - replayStart_s_) / span)));
+  position_->setText(tr("%1 s of %2 s (device time)")
+                         .arg(std::isfinite(h.device_t_s) ? h.device_t_s : replayStart_s_, 0, 'f', 1)
+                         .arg(replayEnd_s_, 0, 'f', 1));
+  const double x = h.replay_speed > 0 && std::isfinite(h.replay_speed) ? h.replay_speed : 0;
+  if (!replaySpeed_->view()->isVisible())
+    if (const int i = replaySpeed_->findData(x); i >= 0) replaySpeed_->setCurrentIndex(i);
 }
 
 void DevicePanel::save(QSettings& s) const {

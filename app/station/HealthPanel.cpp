@@ -10,10 +10,11 @@ namespace rimu::station {
 
 HealthPanel::HealthPanel(QWidget* parent) : QWidget(parent) {
   auto* v = new QVBoxLayout(this);
-  table_ = new QTableWidget(0, 5);
+  table_ = new QTableWidget(0, 6);
   table_->setObjectName("boards");
   table_->setHorizontalHeaderLabels(
-      {tr("Rate [Hz]"), tr("Samples"), tr("Errors"), tr("Temp [degC]"), tr("Status")});
+      {tr("Rate [Hz]"), tr("Samples"), tr("Errors"), tr("Temp [degC]"), tr("Status"),
+       tr("Isolation")});
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionMode(QAbstractItemView::NoSelection);
@@ -39,7 +40,7 @@ void HealthPanel::showHealth(const session::HealthSnapshot& h) {
     QStringList names;
     for (int b = 0; b < n; ++b) {
       names << QStringLiteral("b%1").arg(b + 1);
-      for (int c = 0; c < 5; ++c) table_->setItem(b, c, new QTableWidgetItem);
+      for (int c = 0; c < 6; ++c) table_->setItem(b, c, new QTableWidgetItem);
     }
     table_->setVerticalHeaderLabels(names);
     lastT_s_ = kNaN;
@@ -68,6 +69,19 @@ void HealthPanel::showHealth(const session::HealthSnapshot& h) {
                                                          : QString::number(bh.temp_degC, 'f', 2));
     table_->item(b, 4)->setText(bh.error_now ? tr("ERROR") : tr("ok"));
     table_->item(b, 4)->setForeground(bh.error_now ? QColor(200, 0, 0) : palette().text().color());
+    // The fault detector (fusion/FaultDetector): axes out of the fusion now,
+    // isolations so far and the latest reason.
+    QTableWidgetItem* iso = table_->item(b, 5);
+    if (bh.isolations == 0 && bh.isolated_axes == 0)
+      iso->setText(QStringLiteral("-"));
+    else if (bh.isolated_axes > 0)
+      iso->setText(tr("%1 axes out: %2 (%3 events)")
+                       .arg(bh.isolated_axes)
+                       .arg(bh.last_isolation)
+                       .arg(bh.isolations));
+    else
+      iso->setText(tr("in (%1 events, last %2)").arg(bh.isolations).arg(bh.last_isolation));
+    iso->setForeground(bh.isolated_axes > 0 ? QColor(200, 0, 0) : palette().text().color());
   }
   const DecodeStats& s = h.stats;
   shown_ = {{"frames", QString::number(s.frames)},

@@ -4,25 +4,36 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDesktopServices>
 #include <QDockWidget>
 #include <QLabel>
 #include <QMenuBar>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QUrl>
 
 #include <QTabWidget>
 
 #include "allan/CharacterizationView.h"
+#include "attitude/AttitudeView.h"
 #include "fusion/Mounting.h"
 #include "live/LiveView.h"
+#include "magcal/MagCalView.h"
 #include "psd/PsdView.h"
 #include "session/Session.h"
+#include "station/AttitudeRunner.h"
+#include "station/CatalogView.h"
 #include "station/CharacterizationRunner.h"
 #include "station/DeviceCommands.h"
 #include "station/DevicePanel.h"
 #include "station/HealthPanel.h"
+#include "station/Log.h"
+#include "station/MagCalCollector.h"
+#include "station/MountingWizard.h"
 #include "station/SampleRing.h"
+#include "station/SessionControls.h"
 #include "weights/WeightsView.h"
 
 namespace rimu::station {
@@ -39,6 +50,7 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   setObjectName("RimuStation");
 
   runner_ = std::make_unique<CharacterizationRunner>(*session_);
+  attitude_ = std::make_unique<AttitudeRunner>(*session_);
   commands_ = std::make_unique<DeviceCommands>(*session_);
   samples_ = std::make_unique<SampleRing>();
   session_->addTap(samples_.get());
@@ -48,17 +60,38 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   live_ = new widgets::LiveView;
   live_->setObjectName("liveView");
   live_->setData(&session_->store());
-  tabs_->addTab(live_, tr("&Live"));
+  addView("live", live_, tr("&Live"));
   charView_ = new widgets::CharacterizationView;
   charView_->setObjectName("characterizationView");
-  tabs_->addTab(charView_, tr("&Characterization"));
+  addView("characterization", charView_, tr("&Characterization"));
   weightsView_ = new widgets::WeightsView;
   weightsView_->setObjectName("weightsView");
-  tabs_->addTab(weightsView_, tr("&Weights"));
+  addView("weights", weightsView_, tr("&Weights"));
   psdView_ = new widgets::PsdView;
   psdView_->setObjectName("psdView");
   psdView_->setSource(samples_.get());
-  tabs_->addTab(psdView_, tr("&PSD"));
+  addView("psd", psdView_, tr("&PSD"));
+  attitudeView_ = new widgets::AttitudeView;
+  attitudeView_->setObjectName("attitudeView");
+  addView("attitude", attitudeView_, tr("&Attitude"));
+  catalogView_ = new CatalogView(&settings_);
+  catalogView_->setObjectName("catalogView");
+  addView("catalog", catalogView_, tr("Ca&talog"));
+  magcal_ = std::make_unique<MagCalCollector>();
+  session_->addTap(magcal_.get());
+  magView_ = new widgets::MagCalView;
+  magView_->setObjectName("magCalView");
+  addView("magcal", magView_, tr("&Magnetometer"));
+  connect(magView_, &widgets::MagCalView::fitRequested, magcal_.get(), &MagCalCollector::requestFit);
+  connect(magView_, &widgets::MagCalView::clearRequested, magcal_.get(), &MagCalCollector::clear);
+  // New views: one addView() line here (before the View menu is built).
+  attitude_->attach(attitudeView_, weightsView_);
+  catalogView_->setCharacterization(runner_.get());
+  catalogView_->setDeviceInfoSource([this]() -> std::optional<DeviceInfo> {
+    const session::HealthSnapshot h = session_->health();
+    return h.have_info ? std::optional<DeviceInfo>(h.info) : std::nullopt;
+  });
+  connect(catalogView_, &CatalogView::status, this, &MainWindow::showStatus);
   connect(charView_, &widgets::CharacterizationView::weightsRequested, this,
           &MainWindow::computeWeights);
   connect(runner_.get(), &CharacterizationRunner::allanJsonReady, this, &MainWindow::onAllanJson);
@@ -108,6 +141,14 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
     else
       connectTo(device_->spec());
   });
+  // Record, calibration (File menu), flight notes, replay (device panel).
+  controls_ = new SessionControls(*this, *session_, settings_, live_, weightsView_, device_);
+  file->addActions(controls_->fileActions());
+  connect(controls_, &SessionControls::status, this, &MainWindow::showStatus);
+  QAction* openLog = file->addAction(tr("Open &log"));
+  openLog->setObjectName("actionOpenLog");
+  openLog->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+  connect(openLog, &QAction::triggered, this, &MainWindow::openLog);
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"));
   quit->setObjectName("actionQuit");
@@ -132,12 +173,19 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   view->addSeparator();
   view->addAction(deviceDock->toggleViewAction());
   view->addAction(healthDock->toggleViewAction());
+  QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+  QAction* mounting = tools->addAction(tr("Check &mounting and axis signs…"));
+  mounting->setObjectName("actionCheckMounting");
+  connect(mounting, &QAction::triggered, this, &MainWindow::openMountingWizard);
 
   connect(device_, &DevicePanel::connectRequested, this, &MainWindow::connectTo);
   connect(device_, &DevicePanel::disconnectRequested, this, &MainWindow::disconnectSource);
   connect(session_.get(), &session::Session::stateChanged, this, &MainWindow::onState);
 
   resize(1400, 900);
+  // Never larger than the screen (at 150 or 200 % scaling 1400x900 logical
+  // pixels can exceed it): the frame stays on screen, the layouts shrink.
+  if (QScreen* sc = screen()) resize(size().boundedTo(sc->availableGeometry().size() * 0.95));
   resizeDocks({deviceDock, healthDock}, {360, 360}, Qt::Horizontal);
   resizeDocks({deviceDock, healthDock}, {330, 470}, Qt::Vertical);
   restoreLayout();
@@ -150,21 +198,48 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
 MainWindow::~MainWindow() {
   if (!saved_) saveLayout();
   session_->removeTap(samples_.get());
+  delete wizard_;  // its tap leaves the session before the session goes
+  session_->removeTap(magcal_.get());
+}
+
+MountingWizard* MainWindow::openMountingWizard() {
+  if (!wizard_) {
+    wizard_ = new MountingWizard(session_.get(), this);
+    wizard_->setAttribute(Qt::WA_DeleteOnClose);
+    // The faces the device reported so far (it repeats DEVICE_INFO every second).
+    const session::HealthSnapshot h = session_->health();
+    if (h.have_info) wizard_->sink()->onDeviceInfo(h.info);
+  }
+  wizard_->show();
+  wizard_->raise();
+  wizard_->activateWindow();
+  return wizard_;
 }
 
 void MainWindow::connectTo(const link::SourceSpec& spec) {
+  qCInfo(lcStation, "connect: kind %d, path '%s', speed %g", int(spec.kind), qPrintable(spec.path),
+         spec.speed);
   device_->setSpec(spec);
   session_->connectTo(spec);
 }
 
 void MainWindow::disconnectSource() { session_->disconnect(); }
 
+void MainWindow::addView(const char* name, QWidget* view, const QString& title) {
+  views_.push_back({QString::fromLatin1(name), view});
+  tabs_->addTab(view, title);
+}
+
+QStringList MainWindow::viewNames() const {
+  QStringList names;
+  for (const auto& v : views_) names << v.first;
+  return names;
+}
+
 bool MainWindow::showView(const QString& name) {
-  QWidget* views[] = {live_, charView_, weightsView_, psdView_};
-  const char* names[] = {"live", "characterization", "weights", "psd"};
-  for (int i = 0; i < 4; ++i)
-    if (name == QLatin1String(names[i])) {
-      tabs_->setCurrentWidget(views[i]);
+  for (const auto& v : views_)
+    if (v.first == name) {
+      tabs_->setCurrentWidget(v.second);
       return true;
     }
   return false;
@@ -191,6 +266,7 @@ void MainWindow::onAllanJson(bool ok, const QString& text) {
   if (h.have_info)
     if (auto fromDevice = fusion::Mounting::fromDeviceInfo(h.info)) m = *fromDevice;
   weightsView_->setNoise(*noise, m);
+  qCInfo(lcStation, "weights computed from %d boards", int(noise->boards.size()));
   tabs_->setCurrentWidget(weightsView_);
   showStatus(tr("Weights computed from %1 boards.").arg(noise->boards.size()), false);
 }
@@ -211,7 +287,20 @@ void MainWindow::startCharacterization(const widgets::CharacterizationRequest& r
 
 QString MainWindow::statusText() const { return status_->text(); }
 
+void MainWindow::openLog() {
+  const QString path = logFilePath();
+  if (path.isEmpty()) {
+    showStatus(tr("No log file: messages go to standard error only."), true);
+    return;
+  }
+  if (!QDesktopServices::openUrl(QUrl::fromLocalFile(path)))
+    showStatus(tr("Cannot open the log with a desktop program; it is %1").arg(path), true);
+  else
+    showStatus(tr("Log: %1").arg(path), false);
+}
+
 void MainWindow::showStatus(const QString& text, bool error) {
+  if (error) qCWarning(lcStation, "%s", qPrintable(text));  // every error shown is logged
   status_->setText(text);
   status_->setStyleSheet(error ? QStringLiteral("color: #b00000") : QString());
 }
@@ -223,7 +312,10 @@ void MainWindow::onState(int state, const QString& message) {
 
 void MainWindow::tick() {
   live_->tick();
+  controls_->tick(ticks_);
   if (ticks_ % 8 == 4) charView_->showSnapshot(runner_->snapshot());
+  if (ticks_ % 8 == 6) attitudeView_->showSnapshot(attitude_->snapshot());
+  if (ticks_ % 8 == 2 && tabs_->currentWidget() == magView_) magView_->showSnapshot(magcal_->snapshot());
   if (++ticks_ % 8 == 0) {  // panels at ~4 Hz: enough for counters, cheap
     const session::HealthSnapshot h = session_->health();
     device_->showHealth(h);

@@ -5,6 +5,7 @@
 // the status bar (never a storm of dialogs). A 30 Hz tick pulls snapshots
 // from the session; the window never decodes.
 #include <QMainWindow>
+#include <QPointer>
 #include <QTimer>
 #include <memory>
 
@@ -23,6 +24,8 @@ class LiveView;
 class CharacterizationView;
 class WeightsView;
 class PsdView;
+class MagCalView;
+class AttitudeView;
 struct CharacterizationRequest;
 }  // namespace rimu::widgets
 
@@ -31,8 +34,13 @@ namespace rimu::station {
 class DevicePanel;
 class HealthPanel;
 class CharacterizationRunner;
+class AttitudeRunner;
 class DeviceCommands;
 class SampleRing;
+class MagCalCollector;
+class MountingWizard;
+class SessionControls;
+class CatalogView;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -54,16 +62,29 @@ class MainWindow : public QMainWindow {
   widgets::WeightsView* weightsView() const { return weightsView_; }
   DeviceCommands& commands() { return *commands_; }
   widgets::PsdView* psdView() const { return psdView_; }
+  widgets::MagCalView* magCalView() const { return magView_; }
+  MagCalCollector& magCal() { return *magcal_; }
+  // Tools > Check mounting: shows the mounting wizard (one, non-modal).
+  MountingWizard* openMountingWizard();
+  widgets::AttitudeView* attitudeView() const { return attitudeView_; }
+  CatalogView* catalogView() const { return catalogView_; }
+  AttitudeRunner& attitude() { return *attitude_; }
   // Computes the weights from the characterization's parameters (on its
   // worker) and shows them in the weights view.
   void computeWeights();
-  // Opens a view by name (live, characterization, weights, psd); false if unknown.
+  // Opens a view by name (viewNames(): live, characterization, weights,
+  // psd, …); false if unknown.
   bool showView(const QString& name);
+  QStringList viewNames() const;
   void startCharacterization(const widgets::CharacterizationRequest& r);
   QTabWidget* tabs() const { return tabs_; }
   DevicePanel* devicePanel() const { return device_; }
   HealthPanel* healthPanel() const { return health_; }
   QString statusText() const;
+  // Record, annotations, calibration (app/station/SessionControls).
+  SessionControls* sessionControls() const { return controls_; }
+  // File > Open log: the log file (station/Log.h) in the desktop's viewer.
+  void openLog();
   static constexpr int kTickMs = 33;  // ~30 Hz
 
  protected:
@@ -71,6 +92,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void tick();
+  // Adds a tab and registers it under `name` for showView() and --view.
+  void addView(const char* name, QWidget* view, const QString& title);
   void onState(int state, const QString& message);
   void showStatus(const QString& text, bool error);
   void onAllanJson(bool ok, const QString& text);
@@ -78,17 +101,25 @@ class MainWindow : public QMainWindow {
   QSettings& settings_;
   std::unique_ptr<session::Session> session_;
   std::unique_ptr<CharacterizationRunner> runner_;
+  std::unique_ptr<AttitudeRunner> attitude_;
   std::unique_ptr<DeviceCommands> commands_;
   std::unique_ptr<SampleRing> samples_;
+  std::unique_ptr<MagCalCollector> magcal_;
   QTabWidget* tabs_;
+  QList<QPair<QString, QWidget*>> views_;
   widgets::LiveView* live_;
   widgets::CharacterizationView* charView_;
   widgets::WeightsView* weightsView_;
   widgets::PsdView* psdView_;
+  widgets::AttitudeView* attitudeView_;
+  CatalogView* catalogView_;
+  widgets::MagCalView* magView_;
+  QPointer<MountingWizard> wizard_;
   DevicePanel* device_;
   HealthPanel* health_;
   QLabel* status_;
   QAction* connectAction_;
+  SessionControls* controls_ = nullptr;
   QTimer tick_;
   int ticks_ = 0;
   bool saved_ = false;

@@ -20,6 +20,12 @@ Error err(const QString& what) {
 }
 }  // namespace
 
+const QStringList& stationViewNames() {
+  static const QStringList names{"live", "characterization", "weights", "psd", "attitude", "catalog",
+                                       "magcal"};
+  return names;
+}
+
 QString stationUsage() {
   return QStringLiteral(
       "Usage: rimu-station [--demo | --port PATH | --replay FILE] [OPTIONS]\n"
@@ -30,15 +36,28 @@ QString stationUsage() {
       "  --speed X              demo and replay: X times real time (0.01..1000, default 1)\n"
       "  --profile P            demo motion: static, turntable, tumble, flight (default);\n"
       "                         characterize on static (e.g. --demo --profile static)\n"
+      "  --sim-config FILE      demo: the simulator configuration JSON (docs/sim-config.md,\n"
+      "                         rimu simulate --config) instead of the defaults, e.g. one\n"
+      "                         board mounted wrong for Tools > Check mounting (e.g. --demo\n"
+      "                         --profile turntable --sim-config flipped-b3.json)\n"
       "  --settings FILE        keep preferences and layout in this INI file\n"
-      "  --view NAME            open on a view: live, characterization, weights, psd\n"
+      "  --view NAME            open on a view: %1\n"
       "                         (e.g. --demo --view psd)\n"
       "  --characterize H       start an Allan session of H hours (0.001..240) at once,\n"
       "                         warm-up skipped (e.g. --demo --speed 50 --characterize 1)\n"
       "  --benchmark-live S     fill a 10 min window from the demo device, run the live\n"
       "                         view for S seconds at 1600x1000, print fps= ui_busy=\n"
+      "  --calibration CAL      apply the board calibration CAL.json (rimu calibrate: bias\n"
+      "                         mg / deg/s, scale ppm, alignment mrad) to every frame before\n"
+      "                         the plots, the fusion and the characterization\n"
+      "                         (e.g. --demo --calibration cube7.json); File > Load calibration\n"
+      "  --no-opengl            accepted for scripts that pass it: the station draws\n"
+      "                         with QPainter and never uses OpenGL, so it changes nothing\n"
       "  --version              print the version\n"
-      "  --help                 this text\n");
+      "  --help                 this text\n\n"
+      "Log: $XDG_STATE_HOME/rimu/rimu-station.log (default ~/.local/state/rimu/);\n"
+      "File > Open log (Ctrl+L). More detail: QT_LOGGING_RULES=\"rimu.*.debug=true\".\n")
+      .arg(stationViewNames().join(", "));
 }
 
 Result<StationOptions> parseStationOptions(const QStringList& args) {
@@ -79,16 +98,23 @@ Result<StationOptions> parseStationOptions(const QStringList& args) {
       if (!value(&o.profile) ||
           !QStringList{"static", "turntable", "tumble", "flight"}.contains(o.profile))
         return err("--profile: expected static, turntable, tumble or flight");
+    } else if (a == "--sim-config") {
+      if (!value(&o.sim_config) || o.sim_config.isEmpty())
+        return err("--sim-config needs a file (a simulator configuration JSON)");
+    } else if (a == "--calibration") {
+      if (!value(&o.calibration) || o.calibration.isEmpty())
+        return err("--calibration needs a file (CAL.json from rimu calibrate)");
     } else if (a == "--settings") {
       if (!value(&o.settings) || o.settings.isEmpty()) return err("--settings needs a file");
     } else if (a == "--view") {
-      if (!value(&o.view) ||
-          !QStringList{"live", "characterization", "weights", "psd"}.contains(o.view))
-        return err("--view: expected live, characterization, weights or psd");
+      if (!value(&o.view) || !stationViewNames().contains(o.view))
+        return err(QStringLiteral("--view: expected one of %1").arg(stationViewNames().join(", ")));
     } else if (a == "--characterize") {
       if (auto s = number(0.001, 240, &o.characterize_h); !s) return s.error();
     } else if (a == "--benchmark-live") {
       if (auto s = number(1, 3600, &o.benchmark_s); !s) return s.error();
+    } else if (a == "--no-opengl") {
+      o.no_opengl = true;
     } else if (a == "--version") {
       o.version = true;
     } else if (a == "--help" || a == "-h") {
@@ -107,6 +133,8 @@ Result<StationOptions> parseStationOptions(const QStringList& args) {
     return err("--benchmark-live runs on the demo device; drop --port/--replay");
   if (!o.profile.isEmpty() && o.start != StationOptions::Start::Demo)
     return err("--profile applies to --demo only");
+  if (!o.sim_config.isEmpty() && o.start != StationOptions::Start::Demo)
+    return err("--sim-config applies to --demo only");
   if (o.speed_given && (o.start == StationOptions::Start::Port))
     return err("--speed applies to --demo and --replay, not to a serial port");
   return o;

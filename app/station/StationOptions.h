@@ -20,15 +20,21 @@ struct StationOptions {
   double speed = 1;  // --speed, demo and replay
   bool speed_given = false;
   QString profile;  // --profile, demo motion (empty: the default, flight)
+  QString sim_config;  // --sim-config FILE: the demo's simulator configuration
   QString settings;           // --settings FILE: an INI file instead of the user's settings
   double benchmark_s = 0;     // --benchmark-live
   QString view;               // --view: the tab to open on
   double characterize_h = 0;  // --characterize: start a session of this many hours
   bool help = false, version = false;
+  bool no_opengl = false;  // --no-opengl: accepted; nothing draws with OpenGL
+  QString calibration;     // --calibration CAL.json: board calibration from rimu calibrate
 };
 
 // `args` without the program name.
 Result<StationOptions> parseStationOptions(const QStringList& args);
 QString stationUsage();
+// The views --view accepts, in tab order; MainWindow::viewNames() must
+// match it (test_main_window checks). A new view adds its name here.
+const QStringList& stationViewNames();
 
 }  // namespace rimu::station

@@ -2,14 +2,18 @@
 // rimu-station: the desktop ground station. Options are parsed before the
 // QApplication exists, so --help, --version and bad options need no display.
 #include <QApplication>
+#include <QFile>
 #include <QSettings>
 #include <QTemporaryDir>
 #include <cstdio>
 #include <memory>
 
 #include "allan/CharacterizationData.h"
+#include "sim/SimConfig.h"
 #include "station/Benchmark.h"
+#include "station/Log.h"
 #include "station/MainWindow.h"
+#include "station/SessionControls.h"
 #include "station/StationOptions.h"
 #include "station/Translations.h"
 
@@ -37,6 +41,11 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName(QStringLiteral("RIMU Station"));
   QApplication::setApplicationVersion(QStringLiteral(RIMU_VERSION));
   installTranslators(app, QLocale());  // Italian under LANG=it_IT.UTF-8
+  QString logError;
+  if (!installLogFile(defaultLogPath(), &logError))
+    std::fprintf(stderr, "rimu-station: no log file (%s); logging to standard error only\n",
+                 qPrintable(logError));
+  qCInfo(lcStation, "RIMU Station %s started", RIMU_VERSION);
 
   // The benchmark starts from the default layout unless told otherwise.
   QTemporaryDir tmp;
@@ -59,10 +68,31 @@ int main(int argc, char** argv) {
 
   MainWindow w(*settings);
   w.show();
+  if (!opt->calibration.isEmpty()) {
+    QString why;
+    if (!w.sessionControls()->loadCalibration(opt->calibration, &why)) {
+      std::fprintf(stderr, "rimu-station: --calibration: %s\n", qPrintable(why));
+      return 2;
+    }
+  }
   rimu::link::SourceSpec spec;
   spec.speed = opt->speed;
   spec.path = opt->path;
   if (!opt->profile.isEmpty()) spec.profile = opt->profile;
+  if (!opt->sim_config.isEmpty()) {
+    QFile f(opt->sim_config);
+    if (!f.open(QIODevice::ReadOnly)) {
+      std::fprintf(stderr, "rimu-station: --sim-config: cannot read %s: %s\n",
+                   qPrintable(opt->sim_config), qPrintable(f.errorString()));
+      return 2;
+    }
+    spec.sim_config_json = f.readAll().toStdString();
+    if (auto c = rimu::sim::parseConfig(spec.sim_config_json); !c) {
+      std::fprintf(stderr, "rimu-station: --sim-config %s: %s\n", qPrintable(opt->sim_config),
+                   c.error().message.c_str());
+      return 2;
+    }
+  }
   switch (opt->start) {
     case StationOptions::Start::None:
       break;

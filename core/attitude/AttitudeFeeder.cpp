@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 
 namespace rimu::attitude {
 
@@ -138,6 +139,80 @@ void AttitudeFeeder::process(MotionSample s) {
   e.bias_radps = eskf_.gyroBias();
   e.valid = eskf_.initialised();
   onEstimate_(e);
+}
+
+namespace {
+// RMS of one term over three axes; 0 when an axis lacks it.
+double rmsTerm(const std::array<fusion::AxisNoise, 3>& ax, std::optional<double> fusion::AxisNoise::*term) {
+  double s2 = 0;
+  for (const auto& a : ax) {
+    const auto& v = a.*term;
+    if (!v || !std::isfinite(*v) || !(*v > 0)) return 0;
+    s2 += *v * *v;
+  }
+  return std::sqrt(s2 / 3);
+}
+}  // namespace
+
+GyroNoise gyroNoiseOf(const std::array<fusion::AxisNoise, 3>& ax, std::string from) {
+  GyroNoise n;
+  n.arw_rad_rts = rmsTerm(ax, &fusion::AxisNoise::N);
+  n.bi_radps = rmsTerm(ax, &fusion::AxisNoise::B);
+  n.rrw_radps_rts = rmsTerm(ax, &fusion::AxisNoise::K);
+  n.from = std::move(from);
+  return n;
+}
+
+GyroNoise gyroNoiseOfTable(const fusion::WeightTable& t, const std::string& from) {
+  return gyroNoiseOf(fusion::predictFused(t)[size_t(fusion::Sensor::Gyr)],
+                     "the predicted fused gyro noise of " + from);
+}
+
+Result<GyroNoise> gyroNoiseOfAllan(const fusion::NoiseSet& set, const std::string& source,
+                                   const fusion::Mounting& m, const fusion::WeightTable* w) {
+  constexpr size_t G = size_t(fusion::Sensor::Gyr);
+  if (!set.present[G]) return Error{set.source + ": no gyro channels (b<N>.gyr.x ...)"};
+  auto boardNoise = [&](const std::string& id) -> Result<std::array<fusion::AxisNoise, 3>> {
+    const fusion::BoardSensorNoise* bn = nullptr;
+    for (const auto& b : set.boards)
+      if (b.id == id) bn = &b;
+    const fusion::BoardMounting* bm = nullptr;
+    for (const auto& b : m.boards)
+      if (b.id == id) bm = &b;
+    if (!bn) return Error{set.source + ": no channels of board " + id};
+    if (!bm) return Error{"board " + id + " is not in the mounting"};
+    std::array<fusion::AxisNoise, 3> out;
+    for (int k = 0; k < 3; ++k) out[size_t(k)] = fusion::bodyAxisNoise(bn->axes[G], bm->R_bs, k);
+    return out;
+  };
+  if (boardIndex(source) >= 0) {
+    auto ax = boardNoise(source);
+    if (!ax) return ax.error();
+    return gyroNoiseOf(*ax, "board " + source + " of " + set.source);
+  }
+  if (source != "fused")
+    return Error{"an Allan result holds board channels: it gives the noise of sources b1..bN "
+                 "and fused, not " + source};
+  if (!w) return Error{"source fused: the Allan result needs the weight table (--weights)"};
+  std::array<fusion::AxisNoise, 3> fused;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> wk;
+    std::vector<fusion::AxisNoise> nk;
+    for (size_t b = 0; b < w->boards(); ++b) {
+      auto ax = boardNoise(w->board_ids[b]);
+      if (!ax) return ax.error();
+      wk.push_back(w->weights[G][b][size_t(k)]);
+      nk.push_back((*ax)[size_t(k)]);
+    }
+    fused[size_t(k)] = fusion::predictFused(wk, nk, w->board_ids);
+  }
+  return gyroNoiseOf(fused, "the fused gyro predicted from " + set.source + " and the weights");
+}
+
+void applyGyroNoise(EskfParams& p, const GyroNoise& n) {
+  if (n.arw_rad_rts > 0) p.gyr_arw_radps_rthz = n.arw_rad_rts;
+  if (n.bi_radps > 0) p.gyr_bi_radps = n.bi_radps;
+  if (n.rrw_radps_rts > 0) p.gyr_rrw_radps2_rthz = n.rrw_radps_rts;
 }
 
 }  // namespace rimu::attitude

@@ -21,6 +21,7 @@
 #include "attitude/MagCalibration.h"
 #include "fusion/Fuser.h"
 #include "fusion/Mounting.h"
+#include "fusion/WeightTable.h"
 #include "protocol/Frames.h"
 
 namespace rimu::attitude {
@@ -85,6 +86,27 @@ class AttitudeFeeder : public FrameSink {
   uint64_t samples_ = 0, timeErrors_ = 0;
   int board_ = -1;
 };
+
+// The filter's gyro process noise from Allan parameters (issue #6: ARW ->
+// gyro noise, BI / RRW -> bias random walk; EskfParams::fromNoise). The
+// filter has one value per term for all axes: the RMS over the three body
+// axes. A term not determined on some axis stays 0 here and the filter keeps
+// its default for it (applyGyroNoise).
+struct GyroNoise {
+  double arw_rad_rts = 0, bi_radps = 0, rrw_radps_rts = 0;  // 0 = not determined
+  std::string from;                                         // where they came from
+};
+GyroNoise gyroNoiseOf(const std::array<fusion::AxisNoise, 3>& body_axes, std::string from);
+// The predicted fused gyro noise of a weight table (fusion::predictFused).
+GyroNoise gyroNoiseOfTable(const fusion::WeightTable& t, const std::string& from);
+// From a per-board Allan result (rimu allan --json): board N for source "bN"
+// (its sensor axes turned to body axes with the mounting), the fused
+// prediction with `weights` for source "fused". Error for other sources or a
+// board the result lacks.
+Result<GyroNoise> gyroNoiseOfAllan(const fusion::NoiseSet& set, const std::string& source,
+                                   const fusion::Mounting& m, const fusion::WeightTable* weights);
+// Sets each determined term (the others keep p's values).
+void applyGyroNoise(EskfParams& p, const GyroNoise& n);
 
 // Decoder output -> an optional Fuser (whose output sink is the feeder, for
 // source "fused") and the feeder itself (every other source).

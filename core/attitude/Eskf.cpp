@@ -22,10 +22,19 @@ Mat3 skew(const Vec3& v) {
   return m;
 }
 
-// Exp of a rotation vector as a unit quaternion (Sola eq. 101).
+// Exp of a rotation vector as a unit quaternion (Sola eq. 101):
+// (cos(a/2), sin(a/2)/a th), a = |th|. Below 0.05 rad (every update and most
+// propagation steps) by the Taylor series to a^6: the first term left out is
+// a^8 / 10321920 < 4e-18, under the double rounding of the result, and no
+// sin/cos is called (the at-rest path of docs/performance.md).
 Eigen::Quaterniond expq(const Vec3& th) {
-  const double a = th.norm();
-  if (a < 1e-9) return Eigen::Quaterniond(1, 0.5 * th.x(), 0.5 * th.y(), 0.5 * th.z()).normalized();
+  const double a2 = th.squaredNorm();
+  if (a2 < 0.0025) {
+    const double c = 1 - a2 * (1.0 / 8 - a2 * (1.0 / 384 - a2 * (1.0 / 46080)));
+    const double s = 0.5 - a2 * (1.0 / 48 - a2 * (1.0 / 3840 - a2 * (1.0 / 645120)));
+    return Eigen::Quaterniond(c, s * th.x(), s * th.y(), s * th.z());
+  }
+  const double a = std::sqrt(a2);
   const double s = std::sin(0.5 * a) / a;
   return Eigen::Quaterniond(std::cos(0.5 * a), s * th.x(), s * th.y(), s * th.z());
 }
@@ -192,17 +201,20 @@ void Eskf::step(double dt, const Vec3& gyr, const Vec3& acc, const Vec3& mag) {
     updateMagHeading(mag, magDt_);
     magDt_ = 0;
   }
+  // The updates keep P symmetric up to rounding; one symmetrisation per step.
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
 }
 
 void Eskf::predict(const Vec3& gyr, double dt) {
   ++c_.predictions;
-  const Mat3 R = q_.toRotationMatrix();
-  const Vec3 w = gyr - b_ - R.transpose() * wie_n_;
+  Vec3 w = gyr - b_;
+  if (p_.earth_rate) w -= q_.conjugate() * wie_n_;  // R^T w_ie
   const Vec3 th = w * dt;
-  q_ = (q_ * expq(th)).normalized();
-  qg_ = (qg_ * expq(th)).normalized();
-  // F = [[A, -I dt], [0, I]] with A = R{th}^T (Sola eq. 269).
-  const Mat3 A = expq(-th).toRotationMatrix();
+  const Eigen::Quaterniond dq = expq(th);
+  q_ = (q_ * dq).normalized();
+  qg_ = (qg_ * dq).normalized();
+  // F = [[A, -I dt], [0, I]] with A = R{th}^T = R{-th} (Sola eq. 269).
+  const Mat3 A = dq.conjugate().toRotationMatrix();
   const Mat3 Ptt = P_.topLeftCorner<3, 3>();
   const Mat3 Ptb = P_.topRightCorner<3, 3>();
   const Mat3 Pbb = P_.bottomRightCorner<3, 3>();
@@ -235,8 +247,7 @@ void Eskf::scalarUpdate(const Eigen::Matrix<double, 1, 6>& H, double innov, doub
   // Joseph form, valid for any gain: P <- (I - K H) P (I - K H)^T + K r K^T.
   const Eigen::Matrix<double, 6, 1> PHt = P_ * H.transpose();
   const double s = H.dot(PHt) + r;
-  P_ += -K * PHt.transpose() - PHt * K.transpose() + s * K * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  P_.noalias() += -K * PHt.transpose() - PHt * K.transpose() + s * K * K.transpose();
   inject(K * innov);
 }
 
@@ -254,21 +265,36 @@ void Eskf::detectRest(const Vec3& gyr, const Vec3& acc, double dt) {
                      (gyr - b_).norm() < p_.rest_gyr_radps;
   restFor_ = still ? restFor_ + dt : 0;
   rest_ = restFor_ >= p_.rest_time_s;
+  if (rest_ && !restSeen_) {
+    restSeen_ = true;
+    // The first rest inside the initial heading averaging: the turn-on bias
+    // has just been learned, and the headings averaged so far carry its
+    // drift (up to 0.4 deg/s x rest_time_s on the simulated cube). Average
+    // afresh from here (docs/attitude.md "Static heading trend").
+    if (magInitT_ < p_.mag_init_s) {
+      magInitT_ = 0;
+      magInitN_ = 0;
+    }
+  }
 }
 
 void Eskf::updateRest(const Vec3& gyr, double dt) {
   ++c_.rest_updates;
-  const Mat3 R = q_.toRotationMatrix();
-  const Vec3 y = gyr - R.transpose() * wie_n_;
+  Vec3 y = gyr;
+  if (p_.earth_rate) y -= q_.conjugate() * wie_n_;  // R^T w_ie
   const double d = p_.gyr_arw_radps_rthz + p_.rest_noise_floor_radps_rthz;
   const double r = d * d / dt;
   // H = [0 I]: S = P_bb + r I, K = P H^T S^-1, P <- P - K H P (one update, one reset).
   Mat3 S = P_.bottomRightCorner<3, 3>();
   S.diagonal().array() += r;
   const Eigen::Matrix<double, 6, 3> K = P_.rightCols<3>() * S.inverse();
-  const Eigen::Matrix<double, 6, 6> KHP = K * P_.bottomRows<3>();
-  P_ -= KHP;
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  // P - K H P = P - K P_b. (P_b = the bias rows), by blocks (P symmetric):
+  // the theta-theta, theta-bias and bias-bias blocks, the fourth by symmetry.
+  const Mat3 Ptb = P_.topRightCorner<3, 3>(), Pbb = P_.bottomRightCorner<3, 3>();
+  P_.topLeftCorner<3, 3>().noalias() -= K.topRows<3>() * Ptb.transpose();
+  P_.topRightCorner<3, 3>().noalias() -= K.topRows<3>() * Pbb;
+  P_.bottomRightCorner<3, 3>().noalias() -= K.bottomRows<3>() * Pbb;
+  P_.bottomLeftCorner<3, 3>() = P_.topRightCorner<3, 3>().transpose();
   inject(K * (y - b_));
 }
 
@@ -313,9 +339,8 @@ void Eskf::updateGravity(const Vec3& acc, double dt) {
   accRejected_ = false;
   ++c_.gravity_updates;
   const Eigen::Matrix<double, 6, 3> K = PHt * Si;
-  // P <- P - K H P (symmetric form: P - K S K^T).
-  P_ -= K * S * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  // P <- P - K H P = P - K S K^T = P - K (P H^T)^T.
+  P_.noalias() -= K * PHt.transpose();
   inject(K * nu);
 }
 
@@ -372,6 +397,15 @@ void Eskf::updateMagHeading(const Vec3& mag, double dt) {
     ++magInitN_;
     q_ = (Eigen::Quaterniond(Eigen::AngleAxisd(innov / double(magInitN_), Vec3::UnitZ())) * q_)
              .normalized();
+    // The heading is now set from the field, not integrated from the gyro:
+    // its error no longer depends on the bias error, so the heading row of
+    // the theta-bias covariance goes (u = the vertical in body axes). Left
+    // in, the first rest update would "correct" through it the drift this
+    // averaging has already taken out.
+    const Vec3 u = R.row(2).transpose();
+    const Mat3 Pr = Mat3::Identity() - u * u.transpose();
+    P_.topRightCorner<3, 3>() = (Pr * P_.topRightCorner<3, 3>()).eval();
+    P_.bottomLeftCorner<3, 3>() = P_.topRightCorner<3, 3>().transpose();
     return;
   }
   Eigen::Matrix<double, 1, 6> H = Eigen::Matrix<double, 1, 6>::Zero();

@@ -174,7 +174,7 @@ class Eskf {
   Vec3 restGyrLp_ = Vec3::Zero(), restAccLp_ = Vec3::Zero();
   bool restLpInit_ = false;
   double restFor_ = 0;
-  bool rest_ = false;
+  bool rest_ = false, restSeen_ = false;
   EskfCounters c_;
 };
 

@@ -14,7 +14,7 @@ namespace rimu::attitude {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr int kBands = 8, kSectors = 16;
+constexpr int kBands = kSphereBands, kSectors = kSphereSectors;
 
 int cellOf(const Eigen::Vector3d& d) {
   const int band = std::clamp(int((d.z() + 1) * 0.5 * kBands), 0, kBands - 1);
@@ -33,6 +33,8 @@ Eigen::Vector3d cellCentre(int cell) {
 }
 
 }  // namespace
+
+int sphereCell(const Eigen::Vector3d& dir) { return cellOf(dir); }
 
 void sphereCoverage(const std::vector<Eigen::Vector3d>& dirs, double* coverage_pct,
                     double* max_gap_deg) {

@@ -66,6 +66,12 @@ struct MagCalibration {
 Result<MagCalibration> fitMagCalibration(const std::vector<Eigen::Vector3d>& raw_uT,
                                          const MagCalThresholds& th = {});
 
+// The cell (band * 16 + sector, 0..127) of a unit direction on the 8x16 grid
+// that sphereCoverage counts: bands equal in z from -1, sectors in azimuth
+// from +x towards +y (the station's coverage map draws these cells).
+inline constexpr int kSphereBands = 8, kSphereSectors = 16;
+int sphereCell(const Eigen::Vector3d& dir);
+
 // Coverage [%] and largest gap [deg] of unit directions on the 8x16 grid.
 void sphereCoverage(const std::vector<Eigen::Vector3d>& dirs, double* coverage_pct,
                     double* max_gap_deg);

@@ -5,6 +5,7 @@ rimu_core_library(rimu_calib
   Calibration.cpp
   Recording.cpp
   Fits.cpp
+  MountingCheck.cpp
 )
 target_link_libraries(rimu_calib PUBLIC rimu_fusion rimu_sim rimu_protocol Eigen3::Eigen
   nlohmann_json::nlohmann_json)

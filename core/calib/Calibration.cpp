@@ -9,6 +9,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <type_traits>
 
 namespace rimu::calib {
 
@@ -110,15 +111,26 @@ void readAcc(Reader& r, const Json& j, const std::string& p, AccCal& a) {
 
 void readGyr(Reader& r, const Json& j, const std::string& p, GyrCal& g) {
   if (!j.is_object()) return r.fail(p, "expected an object, got " + describe(j));
-  r.keys(
-      j, p,
-      {"bias_dps", "scale_ppm", "bias_sigma_dps", "scale_sigma_ppm", "temp_degC", "residual_dps"});
+  r.keys(j, p,
+         {"bias_dps", "scale_ppm", "bias_sigma_dps", "scale_sigma_ppm", "temp_degC", "residual_dps",
+          "nonorth_mrad", "nonorth_sigma_mrad", "alignment_mrad", "alignment_sigma_mrad",
+          "plateaus"});
   r.vec3(j, "bias_dps", p, g.bias_dps, 100, true);
   g.has_scale = r.vec3(j, "scale_ppm", p, g.scale_ppm, 1e5, false);
   r.vec3(j, "bias_sigma_dps", p, g.bias_sigma_dps, 100, false);
   r.vec3(j, "scale_sigma_ppm", p, g.scale_sigma_ppm, 1e5, false);
   r.temp(j, p, g.temp_degC);
   r.num(j, "residual_dps", p, g.residual_dps, 0, 1e4, false);
+  Vec3 v{};
+  if (r.vec3(j, "nonorth_mrad", p, v, 100, false)) g.nonorth_mrad = v;
+  if (r.vec3(j, "alignment_mrad", p, v, 200, false)) g.alignment_mrad = v;
+  r.vec3(j, "nonorth_sigma_mrad", p, g.nonorth_sigma_mrad, 100, false);
+  r.vec3(j, "alignment_sigma_mrad", p, g.alignment_sigma_mrad, 200, false);
+  double n = 0;
+  if (r.num(j, "plateaus", p, n, 0, 1e6, false)) {
+    if (n != std::floor(n)) r.fail(p + ".plateaus", "expected a whole number, got " + fmt(n));
+    g.plateaus = static_cast<int>(n);
+  }
 }
 
 void readPoly(Reader& r, const Json& j, const char* key, const std::string& path, int order,
@@ -148,7 +160,7 @@ void readThermal(Reader& r, const Json& j, const std::string& p, ThermalCal& t) 
   if (!j.is_object()) return r.fail(p, "expected an object, got " + describe(j));
   r.keys(j, p,
          {"ref_degC", "order", "span_degC", "acc_mg", "gyr_dps", "acc_residual_mg",
-          "gyr_residual_dps"});
+          "gyr_residual_dps", "acc_sigma_mg", "gyr_sigma_dps"});
   r.num(j, "ref_degC", p, t.ref_degC, -60, 150, true);
   double order = 1;
   if (r.num(j, "order", p, order, 1, 3, true) && order != std::floor(order))
@@ -162,6 +174,8 @@ void readThermal(Reader& r, const Json& j, const std::string& p, ThermalCal& t) 
   readPoly(r, j, "gyr_dps", p, t.order, 10, t.gyr_dps);
   r.vec3(j, "acc_residual_mg", p, t.acc_residual_mg, 1e4, false);
   r.vec3(j, "gyr_residual_dps", p, t.gyr_residual_dps, 1e4, false);
+  r.vec3(j, "acc_sigma_mg", p, t.acc_sigma_mg, 1e3, false);
+  r.vec3(j, "gyr_sigma_dps", p, t.gyr_sigma_dps, 10, false);
 }
 
 bool validId(const std::string& s) {
@@ -213,6 +227,11 @@ void Calibration::merge(const Calibration& o) {
       b.alignment_residual_mrad = ob.alignment_residual_mrad;
       b.alignment_vectors = ob.alignment_vectors;
     }
+    if (ob.mag_alignment_mrad) {
+      b.mag_alignment_mrad = ob.mag_alignment_mrad;
+      b.mag_alignment_residual_mrad = ob.mag_alignment_residual_mrad;
+      b.mag_alignment_poses = ob.mag_alignment_poses;
+    }
     if (ob.latency_ms) {
       b.latency_ms = ob.latency_ms;
       b.latency_sigma_ms = ob.latency_sigma_ms;
@@ -242,9 +261,9 @@ Result<Calibration> parseCalibration(const std::string& text) {
     r.fail(P + ".format", "expected \"rimu-calibration\", got " + describe(*it));
   double version = Calibration::kVersion;
   r.num(root, "version", P, version, 1, 1e6, true);
-  if (!r.failed() && version != Calibration::kVersion)
+  if (!r.failed() && version != 1 && version != Calibration::kVersion)
     r.fail(P + ".version",
-           "expected " + std::to_string(Calibration::kVersion) + ", got " + fmt(version));
+           "expected 1 or " + std::to_string(Calibration::kVersion) + ", got " + fmt(version));
   Calibration c;
   for (const char* key : {"reference", "source"}) {
     auto it = root.find(key);
@@ -270,7 +289,8 @@ Result<Calibration> parseCalibration(const std::string& text) {
     if (!j.is_object()) return Error{p + ": expected an object, got " + describe(j)};
     r.keys(j, p,
            {"id", "acc", "gyr", "alignment_mrad", "alignment_residual_mrad", "alignment_vectors",
-            "latency_ms", "latency_sigma_ms", "thermal"});
+            "latency_ms", "latency_sigma_ms", "thermal", "mag_alignment_mrad",
+            "mag_alignment_residual_mrad", "mag_alignment_poses"});
     if (r.failed()) break;
     BoardCal b;
     auto id = j.find("id");
@@ -289,6 +309,13 @@ Result<Calibration> parseCalibration(const std::string& text) {
       if (nv != std::floor(nv))
         r.fail(p + ".alignment_vectors", "expected a whole number, got " + fmt(nv));
       b.alignment_vectors = static_cast<int>(nv);
+    }
+    if (r.vec3(j, "mag_alignment_mrad", p, m, 200, false)) b.mag_alignment_mrad = m;
+    r.num(j, "mag_alignment_residual_mrad", p, b.mag_alignment_residual_mrad, 0, 1e4, false);
+    if (r.num(j, "mag_alignment_poses", p, nv, 0, 1e9, false)) {
+      if (nv != std::floor(nv))
+        r.fail(p + ".mag_alignment_poses", "expected a whole number, got " + fmt(nv));
+      b.mag_alignment_poses = static_cast<int>(nv);
     }
     double lat = 0;
     if (r.num(j, "latency_ms", p, lat, -1000, 1000, false)) b.latency_ms = lat;
@@ -336,12 +363,26 @@ std::string toJson(const Calibration& c) {
       if (g.has_scale) o["scale_sigma_ppm"] = arr(g.scale_sigma_ppm);
       if (!std::isnan(g.temp_degC)) o["temp_degC"] = g.temp_degC;
       o["residual_dps"] = g.residual_dps;
+      if (g.nonorth_mrad) {
+        o["nonorth_mrad"] = arr(*g.nonorth_mrad);
+        o["nonorth_sigma_mrad"] = arr(g.nonorth_sigma_mrad);
+      }
+      if (g.alignment_mrad) {
+        o["alignment_mrad"] = arr(*g.alignment_mrad);
+        o["alignment_sigma_mrad"] = arr(g.alignment_sigma_mrad);
+      }
+      if (g.plateaus > 0) o["plateaus"] = g.plateaus;
       j["gyr"] = o;
     }
     if (b.alignment_mrad) {
       j["alignment_mrad"] = arr(*b.alignment_mrad);
       j["alignment_residual_mrad"] = b.alignment_residual_mrad;
       j["alignment_vectors"] = b.alignment_vectors;
+    }
+    if (b.mag_alignment_mrad) {
+      j["mag_alignment_mrad"] = arr(*b.mag_alignment_mrad);
+      j["mag_alignment_residual_mrad"] = b.mag_alignment_residual_mrad;
+      j["mag_alignment_poses"] = b.mag_alignment_poses;
     }
     if (b.latency_ms) {
       j["latency_ms"] = *b.latency_ms;
@@ -362,6 +403,8 @@ std::string toJson(const Calibration& c) {
       if (!t.gyr_dps[0].empty()) o["gyr_dps"] = poly(t.gyr_dps);
       o["acc_residual_mg"] = arr(t.acc_residual_mg);
       o["gyr_residual_dps"] = arr(t.gyr_residual_dps);
+      o["acc_sigma_mg"] = arr(t.acc_sigma_mg);
+      o["gyr_sigma_dps"] = arr(t.gyr_sigma_dps);
       j["thermal"] = o;
     }
     root["boards"].push_back(j);
@@ -424,14 +467,19 @@ Eigen::Vector3d logRotation(const Eigen::Matrix3d& R) {
 
 BoardCorrection correctionFor(const BoardCal& c, const Eigen::Matrix3d& R_nom) {
   BoardCorrection k;
-  k.active = c.acc || c.gyr || c.alignment_mrad || c.thermal;
+  k.active = c.acc || c.gyr || c.alignment_mrad || c.thermal || c.latency_ms;
   Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
   if (c.alignment_mrad) {
     const Vec3& m = *c.alignment_mrad;
     rot = R_nom.transpose() * expRotation(Eigen::Vector3d(m[0], m[1], m[2]) * 1e-3) * R_nom;
   }
+  Eigen::Matrix3d rotG = rot;
+  if (c.gyr && c.gyr->alignment_mrad) {
+    const Vec3& m = *c.gyr->alignment_mrad;
+    rotG = R_nom.transpose() * expRotation(Eigen::Vector3d(m[0], m[1], m[2]) * 1e-3) * R_nom;
+  }
   Eigen::Matrix3d Ta = Eigen::Matrix3d::Identity(), Sa = Eigen::Matrix3d::Identity(),
-                  Sg = Eigen::Matrix3d::Identity();
+                  Sg = Eigen::Matrix3d::Identity(), Tg = Eigen::Matrix3d::Identity();
   if (c.acc) {
     const AccCal& a = *c.acc;
     Ta << 1, -a.nonorth_mrad[0] * 1e-3, a.nonorth_mrad[1] * 1e-3, 0, 1, -a.nonorth_mrad[2] * 1e-3,
@@ -449,9 +497,14 @@ BoardCorrection correctionFor(const BoardCal& c, const Eigen::Matrix3d& R_nom) {
       k.gyr_b[i] = g.bias_dps[size_t(i)] * kDeg;
     }
     k.gyr_Tcal = g.temp_degC;
+    if (g.nonorth_mrad) {
+      const Vec3& a = *g.nonorth_mrad;
+      Tg << 1, -a[0] * 1e-3, a[1] * 1e-3, 0, 1, -a[2] * 1e-3, 0, 0, 1;
+    }
   }
   k.acc_M = rot * Ta * Sa;
-  k.gyr_M = rot * Sg;
+  k.gyr_M = rotG * Tg * Sg;
+  if (c.latency_ms) k.latency_s = *c.latency_ms * 1e-3;
   if (c.thermal) {
     k.thermal = true;
     k.th = *c.thermal;
@@ -490,12 +543,29 @@ Applier::Applier(const Calibration& c, const std::vector<std::string>& ids,
     const BoardCal* bc = c.find(ids[b]);
     corr_.push_back(bc && b < R_nom.size() ? correctionFor(*bc, R_nom[b]) : BoardCorrection{});
   }
+  setupLatency();
 }
 
 Applier::Applier(const Calibration& c, const fusion::Mounting& m, FrameSink* out) : out_(out) {
   for (const auto& bm : m.boards) {
     const BoardCal* bc = c.find(bm.id);
     corr_.push_back(bc ? correctionFor(*bc, bm.R_bs) : BoardCorrection{});
+  }
+  setupLatency();
+}
+
+Applier::Applier(const Calibration& c, const fusion::Mounting& m, FrameSink* out, NoLatency)
+    : Applier(c, m, out) {
+  shift_ = false;
+  lead_s_ = lag_s_ = 0;
+}
+
+void Applier::setupLatency() {
+  for (const auto& k : corr_) {
+    if (!k.active || k.latency_s == 0) continue;
+    shift_ = true;
+    lead_s_ = std::max(lead_s_, k.latency_s);
+    lag_s_ = std::max(lag_s_, -k.latency_s);
   }
 }
 
@@ -505,11 +575,103 @@ int Applier::calibratedBoards() const {
   return n;
 }
 
+void Applier::emitOther(const Other& o) {
+  std::visit(
+      [this](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, DeviceInfo>) out_->onDeviceInfo(v);
+        if constexpr (std::is_same_v<T, StimSample>) out_->onStimSample(v);
+        if constexpr (std::is_same_v<T, AhrsSample>) out_->onAhrsSample(v);
+        if constexpr (std::is_same_v<T, ImuSample>) out_->onImuSample(v);
+        if constexpr (std::is_same_v<T, Ack>) out_->onAck(v);
+        if constexpr (std::is_same_v<T, DeviceEvent>) out_->onEvent(v);
+        if constexpr (std::is_same_v<T, FusedSample>) out_->onFusedSample(v);
+      },
+      o);
+}
+
 void Applier::onSensorFrame(const SensorFrame& f) {
   work_ = f;
   const int n = std::min(f.n_boards, static_cast<int>(corr_.size()));
   for (int b = 0; b < n; ++b) apply(corr_[size_t(b)], work_.boards[size_t(b)]);
-  out_->onSensorFrame(work_);
+  if (!shift_) return out_->onSensorFrame(work_);
+  if (!win_.empty()) {
+    const double step = f.t_s - win_.back().t_s;
+    if (step > 0 && (dt_ == 0 || step < dt_)) dt_ = step;
+  }
+  win_.push_back(work_);
+  ++received_;
+  ++held_;
+  release(false);
+}
+
+void Applier::finish() { release(true); }
+
+// Emits the held frames whose shifted values are available (all of them at
+// the end), each after the other frames that came before it, and drops the
+// frames no later frame can need.
+void Applier::release(bool all) {
+  constexpr size_t kMaxHeld = 4096;  // bound: a stream whose time stops moving
+  constexpr double kEps = 1e-9;
+  while (held_ > 0) {
+    const size_t k = emitted_ - base_;  // the next frame to emit, in win_
+    if (!all && win_.back().t_s < win_[k].t_s + lead_s_ - kEps && held_ < kMaxHeld) break;
+    while (!others_.empty() && others_.front().first <= emitted_) {
+      emitOther(others_.front().second);
+      others_.pop_front();
+    }
+    emitFrame(k);
+    ++emitted_;
+    --held_;
+  }
+  if (held_ == 0)
+    while (!others_.empty()) {
+      emitOther(others_.front().second);
+      others_.pop_front();
+    }
+  // Drop the emitted frames that no later frame can read: older than the next
+  // frame to emit minus the largest negative latency and a bracket.
+  if (win_.empty()) return;
+  const double ref = emitted_ < received_ ? win_[emitted_ - base_].t_s : win_.back().t_s;
+  while (base_ < emitted_ &&
+         (win_.front().t_s < ref - lag_s_ - 2 * dt_ - kEps || win_.size() > kMaxHeld)) {
+    win_.pop_front();
+    ++base_;
+  }
+}
+
+void Applier::emitFrame(size_t k) {
+  SensorFrame out = win_[k];
+  const double t = out.t_s;
+  const int n = std::min(out.n_boards, static_cast<int>(corr_.size()));
+  const double maxGap = dt_ > 0 ? 1.5 * dt_ : 0;
+  for (int b = 0; b < n; ++b) {
+    const double L = corr_[size_t(b)].latency_s;
+    if (L == 0 || !corr_[size_t(b)].active || maxGap == 0) continue;
+    const double target = t + L;
+    // The two frames around `target` (frame stamps increase along win_).
+    size_t j = k;
+    if (L > 0) {
+      while (j + 1 < win_.size() && win_[j + 1].t_s <= target) ++j;
+    } else {
+      while (j > 0 && win_[j].t_s > target) --j;
+    }
+    if (j + 1 >= win_.size() || win_[j].t_s > target) continue;
+    const SensorFrame& a = win_[j];
+    const SensorFrame& c = win_[j + 1];
+    const double span = c.t_s - a.t_s;
+    if (!(span > 0) || span > maxGap || b >= a.n_boards || b >= c.n_boards) continue;
+    const BoardSample& sa = a.boards[size_t(b)];
+    const BoardSample& sc = c.boards[size_t(b)];
+    if (sa.has(kBoardError) || sc.has(kBoardError)) continue;
+    const double w = (target - a.t_s) / span;
+    BoardSample& o = out.boards[size_t(b)];
+    for (size_t ax = 0; ax < 3; ++ax) {
+      o.gyr_radps[ax] = (1 - w) * sa.gyr_radps[ax] + w * sc.gyr_radps[ax];
+      o.acc_mps2[ax] = (1 - w) * sa.acc_mps2[ax] + w * sc.acc_mps2[ax];
+    }
+  }
+  out_->onSensorFrame(out);
 }
 
 }  // namespace rimu::calib

@@ -18,8 +18,10 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <deque>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "common/Result.h"
@@ -43,6 +45,13 @@ struct GyrCal {
   double temp_degC = kNaN;
   bool has_scale = false;   // scale fitted (else 0: bias only)
   double residual_dps = 0;  // RMS of the rate residual (scale fit) or of the pose biases
+  // From known turntable rates (fitGyroRates, file version 2): the gyro
+  // triad's non-orthogonality (the accelerometer's T convention) and its own
+  // rotation from the nominal mounting (body axes); when present the gyro
+  // uses it instead of the board's alignment_mrad.
+  std::optional<Vec3> nonorth_mrad, alignment_mrad;
+  Vec3 nonorth_sigma_mrad{}, alignment_sigma_mrad{};
+  int plateaus = 0;  // known-rate plateaus used (0: not a turntable fit)
   bool operator==(const GyrCal&) const = default;
 };
 
@@ -52,6 +61,9 @@ struct ThermalCal {
   int order = 1;
   std::array<std::vector<double>, 3> acc_mg{}, gyr_dps{};  // [axis][power - 1]
   Vec3 acc_residual_mg{}, gyr_residual_dps{};
+  // 1-sigma of the linear coefficients (mg/degC, deg/s/degC), with the
+  // residuals' lag-1 autocorrelation taken into account (docs/calibration.md).
+  Vec3 acc_sigma_mg{}, gyr_sigma_dps{};
   double span_degC = 0;  // temperature range of the fit
   bool operator==(const ThermalCal&) const = default;
   // p(T) of one axis.
@@ -65,6 +77,12 @@ struct BoardCal {
   std::optional<Vec3> alignment_mrad;
   double alignment_residual_mrad = 0;
   int alignment_vectors = 0;
+  // The magnetometer's rotation from its nominal mounting R_bm (body axes,
+  // fitMagAlign, version 2). Stored and reported; the Applier leaves the
+  // magnetometer as it is (hard and soft iron are core/attitude's MagCalibration).
+  std::optional<Vec3> mag_alignment_mrad;
+  double mag_alignment_residual_mrad = 0;
+  int mag_alignment_poses = 0;
   std::optional<double> latency_ms;
   double latency_sigma_ms = 0;
   std::optional<ThermalCal> thermal;
@@ -72,7 +90,9 @@ struct BoardCal {
 };
 
 struct Calibration {
-  static constexpr int kVersion = 1;
+  // 2: gyr.nonorth_mrad / gyr.alignment_mrad, thermal sigmas; version 1
+  // files are still read.
+  static constexpr int kVersion = 2;
   std::string reference;       // "stim", "b1", ... or "" (none)
   double latitude_deg = kNaN;  // of the gravity used by the accelerometer fit
   double gravity_mps2 = kNaN;
@@ -102,6 +122,7 @@ struct BoardCorrection {
   bool thermal = false;
   ThermalCal th;
   double acc_Tcal = kNaN, gyr_Tcal = kNaN;
+  double latency_s = 0;  // applied by Applier (a time shift), not by apply()
 };
 
 // Builds the correction of board `id` mounted with the nominal rotation R_nom
@@ -115,6 +136,15 @@ void apply(const BoardCorrection& c, BoardSample& s);
 // calibration by id, in DEVICE_INFO order b1..bN unless set) and forwards
 // everything to `out`. This is the one line consumers add:
 //   calib::Applier cal(calibration, mounting_rotations, &sink); decoder.feed(..., cal);
+//   ...; decoder.finish(cal); cal.finish();
+//
+// Latency: a board with latency_ms = L sampled at t - L what its frame stamps
+// t. The Applier gives frame t the board's gyro and accelerometer values
+// linearly interpolated at stamp t + L (between the two frames around it, at
+// most 1.5 frame periods apart; at a gap or at the ends the sample stays as
+// it was). For L > 0 that needs the frames up to t + L, so the whole stream
+// (every frame type, order kept) is held back by delay_s(); finish() emits
+// what is held. Without latencies nothing is held and finish() does nothing.
 class Applier : public FrameSink {
  public:
   // R_nom[b]: nominal sensor -> body rotation of board b (frame order);
@@ -123,20 +153,49 @@ class Applier : public FrameSink {
           const std::vector<Eigen::Matrix3d>& R_nom, FrameSink* out);
   // The same from a mounting (ids and R_bs of its boards).
   Applier(const Calibration& c, const fusion::Mounting& m, FrameSink* out);
-  void onDeviceInfo(const DeviceInfo& i) override { out_->onDeviceInfo(i); }
+  // Without latency shifting (a live view that must not lag): the same but
+  // latency_ms is ignored.
+  struct NoLatency {};
+  Applier(const Calibration& c, const fusion::Mounting& m, FrameSink* out, NoLatency);
+  void onDeviceInfo(const DeviceInfo& i) override { pass(i); }
   void onSensorFrame(const SensorFrame& f) override;
-  void onStimSample(const StimSample& s) override { out_->onStimSample(s); }
-  void onAhrsSample(const AhrsSample& s) override { out_->onAhrsSample(s); }
-  void onImuSample(const ImuSample& s) override { out_->onImuSample(s); }
-  void onAck(const Ack& a) override { out_->onAck(a); }
-  void onEvent(const DeviceEvent& e) override { out_->onEvent(e); }
-  void onFusedSample(const FusedSample& s) override { out_->onFusedSample(s); }
+  void onStimSample(const StimSample& s) override { pass(s); }
+  void onAhrsSample(const AhrsSample& s) override { pass(s); }
+  void onImuSample(const ImuSample& s) override { pass(s); }
+  void onAck(const Ack& a) override { pass(a); }
+  void onEvent(const DeviceEvent& e) override { pass(e); }
+  void onFusedSample(const FusedSample& s) override { pass(s); }
+  // Emits every frame still held for the latency shift (call after the
+  // decoder's finish). Idempotent.
+  void finish();
   int calibratedBoards() const;
+  // How far the output lags the input for the latency shift (max positive
+  // latency of the boards; 0 without latencies).
+  double delay_s() const { return lead_s_; }
 
  private:
+  using Other = std::variant<DeviceInfo, StimSample, AhrsSample, ImuSample, Ack, DeviceEvent,
+                             FusedSample>;
+  template <class T>
+  void pass(const T& v) {
+    if (!shift_ || held_ == 0) return emitOther(Other(v));
+    others_.push_back({received_, Other(v)});
+  }
+  void emitOther(const Other& o);
+  void emitFrame(size_t k);  // win_[k], shifted
+  void release(bool all);
+  void setupLatency();
+
   std::vector<BoardCorrection> corr_;
   FrameSink* out_;
   SensorFrame work_;
+  // Latency shift.
+  bool shift_ = false;
+  double lead_s_ = 0, lag_s_ = 0;  // max positive / max negative latency
+  std::deque<SensorFrame> win_;    // statically corrected frames, win_[0] = frame base_
+  size_t base_ = 0, received_ = 0, emitted_ = 0, held_ = 0;
+  std::deque<std::pair<size_t, Other>> others_;  // (frames received before it, frame)
+  double dt_ = 0;                                // smallest positive frame step seen
 };
 
 // Small rotation vector <-> rotation matrix.

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "sim/Earth.h"
+#include "sim/Motion.h"
 
 namespace rimu::calib {
 
@@ -71,6 +72,8 @@ Corr sensorCorrection(const BoardCal* bc) {
   BoardCal noAlign = *bc;
   noAlign.alignment_mrad.reset();
   noAlign.thermal.reset();
+  noAlign.latency_ms.reset();
+  if (noAlign.gyr) noAlign.gyr->alignment_mrad.reset();
   c.acc = correctionFor(noAlign, Eigen::Matrix3d::Identity());
   return c;
 }
@@ -450,6 +453,119 @@ Result<std::string> fitGyro(const Recording& r, const std::vector<Pose>& poses, 
 
 // ---------------------------------------------------------------------------
 
+std::vector<KnownRate> turntableRates() {
+  std::vector<KnownRate> out;
+  for (const auto& p : sim::turntablePlateaus()) out.push_back({p.axis, p.rate_dps});
+  return out;
+}
+
+Result<std::string> fitGyroRates(const Recording& r, const std::vector<Pose>& poses,
+                                 const std::vector<Pose>& plateaus,
+                                 const std::vector<KnownRate>& rates, const FitOptions& o,
+                                 Calibration& cal) {
+  if (auto st = checkMounting(r, o); !st) return st.error();
+  char buf[400];
+  if (plateaus.size() != rates.size()) {
+    std::snprintf(buf, sizeof buf,
+                  "gyro: %zu constant-rate plateaus found, the known rates list %zu (rotations "
+                  "about all three axes, each plateau held >= 4 s; rimu simulate --profile "
+                  "turntable shows the procedure)",
+                  plateaus.size(), rates.size());
+    return Error{buf};
+  }
+  // Bias from rest: fitGyro without a reference (vertical Earth rate removed).
+  FitOptions bo = o;
+  bo.reference = "none";
+  Calibration biasCal = cal;
+  auto brep = fitGyro(r, poses, bo, biasCal);
+  if (!brep) return brep.error();
+  const size_t P = plateaus.size();
+  std::vector<Eigen::Vector3d> wb(P);
+  Eigen::Matrix3d span = Eigen::Matrix3d::Zero();
+  for (size_t p = 0; p < P; ++p) {
+    if (rates[p].axis < 0 || rates[p].axis > 2) return Error{"gyro: a known rate's axis is not 0..2"};
+    wb[p] = Eigen::Vector3d::Unit(rates[p].axis) * rates[p].rate_dps * kDeg;
+    span += wb[p] * wb[p].transpose() / double(P);
+    // The plateau must be the one the list says: board 1's nominal body rate.
+    const Eigen::Vector3d meas = nominal(o, 0) * ev(plateaus[p].gyr[0]);
+    if (!meas.allFinite() || (meas - wb[p]).norm() > 0.1 * wb[p].norm() + 0.5 * kDeg) {
+      std::snprintf(buf, sizeof buf,
+                    "gyro: plateau %zu (%.2f..%.2f s) turns at [%.2f %.2f %.2f] deg/s (b1, "
+                    "body axes), the known rates say %.2f deg/s about body %c",
+                    p + 1, plateaus[p].t0_s, plateaus[p].t1_s, meas[0] / kDeg, meas[1] / kDeg,
+                    meas[2] / kDeg, rates[p].rate_dps, kAxis[rates[p].axis]);
+      return Error{buf};
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(span);
+  if (!(es.eigenvalues()[0] > std::pow(1.0 * kDeg, 2)))
+    return Error{"gyro: the known rates do not turn about all three axes (scale, "
+                 "non-orthogonality and alignment need rotations about x, y and z)"};
+  std::string rep = *brep;
+  std::snprintf(buf, sizeof buf, "gyro: %zu known-rate plateaus (no reference)\n", P);
+  rep += buf;
+  for (int b = 0; b < r.n_boards; ++b) {
+    const std::string& id = r.ids[size_t(b)];
+    GyrCal gc = *biasCal.find(id)->gyr;
+    const Eigen::Vector3d bias = ev(gc.bias_dps) * kDeg;
+    const Eigen::Matrix3d Rn = nominal(o, b);
+    Eigen::Matrix3d YX = Eigen::Matrix3d::Zero(), XX = Eigen::Matrix3d::Zero();
+    for (size_t p = 0; p < P; ++p) {
+      const Eigen::Vector3d x = Rn.transpose() * wb[p];
+      YX += (ev(plateaus[p].gyr[size_t(b)]) - bias) * x.transpose();
+      XX += x * x.transpose();
+    }
+    const Eigen::Matrix3d A = YX * XX.inverse();
+    // A = U Q: QR of A^-1 = Q^T U^-1, signs so that U has a positive diagonal.
+    Eigen::HouseholderQR<Eigen::Matrix3d> qr(A.inverse());
+    Eigen::Matrix3d Qf = qr.householderQ();
+    Eigen::Matrix3d Rf = qr.matrixQR().triangularView<Eigen::Upper>();
+    for (int k = 0; k < 3; ++k)
+      if (Rf(k, k) < 0) {
+        Rf.row(k) *= -1;
+        Qf.col(k) *= -1;
+      }
+    const Eigen::Matrix3d U = Rf.inverse(), Q = Qf.transpose();
+    Eigen::Vector3d sc;
+    for (int k = 0; k < 3; ++k) sc[k] = U(k, k);
+    const Eigen::Matrix3d T = Rf * sc.asDiagonal();  // U^-1 diag(1+s): unit diagonal
+    const Eigen::Vector3d m = logRotation(Rn * Q.transpose() * Rn.transpose());
+    double rss = 0;
+    Eigen::Vector3d rssk = Eigen::Vector3d::Zero();
+    for (size_t p = 0; p < P; ++p) {
+      const Eigen::Vector3d e =
+          ev(plateaus[p].gyr[size_t(b)]) - bias - A * (Rn.transpose() * wb[p]);
+      rss += e.squaredNorm();
+      rssk += e.cwiseAbs2();
+    }
+    const Eigen::Matrix3d XXi = XX.inverse();
+    const double dof = std::max(1.0, double(P) - 3);
+    Vec3 sOff{};
+    for (int k = 0; k < 3; ++k) {
+      gc.scale_ppm[size_t(k)] = (sc[k] - 1) * 1e6;
+      gc.scale_sigma_ppm[size_t(k)] = std::sqrt(rssk[k] / dof * XXi(k, k)) * 1e6;
+      // Off-diagonal entries of A: their standard errors stand for the angles'.
+      const double so = std::sqrt(rssk[k] / dof * (XXi.trace() - XXi(k, k)) / 2) * 1e3;
+      sOff[size_t(k)] = so;
+    }
+    gc.has_scale = true;
+    gc.nonorth_mrad = Vec3{-T(0, 1) * 1e3, T(0, 2) * 1e3, -T(1, 2) * 1e3};
+    gc.nonorth_sigma_mrad = sOff;
+    gc.alignment_mrad = Vec3{m[0] * 1e3, m[1] * 1e3, m[2] * 1e3};
+    gc.alignment_sigma_mrad = sOff;
+    gc.plateaus = int(P);
+    gc.residual_dps = std::sqrt(rss / 3 / double(P)) / kDeg;
+    cal.board(id).gyr = gc;
+    std::snprintf(buf, sizeof buf, " plateau residual rms %.5f deg/s\n", gc.residual_dps);
+    rep += "  " + id + fmtv("scale_ppm", gc.scale_ppm, 0) + fmtv("nonorth_mrad", *gc.nonorth_mrad, 3) +
+           fmtv("alignment_mrad", *gc.alignment_mrad, 3) + buf;
+  }
+  if (cal.reference.empty()) cal.reference = "none";
+  return rep;
+}
+
+// ---------------------------------------------------------------------------
+
 Result<std::string> fitAlign(const Recording& r, const std::vector<Pose>& poses,
                              const FitOptions& o, Calibration& cal) {
   if (auto st = checkMounting(r, o); !st) return st.error();
@@ -541,6 +657,99 @@ Result<std::string> fitAlign(const Recording& r, const std::vector<Pose>& poses,
     bc.alignment_vectors = v.second.second;
   }
   cal.reference = o.reference;
+  return rep;
+}
+
+// ---------------------------------------------------------------------------
+
+Result<std::string> fitMagAlign(const Recording& r, const std::vector<Pose>& poses,
+                                const FitOptions& o, Calibration& cal) {
+  if (auto st = checkMounting(r, o); !st) return st.error();
+  int master = -1;
+  if (o.reference != "stim" && o.reference != "none") {
+    master = boardIndex(r, o.reference);
+    if (master < 0)
+      return Error{"mag: reference '" + o.reference + "' is neither stim, none nor a board (b1..b" +
+                   std::to_string(r.n_boards) + ")"};
+  } else if (!r.has_ahrs_mag) {
+    return Error{"mag: the recording has no AHRS field (use --reference bN for a master "
+                 "board's magnetometer)"};
+  }
+  // Reference field per pose, body axes.
+  std::vector<Eigen::Vector3d> ref;
+  std::vector<size_t> used;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const Vec3& v = master >= 0 ? poses[k].mag[size_t(master)] : poses[k].ahrs_mag;
+    if (!finite3(v)) continue;
+    ref.push_back(master >= 0 ? Eigen::Vector3d(o.mounting.boards[size_t(master)].R_bm * ev(v))
+                              : ev(v));
+    used.push_back(k);
+  }
+  char buf[400];
+  // The affine fit needs the field to point in 3 directions (not coplanar).
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& v : ref) mean += v;
+  if (!ref.empty()) mean /= double(ref.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& v : ref) C += (v - mean) * (v - mean).transpose();
+  if (!ref.empty()) C /= double(ref.size());
+  const double spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()[0];
+  const double f2 = mean.squaredNorm() + C.trace();
+  if (ref.size() < 6 || !(spread > 0.01 * f2)) {
+    std::snprintf(buf, sizeof buf,
+                  "mag: %zu static poses with a field, need at least 6 with the field pointing "
+                  "in three directions (smallest spread %.3g of %.3g uT^2): tilt the cube about "
+                  "two axes (rimu simulate --profile tumble)",
+                  ref.size(), std::max(0.0, spread), f2);
+    return Error{buf};
+  }
+  std::string rep;
+  std::snprintf(buf, sizeof buf, "mag: %zu poses, reference %s\n", ref.size(),
+                master >= 0 ? o.reference.c_str() : "AHRS field");
+  rep += buf;
+  std::vector<std::pair<Vec3, double>> out(size_t(r.n_boards));
+  for (int b = 0; b < r.n_boards; ++b) {
+    const std::string& id = r.ids[size_t(b)];
+    if (b == master) {
+      rep += "  " + id + " is the reference: magnetometer alignment 0\n";
+      continue;
+    }
+    // Least squares [M h] from m_k = M r_k + h.
+    Eigen::MatrixXd X(Eigen::Index(ref.size()), 4), Y(Eigen::Index(ref.size()), 3);
+    for (size_t k = 0; k < ref.size(); ++k) {
+      X.row(Eigen::Index(k)) << ref[k].transpose(), 1.0;
+      const Eigen::Vector3d m = ev(poses[used[k]].mag[size_t(b)]);
+      if (!m.allFinite()) return Error{"mag: " + id + " has no magnetometer data in a pose"};
+      Y.row(Eigen::Index(k)) = m.transpose();
+    }
+    const Eigen::MatrixXd B = (X.transpose() * X).ldlt().solve(X.transpose() * Y);  // 4 x 3
+    const Eigen::Matrix3d M = B.topRows(3).transpose();
+    const Eigen::Vector3d h = B.row(3).transpose();
+    const Eigen::Matrix3d& Rbm = o.mounting.boards[size_t(b)].R_bm;
+    // R_bm M = (R_bm S R_bm^T) Exp(m)^T: its nearest proper rotation is Exp(m)^T.
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(Rbm * M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixU().determinant() * svd.matrixV().determinant()) < 0 ? -1 : 1;
+    const Eigen::Matrix3d Et = svd.matrixU() * D * svd.matrixV().transpose();
+    const Eigen::Vector3d mis = logRotation(Et.transpose());
+    double ss = 0;
+    for (size_t k = 0; k < ref.size(); ++k) {
+      const Eigen::Vector3d a = ev(poses[used[k]].mag[size_t(b)]) - h, c = M * ref[k];
+      const double ang = std::atan2(a.cross(c).norm(), a.dot(c));
+      ss += ang * ang;
+    }
+    const double res = std::sqrt(ss / double(ref.size())) * 1e3;
+    out[size_t(b)] = {Vec3{mis[0] * 1e3, mis[1] * 1e3, mis[2] * 1e3}, res};
+    std::snprintf(buf, sizeof buf, " residual rms %.4f mrad; offset [%.2f %.2f %.2f] uT\n", res,
+                  h[0], h[1], h[2]);
+    rep += "  " + id + fmtv("mag_alignment_mrad", out[size_t(b)].first, 3) + buf;
+  }
+  for (int b = 0; b < r.n_boards; ++b) {
+    BoardCal& bc = cal.board(r.ids[size_t(b)]);
+    bc.mag_alignment_mrad = out[size_t(b)].first;
+    bc.mag_alignment_residual_mrad = out[size_t(b)].second;
+    bc.mag_alignment_poses = int(ref.size());
+  }
   return rep;
 }
 
@@ -729,13 +938,30 @@ Result<std::string> fitThermal(const Recording& r, const std::vector<Pose>& pose
     for (int k = 0; k < np; ++k)
       if (XtX(k, k) == 0) XtX(k, k) = 1;
     const auto ldlt = XtX.ldlt();
+    // (X^T X)^-1 of the linear coefficient, for its sigma.
+    const Eigen::VectorXd e1 = ldlt.solve(Eigen::VectorXd::Unit(np + order, np));
+    const double nb = double(bins.size());
     for (int s = 0; s < 2; ++s)
       for (int k = 0; k < 3; ++k) {
         Eigen::VectorXd y(Eigen::Index(bins.size()));
         for (size_t i = 0; i < bins.size(); ++i)
           y[Eigen::Index(i)] = s == 0 ? bins[i].a[k] / (1e-3 * kG0) : bins[i].g[k] / kDeg;
         const Eigen::VectorXd c = ldlt.solve(X.transpose() * y);
-        const double rms = std::sqrt((y - X * c).squaredNorm() / double(bins.size()));
+        const Eigen::VectorXd e = y - X * c;
+        const double rms = std::sqrt(e.squaredNorm() / nb);
+        // sigma^2 (X^T X)^-1 with the residuals' lag-1 autocorrelation rho
+        // (flicker and random walk make neighbouring bins alike): the
+        // variance grows by (1 + rho) / (1 - rho), the AR(1) effective
+        // sample size (Bretherton et al., J. Climate 12, 1999, eq. 31).
+        double c0 = 0, c1 = 0;
+        for (Eigen::Index i = 0; i < e.size(); ++i) {
+          c0 += e[i] * e[i];
+          if (i > 0) c1 += e[i] * e[i - 1];
+        }
+        const double rho = c0 > 0 ? std::clamp(c1 / c0, 0.0, 0.99) : 0;
+        const double s2 = e.squaredNorm() / std::max(1.0, nb - double(np + order));
+        const double sig = std::sqrt(s2 * e1[np] * (1 + rho) / (1 - rho));
+        (s == 0 ? t.acc_sigma_mg : t.gyr_sigma_dps)[size_t(k)] = sig;
         auto& dst = s == 0 ? t.acc_mg[size_t(k)] : t.gyr_dps[size_t(k)];
         dst.clear();
         for (int q = 0; q < order; ++q) dst.push_back(c[np + q]);
@@ -749,7 +975,8 @@ Result<std::string> fitThermal(const Recording& r, const std::vector<Pose>& pose
     Vec3 a1{t.acc_mg[0][0], t.acc_mg[1][0], t.acc_mg[2][0]};
     Vec3 g1{t.gyr_dps[0][0], t.gyr_dps[1][0], t.gyr_dps[2][0]};
     std::snprintf(buf, sizeof buf, " over %.2f..%.2f degC (ref %.2f)", tmin, tmax, t.ref_degC);
-    rep += "  " + id + fmtv("acc_mg/degC", a1, 4) + fmtv("gyr_dps/degC", g1, 5) + buf +
+    rep += "  " + id + fmtv("acc_mg/degC", a1, 4) + fmtv("+-", t.acc_sigma_mg, 4) +
+           fmtv("gyr_dps/degC", g1, 5) + fmtv("+-", t.gyr_sigma_dps, 5) + buf +
            " residual" + fmtv("acc_mg", t.acc_residual_mg, 4) +
            fmtv("gyr_dps", t.gyr_residual_dps, 5) + "\n";
   }

@@ -61,6 +61,36 @@ Result<std::string> fitLatency(const Recording& r, const FitOptions& o, Calibrat
 Result<std::string> fitThermal(const Recording& r, const std::vector<Pose>& poses,
                                const FitOptions& o, Calibration& cal);
 
+// Magnetometer-to-body alignment per board: the affine fit m_k = M r_k + h
+// over the static poses (h: hard iron and the reference's offsets), r_k the
+// reference field in body axes — the AHRS field (reference stim or none) or
+// the master board's field (reference bN, its nominal R_bm); the rotation is
+// the proper orthogonal factor of R_bm M (SVD, as Wahba's problem), so a
+// symmetric soft iron does not tilt it. Residual: RMS angle between m_k - h
+// and M r_k, mrad.
+Result<std::string> fitMagAlign(const Recording& r, const std::vector<Pose>& poses,
+                                const FitOptions& o, Calibration& cal);
+
+// A known turntable rate: rate_dps about body axis `axis` (0 x, 1 y, 2 z).
+struct KnownRate {
+  int axis = 0;
+  double rate_dps = 0;
+};
+// The turntable procedure of the simulator's `turntable` profile
+// (sim::turntablePlateaus: x, y, z at +-10, +-50, +-150 deg/s), in order.
+std::vector<KnownRate> turntableRates();
+
+// Gyro calibration from known rates without a reference (fitGyroRates): the
+// bias from the rest poses (as fitGyro with reference none), then per board
+// the full matrix A of  y_p - b = A R_nom^T w_p  over the constant-rate
+// plateaus (detectPlateaus, matched in order to `rates`), split A = U Q (RQ
+// decomposition: U = diag(1+s) T^-1 upper triangular, Q a rotation) into
+// scale, non-orthogonality and the gyro triad's alignment.
+Result<std::string> fitGyroRates(const Recording& r, const std::vector<Pose>& poses,
+                                 const std::vector<Pose>& plateaus,
+                                 const std::vector<KnownRate>& rates, const FitOptions& o,
+                                 Calibration& cal);
+
 // Wahba's problem: the rotation R minimising sum w_k |ref_k - R obs_k|^2
 // (SVD solution, Markley 1988). Needs two non-parallel pairs.
 Result<Eigen::Matrix3d> solveWahba(const std::vector<Eigen::Vector3d>& ref,

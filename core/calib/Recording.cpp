@@ -26,6 +26,7 @@ void Recorder::onSensorFrame(const SensorFrame& f) {
     r_.gyr.resize(size_t(f.n_boards));
     r_.acc.resize(size_t(f.n_boards));
     r_.temp.resize(size_t(f.n_boards));
+    r_.mag.resize(size_t(f.n_boards));
   }
   r_.t_s.push_back(f.t_s);
   for (int b = 0; b < r_.n_boards; ++b) {
@@ -34,7 +35,9 @@ void Recorder::onSensorFrame(const SensorFrame& f) {
     r_.gyr[size_t(b)].push_back(have ? s.gyr_radps : kNaN3);
     r_.acc[size_t(b)].push_back(have ? s.acc_mps2 : kNaN3);
     r_.temp[size_t(b)].push_back(have ? s.temp_degC : kNaN);
+    r_.mag[size_t(b)].push_back(have ? s.mag_uT : kNaN3);
   }
+  r_.ahrs_mag.push_back(last_ahrs_mag_);
   r_.ref_gyr.push_back(kNaN3);
   r_.ref_acc.push_back(kNaN3);
 }
@@ -59,6 +62,12 @@ void Recorder::onStimSample(const StimSample& s) {
   }
 }
 
+void Recorder::onAhrsSample(const AhrsSample& s) {
+  if (!finite3(s.mag_uT) || !(s.status & 2)) return;  // bit 1: field valid
+  last_ahrs_mag_ = s.mag_uT;
+  r_.has_ahrs_mag = true;
+}
+
 Recording Recorder::take() {
   r_.rate_hz = info_rate_;
   if (!(r_.rate_hz > 0) && r_.t_s.size() > 1) {
@@ -71,71 +80,75 @@ Recording Recorder::take() {
   return out;
 }
 
-std::vector<bool> restFrames(const Recording& r, const StaticOptions& o) {
-  const size_t n = r.frames();
-  std::vector<bool> rest(n, n > 0);
-  if (n == 0) return rest;
-  const double rate = r.rate_hz > 0 ? r.rate_hz : 125.0;
-  const size_t half = std::max<size_t>(1, size_t(std::lround(o.window_s * rate / 2)));
-  const double gstd = o.gyr_std_dps * kDeg, astd = o.acc_std_mg * 1e-3 * kG0;
-  const double gmean = o.gyr_mean_dps * kDeg, rmax = o.ref_rate_dps * kDeg;
-  // Prefix sums of x and x^2 per channel (NaN counts as not at rest).
+namespace {
+
+// Clears flag[i] where, over the centred window [i - half, i + half], channel
+// x[.][axis] has a NaN, a standard deviation above std_lim or |mean| above
+// mean_lim. Prefix sums of x and x^2 (one pass).
+void windowTest(const std::vector<Vec3>& x, int axis, size_t half, double std_lim,
+                double mean_lim, std::vector<bool>& flag) {
+  const size_t n = x.size();
   std::vector<double> s1(n + 1), s2(n + 1);
   std::vector<int> bad(n + 1);
-  auto test = [&](const std::vector<Vec3>& x, int axis, double std_lim, double mean_lim) {
-    s1[0] = s2[0] = 0;
-    bad[0] = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const double v = x[i][size_t(axis)];
-      const bool ok = std::isfinite(v);
-      s1[i + 1] = s1[i] + (ok ? v : 0);
-      s2[i + 1] = s2[i] + (ok ? v * v : 0);
-      bad[i + 1] = bad[i] + (ok ? 0 : 1);
+  for (size_t i = 0; i < n; ++i) {
+    const double v = x[i][size_t(axis)];
+    const bool ok = std::isfinite(v);
+    s1[i + 1] = s1[i] + (ok ? v : 0);
+    s2[i + 1] = s2[i] + (ok ? v * v : 0);
+    bad[i + 1] = bad[i] + (ok ? 0 : 1);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!flag[i]) continue;
+    const size_t a = i >= half ? i - half : 0, b = std::min(n, i + half + 1);
+    if (bad[b] - bad[a] > 0 || b - a < 3) {
+      flag[i] = false;
+      continue;
     }
-    for (size_t i = 0; i < n; ++i) {
-      if (!rest[i]) continue;
-      const size_t a = i >= half ? i - half : 0, b = std::min(n, i + half + 1);
-      if (bad[b] - bad[a] > 0 || b - a < 3) {
-        rest[i] = false;
-        continue;
-      }
-      const double m = double(b - a);
-      const double mean = (s1[b] - s1[a]) / m;
-      const double var = std::max(0.0, (s2[b] - s2[a]) / m - mean * mean);
-      if (std::sqrt(var) > std_lim || std::abs(mean) > mean_lim) rest[i] = false;
-    }
-  };
-  for (int b = 0; b < r.n_boards; ++b)
-    for (int k = 0; k < 3; ++k) {
-      test(r.gyr[size_t(b)], k, gstd, gmean);
-      test(r.acc[size_t(b)], k, astd, 1e9);
-    }
-  if (r.has_ref)
-    for (size_t i = 0; i < n; ++i) {
-      const Vec3& g = r.ref_gyr[i];
-      if (finite3(g) && std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) > rmax) rest[i] = false;
-    }
-  return rest;
+    const double m = double(b - a);
+    const double mean = (s1[b] - s1[a]) / m;
+    const double var = std::max(0.0, (s2[b] - s2[a]) / m - mean * mean);
+    if (std::sqrt(var) > std_lim || std::abs(mean) > mean_lim) flag[i] = false;
+  }
 }
 
-Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticOptions& o) {
-  if (r.frames() == 0 || r.n_boards == 0) return Error{"no sensor frames in the recording"};
-  const std::vector<bool> rest = restFrames(r, o);
+// Mean of the finite vectors of x[a, b) (NaN when none).
+Vec3 meanOf(const std::vector<Vec3>& x, size_t a, size_t b) {
+  Vec3 m{};
+  size_t n = 0;
+  for (size_t k = a; k < b && k < x.size(); ++k) {
+    if (!finite3(x[k])) continue;
+    for (size_t ax = 0; ax < 3; ++ax) m[ax] += x[k][ax];
+    ++n;
+  }
+  if (n == 0) return kNaN3;
+  for (auto& v : m) v /= double(n);
+  return m;
+}
+
+size_t halfWindow(const Recording& r, double window_s) {
   const double rate = r.rate_hz > 0 ? r.rate_hz : 125.0;
-  const size_t trim = size_t(std::lround(o.trim_s * rate));
+  return std::max<size_t>(1, size_t(std::lround(window_s * rate / 2)));
+}
+
+// Runs of set flags longer than min_s after trimming trim_s at both ends,
+// with their per-board means.
+std::vector<Pose> intervals(const Recording& r, const std::vector<bool>& flag, double min_s,
+                            double trim_s) {
+  const double rate = r.rate_hz > 0 ? r.rate_hz : 125.0;
+  const size_t trim = size_t(std::lround(trim_s * rate));
   std::vector<Pose> poses;
   size_t i = 0;
   const size_t n = r.frames();
   while (i < n) {
-    if (!rest[i]) {
+    if (!flag[i]) {
       ++i;
       continue;
     }
     size_t j = i;
-    while (j < n && rest[j]) ++j;
+    while (j < n && flag[j]) ++j;
     if (j - i > 2 * trim) {
       const size_t a = i + trim, b = j - trim;
-      if (double(b - a) / rate >= o.min_s) {
+      if (double(b - a) / rate >= min_s) {
         Pose p;
         p.first = a;
         p.last = b;
@@ -167,7 +180,9 @@ Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticOptions& o
           p.gyr.push_back(sg);
           p.acc_std.push_back(sd);
           p.temp.push_back(nt ? st / double(nt) : kNaN);
+          p.mag.push_back(meanOf(r.mag[size_t(bd)], a, b));
         }
+        p.ahrs_mag = meanOf(r.ahrs_mag, a, b);
         if (r.has_ref) {
           Vec3 ra{}, rg{};
           size_t nr = 0;
@@ -191,6 +206,56 @@ Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticOptions& o
     i = j;
   }
   return poses;
+}
+
+}  // namespace
+
+std::vector<bool> restFrames(const Recording& r, const StaticOptions& o) {
+  const size_t n = r.frames();
+  std::vector<bool> rest(n, n > 0);
+  if (n == 0) return rest;
+  const size_t half = halfWindow(r, o.window_s);
+  const double gstd = o.gyr_std_dps * kDeg, astd = o.acc_std_mg * 1e-3 * kG0;
+  const double gmean = o.gyr_mean_dps * kDeg, rmax = o.ref_rate_dps * kDeg;
+  for (int b = 0; b < r.n_boards; ++b)
+    for (int k = 0; k < 3; ++k) {
+      windowTest(r.gyr[size_t(b)], k, half, gstd, gmean, rest);
+      windowTest(r.acc[size_t(b)], k, half, astd, 1e9, rest);
+    }
+  if (r.has_ref)
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3& g = r.ref_gyr[i];
+      if (finite3(g) && std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) > rmax) rest[i] = false;
+    }
+  return rest;
+}
+
+Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticOptions& o) {
+  if (r.frames() == 0 || r.n_boards == 0) return Error{"no sensor frames in the recording"};
+  return intervals(r, restFrames(r, o), o.min_s, o.trim_s);
+}
+
+Result<std::vector<Pose>> detectPlateaus(const Recording& r, const PlateauOptions& o) {
+  if (r.frames() == 0 || r.n_boards == 0) return Error{"no sensor frames in the recording"};
+  const size_t n = r.frames();
+  std::vector<bool> flat(n, true);
+  const size_t half = halfWindow(r, o.window_s);
+  for (int b = 0; b < r.n_boards; ++b)
+    for (int k = 0; k < 3; ++k) windowTest(r.gyr[size_t(b)], k, half, o.gyr_std_dps * kDeg, 1e9, flat);
+  // Turning: the boards' mean rate (over the boards) above min_rate_dps.
+  for (size_t i = 0; i < n; ++i) {
+    if (!flat[i]) continue;
+    double sum = 0;
+    int m = 0;
+    for (int b = 0; b < r.n_boards; ++b) {
+      const Vec3& g = r.gyr[size_t(b)][i];
+      if (!finite3(g)) continue;
+      sum += std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      ++m;
+    }
+    if (m == 0 || sum / m < o.min_rate_dps * kDeg) flat[i] = false;
+  }
+  return intervals(r, flat, o.min_s, o.trim_s);
 }
 
 }  // namespace rimu::calib

@@ -33,6 +33,10 @@ struct Recording {
   // [board][frame]
   std::vector<std::vector<Vec3>> gyr, acc;
   std::vector<std::vector<double>> temp;
+  std::vector<std::vector<Vec3>> mag;  // [board][frame], magnetometer axes, uT (held between updates)
+  // The AHRS field (body axes, uT), the latest at each frame (NaN before the first).
+  std::vector<Vec3> ahrs_mag;
+  bool has_ahrs_mag = false;
   // STIM300 at each frame (NaN when none was paired); its latency field.
   std::vector<Vec3> ref_gyr, ref_acc;
   bool has_ref = false;
@@ -45,6 +49,7 @@ class Recorder : public FrameSink {
   void onDeviceInfo(const DeviceInfo& i) override;
   void onSensorFrame(const SensorFrame& f) override;
   void onStimSample(const StimSample& s) override;
+  void onAhrsSample(const AhrsSample& s) override;
   // Finishes the recording (rate from the time stamps when DEVICE_INFO had none).
   Recording take();
 
@@ -53,6 +58,7 @@ class Recorder : public FrameSink {
   double info_rate_ = 0, lat_sum_ = 0;
   uint64_t lat_n_ = 0;
   double prev_stim_t_ = kNaN;
+  Vec3 last_ahrs_mag_ = kNaN3;
 };
 
 struct StaticOptions {
@@ -72,11 +78,26 @@ struct Pose {
   std::vector<double> temp;    // per board, mean (NaN: none)
   Vec3 ref_acc = kNaN3, ref_gyr = kNaN3;
   std::vector<Vec3> acc_std;  // per board, standard deviation of the mean (SI)
+  std::vector<Vec3> mag;      // per board, mean field (magnetometer axes, uT; NaN: none)
+  Vec3 ahrs_mag = kNaN3;      // mean AHRS field (body axes, uT)
+};
+
+// Constant-rate plateaus (a turntable): frames where, over a centred window,
+// every board's gyro axes have a standard deviation below gyr_std_dps and the
+// boards' mean rate is above min_rate_dps; runs longer than min_s, trimmed.
+struct PlateauOptions {
+  double window_s = 1.0;
+  double gyr_std_dps = 0.3;
+  double min_rate_dps = 5.0;
+  double min_s = 3.0;
+  double trim_s = 0.5;
 };
 
 // Rest flag per frame.
 std::vector<bool> restFrames(const Recording& r, const StaticOptions& o);
 // The poses; empty when none. Errors: an empty recording.
 Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticOptions& o);
+// The constant-rate plateaus as Poses (gyr: the mean rate of each board).
+Result<std::vector<Pose>> detectPlateaus(const Recording& r, const PlateauOptions& o);
 
 }  // namespace rimu::calib

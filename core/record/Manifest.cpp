@@ -139,8 +139,11 @@ std::string toJson(const Manifest& m) {
               {"flags", m.device->flags},       {"boards", boards}};
   }
   json events = json::array();
-  for (const auto& e : m.events)
-    events.push_back({{"t_s", e.t_s}, {"kind", e.kind}, {"text", e.text}});
+  for (const auto& e : m.events) {
+    json je = {{"t_s", e.t_s}, {"kind", e.kind}, {"text", e.text}};
+    if (e.device_t_s) je["device_t_s"] = *e.device_t_s;
+    events.push_back(std::move(je));
+  }
   json gaps = json::array();
   for (const auto& g : m.gaps)
     gaps.push_back({{"start_s", g.start_s},
@@ -245,6 +248,7 @@ Result<Manifest> parseManifest(const std::string& text, const std::string& where
       x.t_s = r.number(e, "t_s", p, 0);
       x.kind = r.string(e, "kind", p);
       x.text = r.string(e, "text", p, false);
+      if (r.field(e, "device_t_s", p, false)) x.device_t_s = r.number(e, "device_t_s", p, 0);
       if (m.events.size() < Manifest::kMaxEvents) m.events.push_back(x);
     }
   }

@@ -31,8 +31,12 @@ struct Gap {
 
 struct SessionEvent {
   double t_s = 0;    // host time, Unix s
-  std::string kind;  // connected, link-lost, reconnected, device, command, error, stop, resumed
+  std::string kind;  // connected, link-lost, reconnected, device, command, error, stop, resumed,
+                     // annotation (a flight tester's note from rimu-station)
   std::string text;
+  // Device time of the event (annotations: the newest frame when it was
+  // typed); absent in older manifests and for host-side events.
+  std::optional<double> device_t_s = std::nullopt;
 };
 
 struct DeviceSummary {

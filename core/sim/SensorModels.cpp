@@ -68,14 +68,18 @@ BoardModel::BoardModel(const BoardConfig& b, const SensorSettings& s, const Temp
     // Tedaldi, Pretto & Menegatti, ICRA 2014, eq. 1: T maps the skewed sensor
     // axes to an orthogonal frame whose x is the sensor x and whose y lies in
     // the sensor x-y plane; the sensor senses T^-1 f.
-    const auto& a = b.acc.nonorth_mrad;
-    Eigen::Matrix3d T;
-    T << 1, -a[0] * 1e-3, a[1] * 1e-3, 0, 1, -a[2] * 1e-3, 0, 0, 1;
-    Eigen::Matrix3d Ti = Eigen::Matrix3d::Identity();  // unit upper triangular: back substitution
-    Ti(0, 1) = -T(0, 1);
-    Ti(1, 2) = -T(1, 2);
-    Ti(0, 2) = T(0, 1) * T(1, 2) - T(0, 2);
-    acc_Tinv_ = Ti;
+    // The gyro triad has the same model (gyr.nonorth_mrad).
+    auto tinv = [](const Vec3& a) {
+      Eigen::Matrix3d T;
+      T << 1, -a[0] * 1e-3, a[1] * 1e-3, 0, 1, -a[2] * 1e-3, 0, 0, 1;
+      Eigen::Matrix3d Ti = Eigen::Matrix3d::Identity();  // unit upper triangular: back substitution
+      Ti(0, 1) = -T(0, 1);
+      Ti(1, 2) = -T(1, 2);
+      Ti(0, 2) = T(0, 1) * T(1, 2) - T(0, 2);
+      return Ti;
+    };
+    acc_Tinv_ = tinv(b.acc.nonorth_mrad);
+    gyr_Tinv_ = tinv(b.gyr.nonorth_mrad);
   }
   r_ = Eigen::Vector3d(b.position_m[0], b.position_m[1], b.position_m[2]);
   hard_ = Eigen::Vector3d(b.mag.hard_iron_uT[0], b.mag.hard_iron_uT[1], b.mag.hard_iron_uT[2]);
@@ -104,6 +108,8 @@ BoardModel::BoardModel(const BoardConfig& b, const SensorSettings& s, const Temp
   mag_lsb_per_uT_ = 1.0 / (kMagMgaussPerLsb * 0.1);
   temp_steady_ = tm.ambient_degC + b.temp.offset_degC;
   temp_amp_ = tm.warmup_amplitude_degC;
+  sweep_amp_ = tm.sweep_amplitude_degC;
+  sweep_period_s_ = tm.sweep_period_s;
 }
 
 void BoardModel::setRate(double rate_hz) {
@@ -122,6 +128,11 @@ void BoardModel::addFault(const FaultSpec& f) {
 
 double BoardModel::temperature_degC(double warm) const { return temp_steady_ - temp_amp_ * warm; }
 
+double BoardModel::sweep_degC(double t_s) const {
+  if (sweep_amp_ == 0) return 0;
+  return sweep_amp_ * std::sin(2 * 3.14159265358979323846 * t_s / sweep_period_s_);
+}
+
 bool BoardModel::active(ActiveFault& f, double t_s, double frame_dt_s) const {
   // Frame k covers [t_k, t_k + dt): a fault starting at T acts from the first
   // frame with t_k + dt > T (tolerance for rounding of t_k).
@@ -137,11 +148,11 @@ bool BoardModel::active(ActiveFault& f, double t_s, double frame_dt_s) const {
 
 void BoardModel::sample(double t_s, double warm, bool mag_due, bool temp_due,
                         const SensorInputs& in, double frame_dt_s, rimu_board_raw& out) {
-  const double T = temperature_degC(warm);
+  const double T = temperature_degC(warm) + sweep_degC(t_s);
   const double dT = T - kTempOffsetDegC;
 
   // True inputs in sensor axes.
-  const Eigen::Vector3d wg = Rg_T_ * in.w_meas_b;
+  const Eigen::Vector3d wg = gyr_Tinv_ * (Rg_T_ * in.w_meas_b);
   const Eigen::Vector3d f_i = in.f_b + in.dw_b.cross(r_) + in.w_b.cross(in.w_b.cross(r_));
   const Eigen::Vector3d fa = acc_Tinv_ * (Rg_T_ * f_i);
 

@@ -52,8 +52,10 @@ class BoardModel {
   // numbers whatever the faults.
   void sample(double t_s, double warm, bool mag_due, bool temp_due, const SensorInputs& in,
               double frame_dt_s, rimu_board_raw& out);
-  // The board temperature without noise at warm-up factor `warm` (truth).
+  // The board temperature without noise at warm-up factor `warm` (truth),
+  // without the chamber sweep (sweep_degC adds it).
   double temperature_degC(double warm) const;
+  double sweep_degC(double t_s) const;
 
  private:
   struct ActiveFault {
@@ -66,12 +68,12 @@ class BoardModel {
   bool active(ActiveFault& f, double t_s, double frame_dt_s) const;
 
   uint32_t index_;
-  Eigen::Matrix3d Rg_T_, Rm_T_, soft_, acc_Tinv_;
+  Eigen::Matrix3d Rg_T_, Rm_T_, soft_, acc_Tinv_, gyr_Tinv_;
   Eigen::Vector3d r_, hard_;
   double gyr_scale_[3], gyr_scale_tc_[3], gyr_bias_[3], gyr_bias_tc_[3];
   double acc_scale_[3], acc_scale_tc_[3], acc_bias_[3], acc_bias_tc_[3];
   double gyr_lsb_per_si_, acc_lsb_per_si_, mag_lsb_per_uT_;
-  double temp_steady_, temp_amp_;
+  double temp_steady_, temp_amp_, sweep_amp_ = 0, sweep_period_s_ = 600;
   NoiseChannel gyr_noise_[3], acc_noise_[3], mag_noise_[3], temp_noise_;
   int16_t mag_raw_[3] = {0, 0, 0};
   int16_t temp_raw_ = 0;

@@ -529,6 +529,10 @@ void walk(V& v, SimConfig& c) {
       v.num("amplitude_degC", c.temperature.warmup_amplitude_degC, -50, 50);
       v.num("tau_s", c.temperature.warmup_tau_s, 1e-3, 1e6);
     });
+    v.section("sweep", [&] {
+      v.num("amplitude_degC", c.temperature.sweep_amplitude_degC, -50, 50);
+      v.num("period_s", c.temperature.sweep_period_s, 1, 1e6);
+    });
   });
   v.section("earth", [&] {
     v.num("latitude_deg", c.earth.latitude_deg, -90, 90);
@@ -553,6 +557,7 @@ void walk(V& v, SimConfig& c) {
       v.vec3("scale_ppm", b.gyr.scale_ppm, VecKind::Any);
       v.vec3("bias_per_degC", b.gyr.bias_per_degC, VecKind::Any);
       v.vec3("scale_ppm_per_degC", b.gyr.scale_ppm_per_degC, VecKind::Any);
+      v.vec3("nonorth_mrad", b.gyr.nonorth_mrad, VecKind::Any);
     });
     v.section("acc", [&] {
       v.vec3("vrw", b.acc.vrw, VecKind::NonNeg);

@@ -42,6 +42,9 @@ struct GyrTruth {
   Vec3 scale_ppm{};           // scale-factor error at 25 degC
   Vec3 bias_per_degC{};       // deg/s per degC, bias temperature coefficient
   Vec3 scale_ppm_per_degC{};  // ppm per degC
+  // Non-orthogonality of the gyro triad, the same convention as the
+  // accelerometer's (AccTruth::nonorth_mrad): the gyro senses T^-1 w.
+  Vec3 nonorth_mrad{};
   bool operator==(const GyrTruth&) const = default;
 };
 
@@ -112,6 +115,12 @@ struct TemperatureModel {
   // settle at ~39 degC).
   double warmup_amplitude_degC = 8;
   double warmup_tau_s = 300;  // 3 tau = 15 min
+  // A climate-chamber sweep on top: + sweep_amplitude * sin(2 pi t / period).
+  // The boards follow the chamber without lag (docs/sim-config.md). Default
+  // 0: no sweep. Used to fit thermal coefficients over several cycles, which
+  // decorrelates the temperature from the slow bias drift (docs/calibration.md).
+  double sweep_amplitude_degC = 0;
+  double sweep_period_s = 600;
   bool operator==(const TemperatureModel&) const = default;
 };
 

@@ -67,6 +67,82 @@ class TestCliCatalog : public QObject {
     QVERIFY(!r.out.contains("DIFFERS"));
   }
 
+  // Calibrations (issue #10 item 7): import two versions of one cube and one
+  // of another, list them, get the exact bytes back; a corrupt calibration is
+  // refused with the calibration reader's one line.
+  void calibrationsImportListShow() {
+    const QString cdb = tmp_.filePath("cal.sqlite");
+    // CRLF, a trailing blank line and a non-ASCII source: bytes, not a re-serialisation.
+    const QByteArray cal =
+        "{\r\n  \"format\": \"rimu-calibration\",\r\n  \"version\": 1,\r\n  \"reference\": "
+        "\"stim\",\r\n  \"source\": \"tumble \xc2\xb0" "C.rimu\",\r\n  \"boards\": [\r\n    "
+        "{\"id\": \"b1\", \"acc\": {\"bias_mg\": [1.5, -2, 0.25], \"scale_ppm\": [100, 0, -50], "
+        "\"nonorth_mrad\": [0.1, 0, 0]}, \"latency_ms\": 2},\r\n    {\"id\": \"b2\", "
+        "\"alignment_mrad\": [0.5, 0, -0.5]}\r\n  ]\r\n}\r\n\r\n";
+    const QString file = write("cal.json", cal);
+    auto r = runCli({"catalog", "import", allan_, "--batch", "C", "--db", cdb});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"catalog", "import-calibration", file, "--cube", "CUBE-7", "--session", "1",
+                "--date", "2026-12-01T08:00:00Z", "--db", cdb});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("imported calibration 1: cube CUBE-7 version 1, 2 boards"),
+             qPrintable(r.out));
+    r = runCli({"catalog", "import-calibration", file, "--cube", "CUBE-7", "--db", cdb});
+    QVERIFY(r.out.contains("version 2"));
+    r = runCli({"catalog", "import-calibration", file, "--cube", "CUBE-8", "--db", cdb});
+    QVERIFY(r.out.contains("cube CUBE-8 version 1"));
+
+    r = runCli({"catalog", "calibrations", "--db", cdb});
+    QCOMPARE(r.exitCode, 0);
+    QCOMPARE(r.out.count('\n'), 4);  // header + 3
+    QVERIFY2(r.out.contains(QRegularExpression(
+                 "1\\s+CUBE-7\\s+1\\s+2026-12-01T08:00:00Z\\s+1\\s+stim\\s+b1\\(acc,latency\\) "
+                 "b2\\(align\\)")),
+             qPrintable(r.out));
+    r = runCli({"catalog", "calibrations", "--cube", "CUBE-8", "--db", cdb});
+    QCOMPARE(r.out.count('\n'), 2);
+    QVERIFY(r.out.contains("CUBE-8"));
+    QVERIFY(!r.out.contains("CUBE-7"));
+
+    const QString back = tmp_.filePath("back.json");
+    r = runCli({"catalog", "show-calibration", "1", "--out", back, "--db", cdb});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QFile f(back);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QCOMPARE(f.readAll(), cal);
+    // The bytes back are a calibration every --calibration reader takes.
+    r = runCli({"catalog", "show-calibration", "3", "--db", cdb});
+    QCOMPARE(r.exitCode, 0);
+    QCOMPARE(r.out.toUtf8(), cal);
+
+    // Refused, one line each.
+    const QString corrupt = write("corrupt-cal.json",
+                                  "{\"version\": 1, \"boards\": [{\"id\": \"b1\", \"acc\": "
+                                  "{\"bias_mg\": [1, 2]}}]}");
+    r = runCli({"catalog", "import-calibration", corrupt, "--cube", "CUBE-7", "--db", cdb});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("corrupt-cal.json: calibration.boards[0].acc"), qPrintable(r.err));
+    QCOMPARE(r.err.count('\n'), 1);
+    r = runCli({"catalog", "import-calibration", file, "--db", cdb});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY(r.err.contains("--cube ID is required"));
+    r = runCli({"catalog", "import-calibration", file, "--cube", "CUBE-7", "--session", "9",
+                "--db", cdb});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.err.contains("no session 9"));
+    r = runCli({"catalog", "show-calibration", "77", "--db", cdb});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.err.contains("no calibration 77"));
+    r = runCli({"catalog", "show-calibration", "x1", "--db", cdb});
+    QCOMPARE(r.exitCode, 2);
+    r = runCli({"catalog", "calibrations", "--db", cdb});
+    QCOMPARE(r.out.count('\n'), 4);  // nothing was added by the refusals
+    r = runCli({"catalog", "--help"});
+    for (const char* o : {"import-calibration", "show-calibration", "calibrations", "--cube",
+                          "--date", "--out"})
+      QVERIFY2(r.out.contains(o), o);
+  }
+
   void badInputIsOneClearLine() {
     const QString garbage = write("garbage.json", "{\"channels\": [ {\"name\": 12 } ]");
     auto r = runCli({"catalog", "import", garbage, "--batch", "G", "--db", db_});

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // End to end through the command line: rimu simulate -> file -> rimu decode,
 // clean and damaged, and the errors a user meets.
+#include <QDir>
 #include <QFile>
 #include <QTemporaryDir>
 #include <QTest>
@@ -54,6 +55,34 @@ class TestCliDecode : public QObject {
     QVERIFY(header.startsWith("t_s,seq,b1.gyr.x,b1.gyr.y,b1.gyr.z,b1.acc.x"));
     QVERIFY(header.contains(",b6.temp,stim.gyr.x"));
     QVERIFY(header.endsWith("ahrs.heading,ahrs.pitch,ahrs.roll,ahrs.mag.x,ahrs.mag.y,ahrs.mag.z"));
+  }
+
+  void sessionDirectoryListsItsAnnotations() {
+    // A session directory as rimu-station writes it: the manifest's
+    // "annotation" events are listed with their device and host times.
+    const QString d = path("noted");
+    QVERIFY(QDir().mkpath(d));
+    QVERIFY(QFile::copy(clean_, d + "/stream.rimu"));
+    QFile m(d + "/manifest.json");
+    QVERIFY(m.open(QIODevice::WriteOnly));
+    // (No raw string here: moc mis-parses a raw string holding a closing
+    // parenthesis and a quote.)
+    m.write("{\"format\": \"rimu-session\", \"version\": 1, \"stream\": \"stream.rimu\",\n"
+            " \"start_s\": 1800000000, \"complete\": true, \"bytes\": 1, \"gaps\": [],\n"
+            " \"events\": [{\"t_s\": 1800000000, \"kind\": \"connected\", \"text\": \"demo\"},\n"
+            "  {\"t_s\": 1800000012.5, \"kind\": \"annotation\", \"text\": \"gear \\\"down\\\"\",\n"
+            "   \"device_t_s\": 12.25},\n"
+            "  {\"t_s\": 1800000020, \"kind\": \"annotation\", \"text\": \"old note\"}]}");
+    m.close();
+    const auto r = runCli({"decode", d, "--stats"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY2(r.out.contains(
+                 "annotation device_t_s=12.250000 host_t_s=1800000012.500 text=\"gear \\\"down\\\"\"\n"),
+             qPrintable(r.out));
+    QVERIFY2(r.out.contains("annotation device_t_s=- host_t_s=1800000020.000 text=\"old note\"\n"),
+             qPrintable(r.out));
+    QVERIFY(!r.out.contains("connected"));
+    QVERIFY(r.out.trimmed().split('\n').last().startsWith("frames=15000 "));
   }
 
   void sameSeedSameBytes() {

@@ -34,6 +34,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     b.gyr_radps = {0.01, 0.02, -0.03};
     b.temp_degC = 40;
   }
-  ap.onSensorFrame(f);
+  // A few frames and the end: the latency shift holds and releases them.
+  for (int i = 0; i < 4; ++i) {
+    f.t_s = 0.008 * i;
+    ap.onSensorFrame(f);
+    ap.onStimSample(StimSample{});
+  }
+  ap.finish();
   return 0;
 }

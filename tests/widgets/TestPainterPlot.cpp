@@ -183,6 +183,46 @@ class TestPainterPlot : public QObject {
     QCOMPARE(timeTicks(0, 10, 5), (std::vector<double>{0, 2, 4, 6, 8, 10}));
   }
 
+  void timeAxisIsRelativeToTheNewestSample() {
+    // 7.6 s into a run with a one-minute window: the axis reads -60 … 0 with
+    // 0 at the newest sample, not the device clock's -50 … 0 with 0 in the middle.
+    PainterPlot plot;
+    plot.resize(1000, 160);
+    plot.setViewport({7.6 - 60, 7.6, -1, 1});
+    double step = 0;
+    QString caption;
+    auto ticks = plot.xTicks(&step, &caption);  // absolute (no origin yet)
+    QCOMPARE(step, 10.0);
+    QCOMPARE(ticks.front().label, QString("-50"));
+    QCOMPARE(ticks.back().t_s, 0.0);
+    QCOMPARE(caption, QString("device time [s]"));
+    plot.setTimeOrigin(7.6);
+    ticks = plot.xTicks(&step, &caption);
+    QCOMPARE(ticks.size(), size_t(7));
+    QCOMPARE(ticks.front().label, QString("-60"));
+    QCOMPARE(ticks.back().label, QString("0"));
+    QVERIFY(std::abs(ticks.back().t_s - 7.6) < 1e-12);  // "0" at the newest sample
+    QVERIFY(std::abs(ticks[5].t_s - (7.6 - 10)) < 1e-12);
+    QCOMPARE(ticks[5].label, QString("-10"));
+    QCOMPARE(caption, QString("time to the newest sample [s]"));
+    // Ten minutes: m:ss throughout.
+    plot.setViewport({5000 - 600, 5000, -1, 1});
+    plot.setTimeOrigin(5000);
+    ticks = plot.xTicks(&step, &caption);
+    QCOMPARE(step, 120.0);
+    QCOMPARE(ticks.front().label, QString("-10:00"));
+    QCOMPARE(ticks[1].label, QString("-8:00"));
+    QCOMPARE(ticks.back().label, QString("0"));
+    QCOMPARE(caption, QString("time to the newest sample [min:s]"));
+    // An hour: one format for every label, h:mm:ss.
+    plot.setViewport({5000 - 3600, 5000, -1, 1});
+    ticks = plot.xTicks(&step, &caption);
+    QCOMPARE(step, 600.0);
+    QCOMPARE(ticks.front().label, QString("-1:00:00"));
+    QCOMPARE(ticks[1].label, QString("-0:50:00"));
+    QCOMPARE(caption, QString("time to the newest sample [h:min:s]"));
+  }
+
   void exportsPngAndSvg() {
     PainterPlot plot;
     plot.resize(320, 180);

@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Welch's PSD against known signals (a sine's peak and power, white noise's
 // level sigma^2 / (fs / 2)), and the PSD view over a fake sample source.
+#include <QApplication>
+#include <QGraphicsView>
+#include <QPushButton>
 #include <QTest>
+#include <QWheelEvent>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -88,6 +92,52 @@ class TestPsdView : public QObject {
     QVERIFY2(v.statusText().contains("8192 samples"), qPrintable(v.statusText()));
     v.setChannel("b2.acc.z");
     QVERIFY(!v.refresh());
+  }
+
+  void aZoomSurvivesTheRefreshesUntilReset() {
+    FakeSamples s;
+    for (int i = 0; i < 8192; ++i)
+      s.x.push_back(std::sin(2 * std::numbers::pi * 5.0 * i / 125) + 1e-3 * std::cos(i * 1.7));
+    PsdView v;
+    v.setAutoRefresh(false);
+    v.resize(900, 600);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setSource(&s);
+    v.setChannel("b1.gyr.x");
+    QVERIFY(v.refresh());
+    double a0, a1, b0, b1;
+    v.plot()->range(a0, a1, b0, b1);
+    // Two wheel notches over the plot, as a user zooms in.
+    auto* view = v.plot()->findChild<QGraphicsView*>();
+    QVERIFY(view);
+    QWidget* vp = view->viewport();
+    const QPointF at = vp->rect().center();
+    QWheelEvent wheel(at, vp->mapToGlobal(at), QPoint(), QPoint(0, 240), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(vp, &wheel);
+    double z0, z1, w0, w1;
+    v.plot()->range(z0, z1, w0, w1);
+    QVERIFY2(z1 / z0 < a1 / a0 * 0.9, qPrintable(QString("%1..%2 vs %3..%4").arg(z0).arg(z1).arg(a0).arg(a1)));
+    // The two-second refreshes (new spectrum, new axis titles) keep it.
+    for (int i = 0; i < 3; ++i) {
+      s.x.push_back(0.5);
+      QVERIFY(v.refresh());
+      double r0, r1, q0, q1;
+      v.plot()->range(r0, r1, q0, q1);
+      QCOMPARE(r0, z0);
+      QCOMPARE(r1, z1);
+      QCOMPARE(q0, w0);
+      QCOMPARE(q1, w1);
+    }
+    // "Reset zoom" fits the spectrum again.
+    auto* reset = v.findChild<QPushButton*>("resetZoom");
+    QVERIFY(reset);
+    QTest::mouseClick(reset, Qt::LeftButton);
+    double f0, f1, g0, g1;
+    v.plot()->range(f0, f1, g0, g1);
+    QCOMPARE(f0, a0);
+    QCOMPARE(f1, a1);
   }
 };
 

@@ -126,6 +126,25 @@ class TestWeightsView : public QObject {
     QVERIFY(!v.editWeight(Sensor::Gyr, 9, 0, 0.1));  // no such board
   }
 
+  void undoAndRedoFromTheKeyboard() {
+    WeightsView v;
+    v.resize(900, 700);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setNoise(noiseSet(4), fusion::Mounting::defaultCube(4));
+    v.setMethod(Method::Equal);
+    QVERIFY(v.editWeight(Sensor::Gyr, 0, 0, 0.5));
+    v.weightTable()->setFocus();
+    QTest::keyClick(v.weightTable(), Qt::Key_Z, Qt::ControlModifier);  // Ctrl+Z
+    QCOMPARE(v.table().weights[0][0][0], 0.25);
+    QTest::keyClick(v.weightTable(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(v.table().weights[0][0][0], 0.5);
+    QTest::keyClick(v.weightTable(), Qt::Key_Z, Qt::ControlModifier);
+    QTest::keyClick(v.weightTable(), Qt::Key_Y, Qt::ControlModifier);  // Ctrl+Y redoes too
+    QCOMPARE(v.table().weights[0][0][0], 0.5);
+    QCOMPARE(v.findChild<QPushButton*>("save")->shortcut(), QKeySequence(QKeySequence::Save));
+  }
+
   void savesEveryFormatAndDiffsAgainstAFile() {
     WeightsView v;
     v.setNoise(noiseSet(6), fusion::Mounting::defaultCube(6));

@@ -309,6 +309,13 @@ uint64_t LiveView::framesPainted() const {
   return n;
 }
 
+void LiveView::setMarkers(const std::vector<PlotView::Marker>& markers) {
+  for (PlotView* p : plots_) {
+    p->setMarkers(markers);
+    p->update();
+  }
+}
+
 QColor LiveView::colorOf(const ChannelDesc& c) const { return channelColor(c.source, c.axis); }
 
 void LiveView::tick() {
@@ -381,6 +388,7 @@ void LiveView::tick() {
     }
     plot->setSeries(std::move(series));
     plot->setViewport(v);
+    plot->setTimeOrigin(end);  // labels: seconds before the newest (or paused) sample
     plot->setMessage(std::isfinite(lo) ? QString() : tr("no samples in this window"));
     plot->update();
   }

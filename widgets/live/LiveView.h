@@ -69,6 +69,8 @@ class LiveView : public QWidget {
   void setEnabled(const QString& group, const QString& name, bool on);
   bool isEnabled(const QString& group, const QString& name) const;
   int visibleSeries() const { return visibleSeries_; }
+  // Event markers (flight annotations, device time) drawn on every plot.
+  void setMarkers(const std::vector<PlotView::Marker>& markers);
 
   // Pulls and repaints (the owner's timer calls this; so can tests).
   void tick();

@@ -2,6 +2,7 @@
 #include "plot/ChartsCurvePlot.h"
 
 #include <QAreaSeries>
+#include <QCategoryAxis>
 #include <QChart>
 #include <QChartView>
 #include <QFileDialog>
@@ -9,7 +10,6 @@
 #include <QLabel>
 #include <QLegendMarker>
 #include <QLineSeries>
-#include <QLogValueAxis>
 #include <QMenu>
 #include <QMessageBox>
 #include <QMouseEvent>
@@ -33,19 +33,29 @@ bool usable(double v, CurvePlot::Scale s) {
   return std::isfinite(v) && (s == CurvePlot::Scale::Linear || v > 0);
 }
 
-void setAxisRange(QAbstractAxis* a, double lo, double hi) {
-  if (auto* v = qobject_cast<QValueAxis*>(a)) v->setRange(lo, hi);
-  if (auto* l = qobject_cast<QLogValueAxis*>(a)) l->setRange(lo, hi);
+// Data to axis coordinates and back: a log axis works on log10 of the data.
+double fwd(double v, CurvePlot::Scale s) { return s == CurvePlot::Scale::Log ? std::log10(v) : v; }
+double inv(double u, CurvePlot::Scale s) {
+  return s == CurvePlot::Scale::Log ? std::pow(10.0, u) : u;
 }
 
-void axisRange(const QAbstractAxis* a, double& lo, double& hi) {
+// Both axis kinds are QValueAxis (QCategoryAxis derives from it).
+void setAxisRange(QAbstractAxis* a, double lo, double hi, CurvePlot::Scale s) {
+  if (auto* v = qobject_cast<QValueAxis*>(a)) v->setRange(fwd(lo, s), fwd(hi, s));
+}
+
+void axisRange(const QAbstractAxis* a, double& lo, double& hi, CurvePlot::Scale s) {
   if (auto* v = qobject_cast<const QValueAxis*>(a)) {
-    lo = v->min();
-    hi = v->max();
-  } else if (auto* l = qobject_cast<const QLogValueAxis*>(a)) {
-    lo = l->min();
-    hi = l->max();
+    lo = inv(v->min(), s);
+    hi = inv(v->max(), s);
   }
+}
+
+QString superscript(int n) {
+  static const QChar digits[] = {u'⁰', u'¹', u'²', u'³', u'⁴', u'⁵', u'⁶', u'⁷', u'⁸', u'⁹'};
+  QString out;
+  for (QChar c : QString::number(std::abs(n))) out += digits[c.digitValue()];
+  return n < 0 ? QString(u'⁻') + out : out;
 }
 
 // Fits [lo, hi] with a margin: whole decades on a log axis, 5 % on a linear one.
@@ -61,6 +71,14 @@ void padded(double& lo, double& hi, CurvePlot::Scale s) {
   hi += pad;
 }
 }  // namespace
+
+QString logTickLabel(int mantissa, int exponent) {
+  const QString m = QString::number(mantissa);
+  if (exponent == 0) return m;
+  if (exponent == 1) return m + QLatin1Char('0');
+  const QString p = QStringLiteral("10") + superscript(exponent);
+  return mantissa == 1 ? p : m + QStringLiteral("·") + p;
+}
 
 bool CurvePlot::exportTo(const QString& path, QString* error) {
   return renderWidgetTo(this, path, objectName(), error);
@@ -78,7 +96,7 @@ void CurvePlot::exportInteractively() {
 ChartsCurvePlot::ChartsCurvePlot(QWidget* parent) : CurvePlot(parent) {
   chart_ = new QChart;
   chart_->legend()->setAlignment(Qt::AlignRight);
-  chart_->setMargins(QMargins(4, 4, 4, 4));
+  chart_->setMargins(QMargins(4, 8, 4, 4));  // room for the top tick label
   chart_->layout()->setContentsMargins(0, 0, 0, 0);
   view_ = new QChartView(chart_, this);
   view_->setRenderHint(QPainter::Antialiasing, true);
@@ -96,16 +114,16 @@ ChartsCurvePlot::ChartsCurvePlot(QWidget* parent) : CurvePlot(parent) {
   msg->setAttribute(Qt::WA_TransparentForMouseEvents);
   msg->hide();
   view_->installEventFilter(this);
+  // The log ticks thin out or fill in with the room the plot has.
+  connect(chart_, &QChart::plotAreaChanged, this, [this] { updateLogTicks(); });
   setAxes(QString(), Scale::Linear, QString(), Scale::Linear);
 }
 
 QAbstractAxis* ChartsCurvePlot::makeAxis(Scale s, const QString& title) {
   QAbstractAxis* a;
   if (s == Scale::Log) {
-    auto* l = new QLogValueAxis;
-    l->setBase(10);
-    l->setLabelFormat(QStringLiteral("%.0e"));
-    l->setMinorTickCount(8);
+    auto* l = new QCategoryAxis;  // over log10 of the data; ticks by updateLogTicks()
+    l->setLabelsPosition(QCategoryAxis::AxisLabelsPositionOnValue);
     a = l;
   } else {
     auto* v = new QValueAxis;
@@ -114,10 +132,78 @@ QAbstractAxis* ChartsCurvePlot::makeAxis(Scale s, const QString& title) {
     a = v;
   }
   a->setTitleText(title);
+  a->setTruncateLabels(false);  // a tick label is read in full or not drawn
   return a;
 }
 
+void ChartsCurvePlot::updateLogTicks() {
+  if (updatingTicks_) return;  // changing labels can move the plot area
+  updatingTicks_ = true;
+  const QRectF area = chart_->plotArea();
+  for (QAbstractAxis* a : {ax_, ay_}) {
+    auto* c = qobject_cast<QCategoryAxis*>(a);
+    if (!c) continue;
+    const bool horizontal = a == ax_;
+    const double lo = c->min(), hi = c->max();
+    if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
+    // Room per decade in pixels, and what one label needs.
+    const double px = (horizontal ? area.width() : area.height()) / (hi - lo);
+    const QFontMetricsF fm(c->labelsFont());
+    const double need = horizontal ? fm.horizontalAdvance(QStringLiteral("10⁻⁰⁰")) + 6
+                                   : fm.height() * 1.4;
+    const double need125 = horizontal ? fm.horizontalAdvance(QStringLiteral("5·10⁻⁰⁰")) + 6 : need;
+    // Decades (every k-th if crowded), or 1-2-5 when zoomed into few decades
+    // (the closest of those ticks are log10(2) of a decade apart).
+    std::vector<std::pair<double, QString>> ticks;
+    const int n0 = int(std::floor(lo)) - 1, n1 = int(std::ceil(hi)) + 1;
+    if (px * std::log10(2.0) >= need125 && hi - lo < 2.5) {
+      for (int n = n0; n <= n1; ++n)
+        for (int m : {1, 2, 5}) ticks.push_back({n + std::log10(double(m)), logTickLabel(m, n)});
+    } else {
+      const int k = int(std::clamp(std::ceil(need / std::max(px, 1e-3)), 1.0, 1000.0));
+      for (int n = n0; n <= n1; ++n)
+        if (((n % k) + k) % k == 0) ticks.push_back({double(n), logTickLabel(1, n)});
+    }
+    // Only ticks inside the range get a category: Qt Charts draws one outside
+    // at the axis' end, over the last label. The first category starts below.
+    const double eps = (hi - lo) * 1e-9;
+    std::erase_if(ticks, [&](const auto& t) { return t.first < lo - eps || t.first > hi + eps; });
+    QStringList labels;
+    for (const auto& t : ticks) labels << t.second;
+    if (c->categoriesLabels() == labels) continue;
+    const bool wasSetting = settingRange_;
+    settingRange_ = true;
+    for (const QString& l : c->categoriesLabels()) c->remove(l);
+    c->setStartValue(ticks.empty() ? lo - 1 : std::min(lo, ticks.front().first) - 1e-6);
+    for (const auto& t : ticks) c->append(t.second, t.first);
+    c->setRange(lo, hi);
+    settingRange_ = wasSetting;
+  }
+  updatingTicks_ = false;
+}
+
+QStringList ChartsCurvePlot::tickLabels(Qt::Orientation o) const {
+  QAbstractAxis* a = o == Qt::Horizontal ? ax_ : ay_;
+  QStringList out;
+  if (auto* c = qobject_cast<QCategoryAxis*>(a)) {
+    for (const QString& l : c->categoriesLabels()) {
+      const double v = c->endValue(l);
+      if (v >= c->min() - 1e-9 && v <= c->max() + 1e-9) out << l;
+    }
+  } else if (auto* v = qobject_cast<QValueAxis*>(a)) {
+    const int n = v->tickCount();
+    for (int i = 0; i < n; ++i)
+      out << QString::number(v->min() + (v->max() - v->min()) * i / std::max(1, n - 1), 'g', 4);
+  }
+  return out;
+}
+
 void ChartsCurvePlot::setAxes(const QString& xTitle, Scale x, const QString& yTitle, Scale y) {
+  if (ax_ && ay_ && x == sx_ && y == sy_) {  // titles only: the user's zoom stays
+    ax_->setTitleText(xTitle);
+    ay_->setTitleText(yTitle);
+    return;
+  }
   chart_->removeAllSeries();
   handleSeries_ = nullptr;
   if (ax_) {
@@ -137,10 +223,9 @@ void ChartsCurvePlot::setAxes(const QString& xTitle, Scale x, const QString& yTi
   for (QAbstractAxis* a : {ax_, ay_}) {
     auto mark = [this] {
       if (!settingRange_) userRange_ = true;
+      updateLogTicks();
     };
     if (auto* v = qobject_cast<QValueAxis*>(a)) connect(v, &QValueAxis::rangeChanged, this, mark);
-    if (auto* l = qobject_cast<QLogValueAxis*>(a))
-      connect(l, &QLogValueAxis::rangeChanged, this, mark);
   }
   userRange_ = false;
   rebuild();
@@ -180,8 +265,8 @@ void ChartsCurvePlot::rebuild() {
       auto* lower = new QLineSeries;
       for (size_t i = 0; i < n; ++i)
         if (usable(c.x[i], sx_) && usable(c.lo[i], sy_) && usable(c.hi[i], sy_)) {
-          upper->append(c.x[i], c.hi[i]);
-          lower->append(c.x[i], c.lo[i]);
+          upper->append(fwd(c.x[i], sx_), fwd(c.hi[i], sy_));
+          lower->append(fwd(c.x[i], sx_), fwd(c.lo[i], sy_));
         }
       auto* band = new QAreaSeries(upper, lower);
       upper->setParent(band);
@@ -204,7 +289,8 @@ void ChartsCurvePlot::rebuild() {
     QList<QPointF> pts;
     pts.reserve(qsizetype(n));
     for (size_t i = 0; i < n; ++i)
-      if (usable(c.x[i], sx_) && usable(c.y[i], sy_)) pts.append({c.x[i], c.y[i]});
+      if (usable(c.x[i], sx_) && usable(c.y[i], sy_))
+        pts.append({fwd(c.x[i], sx_), fwd(c.y[i], sy_)});
     line->replace(pts);
     chart_->addSeries(line);
     line->attachAxis(ax_);
@@ -243,7 +329,7 @@ void ChartsCurvePlot::rebuildHandles() {
   }
   QList<QPointF> pts;
   for (const Handle& h : handles_)
-    if (usable(h.x, sx_) && usable(h.y, sy_)) pts.append({h.x, h.y});
+    if (usable(h.x, sx_) && usable(h.y, sy_)) pts.append({fwd(h.x, sx_), fwd(h.y, sy_)});
   handleSeries_->replace(pts);
   handleSeries_->setColor(handles_.empty() ? Qt::black : handles_.front().color);
   settingRange_ = wasSetting;
@@ -274,33 +360,41 @@ void ChartsCurvePlot::fitRange() {
   padded(x0, x1, sx_);
   padded(y0, y1, sy_);
   settingRange_ = true;
-  setAxisRange(ax_, x0, x1);
-  setAxisRange(ay_, y0, y1);
+  setAxisRange(ax_, x0, x1, sx_);
+  setAxisRange(ay_, y0, y1, sy_);
+  // Linear axes on round numbers (1, 2, 5 steps) rather than on the data's ends.
+  for (QAbstractAxis* a : {ax_, ay_})
+    if (auto* v = qobject_cast<QValueAxis*>(a); v && !qobject_cast<QCategoryAxis*>(a))
+      v->applyNiceNumbers();
   settingRange_ = false;
   userRange_ = false;
+  updateLogTicks();
 }
 
 void ChartsCurvePlot::setRange(double x0, double x1, double y0, double y1) {
   settingRange_ = true;
-  setAxisRange(ax_, x0, x1);
-  setAxisRange(ay_, y0, y1);
+  setAxisRange(ax_, x0, x1, sx_);
+  setAxisRange(ay_, y0, y1, sy_);
   settingRange_ = false;
   userRange_ = true;
+  updateLogTicks();
 }
 
 void ChartsCurvePlot::range(double& x0, double& x1, double& y0, double& y1) const {
-  axisRange(ax_, x0, x1);
-  axisRange(ay_, y0, y1);
+  axisRange(ax_, x0, x1, sx_);
+  axisRange(ay_, y0, y1, sy_);
 }
 
 QPointF ChartsCurvePlot::toWidget(double x, double y) const {
-  const QPointF scene = chart_->mapToScene(chart_->mapToPosition({x, y}, handleSeries_));
+  const QPointF scene =
+      chart_->mapToScene(chart_->mapToPosition({fwd(x, sx_), fwd(y, sy_)}, handleSeries_));
   return view_->viewport()->mapTo(this, view_->mapFromScene(scene));
 }
 
 QPointF ChartsCurvePlot::toData(const QPointF& widgetPos) const {
   const QPoint vp = view_->viewport()->mapFrom(this, widgetPos.toPoint());
-  return chart_->mapToValue(chart_->mapFromScene(view_->mapToScene(vp)), handleSeries_);
+  const QPointF u = chart_->mapToValue(chart_->mapFromScene(view_->mapToScene(vp)), handleSeries_);
+  return {inv(u.x(), sx_), inv(u.y(), sy_)};
 }
 
 int ChartsCurvePlot::handleAt(const QPointF& viewPos) const {

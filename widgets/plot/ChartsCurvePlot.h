@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // CurvePlot with Qt Charts: QLineSeries per curve, a QAreaSeries per band,
-// a QScatterSeries for the handles, QValueAxis / QLogValueAxis. Mouse:
-// drag a handle; elsewhere the rubber band zooms, double click fits the
-// range, the wheel zooms about the cursor; right click: export / fit.
+// a QScatterSeries for the handles. A linear axis is a QValueAxis with nice
+// numbers; a log axis is a QCategoryAxis over log10 of the data, so that its
+// ticks read 10⁻², 10⁻¹, 1, 10, 10² … in full (QLogValueAxis only takes a
+// printf format and elides its labels in a narrow plot). Mouse: drag a
+// handle; elsewhere the rubber band zooms, double click fits the range, the
+// wheel zooms about the cursor; right click: export / fit. A zoom stays
+// until the user fits again (new curves or axis titles keep it).
 #include <QPointer>
 
 #include "plot/CurvePlot.h"
@@ -33,6 +37,8 @@ class ChartsCurvePlot : public CurvePlot {
   QPointF toWidget(double x, double y) const override;
   QPointF toData(const QPointF& widgetPos) const override;
   QSize minimumSizeHint() const override { return {300, 200}; }
+  // The tick labels shown on the x (Qt::Horizontal) or y axis, in order.
+  QStringList tickLabels(Qt::Orientation o) const;
 
  protected:
   bool eventFilter(QObject* o, QEvent* e) override;
@@ -41,6 +47,8 @@ class ChartsCurvePlot : public CurvePlot {
   void rebuild();
   void rebuildHandles();
   QAbstractAxis* makeAxis(Scale s, const QString& title);
+  // Log axes: the decade ticks (1-2-5 when zoomed into a decade or two).
+  void updateLogTicks();
   int handleAt(const QPointF& viewPos) const;
 
   QChart* chart_;
@@ -54,7 +62,12 @@ class ChartsCurvePlot : public CurvePlot {
   QString message_;
   bool userRange_ = false;
   bool settingRange_ = false;
+  bool updatingTicks_ = false;
   int dragging_ = -1;
 };
+
+// The label of the tick at mantissa·10^exponent on a log axis: "10⁻²",
+// "10⁻¹", "1", "10", "10²"; "2·10⁻³", "5", "20" between decades.
+QString logTickLabel(int mantissa, int exponent);
 
 }  // namespace rimu::widgets

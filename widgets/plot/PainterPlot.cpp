@@ -104,6 +104,47 @@ QRect PainterPlot::plotRect() const {
                std::max(1, height() - kTop - kBottom));
 }
 
+std::vector<PainterPlot::XTick> PainterPlot::xTicks(double* step_s, QString* caption) const {
+  const bool relative = std::isfinite(timeOrigin_s_);
+  const double origin = relative ? timeOrigin_s_ : 0.0;
+  const auto ticks =
+      timeTicks(view_.x0 - origin, view_.x1 - origin, std::max(2, plotRect().width() / 110));
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1;
+  double maxAbs = 0;
+  for (double v : ticks) maxAbs = std::max(maxAbs, std::abs(v));
+  // One format for the whole axis, its unit in the caption: seconds below a
+  // minute's step, else m:ss, or h:mm:ss once a tick is an hour away.
+  const bool clock = step >= 60, hours = clock && maxAbs >= 3600 - 0.5;
+  if (step_s) *step_s = step;
+  if (caption) {
+    const QString unit = !clock ? QStringLiteral("s")
+                         : hours ? QStringLiteral("h:min:s")
+                                 : QStringLiteral("min:s");
+    *caption = relative ? tr("time to the newest sample [%1]").arg(unit)
+                        : tr("device time [%1]").arg(unit);
+  }
+  std::vector<XTick> out;
+  out.reserve(ticks.size());
+  for (double v : ticks) {
+    QString label;
+    if (std::abs(v) < step * 1e-9) {
+      label = QStringLiteral("0");
+    } else if (!clock) {
+      label = tickLabel(v, step);
+    } else {
+      const long long t = std::llround(std::abs(v));
+      const QString sign = v < 0 ? QStringLiteral("-") : QString();
+      label = hours ? sign + QStringLiteral("%1:%2:%3")
+                                 .arg(t / 3600)
+                                 .arg((t / 60) % 60, 2, 10, QLatin1Char('0'))
+                                 .arg(t % 60, 2, 10, QLatin1Char('0'))
+                    : sign + QStringLiteral("%1:%2").arg(t / 60).arg(t % 60, 2, 10, QLatin1Char('0'));
+    }
+    out.push_back({v + origin, label});
+  }
+  return out;
+}
+
 int PainterPlot::bucketsWanted() const {
   return std::max(1, int(std::lround(plotRect().width() * devicePixelRatioF())));
 }
@@ -277,15 +318,23 @@ void PainterPlot::paintEvent(QPaintEvent*) {
     p.drawText(QRect(0, y - fm.height() / 2, kLeft - 4, fm.height()),
                Qt::AlignRight | Qt::AlignVCenter, tickLabel(v, yStep));
   }
-  const auto xTicks = timeTicks(view_.x0, view_.x1, std::max(2, r.width() / 110));
-  const double xStep = xTicks.size() > 1 ? xTicks[1] - xTicks[0] : 1;
-  for (double v : xTicks) {
-    const int x = r.left() + int(std::lround((v - view_.x0) * sx));
+  // Time ticks: relative to the origin when there is one (round steps back
+  // from the newest sample, so the grid stands still while data scroll).
+  QString caption;
+  for (const XTick& t : xTicks(nullptr, &caption)) {
+    const int x = r.left() + int(std::lround((t.t_s - view_.x0) * sx));
     p.setPen(grid);
     p.drawLine(x, r.top(), x, r.bottom());
     p.setPen(pal.text().color());
-    p.drawText(QRect(x - 60, r.bottom() + 1, 120, kBottom - 1), Qt::AlignCenter,
-               timeLabel(v, xStep));
+    p.drawText(QRect(x - 60, r.bottom() + 1, 120, kBottom - 1), Qt::AlignCenter, t.label);
+  }
+  {  // The caption, right-aligned in the title row, never over the title.
+    const int titleW = fm.horizontalAdvance(title_) + 16;
+    const QRect capRect(kLeft + titleW, 0, std::max(0, width() - kRight - kLeft - titleW), kTop);
+    p.setPen(pal.placeholderText().color());
+    p.drawText(capRect, Qt::AlignRight | Qt::AlignVCenter,
+               fm.elidedText(caption, Qt::ElideLeft, capRect.width()));
+    p.setPen(pal.text().color());
   }
 
   // The series, in device pixels: bucket i is pixel column i of the plot area.
@@ -332,6 +381,16 @@ void PainterPlot::paintEvent(QPaintEvent*) {
   }
   p.restore();
 
+  // Event markers (flight annotations): a dashed line and the label at the top.
+  for (const Marker& m : markers_) {
+    if (!(m.x >= view_.x0 && m.x <= view_.x1)) continue;
+    const int mx = r.left() + int(std::lround((m.x - view_.x0) * sx));
+    p.setPen(QPen(QColor(190, 90, 0), 0, Qt::DashLine));
+    p.drawLine(mx, r.top(), mx, r.bottom());
+    p.setPen(QColor(190, 90, 0));
+    p.drawText(QRect(mx + 3, r.top() + 2, std::max(40, r.right() - mx - 4), fm.height()),
+               Qt::AlignLeft | Qt::AlignVCenter, fm.elidedText(m.label, Qt::ElideRight, 160));
+  }
   if (!message_.isEmpty()) {
     p.setPen(pal.placeholderText().color());
     p.drawText(r, Qt::AlignCenter, message_);
@@ -358,11 +417,13 @@ void PainterPlot::drawReadout(QPainter& p, const QRect& r) {
   const QFontMetrics fm = p.fontMetrics();
   const int lineH = fm.height();
   const double span = view_.x1 - view_.x0;
-  const QString head = tr("t = %1 s")
-                           .arg(QString::number(cursor_, 'f',
-                                                span < 1     ? 3
-                                                : span < 100 ? 2
-                                                             : 1));
+  const int tDecimals = span < 1 ? 3 : span < 100 ? 2 : 1;
+  const QString head =
+      std::isfinite(timeOrigin_s_)
+          ? tr("t = %1 s (device %2 s)")
+                .arg(QString::number(cursor_ - timeOrigin_s_, 'f', tDecimals),
+                     QString::number(cursor_, 'f', tDecimals))
+          : tr("t = %1 s").arg(QString::number(cursor_, 'f', tDecimals));
   // Lines flow into as many columns as the plot's height needs.
   const int rows = std::max(1, r.height() / lineH - 2);
   const int n = int(values.size());

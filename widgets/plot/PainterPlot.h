@@ -42,6 +42,15 @@ class PainterPlot : public PlotView {
   // Shifts the view by a fraction of its span (0.1 = a tenth to the right / up).
   void panBy(double fx, double fy);
 
+  // The time axis' ticks for the viewport and width: device time and label
+  // (relative to timeOrigin() when set); `step_s` gets the tick step,
+  // `caption` the axis caption with the labels' unit ("… [s]", "[min:s]").
+  struct XTick {
+    double t_s;
+    QString label;
+  };
+  std::vector<XTick> xTicks(double* step_s = nullptr, QString* caption = nullptr) const;
+
   // Smallest time span the user can zoom to, seconds.
   static constexpr double kMinSpan_s = 0.05;
 

@@ -60,6 +60,21 @@ class PlotView : public QWidget {
   virtual double cursorX() const = 0;
   // Every series' value at data x (the bucket under x; empty buckets give NaN).
   virtual std::vector<Readout> readoutAt(double x) const = 0;
+  // Vertical event markers at data x with a short label (flight annotations);
+  // an implementation that cannot draw them keeps them for markers().
+  struct Marker {
+    double x = 0;
+    QString label;
+  };
+  virtual void setMarkers(std::vector<Marker> markers) { markers_ = std::move(markers); }
+  const std::vector<Marker>& markers() const { return markers_; }
+
+  // Time labels relative to this device time (the newest sample shown, or
+  // where the view was paused): ticks at round steps before it, "0" at it,
+  // and the axis caption says so with the unit. NaN (default): absolute
+  // device time.
+  void setTimeOrigin(double t_s) { timeOrigin_s_ = t_s; }
+  double timeOrigin() const { return timeOrigin_s_; }
 
   // Renders the plot at its current size into `path`: PNG for *.png, SVG
   // (QSvgGenerator) for *.svg. Errors name the file and the reason.
@@ -78,6 +93,8 @@ class PlotView : public QWidget {
 
  protected:
   void contextMenuEvent(QContextMenuEvent* e) override;
+  double timeOrigin_s_ = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Marker> markers_;
 };
 
 }  // namespace rimu::widgets

@@ -48,6 +48,11 @@ PsdView::PsdView(QWidget* parent) : QWidget(parent) {
   auto* now = new QPushButton(tr("Refresh"));
   now->setObjectName("refresh");
   bar->addWidget(now);
+  // A zoom (wheel, rubber band) stays through the refreshes until this.
+  auto* fit = new QPushButton(tr("Reset zoom"));
+  fit->setObjectName("resetZoom");
+  fit->setToolTip(tr("Fit the plot to the spectrum again (or double click the plot)"));
+  bar->addWidget(fit);
   status_ = new QLabel;
   status_->setObjectName("status");
   bar->addWidget(status_, 1);
@@ -60,6 +65,7 @@ PsdView::PsdView(QWidget* parent) : QWidget(parent) {
   plot_ = plot;
   top->addWidget(plot_, 1);
   connect(now, &QPushButton::clicked, this, [this] { refresh(); });
+  connect(fit, &QPushButton::clicked, plot_, &CurvePlot::fitRange);
   connect(channel_, &QComboBox::currentIndexChanged, this, [this] {
     plot_->fitRange();
     refresh();

@@ -3,6 +3,7 @@
 // The PSD view: Welch's amplitude spectral density (sqrt of the PSD, in
 // display units per sqrt(Hz)) of any channel the source keeps, log-log, with
 // the segment length to choose; refreshed every two seconds or on demand.
+// A user's zoom survives the refreshes until "Reset zoom" (or a new channel).
 // The samples come from a SampleSource (the station keeps the last minutes
 // of every channel); the view knows nothing of threads.
 #include <QTimer>

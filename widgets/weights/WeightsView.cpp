@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "weights/WeightsView.h"
 
+#include <QAction>
 #include <QComboBox>
 #include <QFile>
 #include <QFileDialog>
@@ -93,6 +94,20 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
   connect(undo_, &QUndoStack::canRedoChanged, redoBtn, &QPushButton::setEnabled);
   undoBtn->setEnabled(false);
   redoBtn->setEnabled(false);
+  // Ctrl+Z / Ctrl+Shift+Z while the view (or a cell of it) has the focus; a
+  // cell being edited keeps them for its own text.
+  QAction* undoAct = undo_->createUndoAction(this);
+  undoAct->setObjectName("actionUndo");
+  undoAct->setShortcut(QKeySequence::Undo);
+  QAction* redoAct = undo_->createRedoAction(this);
+  redoAct->setObjectName("actionRedo");
+  // Both desktops' redo keys, whatever the platform theme's keyboard scheme.
+  redoAct->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z),
+                         QKeySequence(Qt::CTRL | Qt::Key_Y)});
+  for (QAction* a : {undoAct, redoAct}) {
+    a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    addAction(a);
+  }
   connect(norm, &QPushButton::clicked, this, &WeightsView::normalize);
   bar->addWidget(undoBtn);
   bar->addWidget(redoBtn);
@@ -111,6 +126,8 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
   auto* save = new QPushButton(tr("Save / export…"));
   save->setObjectName("save");
   connect(save, &QPushButton::clicked, this, &WeightsView::saveInteractively);
+  save->setShortcut(QKeySequence::Save);  // Ctrl+S while the view is shown
+  save->setToolTip(tr("Write the table in the chosen format (Ctrl+S)"));
   bar->addWidget(save);
   uploadBtn_ = new QPushButton(tr("Upload to device"));
   uploadBtn_->setObjectName("upload");

@@ -13,6 +13,7 @@
 
 #include "SyntheticAllan.h"
 #include "catalog/Catalog.h"
+#include "calib/Calibration.h"
 #include "fusion/WeightFiles.h"
 
 using namespace rimu;
@@ -59,7 +60,7 @@ class TestCatalog : public QObject {
     QSqlDatabase::removeDatabase("v1");
     auto c = Catalog::open(file);
     QVERIFY2(c.ok(), c.ok() ? "" : c.error().message.c_str());
-    QCOMPARE(c->schemaVersion(), 2);
+    QCOMPARE(c->schemaVersion(), kSchemaVersion);
     auto boards = c->boards();
     QVERIFY(boards.ok());
     QCOMPARE(boards->size(), size_t(1));
@@ -82,7 +83,8 @@ class TestCatalog : public QObject {
     QSqlDatabase::removeDatabase("newer");
     auto c = Catalog::open(file);
     QVERIFY(!c.ok());
-    QVERIFY2(c.error().message.find("schema version 99 is newer than this program's (2)") !=
+    QVERIFY2(c.error().message.find("schema version 99 is newer than this program's (" +
+                                    std::to_string(kSchemaVersion) + ")") !=
                  std::string::npos,
              c.error().message.c_str());
   }
@@ -330,6 +332,117 @@ class TestCatalog : public QObject {
     QVERIFY(std::fabs(b.lo_si - 0.04e-3 * 9.80665) < 1e-15);
     QCOMPARE(ok->channels[0].readout[2].tau_s, 40.0);
     QCOMPARE(ok->channels[0].source, std::string("b2"));
+  }
+
+  // Version 3 added calibrations: a catalog at version 2 (built by the
+  // migrations it had) with a session and a weight table upgrades in one
+  // step, keeps its data and takes calibrations afterwards.
+  void migratesAVersion2CatalogToCalibrations() {
+    const QString file = path("v2.sqlite");
+    {
+      QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v2");
+      db.setDatabaseName(file);
+      QVERIFY(db.open());
+      QSqlQuery q(db);
+      for (int m = 0; m < 2; ++m)
+        for (const char* sql : migrations().at(size_t(m)).sql) QVERIFY2(q.exec(sql), sql);
+      QVERIFY(q.exec("INSERT INTO schema_version VALUES (1, '2025-01-01T00:00:00Z')"));
+      QVERIFY(q.exec("INSERT INTO schema_version VALUES (2, '2025-06-01T00:00:00Z')"));
+      QVERIFY(q.exec("INSERT INTO batches VALUES (1, 'V2', '2025-06-01T00:00:00Z')"));
+      QVERIFY(q.exec("INSERT INTO boards VALUES (1, 'SN-V2', 1, '+Y', 'kept')"));
+      QVERIFY(q.exec("INSERT INTO sessions VALUES (1, 1, 'allan', '', 60, 'a.json', "
+                     "'2025-06-01T00:00:00Z', 0, NULL, NULL, NULL, NULL)"));
+      QVERIFY(!db.tables().contains("calibrations"));
+      db.close();
+    }
+    QSqlDatabase::removeDatabase("v2");
+    {
+      auto c = Catalog::open(file);
+      QVERIFY2(c.ok(), c.ok() ? "" : c.error().message.c_str());
+      QCOMPARE(c->schemaVersion(), 3);
+      auto boards = c->boards();
+      QVERIFY(boards.ok());
+      QCOMPARE(boards->size(), size_t(1));
+      QCOMPARE(boards->at(0).note, std::string("kept"));
+      auto none = c->calibrations();
+      QVERIFY(none.ok());
+      QVERIFY(none->empty());
+      calib::Calibration cal;
+      cal.source = "tumble.rimu";
+      cal.board("b1").latency_ms = 2.5;
+      auto r = c->importCalibration(calib::toJson(cal), {"CUBE-1", 1, "", "cal.json"});
+      QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
+      QCOMPARE(r->session_id, int64_t(1));
+    }
+    QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v2check");
+    db.setDatabaseName(file);
+    QVERIFY(db.open());
+    QSqlQuery q(db);
+    QVERIFY(q.exec("SELECT version FROM schema_version ORDER BY version"));
+    QList<int> versions;
+    while (q.next()) versions << q.value(0).toInt();
+    QCOMPARE(versions, (QList<int>{1, 2, 3}));
+    db.close();
+    db = QSqlDatabase();
+    QSqlDatabase::removeDatabase("v2check");
+  }
+
+  void versionsCalibrationsPerCubeByteExact() {
+    auto c = Catalog::open(path("cal.sqlite"));
+    QVERIFY(c.ok());
+    calib::Calibration cal;
+    cal.reference = "stim";
+    cal.source = "tumble-\xc2\xb0.rimu";  // non-ASCII survives
+    calib::AccCal acc;
+    acc.bias_mg = {1, 2, 3};
+    cal.board("b1").acc = acc;
+    cal.board("b2").alignment_mrad = Vec3{0.1, 0.2, 0.3};
+    cal.board("b2").latency_ms = 1.0;
+    std::string text = calib::toJson(cal);
+    // CRLF line ends and trailing spaces: the bytes, not a re-serialisation.
+    std::string crlf;
+    for (char ch : text) crlf += ch == '\n' ? std::string("  \r\n") : std::string(1, ch);
+    auto v1 = c->importCalibration(crlf, {"CUBE-A", 0, "2026-12-01T09:00:00Z", "a1.json"});
+    QVERIFY2(v1.ok(), v1.ok() ? "" : v1.error().message.c_str());
+    QCOMPARE(v1->version, 1);
+    QCOMPARE(v1->boards.size(), size_t(2));
+    QCOMPARE(v1->boards[0].kinds, std::string("acc"));
+    QCOMPARE(v1->boards[1].kinds, std::string("align,latency"));
+    auto v2 = c->importCalibration(text, {"CUBE-A", 0, "", "a2.json"});
+    QVERIFY(v2.ok());
+    QCOMPARE(v2->version, 2);
+    auto b1 = c->importCalibration(text, {"CUBE-B", 0, "", "b.json"});
+    QVERIFY(b1.ok());
+    QCOMPARE(b1->version, 1);  // versions count per cube
+
+    auto all = c->calibrations();
+    QVERIFY(all.ok());
+    QCOMPARE(all->size(), size_t(3));
+    auto a = c->calibrations("CUBE-A");
+    QVERIFY(a.ok());
+    QCOMPARE(a->size(), size_t(2));
+    QCOMPARE(a->at(0).calibrated_utc, std::string("2026-12-01T09:00:00Z"));
+    QCOMPARE(a->at(0).reference, std::string("stim"));
+    QCOMPARE(a->at(0).boards.size(), size_t(2));
+    auto back = c->calibrationBytes(v1->id);
+    QVERIFY(back.ok());
+    QVERIFY(*back == crlf);
+
+    // Refused: a corrupt file (the reader's line), no cube, an unknown
+    // session, a bad date; nothing is added.
+    auto bad = c->importCalibration("{\"version\": 1, \"boards\": [{\"id\": 7}]}",
+                                    {"CUBE-A", 0, "", "bad.json"});
+    QVERIFY(!bad.ok());
+    QVERIFY2(bad.error().message.find("bad.json: ") != std::string::npos &&
+                 bad.error().message.find('\n') == std::string::npos,
+             bad.error().message.c_str());
+    QVERIFY(!c->importCalibration(text, {"", 0, "", "x.json"}).ok());
+    auto noSession = c->importCalibration(text, {"CUBE-A", 42, "", "x.json"});
+    QVERIFY(!noSession.ok());
+    QVERIFY(noSession.error().message.find("no session 42") != std::string::npos);
+    QVERIFY(!c->importCalibration(text, {"CUBE-A", 0, "yesterday", "x.json"}).ok());
+    QCOMPARE(c->calibrations()->size(), size_t(3));
+    QVERIFY(!c->calibrationBytes(99).ok());
   }
 
   void locationFromOptionEnvironmentOrDefault() {

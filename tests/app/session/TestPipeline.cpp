@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "CollectingSink.h"
+#include "DemoSession.h"
 #include "protocol/RimuDecoder.h"
 #include "session/Session.h"
 #include "sim/VirtualDevice.h"
@@ -15,6 +16,9 @@
 using namespace rimu;
 using session::HealthSnapshot;
 using session::LiveStore;
+using test::channelId;
+using test::demoBytes;
+using test::waitForState;
 
 namespace {
 link::SourceSpec demoSpec() {
@@ -28,39 +32,6 @@ link::SourceSpec demoSpec() {
   return s;
 }
 
-// The bytes the demo device of `s` sends in its whole run.
-std::vector<uint8_t> demoBytes(const link::SourceSpec& s) {
-  sim::SimConfig cfg = sim::defaultConfig();
-  sim::SimOptions opt;
-  opt.profile = s.profile.toStdString();
-  opt.seed = s.seed;
-  opt.duration_s = s.duration_s;
-  opt.faults = s.faults;
-  auto simulator = sim::Simulator::create(cfg, opt);
-  if (!simulator) return {};
-  sim::VirtualDevice dev(std::move(*simulator), cfg, opt);
-  std::vector<uint8_t> out;
-  while (dev.produce(dev.time_s() + 1.0, out)) {
-  }
-  return out;
-}
-
-int channelId(const LiveStore& store, const std::string& name) {
-  const auto ch = store.channels();
-  for (size_t i = 0; i < ch.size(); ++i)
-    if (ch[i].name == name) return int(i);
-  return -1;
-}
-
-bool waitForState(const session::Session& s, HealthSnapshot::State st, int ms) {
-  QElapsedTimer t;
-  t.start();
-  while (t.elapsed() < ms) {
-    if (s.health().state == st) return true;
-    QTest::qWait(20);
-  }
-  return false;
-}
 }  // namespace
 
 class TestPipeline : public QObject {

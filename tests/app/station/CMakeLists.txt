@@ -11,3 +11,11 @@ target_compile_definitions(test_translations PRIVATE
   RIMU_TS_FILE="${CMAKE_SOURCE_DIR}/translations/rimu_it.ts"
   RIMU_QM_DIR="${CMAKE_BINARY_DIR}/app/station")
 add_dependencies(test_translations rimu-station)
+rimu_test(test_e2e_station_workflow SOURCES TestStationWorkflow.cpp LIBS rimu_station LABELS e2e slow)
+add_dependencies(test_e2e_station_workflow rimu)
+rimu_test(test_session_controls SOURCES TestSessionControls.cpp LIBS rimu_station LABELS widget)
+rimu_test(test_catalog_view SOURCES TestCatalogView.cpp LIBS rimu_station Qt6::Sql LABELS widget)
+rimu_test(test_mag_cal SOURCES TestMagCal.cpp LIBS rimu_station LABELS widget)
+rimu_test(test_mounting_wizard SOURCES TestMountingWizard.cpp LIBS rimu_station LABELS widget)
+rimu_test(test_station_log SOURCES TestStationLog.cpp LIBS rimu_station LABELS widget)
+rimu_test(test_attitude_runner SOURCES TestAttitudeRunner.cpp LIBS rimu_station LABELS e2e slow)

@@ -13,6 +13,7 @@
 #include "station/DevicePanel.h"
 #include "station/HealthPanel.h"
 #include "station/MainWindow.h"
+#include "station/StationOptions.h"
 
 using namespace rimu;
 using station::MainWindow;
@@ -44,6 +45,8 @@ class TestMainWindow : public QObject {
  private slots:
   void opensOnTheDemoDeviceAndPlots() {
     QSettings settings(dir_.filePath("a.ini"), QSettings::IniFormat);
+    // Visiting the catalog view opens its database: a temporary one, never the user's.
+    settings.setValue("catalog/location", dir_.filePath("catalog.sqlite"));
     MainWindow w(settings);
     w.resize(1400, 900);
     w.show();
@@ -51,7 +54,7 @@ class TestMainWindow : public QObject {
     QCOMPARE(w.statusText(), QString("Not connected. Choose a source in the device panel."));
     w.connectTo(demo());
     QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > 400, 30000);
-    QTRY_VERIFY(w.statusText().startsWith("connected to demo device"));
+    QTRY_VERIFY2(w.statusText().startsWith("connected to demo device"), qPrintable(w.statusText()));
     QTest::qWait(500);  // a few ticks of the UI (panels refresh at ~4 Hz)
 
     widgets::PlotView* gyr = w.liveView()->plotFor("gyr");
@@ -59,7 +62,7 @@ class TestMainWindow : public QObject {
     QVERIFY(gyr->paintCount() > 0);
     const int coloured = colouredPixels(gyr->grab().toImage());
     QVERIFY2(coloured > 300, qPrintable(QString::number(coloured)));
-    QCOMPARE(w.liveView()->visibleSeries(), 6 * 10 + 7 + 6);
+    QCOMPARE(w.liveView()->visibleSeries(), 6 * 10 + 7 + 6 + 9);  // boards, STIM300, AHRS, fused
 
     auto* fw = w.devicePanel()->findChild<QLabel*>("firmware");
     QVERIFY(fw && fw->text().startsWith("1.0.0"));
@@ -80,6 +83,13 @@ class TestMainWindow : public QObject {
     QTRY_COMPARE(w.session().health().state, session::HealthSnapshot::Idle);
     QTRY_VERIFY(w.statusText().startsWith("disconnected from demo device"));
     QTRY_VERIFY(!w.devicePanel()->connected());
+
+    // Every tab is reachable by --view, under the name the options accept
+    // (last: opening the catalog view says so in the status line).
+    QCOMPARE(w.viewNames(), station::stationViewNames());
+    for (const QString& v : w.viewNames()) QVERIFY(w.showView(v));
+    QVERIFY(!w.showView("nonsense"));
+    QTRY_VERIFY2(w.statusText().startsWith("Catalog "), qPrintable(w.statusText()));
   }
 
   void layoutComesBackFromSettings() {

@@ -35,6 +35,14 @@ class TestStationOptions : public QObject {
     QVERIFY(r->profile.isEmpty());
     r = parseStationOptions({"--demo", "--profile", "static"});
     QVERIFY(r && r->profile == "static");
+    r = parseStationOptions({"--demo", "--sim-config", "flipped.json"});
+    QVERIFY(r && r->sim_config == "flipped.json");
+    QVERIFY(stationUsage().contains("--sim-config FILE"));
+    r = parseStationOptions({"--demo", "--no-opengl"});
+    QVERIFY(r && r->no_opengl && r->start == StationOptions::Start::Demo);
+    QVERIFY(!parseStationOptions({"--demo"})->no_opengl);
+    QVERIFY(stationUsage().contains("--no-opengl"));
+    QVERIFY(stationUsage().contains("never uses OpenGL"));
   }
 
   void refusesBadOptionsWithOneLine() {
@@ -55,6 +63,10 @@ class TestStationOptions : public QObject {
              "rimu-station: --profile: expected static, turntable, tumble or flight" + tail);
     QCOMPARE(errorOf({"--replay", "f", "--profile", "static"}),
              "rimu-station: --profile applies to --demo only" + tail);
+    QCOMPARE(errorOf({"--port", "/dev/ttyACM0", "--sim-config", "c.json"}),
+             "rimu-station: --sim-config applies to --demo only" + tail);
+    QCOMPARE(errorOf({"--demo", "--sim-config"}),
+             "rimu-station: --sim-config needs a file (a simulator configuration JSON)" + tail);
     QCOMPARE(errorOf({"--port", "/dev/ttyACM0", "--speed", "2"}),
              "rimu-station: --speed applies to --demo and --replay, not to a serial port" + tail);
   }
@@ -76,6 +88,27 @@ class TestStationOptions : public QObject {
     QVERIFY(p.waitForFinished(30000));
     QCOMPARE(p.exitCode(), 0);
     QVERIFY(QString::fromUtf8(p.readAllStandardOutput()).contains("--benchmark-live S"));
+  }
+
+  void calibrationOption() {
+    auto r = parseStationOptions({"--demo", "--calibration", "cube7.json"});
+    QVERIFY(r);
+    QCOMPARE(r->calibration, QString("cube7.json"));
+    QVERIFY(errorOf({"--calibration"}).startsWith(
+        "rimu-station: --calibration needs a file (CAL.json from rimu calibrate)"));
+    QVERIFY(stationUsage().contains("--calibration CAL"));
+    // A file that cannot be read: one line on stderr, exit code 2 (offscreen: no display needed).
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("QT_QPA_PLATFORM", "offscreen");
+    p.setProcessEnvironment(env);
+    p.start(QStringLiteral(RIMU_STATION),
+            {"--calibration", "/nonexistent/cal.json", "--settings", "/tmp/rimu-live-test.ini"});
+    QVERIFY(p.waitForFinished(60000));
+    QCOMPARE(p.exitCode(), 2);
+    const QString err = QString::fromUtf8(p.readAllStandardError());
+    QVERIFY2(err.contains("rimu-station: --calibration: cannot open /nonexistent/cal.json"),
+             qPrintable(err));
   }
 };
 

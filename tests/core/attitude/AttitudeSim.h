@@ -13,9 +13,24 @@ namespace rimu::test {
 struct AttitudeRun {
   std::vector<double> t;
   std::vector<Eigen::Quaterniond> est, truth;  // at the fused sample times
+  std::vector<Eigen::Vector3d> gyr, biasEst;     // fused gyro [rad/s] and bias estimate, body
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
   attitude::EskfCounters counters;
 };
+
+// The ESKF's gyro noise from the fused cube's Allan parameters, as `rimu
+// attitude --weights` takes them: the weight table of the simulated cube
+// (inverse variance, the true N and B of every board) with each board's true
+// RRW (K) added, through fusion::predictFused.
+inline attitude::GyroNoise fusedAllanNoise(const sim::SimConfig& cfg = sim::defaultConfig()) {
+  fusion::WeightTable t = weightsOf(cfg, W::InverseVariance);
+  for (size_t b = 0; b < cfg.boards.size(); ++b)
+    for (int k = 0; k < 3; ++k) {
+      const int a = sensorAxis(cfg.boards[b].rotation, k);
+      t.noise[0][b][size_t(k)].K = cfg.boards[b].gyr.rrw[size_t(a)] / 3600 / 60 * kDeg;
+    }
+  return attitude::gyroNoiseOfTable(t, "the simulated cube");
+}
 
 // calibrated: the accelerometers' turn-on biases (18-36 mg per board in the
 // default configuration, a 0.8 deg tilt of the fused cube that no attitude
@@ -46,7 +61,10 @@ inline Result<AttitudeRun> runAttitude(const std::string& profile, double durati
   feeder.setEstimateCallback([&](const attitude::AttitudeEstimate& e) {
     run.t.push_back(e.t_s);
     run.est.push_back(e.q_nb);
+    run.biasEst.push_back(e.bias_radps);
   });
+  feeder.setSampleCallback(
+      [&](const attitude::MotionSample& s) { run.gyr.push_back(s.gyr_radps); });
   auto fuser = fusion::Fuser::create(m, weightsOf(cfg, W::InverseVariance), {}, &feeder);
   if (!fuser) return fuser.error();
   struct In : FrameSink {

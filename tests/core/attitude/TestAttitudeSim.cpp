@@ -67,6 +67,26 @@ class TestAttitudeSim : public QObject {
     QVERIFY2(e.heading_rmse < 0.5, qPrintable(QString::number(e.heading_rmse)));
     QVERIFY2(e.incl_rmse < 0.3, qPrintable(QString::number(e.incl_rmse)));
   }
+  // Issue #6 with the DEFAULT parameters: only the gyro process noise comes
+  // from the fused source's Allan parameters (as `rimu attitude --weights`
+  // takes them); heading noise, scale noise and every other field keep their
+  // defaults. Seeds 1-3.
+  void staticHeadingTrendDefaultsFromAllan() {
+    EskfParams p;
+    applyGyroNoise(p, test::fusedAllanNoise());
+    p.latitude_rad = 40.85 * test::kDeg;
+    p.earth_rate = true;
+    for (uint64_t seed : {1, 2, 3}) {
+      auto r = test::runAttitude("static", 300, p, seed);
+      QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
+      const Errs e = errors(*r, 20.0);
+      const double trend_mdps = linearTrend(e.t, unwrapDeg(e.heading_deg)) * 1000;
+      qInfo("static, defaults from Allan, seed %d: heading trend %.4f mdeg/s, heading RMSE %.3f deg",
+            int(seed), trend_mdps, e.heading_rmse);
+      QVERIFY2(std::abs(trend_mdps) < 0.1, qPrintable(QString::number(trend_mdps)));
+      QVERIFY(e.heading_rmse < 0.5);
+    }
+  }
   void staticHeadingTrend() {
     auto r = test::runAttitude("static", 300, simParams());
     QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());

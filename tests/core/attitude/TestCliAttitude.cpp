@@ -2,6 +2,7 @@
 // rimu attitude / compare / magcal as a user runs them, on a BROAD trial.
 #include <QTemporaryDir>
 #include <QtTest>
+#include <cmath>
 
 #include "CliRunner.h"
 
@@ -69,6 +70,120 @@ class TestCliAttitude : public QObject {
     r = runCli({"magcal", kImu, "--out", cal, "--max-fit-error", "0.01"});
     QCOMPARE(r.exitCode, 3);
     QVERIFY(r.out.contains("verdict: fit error"));
+  }
+
+  // --calibration with a real file from `rimu calibrate` on a simulated
+  // tumble: board 1's accelerometer bias (tens of mg, a tilt of a degree or
+  // more) and its misalignment are calibrated out, so the tilt (inclination)
+  // error against the simulator's truth drops.
+  void calibrationReducesTheTiltError() {
+    QTemporaryDir dir;
+    auto p = [&](const char* n) { return dir.filePath(QString::fromLatin1(n)); };
+    QFile cfg(p("settled.json"));
+    QVERIFY(cfg.open(QIODevice::WriteOnly));
+    cfg.write(R"json({"temperature":{"warmup":{"amplitude_degC":0}}})json");
+    cfg.close();
+    auto r = runCli({"simulate", "--config", p("settled.json"), "--profile", "tumble", "--seed",
+                     "4", "--out", p("tumble.rimu")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"calibrate", "accel,align", p("tumble.rimu"), "--out", p("cal.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"simulate", "--config", p("settled.json"), "--duration", "30", "--seed", "5",
+                "--truth", p("truth.csv"), "--out", p("static.rimu")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    double incl[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      QStringList a{"attitude", "--input", p("static.rimu"), "--source", "b1", "--latitude",
+                    "40.85", "--output", p("est.csv")};
+      if (k == 1) a << "--calibration" << p("cal.json");
+      r = runCli(a);
+      QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+      r = runCli({"compare", p("est.csv"), p("truth.csv"), "--skip", "5"});
+      QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+      incl[k] = numberAfter(r.out, "inclination RMSE");
+    }
+    qInfo("b1 tilt error against truth: %.3f deg uncalibrated, %.3f deg calibrated", incl[0],
+          incl[1]);
+    QVERIFY2(incl[0] > 0.5, qPrintable(QString::number(incl[0])));
+    QVERIFY2(incl[1] < 0.2 && incl[1] < incl[0] / 5, qPrintable(QString::number(incl[1])));
+  }
+
+  // The process noise comes from the Allan result of the source, and says so.
+  void noiseFromAllan() {
+    QTemporaryDir dir;
+    auto p = [&](const char* n) { return dir.filePath(QString::fromLatin1(n)); };
+    auto r = runCli({"simulate", "--duration", "60", "--seed", "2", "--out", p("s.rimu")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"allan", p("s.rimu"), "--json", p("allan.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"attitude", "--input", p("s.rimu"), "--source", "b2", "--allan", p("allan.json"),
+                "--output", p("e.csv")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("from board b2 of"), qPrintable(r.out));
+    // The simulated boards' ARW is 0.1-0.3 deg/sqrt(h) (core/sim defaults).
+    const double arw = numberAfter(r.out, "gyro noise: ARW");
+    QVERIFY2(arw > 0.08 && arw < 0.4, qPrintable(r.out));
+    r = runCli({"attitude", "--input", p("s.rimu"), "--source", "b2", "--output", p("e.csv")});
+    QVERIFY(r.out.contains("from the defaults"));
+    // The default gyro noise density (EskfParams) printed in deg/sqrt(h).
+    QVERIFY2(std::abs(numberAfter(r.out, "gyro noise: ARW") - 0.2269) < 1e-3, qPrintable(r.out));
+    r = runCli({"attitude", "--input", p("s.rimu"), "--source", "stim", "--allan", p("allan.json"),
+                "--output", p("e.csv")});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY(r.err.contains("--allan"));
+    r = runCli({"attitude", "--input", p("s.rimu"), "--source", "b2", "--allan", p("allan.json"),
+                "--noise", "0.2,5,1", "--output", p("e.csv")});
+    QCOMPARE(r.exitCode, 2);
+  }
+
+  // The STIM300's latency field and counter in `compare --stim`, and the
+  // mounting rotation estimated and removed.
+  void stimTimingAndMounting() {
+    QTemporaryDir dir;
+    auto p = [&](const char* n) { return dir.filePath(QString::fromLatin1(n)); };
+    auto r = runCli({"simulate", "--profile", "flight", "--duration", "20", "--truth",
+                     p("truth.csv"), "--out", p("f.rimu")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"attitude", "--input", p("f.rimu"), "--source", "stim", "--output", p("stim.csv")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"compare", p("truth.csv"), p("stim.csv"), "--stim", p("f.rimu"), "--stim-align"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    // The simulator's STIM300 reports 250 us (core/sim default), at 125 Hz: step 16.
+    QVERIFY2(r.out.contains("datagrams): -0.250 ms (applied)"), qPrintable(r.out));
+    QVERIFY(r.out.contains("counter step 16 (125.0 Hz), 0 gaps"));
+    QVERIFY(r.out.contains("jitter 0.000 ms"));
+    r = runCli({"compare", p("truth.csv"), p("stim.csv"), "--stim-align"});
+    QCOMPARE(r.exitCode, 2);
+
+    // The truth turned by a known constant rotation (3 deg about (1, 2, 2)/3).
+    QFile in(p("truth.csv")), out(p("rot.csv"));
+    QVERIFY(in.open(QIODevice::ReadOnly) && out.open(QIODevice::WriteOnly));
+    const QList<QByteArray> head = in.readLine().trimmed().split(',');
+    out.write("t_s,qw,qx,qy,qz\n");
+    const double a = 3 * 3.14159265358979323846 / 180, s = std::sin(a / 2) / 3;
+    const double mw = std::cos(a / 2), mx = s, my = 2 * s, mz = 2 * s;
+    while (!in.atEnd()) {
+      const QList<QByteArray> f = in.readLine().trimmed().split(',');
+      if (f.size() < 5) continue;
+      const double w = f[1].toDouble(), x = f[2].toDouble(), y = f[3].toDouble(),
+                   z = f[4].toDouble();
+      // q (x) q_m
+      out.write(QString::asprintf("%s,%.12f,%.12f,%.12f,%.12f\n", f[0].constData(),
+                                  w * mw - x * mx - y * my - z * mz, w * mx + x * mw + y * mz - z * my,
+                                  w * my - x * mz + y * mw + z * mx, w * mz + x * my - y * mx + z * mw)
+                    .toLatin1());
+    }
+    QCOMPARE(head.value(1), QByteArray("qw"));
+    out.close();
+    r = runCli({"compare", p("rot.csv"), p("truth.csv")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(std::abs(numberAfter(r.out, "samples):") - 3.0) < 0.001, qPrintable(r.out));
+    QVERIFY(r.out.contains("rotation vector (+1.000, +2.000, +2.000) deg"));
+    QVERIFY(numberAfter(r.out, "total RMSE") > 2.9);
+    r = runCli({"compare", p("rot.csv"), p("truth.csv"), "--remove-mounting"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(r.out.contains("(removed)"));
+    QVERIFY2(numberAfter(r.out, "total RMSE") < 0.001, qPrintable(r.out));
   }
 
   void badInputSaysWhat() {

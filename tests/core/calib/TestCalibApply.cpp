@@ -82,8 +82,8 @@ class TestCalibApply : public QObject {
                               << "calibration: invalid JSON";
     QTest::newRow("overflow") << R"json({"version":1e999,"boards":[]})json"
                               << "calibration: invalid JSON";
-    QTest::newRow("version") << R"json({"version":2,"boards":[]})json"
-                             << "calibration.version: expected 1, got 2";
+    QTest::newRow("version") << R"json({"version":3,"boards":[]})json"
+                             << "calibration.version: expected 1 or 2, got 3";
     QTest::newRow("no boards") << R"json({"version":1})json"
                                << "calibration.boards: missing";
     QTest::newRow("unknown key") << R"json({"version":1,"boards":[{"id":"b1","acc2":{}}]})json"
@@ -167,6 +167,113 @@ class TestCalibApply : public QObject {
     s2.acc_mps2[0] += (0.1 * 6 + 0.001 * 36 - 0.1 * 4 - 0.001 * 16) * 9.80665e-3;
     calib::apply(corr, s2);
     QVERIFY2(std::abs(s2.acc_mps2[0]) < 1e-12, qPrintable(QString::number(s2.acc_mps2[0])));
+  }
+
+  // The gyro's own non-orthogonality and alignment (file version 2, from the
+  // turntable) invert the simulator's model y = S T^-1 R_true^T w.
+  void gyroNonorthAndOwnAlignmentInverted() {
+    calib::BoardCal b;
+    b.id = "b1";
+    b.gyr = calib::GyrCal{};
+    b.gyr->bias_dps = {0.3, -0.1, 0.2};
+    b.gyr->scale_ppm = {900, -400, 1500};
+    b.gyr->has_scale = true;
+    b.gyr->nonorth_mrad = Vec3{0.7, -0.4, 1.1};
+    b.gyr->alignment_mrad = Vec3{1.5, -2, 0.5};
+    b.alignment_mrad = Vec3{9, 9, 9};  // the board's: not the gyro's when it has its own
+    const Eigen::Matrix3d Rnom = fusion::faceMounting("-Y")->R_bs;
+    const Eigen::Matrix3d Rtrue = calib::expRotation(Eigen::Vector3d(1.5, -2, 0.5) * 1e-3) * Rnom;
+    Eigen::Matrix3d T;
+    T << 1, -0.7e-3, -0.4e-3, 0, 1, -1.1e-3, 0, 0, 1;
+    const Eigen::Vector3d wb(0.5, -0.2, 1.1);
+    const Eigen::Vector3d u = T.inverse() * (Rtrue.transpose() * wb);
+    BoardSample s;
+    for (int k = 0; k < 3; ++k)
+      s.gyr_radps[size_t(k)] = (1 + 1e-6 * b.gyr->scale_ppm[size_t(k)]) * u[k] +
+                               b.gyr->bias_dps[size_t(k)] * 3.14159265358979323846 / 180;
+    calib::apply(calib::correctionFor(b, Rnom), s);
+    const Eigen::Vector3d wa = Rnom * Eigen::Vector3d(s.gyr_radps[0], s.gyr_radps[1], s.gyr_radps[2]);
+    QVERIFY2((wa - wb).norm() < 1e-12, qPrintable(QString::number((wa - wb).norm())));
+    // Version 2 round trip; version 1 files still read.
+    calib::Calibration c;
+    c.boards.push_back(b);
+    auto back = calib::parseCalibration(calib::toJson(c));
+    QVERIFY2(back.ok(), back.ok() ? "" : back.error().message.c_str());
+    QCOMPARE(*back->boards[0].gyr->nonorth_mrad, *b.gyr->nonorth_mrad);
+    QVERIFY(calib::toJson(c).find("\"version\": 2") != std::string::npos);
+    QVERIFY(calib::parseCalibration(R"json({"version":1,"boards":[{"id":"b1","latency_ms":2}]})json")
+                .ok());
+  }
+
+  // A ramp in, the shifted ramp out; other frames keep their place.
+  void latencyShiftInterpolates() {
+    calib::Calibration c;
+    c.board("b1").latency_ms = 12;  // 1.5 frames at 125 Hz: held back
+    c.board("b2").latency_ms = -4;  // half a frame: from the past
+    struct Log : FrameSink {
+      std::vector<SensorFrame> frames;
+      std::vector<char> order;
+      void onSensorFrame(const SensorFrame& f) override {
+        frames.push_back(f);
+        order.push_back('F');
+      }
+      void onStimSample(const StimSample&) override { order.push_back('S'); }
+    } log;
+    calib::Applier ap(c, std::vector<std::string>{"b1", "b2"},
+                      {Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()}, &log);
+    QCOMPARE(ap.delay_s(), 0.012);
+    for (int i = 0; i < 50; ++i) {
+      SensorFrame f;
+      f.t_s = i * 0.008;
+      f.n_boards = 2;
+      for (size_t b = 0; b < 2; ++b) {
+        f.boards[b].gyr_radps = {f.t_s, 2 * f.t_s, 0};
+        f.boards[b].acc_mps2 = {0, 0, -f.t_s};
+      }
+      ap.onSensorFrame(f);
+      ap.onStimSample(StimSample{});
+    }
+    QVERIFY(log.frames.size() < 50);  // held back for b1's 12 ms
+    ap.finish();
+    QCOMPARE(log.frames.size(), size_t(50));
+    for (size_t i = 0; i < log.order.size(); ++i) QCOMPARE(log.order[i], i % 2 ? 'S' : 'F');
+    for (size_t i = 1; i + 2 < 50; ++i) {
+      const SensorFrame& f = log.frames[i];
+      QVERIFY(std::abs(f.boards[0].gyr_radps[0] - (f.t_s + 0.012)) < 1e-12);
+      QVERIFY(std::abs(f.boards[0].acc_mps2[2] + (f.t_s + 0.012)) < 1e-12);
+      QVERIFY(std::abs(f.boards[1].gyr_radps[1] - 2 * (f.t_s - 0.004)) < 1e-12);
+    }
+    // The end: no frame after it, the sample stays as it was.
+    QCOMPARE(log.frames.back().boards[0].gyr_radps[0], log.frames.back().t_s);
+  }
+
+  // Issue #10 item 5: after applying the fitted latency, the cross-correlation
+  // latency of every board is ~0 (3, 11 and 20 ms before).
+  void appliedLatencyLeavesNone() {
+    sim::SimConfig cfg = sim::defaultConfig();
+    cfg.temperature.warmup_amplitude_degC = 0;
+    cfg.boards[0].latency_ms = 3;
+    cfg.boards[1].latency_ms = 11;
+    cfg.boards[3].latency_ms = 20;
+    const calib::Recording r = test::record(cfg, "turntable", 0, 5);
+    calib::Calibration cal;
+    QVERIFY(calib::fitLatency(r, calib::FitOptions{}, cal).ok());
+    calib::Recorder rec;
+    calib::Applier ap(cal, fusion::Mounting::defaultCube(6), &rec);
+    QVERIFY(ap.delay_s() > 0.019);
+    QVERIFY(test::simulateInto(cfg, "turntable", 0, 5, ap).ok());
+    ap.finish();
+    const calib::Recording r2 = rec.take();
+    QCOMPARE(r2.frames(), r.frames());
+    QVERIFY(r2.has_ref);
+    calib::Calibration after;
+    auto rep = calib::fitLatency(r2, calib::FitOptions{}, after);
+    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
+    qInfo("after applying: %s", rep->c_str());
+    for (const auto& b : after.boards) {
+      QVERIFY(b.latency_ms);
+      QVERIFY2(std::abs(*b.latency_ms) < 0.5, b.id.c_str());
+    }
   }
 
   // Issue #10: after calibration the fused accelerometer of a static test

@@ -24,7 +24,59 @@ sim::SimConfig settledCube() {
                            {-1.5, -0.4, 0.6}, {0.2, 1.6, -1.0}, {0.7, -0.8, -0.3}};
   for (size_t b = 0; b < c.boards.size(); ++b)
     for (size_t k = 0; k < 3; ++k) c.boards[b].acc.nonorth_mrad[k] = no[b][k];
+  // Magnetometer hard iron and a symmetric soft iron (they must not tilt the
+  // magnetometer alignment).
+  for (size_t b = 0; b < c.boards.size(); ++b) {
+    const double e = 0.01 * double(b + 1);
+    c.boards[b].mag.hard_iron_uT = {3.0 * double(b) - 7, 12 - 2.0 * double(b), 5};
+    c.boards[b].mag.soft_iron = {{{1 + e, 0.5 * e, 0}, {0.5 * e, 1 - e, 0.3 * e}, {0, 0.3 * e, 1}}};
+  }
   return c;
+}
+
+// The thermal fit of a static run of `cfg` against the simulator's truth:
+// the worst relative error of the linear coefficient (accelerometer, gyro)
+// over 6 boards x 3 axes, and the worst gyro |error| / reported sigma.
+struct ThermalScore {
+  bool failed = true;
+  double acc = 0, gyr = 0, gyrZ = 0;
+};
+ThermalScore thermalScore(const sim::SimConfig& c, double duration_s) {
+  ThermalScore out;
+  const calib::Recording r = test::record(c, "static", duration_s, 3);
+  auto poses = calib::detectPoses(r, calib::StaticOptions{});
+  if (!poses.ok() || poses->size() != 1) return out;
+  calib::Calibration cal;
+  auto rep = calib::fitThermal(r, *poses, calib::FitOptions{}, cal);
+  if (!rep.ok()) {
+    qWarning("%s", rep.error().message.c_str());
+    return out;
+  }
+  qInfo("%s", rep->c_str());
+  // Level, at rest: specific force -g along body z (z down), in sensor axes.
+  const double g = calib::localGravity(c.earth.latitude_deg, 0);
+  for (size_t b = 0; b < c.boards.size(); ++b) {
+    const auto& bd = c.boards[b];
+    const auto* bc = cal.find(bd.id);
+    if (!bc || !bc->thermal) return out;
+    const calib::ThermalCal& t = *bc->thermal;
+    for (size_t k = 0; k < 3; ++k) {
+      // Sensor axis k's share of the specific force: R_bs column k . (0, 0, -g).
+      const double fk = -g * bd.rotation[2][k];
+      const double wantA =
+          bd.acc.bias_per_degC[k] + bd.acc.scale_ppm_per_degC[k] * 1e-6 * fk / (1e-3 * kG0);
+      const double wantG = bd.gyr.bias_per_degC[k];
+      out.acc = std::max(out.acc, std::abs(t.acc_mg[k][0] / wantA - 1));
+      out.gyr = std::max(out.gyr, std::abs(t.gyr_dps[k][0] / wantG - 1));
+      if (!(t.gyr_sigma_dps[k] > 0 && t.acc_sigma_mg[k] > 0)) return out;
+      out.gyrZ = std::max(out.gyrZ, std::abs(t.gyr_dps[k][0] - wantG) / t.gyr_sigma_dps[k]);
+      qInfo("%s %c acc %.4f +- %.4f (true %.4f) gyr %.5f +- %.5f (true %.5f)", bd.id.c_str(),
+            "xyz"[k], t.acc_mg[k][0], t.acc_sigma_mg[k], wantA, t.gyr_dps[k][0],
+            t.gyr_sigma_dps[k], wantG);
+    }
+  }
+  out.failed = false;
+  return out;
 }
 
 }  // namespace
@@ -115,6 +167,36 @@ class TestCalibFits : public QObject {
     QCOMPARE((*rel.find("b1")->alignment_mrad)[0], 0.0);
   }
 
+  void magnetometerAlignment() {
+    calib::Calibration cal;
+    calib::FitOptions o;
+    o.mounting = fusion::Mounting::defaultCube(6);
+    auto rep = calib::fitMagAlign(tumble_, poses_, o, cal);
+    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
+    qInfo("%s", rep->c_str());
+    double worst = 0;
+    for (const auto& b : tumbleCfg_.boards) {
+      const auto* bc = cal.find(b.id);
+      QVERIFY(bc && bc->mag_alignment_mrad);
+      const Vec3& m = *bc->mag_alignment_mrad;
+      const Eigen::Vector3d d = Eigen::Vector3d(m[0], m[1], m[2]) -
+                                Eigen::Vector3d(b.misalignment_mrad[0], b.misalignment_mrad[1],
+                                                b.misalignment_mrad[2]);
+      worst = std::max(worst, d.norm());
+      QVERIFY(bc->mag_alignment_residual_mrad < 2);
+      QCOMPARE(bc->mag_alignment_poses, int(poses_.size()));
+    }
+    qInfo("worst magnetometer alignment error %.4f mrad", worst);
+    QVERIFY(worst < 0.5);
+    // Too few poses: refused with what is missing.
+    std::vector<calib::Pose> two(poses_.begin(), poses_.begin() + 2);
+    auto bad = calib::fitMagAlign(tumble_, two, o, cal);
+    QVERIFY(!bad.ok());
+    QVERIFY2(bad.error().message.find("2 static poses with a field, need at least 6") !=
+                 std::string::npos,
+             bad.error().message.c_str());
+  }
+
   void gyroAndLatencyFromTurntable() {
     sim::SimConfig c = settledCube();
     c.boards[0].latency_ms = 3;
@@ -159,44 +241,92 @@ class TestCalibFits : public QObject {
     }
   }
 
+  // Scale, non-orthogonality and alignment of the gyro triad from the known
+  // turntable rates, without the STIM300 or a master board.
+  void gyroFromKnownTurntableRates() {
+    sim::SimConfig c = settledCube();
+    const double no[6][3] = {{0.6, -0.9, 0.4}, {-0.5, 0.7, 1.1}, {0.9, 0.2, -0.6},
+                             {-1.2, -0.3, 0.5}, {0.3, 1.3, -0.8}, {0.5, -0.6, -0.2}};
+    for (size_t b = 0; b < c.boards.size(); ++b)
+      for (size_t k = 0; k < 3; ++k) c.boards[b].gyr.nonorth_mrad[k] = no[b][k];
+    const calib::Recording r = test::record(c, "turntable", 0, 7);
+    auto poses = calib::detectPoses(r, calib::StaticOptions{});
+    QVERIFY(poses.ok());
+    auto plateaus = calib::detectPlateaus(r, calib::PlateauOptions{});
+    QVERIFY(plateaus.ok());
+    QCOMPARE(plateaus->size(), size_t(18));
+    calib::Calibration cal;
+    calib::FitOptions o;
+    o.reference = "none";
+    auto rep = calib::fitGyroRates(r, *poses, *plateaus, calib::turntableRates(), o, cal);
+    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
+    qInfo("%s", rep->c_str());
+    double worstS = 0, worstN = 0, worstM = 0;
+    for (size_t b = 0; b < c.boards.size(); ++b) {
+      const auto& t = c.boards[b].gyr;
+      const auto* bc = cal.find(c.boards[b].id);
+      QVERIFY(bc && bc->gyr && bc->gyr->nonorth_mrad && bc->gyr->alignment_mrad);
+      const double dT = test::steadyTemp(c, b) - 25;
+      const auto& m = c.boards[b].misalignment_mrad;
+      for (size_t k = 0; k < 3; ++k) {
+        worstS = std::max(worstS, std::abs(bc->gyr->scale_ppm[k] -
+                                           (t.scale_ppm[k] + t.scale_ppm_per_degC[k] * dT)));
+        worstN = std::max(worstN, std::abs((*bc->gyr->nonorth_mrad)[k] - t.nonorth_mrad[k]));
+        worstM = std::max(worstM, std::abs((*bc->gyr->alignment_mrad)[k] - m[k]));
+        QVERIFY(bc->gyr->scale_sigma_ppm[k] > 0);
+      }
+    }
+    qInfo("worst turntable gyro errors: scale %.1f ppm, nonorth %.4f mrad, alignment %.4f mrad",
+          worstS, worstN, worstM);
+    QVERIFY(worstS < 100);
+    QVERIFY(worstN < 0.1);
+    QVERIFY(worstM < 0.1);
+    // The plateaus must match the list: a shorter list is refused.
+    auto few = calib::turntableRates();
+    few.pop_back();
+    calib::Calibration cal2;
+    auto bad = calib::fitGyroRates(r, *poses, *plateaus, few, o, cal2);
+    QVERIFY(!bad.ok());
+    QVERIFY2(bad.error().message.find("18 constant-rate plateaus found, the known rates list 17") !=
+                 std::string::npos,
+             bad.error().message.c_str());
+  }
+
+  // A climate-chamber sweep (three sinusoidal cycles of +-10 degC): the
+  // temperature is no longer monotonic in time, so the slow bias drift
+  // (flicker) stops masquerading as a thermal coefficient.
+  void thermalCoefficientFromSweep() {
+    sim::SimConfig c = sim::defaultConfig();
+    c.temperature.warmup_amplitude_degC = 0;
+    c.temperature.sweep_amplitude_degC = 10;
+    c.temperature.sweep_period_s = 200;
+    const ThermalScore e = thermalScore(c, 600);
+    QVERIFY(!e.failed);
+    qInfo("sweep: worst relative thermal error: acc %.3f, gyr %.3f; worst gyro |error|/sigma %.2f",
+          e.acc, e.gyr, e.gyrZ);
+    QVERIFY(e.acc < 0.10);
+    QVERIFY(e.gyr < 0.10);
+    // The reported sigma: the worst of 18 gyro errors is 3.9 sigma (seed 3),
+    // so the AR(1) sigma is optimistic by ~1.5x (flicker remembers longer;
+    // docs/calibration.md). Asserted loosely; on the warm-up it is 6.8.
+    QVERIFY(e.gyrZ < 5);
+  }
+
   void thermalCoefficientFromWarmup() {
     sim::SimConfig c = sim::defaultConfig();
     // A cold start (the cube brought in from a 5 degC store): 20 degC of warm-up.
     c.temperature.warmup_amplitude_degC = 20;
     c.temperature.warmup_tau_s = 120;
-    const calib::Recording r = test::record(c, "static", 480, 3);
-    auto poses = calib::detectPoses(r, calib::StaticOptions{});
-    QVERIFY(poses.ok());
-    QCOMPARE(int(poses->size()), 1);
-    calib::Calibration cal;
-    auto rep = calib::fitThermal(r, *poses, calib::FitOptions{}, cal);
-    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
-    qInfo("%s", rep->c_str());
-    // Level, at rest: specific force -g along body z (z down), in sensor axes.
-    const double g = calib::localGravity(c.earth.latitude_deg, 0);
-    double worstA = 0, worstG = 0;
-    for (size_t b = 0; b < c.boards.size(); ++b) {
-      const auto& bd = c.boards[b];
-      const auto* bc = cal.find(bd.id);
-      QVERIFY(bc && bc->thermal);
-      for (size_t k = 0; k < 3; ++k) {
-        // Sensor axis k's share of the specific force: R_bs column k . (0, 0, -g).
-        const double fk = -g * bd.rotation[2][k];
-        const double wantA =
-            bd.acc.bias_per_degC[k] + bd.acc.scale_ppm_per_degC[k] * 1e-6 * fk / (1e-3 * kG0);
-        const double wantG = bd.gyr.bias_per_degC[k];
-        worstA = std::max(worstA, std::abs(bc->thermal->acc_mg[k][0] / wantA - 1));
-        worstG = std::max(worstG, std::abs(bc->thermal->gyr_dps[k][0] / wantG - 1));
-        qInfo("%s %c acc %.4f (true %.4f) gyr %.5f (true %.5f)", bd.id.c_str(), "xyz"[k],
-              bc -> thermal -> acc_mg[k][0], wantA, bc -> thermal -> gyr_dps[k][0], wantG);
-      }
-    }
-    qInfo("worst relative thermal error: acc %.3f, gyr %.3f", worstA, worstG);
-    QVERIFY(worstA < 0.10);
+    const ThermalScore e = thermalScore(c, 480);
+    QVERIFY(!e.failed);
+    qInfo("warm-up: worst relative thermal error: acc %.3f, gyr %.3f; worst gyro |error|/sigma "
+          "%.2f",
+          e.acc, e.gyr, e.gyrZ);
+    QVERIFY(e.acc < 0.10);
     // The gyro coefficient of one warm-up is limited by the bias instability
     // (2..10 deg/h flicker drifts ~3e-4 deg/s/degC over 20 degC on the worst
-    // board, docs/calibration.md): 25 %, not 10 %.
-    QVERIFY(worstG < 0.25);
+    // board, docs/calibration.md): 25 %, not 10 %. The sweep above reaches 10 %.
+    QVERIFY(e.gyr < 0.25);
   }
 
   void refusesWhatIsMissing() {

@@ -4,6 +4,7 @@
 // options give one clear line and a non-zero exit.
 #include <QTemporaryDir>
 #include <QtTest>
+#include <cmath>
 
 #include "CliRunner.h"
 #include "calib/Calibration.h"
@@ -59,6 +60,73 @@ class TestCalibrateCli : public QObject {
     r = test::runCli({"allan", path("static.rimu"), "--calibration", path("cal2.json"),
                       "--channels", "b1.acc.z", "--taus", "1,2"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  }
+
+  // Issue #10 "done means", as a user runs it: tumble -> calibrate
+  // accel,align -> a static run fused with --calibration agrees with the
+  // STIM300 within 1 mg mean on every body axis (tens of mg without).
+  void fusedStaticAgreesWithStimWithinOneMg() {
+    auto r = test::runCli({"calibrate", "accel,align", path("tumble.rimu"), "--out",
+                           path("done.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = test::runCli({"simulate", "--config", path("settled.json"), "--duration", "40", "--seed",
+                      "8", "--out", path("static40.rimu")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = test::runCli({"allan", path("static40.rimu"), "--json", path("allan.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = test::runCli({"weights", path("allan.json"), "--method", "equal", "--out", path("w.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    // The mean of "fused - STIM300" rows acc.x/y/z, in m/s^2.
+    auto accMeans = [&](const QString& text) {
+      QList<double> m;
+      bool inRef = false;
+      for (const QString& line : text.split('\n')) {
+        if (line.startsWith("fused - STIM300")) inRef = true;
+        const QStringList f = line.simplified().split(' ');
+        if (inRef && f.size() == 5 && f[0].startsWith("acc.")) m.append(f[3].toDouble());
+      }
+      return m;
+    };
+    r = test::runCli({"fuse", path("static40.rimu"), "--weights", path("w.json"),
+                      "--distribution"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const QList<double> before = accMeans(r.out + r.err);
+    r = test::runCli({"fuse", path("static40.rimu"), "--weights", path("w.json"), "--distribution",
+                      "--calibration", path("done.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const QList<double> after = accMeans(r.out + r.err);
+    QCOMPARE(before.size(), 3);
+    QCOMPARE(after.size(), 3);
+    double worstBefore = 0;
+    for (int k = 0; k < 3; ++k) {
+      qInfo("acc.%c fused - STIM300 mean: before %.3f mg, after %.4f mg", "xyz"[k],
+            before[k] / 9.80665e-3, after[k] / 9.80665e-3);
+      QVERIFY(std::abs(after[k]) < 1e-3 * 9.80665);
+      worstBefore = std::max(worstBefore, std::abs(before[k]));
+    }
+    QVERIFY(worstBefore > 5e-3 * 9.80665);
+  }
+
+  void gyroFromTheTurntableWithoutReference() {
+    auto r = test::runCli({"simulate", "--config", path("settled.json"), "--profile", "turntable",
+                           "--seed", "6", "--out", path("tt.rimu")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = test::runCli({"calibrate", "gyro", path("tt.rimu"), "--turntable", "--out",
+                      path("tt.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("18 known-rate plateaus"), qPrintable(r.out));
+    QFile f(path("tt.json"));
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    auto cal = calib::parseCalibration(f.readAll().toStdString());
+    QVERIFY2(cal.ok(), cal.ok() ? "" : cal.error().message.c_str());
+    for (const auto& b : cal->boards)
+      QVERIFY(b.gyr && b.gyr->has_scale && b.gyr->nonorth_mrad && b.gyr->alignment_mrad);
+    // A tumble is not a turntable: the plateaus do not match the known rates.
+    r = test::runCli({"calibrate", "gyro", path("tumble.rimu"), "--turntable", "--out",
+                      path("x.json")});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("constant-rate plateaus found, the known rates list 18"),
+             qPrintable(r.err));
   }
 
   void refusesWithWhatIsMissing() {

@@ -65,6 +65,32 @@ class TestManifest : public QObject {
     QVERIFY(!rb->complete);
   }
 
+  void annotationsKeepTheirDeviceTime() {
+    // rimu-station's flight notes: events[].device_t_s, optional.
+    Manifest m = sample();
+    SessionEvent note;
+    note.t_s = 1.8e9 + 4;
+    note.kind = "annotation";
+    note.text = "gear down";
+    note.device_t_s = 123.456;
+    m.events.push_back(note);
+    const std::string text = toJson(m);
+    auto back = parseManifest(text);
+    QVERIFY2(back, back ? "" : back.error().message.c_str());
+    QCOMPARE(back->events.size(), size_t(2));
+    QVERIFY(!back->events[0].device_t_s);  // host-side events have none
+    QVERIFY(back->events[1].device_t_s && *back->events[1].device_t_s == 123.456);
+    QCOMPARE(back->events[1].text, std::string("gear down"));
+    // An older manifest (no device_t_s anywhere) still reads; a bad one names the field.
+    QVERIFY(text.find("\"device_t_s\"") != std::string::npos);
+    auto j = nlohmann::json::parse(text);
+    j["events"][1]["device_t_s"] = "soon";
+    auto bad = parseManifest(j.dump());
+    QVERIFY(!bad);
+    QVERIFY2(bad.error().message.find("events[1].device_t_s") != std::string::npos,
+             bad.error().message.c_str());
+  }
+
   void malformedIsRefusedWithTheField_data() {
     QTest::addColumn<QString>("edit");  // a JSON Pointer and a replacement value
     QTest::addColumn<QString>("value");

@@ -1,0 +1,554 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "station/AttitudeRunner.h"
+
+#include <QDateTime>
+#include <QFile>
+#include <QFileInfo>
+#include <QTimer>
+#include <algorithm>
+#include <deque>
+#include <limits>
+#include <numbers>
+#include <variant>
+
+#include "attitude/AttitudeFeeder.h"
+#include "fusion/Fuser.h"
+#include "fusion/Mounting.h"
+#include "attitude/AttitudeView.h"
+#include "session/Session.h"
+#include "weights/WeightsView.h"
+
+namespace rimu::station {
+
+using widgets::AttitudeSnapshot;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180;
+int64_t nowMs() { return QDateTime::currentMSecsSinceEpoch(); }
+// AHRS samples waiting for an estimate at or after their time stamp.
+constexpr size_t kMaxPending = 4096;
+// Device seconds without an AHRS sample after which the stream "has none".
+constexpr double kAhrsSilence_s = 3.0;
+constexpr int kBins = 41;
+
+using Hpr = std::array<double, 3>;
+
+// Equal weights for the boards of a mounting (the simple-mean fusion).
+fusion::WeightTable equalTable(const fusion::Mounting& m) {
+  fusion::WeightTable t;
+  t.method = fusion::Method::Equal;
+  t.sensor_method = {fusion::Method::Equal, fusion::Method::Equal, fusion::Method::Equal};
+  const size_t n = m.boards.size();
+  for (const auto& b : m.boards) t.board_ids.push_back(b.id);
+  for (int s = 0; s < fusion::kSensors; ++s) {
+    t.weights[size_t(s)].assign(n, {1.0 / double(n), 1.0 / double(n), 1.0 / double(n)});
+    t.noise[size_t(s)].assign(n, {});
+  }
+  t.source = "equal weights (station)";
+  return t;
+}
+}  // namespace
+
+// On the pipeline thread: copies the frames the filters need, nothing more.
+class AttitudeRunner::Tap final : public FrameSink {
+ public:
+  using Item = std::variant<DeviceInfo, SensorFrame, StimSample, AhrsSample>;
+  template <class T>
+  void push(const T& v) {
+    std::lock_guard lock(mu);
+    if (queue.size() >= kMaxQueued) {
+      ++dropped;
+      return;
+    }
+    queue.emplace_back(v);
+  }
+  void onDeviceInfo(const DeviceInfo& i) override { push(i); }
+  void onSensorFrame(const SensorFrame& f) override { push(f); }
+  void onStimSample(const StimSample& s) override { push(s); }
+  void onAhrsSample(const AhrsSample& s) override { push(s); }
+  std::mutex mu;
+  std::vector<Item> queue;
+  uint64_t dropped = 0;
+};
+
+// One filter and its estimate - reference pairs.
+struct AttitudeRunner::Engine {
+  struct Ref {
+    double t_s;
+    Hpr hpr;
+  };
+  struct Pair {  // the primary keeps everything, the others only the difference
+    double t_s;
+    Hpr est, ref;
+  };
+  std::string label;
+  std::unique_ptr<attitude::AttitudeFeeder> feeder;
+  std::unique_ptr<fusion::Fuser> fuser;
+  std::unique_ptr<attitude::FeederInput> input;
+  bool primary = false;
+  attitude::AttitudeEstimate last;
+  std::deque<Ref> pending;
+  std::deque<Pair> pairs;
+  std::deque<std::array<float, 3>> diffs;  // non-primary: estimate - reference [deg]
+
+  struct Est {
+    double t_s;
+    Hpr hpr;
+  };
+  // The recent estimates: a reference stamped earlier than the newest
+  // estimate (the AHRS's packets arrive after the cube's frames of the same
+  // instant, and the AHRS reports with its own latency) is interpolated
+  // from them instead of being lost.
+  std::deque<Est> history;
+  static constexpr double kHistory_s = 5.0;
+
+  void addRef(double t, const Hpr& hpr) {
+    if (!history.empty() && t <= history.back().t_s) {
+      if (t >= history.front().t_s) compare({t, hpr});
+      return;  // older than the history: not compared
+    }
+    if (pending.size() >= kMaxPending) pending.pop_front();
+    pending.push_back({t, hpr});
+  }
+  // The estimate at r.t_s, interpolated between the two estimates around it.
+  void compare(const Ref& r) {
+    auto hi = std::lower_bound(history.begin(), history.end(), r.t_s,
+                               [](const Est& e, double t) { return e.t_s < t; });
+    if (hi == history.end()) return;
+    Hpr est = hi->hpr;
+    if (hi != history.begin() && hi->t_s > r.t_s) {
+      const Est& lo = *(hi - 1);
+      const double a = (r.t_s - lo.t_s) / (hi->t_s - lo.t_s);
+      est[0] = attitude::wrap180(lo.hpr[0] + a * attitude::wrap180(hi->hpr[0] - lo.hpr[0]));
+      for (size_t k = 1; k < 3; ++k) est[k] = lo.hpr[k] + a * (hi->hpr[k] - lo.hpr[k]);
+    }
+    if (primary) {
+      if (pairs.size() >= kMaxPairs) pairs.pop_front();
+      pairs.push_back({r.t_s, est, r.hpr});
+    } else {
+      if (diffs.size() >= kMaxPairs) diffs.pop_front();
+      diffs.push_back({float(attitude::wrap180(est[0] - r.hpr[0])), float(est[1] - r.hpr[1]),
+                       float(est[2] - r.hpr[2])});
+    }
+  }
+  // Each estimate joins the history; the references it passes are compared.
+  void onEstimate(const attitude::AttitudeEstimate& e) {
+    last = e;
+    if (!e.valid) {
+      history.clear();  // not compared while the filter (re)initialises
+      return;
+    }
+    const Eigen::Vector3d v = attitude::headingPitchRoll(e.q_nb) / kDeg;
+    if (!history.empty() && e.t_s <= history.back().t_s) history.clear();  // time went back
+    history.push_back({e.t_s, {v[0], v[1], v[2]}});
+    while (history.front().t_s < e.t_s - kHistory_s) history.pop_front();
+    while (!pending.empty() && pending.front().t_s <= e.t_s) {
+      const Ref r = pending.front();
+      pending.pop_front();
+      if (r.t_s >= history.front().t_s) compare(r);
+    }
+  }
+  size_t compared() const { return primary ? pairs.size() : diffs.size(); }
+  std::array<std::vector<double>, 3> differences() const {
+    std::array<std::vector<double>, 3> d;
+    for (auto& v : d) v.reserve(compared());
+    if (primary) {
+      for (const Pair& p : pairs) {
+        d[0].push_back(attitude::wrap180(p.est[0] - p.ref[0]));
+        d[1].push_back(p.est[1] - p.ref[1]);
+        d[2].push_back(p.est[2] - p.ref[2]);
+      }
+    } else {
+      for (const auto& x : diffs)
+        for (size_t k = 0; k < 3; ++k) d[k].push_back(double(x[k]));
+    }
+    return d;
+  }
+};
+
+AttitudeRunner::AttitudeRunner(session::Session& session, QObject* parent)
+    : QObject(parent), session_(session), tap_(std::make_unique<Tap>()) {
+  thread_.setObjectName(QStringLiteral("rimu.attitude"));
+  worker_ = new QObject;
+  worker_->moveToThread(&thread_);
+  thread_.start();
+  QMetaObject::invokeMethod(worker_, [this] {
+    auto* timer = new QTimer(worker_);
+    timer->setInterval(50);
+    connect(timer, &QTimer::timeout, worker_, [this] { drain(); });
+    timer->start();
+    publish(true);
+  });
+  session_.addTap(tap_.get());
+}
+
+AttitudeRunner::~AttitudeRunner() {
+  session_.removeTap(tap_.get());  // blocks until the pipeline lets go
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_] { delete w; }, Qt::BlockingQueuedConnection);
+  thread_.quit();
+  thread_.wait();
+}
+
+Status AttitudeRunner::configure(const widgets::AttitudeRequest& r,
+                                 std::optional<fusion::WeightTable> table) {
+  if (r.source != "fused" && r.source != "stim") {
+    auto s = attitude::AttitudeFeeder::checkSource(r.source);
+    if (!s || r.source == "imu" || r.source == "auto")
+      return Error{"attitude: unknown source \"" + r.source + "\" (expected fused, bN or stim)"};
+  }
+  if (std::isfinite(r.latitude_deg) && std::abs(r.latitude_deg) > 90)
+    return Error{"attitude: latitude " + std::to_string(r.latitude_deg) +
+                 " deg out of range (expected -90..90)"};
+  if (!(r.window_s > 0)) return Error{"attitude: the statistics window must be positive"};
+  QMetaObject::invokeMethod(worker_, [this, r, t = std::move(table)]() mutable {
+    {
+      std::lock_guard lock(mu_);
+      request_ = r;
+      table_ = std::move(t);
+      rebuild();
+    }
+    publish(true);  // takes mu_ itself
+  });
+  return okStatus();
+}
+
+void AttitudeRunner::reset() {
+  QMetaObject::invokeMethod(worker_, [this] {
+    {
+      std::lock_guard lock(mu_);
+      rebuild();
+    }
+    publish(true);
+  });
+}
+
+void AttitudeRunner::setPlotSpan(double span_s) {
+  QMetaObject::invokeMethod(worker_, [this, span_s] {
+    {
+      std::lock_guard lock(mu_);
+      request_.plot_span_s = std::max(0.0, span_s);
+    }
+    publish(true);
+  });
+}
+
+Status AttitudeRunner::loadMagCalibration(const QString& path) {
+  std::optional<attitude::MagCalibration> cal;
+  std::string name;
+  if (!path.isEmpty()) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly))
+      return Error{"cannot read " + path.toStdString() + ": " + f.errorString().toStdString()};
+    const QByteArray text = f.readAll();
+    auto c = attitude::MagCalibration::fromJson(text.toStdString());
+    if (!c) return Error{path.toStdString() + ": " + c.error().message};
+    cal = *c;
+    name = QFileInfo(path).fileName().toStdString();
+  }
+  QMetaObject::invokeMethod(worker_, [this, cal, name] {
+    {
+      std::lock_guard lock(mu_);
+      magCal_ = cal;
+      magCalName_ = name;
+      rebuild();
+    }
+    publish(true);
+  });
+  return okStatus();
+}
+
+void AttitudeRunner::attach(widgets::AttitudeView* view, const widgets::WeightsView* weights) {
+  const auto table = [weights]() -> std::optional<fusion::WeightTable> {
+    if (weights && weights->hasTable() && weights->valid()) return weights->table();
+    return std::nullopt;
+  };
+  const auto apply = [this, view, table] {
+    if (const Status st = configure(view->request(), table()); !st)
+      view->showError(QString::fromStdString(st.error().message));
+  };
+  connect(view, &widgets::AttitudeView::requestChanged, this, apply);
+  connect(view, &widgets::AttitudeView::resetRequested, this, apply);
+  connect(view, &widgets::AttitudeView::plotSpanChanged, this,
+          [this](double s) { setPlotSpan(s); });
+  connect(view, &widgets::AttitudeView::magCalibrationChosen, this,
+          [this, view](const QString& path) {
+            if (const Status st = loadMagCalibration(path); !st)
+              view->showError(QString::fromStdString(st.error().message));
+          });
+  apply();
+}
+
+AttitudeSnapshot AttitudeRunner::snapshot() const {
+  std::lock_guard lock(snapMu_);
+  return snap_;
+}
+
+void AttitudeRunner::rebuild() {
+  engines_.clear();
+  primary_ = weighted_ = mean_ = -1;
+  boards_.clear();
+  lastRef_ = {widgets::kNoAngle, widgets::kNoAngle, widgets::kNoAngle};
+  if (!info_) return;
+  const int n = int(info_->boards.size());
+  fusion::Mounting m = fusion::Mounting::defaultCube(std::max(1, n));
+  if (auto fromDevice = fusion::Mounting::fromDeviceInfo(*info_)) m = *fromDevice;
+  attitude::EskfParams p;
+  p.declination_rad = request_.declination_deg * kDeg;
+  if (std::isfinite(request_.latitude_deg)) {
+    p.latitude_rad = request_.latitude_deg * kDeg;
+    p.earth_rate = true;
+  }
+  errors_.clear();
+  auto add = [&](const std::string& label, const std::string& source,
+                 const fusion::WeightTable* table) -> int {
+    auto e = std::make_unique<Engine>();
+    e->label = label;
+    e->feeder = std::make_unique<attitude::AttitudeFeeder>(p, source, m);
+    if (table) {
+      auto f = fusion::Fuser::create(m, *table, {}, e->feeder.get());
+      if (!f) {
+        errors_ += label + ": " + f.error().message + "; ";
+        return -1;
+      }
+      e->fuser = std::move(*f);
+    }
+    Engine* raw = e.get();
+    e->feeder->setEstimateCallback([raw](const attitude::AttitudeEstimate& est) { raw->onEstimate(est); });
+    e->input = std::make_unique<attitude::FeederInput>(e->fuser.get(), e->feeder.get());
+    e->input->onDeviceInfo(*info_);
+    engines_.push_back(std::move(e));
+    return int(engines_.size()) - 1;
+  };
+  if (n > 0) {
+    if (table_) weighted_ = add("weighted fused", "fused", &*table_);
+    const fusion::WeightTable eq = equalTable(m);
+    mean_ = add("mean fused", "fused", &eq);
+    for (int b = 0; b < n; ++b) boards_.push_back(add("b" + std::to_string(b + 1), "b" + std::to_string(b + 1), nullptr));
+  }
+  int stim = -1;
+  if (info_->hasStim()) stim = add("stim", "stim", nullptr);
+  const std::string& s = request_.source;
+  if (s == "fused")
+    primary_ = weighted_ >= 0 ? weighted_ : mean_;
+  else if (s == "stim")
+    primary_ = stim;
+  else if (const int b = std::atoi(s.c_str() + 1); b >= 1 && b <= int(boards_.size()))
+    primary_ = boards_[size_t(b - 1)];
+  if (primary_ >= 0) {
+    Engine& e = *engines_[size_t(primary_)];
+    e.primary = true;
+    // The calibration belongs to the primary source's magnetometer (both
+    // fused filters share the fused field).
+    if (magCal_) {
+      e.feeder->setMagCalibration(*magCal_);
+      if (s == "fused")
+        for (int i : {weighted_, mean_})
+          if (i >= 0) engines_[size_t(i)]->feeder->setMagCalibration(*magCal_);
+    }
+  }
+}
+
+void AttitudeRunner::drain() {
+  std::vector<Tap::Item> batch;
+  {
+    std::lock_guard lock(tap_->mu);
+    batch.swap(tap_->queue);
+  }
+  {
+    std::lock_guard lock(mu_);
+    for (const Tap::Item& item : batch) {
+      if (const auto* info = std::get_if<DeviceInfo>(&item)) {
+        const bool changed = !info_ || info_->boards.size() != info->boards.size() ||
+                             info_->hasStim() != info->hasStim();
+        info_ = *info;
+        if (changed)
+          rebuild();
+        else
+          for (auto& e : engines_) e->input->onDeviceInfo(*info);
+      } else if (const auto* f = std::get_if<SensorFrame>(&item)) {
+        haveData_ = true;
+        lastT_ = f->t_s;
+        for (auto& e : engines_) e->input->onSensorFrame(*f);
+      } else if (const auto* st = std::get_if<StimSample>(&item)) {
+        for (auto& e : engines_) e->input->onStimSample(*st);
+      } else if (const auto* a = std::get_if<AhrsSample>(&item)) {
+        if (!(a->status & 1u) || !std::isfinite(a->heading_deg) || !std::isfinite(a->pitch_deg) ||
+            !std::isfinite(a->roll_deg))
+          continue;
+        haveAhrs_ = true;
+        lastAhrsT_ = a->t_s;
+        lastRef_ = {attitude::wrap180(a->heading_deg), a->pitch_deg, a->roll_deg};
+        for (auto& e : engines_) e->addRef(a->t_s, lastRef_);
+      }
+    }
+  }
+  publish(false);
+}
+
+namespace {
+// Share of the values per bin [%] of kBins bins centred on 0 over +-half.
+std::vector<double> histogram(const std::vector<double>& v, double half) {
+  std::vector<double> h(kBins, 0.0);
+  size_t n = 0;
+  const double w = 2 * half / kBins;
+  for (double x : v) {
+    if (!std::isfinite(x)) continue;
+    ++n;
+    const int i = int(std::floor((x + half) / w));
+    if (i >= 0 && i < kBins) h[size_t(i)] += 1;
+  }
+  if (n > 0)
+    for (double& x : h) x *= 100.0 / double(n);
+  return h;
+}
+}  // namespace
+
+void AttitudeRunner::publish(bool force) {
+  const int64_t now = nowMs();
+  if (!force && now - lastPublish_ms_ < 1000) return;
+  lastPublish_ms_ = now;
+  AttitudeSnapshot s;
+  std::array<std::vector<double>, 3> primaryDiff;
+  std::vector<double> t, est[3], ref[3];
+  {
+    std::lock_guard lock(mu_);
+    s.source = request_.source;
+    s.window_s = request_.window_s;
+    s.mag_cal = magCalName_;
+    s.error = errors_;
+    s.have_data = haveData_;
+    s.t_s = lastT_;
+    s.have_ahrs = haveAhrs_ && std::isfinite(lastT_) && lastT_ - lastAhrsT_ < kAhrsSilence_s;
+    s.ref_deg = lastRef_;
+    s.sources.push_back("fused");
+    for (size_t b = 0; b < boards_.size(); ++b) s.sources.push_back("b" + std::to_string(b + 1));
+    if (info_ && info_->hasStim()) s.sources.push_back("stim");
+    s.weights = request_.source != "fused" ? std::string()
+                : weighted_ >= 0 ? "weights view table (" +
+                                       std::string(fusion::methodName(table_->method)) + ")"
+                                 : "equal weights";
+    s.source_missing = info_ && primary_ < 0;
+    if (primary_ >= 0) {
+      const Engine& e = *engines_[size_t(primary_)];
+      s.initialised = e.feeder->filter().initialised();
+      if (e.last.valid) {
+        const Eigen::Vector3d v = attitude::headingPitchRoll(e.last.q_nb) / kDeg;
+        s.est_deg = {v[0], v[1], v[2]};
+        const Eigen::Vector3d b = e.last.bias_radps / kDeg;
+        s.bias_dps = {b[0], b[1], b[2]};
+      }
+      const size_t n = e.pairs.size();
+      t.reserve(n);
+      for (auto& v : est) v.reserve(n);
+      for (auto& v : ref) v.reserve(n);
+      for (const Engine::Pair& p : e.pairs) {
+        t.push_back(p.t_s);
+        for (size_t k = 0; k < 3; ++k) {
+          est[k].push_back(p.est[k]);
+          ref[k].push_back(p.ref[k]);
+        }
+      }
+      primaryDiff = e.differences();
+    }
+    // Distribution comparison.
+    auto addDist = [&](int i, AttitudeSnapshot::Distribution::Kind kind) {
+      if (i < 0) return;
+      AttitudeSnapshot::Distribution d;
+      d.kind = kind;
+      const auto diff = engines_[size_t(i)]->differences();
+      for (size_t k = 0; k < 3; ++k) {
+        d.stats[k] = attitude::diffStats(diff[k]);
+        d.density_pct[k] = diff[k];  // raw for now: binned below
+      }
+      s.distributions.push_back(std::move(d));
+    };
+    addDist(weighted_, AttitudeSnapshot::Distribution::Weighted);
+    addDist(mean_, AttitudeSnapshot::Distribution::Mean);
+    int best = -1;
+    if (weighted_ >= 0 && table_) {
+      // A priori: the lowest gyro white noise N (mean over body axes).
+      double bestN = std::numeric_limits<double>::infinity();
+      for (size_t b = 0; b < boards_.size() && b < table_->noise[0].size(); ++b) {
+        double sum = 0;
+        int k = 0;
+        for (const auto& ax : table_->noise[0][b])
+          if (ax.N) sum += *ax.N, ++k;
+        if (k == 3 && sum / 3 < bestN) {
+          bestN = sum / 3;
+          best = int(b);
+        }
+      }
+      if (best >= 0) {
+        s.best_by_noise = true;
+        // rad/s/sqrt(Hz) -> deg/sqrt(h): x (180/pi) x 60 (IEEE 952 ARW units).
+        s.best_arw_deg_rth = bestN / kDeg * 60;
+      }
+    }
+    if (best < 0) {
+      double bestRmse = std::numeric_limits<double>::infinity();
+      for (size_t b = 0; b < boards_.size(); ++b) {
+        if (boards_[b] < 0) continue;
+        const auto diff = engines_[size_t(boards_[b])]->differences();
+        const attitude::DiffStats st = attitude::diffStats(diff[0]);
+        if (st.n > 0 && st.rmse < bestRmse) {
+          bestRmse = st.rmse;
+          best = int(b);
+        }
+      }
+    }
+    if (best >= 0) {
+      s.best_board = "b" + std::to_string(best + 1);
+      addDist(boards_[size_t(best)], AttitudeSnapshot::Distribution::BestBoard);
+    }
+  }
+  // The rest outside the lock (the worker's own data now).
+  for (size_t k = 0; k < 3; ++k) {
+    s.stats[k] = attitude::diffStats(primaryDiff[k]);
+    double half = 0.05;
+    for (const auto& d : s.distributions)
+      if (d.stats[k].n > 0) half = std::max(half, std::abs(d.stats[k].mean) + 4 * d.stats[k].std);
+    half = std::min(half, 45.0);
+    s.bin_center_deg[k].resize(kBins);
+    for (int i = 0; i < kBins; ++i)
+      s.bin_center_deg[k][size_t(i)] = -half + (i + 0.5) * 2 * half / kBins;
+    for (auto& d : s.distributions) d.density_pct[k] = histogram(d.density_pct[k], half);
+  }
+  if (!t.empty()) {
+    s.kept_s = t.back() - t.front();
+    const std::vector<double> he = attitude::unwrapDeg(est[0]), hr = attitude::unwrapDeg(ref[0]);
+    s.trend_est_mdegps[0] = attitude::linearTrend(t, he) * 1000;
+    s.trend_ref_mdegps[0] = attitude::linearTrend(t, hr) * 1000;
+    for (size_t k = 1; k < 3; ++k) {
+      s.trend_est_mdegps[k] = attitude::linearTrend(t, est[k]) * 1000;
+      s.trend_ref_mdegps[k] = attitude::linearTrend(t, ref[k]) * 1000;
+    }
+    s.heading_offset_deg = attitude::circularMeanDeg(primaryDiff[0]);
+    for (size_t k = 0; k < 3; ++k)
+      s.windows[k] = attitude::windowStats(t, est[k], ref[k], primaryDiff[k], s.window_s);
+    // Plots: the newest plot span, every stride-th pair.
+    double span = 0;
+    {
+      std::lock_guard lock(mu_);
+      span = request_.plot_span_s;
+    }
+    size_t first = 0;
+    if (span > 0)
+      first = size_t(std::lower_bound(t.begin(), t.end(), t.back() - span) - t.begin());
+    const size_t count = t.size() - first;
+    const size_t stride = std::max<size_t>(1, (count + kMaxPlotPoints - 1) / kMaxPlotPoints);
+    for (size_t i = first; i < t.size(); i += stride) {
+      s.plot_t_s.push_back(t[i]);
+      for (size_t k = 0; k < 3; ++k) {
+        s.plot_est_deg[k].push_back(est[k][i]);
+        s.plot_ref_deg[k].push_back(ref[k][i]);
+        s.plot_diff_deg[k].push_back(primaryDiff[k][i]);
+      }
+    }
+  }
+  std::lock_guard lock(snapMu_);
+  s.version = snap_.version + 1;
+  snap_ = std::move(s);
+}
+
+}  // namespace rimu::station

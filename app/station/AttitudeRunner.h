@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The station's attitude engine, off the UI thread (the pattern of
+// CharacterizationRunner): a tap on the session's pipeline queues the
+// decoded frames; a worker thread drains them every 50 ms into the ESKFs of
+// core/attitude (AttitudeFeeder, with a Fuser in front for the fused
+// sources) and pairs every AHRS sample of the stream with the estimates
+// interpolated at its time stamp. Once a second it computes the comparison
+// (core/attitude/AttitudeCompare: RMSE/mean/STD, trends, windows, heading
+// offset, distributions) into an AttitudeSnapshot the UI pulls on its tick.
+//
+// Filters: the chosen source (the primary estimate) and, for the
+// distribution comparison, the weighted-fused cube (when a weight table is
+// given), the simple-mean fused cube (equal weights) and every single board.
+// "Best board": with a weight table the board of the lowest gyro white noise
+// N (mean over the body axes, from the table's Allan parameters: an a-priori
+// choice); without one the board whose heading RMSE against the AHRS is
+// lowest so far (a-posteriori, the single board at its best).
+#include <QObject>
+#include <QThread>
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "attitude/AttitudeData.h"
+#include "attitude/MagCalibration.h"
+#include "common/Result.h"
+#include "fusion/WeightTable.h"
+
+namespace rimu::session {
+class Session;
+}
+namespace rimu::widgets {
+class AttitudeView;
+class WeightsView;
+}  // namespace rimu::widgets
+
+namespace rimu::station {
+
+class AttitudeRunner final : public QObject {
+  Q_OBJECT
+ public:
+  explicit AttitudeRunner(session::Session& session, QObject* parent = nullptr);
+  ~AttitudeRunner() override;
+
+  // Restarts every filter with this configuration and weight table (nullopt:
+  // equal weights for "fused"). Errors: an unknown source.
+  Status configure(const widgets::AttitudeRequest& r,
+                   std::optional<fusion::WeightTable> table = std::nullopt);
+  // Restarts every filter, configuration kept.
+  void reset();
+  // Plot span only (no restart).
+  void setPlotSpan(double span_s);
+  // Reads a magnetometer calibration (`rimu magcal --out` JSON) and restarts
+  // the filters with it; empty path clears it. Error names the file.
+  Status loadMagCalibration(const QString& path);
+  widgets::AttitudeSnapshot snapshot() const;  // any thread
+  // Wires the view's requests to this runner; the fused source takes the
+  // weights view's table (if it holds one) whenever the view asks for a
+  // configuration or a reset. Both must outlive the runner's use of them.
+  void attach(widgets::AttitudeView* view, const widgets::WeightsView* weights);
+
+  // Bounds: frames queued for the worker, AHRS pairs kept per filter (at
+  // the AHRS's 50 Hz about 87 min), points per plot curve.
+  static constexpr size_t kMaxQueued = size_t(1) << 20;
+  static constexpr size_t kMaxPairs = size_t(1) << 18;
+  static constexpr size_t kMaxPlotPoints = 1500;
+
+ private:
+  class Tap;
+  struct Engine;
+  void drain();              // worker thread
+  void rebuild();            // worker thread, under mu_
+  void publish(bool force);  // worker thread
+
+  session::Session& session_;
+  std::unique_ptr<Tap> tap_;
+  QThread thread_;
+  QObject* worker_ = nullptr;
+
+  mutable std::mutex mu_;  // everything below but the snapshot
+  widgets::AttitudeRequest request_;
+  std::optional<fusion::WeightTable> table_;
+  std::optional<attitude::MagCalibration> magCal_;
+  std::string magCalName_;
+  std::string errors_;  // filters that could not be made (e.g. a table of other boards)
+  std::optional<DeviceInfo> info_;
+  std::vector<std::unique_ptr<Engine>> engines_;
+  int primary_ = -1, weighted_ = -1, mean_ = -1;
+  std::vector<int> boards_;  // engine index of each board
+  bool haveData_ = false, haveAhrs_ = false;
+  double lastT_ = widgets::kNoAngle, lastAhrsT_ = widgets::kNoAngle;
+  std::array<double, 3> lastRef_{widgets::kNoAngle, widgets::kNoAngle, widgets::kNoAngle};
+
+  mutable std::mutex snapMu_;
+  widgets::AttitudeSnapshot snap_;
+  int64_t lastPublish_ms_ = 0;
+};
+
+}  // namespace rimu::station

@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ChartsCurvePlot: log axes read 10⁻², 10⁻¹, 1, 10 … in full even in a
+// narrow plot (the labels drawn in the chart's scene are the whole text);
+// linear axes land on round numbers; a user's zoom survives new curves and
+// new axis titles until "fit".
+#include <QGraphicsTextItem>
+#include <QGraphicsView>
+#include <QTest>
+#include <cmath>
+
+#include "plot/ChartsCurvePlot.h"
+
+using namespace rimu::widgets;
+
+namespace {
+// An Allan-like curve: slope -1/2 from tau 0.01 s to 1000 s.
+CurvePlot::Curve allanCurve() {
+  CurvePlot::Curve c;
+  c.name = "b1.gyr.x";
+  c.color = Qt::red;
+  for (double tau = 0.01; tau <= 1000.0 * 1.0001; tau *= 2) {
+    c.x.push_back(tau);
+    c.y.push_back(1e-4 / std::sqrt(tau));
+  }
+  return c;
+}
+
+// Every text the chart's scene draws (axis labels among them).
+QStringList sceneTexts(const QWidget& plot) {
+  QStringList out;
+  auto* view = plot.findChild<QGraphicsView*>();
+  if (!view || !view->scene()) return out;
+  for (QGraphicsItem* it : view->scene()->items())
+    if (auto* t = dynamic_cast<QGraphicsTextItem*>(it); t && t->isVisible())
+      out << t->toPlainText();
+  return out;
+}
+}  // namespace
+
+class TestChartsCurvePlot : public QObject {
+  Q_OBJECT
+ private slots:
+  void logTickLabelsAreWholeNumbersWithSuperscripts() {
+    QCOMPARE(logTickLabel(1, -2), QString("10⁻²"));
+    QCOMPARE(logTickLabel(1, -1), QString("10⁻¹"));
+    QCOMPARE(logTickLabel(1, 0), QString("1"));
+    QCOMPARE(logTickLabel(1, 1), QString("10"));
+    QCOMPARE(logTickLabel(1, 2), QString("10²"));
+    QCOMPARE(logTickLabel(1, -12), QString("10⁻¹²"));
+    QCOMPARE(logTickLabel(2, -3), QString("2·10⁻³"));
+    QCOMPARE(logTickLabel(5, 0), QString("5"));
+    QCOMPARE(logTickLabel(2, 1), QString("20"));
+  }
+
+  void aNarrowLogPlotShowsFullDecadeLabels() {
+    ChartsCurvePlot plot;
+    plot.resize(420, 320);  // the characterization view's narrowest Allan plot
+    plot.setAxes("τ [s]", CurvePlot::Scale::Log, "Allan deviation", CurvePlot::Scale::Log);
+    plot.setCurves({allanCurve()});
+    plot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    double x0, x1, y0, y1;
+    plot.range(x0, x1, y0, y1);
+    QCOMPARE(x0, 0.01);  // whole decades around the data
+    QVERIFY(std::abs(x1 / 1000 - 1) < 1e-9 || std::abs(x1 / 10000 - 1) < 1e-9);
+    const QStringList x = plot.tickLabels(Qt::Horizontal);
+    QVERIFY2(x.size() >= 3, qPrintable(x.join(' ')));
+    // Every label is a decade, in order (every other one if crowded).
+    const QStringList decades = {"10⁻²", "10⁻¹", "1", "10", "10²", "10³", "10⁴"};
+    int last = -1;
+    for (const QString& l : x) {
+      const int i = int(decades.indexOf(l));
+      QVERIFY2(i > last, qPrintable(x.join(' ')));
+      last = i;
+    }
+    QVERIFY(x.contains("1"));
+    const QStringList y = plot.tickLabels(Qt::Vertical);
+    QVERIFY2(y.contains("10⁻⁴") || y.contains("10⁻⁵"), qPrintable(y.join(' ')));
+    // What the scene draws is the whole label, never an elided one.
+    QTest::qWait(50);
+    const QStringList drawn = sceneTexts(plot);
+    for (const QString& l : x) QVERIFY2(drawn.contains(l), qPrintable(l + " | " + drawn.join(' ')));
+    for (const QString& t : drawn) QVERIFY2(!t.contains(u'…') && !t.contains("..."), qPrintable(t));
+  }
+
+  void zoomedIntoADecadeTheTicksAre125() {
+    ChartsCurvePlot plot;
+    plot.resize(700, 400);
+    plot.setAxes("f [Hz]", CurvePlot::Scale::Log, "ASD", CurvePlot::Scale::Log);
+    plot.setCurves({allanCurve()});
+    plot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    plot.setRange(1, 10, 1e-5, 1e-4);
+    const QStringList x = plot.tickLabels(Qt::Horizontal);
+    QCOMPARE(x, (QStringList{"1", "2", "5", "10"}));
+    // A point maps to the widget and back through the log axis.
+    const QPointF p = plot.toWidget(3.0, 3e-5);
+    const QPointF d = plot.toData(p);
+    QVERIFY2(std::abs(d.x() / 3.0 - 1) < 0.02 && std::abs(d.y() / 3e-5 - 1) < 0.02,
+             qPrintable(QString("%1 %2").arg(d.x()).arg(d.y())));
+  }
+
+  void linearAxesLandOnRoundNumbers() {
+    ChartsCurvePlot plot;
+    plot.resize(600, 300);
+    plot.setAxes("device time [s]", CurvePlot::Scale::Linear, "temperature [°C]",
+                 CurvePlot::Scale::Linear);
+    CurvePlot::Curve c;
+    c.name = "b1";
+    c.color = Qt::blue;
+    c.x = {3.1, 400.7, 1253.9};
+    c.y = {30.27, 35.5, 40.22};
+    plot.setCurves({c});
+    double x0, x1, y0, y1;
+    plot.range(x0, x1, y0, y1);
+    QVERIFY2(x0 <= 3.1 && x1 >= 1253.9, qPrintable(QString("%1 %2").arg(x0).arg(x1)));
+    QVERIFY2(y0 <= 30.27 && y1 >= 40.22, qPrintable(QString("%1 %2").arg(y0).arg(y1)));
+    // Not -56.38 … 1308: round ends.
+    for (double v : {x0, x1}) QVERIFY2(std::fmod(std::abs(v), 50.0) < 1e-9, qPrintable(QString::number(v)));
+    for (double v : {y0, y1}) QVERIFY2(std::fmod(std::abs(v), 1.0) < 1e-9, qPrintable(QString::number(v)));
+  }
+
+  void aZoomSurvivesNewCurvesAndTitlesUntilFit() {
+    ChartsCurvePlot plot;
+    plot.resize(600, 400);
+    plot.setAxes("f [Hz]", CurvePlot::Scale::Log, "ASD [deg/s/√Hz]", CurvePlot::Scale::Log);
+    plot.setCurves({allanCurve()});
+    plot.setRange(0.5, 20, 2e-5, 2e-4);  // as the wheel or the rubber band does
+    for (int i = 0; i < 3; ++i) {  // the PSD view's refreshes
+      plot.setAxes("f [Hz]", CurvePlot::Scale::Log, "ASD [mg/√Hz]", CurvePlot::Scale::Log);
+      plot.setCurves({allanCurve()});
+    }
+    double x0, x1, y0, y1;
+    plot.range(x0, x1, y0, y1);
+    QVERIFY2(std::abs(x0 / 0.5 - 1) < 1e-9 && std::abs(x1 / 20 - 1) < 1e-9,
+             qPrintable(QString("%1 %2").arg(x0).arg(x1)));
+    QVERIFY(std::abs(y0 / 2e-5 - 1) < 1e-9 && std::abs(y1 / 2e-4 - 1) < 1e-9);
+    plot.fitRange();
+    plot.range(x0, x1, y0, y1);
+    QCOMPARE(x0, 0.01);
+    // Changing a scale is a new plot: fitted again.
+    plot.setRange(0.5, 20, 2e-5, 2e-4);
+    plot.setAxes("f [Hz]", CurvePlot::Scale::Linear, "ASD", CurvePlot::Scale::Log);
+    plot.setCurves({allanCurve()});
+    plot.range(x0, x1, y0, y1);
+    QVERIFY2(x0 <= 0.01 && x1 >= 655, qPrintable(QString("%1 %2").arg(x0).arg(x1)));
+  }
+};
+
+QTEST_MAIN(TestChartsCurvePlot)
+#include "TestChartsCurvePlot.moc"
