@@ -8,6 +8,7 @@
 #include <QLoggingCategory>
 #include <algorithm>
 
+#include "fusion/EqualWeights.h"
 #include "link/ReplaySource.h"
 #include "record/Manifest.h"
 #include "session/Recorder.h"
@@ -33,20 +34,6 @@ const char* stateName(HealthSnapshot::State s) {
   return "?";
 }
 
-namespace {
-// Equal weights 1/n for every board, sensor and body axis: the fusion before
-// the user has a table (docs/fusion.md, method "equal").
-fusion::WeightTable equalWeights(const fusion::Mounting& m) {
-  fusion::WeightTable t;
-  t.method = fusion::Method::Equal;
-  t.sensor_method = {fusion::Method::Equal, fusion::Method::Equal, fusion::Method::Equal};
-  const size_t n = m.boards.size();
-  for (const auto& b : m.boards) t.board_ids.push_back(b.id);
-  for (auto& w : t.weights) w.assign(n, {1.0 / double(n), 1.0 / double(n), 1.0 / double(n)});
-  for (auto& v : t.noise) v.assign(n, {});
-  return t;
-}
-}  // namespace
 
 Pipeline::Pipeline(LiveStore& store, QObject* parent) : QObject(parent), store_(store) {
   calibrated_.p = this;
@@ -232,7 +219,8 @@ void Pipeline::rebuildChain() {
     live_.fusion_error = tr("the weight table does not fit this device (%1); equal weights")
                              .arg(QString::fromStdString(f.error().message));
   }
-  auto f = fusion::Fuser::create(m, equalWeights(m), {}, &fusedOut_);
+  auto f = fusion::Fuser::create(m, fusion::equalWeightTable(m, "equal weights (station)"), {},
+                                 &fusedOut_);
   if (f)
     fuser_ = std::move(*f);
   else

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "attitude/AttitudeFeeder.h"
+#include "fusion/EqualWeights.h"
 #include "fusion/Fuser.h"
 #include "fusion/Mounting.h"
 #include "attitude/AttitudeView.h"
@@ -33,20 +34,6 @@ constexpr int kBins = 41;
 
 using Hpr = std::array<double, 3>;
 
-// Equal weights for the boards of a mounting (the simple-mean fusion).
-fusion::WeightTable equalTable(const fusion::Mounting& m) {
-  fusion::WeightTable t;
-  t.method = fusion::Method::Equal;
-  t.sensor_method = {fusion::Method::Equal, fusion::Method::Equal, fusion::Method::Equal};
-  const size_t n = m.boards.size();
-  for (const auto& b : m.boards) t.board_ids.push_back(b.id);
-  for (int s = 0; s < fusion::kSensors; ++s) {
-    t.weights[size_t(s)].assign(n, {1.0 / double(n), 1.0 / double(n), 1.0 / double(n)});
-    t.noise[size_t(s)].assign(n, {});
-  }
-  t.source = "equal weights (station)";
-  return t;
-}
 }  // namespace
 
 // On the pipeline thread: copies the frames the filters need, nothing more.
@@ -322,7 +309,7 @@ void AttitudeRunner::rebuild() {
   };
   if (n > 0) {
     if (table_) weighted_ = add("weighted fused", "fused", &*table_);
-    const fusion::WeightTable eq = equalTable(m);
+    const fusion::WeightTable eq = fusion::equalWeightTable(m, "equal weights (station)");
     mean_ = add("mean fused", "fused", &eq);
     for (int b = 0; b < n; ++b) boards_.push_back(add("b" + std::to_string(b + 1), "b" + std::to_string(b + 1), nullptr));
   }

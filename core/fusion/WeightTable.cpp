@@ -4,6 +4,8 @@
 // fused noise (docs/fusion.md "Weights").
 #include "fusion/WeightTable.h"
 
+#include "fusion/EqualWeights.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -386,6 +388,18 @@ SingleBest bestSingleBoard(const std::vector<AxisNoise>& noise, int term) {
   }
   if (best.value) best.sqrt_n_bound = *best.value / std::sqrt(static_cast<double>(noise.size()));
   return best;
+}
+
+WeightTable equalWeightTable(const Mounting& m, std::string source) {
+  WeightTable t;
+  t.method = Method::Equal;
+  t.sensor_method = {Method::Equal, Method::Equal, Method::Equal};
+  const size_t n = m.boards.size();
+  for (const auto& b : m.boards) t.board_ids.push_back(b.id);
+  for (auto& w : t.weights) w.assign(n, {1.0 / double(n), 1.0 / double(n), 1.0 / double(n)});
+  for (auto& v : t.noise) v.assign(n, {});
+  t.source = std::move(source);
+  return t;
 }
 
 }  // namespace rimu::fusion

@@ -76,7 +76,7 @@ class TestPipeline : public QObject {
     QCOMPARE(store.samples(LiveStore::kCube), dec.stats().frames);
     QCOMPARE(store.samples(LiveStore::kStim), uint64_t(ref.stims.size()));
     QCOMPARE(store.latestTime_s(), ref.frames.back().t_s);
-    QCOMPARE(store.channels().size(), size_t(6 * 10 + 7 + 6));
+    QCOMPARE(store.channels().size(), size_t(6 * 10 + 7 + 6 + 9));  // boards, STIM300, AHRS, fused
     // Fixed memory, sized for an hour at 125 Hz: about 60 MB for the six boards
     // and both references, whatever the run's length.
     QVERIFY2(store.memoryBytes() < size_t(80) << 20,
