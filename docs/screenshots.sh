@@ -21,7 +21,8 @@ shot() {
   view=$1; wait_s=$2; shift 2
   xvfb-run -a -s "-screen 0 1600x1000x24" sh -c '
     st=$0; dir=$1; view=$2; w=$3; png=$4; shift 4
-    "$st" --settings "$dir/$view.ini" --view "$view" "$@" &
+    case $view in mounting) ;; *) set -- --view "$view" "$@" ;; esac  # a tool, not a tab
+    "$st" --settings "$dir/$view.ini" "$@" &
     pid=$!
     sleep "$w"
     import -window root "$png"
@@ -38,6 +39,8 @@ shot psd 12 --demo --speed 4
 shot magcal 20 --demo --profile tumble --speed 20
 # Two minutes of the flight against the AHRS.
 shot attitude 20 --demo --speed 8
+# The mounting wizard over the turntable profile (the cube turns about each axis).
+shot mounting 25 --demo --profile turntable --speed 4 --tool mounting
 
 # The catalog view on a catalog the CLI fills from the reference Allan JSON:
 # two sessions of one batch (board b5 is the outlier), a second batch, a

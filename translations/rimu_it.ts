@@ -453,6 +453,38 @@
         <source>Calibration %1 written to %2 (%3 bytes).</source>
         <translation>Calibrazione %1 scritta in %2 (%3 byte).</translation>
     </message>
+    <message>
+        <source>&amp;Import calibration…</source>
+        <translation>&amp;Importa calibrazione…</translation>
+    </message>
+    <message>
+        <source>Store a calibration file of rimu calibrate as the next version of a cube</source>
+        <translation>Salva un file di calibrazione di rimu calibrate come versione successiva di un cubo</translation>
+    </message>
+    <message>
+        <source>Import calibration</source>
+        <translation>Importa calibrazione</translation>
+    </message>
+    <message>
+        <source>Calibration (*.json);;All files (*)</source>
+        <translation>Calibrazione (*.json);;Tutti i file (*)</translation>
+    </message>
+    <message>
+        <source>Cube the calibration belongs to (a new id starts at version 1):</source>
+        <translation>Cubo a cui appartiene la calibrazione (un nuovo id parte dalla versione 1):</translation>
+    </message>
+    <message>
+        <source>Import calibration: no cube id given; nothing imported.</source>
+        <translation>Importa calibrazione: nessun id del cubo indicato; nulla è stato importato.</translation>
+    </message>
+    <message>
+        <source>Calibration imported: cube %1, version %2, %3 boards.</source>
+        <translation>Calibrazione importata: cubo %1, versione %2, %3 schede.</translation>
+    </message>
+    <message>
+        <source>Calibration not imported: %1</source>
+        <translation>Calibrazione non importata: %1</translation>
+    </message>
 </context>
 <context>
     <name>rimu::station::DevicePanel</name>
@@ -615,6 +647,26 @@
     <message>
         <source>equal weights (no table yet)</source>
         <translation>pesi uguali (ancora nessuna tabella)</translation>
+    </message>
+    <message>
+        <source>%1, %2 boards, latencies applied: live data %3 ms behind</source>
+        <translation>%1, %2 schede, latenze applicate: dati dal vivo in ritardo di %3 ms</translation>
+    </message>
+    <message>
+        <source>Each board is shifted by its calibrated latency; the live view, the fused channels and every view lag the device by the largest latency, %1 ms.</source>
+        <translation>Ogni scheda è spostata della sua latenza calibrata; la vista dal vivo, i canali fusi e ogni vista sono in ritardo sul dispositivo della latenza più grande, %1 ms.</translation>
+    </message>
+    <message>
+        <source>Play again</source>
+        <translation>Riproduci di nuovo</translation>
+    </message>
+    <message>
+        <source>The end of the file: play it again from the beginning, or drag the slider to seek</source>
+        <translation>Fine del file: riproducilo di nuovo dall&apos;inizio, o trascina il cursore per spostarti</translation>
+    </message>
+    <message>
+        <source>%1 s of %2 s (device time), end of file</source>
+        <translation>%1 s di %2 s (tempo del dispositivo), fine del file</translation>
     </message>
 </context>
 <context>
@@ -797,6 +849,78 @@
     <message>
         <source>Check &amp;mounting and axis signs…</source>
         <translation>Verifica &amp;montaggio e segni degli assi…</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Annulla</translation>
+    </message>
+    <message>
+        <source>Compute weights</source>
+        <translation>Calcola i pesi</translation>
+    </message>
+    <message>
+        <source>Computing weights was cancelled; the weight table is unchanged.</source>
+        <translation>Calcolo dei pesi annullato; la tabella dei pesi è invariata.</translation>
+    </message>
+    <message>
+        <source>Computing the noise parameters of the session: channel %1 of %2…</source>
+        <translation>Calcolo dei parametri di rumore della sessione: canale %1 di %2…</translation>
+    </message>
+    <message>
+        <source>Compare with device: not connected to a device.</source>
+        <translation>Confronto con il dispositivo: nessun dispositivo collegato.</translation>
+    </message>
+    <message>
+        <source>Reading the device&apos;s weights failed: %1</source>
+        <translation>Lettura dei pesi del dispositivo non riuscita: %1</translation>
+    </message>
+    <message>
+        <source>The device holds no weight table (READ_WEIGHTS answered 0 bytes): upload one first.</source>
+        <translation>Il dispositivo non contiene una tabella dei pesi (READ_WEIGHTS ha risposto 0 byte): caricane prima una.</translation>
+    </message>
+    <message>
+        <source>The device&apos;s weight table (%1 bytes) is not valid: %2</source>
+        <translation>La tabella dei pesi del dispositivo (%1 byte) non è valida: %2</translation>
+    </message>
+    <message>
+        <source>the device&apos;s table (%1 bytes)</source>
+        <translation>la tabella del dispositivo (%1 byte)</translation>
+    </message>
+    <message>
+        <source>Reading the catalog&apos;s weight tables…</source>
+        <translation>Lettura delle tabelle dei pesi del catalogo…</translation>
+    </message>
+    <message>
+        <source>Compare with catalog: %1</source>
+        <translation>Confronto con il catalogo: %1</translation>
+    </message>
+    <message>
+        <source>Compare with catalog: no batch in %1 has a weight table (import one with rimu catalog import W.json --batch NAME, or import a session with its weights in the Catalog tab).</source>
+        <translation>Confronto con il catalogo: nessun lotto in %1 ha una tabella dei pesi (importane una con rimu catalog import W.json --batch NOME, o importa una sessione con i suoi pesi nella scheda Catalogo).</translation>
+    </message>
+    <message>
+        <source>%1 (weight table v%2)</source>
+        <translation>%1 (tabella dei pesi v%2)</translation>
+    </message>
+    <message>
+        <source>Compare with catalog: batch %1 has no weight table.</source>
+        <translation>Confronto con il catalogo: il lotto %1 non ha una tabella dei pesi.</translation>
+    </message>
+    <message>
+        <source>Compare with catalog</source>
+        <translation>Confronta con il catalogo</translation>
+    </message>
+    <message>
+        <source>The newest weight table of batch:</source>
+        <translation>La tabella dei pesi più recente del lotto:</translation>
+    </message>
+    <message>
+        <source>Compare with catalog: nothing chosen.</source>
+        <translation>Confronto con il catalogo: nessuna scelta.</translation>
+    </message>
+    <message>
+        <source>catalog batch %1, weight table v%2</source>
+        <translation>lotto %1 del catalogo, tabella dei pesi v%2</translation>
     </message>
 </context>
 <context>
@@ -991,6 +1115,62 @@ angolo peggiore %3°</translation>
     <message>
         <source>weights view table (%1)</source>
         <translation>tabella della vista pesi (%1)</translation>
+    </message>
+    <message>
+        <source>Edit…</source>
+        <translation>Modifica…</translation>
+    </message>
+    <message>
+        <source>Change the selected note&apos;s text (double click does the same)</source>
+        <translation>Cambia il testo della nota selezionata (lo stesso con un doppio clic)</translation>
+    </message>
+    <message>
+        <source>Delete</source>
+        <translation>Elimina</translation>
+    </message>
+    <message>
+        <source>Remove the selected note (Del)</source>
+        <translation>Rimuove la nota selezionata (Canc)</translation>
+    </message>
+    <message>
+        <source> (edited)</source>
+        <translation> (modificata)</translation>
+    </message>
+    <message>
+        <source>A note of the replayed session: it stays as recorded</source>
+        <translation>Una nota della sessione riprodotta: resta come registrata</translation>
+    </message>
+    <message>
+        <source>Edit note</source>
+        <translation>Modifica nota</translation>
+    </message>
+    <message>
+        <source>Note:</source>
+        <translation>Nota:</translation>
+    </message>
+    <message>
+        <source>The notes of a replayed session stay as recorded.</source>
+        <translation>Le note di una sessione riprodotta restano come registrate.</translation>
+    </message>
+    <message>
+        <source>Note changed; the recording keeps what was typed and the correction.</source>
+        <translation>Nota modificata; la registrazione conserva il testo digitato e la correzione.</translation>
+    </message>
+    <message>
+        <source>Note changed on screen (it is in no open recording).</source>
+        <translation>Nota modificata sullo schermo (non è in nessuna registrazione aperta).</translation>
+    </message>
+    <message>
+        <source>Note deleted; the recording keeps it with a deletion record.</source>
+        <translation>Nota eliminata; la registrazione la conserva con un record di eliminazione.</translation>
+    </message>
+    <message>
+        <source>Note deleted (it was in no open recording).</source>
+        <translation>Nota eliminata (non era in nessuna registrazione aperta).</translation>
+    </message>
+    <message>
+        <source>Board latencies are applied: the live data lag the device by up to %1 ms.</source>
+        <translation>Le latenze delle schede sono applicate: i dati dal vivo sono in ritardo sul dispositivo fino a %1 ms.</translation>
     </message>
 </context>
 <context>
@@ -1305,6 +1485,30 @@ bias giroscopio %7, %8, %9 deg/s</translation>
     <message>
         <source>no comparison yet</source>
         <translation>ancora nessun confronto</translation>
+    </message>
+    <message>
+        <source>Align time</source>
+        <translation>Allinea il tempo</translation>
+    </message>
+    <message>
+        <source>Compare the reference with the estimate of the instant it describes: its delay (filter and link latency) estimated by cross-correlation of the angle rates while the cube moves, re-estimated every 5 s</source>
+        <translation>Confronta il riferimento con la stima dell&apos;istante che descrive: il suo ritardo (latenza del filtro e del collegamento) stimato per correlazione incrociata delle velocità angolari mentre il cubo si muove, ristimato ogni 5 s</translation>
+    </message>
+    <message>
+        <source>Time alignment off: the reference is compared at its own time stamps.</source>
+        <translation>Allineamento temporale disattivato: il riferimento è confrontato ai propri istanti.</translation>
+    </message>
+    <message>
+        <source>Reference delay %1 ms behind the estimate, removed before comparing (%2).</source>
+        <translation>Ritardo del riferimento %1 ms rispetto alla stima, rimosso prima del confronto (%2).</translation>
+    </message>
+    <message>
+        <source>Reference delay: not estimated yet.</source>
+        <translation>Ritardo del riferimento: non ancora stimato.</translation>
+    </message>
+    <message>
+        <source>Reference delay: not estimated yet (%1).</source>
+        <translation>Ritardo del riferimento: non ancora stimato (%1).</translation>
     </message>
 </context>
 <context>
@@ -2054,6 +2258,26 @@ bias giroscopio %7, %8, %9 deg/s</translation>
     <message>
         <source>Write the table in the chosen format (Ctrl+S)</source>
         <translation>Scrive la tabella nel formato scelto (Ctrl+S)</translation>
+    </message>
+    <message>
+        <source>Compare with device</source>
+        <translation>Confronta con il dispositivo</translation>
+    </message>
+    <message>
+        <source>Read the table the connected device holds (READ_WEIGHTS) and show the difference per cell</source>
+        <translation>Leggi la tabella contenuta nel dispositivo collegato (READ_WEIGHTS) e mostra la differenza per cella</translation>
+    </message>
+    <message>
+        <source>Reading the device&apos;s weights…</source>
+        <translation>Lettura dei pesi del dispositivo…</translation>
+    </message>
+    <message>
+        <source>Compare with catalog…</source>
+        <translation>Confronta con il catalogo…</translation>
+    </message>
+    <message>
+        <source>Choose a batch&apos;s newest weight table in the catalog and show the difference per cell</source>
+        <translation>Scegli la tabella dei pesi più recente di un lotto nel catalogo e mostra la differenza per cella</translation>
     </message>
 </context>
 </TS>

@@ -5,17 +5,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "Args.h"
+#include "BoardInputOptions.h"
 #include "Commands.h"
 #include "InputFile.h"
 #include "calib/Calibration.h"
 #include "calib/Fits.h"
+#include "calib/KnownRates.h"
 #include "calib/Recording.h"
 #include "formats/FormatDetect.h"
 
@@ -28,16 +28,15 @@ const std::vector<OptionSpec> kSpecs = {
     {"--in", "CAL",
      "start from this calibration (kinds fitted now replace its items; e.g. align needs accel)"},
     {"--reference", "R",
-     "reference for gyro scale, align and latency: stim (STIM300, default), bN (a master board) "
-     "or none"},
+     "reference for gyro scale / non-orthogonality / alignment, align and latency: stim "
+     "(STIM300, default), bN (a master board) or none"},
     {"--latitude", "DEG",
      "latitude in degrees for WGS-84 gravity and the Earth rate (default 40.85, Naples)"},
     {"--height", "M", "height above the ellipsoid in metres (default 0)"},
     {"--order", "N", "thermal polynomial order 1..3 (default 1)"},
-    {"--mounting", "M", "mounting JSON (docs/fusion.md); default: the reference cube"},
+    mountingOptionSpec(),
     {"--header", "OUT", "also write the firmware C header (rimu_calibration.h) to OUT"},
-    {"--format", "F",
-     "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
+    inputFormatOptionSpec(),
     {"--rest-gyr", "DPS", "rest detector: gyro standard deviation limit in deg/s (default 0.3)"},
     {"--rest-acc", "MG", "rest detector: accelerometer standard deviation limit in mg (default 6)"},
     {"--min-pose", "S", "shortest static pose in seconds (default 3)"},
@@ -45,17 +44,13 @@ const std::vector<OptionSpec> kSpecs = {
      "gyro without a reference: scale ppm, non-orthogonality and alignment mrad from the known "
      "rates of the turntable procedure (body x, y, z at +10, -10, +50, -50, +150, -150 deg/s, "
      "as rimu simulate --profile turntable), matched in order to the constant-rate plateaus"},
+    {"--rates", "FILE",
+     "gyro as --turntable, with the known body rates of your own procedure from FILE: CSV with "
+     "the header wx_dps,wy_dps,wz_dps[,duration_s], one row per plateau in deg/s (and its "
+     "nominal length in s), # comments (docs/file-formats.md)"},
 };
 
 const std::vector<std::string> kKinds = {"accel", "gyro", "align", "mag", "latency", "thermal"};
-
-Result<std::string> readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{"cannot open " + path + ": " + std::strerror(errno)};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 Status writeAll(const std::string& path, const std::string& text) {
   if (path == "-") {
@@ -80,20 +75,23 @@ int runCalibrate(int argc, char** argv, int first) {
               "rimu calibrate KIND[,KIND...] INPUT --out CAL.json [OPTIONS]",
               "Calibrates every board of a recording. KIND: accel (bias mg, scale ppm, "
               "non-orthogonality mrad from >= 9 static poses, e.g. a tumble), gyro (bias deg/s "
-              "from rest; scale ppm against the reference during rotations, or with --turntable "
-              "scale, non-orthogonality and alignment from known rates without a reference), "
+              "from rest; scale ppm, non-orthogonality and the gyro's own alignment mrad against "
+              "the reference during rotations about all three axes, or with --turntable or "
+              "--rates FILE the same from known rates without a reference), "
               "align (board-to-body rotation in mrad by Wahba/SVD; needs accel), mag "
               "(magnetometer-to-body rotation in mrad against the AHRS field, or a master "
               "board's with --reference bN, at the static poses), latency (ms, "
               "cross-correlation of rates against the reference; consumers shift each board by "
-              "it) and thermal (bias per degC from a warm-up or a temperature sweep, with its "
+              "it; with a STIM300 also its own latency ms against the device clock from its "
+              "datagrams' latency field, stored as references.stim300) and thermal (bias per degC from a warm-up or a temperature sweep, with its "
               "sigma). Several kinds run in that order on the same recording and go "
               "into one file. Prints the static poses found and each fit with its residuals; "
               "a recording without enough poses, motion or temperature change is refused with "
               "what is missing (docs/calibration.md).",
               kSpecs,
               "rimu calibrate accel,align tumble.rimu --out cal.json\n"
-              "  rimu calibrate gyro turntable.rimu --turntable --in cal.json --out cal.json")
+              "  rimu calibrate gyro turntable.rimu --turntable --in cal.json --out cal.json\n"
+              "  rimu calibrate gyro bench.rimu --rates bench-rates.csv --out cal.json")
               .c_str(),
           stdout);
       return 0;
@@ -136,8 +134,8 @@ int runCalibrate(int argc, char** argv, int first) {
   if (!restA) return fail(restA.error().message, 2);
   auto minPose = args->number("--min-pose", 3, 0.1, 1e6);
   if (!minPose) return fail(minPose.error().message, 2);
-  auto fmtName = args->choice("--format", "auto", formats::formatChoices());
-  if (!fmtName) return fail(fmtName.error().message, 2);
+  auto inFormat = inputFormat(*args);
+  if (!inFormat) return fail(inFormat.error().message, 2);
   const std::string refName = args->get("--reference").value_or("stim");
   if (!(refName == "stim" || refName == "none" ||
         (refName.size() >= 2 && refName[0] == 'b' &&
@@ -145,14 +143,26 @@ int runCalibrate(int argc, char** argv, int first) {
     return fail(
         "rimu calibrate: --reference '" + refName + "' is not stim, none or a board id like b1", 2);
 
-  const bool turntable = args->has("--turntable");
-  if (turntable && !kinds.count("gyro"))
-    return fail("rimu calibrate: --turntable is for the gyro kind (rimu calibrate gyro INPUT "
-                "--turntable)",
+  const bool turntable = args->has("--turntable") || args->has("--rates");
+  if (args->has("--turntable") && args->has("--rates"))
+    return fail("rimu calibrate: --turntable and --rates FILE exclude each other (--turntable is "
+                "the built-in rate list, --rates your own)",
                 2);
+  if (turntable && !kinds.count("gyro"))
+    return fail("rimu calibrate: --turntable and --rates are for the gyro kind (rimu calibrate "
+                "gyro INPUT --turntable, or --rates FILE)",
+                2);
+  std::vector<calib::KnownRate> knownRates = calib::turntableRates();
+  if (const auto ratesPath = args->get("--rates")) {
+    auto text = readTextFile(*ratesPath);
+    if (!text) return fail("rimu calibrate: " + text.error().message);
+    auto rates = calib::parseKnownRates(*text);
+    if (!rates) return fail("rimu calibrate: " + *ratesPath + ": " + rates.error().message);
+    knownRates = std::move(*rates);
+  }
   calib::Calibration cal;
   if (const auto inPath = args->get("--in")) {
-    auto text = readAll(*inPath);
+    auto text = readTextFile(*inPath);
     if (!text) return fail("rimu calibrate: " + text.error().message);
     auto c = calib::parseCalibration(*text);
     if (!c) return fail("rimu calibrate: " + *inPath + ": " + c.error().message);
@@ -163,17 +173,12 @@ int runCalibrate(int argc, char** argv, int first) {
   fo.height_m = *height;
   fo.reference = refName;
   fo.thermal_order = int(*order);
-  bool haveMounting = false;
-  if (const auto mPath = args->get("--mounting")) {
-    auto mText = readAll(*mPath);
-    if (!mText) return fail("rimu calibrate: " + mText.error().message);
-    auto m = fusion::Mounting::parse(*mText);
-    if (!m) return fail("rimu calibrate: " + *mPath + ": " + m.error().message);
-    fo.mounting = *m;
-    haveMounting = true;
-  }
+  auto mFile = loadMounting("calibrate", *args);
+  if (!mFile) return fail(mFile.error().message);
+  const bool haveMounting = mFile->has_value();
+  if (haveMounting) fo.mounting = **mFile;
 
-  auto input = InputFile::open("calibrate", args->positional()[1], *formats::parseFormat(*fmtName),
+  auto input = InputFile::open("calibrate", args->positional()[1], *inFormat,
                                formats::DecoderOptions{});
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
@@ -217,7 +222,7 @@ int runCalibrate(int argc, char** argv, int first) {
       auto plateaus = calib::detectPlateaus(r, po);
       if (!plateaus) return fail("rimu calibrate: " + name + ": " + plateaus.error().message);
       std::printf("%zu constant-rate plateaus\n", plateaus->size());
-      rep = calib::fitGyroRates(r, *poses, *plateaus, calib::turntableRates(), fo, fresh);
+      rep = calib::fitGyroRates(r, *poses, *plateaus, knownRates, fo, fresh);
     }
     if (k == "align") rep = calib::fitAlign(r, *poses, fo, fresh);
     if (k == "mag") rep = calib::fitMagAlign(r, *poses, fo, fresh);

@@ -41,8 +41,10 @@ const std::vector<OptionSpec> kSpecs = {
     {"--mounting", "QW,QX,QY,QZ",
      "constant mounting rotation: B's quaternion q_B is compared as q_B (x) q_m"},
     {"--remove-mounting", "",
-     "remove the estimated constant mounting rotation q_m (the mean of q_B^-1 (x) q_A over the "
-     "aligned samples; always printed in deg when both tables have quaternions)"},
+     "remove the constant mounting rotation q_m and the heading offset q_h, estimated jointly "
+     "over the aligned samples (q_A ~ q_h (x) q_B (x) q_m, q_m on the body side, q_h a rotation "
+     "about the vertical; always printed in deg when both tables have quaternions): B is "
+     "compared as q_h (x) q_B (x) q_m"},
     {"--stim", "REC",
      "the recording B's time stamps come from: print the STIM300 timing from its datagrams "
      "(latency field [ms], sample counter against the device clock: drift [ppm], jitter [ms])"},
@@ -101,7 +103,9 @@ int runCompare(int argc, char** argv, int first) {
                      "qw,qx,qy,qz, and per channel RMSE, mean, STD, max |diff| of the "
                      "differences (angles in deg, heading wrapped to +-180) and each table's "
                      "linear trend (units/s; mdeg/s for angles). With quaternions it also "
-                     "prints the constant mounting rotation between the two (deg); with --stim "
+                     "prints the constant mounting rotation (body side) and the heading offset "
+                     "of the two earth frames, estimated jointly (deg; separable only when B's "
+                     "vertical moves in B's body axes, i.e. with roll or pitch); with --stim "
                      "the STIM300's own timing (ms). Tables: CSV with a header row and a time "
                      "column t_s.",
                      kSpecs,
@@ -269,27 +273,35 @@ int runCompare(int argc, char** argv, int first) {
   const bool removeH = args->has("--remove-heading-offset");
   if (quats) {
     auto qbi = attitude::interpolateQuat(tb, *qb, ta);
+    Eigen::Quaterniond qh = Eigen::Quaterniond::Identity();
     {
       std::vector<Eigen::Quaterniond> ua, ub;
       for (size_t i = 0; i < ta.size(); ++i)
         if (use[i] && (*qa)[i].coeffs().allFinite() && qbi[i].coeffs().allFinite())
           ua.push_back((*qa)[i]), ub.push_back(qbi[i]);
-      auto me = attitude::estimateMounting(ua, ub);
+      // The mounting (body side) and the heading offset of the two earth
+      // frames, jointly (core/attitude/Alignment.h).
+      auto me = attitude::estimateMountingAndHeading(ua, ub);
       if (me) {
         std::printf(
-            "constant mounting rotation q_m (q_A ~ q_B (x) q_m, mean of q_B^-1 (x) q_A, %zu "
-            "samples): %.3f deg, rotation vector (%+.3f, %+.3f, %+.3f) deg, q_m = "
-            "(%.6f, %.6f, %.6f, %.6f), residual %.3f deg RMS%s\n",
+            "constant mounting rotation q_m and heading offset psi, estimated jointly (q_A ~ "
+            "q_h(psi) (x) q_B (x) q_m, q_h about the vertical, %zu samples): %.3f deg, rotation "
+            "vector (%+.3f, %+.3f, %+.3f) deg, q_m = (%.6f, %.6f, %.6f, %.6f); heading offset "
+            "psi = %+.3f deg; residual %.3f deg RMS; B's vertical moved %.1f deg in B's body "
+            "axes%s%s\n",
             me->n, me->angle_deg, me->rotvec_deg.x(), me->rotvec_deg.y(), me->rotvec_deg.z(),
-            me->q_m.w(), me->q_m.x(), me->q_m.y(), me->q_m.z(), me->residual_rms_deg,
+            me->q_m.w(), me->q_m.x(), me->q_m.y(), me->q_m.z(), me->heading_offset_deg,
+            me->residual_rms_deg, me->vertical_spread_deg,
+            me->separable ? ""
+                          : " (< 1 deg: heading offset and mounting not separable, all in q_m)",
             args->has("--remove-mounting") ? " (removed)" : "");
-        if (args->has("--remove-mounting")) qm = me->q_m;
+        if (args->has("--remove-mounting")) qm = me->q_m, qh = me->q_h;
       } else if (args->has("--remove-mounting")) {
         return fail("rimu compare: --remove-mounting: " + me.error().message);
       }
     }
     for (auto& q : qbi)
-      if (q.coeffs().allFinite()) q = q * qm;
+      if (q.coeffs().allFinite()) q = qh * q * qm;
     std::vector<double> hs;
     for (size_t i = 0; i < ta.size(); ++i)
       if (use[i] && (*qa)[i].coeffs().allFinite() && qbi[i].coeffs().allFinite())

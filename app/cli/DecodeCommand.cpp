@@ -21,8 +21,10 @@ const std::vector<OptionSpec> kSpecs = {
      "STIM300 accelerometer range in g (5, 10, 30, 80; default 10) when the stream has no "
      "configuration datagram"},
     {"--csv", "OUT", "write the frames as CSV (SI units) to OUT ('-' = stdout)"},
-    {"--stats", "", "print the decoder's counters (and a session directory's flight annotations, "
-                    "one line each); the last line is frames=N crc_errors=N ..."},
+    {"--stats", "",
+     "print the decoder's counters (and a session directory's flight annotations, "
+     "one line each, as corrected in the station: edits applied, deleted notes "
+     "left out); the last line is frames=N crc_errors=N ..."},
     {"--csv-columns", "MAP",
      "generic CSV: field=column pairs, e.g. t_s=time,gyr_x=wx (fields t_s, gyr_x..z, acc_x..z, "
      "mag_x..z, temp)"},

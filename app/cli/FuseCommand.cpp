@@ -6,12 +6,11 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <vector>
 
 #include "Args.h"
+#include "BoardInputOptions.h"
 #include "CalibrationOption.h"
 #include "Commands.h"
 #include "InputFile.h"
@@ -26,15 +25,14 @@ namespace {
 
 const std::vector<OptionSpec> kSpecs = {
     {"--weights", "W", "weight table (JSON, C header or blob from rimu weights / rimu export)"},
-    {"--mounting", "M", "mounting JSON (docs/fusion.md); default: the reference cube"},
+    mountingOptionSpec(),
     {"--csv", "OUT", "write the fused samples as CSV (t_s,seq,fused.gyr.x ...; '-' = stdout)"},
     {"--events", "OUT", "write isolations/restorations as CSV t_s,board,sensor,axis,event,reason"},
     {"--distribution", "",
      "print the Figure 8 (weighted / plain mean / best board) and Table 5 (vs STIM300) "
      "comparisons"},
     {"--skip", "S", "leave the first S seconds out of --distribution (warm-up; default 0)"},
-    {"--format", "F",
-     "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
+    inputFormatOptionSpec(),
     {"--no-lever-arm", "", "do not compensate the accelerometer lever arm"},
     {"--no-fdi", "", "no consistency test (dropout, clipping and stuck values still excluded)"},
     {"--false-alarm", "P", "false-alarm probability of one window test (default 1e-9)"},
@@ -43,14 +41,6 @@ const std::vector<OptionSpec> kSpecs = {
 };
 
 const char* const kSensorNames[3] = {"gyr", "acc", "mag"};
-
-Result<std::string> readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{"cannot open " + path + ": " + std::strerror(errno)};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Decoder output -> fusion and comparison.
 struct InSink : FrameSink {
@@ -109,27 +99,23 @@ int runFuse(int argc, char** argv, int first) {
   if (!pfa) return fail(pfa.error().message, 2);
   auto restore = args->number("--restore", 5, 0, 1e6);
   if (!restore) return fail(restore.error().message, 2);
-  auto fmtName = args->choice("--format", "auto", formats::formatChoices());
-  if (!fmtName) return fail(fmtName.error().message, 2);
+  auto inFormat = inputFormat(*args);
+  if (!inFormat) return fail(inFormat.error().message, 2);
 
-  auto wText = readAll(*wPath);
+  auto wText = readTextFile(*wPath);
   if (!wText) return fail("rimu fuse: " + wText.error().message);
   auto table = fusion::readWeightTable(*wText);
   if (!table) return fail("rimu fuse: " + *wPath + ": " + table.error().message);
   fusion::Mounting mounting = fusion::Mounting::defaultCube(int(table->boards()));
-  if (const auto mPath = args->get("--mounting")) {
-    auto mText = readAll(*mPath);
-    if (!mText) return fail("rimu fuse: " + mText.error().message);
-    auto m = fusion::Mounting::parse(*mText);
-    if (!m) return fail("rimu fuse: " + *mPath + ": " + m.error().message);
-    mounting = *m;
-  }
+  auto mFile = loadMounting("fuse", *args);
+  if (!mFile) return fail(mFile.error().message);
+  if (*mFile) mounting = **mFile;
 
   auto calibration = loadCalibration("fuse", *args);
   if (!calibration) return fail(calibration.error().message);
 
-  auto input = InputFile::open("fuse", args->positional()[0], *formats::parseFormat(*fmtName),
-                               formats::DecoderOptions{});
+  auto input =
+      InputFile::open("fuse", args->positional()[0], *inFormat, formats::DecoderOptions{});
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   const formats::Format fmt = input->format();

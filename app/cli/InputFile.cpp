@@ -29,8 +29,7 @@ Result<InputFile> InputFile::open(const std::string& command, const std::string&
     if (!m)
       return Error{who + m.error().message + "; to read the recording anyway, name " +
                    (p / record::kStreamName).string() + " itself"};
-    for (const auto& e : m->events)
-      if (e.kind == "annotation") notes.push_back(e);
+    for (const auto& n : record::currentNotes(*m)) notes.push_back(n.note);  // edits applied
     p /= m->stream;
     if (!fs::exists(p, ec))
       return Error{who + mpath + " names " + m->stream + ", which is not in " + arg};

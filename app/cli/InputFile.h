@@ -29,7 +29,8 @@ class InputFile {
   formats::Format format() const { return format_; }
   Decoder& decoder() { return *decoder_; }
   // A session directory's flight annotations (manifest events of kind
-  // "annotation", rimu-station), in their order; empty for plain files.
+  // "annotation", rimu-station), in their order, as they stand (later
+  // annotation-edit / annotation-delete events applied); empty for plain files.
   const std::vector<record::SessionEvent>& annotations() const { return annotations_; }
 
  private:

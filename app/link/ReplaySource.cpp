@@ -89,6 +89,7 @@ void ReplaySource::open() {
 void ReplaySource::close() {
   timer_.stop();
   file_.close();
+  atEnd_ = false;
 }
 
 void ReplaySource::reanchor() {
@@ -97,6 +98,11 @@ void ReplaySource::reanchor() {
 }
 
 void ReplaySource::play() {
+  if (atEnd_) {  // after the end: again from the beginning
+    paused_ = false;
+    seek(std::isfinite(start_s_) ? start_s_ : 0.0);
+    return;
+  }
   if (!paused_) return;
   paused_ = false;
   reanchor();
@@ -126,6 +132,7 @@ void ReplaySource::seek(double t_s) {
       lo = mid;
   }
   file_.seek(lo);
+  atEnd_ = false;
   clockDec_ = std::make_unique<RimuDecoder>();
   t_s_ = std::nan("");
   anchor_s_ = std::nan("");
@@ -134,7 +141,7 @@ void ReplaySource::seek(double t_s) {
 }
 
 void ReplaySource::tick() {
-  if (!file_.isOpen() || !sink_ || paused_) return;
+  if (!file_.isOpen() || !sink_ || paused_ || atEnd_) return;
   const bool paced = speed_ > 0 && std::isfinite(speed_);
   qint64 sent = 0;
   char buf[kChunk];
@@ -146,8 +153,9 @@ void ReplaySource::tick() {
       return;  // ahead of the clock
     const qint64 n = file_.read(buf, kChunk);
     if (n <= 0) {
+      // The file stays open: a seek or play goes on after the end.
       timer_.stop();
-      file_.close();
+      atEnd_ = true;
       emit finished(tr("replay %1: end of file").arg(QFileInfo(path_).fileName()));
       return;
     }

@@ -11,7 +11,9 @@
 // infinite), seek(t_s) to a device time (a binary search over the file by
 // byte offset, each probe decoding at most 256 KiB; the bytes then continue
 // from the packet boundary found; seeked() tells the pipeline to reset its
-// decoder). A session directory is accepted as the path.
+// decoder). A session directory is accepted as the path. At the end of the
+// file the source emits finished() but keeps the file open: seek() goes on
+// from the position sought, play() starts again from the beginning.
 #include <QElapsedTimer>
 #include <QFile>
 #include <QTimer>
@@ -43,6 +45,9 @@ class ReplaySource final : public Source {
   // Device times of the first and last packet of the file (after open()).
   double start_s() const { return start_s_; }
   double end_s() const { return end_s_; }
+  // The last byte was delivered (finished() was emitted); a seek() or play()
+  // continues.
+  bool atEnd() const { return atEnd_; }
 
  public slots:
   void play();
@@ -65,6 +70,7 @@ class ReplaySource final : public Source {
   std::unique_ptr<RimuDecoder> clockDec_;
   double speed_ = 1;
   bool paused_ = false;
+  bool atEnd_ = false;
   double anchor_s_ = std::numeric_limits<double>::quiet_NaN();
   double t_s_ = std::numeric_limits<double>::quiet_NaN();
   double start_s_ = std::numeric_limits<double>::quiet_NaN();

@@ -45,6 +45,10 @@ struct HealthSnapshot {
   // Board calibration (calib::Applier before everything else); empty: none.
   QString calibration;
   int calibrated_boards = 0;  // boards of the device the calibration corrects
+  // How far everything after the calibration (live view, fuser, taps) lags
+  // the device: the largest board latency the calibration shifts by (0: none
+  // or latencies not applied).
+  double calibration_delay_s = 0;
   // Recording (app/session/Recorder): host Unix start time, bytes written.
   bool recording = false;
   QString record_dir, record_error;
@@ -64,6 +68,9 @@ struct Annotation {
   double host_s = 0;
   QString text;
   bool from_recording = false;
+  uint64_t id = 0;     // stable within the session: what edit/delete name
+  int64_t event = -1;  // its index in the open recording's events[]; -1: in no open recording
+  bool edited = false;
 };
 
 }  // namespace rimu::session

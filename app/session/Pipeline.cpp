@@ -97,6 +97,7 @@ void Pipeline::start(const link::SourceSpec& spec) {
   });
   connect(source_.get(), &link::Source::finished, this, [this](const QString& m) {
     if (decoder_) decoder_->finish(*this);
+    finishApplier();
     if (fuser_) fuser_->finish();
     if (recorder_) finishRecording(m, {});
     setState(HealthSnapshot::Finished, m);
@@ -123,6 +124,7 @@ void Pipeline::stop() {
     return;
   endSource();
   if (decoder_) decoder_->finish(*this);
+  finishApplier();
   if (fuser_) fuser_->finish();
   if (recorder_) finishRecording(tr("disconnected"), {});
   setState(HealthSnapshot::Idle, tr("disconnected from %1").arg(live_.source));
@@ -198,13 +200,18 @@ void Pipeline::rebuildChain() {
   if (!info_ || info_->boards.empty()) return;
   fusion::Mounting m = fusion::Mounting::defaultCube(int(info_->boards.size()));
   if (auto fromDevice = fusion::Mounting::fromDeviceInfo(*info_)) m = *fromDevice;
+  finishApplier();  // the frames it still holds go out first, in order
   applier_.reset();
   live_.calibrated_boards = 0;
+  live_.calibration_delay_s = 0;
   if (cal_) {
-    // NoLatency: the live view must not lag behind the device; latencies are
-    // applied by the offline commands (rimu fuse --calibration), docs/calibration.md.
-    applier_ = std::make_unique<calib::Applier>(*cal_, m, &calibrated_, calib::Applier::NoLatency{});
+    // With latencies (the default) everything after the applier lags by the
+    // largest one, as in rimu fuse --calibration (docs/calibration.md).
+    applier_ = calLatency_ ? std::make_unique<calib::Applier>(*cal_, m, &calibrated_)
+                           : std::make_unique<calib::Applier>(*cal_, m, &calibrated_,
+                                                              calib::Applier::NoLatency{});
     live_.calibrated_boards = applier_->calibratedBoards();
+    live_.calibration_delay_s = applier_->delay_s();
   }
   if (fuser_) takeFusionEvents();
   fuser_.reset();
@@ -281,8 +288,19 @@ void Pipeline::takeFusionEvents() {
   }
 }
 
+void Pipeline::finishApplier() {
+  if (applier_) applier_->finish();
+}
+
 void Pipeline::onStimSample(const StimSample& s) {
   if (s.t_s < seekFloor_s_) return;
+  if (applier_)
+    applier_->onStimSample(s);  // held in order with the frames while shifting
+  else
+    consumeStim(s);
+}
+
+void Pipeline::consumeStim(const StimSample& s) {
   ++live_.stim_samples;
   store_.addStim(s);
   for (FrameSink* t : taps_) t->onStimSample(s);
@@ -290,6 +308,13 @@ void Pipeline::onStimSample(const StimSample& s) {
 
 void Pipeline::onAhrsSample(const AhrsSample& a) {
   if (a.t_s < seekFloor_s_) return;
+  if (applier_)
+    applier_->onAhrsSample(a);
+  else
+    consumeAhrs(a);
+}
+
+void Pipeline::consumeAhrs(const AhrsSample& a) {
   ++live_.ahrs_samples;
   store_.addAhrs(a);
   for (FrameSink* t : taps_) t->onAhrsSample(a);  // the references (attitude, magnetometer)
@@ -321,8 +346,11 @@ void Pipeline::setWeightTable(const std::optional<fusion::WeightTable>& table,
   publish();
 }
 
-void Pipeline::setCalibration(const std::optional<calib::Calibration>& cal, const QString& name) {
+void Pipeline::setCalibration(const std::optional<calib::Calibration>& cal, const QString& name,
+                              bool apply_latency) {
   cal_ = cal;
+  calLatency_ = apply_latency;
+  live_.calibration_delay_s = 0;
   live_.calibration = cal ? name : QString();
   live_.calibrated_boards = 0;
   if (info_) rebuildChain();
@@ -380,6 +408,11 @@ void Pipeline::finishRecording(const QString& reason, const QString& error) {
   if (failure.isEmpty() && !st) failure = QString::fromStdString(st.error().message);
   live_.record_bytes = recorder_->bytes();
   recorder_.reset();
+  {
+    std::lock_guard lock(annMu_);  // its notes are in no open recording any more
+    for (Annotation& a : annotations_) a.event = -1;
+    ++annGen_;
+  }
   live_.recording = false;
   live_.record_error = failure;
   publish();
@@ -397,10 +430,38 @@ void Pipeline::annotate(const QString& text, double host_s) {
   a.device_t_s = live_.device_t_s;
   a.host_s = host_s;
   a.text = text;
-  if (recorder_) recorder_->annotate(host_s, a.device_t_s, text.toStdString());
+  if (recorder_)
+    if (auto ev = recorder_->annotate(host_s, a.device_t_s, text.toStdString()))
+      a.event = int64_t(*ev);
   std::lock_guard lock(annMu_);
+  a.id = nextAnnId_++;
   annotations_.push_back(a);
   ++annGen_;
+}
+
+void Pipeline::editAnnotation(uint64_t id, const QString& text, double host_s) {
+  std::lock_guard lock(annMu_);
+  for (Annotation& a : annotations_)
+    if (a.id == id && !a.from_recording) {
+      if (recorder_ && a.event >= 0)
+        recorder_->editAnnotation(host_s, size_t(a.event), text.toStdString());
+      a.text = text;
+      a.edited = true;
+      ++annGen_;
+      return;
+    }
+}
+
+void Pipeline::deleteAnnotation(uint64_t id, double host_s) {
+  std::lock_guard lock(annMu_);
+  for (size_t i = 0; i < annotations_.size(); ++i)
+    if (annotations_[i].id == id && !annotations_[i].from_recording) {
+      if (recorder_ && annotations_[i].event >= 0)
+        recorder_->deleteAnnotation(host_s, size_t(annotations_[i].event));
+      annotations_.erase(annotations_.begin() + std::ptrdiff_t(i));
+      ++annGen_;
+      return;
+    }
 }
 
 std::vector<Annotation> Pipeline::annotations() const {
@@ -426,10 +487,16 @@ void Pipeline::loadRecordedAnnotations(const QString& path) {
     return;
   }
   std::lock_guard lock(annMu_);
-  for (const record::SessionEvent& e : m->events)
-    if (e.kind == "annotation")
-      annotations_.push_back(
-          {e.device_t_s.value_or(kNaN), e.t_s, QString::fromStdString(e.text), true});
+  for (const record::NoteView& n : record::currentNotes(*m)) {  // edits applied, deletions out
+    Annotation a;
+    a.device_t_s = n.note.device_t_s.value_or(kNaN);
+    a.host_s = n.note.t_s;
+    a.text = QString::fromStdString(n.note.text);
+    a.from_recording = true;
+    a.id = nextAnnId_++;
+    a.edited = n.edited;
+    annotations_.push_back(a);
+  }
   ++annGen_;
 }
 
@@ -463,11 +530,16 @@ void Pipeline::onSeeked(double t_s) {
   store_.clear();
   if (fuser_) takeFusionEvents();
   fuser_.reset();
+  applier_.reset();  // what it held is from before the seek; rebuilt at DEVICE_INFO
   info_.reset();
   eventsSeen_ = 0;
   seekFloor_s_ = t_s;
   live_.device_t_s = kNaN;
   publish();
+  // A seek after the end of the file goes on playing.
+  if (live_.state == HealthSnapshot::Finished)
+    setState(HealthSnapshot::Streaming,
+             tr("replaying %1 from %2 s").arg(live_.source).arg(t_s, 0, 'f', 1));
 }
 
 }  // namespace rimu::session

@@ -51,14 +51,25 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   // Fusion: the weight table to use (nullopt: equal weights). `name` says
   // where it came from, for the UI.
   void setWeightTable(const std::optional<fusion::WeightTable>& table, const QString& name);
-  // Board calibration (nullopt: none), applied before everything else.
-  void setCalibration(const std::optional<calib::Calibration>& cal, const QString& name);
+  // Board calibration (nullopt: none), applied before everything else. With
+  // apply_latency each board is shifted by its latency (calib::Applier's
+  // interpolation): sensor frames, STIM300 and AHRS samples are then held by
+  // the largest latency, in their order (health().calibration_delay_s);
+  // without it latencies are ignored and nothing lags.
+  void setCalibration(const std::optional<calib::Calibration>& cal, const QString& name,
+                      bool apply_latency = true);
   // Recording: a new session directory `dir` (it must not hold a recording).
   // The result comes as recordingChanged().
   void startRecording(const QString& dir);
   void stopRecording(const QString& reason);
   // A note, stamped now (host time host_s, the newest device time).
   void annotate(const QString& text, double host_s);
+  // Changes note `id` (Annotation::id): while its recording is open an
+  // append-only correction goes into the manifest (annotation-edit /
+  // annotation-delete), else it changes on screen only. The notes of a
+  // replayed session directory are not changed (its manifest is not ours).
+  void editAnnotation(uint64_t id, const QString& text, double host_s);
+  void deleteAnnotation(uint64_t id, double host_s);
   // Any thread: the notes so far and a counter that changes with them.
   std::vector<Annotation> annotations() const;
   uint64_t annotationGeneration() const;
@@ -89,10 +100,15 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
 
   // After the calibration: the store, the fuser and the taps.
   void consumeFrame(const SensorFrame& f);
+  void consumeStim(const StimSample& s);
+  void consumeAhrs(const AhrsSample& a);
   struct Calibrated final : FrameSink {
     Pipeline* p = nullptr;
     void onSensorFrame(const SensorFrame& f) override { p->consumeFrame(f); }
+    void onStimSample(const StimSample& s) override { p->consumeStim(s); }
+    void onAhrsSample(const AhrsSample& a) override { p->consumeAhrs(a); }
   };
+  void finishApplier();  // lets out what the latency shift still holds
   struct FusedOut final : FrameSink {
     Pipeline* p = nullptr;
     void onFusedSample(const FusedSample& s) override;
@@ -119,6 +135,7 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   // Calibration and fusion (pipeline thread).
   std::optional<DeviceInfo> info_;
   std::optional<calib::Calibration> cal_;
+  bool calLatency_ = true;
   std::optional<fusion::WeightTable> table_;
   std::unique_ptr<calib::Applier> applier_;
   std::unique_ptr<fusion::Fuser> fuser_;
@@ -135,6 +152,7 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   mutable std::mutex annMu_;
   std::vector<Annotation> annotations_;
   uint64_t annGen_ = 0;
+  uint64_t nextAnnId_ = 1;
 };
 
 }  // namespace rimu::session

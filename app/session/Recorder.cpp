@@ -302,11 +302,30 @@ void Recorder::event(double now_s, const std::string& kind, const std::string& t
   addEvent(now_s, kind, text);
 }
 
-void Recorder::annotate(double now_s, double device_t_s, const std::string& text) {
+std::optional<size_t> Recorder::annotate(double now_s, double device_t_s, const std::string& text) {
   const size_t before = m_.events.size();
-  addEvent(now_s, "annotation", text);
-  if (std::isfinite(device_t_s) && m_.events.size() > before)
-    m_.events.back().device_t_s = device_t_s;
+  addEvent(now_s, record::kAnnotation, text);
+  if (m_.events.size() == before) return std::nullopt;
+  if (std::isfinite(device_t_s)) m_.events.back().device_t_s = device_t_s;
+  return before;
+}
+
+bool Recorder::editAnnotation(double now_s, size_t event, const std::string& text) {
+  if (event >= m_.events.size() || m_.events[event].kind != record::kAnnotation) return false;
+  const size_t before = m_.events.size();
+  addEvent(now_s, record::kAnnotationEdit, text);
+  if (m_.events.size() == before) return false;
+  m_.events.back().ref = event;
+  return true;
+}
+
+bool Recorder::deleteAnnotation(double now_s, size_t event) {
+  if (event >= m_.events.size() || m_.events[event].kind != record::kAnnotation) return false;
+  const size_t before = m_.events.size();
+  addEvent(now_s, record::kAnnotationDelete, {});
+  if (m_.events.size() == before) return false;
+  m_.events.back().ref = event;
+  return true;
 }
 
 Status Recorder::close(double now_s, const std::string& reason) {

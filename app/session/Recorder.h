@@ -63,7 +63,14 @@ class Recorder final : private FrameSink {
   void event(double now_s, const std::string& kind, const std::string& text);
   // A flight annotation: event kind "annotation" with its device time
   // (manifest events[].device_t_s; NaN: none yet, left out).
-  void annotate(double now_s, double device_t_s, const std::string& text);
+  // Returns its index in the manifest's events[] (nullopt: events full).
+  std::optional<size_t> annotate(double now_s, double device_t_s, const std::string& text);
+  // Corrections of note `event` (what annotate() returned), appended as
+  // events "annotation-edit" (the new text) / "annotation-delete" with `ref`;
+  // the note itself stays as typed (docs/recording.md). False: `event` is not
+  // a note of this recording, or the events are full.
+  bool editAnnotation(double now_s, size_t event, const std::string& text);
+  bool deleteAnnotation(double now_s, size_t event);
   // Writes, syncs and rewrites the manifest when due; call every ~100 ms.
   Status poll(double now_s);
   // The clean end: everything written and synced, manifest complete.

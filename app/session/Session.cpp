@@ -65,9 +65,11 @@ void Session::setWeightTable(const std::optional<fusion::WeightTable>& table,
       Qt::QueuedConnection);
 }
 
-void Session::setCalibration(const std::optional<calib::Calibration>& cal, const QString& name) {
+void Session::setCalibration(const std::optional<calib::Calibration>& cal, const QString& name,
+                             bool apply_latency) {
   QMetaObject::invokeMethod(
-      pipeline_, [p = pipeline_, cal, name] { p->setCalibration(cal, name); },
+      pipeline_,
+      [p = pipeline_, cal, name, apply_latency] { p->setCalibration(cal, name, apply_latency); },
       Qt::QueuedConnection);
 }
 
@@ -85,6 +87,20 @@ void Session::annotate(const QString& text) {
   const double now_s = double(QDateTime::currentMSecsSinceEpoch()) * 1e-3;
   QMetaObject::invokeMethod(
       pipeline_, [p = pipeline_, text, now_s] { p->annotate(text, now_s); },
+      Qt::QueuedConnection);
+}
+
+void Session::editAnnotation(uint64_t id, const QString& text) {
+  const double now_s = double(QDateTime::currentMSecsSinceEpoch()) * 1e-3;
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, id, text, now_s] { p->editAnnotation(id, text, now_s); },
+      Qt::QueuedConnection);
+}
+
+void Session::deleteAnnotation(uint64_t id) {
+  const double now_s = double(QDateTime::currentMSecsSinceEpoch()) * 1e-3;
+  QMetaObject::invokeMethod(
+      pipeline_, [p = pipeline_, id, now_s] { p->deleteAnnotation(id, now_s); },
       Qt::QueuedConnection);
 }
 

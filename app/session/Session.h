@@ -38,10 +38,15 @@ class Session final : public QObject {
   // calibration (nullopt: none), recording to a new session directory
   // (recordingChanged() tells the outcome), a flight annotation, replay.
   void setWeightTable(const std::optional<fusion::WeightTable>& table, const QString& name);
-  void setCalibration(const std::optional<calib::Calibration>& cal, const QString& name);
+  // apply_latency: shift each board by its latency_ms (the output lags by the
+  // largest one; Pipeline::setCalibration).
+  void setCalibration(const std::optional<calib::Calibration>& cal, const QString& name,
+                      bool apply_latency = true);
   void startRecording(const QString& dir);
   void stopRecording();
   void annotate(const QString& text);  // stamped with the host time now
+  void editAnnotation(uint64_t id, const QString& text);  // Pipeline::editAnnotation
+  void deleteAnnotation(uint64_t id);
   std::vector<Annotation> annotations() const;  // any thread
   uint64_t annotationGeneration() const;
   void replayPlay();

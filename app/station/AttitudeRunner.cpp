@@ -4,8 +4,9 @@
 #include <QDateTime>
 #include <QFile>
 #include <QFileInfo>
-#include <QTimer>
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <numbers>
@@ -61,7 +62,8 @@ class AttitudeRunner::Tap final : public FrameSink {
 // One filter and its estimate - reference pairs.
 struct AttitudeRunner::Engine {
   struct Ref {
-    double t_s;
+    double t_s;    // the reference's time stamp
+    double key_s;  // the estimate's instant it is compared with (t_s + lag)
     Hpr hpr;
   };
   struct Pair {  // the primary keeps everything, the others only the difference
@@ -89,23 +91,25 @@ struct AttitudeRunner::Engine {
   std::deque<Est> history;
   static constexpr double kHistory_s = 5.0;
 
+  double lag_s = 0;  // compare the reference at t with the estimate at t + lag_s
   void addRef(double t, const Hpr& hpr) {
-    if (!history.empty() && t <= history.back().t_s) {
-      if (t >= history.front().t_s) compare({t, hpr});
+    const Ref r{t, t + lag_s, hpr};
+    if (!history.empty() && r.key_s <= history.back().t_s) {
+      if (r.key_s >= history.front().t_s) compare(r);
       return;  // older than the history: not compared
     }
     if (pending.size() >= kMaxPending) pending.pop_front();
-    pending.push_back({t, hpr});
+    pending.push_back(r);
   }
-  // The estimate at r.t_s, interpolated between the two estimates around it.
+  // The estimate at r.key_s, interpolated between the two estimates around it.
   void compare(const Ref& r) {
-    auto hi = std::lower_bound(history.begin(), history.end(), r.t_s,
+    auto hi = std::lower_bound(history.begin(), history.end(), r.key_s,
                                [](const Est& e, double t) { return e.t_s < t; });
     if (hi == history.end()) return;
     Hpr est = hi->hpr;
-    if (hi != history.begin() && hi->t_s > r.t_s) {
+    if (hi != history.begin() && hi->t_s > r.key_s) {
       const Est& lo = *(hi - 1);
-      const double a = (r.t_s - lo.t_s) / (hi->t_s - lo.t_s);
+      const double a = (r.key_s - lo.t_s) / (hi->t_s - lo.t_s);
       est[0] = attitude::wrap180(lo.hpr[0] + a * attitude::wrap180(hi->hpr[0] - lo.hpr[0]));
       for (size_t k = 1; k < 3; ++k) est[k] = lo.hpr[k] + a * (hi->hpr[k] - lo.hpr[k]);
     }
@@ -129,10 +133,37 @@ struct AttitudeRunner::Engine {
     if (!history.empty() && e.t_s <= history.back().t_s) history.clear();  // time went back
     history.push_back({e.t_s, {v[0], v[1], v[2]}});
     while (history.front().t_s < e.t_s - kHistory_s) history.pop_front();
-    while (!pending.empty() && pending.front().t_s <= e.t_s) {
+    while (!pending.empty() && pending.front().key_s <= e.t_s) {
       const Ref r = pending.front();
       pending.pop_front();
-      if (r.t_s >= history.front().t_s) compare(r);
+      if (r.key_s >= history.front().t_s) compare(r);
+    }
+  }
+  // The primary's kept estimates moved by d seconds along their own series
+  // (linear, heading across the wrap; held at the ends): what pairing with
+  // the lag changed by d would have given, at the estimate's output rate.
+  void shiftPairs(double d) {
+    if (!primary || pairs.size() < 2 || d == 0) return;
+    std::vector<double> t;
+    std::vector<Hpr> e;
+    t.reserve(pairs.size());
+    e.reserve(pairs.size());
+    for (const Pair& p : pairs) t.push_back(p.t_s), e.push_back(p.est);
+    size_t j = 0;
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const double x = t[i] + d;
+      while (j + 1 < t.size() && t[j + 1] < x) ++j;
+      Hpr v;
+      if (x <= t.front()) {
+        v = e.front();
+      } else if (j + 1 >= t.size()) {
+        v = e.back();
+      } else {
+        const double a = t[j + 1] > t[j] ? (x - t[j]) / (t[j + 1] - t[j]) : 0.0;
+        v[0] = attitude::wrap180(e[j][0] + a * attitude::wrap180(e[j + 1][0] - e[j][0]));
+        for (size_t k = 1; k < 3; ++k) v[k] = e[j][k] + a * (e[j + 1][k] - e[j][k]);
+      }
+      pairs[i].est = v;
     }
   }
   size_t compared() const { return primary ? pairs.size() : diffs.size(); }
@@ -155,26 +186,15 @@ struct AttitudeRunner::Engine {
 
 AttitudeRunner::AttitudeRunner(session::Session& session, QObject* parent)
     : QObject(parent), session_(session), tap_(std::make_unique<Tap>()) {
-  thread_.setObjectName(QStringLiteral("rimu.attitude"));
-  worker_ = new QObject;
-  worker_->moveToThread(&thread_);
-  thread_.start();
-  QMetaObject::invokeMethod(worker_, [this] {
-    auto* timer = new QTimer(worker_);
-    timer->setInterval(50);
-    connect(timer, &QTimer::timeout, worker_, [this] { drain(); });
-    timer->start();
-    publish(true);
-  });
+  work_ = std::make_unique<PollingWorker>(
+      QStringLiteral("rimu.attitude"), 50, [this] { drain(); }, [this] { publish(true); });
+  worker_ = work_->object();
   session_.addTap(tap_.get());
 }
 
 AttitudeRunner::~AttitudeRunner() {
   session_.removeTap(tap_.get());  // blocks until the pipeline lets go
-  QMetaObject::invokeMethod(
-      worker_, [w = worker_] { delete w; }, Qt::BlockingQueuedConnection);
-  thread_.quit();
-  thread_.wait();
+  work_->stop();                    // before the members its jobs use go
 }
 
 Status AttitudeRunner::configure(const widgets::AttitudeRequest& r,
@@ -208,6 +228,97 @@ void AttitudeRunner::reset() {
     }
     publish(true);
   });
+}
+
+void AttitudeRunner::setAlignTime(bool on) {
+  QMetaObject::invokeMethod(worker_, [this, on] {
+    {
+      std::lock_guard lock(mu_);
+      request_.align_time = on;
+      if (!on) {
+        applyLag(0);
+        lagKnown_ = false;
+        alignNote_.clear();
+      } else {
+        lastAlign_ms_ = 0;  // estimate at the next publish
+      }
+    }
+    publish(true);
+  });
+}
+
+void AttitudeRunner::applyLag(double lag_s) {
+  const double d = lag_s - lag_s_;
+  lag_s_ = lag_s;
+  for (auto& e : engines_) {
+    e->lag_s = lag_s;
+    e->shiftPairs(d);
+  }
+}
+
+namespace {
+// |d(heading, pitch, roll)/dt| [deg/s] by central differences over +-2
+// samples (the AHRS's white noise, 0.05 deg at 50 Hz, would read as 1.8 deg/s
+// over +-1), heading unwrapped: the signal both sides share for the
+// cross-correlation.
+std::vector<double> angleRate(const std::vector<double>& t, const std::vector<double>& h,
+                              const std::vector<double>& p, const std::vector<double>& r) {
+  constexpr size_t w = 2;
+  const std::vector<double> hu = attitude::unwrapDeg(h);
+  std::vector<double> out(t.size(), std::nan(""));
+  for (size_t i = w; i + w < t.size(); ++i) {
+    const double dt = t[i + w] - t[i - w];
+    if (!(dt > 0)) continue;
+    const double a = (hu[i + w] - hu[i - w]) / dt, b = (p[i + w] - p[i - w]) / dt,
+                 c = (r[i + w] - r[i - w]) / dt;
+    out[i] = std::sqrt(a * a + b * b + c * c);
+  }
+  return out;
+}
+}  // namespace
+
+void AttitudeRunner::align() {
+  if (!request_.align_time || primary_ < 0) return;
+  const Engine& e = *engines_[size_t(primary_)];
+  if (e.pairs.size() < 100) return;
+  const double t1 = e.pairs.back().t_s;
+  std::vector<double> t, est[3], ref[3];
+  for (auto it = std::lower_bound(e.pairs.begin(), e.pairs.end(), t1 - kAlignSpan_s,
+                                  [](const Engine::Pair& p, double x) { return p.t_s < x; });
+       it != e.pairs.end(); ++it) {
+    t.push_back(it->t_s);
+    for (size_t k = 0; k < 3; ++k) est[k].push_back(it->est[k]), ref[k].push_back(it->ref[k]);
+  }
+  const std::vector<double> re = angleRate(t, est[0], est[1], est[2]);
+  const std::vector<double> rr = angleRate(t, ref[0], ref[1], ref[2]);
+  // Motion seen by the estimate (smooth: the reference's noise does not count).
+  double ss = 0;
+  size_t n = 0;
+  for (double v : re)
+    if (std::isfinite(v)) ss += v * v, ++n;
+  const double rms = n > 0 ? std::sqrt(ss / double(n)) : 0;
+  char buf[200];
+  if (rms < kAlignMinRate_dps) {
+    std::snprintf(buf, sizeof buf,
+                  "needs motion: the estimate turned at %.2f deg/s RMS over the last %.0f s "
+                  "(at least %.0f deg/s)",
+                  rms, t.back() - t.front(), kAlignMinRate_dps);
+    alignNote_ = buf;
+    return;
+  }
+  // B = the reference, already compared at t + lag_s_: the offset that
+  // makes it match the estimate moves the lag by as much.
+  const auto o = attitude::estimateTimeOffset(t, re, t, rr, kMaxDelay_s);
+  if (!o) {
+    alignNote_ = o.error().message;
+    return;
+  }
+  const double lag = std::clamp(lag_s_ + *o, -kMaxDelay_s, kMaxDelay_s);
+  if (std::abs(lag - lag_s_) > 1e-4 || !lagKnown_) applyLag(lag);
+  lagKnown_ = true;
+  std::snprintf(buf, sizeof buf, "cross-correlation of the angle rates over the last %.0f s",
+                t.back() - t.front());
+  alignNote_ = buf;
 }
 
 void AttitudeRunner::setPlotSpan(double span_s) {
@@ -258,6 +369,8 @@ void AttitudeRunner::attach(widgets::AttitudeView* view, const widgets::WeightsV
   connect(view, &widgets::AttitudeView::resetRequested, this, apply);
   connect(view, &widgets::AttitudeView::plotSpanChanged, this,
           [this](double s) { setPlotSpan(s); });
+  connect(view, &widgets::AttitudeView::alignTimeChanged, this,
+          [this](bool on) { setAlignTime(on); });
   connect(view, &widgets::AttitudeView::magCalibrationChosen, this,
           [this, view](const QString& path) {
             if (const Status st = loadMagCalibration(path); !st)
@@ -304,6 +417,7 @@ void AttitudeRunner::rebuild() {
     e->feeder->setEstimateCallback([raw](const attitude::AttitudeEstimate& est) { raw->onEstimate(est); });
     e->input = std::make_unique<attitude::FeederInput>(e->fuser.get(), e->feeder.get());
     e->input->onDeviceInfo(*info_);
+    e->lag_s = lag_s_;
     engines_.push_back(std::move(e));
     return int(engines_.size()) - 1;
   };
@@ -400,6 +514,13 @@ void AttitudeRunner::publish(bool force) {
   std::vector<double> t, est[3], ref[3];
   {
     std::lock_guard lock(mu_);
+    if (request_.align_time && (force || now - lastAlign_ms_ >= kAlignEvery_ms)) {
+      lastAlign_ms_ = now;
+      align();
+    }
+    s.align_time = request_.align_time;
+    s.ref_delay_s = request_.align_time && lagKnown_ ? -lag_s_ : widgets::kNoAngle;
+    s.align_note = alignNote_;
     s.source = request_.source;
     s.window_s = request_.window_s;
     s.mag_cal = magCalName_;
@@ -513,7 +634,10 @@ void AttitudeRunner::publish(bool force) {
     s.heading_offset_deg = attitude::circularMeanDeg(primaryDiff[0]);
     for (size_t k = 0; k < 3; ++k)
       s.windows[k] = attitude::windowStats(t, est[k], ref[k], primaryDiff[k], s.window_s);
-    // Plots: the newest plot span, every stride-th pair.
+    // Plots: the newest plot span. Up to kMaxPlotPoints pairs as they are;
+    // beyond, buckets of consecutive pairs, each drawn as its two extremes
+    // in the order they occurred (at the bucket's first and last time), so
+    // that a spike shows however long the span (min/max decimation).
     double span = 0;
     {
       std::lock_guard lock(mu_);
@@ -523,13 +647,31 @@ void AttitudeRunner::publish(bool force) {
     if (span > 0)
       first = size_t(std::lower_bound(t.begin(), t.end(), t.back() - span) - t.begin());
     const size_t count = t.size() - first;
-    const size_t stride = std::max<size_t>(1, (count + kMaxPlotPoints - 1) / kMaxPlotPoints);
-    for (size_t i = first; i < t.size(); i += stride) {
-      s.plot_t_s.push_back(t[i]);
-      for (size_t k = 0; k < 3; ++k) {
-        s.plot_est_deg[k].push_back(est[k][i]);
-        s.plot_ref_deg[k].push_back(ref[k][i]);
-        s.plot_diff_deg[k].push_back(primaryDiff[k][i]);
+    const std::vector<double>* cols[9] = {&est[0], &est[1], &est[2], &ref[0], &ref[1], &ref[2],
+                                          &primaryDiff[0], &primaryDiff[1], &primaryDiff[2]};
+    std::vector<double>* outs[9] = {&s.plot_est_deg[0], &s.plot_est_deg[1], &s.plot_est_deg[2],
+                                    &s.plot_ref_deg[0], &s.plot_ref_deg[1], &s.plot_ref_deg[2],
+                                    &s.plot_diff_deg[0], &s.plot_diff_deg[1], &s.plot_diff_deg[2]};
+    if (count <= kMaxPlotPoints) {
+      s.plot_t_s.assign(t.begin() + long(first), t.end());
+      for (int c = 0; c < 9; ++c) outs[c]->assign(cols[c]->begin() + long(first), cols[c]->end());
+    } else {
+      const size_t buckets = kMaxPlotPoints / 2;
+      for (size_t b = 0; b < buckets; ++b) {
+        const size_t i0 = first + b * count / buckets, i1 = first + (b + 1) * count / buckets;
+        if (i1 <= i0) continue;
+        s.plot_t_s.push_back(t[i0]);
+        s.plot_t_s.push_back(t[i1 - 1]);
+        for (int c = 0; c < 9; ++c) {
+          const std::vector<double>& v = *cols[c];
+          size_t lo = i0, hi = i0;
+          for (size_t i = i0; i < i1; ++i) {
+            if (v[i] < v[lo]) lo = i;
+            if (v[i] > v[hi]) hi = i;
+          }
+          outs[c]->push_back(v[std::min(lo, hi)]);
+          outs[c]->push_back(v[std::max(lo, hi)]);
+        }
       }
     }
   }

@@ -17,7 +17,6 @@
 // choice); without one the board whose heading RMSE against the AHRS is
 // lowest so far (a-posteriori, the single board at its best).
 #include <QObject>
-#include <QThread>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -26,6 +25,7 @@
 #include "attitude/AttitudeData.h"
 #include "attitude/MagCalibration.h"
 #include "common/Result.h"
+#include "station/PollingWorker.h"
 #include "fusion/WeightTable.h"
 
 namespace rimu::session {
@@ -52,6 +52,8 @@ class AttitudeRunner final : public QObject {
   void reset();
   // Plot span only (no restart).
   void setPlotSpan(double span_s);
+  // Time alignment on or off (no restart: the kept pairs are re-aligned).
+  void setAlignTime(bool on);
   // Reads a magnetometer calibration (`rimu magcal --out` JSON) and restarts
   // the filters with it; empty path clears it. Error names the file.
   Status loadMagCalibration(const QString& path);
@@ -66,6 +68,14 @@ class AttitudeRunner final : public QObject {
   static constexpr size_t kMaxQueued = size_t(1) << 20;
   static constexpr size_t kMaxPairs = size_t(1) << 18;
   static constexpr size_t kMaxPlotPoints = 1500;
+  // Time alignment: the delay is searched within +-kMaxDelay_s, over the
+  // newest kAlignSpan_s of pairs, every kAlignEvery_ms, when the
+  // estimate's angle rates reach kAlignMinRate_dps (RMS): static data
+  // carries no timing.
+  static constexpr double kMaxDelay_s = 1.0;
+  static constexpr double kAlignSpan_s = 120.0;
+  static constexpr int64_t kAlignEvery_ms = 5000;
+  static constexpr double kAlignMinRate_dps = 2.0;
 
  private:
   class Tap;
@@ -73,11 +83,13 @@ class AttitudeRunner final : public QObject {
   void drain();              // worker thread
   void rebuild();            // worker thread, under mu_
   void publish(bool force);  // worker thread
+  void align();              // worker thread, under mu_: re-estimates the delay
+  void applyLag(double lag_s);  // worker thread, under mu_
 
   session::Session& session_;
   std::unique_ptr<Tap> tap_;
-  QThread thread_;
-  QObject* worker_ = nullptr;
+  std::unique_ptr<PollingWorker> work_;  // drain() every 50 ms on its thread
+  QObject* worker_ = nullptr;             // work_->object(): the jobs go there
 
   mutable std::mutex mu_;  // everything below but the snapshot
   widgets::AttitudeRequest request_;
@@ -92,6 +104,12 @@ class AttitudeRunner final : public QObject {
   bool haveData_ = false, haveAhrs_ = false;
   double lastT_ = widgets::kNoAngle, lastAhrsT_ = widgets::kNoAngle;
   std::array<double, 3> lastRef_{widgets::kNoAngle, widgets::kNoAngle, widgets::kNoAngle};
+  // The reference is compared with the estimate at its time stamp + lag_
+  // (lag_ = -delay); it outlives a restart (the delay belongs to the link).
+  double lag_s_ = 0;
+  bool lagKnown_ = false;
+  std::string alignNote_;
+  int64_t lastAlign_ms_ = 0;
 
   mutable std::mutex snapMu_;
   widgets::AttitudeSnapshot snap_;

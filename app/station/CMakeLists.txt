@@ -10,6 +10,7 @@ add_library(rimu_station STATIC
   Translations.cpp
   Log.cpp
   CharacterizationRunner.cpp
+  PollingWorker.cpp
   DeviceCommands.cpp
   SampleRing.cpp
   MagCalCollector.cpp

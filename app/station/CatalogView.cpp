@@ -6,12 +6,14 @@
 #include <QDialog>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFont>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QProgressDialog>
@@ -244,10 +246,15 @@ CatalogView::CatalogView(QSettings* settings, QWidget* parent)
   exportCalButton_ = new QPushButton(tr("&Export calibration…"));
   exportCalButton_->setObjectName("exportCalibration");
   exportCalButton_->setToolTip(tr("Write the selected calibration's file, byte for byte as imported"));
+  importCalButton_ = new QPushButton(tr("&Import calibration…"));
+  importCalButton_->setObjectName("importCalibration");
+  importCalButton_->setToolTip(
+      tr("Store a calibration file of rimu calibrate as the next version of a cube"));
   auto* calRow = new QHBoxLayout;
   calRow->addWidget(new QLabel(tr("Calibration files (rimu catalog import-calibration), "
                                   "versioned per cube.")),
                     1);
+  calRow->addWidget(importCalButton_);
   calRow->addWidget(exportCalButton_);
   auto* call = new QVBoxLayout(calPage);
   call->addWidget(calibrations_, 1);
@@ -273,6 +280,7 @@ CatalogView::CatalogView(QSettings* settings, QWidget* parent)
   connect(importFileButton_, &QPushButton::clicked, this, &CatalogView::chooseImportFile);
   connect(reportButton_, &QPushButton::clicked, this, &CatalogView::chooseReport);
   connect(exportCalButton_, &QPushButton::clicked, this, &CatalogView::chooseCalibrationExport);
+  connect(importCalButton_, &QPushButton::clicked, this, &CatalogView::chooseCalibrationImport);
   connect(batches_, &QTableWidget::itemSelectionChanged, this, &CatalogView::loadBatch);
   connect(sigma_, &QDoubleSpinBox::valueChanged, this, &CatalogView::loadBatch);
   connect(boards_, &QTableWidget::itemSelectionChanged, this, &CatalogView::loadHistory);
@@ -280,7 +288,8 @@ CatalogView::CatalogView(QSettings* settings, QWidget* parent)
   auto cmp = [this] { compareBatches(compareA_->currentText(), compareB_->currentText()); };
   connect(compareA_, &QComboBox::currentIndexChanged, this, cmp);
   connect(compareB_, &QComboBox::currentIndexChanged, this, cmp);
-  for (QPushButton* b : {importCharButton_, importFileButton_, reportButton_, exportCalButton_})
+  for (QPushButton* b :
+       {importCharButton_, importFileButton_, reportButton_, exportCalButton_, importCalButton_})
     b->setEnabled(false);
 }
 
@@ -290,6 +299,26 @@ QString CatalogView::configuredLocation() const {
   const QString saved =
       settings_ ? settings_->value(QStringLiteral("catalog/location")).toString() : QString();
   return saved.isEmpty() ? resolveLocation(QString()) : saved;
+}
+
+void CatalogView::newestWeightTables(
+    QObject* context, std::function<void(Result<std::vector<CatalogWeights>>)> done) {
+  if (firstShow_ && location_.isEmpty()) openDatabase(configuredLocation());
+  // Queued behind the open on the catalog thread.
+  service_->run<std::vector<CatalogWeights>>(
+      [](catalog::Catalog& c) -> Result<std::vector<CatalogWeights>> {
+        auto batches = c.batches();
+        if (!batches) return batches.error();
+        std::vector<CatalogWeights> out;
+        for (const auto& b : *batches) {
+          if (b.weight_tables == 0) continue;
+          auto w = c.latestWeights(b.name);
+          if (!w) return w.error();
+          if (*w) out.push_back({b.name, (*w)->first, (*w)->second});
+        }
+        return out;
+      },
+      context, std::move(done));
 }
 
 void CatalogView::showEvent(QShowEvent* e) {
@@ -322,7 +351,8 @@ void CatalogView::openDatabase(const QString& location) {
   plot_->setMessage(tr("no board selected"));
   boardTitle_->setText(tr("Select a board in the Boards page."));
   batchSummary_->setText(tr("Choose a batch."));
-  for (QPushButton* b : {importCharButton_, importFileButton_, reportButton_, exportCalButton_})
+  for (QPushButton* b :
+       {importCharButton_, importFileButton_, reportButton_, exportCalButton_, importCalButton_})
     b->setEnabled(false);
   ++pending_;
   const int gen = generation_;
@@ -338,7 +368,8 @@ void CatalogView::openDatabase(const QString& location) {
     error_->hide();
     error_->clear();
     where_->setText(tr("Catalog: %1 (schema version %2)").arg(location).arg(*r));
-    for (QPushButton* b : {importCharButton_, importFileButton_, exportCalButton_})
+    for (QPushButton* b :
+         {importCharButton_, importFileButton_, exportCalButton_, importCalButton_})
       b->setEnabled(true);
     emit status(tr("Catalog %1 opened.").arg(location), false);
     refresh();
@@ -968,6 +999,64 @@ void CatalogView::exportCalibration(qint64 id, const QString& path) {
       [this, id, path](const int64_t& n) {
         emit status(tr("Calibration %1 written to %2 (%3 bytes).").arg(id).arg(path).arg(n), false);
       });
+}
+
+void CatalogView::chooseCalibrationImport() {
+  const QString start =
+      settings_ ? settings_->value(QStringLiteral("catalog/calibrationFolder")).toString()
+                : QString();
+  const QString path = QFileDialog::getOpenFileName(this, tr("Import calibration"), start,
+                                                    tr("Calibration (*.json);;All files (*)"));
+  if (path.isEmpty()) return;
+  if (settings_)
+    settings_->setValue(QStringLiteral("catalog/calibrationFolder"),
+                        QFileInfo(path).absolutePath());
+  // The cube: one the catalog knows, the connected device's serial, or typed.
+  QStringList cubes;
+  for (const CalibrationRow& c : calRows_)
+    if (!cubes.contains(q(c.cube))) cubes << q(c.cube);
+  if (deviceInfo_)
+    if (auto info = deviceInfo_();
+        info && !info->device_serial.empty() && !cubes.contains(q(info->device_serial)))
+      cubes.prepend(q(info->device_serial));
+  bool ok = false;
+  const QString cube =
+      QInputDialog::getItem(this, tr("Import calibration"),
+                            tr("Cube the calibration belongs to (a new id starts at version 1):"),
+                            cubes, 0, true, &ok)
+          .trimmed();
+  if (!ok) return;
+  if (cube.isEmpty()) return fail(tr("Import calibration: no cube id given; nothing imported."));
+  importCalibrationFile(path, cube);
+}
+
+void CatalogView::importCalibrationFile(const QString& path, const QString& cube) {
+  query<CalibrationRow>(
+      [path, cube](Catalog& c) -> Result<CalibrationRow> {
+        constexpr qint64 kMaxBytes = 64 << 20;  // far above any calibration of 16 boards
+        QFile f(path);
+        if (!f.open(QIODevice::ReadOnly))
+          return Error{"catalog import-calibration: " + path.toStdString() +
+                       ": cannot read: " + f.errorString().toStdString()};
+        if (f.size() > kMaxBytes)
+          return Error{"catalog import-calibration: " + path.toStdString() + ": " +
+                       std::to_string(f.size()) + " bytes, expected a calibration JSON (< 64 MiB)"};
+        const QByteArray bytes = f.readAll();
+        CalibrationImport in;
+        in.cube = cube.toStdString();
+        in.file = path.toStdString();
+        return c.importCalibration(bytes.toStdString(), in);
+      },
+      [this](const CalibrationRow& r) {
+        error_->hide();
+        emit status(tr("Calibration imported: cube %1, version %2, %3 boards.")
+                        .arg(q(r.cube))
+                        .arg(r.version)
+                        .arg(r.boards.size()),
+                    false);
+        refresh();
+      },
+      [this](const Error& e) { showError(tr("Calibration not imported: %1").arg(q(e.message))); });
 }
 
 }  // namespace rimu::station

@@ -37,10 +37,19 @@ namespace rimu::widgets {
 class CurvePlot;
 }
 
+#include "fusion/WeightTable.h"
+
 namespace rimu::station {
 
 class CatalogService;
 class CharacterizationRunner;
+
+// A batch's newest weight table in the catalog.
+struct CatalogWeights {
+  std::string batch;
+  int version = 0;
+  fusion::WeightTable table;
+};
 
 class CatalogView : public QWidget {
   Q_OBJECT
@@ -82,6 +91,16 @@ class CatalogView : public QWidget {
   void generateReport(const QString& pdf_path);
   // Writes calibration `id`'s bytes to a file.
   void exportCalibration(qint64 id, const QString& path);
+  // Imports a calibration file (rimu calibrate's JSON) as the next version of
+  // `cube`, on the catalog thread, with the parser and checks of `rimu
+  // catalog import-calibration`; the list then refreshes. A file that does not
+  // parse is one error line and nothing is stored.
+  void importCalibrationFile(const QString& path, const QString& cube);
+  // The newest weight table of every batch that has one, for the weights
+  // view's "Compare with catalog…"; the catalog is opened first when the
+  // view has not opened it yet. `done` runs on `context`'s thread.
+  void newestWeightTables(QObject* context,
+                          std::function<void(Result<std::vector<CatalogWeights>>)> done);
   // After a report: open its folder with the desktop's file manager (off in tests).
   void setOpenFolderWhenDone(bool on) { openFolder_ = on; }
 
@@ -118,6 +137,7 @@ class CatalogView : public QWidget {
   void chooseImportFile();
   void chooseReport();
   void chooseCalibrationExport();
+  void chooseCalibrationImport();  // file dialog, then the cube (a list of the known ones)
   // job on the catalog thread, then ok (or failed; default: the error line) here.
   template <class T>
   void query(std::function<Result<T>(catalog::Catalog&)> job, std::function<void(const T&)> ok,
@@ -151,6 +171,7 @@ class CatalogView : public QWidget {
   QTableWidget* compare_;
   QTableWidget* calibrations_;
   QPushButton* exportCalButton_;
+  QPushButton* importCalButton_;
   QProgressDialog* progress_ = nullptr;
 
   std::optional<catalog::BoardHistory> shownHistory_;

@@ -2,7 +2,6 @@
 #include "station/CharacterizationRunner.h"
 
 #include <QDateTime>
-#include <QTimer>
 #include <atomic>
 #include <cmath>
 
@@ -60,25 +59,15 @@ CharacterizationSnapshot::Phase phaseOf(record::CharacterizationProgress::Phase 
 
 CharacterizationRunner::CharacterizationRunner(session::Session& session, QObject* parent)
     : QObject(parent), session_(session), tap_(std::make_unique<Tap>()) {
-  thread_.setObjectName(QStringLiteral("rimu.characterization"));
-  worker_ = new QObject;
-  worker_->moveToThread(&thread_);
-  thread_.start();
-  QMetaObject::invokeMethod(worker_, [this] {
-    auto* timer = new QTimer(worker_);
-    timer->setInterval(50);
-    connect(timer, &QTimer::timeout, worker_, [this] { drain(); });
-    timer->start();
-  });
+  work_ = std::make_unique<PollingWorker>(QStringLiteral("rimu.characterization"), 50,
+                                          [this] { drain(); });
+  worker_ = work_->object();
   session_.addTap(tap_.get());
 }
 
 CharacterizationRunner::~CharacterizationRunner() {
   session_.removeTap(tap_.get());  // blocks until the pipeline lets go
-  QMetaObject::invokeMethod(
-      worker_, [w = worker_] { delete w; }, Qt::BlockingQueuedConnection);
-  thread_.quit();
-  thread_.wait();
+  work_->stop();                    // before the members its jobs use go
 }
 
 Status CharacterizationRunner::start(const widgets::CharacterizationRequest& request) {
@@ -123,13 +112,37 @@ void CharacterizationRunner::stop() {
 }
 
 void CharacterizationRunner::requestAllanJson() {
-  QMetaObject::invokeMethod(worker_, [this] {
-    const Result<std::string> r = allanJson();
+  const uint64_t job = ++allanJob_;
+  QMetaObject::invokeMethod(worker_, [this, job] {
+    auto keepGoing = [this, job](size_t done, size_t total) {
+      if (cancelledJob_.load() >= job) return false;
+      emit allanJsonProgress(int(done), int(total));
+      return true;
+    };
+    Result<std::string> r = Error{"no Allan curves yet: run a characterization session first"};
+    bool cancelled = cancelledJob_.load() >= job;
+    if (!cancelled) {
+      std::lock_guard lock(engineMu_);
+      if (engine_ && !engine_->curves().empty()) {
+        auto doc = engine_->allanJson("station session", keepGoing);
+        if (doc)
+          r = doc->dump(2);
+        else
+          cancelled = true;
+      }
+    }
+    if (cancelled || cancelledJob_.load() >= job) {
+      qCInfo(lcCharacterization, "noise parameters for the weights: cancelled by the user");
+      emit allanJsonCancelled();
+      return;
+    }
     if (!r) qCWarning(lcCharacterization, "no parameters: %s", r.error().message.c_str());
     emit allanJsonReady(bool(r),
                         r ? QString::fromStdString(*r) : QString::fromStdString(r.error().message));
   });
 }
+
+void CharacterizationRunner::cancelAllanJson() { cancelledJob_.store(allanJob_.load()); }
 
 bool CharacterizationRunner::running() const {
   std::lock_guard lock(engineMu_);

@@ -7,7 +7,6 @@
 // history into a CharacterizationSnapshot the UI pulls on its tick. Neither
 // the pipeline nor the UI thread ever computes a deviation.
 #include <QObject>
-#include <QThread>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -17,6 +16,7 @@
 
 #include "allan/CharacterizationData.h"
 #include "common/Result.h"
+#include "station/PollingWorker.h"
 #include "protocol/Frames.h"
 
 namespace rimu::record {
@@ -45,12 +45,19 @@ class CharacterizationRunner final : public QObject {
   // any curve exists. Slow (the engine's full noise analysis): call it off the
   // UI thread, or use requestAllanJson().
   Result<std::string> allanJson() const;
-  // Computes allanJson() on the worker; allanJsonReady() follows.
+  // Computes allanJson() on the worker; allanJsonProgress() per channel, then
+  // allanJsonReady() — or allanJsonCancelled() after cancelAllanJson().
   void requestAllanJson();
+  // Any thread: stops every requested computation before its next channel
+  // (a cancelled one emits no result at all, even if it had just finished).
+  void cancelAllanJson();
 
  signals:
   // ok false: `text` is the reason.
   void allanJsonReady(bool ok, const QString& text);
+  // Channels analysed so far of `total` (from the worker, queued to the UI).
+  void allanJsonProgress(int done, int total);
+  void allanJsonCancelled();
 
  public:
   // Frames queued but not yet fed (the worker drains every 50 ms).
@@ -64,8 +71,8 @@ class CharacterizationRunner final : public QObject {
 
   session::Session& session_;
   std::unique_ptr<Tap> tap_;
-  QThread thread_;
-  QObject* worker_ = nullptr;  // lives on thread_, owns the timer
+  std::unique_ptr<PollingWorker> work_;  // drain() every 50 ms on its thread
+  QObject* worker_ = nullptr;             // work_->object(): the jobs go there
 
   mutable std::mutex engineMu_;  // engine_, request_
   std::unique_ptr<record::Characterization> engine_;
@@ -82,6 +89,8 @@ class CharacterizationRunner final : public QObject {
   mutable std::mutex snapMu_;
   widgets::CharacterizationSnapshot snap_;
   std::atomic<int64_t> lastPublish_ms_{0};
+  // requestAllanJson() numbers its jobs; a job numbered <= cancelledJob_ stops.
+  std::atomic<uint64_t> allanJob_{0}, cancelledJob_{0};
 };
 
 }  // namespace rimu::station

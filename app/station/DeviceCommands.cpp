@@ -54,4 +54,14 @@ void DeviceCommands::uploadWeights(const QByteArray& blob) {
   });
 }
 
+void DeviceCommands::readWeights() {
+  QPointer<DeviceCommands> self(this);
+  qCInfo(lcCommands, "reading the device's weights");
+  commander_.send(RIMU_CMD_READ_WEIGHTS, {}, now_s(), [self](const link::CommandResult& r) {
+    if (!r.ok) qCWarning(lcCommands, "reading the weights failed: %s", r.message.c_str());
+    const QByteArray blob(reinterpret_cast<const char*>(r.data.data()), qsizetype(r.data.size()));
+    if (self) emit self->weightsRead(r.ok, blob, QString::fromStdString(r.message));
+  });
+}
+
 }  // namespace rimu::station

@@ -25,10 +25,14 @@ class DeviceCommands final : public QObject {
   ~DeviceCommands() override;
   // UPLOAD_WEIGHTS, CRC, READ_WEIGHTS, comparison; uploadDone() follows.
   void uploadWeights(const QByteArray& blob);
+  // READ_WEIGHTS: the blob the device holds; weightsRead() follows (ok
+  // false with the reason: no answer, unsupported, ...).
+  void readWeights();
   size_t pending() const { return commander_.pending(); }
 
  signals:
   void uploadDone(bool ok, const QString& message);
+  void weightsRead(bool ok, const QByteArray& blob, const QString& message);
 
  private:
   class Tap;

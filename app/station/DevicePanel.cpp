@@ -221,9 +221,24 @@ void DevicePanel::showHealth(const session::HealthSnapshot& h) {
   const QString weights = h.weights.isEmpty() ? tr("equal weights (no table yet)") : h.weights;
   fusion_->setText(h.fusion_error.isEmpty() ? weights
                                             : weights + QStringLiteral(" — ") + h.fusion_error);
-  calibration_->setText(h.calibration.isEmpty()
-                            ? tr("none")
-                            : tr("%1, %2 boards").arg(h.calibration).arg(h.calibrated_boards));
+  if (h.calibration.isEmpty()) {
+    calibration_->setText(tr("none"));
+    calibration_->setToolTip({});
+  } else if (h.calibration_delay_s > 0) {
+    // The latency shift holds the stream by the largest board latency.
+    const double ms = h.calibration_delay_s * 1e3;
+    calibration_->setText(tr("%1, %2 boards, latencies applied: live data %3 ms behind")
+                              .arg(h.calibration)
+                              .arg(h.calibrated_boards)
+                              .arg(ms, 0, 'f', 1));
+    calibration_->setToolTip(
+        tr("Each board is shifted by its calibrated latency; the live view, the fused channels "
+           "and every view lag the device by the largest latency, %1 ms.")
+            .arg(ms, 0, 'f', 1));
+  } else {
+    calibration_->setText(tr("%1, %2 boards").arg(h.calibration).arg(h.calibrated_boards));
+    calibration_->setToolTip({});
+  }
   showReplay(h);
   if (!h.have_info) {
     if (infoSeq_ != ~0u) {
@@ -262,20 +277,26 @@ const std::vector<double>& DevicePanel::replaySpeeds() {
 }
 
 void DevicePanel::showReplay(const session::HealthSnapshot& h) {
+  // Finished: the end of the file, still seekable; Play starts it again.
+  const bool atEnd = h.state == session::HealthSnapshot::Finished;
   const bool on = h.replay && (h.state == session::HealthSnapshot::Streaming ||
-                               h.state == session::HealthSnapshot::Connecting);
+                               h.state == session::HealthSnapshot::Connecting || atEnd);
   replayBox_->setVisible(on);
   if (!on) return;
-  replayPaused_ = h.replay_paused;
-  playPause_->setText(h.replay_paused ? tr("Play") : tr("Pause"));
+  replayPaused_ = h.replay_paused || atEnd;
+  playPause_->setText(atEnd ? tr("Play again") : h.replay_paused ? tr("Play") : tr("Pause"));
+  playPause_->setToolTip(atEnd ? tr("The end of the file: play it again from the beginning, or "
+                                    "drag the slider to seek")
+                               : QString());
   replayStart_s_ = std::isfinite(h.replay_start_s) ? h.replay_start_s : 0;
   replayEnd_s_ = std::isfinite(h.replay_end_s) ? h.replay_end_s : replayStart_s_;
   const double span = replayEnd_s_ - replayStart_s_;
   if (!seek_->isSliderDown() && span > 0 && std::isfinite(h.device_t_s))
     seek_->setValue(int(std::lround(1000.0 * (h.device_t_s - replayStart_s_) / span)));
-  position_->setText(tr("%1 s of %2 s (device time)")
-                         .arg(std::isfinite(h.device_t_s) ? h.device_t_s : replayStart_s_, 0, 'f', 1)
-                         .arg(replayEnd_s_, 0, 'f', 1));
+  position_->setText(
+      (atEnd ? tr("%1 s of %2 s (device time), end of file") : tr("%1 s of %2 s (device time)"))
+          .arg(std::isfinite(h.device_t_s) ? h.device_t_s : replayStart_s_, 0, 'f', 1)
+          .arg(replayEnd_s_, 0, 'f', 1));
   const double x = h.replay_speed > 0 && std::isfinite(h.replay_speed) ? h.replay_speed : 0;
   if (!replaySpeed_->view()->isVisible())
     if (const int i = replaySpeed_->findData(x); i >= 0) replaySpeed_->setCurrentIndex(i);

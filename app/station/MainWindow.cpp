@@ -6,8 +6,10 @@
 #include <QCloseEvent>
 #include <QDesktopServices>
 #include <QDockWidget>
+#include <QInputDialog>
 #include <QLabel>
 #include <QMenuBar>
+#include <QProgressDialog>
 #include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
@@ -19,6 +21,7 @@
 #include "allan/CharacterizationView.h"
 #include "attitude/AttitudeView.h"
 #include "fusion/Mounting.h"
+#include "fusion/WeightFiles.h"
 #include "live/LiveView.h"
 #include "magcal/MagCalView.h"
 #include "psd/PsdView.h"
@@ -95,6 +98,8 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   connect(charView_, &widgets::CharacterizationView::weightsRequested, this,
           &MainWindow::computeWeights);
   connect(runner_.get(), &CharacterizationRunner::allanJsonReady, this, &MainWindow::onAllanJson);
+  connect(runner_.get(), &CharacterizationRunner::allanJsonProgress, this,
+          &MainWindow::onAllanJsonProgress);
   connect(weightsView_, &widgets::WeightsView::uploadRequested, this, [this](const QByteArray& b) {
     if (!device_->connected()) {
       weightsView_->showUploadResult(false, tr("not connected to a device"));
@@ -107,7 +112,18 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
     showStatus(ok ? tr("Weights uploaded and verified.") : tr("Weight upload failed: %1").arg(m),
                !ok);
   });
+  connect(weightsView_, &widgets::WeightsView::compareDeviceRequested, this, [this] {
+    if (!device_->connected()) {
+      weightsView_->showCompareError(tr("Compare with device: not connected to a device."));
+      return;
+    }
+    commands_->readWeights();
+  });
+  connect(commands_.get(), &DeviceCommands::weightsRead, this, &MainWindow::onDeviceWeights);
+  connect(weightsView_, &widgets::WeightsView::compareCatalogRequested, this,
+          [this] { compareWithCatalog(); });
   setCentralWidget(tabs_);
+  connect(tabs_, &QTabWidget::currentChanged, this, &MainWindow::showCurrentView);
   connect(charView_, &widgets::CharacterizationView::startRequested, this,
           &MainWindow::startCharacterization);
   connect(charView_, &widgets::CharacterizationView::stopRequested, this, [this] {
@@ -246,11 +262,50 @@ bool MainWindow::showView(const QString& name) {
 }
 
 void MainWindow::computeWeights() {
+  if (computingWeights_) {  // one at a time: show the one running
+    if (weightsProgress_) weightsProgress_->raise();
+    return;
+  }
+  computingWeights_ = true;
   showStatus(tr("Computing the noise parameters of the session…"), false);
+  auto* d = new QProgressDialog(tr("Computing the noise parameters of the session…"), tr("Cancel"),
+                                0, 0, this);
+  d->setObjectName("weightsProgress");
+  d->setWindowTitle(tr("Compute weights"));
+  d->setWindowModality(Qt::WindowModal);
+  d->setAutoClose(false);
+  d->setAutoReset(false);
+  d->setMinimumDuration(0);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  connect(d, &QProgressDialog::canceled, this, &MainWindow::cancelComputeWeights);
+  weightsProgress_ = d;
+  d->show();
   runner_->requestAllanJson();
 }
 
+void MainWindow::cancelComputeWeights() {
+  if (!computingWeights_) return;
+  computingWeights_ = false;
+  runner_->cancelAllanJson();
+  if (weightsProgress_) weightsProgress_->close();
+  // Nothing is applied: whatever the worker still sends is ignored.
+  const QString text = tr("Computing weights was cancelled; the weight table is unchanged.");
+  weightsView_->showNote(text);
+  showStatus(text, false);
+}
+
+void MainWindow::onAllanJsonProgress(int done, int total) {
+  if (!computingWeights_ || !weightsProgress_) return;
+  weightsProgress_->setMaximum(total);
+  weightsProgress_->setValue(done);
+  weightsProgress_->setLabelText(
+      tr("Computing the noise parameters of the session: channel %1 of %2…").arg(done).arg(total));
+}
+
 void MainWindow::onAllanJson(bool ok, const QString& text) {
+  if (!computingWeights_) return;  // cancelled: late results are dropped
+  computingWeights_ = false;
+  if (weightsProgress_) weightsProgress_->close();
   if (!ok) {
     showStatus(tr("Cannot compute weights: %1").arg(text), true);
     return;
@@ -310,12 +365,92 @@ void MainWindow::onState(int state, const QString& message) {
   device_->showHealth(session_->health());
 }
 
+void MainWindow::onDeviceWeights(bool ok, const QByteArray& blob, const QString& message) {
+  if (!ok) {
+    weightsView_->showCompareError(tr("Reading the device's weights failed: %1").arg(message));
+    return;
+  }
+  if (blob.isEmpty()) {
+    weightsView_->showCompareError(
+        tr("The device holds no weight table (READ_WEIGHTS answered 0 bytes): upload one first."));
+    return;
+  }
+  auto t = fusion::parseBlob(reinterpret_cast<const uint8_t*>(blob.constData()), size_t(blob.size()));
+  if (!t) {
+    weightsView_->showCompareError(tr("The device's weight table (%1 bytes) is not valid: %2")
+                                       .arg(blob.size())
+                                       .arg(QString::fromStdString(t.error().message)));
+    return;
+  }
+  weightsView_->setReference(*t, tr("the device's table (%1 bytes)").arg(blob.size()));
+}
+
+void MainWindow::compareWithCatalog(const QString& batch) {
+  weightsView_->showCompareError(tr("Reading the catalog's weight tables…"));
+  catalogView_->newestWeightTables(
+      this, [this, batch](Result<std::vector<CatalogWeights>> r) {
+        if (!r) {
+          weightsView_->showCompareError(
+              tr("Compare with catalog: %1").arg(QString::fromStdString(r.error().message)));
+          return;
+        }
+        if (r->empty()) {
+          weightsView_->showCompareError(
+              tr("Compare with catalog: no batch in %1 has a weight table (import one with "
+                 "rimu catalog import W.json --batch NAME, or import a session with its "
+                 "weights in the Catalog tab).")
+                  .arg(catalogView_->location()));
+          return;
+        }
+        QStringList names;
+        for (const CatalogWeights& w : *r)
+          names << tr("%1 (weight table v%2)").arg(QString::fromStdString(w.batch)).arg(w.version);
+        int pick = -1;
+        if (!batch.isEmpty()) {
+          for (size_t i = 0; i < r->size(); ++i)
+            if (QString::fromStdString((*r)[i].batch) == batch) pick = int(i);
+          if (pick < 0) {
+            weightsView_->showCompareError(
+                tr("Compare with catalog: batch %1 has no weight table.").arg(batch));
+            return;
+          }
+        } else if (r->size() == 1) {
+          pick = 0;
+        } else {
+          bool ok = false;
+          const QString item = QInputDialog::getItem(this, tr("Compare with catalog"),
+                                                     tr("The newest weight table of batch:"),
+                                                     names, 0, false, &ok);
+          if (!ok) {
+            weightsView_->showCompareError(tr("Compare with catalog: nothing chosen."));
+            return;
+          }
+          pick = int(names.indexOf(item));
+        }
+        const CatalogWeights& w = (*r)[size_t(pick)];
+        weightsView_->setReference(w.table, tr("catalog batch %1, weight table v%2")
+                                                 .arg(QString::fromStdString(w.batch))
+                                                 .arg(w.version));
+      });
+}
+
+void MainWindow::showCurrentView() {
+  const QWidget* shown = tabs_->currentWidget();
+  if (shown == charView_) charView_->showSnapshot(runner_->snapshot());
+  if (shown == attitudeView_) attitudeView_->showSnapshot(attitude_->snapshot());
+  if (shown == magView_) magView_->showSnapshot(magcal_->snapshot());
+}
+
 void MainWindow::tick() {
   live_->tick();
   controls_->tick(ticks_);
-  if (ticks_ % 8 == 4) charView_->showSnapshot(runner_->snapshot());
-  if (ticks_ % 8 == 6) attitudeView_->showSnapshot(attitude_->snapshot());
-  if (ticks_ % 8 == 2 && tabs_->currentWidget() == magView_) magView_->showSnapshot(magcal_->snapshot());
+  // The engines run whatever is shown; a view that is not on screen is not
+  // redrawn (its Qt Charts plots cost a live frame each) and catches up with
+  // the newest snapshot when its tab is opened (showCurrentView).
+  const QWidget* shown = tabs_->currentWidget();
+  if (ticks_ % 8 == 4 && shown == charView_) charView_->showSnapshot(runner_->snapshot());
+  if (ticks_ % 8 == 6 && shown == attitudeView_) attitudeView_->showSnapshot(attitude_->snapshot());
+  if (ticks_ % 8 == 2 && shown == magView_) magView_->showSnapshot(magcal_->snapshot());
   if (++ticks_ % 8 == 0) {  // panels at ~4 Hz: enough for counters, cheap
     const session::HealthSnapshot h = session_->health();
     device_->showHealth(h);

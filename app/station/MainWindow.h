@@ -12,6 +12,7 @@
 #include "link/Source.h"
 
 class QLabel;
+class QProgressDialog;
 class QSettings;
 
 namespace rimu::session {
@@ -66,12 +67,20 @@ class MainWindow : public QMainWindow {
   MagCalCollector& magCal() { return *magcal_; }
   // Tools > Check mounting: shows the mounting wizard (one, non-modal).
   MountingWizard* openMountingWizard();
+  // The weights view's "Compare with catalog…": the newest table of `batch`
+  // (empty: the only batch with one, else the user chooses).
+  void compareWithCatalog(const QString& batch = {});
   widgets::AttitudeView* attitudeView() const { return attitudeView_; }
   CatalogView* catalogView() const { return catalogView_; }
   AttitudeRunner& attitude() { return *attitude_; }
   // Computes the weights from the characterization's parameters (on its
-  // worker) and shows them in the weights view.
+  // worker) and shows them in the weights view. A progress dialog
+  // ("weightsProgress") counts the channels; its Cancel (or
+  // cancelComputeWeights()) stops the work: the weights view keeps its table
+  // and says the computation was cancelled.
   void computeWeights();
+  void cancelComputeWeights();
+  bool computingWeights() const { return computingWeights_; }
   // Opens a view by name (viewNames(): live, characterization, weights,
   // psd, …); false if unknown.
   bool showView(const QString& name);
@@ -92,11 +101,16 @@ class MainWindow : public QMainWindow {
 
  private:
   void tick();
+  // Hands the newest snapshot to the view whose tab was just opened (hidden
+  // views are not redrawn on the tick).
+  void showCurrentView();
+  void onDeviceWeights(bool ok, const QByteArray& blob, const QString& message);
   // Adds a tab and registers it under `name` for showView() and --view.
   void addView(const char* name, QWidget* view, const QString& title);
   void onState(int state, const QString& message);
   void showStatus(const QString& text, bool error);
   void onAllanJson(bool ok, const QString& text);
+  void onAllanJsonProgress(int done, int total);
 
   QSettings& settings_;
   std::unique_ptr<session::Session> session_;
@@ -115,6 +129,8 @@ class MainWindow : public QMainWindow {
   CatalogView* catalogView_;
   widgets::MagCalView* magView_;
   QPointer<MountingWizard> wizard_;
+  QPointer<QProgressDialog> weightsProgress_;
+  bool computingWeights_ = false;  // a result is awaited (a cancelled one is ignored)
   DevicePanel* device_;
   HealthPanel* health_;
   QLabel* status_;

@@ -8,14 +8,19 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QHBoxLayout>
+#include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QMainWindow>
+#include <QPushButton>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "calib/Calibration.h"
@@ -95,12 +100,40 @@ SessionControls::SessionControls(QMainWindow& window, session::Session& session,
   });
   window.addAction(mark_);
 
-  // The annotations dock.
+  // The annotations dock: the notes, and Edit… / Delete for the selected one.
   list_ = new QListWidget;
   list_->setObjectName("annotations");
+  editNote_ = new QPushButton(tr("Edit…"));
+  editNote_->setObjectName("editAnnotation");
+  editNote_->setToolTip(tr("Change the selected note's text (double click does the same)"));
+  deleteNote_ = new QPushButton(tr("Delete"));
+  deleteNote_->setObjectName("deleteAnnotation");
+  deleteNote_->setToolTip(tr("Remove the selected note (Del)"));
+  connect(editNote_, &QPushButton::clicked, this, &SessionControls::editSelectedInteractively);
+  connect(list_, &QListWidget::itemDoubleClicked, this,
+          &SessionControls::editSelectedInteractively);
+  connect(deleteNote_, &QPushButton::clicked, this,
+          [this] { deleteAnnotation(list_->currentRow()); });
+  auto* del = new QAction(this);
+  del->setObjectName("actionDeleteAnnotation");
+  del->setShortcut(QKeySequence::Delete);
+  del->setShortcutContext(Qt::WidgetShortcut);
+  connect(del, &QAction::triggered, this, [this] { deleteAnnotation(list_->currentRow()); });
+  list_->addAction(del);
+  connect(list_, &QListWidget::currentRowChanged, this, &SessionControls::updateNoteButtons);
+  auto* notesBox = new QWidget;
+  auto* nv = new QVBoxLayout(notesBox);
+  nv->setContentsMargins(0, 0, 0, 0);
+  nv->addWidget(list_, 1);
+  auto* nb = new QHBoxLayout;
+  nb->addWidget(editNote_);
+  nb->addWidget(deleteNote_);
+  nb->addStretch(1);
+  nv->addLayout(nb);
+  updateNoteButtons();
   auto* dock = new QDockWidget(tr("Annotations"), &window);
   dock->setObjectName("annotationsDock");
-  dock->setWidget(list_);
+  dock->setWidget(notesBox);
   window.addDockWidget(Qt::LeftDockWidgetArea, dock);
 
   recLabel_ = new QLabel;
@@ -162,9 +195,18 @@ bool SessionControls::loadCalibration(const QString& path, QString* error) {
     if (c) {
       session_.setCalibration(*c, QFileInfo(path).fileName());
       removeCal_->setEnabled(true);
-      emit status(tr("Calibration %1 loaded: %2 boards.")
-                      .arg(QFileInfo(path).fileName())
-                      .arg(c->boards.size()),
+      // Latencies are applied (Pipeline): the live data then lag by the largest.
+      double lag_ms = 0;
+      for (const calib::BoardCal& b : c->boards)
+        if (b.latency_ms) lag_ms = std::max(lag_ms, *b.latency_ms);
+      const QString text = tr("Calibration %1 loaded: %2 boards.")
+                               .arg(QFileInfo(path).fileName())
+                               .arg(c->boards.size());
+      emit status(lag_ms > 0 ? text + QLatin1Char(' ') +
+                                   tr("Board latencies are applied: the live data lag the "
+                                      "device by up to %1 ms.")
+                                       .arg(lag_ms, 0, 'f', 1)
+                             : text,
                   false);
       return true;
     }
@@ -199,19 +241,83 @@ void SessionControls::annotate(const QString& text) {
 void SessionControls::refreshAnnotations() {
   const std::vector<session::Annotation> notes = session_.annotations();
   std::vector<widgets::PlotView::Marker> markers;
+  // Keep the selection on the same note across the refresh.
+  const int row = list_->currentRow();
+  const uint64_t selected = row >= 0 && row < int(shown_.size()) ? shown_[size_t(row)].id : 0;
+  const bool grew = notes.size() > shown_.size();
   list_->clear();
+  int select = -1;
   for (const session::Annotation& a : notes) {
     const QString when = QDateTime::fromMSecsSinceEpoch(qint64(a.host_s * 1e3)).toString("HH:mm:ss");
     const QString dev =
         std::isfinite(a.device_t_s) ? QString::number(a.device_t_s, 'f', 2) : QStringLiteral("-");
-    auto* item = new QListWidgetItem(
-        tr("t = %1 s · %2 · %3%4")
-            .arg(dev, when, a.text, a.from_recording ? tr(" (recorded)") : QString()));
+    QString tags;
+    if (a.edited) tags += tr(" (edited)");
+    if (a.from_recording) tags += tr(" (recorded)");
+    auto* item = new QListWidgetItem(tr("t = %1 s · %2 · %3%4").arg(dev, when, a.text, tags));
+    if (a.from_recording)
+      item->setToolTip(tr("A note of the replayed session: it stays as recorded"));
+    if (a.id == selected) select = list_->count();
     list_->addItem(item);
     if (std::isfinite(a.device_t_s)) markers.push_back({a.device_t_s, a.text});
   }
-  list_->scrollToBottom();
+  shown_ = notes;
+  if (select >= 0) list_->setCurrentRow(select);
+  if (grew) list_->scrollToBottom();
+  updateNoteButtons();
   if (live_) live_->setMarkers(markers);
+}
+
+void SessionControls::updateNoteButtons() {
+  const int row = list_->currentRow();
+  const bool ok = row >= 0 && row < int(shown_.size()) && !shown_[size_t(row)].from_recording;
+  editNote_->setEnabled(ok);
+  deleteNote_->setEnabled(ok);
+}
+
+void SessionControls::editSelectedInteractively() {
+  const int row = list_->currentRow();
+  if (row < 0 || row >= int(shown_.size())) return;
+  if (shown_[size_t(row)].from_recording) {
+    editAnnotation(row, shown_[size_t(row)].text);  // says why not
+    return;
+  }
+  bool ok = false;
+  const QString text = QInputDialog::getText(&window_, tr("Edit note"), tr("Note:"),
+                                             QLineEdit::Normal, shown_[size_t(row)].text, &ok);
+  if (ok) editAnnotation(row, text);
+}
+
+bool SessionControls::editAnnotation(int row, const QString& text) {
+  if (row < 0 || row >= int(shown_.size())) return false;
+  const session::Annotation& a = shown_[size_t(row)];
+  if (a.from_recording) {
+    emit status(tr("The notes of a replayed session stay as recorded."), true);
+    return false;
+  }
+  const QString t = text.simplified();
+  if (t.isEmpty()) return deleteAnnotation(row);
+  if (t == a.text) return true;
+  session_.editAnnotation(a.id, t);
+  emit status(a.event >= 0 ? tr("Note changed; the recording keeps what was typed and the "
+                                "correction.")
+                           : tr("Note changed on screen (it is in no open recording)."),
+              false);
+  return true;
+}
+
+bool SessionControls::deleteAnnotation(int row) {
+  if (row < 0 || row >= int(shown_.size())) return false;
+  const session::Annotation& a = shown_[size_t(row)];
+  if (a.from_recording) {
+    emit status(tr("The notes of a replayed session stay as recorded."), true);
+    return false;
+  }
+  session_.deleteAnnotation(a.id);
+  emit status(a.event >= 0 ? tr("Note deleted; the recording keeps it with a deletion record.")
+                           : tr("Note deleted (it was in no open recording)."),
+              false);
+  return true;
 }
 
 void SessionControls::tick(int tick) {

@@ -21,12 +21,15 @@
 #include <QString>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "fusion/WeightTable.h"
+#include "session/Health.h"
 
 class QAction;
 class QLabel;
 class QLineEdit;
+class QPushButton;
 class QListWidget;
 class QMainWindow;
 class QSettings;
@@ -67,6 +70,11 @@ class SessionControls : public QObject {
   bool loadCalibration(const QString& path, QString* error = nullptr);
   void removeCalibration();
   void annotate(const QString& text);
+  // Note `row` of the Annotations dock changed / removed. A note typed while
+  // recording gets an append-only correction in the manifest; a replayed
+  // session's notes cannot be changed (false, and a status line says why).
+  bool editAnnotation(int row, const QString& text);
+  bool deleteAnnotation(int row);
 
   // The window's tick (~30 Hz, its counter): markers and list when the
   // notes change; every 8th tick the recording label and the weight table.
@@ -80,6 +88,8 @@ class SessionControls : public QObject {
   void recordInteractively();
   void loadCalibrationInteractively();
   void refreshAnnotations();
+  void editSelectedInteractively();
+  void updateNoteButtons();
   void onRecordingChanged(bool on, const QString& message, bool error);
 
   QMainWindow& window_;
@@ -91,6 +101,8 @@ class SessionControls : public QObject {
   QAction *record_, *mark_, *loadCal_, *removeCal_;
   QLineEdit* note_;
   QListWidget* list_;
+  QPushButton *editNote_, *deleteNote_;
+  std::vector<session::Annotation> shown_;  // the notes listed, row order
   QLabel* recLabel_;
   bool recording_ = false;
   uint64_t annGen_ = ~uint64_t(0);

@@ -43,6 +43,9 @@ QString stationUsage() {
       "  --settings FILE        keep preferences and layout in this INI file\n"
       "  --view NAME            open on a view: %1\n"
       "                         (e.g. --demo --view psd)\n"
+      "  --tool NAME            open a tool window at start: mounting (Tools > Check\n"
+      "                         mounting: the axis-sign wizard), e.g. --demo --profile\n"
+      "                         turntable --tool mounting\n"
       "  --characterize H       start an Allan session of H hours (0.001..240) at once,\n"
       "                         warm-up skipped (e.g. --demo --speed 50 --characterize 1)\n"
       "  --benchmark-live S     fill a 10 min window from the demo device, run the live\n"
@@ -109,6 +112,9 @@ Result<StationOptions> parseStationOptions(const QStringList& args) {
     } else if (a == "--view") {
       if (!value(&o.view) || !stationViewNames().contains(o.view))
         return err(QStringLiteral("--view: expected one of %1").arg(stationViewNames().join(", ")));
+    } else if (a == "--tool") {
+      if (!value(&o.tool) || o.tool != "mounting")
+        return err("--tool: expected mounting (the mounting and axis-sign check wizard)");
     } else if (a == "--characterize") {
       if (auto s = number(0.001, 240, &o.characterize_h); !s) return s.error();
     } else if (a == "--benchmark-live") {

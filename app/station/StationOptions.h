@@ -2,7 +2,7 @@
 #pragma once
 // rimu-station's command line:
 //   rimu-station [--demo | --port PATH | --replay FILE] [--speed X]
-//                [--settings FILE] [--view NAME] [--characterize HOURS]
+//                [--settings FILE] [--view NAME] [--tool mounting] [--characterize HOURS]
 //                [--benchmark-live SECONDS] [--version] [--help]
 // Qt's own single-dash options (-platform offscreen, -style ...) are left
 // to QApplication. A bad option is one line on stderr and exit code 2.
@@ -24,6 +24,7 @@ struct StationOptions {
   QString settings;           // --settings FILE: an INI file instead of the user's settings
   double benchmark_s = 0;     // --benchmark-live
   QString view;               // --view: the tab to open on
+  QString tool;               // --tool: a tool window to open ("mounting")
   double characterize_h = 0;  // --characterize: start a session of this many hours
   bool help = false, version = false;
   bool no_opengl = false;  // --no-opengl: accepted; nothing draws with OpenGL

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
       break;
   }
   if (!opt->view.isEmpty()) w.showView(opt->view);
+  if (opt->tool == "mounting") w.openMountingWizard();
   if (opt->characterize_h > 0) {
     rimu::widgets::CharacterizationRequest r;
     r.duration_s = opt->characterize_h * 3600.0;

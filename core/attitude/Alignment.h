@@ -47,6 +47,39 @@ struct MountingEstimate {
 Result<MountingEstimate> estimateMounting(const std::vector<Eigen::Quaterniond>& q_a,
                                           const std::vector<Eigen::Quaterniond>& q_b);
 
+// The constant mounting rotation and the constant heading offset, jointly:
+//   q_A ~ q_h (x) q_B (x) q_m,  q_h = Rot(e_z, psi)
+// with q_m on the body side and q_h about the earth frame's vertical (z in
+// NED and ENU alike: the heading offset of the two reference frames). Both
+// maximise J(psi, q_m) = sum (v_i(psi) . q_m)^2, v_i = q_B,i^-1 (x) q_h^-1 (x)
+// q_A,i (the quaternion-average criterion of Markley et al. 2007, eq. 12-13,
+// sign-free). v_i is linear in (cos psi/2, sin psi/2), so for each psi J is
+// maximised over q_m by the top eigenvector of a 4x4 matrix assembled from
+// three sums over the data; psi maximises that top eigenvalue (the profile of
+// J), found on a 1-degree grid and refined by golden-section search. (This is
+// the fixed point alternating least squares -- q_m by the Markley average for
+// a given psi, psi by the constrained average for a given q_m -- converges to,
+// without its slow convergence when the two are weakly separable.)
+// Separable only when B's vertical moves in B's body axes: a rotation about a
+// body axis that always points along the vertical is also a rotation about
+// the vertical. When the vertical's spread is below min_spread_deg, psi = 0
+// and everything is in q_m (as estimateMounting).
+struct JointAlignment {
+  Eigen::Quaterniond q_m = Eigen::Quaterniond::Identity();  // body side, w >= 0
+  Eigen::Quaterniond q_h = Eigen::Quaterniond::Identity();  // about the vertical, w >= 0
+  double heading_offset_deg = 0;                            // psi, (-180, 180]
+  double angle_deg = 0;                                     // rotation angle of q_m
+  Eigen::Vector3d rotvec_deg = Eigen::Vector3d::Zero();     // axis * angle of q_m
+  double residual_rms_deg = 0;     // RMS angle of (q_h (x) q_B (x) q_m)^-1 (x) q_A
+  double vertical_spread_deg = 0;  // acos sqrt(top eigenvalue of mean u u^T), u = R_B^T e_z
+  bool separable = false;          // vertical_spread_deg >= min_spread_deg
+  size_t n = 0;
+};
+// Error as estimateMounting.
+Result<JointAlignment> estimateMountingAndHeading(const std::vector<Eigen::Quaterniond>& q_a,
+                                                  const std::vector<Eigen::Quaterniond>& q_b,
+                                                  double min_spread_deg = 1.0);
+
 struct StimTimingSample {
   double t_s = 0;        // the time stamp of the datagram (device time in a RIMU recording)
   uint8_t counter = 0;   // the datagram's sample counter

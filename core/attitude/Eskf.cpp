@@ -16,12 +16,6 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 constexpr double kPi = std::numbers::pi;
 
-Mat3 skew(const Vec3& v) {
-  Mat3 m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // Exp of a rotation vector as a unit quaternion (Sola eq. 101):
 // (cos(a/2), sin(a/2)/a th), a = |th|. Below 0.05 rad (every update and most
 // propagation steps) by the Taylor series to a^6: the first term left out is
@@ -39,14 +33,19 @@ Eigen::Quaterniond expq(const Vec3& th) {
   return Eigen::Quaterniond(std::cos(0.5 * a), s * th.x(), s * th.y(), s * th.z());
 }
 
-bool finite3(const Vec3& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+// atan2(y, x) for x > 0 and |y| < 0.05 x (the heading innovation, almost
+// always) by the series of atan(t), t = y/x, to t^11: the first term left out,
+// t^13/13, is < 1e-18 of t, under the double rounding; else std::atan2.
+double atan2Small(double y, double x) {
+  if (x > 0 && std::abs(y) < 0.05 * x) {
+    const double t = y / x, t2 = t * t;
+    return t * (1 - t2 * (1.0 / 3 - t2 * (1.0 / 5 - t2 * (1.0 / 7 - t2 * (1.0 / 9 - t2 / 11)))));
+  }
+  return std::atan2(y, x);
 }
 
-double wrapPi(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
+bool finite3(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
 }  // namespace
@@ -122,6 +121,8 @@ Eskf::Eskf(const EskfParams& p) : p_(p) {
   // correlation time T: driving density^2 = 2 BI^2 / T; plus the RRW.
   qBias_ = p.gyr_rrw_radps2_rthz * p.gyr_rrw_radps2_rthz +
            2 * p.gyr_bi_radps * p.gyr_bi_radps / p.bias_correlation_s;
+  sinDecl_ = std::sin(p.declination_rad);
+  cosDecl_ = std::cos(p.declination_rad);
 }
 
 void Eskf::setState(const Eigen::Quaterniond& q, const Vec3& bias) {
@@ -187,25 +188,51 @@ void Eskf::step(double dt, const Vec3& gyr, const Vec3& acc, const Vec3& mag) {
     ++c_.nan_samples;
     return;
   }
-  predict(gyr, dt);
+  propagate(gyr, dt);
   // Slower sensors: the noise of an update scales with the time since the last one.
   accDt_ = std::min(accDt_ + dt, 1.0);
   magDt_ = std::min(magDt_ + dt, 1.0);
+  // The updates of this sample, processed one after the other on one error
+  // state, then one reset (sequential Kalman filtering, Simon 2006 sec. 6.1;
+  // docs/attitude.md "One reset per sample").
+  beginUpdates();
   if (finite3(acc)) {
     detectRest(gyr, acc, accDt_);
-    if (rest_) updateRest(gyr, dt);
-    updateGravity(acc, accDt_);
+    if (rest_) fuseRest(gyr, dt);
+    fuseGravity(acc, accDt_);
     accDt_ = 0;
   }
   if (finite3(mag)) {
-    updateMagHeading(mag, magDt_);
+    fuseMagHeading(mag, magDt_);
     magDt_ = 0;
   }
-  // The updates keep P symmetric up to rounding; one symmetrisation per step.
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  reset();
 }
 
 void Eskf::predict(const Vec3& gyr, double dt) {
+  propagate(gyr, dt);
+  mirrorP();
+}
+
+void Eskf::updateGravity(const Vec3& acc, double dt) {
+  beginUpdates();
+  fuseGravity(acc, dt);
+  reset();
+}
+
+void Eskf::updateMagHeading(const Vec3& mag, double dt) {
+  beginUpdates();
+  fuseMagHeading(mag, dt);
+  reset();
+}
+
+void Eskf::updateRest(const Vec3& gyr, double dt) {
+  beginUpdates();
+  fuseRest(gyr, dt);
+  reset();
+}
+
+void Eskf::propagate(const Vec3& gyr, double dt) {
   ++c_.predictions;
   Vec3 w = gyr - b_;
   if (p_.earth_rate) w -= q_.conjugate() * wie_n_;  // R^T w_ie
@@ -215,40 +242,66 @@ void Eskf::predict(const Vec3& gyr, double dt) {
   qg_ = (qg_ * dq).normalized();
   // F = [[A, -I dt], [0, I]] with A = R{th}^T = R{-th} (Sola eq. 269).
   const Mat3 A = dq.conjugate().toRotationMatrix();
-  const Mat3 Ptt = P_.topLeftCorner<3, 3>();
-  const Mat3 Ptb = P_.topRightCorner<3, 3>();
-  const Mat3 Pbb = P_.bottomRightCorner<3, 3>();
-  // P' = F P F^T, by blocks.
-  const Mat3 X = A * Ptt - dt * Ptb.transpose();  // rows of F_theta times P (theta cols)
-  const Mat3 Y = A * Ptb - dt * Pbb;              // rows of F_theta times P (bias cols)
-  Mat3 nTT = X * A.transpose() - dt * Y;
+  // P' = F P F^T, by blocks; only the upper triangle is meaningful after this
+  // (mirrorP() copies it down once per sample).
+  Mat3 X;  // rows of F_theta times P (theta cols)
+  X.noalias() = A * P_.topLeftCorner<3, 3>();
+  X.noalias() -= dt * P_.bottomLeftCorner<3, 3>();
+  Mat3 Y;  // rows of F_theta times P (bias cols)
+  Y.noalias() = A * P_.topRightCorner<3, 3>();
+  Y.noalias() -= dt * P_.bottomRightCorner<3, 3>();
+  Mat3 nTT;
+  nTT.noalias() = X * A.transpose();
+  nTT.noalias() -= dt * Y;
   const double qm = p_.gyr_motion_noise_rthz * w.norm();
   nTT.diagonal().array() += (qTheta_ + qm * qm) * dt;
-  P_.topLeftCorner<3, 3>() = 0.5 * (nTT + nTT.transpose());
+  P_.topLeftCorner<3, 3>() = nTT;
   P_.topRightCorner<3, 3>() = Y;
-  P_.bottomLeftCorner<3, 3>() = Y.transpose();
   P_.bottomRightCorner<3, 3>().diagonal().array() += qBias_ * dt;
 }
 
-void Eskf::inject(const Eigen::Matrix<double, 6, 1>& dx) {
-  const Vec3 dth = dx.head<3>();
-  q_ = (q_ * expq(dth)).normalized();
-  b_ += dx.tail<3>();
-  for (int i = 0; i < 3; ++i) b_[i] = std::clamp(b_[i], -p_.bias_clip_radps, p_.bias_clip_radps);
-  // Reset (Sola sec. 7.2, eq. 287): G = blockdiag(I - [dth/2]x, I).
-  const Mat3 G = Mat3::Identity() - skew(0.5 * dth);
-  P_.topLeftCorner<3, 3>() = G * P_.topLeftCorner<3, 3>() * G.transpose();
-  P_.topRightCorner<3, 3>() = G * P_.topRightCorner<3, 3>();
-  P_.bottomLeftCorner<3, 3>() = P_.topRightCorner<3, 3>().transpose();
+void Eskf::mirrorP() {
+  // P is symmetric by definition; every update writes the upper triangle, and
+  // this copy (instead of averaging P and P^T) keeps it exactly symmetric.
+  for (int j = 1; j < 6; ++j)
+    for (int i = 0; i < j; ++i) P_(j, i) = P_(i, j);
 }
 
-void Eskf::scalarUpdate(const Eigen::Matrix<double, 1, 6>& H, double innov, double r,
-                        const Eigen::Matrix<double, 6, 1>& K) {
-  // Joseph form, valid for any gain: P <- (I - K H) P (I - K H)^T + K r K^T.
-  const Eigen::Matrix<double, 6, 1> PHt = P_ * H.transpose();
-  const double s = H.dot(PHt) + r;
-  P_.noalias() += -K * PHt.transpose() - PHt * K.transpose() + s * K * K.transpose();
-  inject(K * innov);
+void Eskf::beginUpdates() {
+  R_ = q_.toRotationMatrix();
+  dx_.setZero();
+}
+
+void Eskf::reset() {
+  // Inject the error state of this sample's updates (Sola sec. 7.1-7.2):
+  // q <- q (x) Exp(dth), b <- b + db; P <- G P G^T, G = blockdiag(I - [dth/2]x, I)
+  // (eq. 287), then P's lower triangle from the upper.
+  if (!dx_.isZero(0)) {
+    const Vec3 dth = dx_.head<3>();
+    q_ = (q_ * expq(dth)).normalized();
+    b_ += dx_.tail<3>();
+    for (int i = 0; i < 3; ++i) b_[i] = std::clamp(b_[i], -p_.bias_clip_radps, p_.bias_clip_radps);
+    // With S = [v]x, v = dth/2 (S^T = -S, S M = v x each column of M):
+    //   G Ptt G^T = Ptt - S Ptt - (S Ptt)^T + S (S Ptt)^T,  G Ptb = Ptb - S Ptb.
+    const Vec3 v = 0.5 * dth;
+    const Mat3 Ptt = P_.topLeftCorner<3, 3>().selfadjointView<Eigen::Upper>();
+    Mat3 SP, SPS;
+    for (int j = 0; j < 3; ++j) SP.col(j) = v.cross(Ptt.col(j));
+    for (int j = 0; j < 3; ++j) SPS.col(j) = v.cross(SP.row(j).transpose());
+    P_.topLeftCorner<3, 3>() = Ptt - SP - SP.transpose() + SPS;
+    for (int j = 3; j < 6; ++j) {
+      const Vec3 c = P_.block<3, 1>(0, j);
+      P_.block<3, 1>(0, j) = c - v.cross(c);
+    }
+    dx_.setZero();
+  }
+  mirrorP();
+}
+
+void Eskf::setDipAnchor(double dip) {
+  dipAnchor_ = dip;
+  dipAnchorCos_ = std::cos(dip);
+  dipAnchorSin_ = std::sin(dip);
 }
 
 void Eskf::detectRest(const Vec3& gyr, const Vec3& acc, double dt) {
@@ -278,27 +331,37 @@ void Eskf::detectRest(const Vec3& gyr, const Vec3& acc, double dt) {
   }
 }
 
-void Eskf::updateRest(const Vec3& gyr, double dt) {
+// In the fuse* updates P is read and written in its upper triangle only (the
+// lower is stale between beginUpdates() and reset()), the error state dx_ of
+// the earlier updates of the sample enters each innovation (y - h(x) - H dx),
+// and nothing is injected: reset() does it once.
+
+void Eskf::fuseRest(const Vec3& gyr, double dt) {
   ++c_.rest_updates;
   Vec3 y = gyr;
-  if (p_.earth_rate) y -= q_.conjugate() * wie_n_;  // R^T w_ie
+  if (p_.earth_rate) y.noalias() -= R_.transpose() * wie_n_;  // R^T w_ie
   const double d = p_.gyr_arw_radps_rthz + p_.rest_noise_floor_radps_rthz;
   const double r = d * d / dt;
-  // H = [0 I]: S = P_bb + r I, K = P H^T S^-1, P <- P - K H P (one update, one reset).
-  Mat3 S = P_.bottomRightCorner<3, 3>();
+  // H = [0 I]: S = P_bb + r I, K = P H^T S^-1 = P_.b S^-1, P <- P - K P_b.
+  // (P_.b = the bias columns), by blocks: the theta-theta, theta-bias and
+  // bias-bias blocks of the upper triangle.
+  const Mat3 Ptb = P_.topRightCorner<3, 3>();
+  const Mat3 Pbb = P_.bottomRightCorner<3, 3>().selfadjointView<Eigen::Upper>();
+  Mat3 S = Pbb;
   S.diagonal().array() += r;
-  const Eigen::Matrix<double, 6, 3> K = P_.rightCols<3>() * S.inverse();
-  // P - K H P = P - K P_b. (P_b = the bias rows), by blocks (P symmetric):
-  // the theta-theta, theta-bias and bias-bias blocks, the fourth by symmetry.
-  const Mat3 Ptb = P_.topRightCorner<3, 3>(), Pbb = P_.bottomRightCorner<3, 3>();
-  P_.topLeftCorner<3, 3>().noalias() -= K.topRows<3>() * Ptb.transpose();
-  P_.topRightCorner<3, 3>().noalias() -= K.topRows<3>() * Pbb;
-  P_.bottomRightCorner<3, 3>().noalias() -= K.bottomRows<3>() * Pbb;
-  P_.bottomLeftCorner<3, 3>() = P_.topRightCorner<3, 3>().transpose();
-  inject(K * (y - b_));
+  const Mat3 Si = S.inverse();
+  Mat3 Kt, Kb;
+  Kt.noalias() = Ptb * Si;
+  Kb.noalias() = Pbb * Si;
+  const Vec3 nu = y - b_ - dx_.tail<3>();
+  dx_.head<3>().noalias() += Kt * nu;
+  dx_.tail<3>().noalias() += Kb * nu;
+  P_.topLeftCorner<3, 3>().noalias() -= Kt * Ptb.transpose();
+  P_.topRightCorner<3, 3>().noalias() -= Kt * Pbb;
+  P_.bottomRightCorner<3, 3>().noalias() -= Kb * Pbb;
 }
 
-void Eskf::updateGravity(const Vec3& acc, double dt) {
+void Eskf::fuseGravity(const Vec3& acc, double dt) {
   // Low-pass in the gyro-propagated frame, then back to body axes.
   const Mat3 Rg = qg_.toRotationMatrix();
   const Vec3 aI = Rg * acc;
@@ -311,23 +374,35 @@ void Eskf::updateGravity(const Vec3& acc, double dt) {
   const Vec3 yb = Rg.transpose() * accLpI_;
   const double n = yb.norm();
   if (!(n > 1e-6)) return;
-  const Vec3 y = yb * (g_ / n);
-  const Mat3 R = q_.toRotationMatrix();
-  const Vec3 h = R.transpose() * Vec3(0, 0, -g_);
-  const Vec3 nu = y - h;
   const double dev = std::abs(n - g_) * p_.acc_norm_gain;
   const double dens2 = p_.acc_noise_mps2_rthz * p_.acc_noise_mps2_rthz + dev * dev;
   const double r = dens2 / dt;
-  const Mat3 Hth = skew(h);  // dh/d(dth) = [h]x
-  const Mat3 Ptt = P_.topLeftCorner<3, 3>();
-  Eigen::Matrix<double, 6, 3> PHt;
-  PHt.topRows<3>() = Ptt * Hth.transpose();
-  PHt.bottomRows<3>() = P_.bottomLeftCorner<3, 3>() * Hth.transpose();
-  Mat3 S = Hth * PHt.topRows<3>();
-  S.diagonal().array() += r;
-  const Mat3 Si = S.inverse();
+  // Measurement y = g yb/|yb| against h = R^T (0, 0, -g) = -g u, u = R^T e_z:
+  // y - h = [h]x dth + n, H = [ [h]x 0 ] of rank 2 (H^T u = 0). In the body
+  // basis (r1, r2, u) of R's rows, S = H P H^T + r I is blockdiag(S_2, r), so
+  // the 3-D update is exactly the 2-D one of the two horizontal components
+  //   z = (r1.(y - h), r2.(y - h)) / g,  H_2 = [ [r2^T; -r1^T]  0 ],  noise r/g^2,
+  // and the u component only adds (u.(y - h))^2 / r to the Mahalanobis distance.
+  const Vec3 r1 = R_.row(0).transpose(), r2 = R_.row(1).transpose(), u = R_.row(2).transpose();
+  const Vec3 dth = dx_.head<3>();
+  const double yu = u.dot(yb) * (g_ / n) + g_;  // u.(y - h)
+  const double in = 1 / n;
+  Eigen::Vector2d z(r1.dot(yb) * in - r2.dot(dth), r2.dot(yb) * in + r1.dot(dth));
+  const double r2n = r / (g_ * g_);
+  // P H_2^T (6x2), from the upper triangle.
+  const Mat3 Ptt = P_.topLeftCorner<3, 3>().selfadjointView<Eigen::Upper>();
+  Eigen::Matrix<double, 6, 2> PHt;
+  PHt.block<3, 1>(0, 0).noalias() = Ptt * r2;
+  PHt.block<3, 1>(0, 1).noalias() = -(Ptt * r1);
+  PHt.block<3, 1>(3, 0).noalias() = P_.topRightCorner<3, 3>().transpose() * r2;
+  PHt.block<3, 1>(3, 1).noalias() = -(P_.topRightCorner<3, 3>().transpose() * r1);
+  const double s00 = r2.dot(PHt.block<3, 1>(0, 0)) + r2n, s01 = r2.dot(PHt.block<3, 1>(0, 1)),
+               s11 = -r1.dot(PHt.block<3, 1>(0, 1)) + r2n;
+  const double det = s00 * s11 - s01 * s01;
+  Eigen::Matrix2d Si;
+  Si << s11 / det, -s01 / det, -s01 / det, s00 / det;
   if (p_.acc_gate_chi2 > 0) {
-    const double d2 = nu.dot(Si * nu);
+    const double d2 = z.dot(Si * z) + yu * yu / r;
     if (d2 > p_.acc_gate_chi2 && accRejectedFor_ < p_.acc_reject_max_s) {
       accRejectedFor_ += dt;
       accRejected_ = true;
@@ -338,23 +413,39 @@ void Eskf::updateGravity(const Vec3& acc, double dt) {
   accRejectedFor_ = 0;
   accRejected_ = false;
   ++c_.gravity_updates;
-  const Eigen::Matrix<double, 6, 3> K = PHt * Si;
-  // P <- P - K H P = P - K S K^T = P - K (P H^T)^T.
-  P_.noalias() -= K * PHt.transpose();
-  inject(K * nu);
+  Eigen::Matrix<double, 6, 2> K;
+  K.noalias() = PHt * Si;
+  dx_.noalias() += K * z;
+  // P <- P - K H P = P - K (P H^T)^T, the upper blocks.
+  P_.topLeftCorner<3, 3>().noalias() -= K.topRows<3>() * PHt.topRows<3>().transpose();
+  P_.topRightCorner<3, 3>().noalias() -= K.topRows<3>() * PHt.bottomRows<3>().transpose();
+  P_.bottomRightCorner<3, 3>().noalias() -= K.bottomRows<3>() * PHt.bottomRows<3>().transpose();
 }
 
-void Eskf::updateMagHeading(const Vec3& mag, double dt) {
+void Eskf::fuseMagHeading(const Vec3& mag, double dt) {
   const double mn = mag.norm();
   if (!(mn > 1e-9)) return;
-  const Mat3 R = q_.toRotationMatrix();
+  if (magInitT_ < p_.mag_init_s) {
+    // The initial averaging below sets q directly: first inject what the
+    // earlier updates of this sample found (as before one reset per sample).
+    reset();
+    R_ = q_.toRotationMatrix();
+  }
+  const Mat3& R = R_;
   const Vec3 m_n = R * mag;
-  const double horiz = std::hypot(m_n.x(), m_n.y());
-  const double dip = std::atan2(m_n.z(), horiz);
+  const double horiz = std::sqrt(m_n.x() * m_n.x() + m_n.y() * m_n.y());
+  // dip = atan2(m_n,z, horiz), as the anchor dip_0 (near the reference) plus
+  // the small angle atan2 of the field turned by -dip_0 (no libm call at rest).
+  double dip;
   if (!magRef_) {
+    dip = std::atan2(m_n.z(), horiz);
+    setDipAnchor(dip);
     magRefNorm_ = magCandNorm_ = mn;
     magRefDip_ = magCandDip_ = dip;
     magRef_ = true;
+  } else {
+    dip = dipAnchor_ + atan2Small(m_n.z() * dipAnchorCos_ - horiz * dipAnchorSin_,
+                                  horiz * dipAnchorCos_ + m_n.z() * dipAnchorSin_);
   }
   const bool off = std::abs(mn / magRefNorm_ - 1) > p_.mag_norm_tol ||
                    std::abs(dip - magRefDip_) > p_.mag_dip_tol_rad;
@@ -388,15 +479,20 @@ void Eskf::updateMagHeading(const Vec3& mag, double dt) {
   const double a = dt / (p_.mag_ref_tau_s + dt);
   magRefNorm_ += a * (mn - magRefNorm_);
   magRefDip_ += a * (dip - magRefDip_);
+  if (std::abs(magRefDip_ - dipAnchor_) > 0.01) setDipAnchor(magRefDip_);
   if (horiz < p_.mag_min_horizontal * mn) return;
-  const double innov = wrapPi(p_.declination_rad - std::atan2(m_n.y(), m_n.x()));
+  // wrap(declination - atan2(m_n,y, m_n,x)) as one atan2 of the rotated field
+  // (sin and cos of the difference), in (-pi, pi].
+  const double innov0 =
+      atan2Small(sinDecl_ * m_n.x() - cosDecl_ * m_n.y(), cosDecl_ * m_n.x() + sinDecl_ * m_n.y());
   if (magInitT_ < p_.mag_init_s) {
     // Initial heading: the running mean of the first samples' headings (gain
     // 1/k, as VQF's kMagInit), so one noisy first sample does not linger.
     magInitT_ += dt;
     ++magInitN_;
-    q_ = (Eigen::Quaterniond(Eigen::AngleAxisd(innov / double(magInitN_), Vec3::UnitZ())) * q_)
+    q_ = (Eigen::Quaterniond(Eigen::AngleAxisd(innov0 / double(magInitN_), Vec3::UnitZ())) * q_)
              .normalized();
+    R_ = q_.toRotationMatrix();
     // The heading is now set from the field, not integrated from the gyro:
     // its error no longer depends on the bias error, so the heading row of
     // the theta-bias covariance goes (u = the vertical in body axes). Left
@@ -405,30 +501,42 @@ void Eskf::updateMagHeading(const Vec3& mag, double dt) {
     const Vec3 u = R.row(2).transpose();
     const Mat3 Pr = Mat3::Identity() - u * u.transpose();
     P_.topRightCorner<3, 3>() = (Pr * P_.topRightCorner<3, 3>()).eval();
-    P_.bottomLeftCorner<3, 3>() = P_.topRightCorner<3, 3>().transpose();
     return;
   }
-  Eigen::Matrix<double, 1, 6> H = Eigen::Matrix<double, 1, 6>::Zero();
-  H.head<3>() = R.row(2);
+  // H = [u^T 0], u = R^T e_z (the vertical in body axes).
+  const Vec3 u = R.row(2).transpose();
+  const double innov = innov0 - u.dot(dx_.head<3>());
   const double r = p_.mag_noise_rad_rthz * p_.mag_noise_rad_rthz / dt;
-  const Eigen::Matrix<double, 6, 1> PHt = P_ * H.transpose();
-  const double s = H.dot(PHt) + r;
+  Eigen::Matrix<double, 6, 1> PHt;  // P H^T, from the upper triangle
+  PHt.head<3>().noalias() = P_.topLeftCorner<3, 3>().selfadjointView<Eigen::Upper>() * u;
+  PHt.tail<3>().noalias() = P_.topRightCorner<3, 3>().transpose() * u;
+  const double hph = u.dot(PHt.head<3>());
+  const double s = hph + r;
   if (p_.mag_gate_chi2 > 0 &&
-      innov * innov > p_.mag_gate_chi2 * (s - r + p_.mag_gate_floor_rad * p_.mag_gate_floor_rad) &&
+      innov * innov > p_.mag_gate_chi2 * (hph + p_.mag_gate_floor_rad * p_.mag_gate_floor_rad) &&
       magGatedFor_ < p_.mag_reject_max_s) {
     magGatedFor_ += dt;
     ++c_.mag_rejected;
     return;
   }
   magGatedFor_ = 0;
-  Eigen::Matrix<double, 6, 1> K = PHt / s;
-  // Heading only: project the attitude and bias gains on the vertical (body
-  // axes: u = R^T e_z), so a disturbed field never tilts the estimate.
-  const Vec3 u = R.row(2).transpose();
-  K.head<3>() = u * u.dot(K.head<3>());
-  K.tail<3>() = u * (u.dot(K.tail<3>()) * p_.mag_bias_gain);
+  // K = P H^T / s, then heading only: the attitude and bias gains projected on
+  // the vertical (K_th <- u u^T K_th, K_b <- g_b u u^T K_b), so a disturbed field
+  // never tilts the estimate. u.K_th = hph / s.
+  Eigen::Matrix<double, 6, 1> K;
+  K.head<3>() = u * (hph / s);
+  K.tail<3>() = u * (u.dot(PHt.tail<3>()) / s * p_.mag_bias_gain);
   ++c_.mag_updates;
-  scalarUpdate(H, innov, r, K);
+  dx_.noalias() += K * innov;
+  // Joseph form, valid for any gain: P <- (I - K H) P (I - K H)^T + K r K^T
+  //   = P - K a^T - a K^T + s K K^T = P - K v^T - v K^T, v = a - (s/2) K, a = P H^T.
+  const Eigen::Matrix<double, 6, 1> v = PHt - (0.5 * s) * K;
+  P_.topLeftCorner<3, 3>().noalias() -=
+      K.head<3>() * v.head<3>().transpose() + v.head<3>() * K.head<3>().transpose();
+  P_.topRightCorner<3, 3>().noalias() -=
+      K.head<3>() * v.tail<3>().transpose() + v.head<3>() * K.tail<3>().transpose();
+  P_.bottomRightCorner<3, 3>().noalias() -=
+      K.tail<3>() * v.tail<3>().transpose() + v.tail<3>() * K.tail<3>().transpose();
 }
 
 Eigen::Vector3d headingPitchRoll(const Eigen::Quaterniond& q) {

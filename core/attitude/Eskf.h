@@ -29,7 +29,11 @@
 //                      zero-rate update y = gyr - R^T w_ie = b_g + n,
 //                      noise arw^2 / dt (white gyro noise).
 //   reset (Sola sec. 7.2): q <- q (x) Exp(dth), b <- b + db,
-//                      P <- G P G^T with G = blockdiag(I - [dth/2]x, I).
+//                      P <- G P G^T with G = blockdiag(I - [dth/2]x, I);
+//                      once per sample: the sample's updates are processed one
+//                      after the other on one error state dx (each innovation
+//                      taken against the nominal state corrected by dx), which
+//                      is then injected once (docs/attitude.md).
 //
 // Sample intervals come from the caller (timestamps); any rate works. No
 // allocation, no exceptions; a NaN sample is ignored (counted).
@@ -142,10 +146,18 @@ class Eskf {
   void setState(const Eigen::Quaterniond& q_nb, const Vec3& bias);
 
  private:
-  void inject(const Eigen::Matrix<double, 6, 1>& dx);
-  // Scalar update with an arbitrary gain (Joseph form).
-  void scalarUpdate(const Eigen::Matrix<double, 1, 6>& H, double innov, double r,
-                    const Eigen::Matrix<double, 6, 1>& K);
+  void propagate(const Vec3& gyr, double dt);  // predict without mirrorP()
+  // The updates of one sample: beginUpdates() takes R and clears dx_; each
+  // fuse* adds its correction to dx_ (innovations against the nominal state
+  // corrected by dx_); reset() injects dx_ once (Sola sec. 7.2) and makes P
+  // symmetric again (the fuse* keep only its upper triangle up to date).
+  void beginUpdates();
+  void fuseRest(const Vec3& gyr, double dt);
+  void fuseGravity(const Vec3& acc, double dt);
+  void fuseMagHeading(const Vec3& mag, double dt);
+  void reset();
+  void mirrorP();  // lower triangle <- upper
+  void setDipAnchor(double dip_rad);
   void detectRest(const Vec3& gyr, const Vec3& acc, double dt);
 
   EskfParams p_;
@@ -155,6 +167,9 @@ class Eskf {
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   Vec3 b_ = Vec3::Zero();
   Mat6 P_ = Mat6::Zero();
+  Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();  // R(q) during the updates of a sample
+  Eigen::Matrix<double, 6, 1> dx_ = Eigen::Matrix<double, 6, 1>::Zero();  // error state
+  double sinDecl_ = 0, cosDecl_ = 1;
   double qTheta_ = 0, qBias_ = 0;
   double accDt_ = 0,
          magDt_ = 0;  // time since the last acc / mag sample  // process noise densities^2
@@ -168,6 +183,7 @@ class Eskf {
   double magRefNorm_ = 0, magRefDip_ = 0;
   double magCandNorm_ = 0, magCandDip_ = 0, magCandFor_ = 0;
   bool magRef_ = false, magDist_ = false;
+  double dipAnchor_ = 0, dipAnchorCos_ = 1, dipAnchorSin_ = 0;  // within 0.01 rad of magRefDip_
   double magGatedFor_ = 0, magInitT_ = 0;
   uint64_t magInitN_ = 0;
   // Rest detection.

@@ -6,6 +6,7 @@ rimu_core_library(rimu_calib
   Recording.cpp
   Fits.cpp
   MountingCheck.cpp
+  KnownRates.cpp
 )
-target_link_libraries(rimu_calib PUBLIC rimu_fusion rimu_sim rimu_protocol Eigen3::Eigen
+target_link_libraries(rimu_calib PUBLIC rimu_fusion rimu_sim rimu_attitude rimu_protocol Eigen3::Eigen
   nlohmann_json::nlohmann_json)

@@ -178,6 +178,34 @@ void readThermal(Reader& r, const Json& j, const std::string& p, ThermalCal& t) 
   r.vec3(j, "gyr_sigma_dps", p, t.gyr_sigma_dps, 10, false);
 }
 
+void readReferences(Reader& r, const Json& j, const std::string& p, Calibration& c) {
+  if (!j.is_object()) return r.fail(p, "expected an object, got " + describe(j));
+  r.keys(j, p, {"stim300"});
+  auto it = j.find("stim300");
+  if (it == j.end() || r.failed()) return;
+  const std::string q = p + ".stim300";
+  if (!it->is_object()) return r.fail(q, "expected an object, got " + describe(*it));
+  r.keys(*it, q,
+         {"latency_ms", "latency_std_ms", "latency_min_ms", "latency_max_ms", "drift_ppm",
+          "jitter_rms_ms", "datagrams", "gaps"});
+  ReferenceTiming t;
+  // The latency field is 16 bits of 1 us (TS1524): 0..65.535 ms.
+  r.num(*it, "latency_ms", q, t.latency_ms, 0, 65.535, true);
+  r.num(*it, "latency_std_ms", q, t.latency_std_ms, 0, 65.535, false);
+  r.num(*it, "latency_min_ms", q, t.latency_min_ms, 0, 65.535, false);
+  r.num(*it, "latency_max_ms", q, t.latency_max_ms, 0, 65.535, false);
+  r.num(*it, "drift_ppm", q, t.drift_ppm, -1e6, 1e6, false);
+  r.num(*it, "jitter_rms_ms", q, t.jitter_rms_ms, 0, 1e6, false);
+  for (const char* key : {"datagrams", "gaps"}) {
+    double n = 0;
+    if (r.num(*it, key, q, n, 0, 2e9, false)) {
+      if (n != std::floor(n)) r.fail(q + "." + key, "expected a whole number, got " + fmt(n));
+      (std::string(key) == "datagrams" ? t.datagrams : t.gaps) = static_cast<int>(n);
+    }
+  }
+  if (!r.failed()) c.stim300 = t;
+}
+
 bool validId(const std::string& s) {
   if (s.empty() || s.size() > 15) return false;
   for (char c : s)
@@ -238,6 +266,7 @@ void Calibration::merge(const Calibration& o) {
     }
     if (ob.thermal) b.thermal = ob.thermal;
   }
+  if (o.stim300) stim300 = o.stim300;
 }
 
 Result<Calibration> parseCalibration(const std::string& text) {
@@ -255,15 +284,16 @@ Result<Calibration> parseCalibration(const std::string& text) {
   const std::string P = "calibration";
   if (!root.is_object()) return Error{P + ": expected an object, got " + describe(root)};
   r.keys(root, P,
-         {"format", "version", "reference", "latitude_deg", "gravity_mps2", "source", "boards"});
+         {"format", "version", "reference", "latitude_deg", "gravity_mps2", "source", "boards",
+          "references"});
   if (auto it = root.find("format");
       it != root.end() && !(it->is_string() && it->get<std::string>() == "rimu-calibration"))
     r.fail(P + ".format", "expected \"rimu-calibration\", got " + describe(*it));
   double version = Calibration::kVersion;
   r.num(root, "version", P, version, 1, 1e6, true);
-  if (!r.failed() && version != 1 && version != Calibration::kVersion)
+  if (!r.failed() && version != 1 && version != 2 && version != Calibration::kVersion)
     r.fail(P + ".version",
-           "expected 1 or " + std::to_string(Calibration::kVersion) + ", got " + fmt(version));
+           "expected 1, 2 or " + std::to_string(Calibration::kVersion) + ", got " + fmt(version));
   Calibration c;
   for (const char* key : {"reference", "source"}) {
     auto it = root.find(key);
@@ -276,6 +306,8 @@ Result<Calibration> parseCalibration(const std::string& text) {
   }
   r.num(root, "latitude_deg", P, c.latitude_deg, -90, 90, false);
   r.num(root, "gravity_mps2", P, c.gravity_mps2, 9.7, 9.9, false);
+  if (auto it = root.find("references"); it != root.end() && !r.failed())
+    readReferences(r, *it, P + ".references", c);
   if (r.failed()) return Error{r.error};
   auto bit = root.find("boards");
   if (bit == root.end()) return Error{P + ".boards: missing (expected an array of board objects)"};
@@ -336,6 +368,19 @@ std::string toJson(const Calibration& c) {
   if (!std::isnan(c.latitude_deg)) root["latitude_deg"] = c.latitude_deg;
   if (!std::isnan(c.gravity_mps2)) root["gravity_mps2"] = c.gravity_mps2;
   if (!c.source.empty()) root["source"] = c.source;
+  if (c.stim300) {
+    const ReferenceTiming& t = *c.stim300;
+    Json o;
+    o["latency_ms"] = t.latency_ms;
+    o["latency_std_ms"] = t.latency_std_ms;
+    o["latency_min_ms"] = t.latency_min_ms;
+    o["latency_max_ms"] = t.latency_max_ms;
+    o["drift_ppm"] = t.drift_ppm;
+    o["jitter_rms_ms"] = t.jitter_rms_ms;
+    o["datagrams"] = t.datagrams;
+    o["gaps"] = t.gaps;
+    root["references"]["stim300"] = o;
+  }
   root["boards"] = Json::array();
   for (const auto& b : c.boards) {
     Json j;
@@ -465,6 +510,19 @@ Eigen::Vector3d logRotation(const Eigen::Matrix3d& R) {
   return aa.axis() * aa.angle();
 }
 
+BoardCorrection correctionFor(const BoardCal& c, const Eigen::Matrix3d& R_nom,
+                              const Eigen::Matrix3d& R_bm) {
+  BoardCorrection k = correctionFor(c, R_nom);
+  if (c.mag_alignment_mrad) {
+    const Vec3& m = *c.mag_alignment_mrad;
+    k.mag = true;
+    k.active = true;
+    // R_bm may be improper (det -1): R_bm^T = R_bm^-1 still, and the product is a rotation.
+    k.mag_M = R_bm.transpose() * expRotation(Eigen::Vector3d(m[0], m[1], m[2]) * 1e-3) * R_bm;
+  }
+  return k;
+}
+
 BoardCorrection correctionFor(const BoardCal& c, const Eigen::Matrix3d& R_nom) {
   BoardCorrection k;
   k.active = c.acc || c.gyr || c.alignment_mrad || c.thermal || c.latency_ms;
@@ -534,6 +592,7 @@ void apply(const BoardCorrection& c, BoardSample& s) {
   };
   fix(c.acc_M, ba, s.acc_mps2);
   fix(c.gyr_M, bg, s.gyr_radps);
+  if (c.mag) fix(c.mag_M, Eigen::Vector3d::Zero(), s.mag_uT);
 }
 
 Applier::Applier(const Calibration& c, const std::vector<std::string>& ids,
@@ -549,7 +608,7 @@ Applier::Applier(const Calibration& c, const std::vector<std::string>& ids,
 Applier::Applier(const Calibration& c, const fusion::Mounting& m, FrameSink* out) : out_(out) {
   for (const auto& bm : m.boards) {
     const BoardCal* bc = c.find(bm.id);
-    corr_.push_back(bc ? correctionFor(*bc, bm.R_bs) : BoardCorrection{});
+    corr_.push_back(bc ? correctionFor(*bc, bm.R_bs, bm.R_bm) : BoardCorrection{});
   }
   setupLatency();
 }
@@ -656,15 +715,20 @@ void Applier::emitFrame(size_t k) {
     } else {
       while (j > 0 && win_[j].t_s > target) --j;
     }
-    if (j + 1 >= win_.size() || win_[j].t_s > target) continue;
+    // A latency of whole frame steps lands on a frame: that frame, even when
+    // it is the newest held (release() lets a frame out as soon as the frame
+    // at t + L is in, so there is no later one to bracket it with).
+    const bool exact = std::abs(win_[j].t_s - target) <= 1e-9;
+    if (!exact && (j + 1 >= win_.size() || win_[j].t_s > target)) continue;
     const SensorFrame& a = win_[j];
-    const SensorFrame& c = win_[j + 1];
+    const SensorFrame& c = exact ? a : win_[j + 1];
     const double span = c.t_s - a.t_s;
-    if (!(span > 0) || span > maxGap || b >= a.n_boards || b >= c.n_boards) continue;
+    if (!exact && (!(span > 0) || span > maxGap)) continue;
+    if (b >= a.n_boards || b >= c.n_boards) continue;
     const BoardSample& sa = a.boards[size_t(b)];
     const BoardSample& sc = c.boards[size_t(b)];
     if (sa.has(kBoardError) || sc.has(kBoardError)) continue;
-    const double w = (target - a.t_s) / span;
+    const double w = exact ? 0.0 : (target - a.t_s) / span;
     BoardSample& o = out.boards[size_t(b)];
     for (size_t ax = 0; ax < 3; ++ax) {
       o.gyr_radps[ax] = (1 - w) * sa.gyr_radps[ax] + w * sc.gyr_radps[ax];

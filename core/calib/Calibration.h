@@ -12,6 +12,7 @@
 //   gyro           w_s = diag(1 / (1 + s_g)) (y_g - b_g(T))
 //   b(T)           = b + p(T) - p(T_cal),  p(T) = sum_k c_k (T - T_ref)^k (thermal)
 //   alignment      v_b = Exp(m) R_nom v_s   (m = alignment_mrad, body axes)
+//   magnetometer   m' = R_bm^T Exp(m_m) R_bm m   (m_m = mag_alignment_mrad)
 // with T_a = [[1, -a_yz, a_zy], [0, 1, -a_zx], [0, 0, 1]] (Tedaldi, Pretto &
 // Menegatti, ICRA 2014, eq. 1; nonorth_mrad = (a_yz, a_zy, a_zx)) — exactly
 // the inverse of the simulator's error model (docs/sim-config.md).
@@ -78,8 +79,9 @@ struct BoardCal {
   double alignment_residual_mrad = 0;
   int alignment_vectors = 0;
   // The magnetometer's rotation from its nominal mounting R_bm (body axes,
-  // fitMagAlign, version 2). Stored and reported; the Applier leaves the
-  // magnetometer as it is (hard and soft iron are core/attitude's MagCalibration).
+  // fitMagAlign, version 2): R_m = Exp(m) R_bm. The Applier (with a mounting)
+  // turns the field into the nominal magnetometer axes, m' = R_bm^T Exp(m) R_bm m;
+  // hard and soft iron stay core/attitude's MagCalibration.
   std::optional<Vec3> mag_alignment_mrad;
   double mag_alignment_residual_mrad = 0;
   int mag_alignment_poses = 0;
@@ -89,15 +91,30 @@ struct BoardCal {
   bool operator==(const BoardCal&) const = default;
 };
 
+// The STIM300 reference's own timing against the device clock (fitLatency,
+// file version 3; attitude::stimTiming over every datagram): its samples
+// are latency_ms older than the device time stamps of their datagrams (the
+// datagram latency field, TS1524), and its sample counter runs drift_ppm
+// against the device clock with jitter_rms_ms of time-stamp jitter. Board
+// latencies fitted against the STIM300 are relative to its samples: relative
+// to the device clock a board's latency is latency_ms(board) + latency_ms.
+struct ReferenceTiming {
+  double latency_ms = 0, latency_std_ms = 0, latency_min_ms = 0, latency_max_ms = 0;
+  double drift_ppm = 0, jitter_rms_ms = 0;
+  int datagrams = 0, gaps = 0;
+  bool operator==(const ReferenceTiming&) const = default;
+};
+
 struct Calibration {
-  // 2: gyr.nonorth_mrad / gyr.alignment_mrad, thermal sigmas; version 1
-  // files are still read.
-  static constexpr int kVersion = 2;
+  // 2: gyr.nonorth_mrad / gyr.alignment_mrad, thermal sigmas; 3: the
+  // references object (references.stim300). Versions 1 and 2 are still read.
+  static constexpr int kVersion = 3;
   std::string reference;       // "stim", "b1", ... or "" (none)
   double latitude_deg = kNaN;  // of the gravity used by the accelerometer fit
   double gravity_mps2 = kNaN;
   std::string source;  // the recording(s) it came from
   std::vector<BoardCal> boards;
+  std::optional<ReferenceTiming> stim300;  // JSON references.stim300
   bool operator==(const Calibration&) const = default;
 
   // The entry for `id`, created (in board order) when missing.
@@ -118,6 +135,8 @@ struct BoardCorrection {
   bool active = false;
   Eigen::Matrix3d acc_M = Eigen::Matrix3d::Identity();  // R_nom^T Exp(m) R_nom T_a diag(1/(1+s))
   Eigen::Matrix3d gyr_M = Eigen::Matrix3d::Identity();  // R_nom^T Exp(m) R_nom diag(1/(1+s))
+  bool mag = false;                                      // mag_M applies (else field unchanged)
+  Eigen::Matrix3d mag_M = Eigen::Matrix3d::Identity();  // R_bm^T Exp(m_mag) R_bm
   Eigen::Vector3d acc_b = Eigen::Vector3d::Zero(), gyr_b = Eigen::Vector3d::Zero();  // SI
   bool thermal = false;
   ThermalCal th;
@@ -129,6 +148,10 @@ struct BoardCorrection {
 // (sensor -> body). Output values stay in the board's nominal sensor axes, so
 // every consumer keeps its nominal mounting: y' = R_nom^T Exp(m) R_nom f_s.
 BoardCorrection correctionFor(const BoardCal& c, const Eigen::Matrix3d& R_nom);
+// The same with the magnetometer's nominal rotation R_bm (magnetometer axes
+// -> body), so that its mag_alignment_mrad is applied too.
+BoardCorrection correctionFor(const BoardCal& c, const Eigen::Matrix3d& R_nom,
+                              const Eigen::Matrix3d& R_bm);
 // Applies it to one board sample in place (NaN stays NaN; no allocation).
 void apply(const BoardCorrection& c, BoardSample& s);
 
@@ -149,6 +172,8 @@ class Applier : public FrameSink {
  public:
   // R_nom[b]: nominal sensor -> body rotation of board b (frame order);
   // ids[b]: its id. A board without a calibration entry passes unchanged.
+  // Without the magnetometers' R_bm this form leaves the field unchanged;
+  // the mounting form applies mag_alignment_mrad.
   Applier(const Calibration& c, const std::vector<std::string>& ids,
           const std::vector<Eigen::Matrix3d>& R_nom, FrameSink* out);
   // The same from a mounting (ids and R_bs of its boards).

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 
+#include "attitude/Alignment.h"
 #include "sim/Earth.h"
 #include "sim/Motion.h"
 
@@ -73,6 +75,7 @@ Corr sensorCorrection(const BoardCal* bc) {
   noAlign.alignment_mrad.reset();
   noAlign.thermal.reset();
   noAlign.latency_ms.reset();
+  noAlign.mag_alignment_mrad.reset();
   if (noAlign.gyr) noAlign.gyr->alignment_mrad.reset();
   c.acc = correctionFor(noAlign, Eigen::Matrix3d::Identity());
   return c;
@@ -344,6 +347,49 @@ std::vector<Eigen::Vector3d> refRates(const Recording& r, const FitOptions& o, c
   return w;
 }
 
+// The fitted gyro matrix of  y - b = A R_nom^T w  (sensor axes) split as the
+// simulator's model y = diag(1+s) T^-1 R_true^T w with R_true = Exp(m) R_nom:
+// A = U Q (RQ decomposition: QR of A^-1 = Q^T U^-1, signs so that U has a
+// positive diagonal), U = diag(1+s) T^-1 upper triangular with unit-diagonal
+// T, Q = R_nom^T Exp(m)^T R_nom a rotation. Sigmas from the per-row residual
+// sums of squares rssk over dof degrees of freedom and (X^T X)^-1 (white
+// noise), plus, when given, a slow bias wander: drift[k] (rad/s, the rest
+// poses' bias scatter of row k) over the RMS reference rate x_rms[j] of
+// column j (rad/s), taken as fully correlated over the fit, so that
+// sigma(a_kj)^2 += (drift_k / x_rms_j)^2.
+void splitGyroMatrix(const Eigen::Matrix3d& A, const Eigen::Matrix3d& Rn,
+                     const Eigen::Matrix3d& XXi, const Eigen::Vector3d& rssk, double dof,
+                     GyrCal& gc, const Eigen::Vector3d& drift = Eigen::Vector3d::Zero(),
+                     const Eigen::Vector3d& x_rms = Eigen::Vector3d::Ones()) {
+  Eigen::HouseholderQR<Eigen::Matrix3d> qr(A.inverse());
+  Eigen::Matrix3d Qf = qr.householderQ();
+  Eigen::Matrix3d Rf = qr.matrixQR().triangularView<Eigen::Upper>();
+  for (int k = 0; k < 3; ++k)
+    if (Rf(k, k) < 0) {
+      Rf.row(k) *= -1;
+      Qf.col(k) *= -1;
+    }
+  const Eigen::Matrix3d Q = Qf.transpose();
+  const Eigen::Vector3d sc = Rf.inverse().diagonal();
+  const Eigen::Matrix3d T = Rf * sc.asDiagonal();  // U^-1 diag(1+s): unit diagonal
+  const Eigen::Vector3d m = logRotation(Rn * Q.transpose() * Rn.transpose());
+  for (int k = 0; k < 3; ++k) {
+    double d2 = 0;  // drift share of the off-diagonal entries of row k
+    for (int j = 0; j < 3; ++j)
+      if (j != k) d2 += std::pow(drift[k] / x_rms[j], 2) / 2;
+    gc.scale_ppm[size_t(k)] = (sc[k] - 1) * 1e6;
+    gc.scale_sigma_ppm[size_t(k)] =
+        std::sqrt(rssk[k] / dof * XXi(k, k) + std::pow(drift[k] / x_rms[k], 2)) * 1e6;
+    // Off-diagonal entries of A: their standard errors stand for the angles'.
+    gc.nonorth_sigma_mrad[size_t(k)] =
+        std::sqrt(rssk[k] / dof * (XXi.trace() - XXi(k, k)) / 2 + d2) * 1e3;
+  }
+  gc.alignment_sigma_mrad = gc.nonorth_sigma_mrad;
+  gc.has_scale = true;
+  gc.nonorth_mrad = Vec3{-T(0, 1) * 1e3, T(0, 2) * 1e3, -T(1, 2) * 1e3};
+  gc.alignment_mrad = Vec3{m[0] * 1e3, m[1] * 1e3, m[2] * 1e3};
+}
+
 }  // namespace
 
 Result<std::string> fitGyro(const Recording& r, const std::vector<Pose>& poses, const FitOptions& o,
@@ -391,51 +437,76 @@ Result<std::string> fitGyro(const Recording& r, const std::vector<Pose>& poses, 
     gc.residual_dps = np > 1 ? std::sqrt(var.sum() / 3 / (np - 1)) / kDeg : 0;
     gc.temp_degC = meanPoseTemp(poses, b);
     rep += "  " + id + fmtv("bias_dps", gc.bias_dps, 5);
-    // Scale: y - b = A x over near-constant rotations, x the reference in sensor axes.
+    // Scale, non-orthogonality and the gyro's own alignment: y = A x + c over
+    // near-constant rotations, x = R_nom^T w_ref the reference in nominal
+    // sensor axes. The offset c is fitted with A (and dropped: the bias is
+    // the rest poses'), so that the bias drift between the rest poses and the
+    // rotations (flicker, ~0.005 deg/s) does not leak into A through
+    // rotations that are not symmetric in sign (a tumble's: ~100 ppm).
     if ((ref->stim || ref->master >= 0) && ref->master != b) {
-      Eigen::Matrix3d XX = Eigen::Matrix3d::Zero();
-      Eigen::Matrix3d YX = Eigen::Matrix3d::Zero();
+      const Eigen::Matrix3d Rn = nominal(o, b);
+      Eigen::Matrix4d ZZ = Eigen::Matrix4d::Zero();
+      Eigen::Matrix<double, 3, 4> YZ = Eigen::Matrix<double, 3, 4>::Zero();
       const std::vector<size_t> rot = rotationFrames(r, wref, o, b);
       const size_t used = rot.size();
       for (size_t i : rot) {
-        const Eigen::Vector3d x = R.transpose() * wref[i];
-        XX += x * x.transpose();
-        YX += (ev(r.gyr[size_t(b)][i]) - mean) * x.transpose();
+        Eigen::Vector4d z;
+        z << Rn.transpose() * wref[i], 1.0;
+        ZZ += z * z.transpose();
+        YZ += ev(r.gyr[size_t(b)][i]) * z.transpose();
       }
+      const Eigen::Matrix3d XX = ZZ.topLeftCorner<3, 3>();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(XX);
       const double minEig = used ? es.eigenvalues()[0] / double(used) : 0;
       // Rotations about all three axes: the smallest eigenvalue of the mean
-      // x x^T must correspond to at least ~5 deg/s RMS.
+      // x x^T must correspond to at least 1 deg/s RMS.
       if (used < 100 || !(std::sqrt(std::max(0.0, minEig)) > 1.0 * kDeg)) {
+        if (used < 100) {
+          std::snprintf(buf, sizeof buf,
+                        "gyro: %s: scale, non-orthogonality and alignment need rotations about "
+                        "all three axes at near-constant rates above %.0f deg/s (found %zu "
+                        "samples, need 100; a turntable run: rimu simulate --profile turntable)",
+                        id.c_str(), o.motion_min_dps, used);
+          return Error{buf};
+        }
+        // The weakest direction in body axes names the missing axis.
+        const Eigen::Vector3d v = Rn * es.eigenvectors().col(0);
+        int ax = 0;
+        for (int k = 1; k < 3; ++k)
+          if (std::abs(v[k]) > std::abs(v[ax])) ax = k;
+        const double sgn = v[ax] < 0 ? -1 : 1;
         std::snprintf(buf, sizeof buf,
-                      "gyro: %s: the scale factor needs rotations about all three axes at "
-                      "near-constant rates above %.0f deg/s (found %zu samples, weakest "
-                      "direction %.2f deg/s RMS; a turntable run: rimu simulate --profile "
-                      "turntable)",
-                      id.c_str(), o.motion_min_dps, used, std::sqrt(std::max(0.0, minEig)) / kDeg);
+                      "gyro: %s: no rotation about body %c (weakest direction [%.2f %.2f %.2f] "
+                      "in body axes, %.2f deg/s RMS over %zu near-constant-rate samples; scale, "
+                      "non-orthogonality and alignment need rotations about all three axes, "
+                      ">= 1 deg/s RMS each: add turns about body %c, e.g. rimu simulate "
+                      "--profile turntable or tumble)",
+                      id.c_str(), kAxis[ax], sgn * v[0], sgn * v[1], sgn * v[2],
+                      std::sqrt(std::max(0.0, minEig)) / kDeg, used, kAxis[ax]);
         return Error{buf};
       }
-      const Eigen::Matrix3d A = YX * XX.inverse();
+      const Eigen::Matrix4d ZZi = ZZ.inverse();
+      const Eigen::Matrix<double, 3, 4> Ac = YZ * ZZi;
+      const Eigen::Matrix3d A = Ac.leftCols<3>();
+      const Eigen::Vector3d c = Ac.col(3);
       double rss = 0;
       Eigen::Vector3d rssk = Eigen::Vector3d::Zero();
       for (size_t i : rot) {
-        const Eigen::Vector3d e = ev(r.gyr[size_t(b)][i]) - mean - A * (R.transpose() * wref[i]);
+        const Eigen::Vector3d e = ev(r.gyr[size_t(b)][i]) - c - A * (Rn.transpose() * wref[i]);
         rss += e.squaredNorm();
         rssk += e.cwiseAbs2();
       }
-      const Eigen::Matrix3d XXi = XX.inverse();
-      for (int k = 0; k < 3; ++k) {
-        const double s = A.row(k).norm();
-        gc.scale_ppm[size_t(k)] = (s - 1) * 1e6;
-        const double sk2 = rssk[k] / std::max(1.0, double(used) - 4);
-        // sigma of |a_k| ~ sigma of a_kk (the dominant entry).
-        gc.scale_sigma_ppm[size_t(k)] = std::sqrt(sk2 * XXi(k, k)) * 1e6;
-      }
-      gc.has_scale = true;
+      // The bias wander between the rest poses, for the sigmas.
+      const Eigen::Vector3d drift =
+          np > 1 ? Eigen::Vector3d((var / (np - 1)).cwiseSqrt()) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d x_rms = (XX.diagonal() / double(used)).cwiseSqrt();
+      splitGyroMatrix(A, Rn, ZZi.topLeftCorner<3, 3>(), rssk, std::max(1.0, double(used) - 4),
+                      gc, drift, x_rms);
       gc.residual_dps = std::sqrt(rss / 3 / std::max(1.0, double(used))) / kDeg;
       std::snprintf(buf, sizeof buf, " rate residual rms %.4f deg/s over %zu samples",
                     gc.residual_dps, used);
-      rep += fmtv("scale_ppm", gc.scale_ppm, 0) + buf;
+      rep += fmtv("scale_ppm", gc.scale_ppm, 0) + fmtv("nonorth_mrad", *gc.nonorth_mrad, 3) +
+             fmtv("alignment_mrad", *gc.alignment_mrad, 3) + buf;
     } else {
       std::snprintf(buf, sizeof buf, " pose-to-pose rms %.5f deg/s", gc.residual_dps);
       rep += buf;
@@ -455,7 +526,12 @@ Result<std::string> fitGyro(const Recording& r, const std::vector<Pose>& poses, 
 
 std::vector<KnownRate> turntableRates() {
   std::vector<KnownRate> out;
-  for (const auto& p : sim::turntablePlateaus()) out.push_back({p.axis, p.rate_dps});
+  for (const auto& p : sim::turntablePlateaus()) {
+    KnownRate k;
+    k.w_dps[size_t(p.axis)] = p.rate_dps;
+    k.duration_s = sim::kTurntablePlateau_s;
+    out.push_back(k);
+  }
   return out;
 }
 
@@ -483,24 +559,44 @@ Result<std::string> fitGyroRates(const Recording& r, const std::vector<Pose>& po
   std::vector<Eigen::Vector3d> wb(P);
   Eigen::Matrix3d span = Eigen::Matrix3d::Zero();
   for (size_t p = 0; p < P; ++p) {
-    if (rates[p].axis < 0 || rates[p].axis > 2) return Error{"gyro: a known rate's axis is not 0..2"};
-    wb[p] = Eigen::Vector3d::Unit(rates[p].axis) * rates[p].rate_dps * kDeg;
+    wb[p] = ev(rates[p].w_dps) * kDeg;
     span += wb[p] * wb[p].transpose() / double(P);
     // The plateau must be the one the list says: board 1's nominal body rate.
     const Eigen::Vector3d meas = nominal(o, 0) * ev(plateaus[p].gyr[0]);
     if (!meas.allFinite() || (meas - wb[p]).norm() > 0.1 * wb[p].norm() + 0.5 * kDeg) {
       std::snprintf(buf, sizeof buf,
                     "gyro: plateau %zu (%.2f..%.2f s) turns at [%.2f %.2f %.2f] deg/s (b1, "
-                    "body axes), the known rates say %.2f deg/s about body %c",
+                    "body axes), known rate %zu says [%.2f %.2f %.2f] deg/s",
                     p + 1, plateaus[p].t0_s, plateaus[p].t1_s, meas[0] / kDeg, meas[1] / kDeg,
-                    meas[2] / kDeg, rates[p].rate_dps, kAxis[rates[p].axis]);
+                    meas[2] / kDeg, p + 1, rates[p].w_dps[0], rates[p].w_dps[1],
+                    rates[p].w_dps[2]);
+      return Error{buf};
+    }
+    // Its length, when the list gives one: detection trims the ramps, so a
+    // detected plateau is a little shorter than the nominal one.
+    const double len = plateaus[p].t1_s - plateaus[p].t0_s;
+    const double d = rates[p].duration_s;
+    if (std::isfinite(d) && (len < 0.5 * d || len > d + 2.0)) {
+      std::snprintf(buf, sizeof buf,
+                    "gyro: plateau %zu (%.2f..%.2f s) lasts %.2f s, known rate %zu says %.2f s "
+                    "(expected between %.2f and %.2f s: is a plateau missing or split?)",
+                    p + 1, plateaus[p].t0_s, plateaus[p].t1_s, len, p + 1, d, 0.5 * d, d + 2.0);
       return Error{buf};
     }
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(span);
-  if (!(es.eigenvalues()[0] > std::pow(1.0 * kDeg, 2)))
-    return Error{"gyro: the known rates do not turn about all three axes (scale, "
-                 "non-orthogonality and alignment need rotations about x, y and z)"};
+  if (!(es.eigenvalues()[0] > std::pow(1.0 * kDeg, 2))) {
+    const Eigen::Vector3d v = es.eigenvectors().col(0);
+    int ax = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(v[k]) > std::abs(v[ax])) ax = k;
+    std::snprintf(buf, sizeof buf,
+                  "gyro: the known rates do not turn about body %c (%.2f deg/s RMS in the "
+                  "weakest direction, need 1): scale, non-orthogonality and alignment need "
+                  "rotations about x, y and z",
+                  kAxis[ax], std::sqrt(std::max(0.0, es.eigenvalues()[0])) / kDeg);
+    return Error{buf};
+  }
   std::string rep = *brep;
   std::snprintf(buf, sizeof buf, "gyro: %zu known-rate plateaus (no reference)\n", P);
   rep += buf;
@@ -516,20 +612,6 @@ Result<std::string> fitGyroRates(const Recording& r, const std::vector<Pose>& po
       XX += x * x.transpose();
     }
     const Eigen::Matrix3d A = YX * XX.inverse();
-    // A = U Q: QR of A^-1 = Q^T U^-1, signs so that U has a positive diagonal.
-    Eigen::HouseholderQR<Eigen::Matrix3d> qr(A.inverse());
-    Eigen::Matrix3d Qf = qr.householderQ();
-    Eigen::Matrix3d Rf = qr.matrixQR().triangularView<Eigen::Upper>();
-    for (int k = 0; k < 3; ++k)
-      if (Rf(k, k) < 0) {
-        Rf.row(k) *= -1;
-        Qf.col(k) *= -1;
-      }
-    const Eigen::Matrix3d U = Rf.inverse(), Q = Qf.transpose();
-    Eigen::Vector3d sc;
-    for (int k = 0; k < 3; ++k) sc[k] = U(k, k);
-    const Eigen::Matrix3d T = Rf * sc.asDiagonal();  // U^-1 diag(1+s): unit diagonal
-    const Eigen::Vector3d m = logRotation(Rn * Q.transpose() * Rn.transpose());
     double rss = 0;
     Eigen::Vector3d rssk = Eigen::Vector3d::Zero();
     for (size_t p = 0; p < P; ++p) {
@@ -538,21 +620,7 @@ Result<std::string> fitGyroRates(const Recording& r, const std::vector<Pose>& po
       rss += e.squaredNorm();
       rssk += e.cwiseAbs2();
     }
-    const Eigen::Matrix3d XXi = XX.inverse();
-    const double dof = std::max(1.0, double(P) - 3);
-    Vec3 sOff{};
-    for (int k = 0; k < 3; ++k) {
-      gc.scale_ppm[size_t(k)] = (sc[k] - 1) * 1e6;
-      gc.scale_sigma_ppm[size_t(k)] = std::sqrt(rssk[k] / dof * XXi(k, k)) * 1e6;
-      // Off-diagonal entries of A: their standard errors stand for the angles'.
-      const double so = std::sqrt(rssk[k] / dof * (XXi.trace() - XXi(k, k)) / 2) * 1e3;
-      sOff[size_t(k)] = so;
-    }
-    gc.has_scale = true;
-    gc.nonorth_mrad = Vec3{-T(0, 1) * 1e3, T(0, 2) * 1e3, -T(1, 2) * 1e3};
-    gc.nonorth_sigma_mrad = sOff;
-    gc.alignment_mrad = Vec3{m[0] * 1e3, m[1] * 1e3, m[2] * 1e3};
-    gc.alignment_sigma_mrad = sOff;
+    splitGyroMatrix(A, Rn, XX.inverse(), rssk, std::max(1.0, double(P) - 3), gc);
     gc.plateaus = int(P);
     gc.residual_dps = std::sqrt(rss / 3 / double(P)) / kDeg;
     cal.board(id).gyr = gc;
@@ -793,12 +861,36 @@ Result<std::string> fitLatency(const Recording& r, const FitOptions& o, Calibrat
   std::snprintf(buf, sizeof buf, "latency: reference %s, %.1f s of motion", o.reference.c_str(),
                 double(moving) * dt);
   rep += buf;
-  if (ref->stim && std::isfinite(r.ref_latency_s)) {
-    std::snprintf(buf, sizeof buf, "; STIM300 latency field %.0f us (not added)",
-                  r.ref_latency_s * 1e6);
-    rep += buf;
-  }
   rep += "\n";
+  // The STIM300's own latency against the device clock, from its datagrams.
+  std::optional<ReferenceTiming> stimT;
+  if (r.stim_timing.size() >= 3) {
+    auto tm = attitude::stimTiming(r.stim_timing);
+    if (tm) {
+      ReferenceTiming t;
+      t.latency_ms = tm->latency_mean_s * 1e3;
+      t.latency_std_ms = tm->latency_std_s * 1e3;
+      t.latency_min_ms = tm->latency_min_s * 1e3;
+      t.latency_max_ms = tm->latency_max_s * 1e3;
+      t.drift_ppm = tm->drift_ppm;
+      t.jitter_rms_ms = tm->jitter_rms_s * 1e3;
+      t.datagrams = int(std::min<size_t>(tm->n, 2000000000));
+      t.gaps = int(std::min<uint64_t>(tm->gaps, 2000000000));
+      stimT = t;
+      std::snprintf(buf, sizeof buf,
+                    "  stim300 (reference) latency_ms %.3f (datagram latency field, std %.3f, "
+                    "%.3f..%.3f) against the device clock; counter drift %.2f ppm, time-stamp "
+                    "jitter rms %.3f ms, %d datagrams, %d counter gaps%s\n",
+                    t.latency_ms, t.latency_std_ms, t.latency_min_ms, t.latency_max_ms,
+                    t.drift_ppm, t.jitter_rms_ms, t.datagrams, t.gaps,
+                    ref->stim ? "; board latencies below are relative to its samples (add it "
+                                "for the device clock)"
+                              : "");
+      rep += buf;
+    } else {
+      rep += "  stim300 timing not measured: " + tm.error().message + "\n";
+    }
+  }
   std::vector<std::pair<double, double>> out(size_t(r.n_boards), {0.0, 0.0});
   for (int b = 0; b < r.n_boards; ++b) {
     const std::string& id = r.ids[size_t(b)];
@@ -855,6 +947,7 @@ Result<std::string> fitLatency(const Recording& r, const FitOptions& o, Calibrat
     bc.latency_ms = out[size_t(b)].first;
     bc.latency_sigma_ms = out[size_t(b)].second;
   }
+  if (stimT) cal.stim300 = stimT;
   return rep;
 }
 

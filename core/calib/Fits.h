@@ -11,8 +11,12 @@
 //              so that |f| = g (WGS-84 Somigliana at the latitude) in every pose.
 //  fitGyro     bias from the rest poses (minus the Earth rate: the reference's
 //              reading, or its vertical part omega_e sin(lat) along the measured
-//              up); scale from rotations against the reference, least squares on
-//              the rate vectors (y - b = A w_ref, scale = |row of A| - 1).
+//              up); then, against a reference (stim or bN), the full 3x3
+//              least squares y - b = A R_nom^T w_ref over the near-constant
+//              rotations, split like fitGyroRates (A = U Q, RQ) into scale,
+//              non-orthogonality and the gyro triad's own alignment; refused
+//              (naming the body axis) when the rotations do not turn about
+//              all three axes.
 //  fitAlign    Wahba's problem by SVD (Markley 1988) per board: calibrated
 //              specific-force vectors at the poses (and calibrated rate vectors
 //              during rotations) against the reference's.
@@ -26,6 +30,7 @@
 #include <vector>
 
 #include "calib/Calibration.h"
+#include "calib/KnownRates.h"
 #include "calib/Recording.h"
 #include "common/Result.h"
 #include "fusion/Mounting.h"
@@ -71,19 +76,17 @@ Result<std::string> fitThermal(const Recording& r, const std::vector<Pose>& pose
 Result<std::string> fitMagAlign(const Recording& r, const std::vector<Pose>& poses,
                                 const FitOptions& o, Calibration& cal);
 
-// A known turntable rate: rate_dps about body axis `axis` (0 x, 1 y, 2 z).
-struct KnownRate {
-  int axis = 0;
-  double rate_dps = 0;
-};
 // The turntable procedure of the simulator's `turntable` profile
-// (sim::turntablePlateaus: x, y, z at +-10, +-50, +-150 deg/s), in order.
+// (sim::turntablePlateaus: x, y, z at +-10, +-50, +-150 deg/s, 10 s each), in
+// order. A rates file gives others (KnownRates.h, rimu calibrate --rates).
 std::vector<KnownRate> turntableRates();
 
 // Gyro calibration from known rates without a reference (fitGyroRates): the
 // bias from the rest poses (as fitGyro with reference none), then per board
 // the full matrix A of  y_p - b = A R_nom^T w_p  over the constant-rate
-// plateaus (detectPlateaus, matched in order to `rates`), split A = U Q (RQ
+// plateaus (detectPlateaus, matched in order to `rates`: each plateau must
+// turn at its rate, within 10 % + 0.5 deg/s on b1, and, when the rate has a
+// duration_s, last between half of it and it + 2 s), split A = U Q (RQ
 // decomposition: U = diag(1+s) T^-1 upper triangular, Q a rotation) into
 // scale, non-orthogonality and the gyro triad's alignment.
 Result<std::string> fitGyroRates(const Recording& r, const std::vector<Pose>& poses,

@@ -43,6 +43,7 @@ void Recorder::onSensorFrame(const SensorFrame& f) {
 }
 
 void Recorder::onStimSample(const StimSample& s) {
+  r_.stim_timing.push_back({s.t_s, s.counter, s.latency_s});
   if (r_.t_s.empty()) return;
   const double rate = info_rate_ > 0 ? info_rate_ : 125.0;
   const double dt = std::isnan(prev_stim_t_) ? 1.0 / rate : s.t_s - prev_stim_t_;

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "attitude/Alignment.h"
 #include "common/Result.h"
 #include "protocol/Frames.h"
 
@@ -41,6 +42,9 @@ struct Recording {
   std::vector<Vec3> ref_gyr, ref_acc;
   bool has_ref = false;
   double ref_latency_s = kNaN;  // mean datagram latency field
+  // Every STIM300 datagram's time stamp, counter and latency field (paired or
+  // not), for its own timing against the device clock (attitude::stimTiming).
+  std::vector<attitude::StimTimingSample> stim_timing;
   size_t frames() const { return t_s.size(); }
 };
 

@@ -293,10 +293,14 @@ std::vector<allan::DevResult> Characterization::curves() const {
   return allan_->curves();
 }
 
-json Characterization::allanJson(const std::string& input) const {
+json Characterization::allanJson(const std::string& input) const { return *allanJson(input, {}); }
+
+std::optional<json> Characterization::allanJson(
+    const std::string& input, const std::function<bool(size_t, size_t)>& keep_going) const {
   std::vector<AllanChannel> chans;
   const auto devs = curves();
   for (size_t i = 0; i < devs.size(); ++i) {
+    if (keep_going && !keep_going(i, devs.size())) return std::nullopt;
     AllanChannel c;
     c.name = names_[i];
     c.unit = channelSensor(c.name) == ChannelSensor::Gyro ? "rad/s" : "m/s^2";
@@ -310,6 +314,7 @@ json Characterization::allanJson(const std::string& input) const {
       c.paramsError = "no tau could be computed yet";
     chans.push_back(std::move(c));
   }
+  if (keep_going && !keep_going(devs.size(), devs.size())) return std::nullopt;
   const double skip =
       std::isfinite(measure_t0_s_) && std::isfinite(first_t_s_) ? measure_t0_s_ - first_t_s_ : 0.0;
   return allanDocument(input, "rimu", allan::DevType::OADEV, opt_.confidence, skip, chans);

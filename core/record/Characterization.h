@@ -22,7 +22,9 @@
 // Resuming after a crash is feeding the recording again: the engine's state
 // is a function of the frames alone.
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -95,6 +97,13 @@ class Characterization final : public FrameSink {
 
   // Curves and noise parameters as `rimu allan --json` writes them.
   nlohmann::json allanJson(const std::string& input) const;
+  // The same, asking keep_going(done, total) before each channel's noise
+  // analysis (the slow part) and once more at the end (done == total); when it
+  // returns false the work stops there and the result is nullopt: nothing
+  // half made (the station's cancellable "Compute weights").
+  std::optional<nlohmann::json> allanJson(
+      const std::string& input,
+      const std::function<bool(size_t done, size_t total)>& keep_going) const;
   // The session's own record: options, phase, warm-up, temperatures, warnings.
   nlohmann::json summaryJson() const;
   size_t memoryBytes() const;

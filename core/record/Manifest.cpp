@@ -125,6 +125,33 @@ class Reader {
 
 }  // namespace
 
+std::vector<NoteView> currentNotes(const Manifest& m) {
+  std::vector<NoteView> notes;
+  std::vector<int64_t> at(m.events.size(), -1);  // event index -> position in notes
+  std::vector<bool> gone;
+  for (size_t i = 0; i < m.events.size(); ++i) {
+    const SessionEvent& e = m.events[i];
+    if (e.kind == kAnnotation) {
+      at[i] = int64_t(notes.size());
+      notes.push_back({i, e, false});
+      gone.push_back(false);
+    } else if ((e.kind == kAnnotationEdit || e.kind == kAnnotationDelete) && e.ref && *e.ref < i &&
+               at[size_t(*e.ref)] >= 0) {
+      const size_t k = size_t(at[size_t(*e.ref)]);
+      if (e.kind == kAnnotationDelete) {
+        gone[k] = true;
+      } else {
+        notes[k].note.text = e.text;
+        notes[k].edited = true;
+      }
+    }
+  }
+  std::vector<NoteView> out;
+  for (size_t k = 0; k < notes.size(); ++k)
+    if (!gone[k]) out.push_back(std::move(notes[k]));
+  return out;
+}
+
 std::string toJson(const Manifest& m) {
   json device = nullptr;
   if (m.device) {
@@ -142,6 +169,7 @@ std::string toJson(const Manifest& m) {
   for (const auto& e : m.events) {
     json je = {{"t_s", e.t_s}, {"kind", e.kind}, {"text", e.text}};
     if (e.device_t_s) je["device_t_s"] = *e.device_t_s;
+    if (e.ref) je["ref"] = *e.ref;
     events.push_back(std::move(je));
   }
   json gaps = json::array();
@@ -249,6 +277,14 @@ Result<Manifest> parseManifest(const std::string& text, const std::string& where
       x.kind = r.string(e, "kind", p);
       x.text = r.string(e, "text", p, false);
       if (r.field(e, "device_t_s", p, false)) x.device_t_s = r.number(e, "device_t_s", p, 0);
+      if (x.kind == kAnnotationEdit || x.kind == kAnnotationDelete) {
+        // A correction names an earlier note of this manifest.
+        const uint64_t ref = r.count(e, "ref", p);
+        if (!r.failed() && (ref >= m.events.size() || m.events[size_t(ref)].kind != kAnnotation))
+          r.fail(p + "ref", "expected the index of an earlier \"annotation\" event, got " +
+                                std::to_string(ref));
+        x.ref = ref;
+      }
       if (m.events.size() < Manifest::kMaxEvents) m.events.push_back(x);
     }
   }

@@ -37,7 +37,15 @@ struct SessionEvent {
   // Device time of the event (annotations: the newest frame when it was
   // typed); absent in older manifests and for host-side events.
   std::optional<double> device_t_s = std::nullopt;
+  // Corrections of a note, appended and never rewriting it: kinds
+  // kAnnotationEdit (text: the new text) and kAnnotationDelete carry the
+  // index in events[] of the "annotation" they correct (an earlier event).
+  std::optional<uint64_t> ref = std::nullopt;
 };
+
+inline constexpr const char* kAnnotation = "annotation";
+inline constexpr const char* kAnnotationEdit = "annotation-edit";
+inline constexpr const char* kAnnotationDelete = "annotation-delete";
 
 struct DeviceSummary {
   std::string firmware, build, serial;
@@ -75,6 +83,16 @@ struct Manifest {
 
   static constexpr size_t kMaxEvents = 10000;
 };
+
+// The flight notes as they stand: every "annotation" event in order, with the
+// text of its latest "annotation-edit" and without those an
+// "annotation-delete" removed. The manifest itself keeps every version.
+struct NoteView {
+  size_t event = 0;   // index of the annotation in events[]
+  SessionEvent note;  // t_s and device_t_s of the original, text as it stands
+  bool edited = false;
+};
+std::vector<NoteView> currentNotes(const Manifest& m);
 
 std::string toJson(const Manifest& m);
 // `where` prefixes messages: "DIR/manifest.json".

@@ -606,6 +606,7 @@ void walk(V& v, SimConfig& c) {
     v.vec3("error_deg", c.ahrs.error_deg, VecKind::Any);
     v.vec3("noise_deg", c.ahrs.noise_deg, VecKind::NonNeg);
     v.num("mag_noise_uT", c.ahrs.mag_noise_uT, 0, kBig);
+    v.num("latency_ms", c.ahrs.latency_ms, 0, 1000);
   });
 }
 

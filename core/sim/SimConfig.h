@@ -150,6 +150,10 @@ struct AhrsConfig {
   Vec3 error_deg{0.3, 0.1, -0.1};    // constant heading, pitch, roll error
   Vec3 noise_deg{0.05, 0.02, 0.02};  // white noise of heading, pitch, roll
   double mag_noise_uT = 0.05;
+  // The AHRS reports the attitude of this long before the packet's time
+  // stamp (its filter and link delay; a real unit's is tens of ms), so a
+  // comparison must align time first (docs/attitude.md "Comparison").
+  double latency_ms = 0;
   bool operator==(const AhrsConfig&) const = default;
 };
 

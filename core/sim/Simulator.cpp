@@ -220,7 +220,10 @@ class SimulatorImpl final : public Simulator {
         emit(rimu_build_stim300(pkt_.data(), pkt_.size(), seq_++, t_us, dgram_.data(), n), out);
     }
     if (ahrs_ && due(n_ahrs_, cfg_.ahrs.rate_hz, t_us)) {
-      const AhrsModel::Out a = ahrs_->sample(headingPitchRoll_deg(kin.q_nb), in.m_b_uT);
+      const double lat_s = cfg_.ahrs.latency_ms * 1e-3;
+      const Kinematics seen = lat_s > 0 ? motion_->at(std::max(0.0, t_s - lat_s)) : kin;
+      const AhrsModel::Out a = ahrs_->sample(headingPitchRoll_deg(seen.q_nb),
+                                             lat_s > 0 ? inputsOf(seen).m_b_uT : in.m_b_uT);
       if (streaming_)
         emit(rimu_build_ahrs(pkt_.data(), pkt_.size(), seq_++, t_us, a.hpr_deg[0], a.hpr_deg[1],
                              a.hpr_deg[2], a.mag_uT, 3),

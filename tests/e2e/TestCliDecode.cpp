@@ -67,20 +67,27 @@ class TestCliDecode : public QObject {
     QVERIFY(m.open(QIODevice::WriteOnly));
     // (No raw string here: moc mis-parses a raw string holding a closing
     // parenthesis and a quote.)
-    m.write("{\"format\": \"rimu-session\", \"version\": 1, \"stream\": \"stream.rimu\",\n"
-            " \"start_s\": 1800000000, \"complete\": true, \"bytes\": 1, \"gaps\": [],\n"
-            " \"events\": [{\"t_s\": 1800000000, \"kind\": \"connected\", \"text\": \"demo\"},\n"
-            "  {\"t_s\": 1800000012.5, \"kind\": \"annotation\", \"text\": \"gear \\\"down\\\"\",\n"
-            "   \"device_t_s\": 12.25},\n"
-            "  {\"t_s\": 1800000020, \"kind\": \"annotation\", \"text\": \"old note\"}]}");
+    m.write(
+        "{\"format\": \"rimu-session\", \"version\": 1, \"stream\": \"stream.rimu\",\n"
+        " \"start_s\": 1800000000, \"complete\": true, \"bytes\": 1, \"gaps\": [],\n"
+        " \"events\": [{\"t_s\": 1800000000, \"kind\": \"connected\", \"text\": \"demo\"},\n"
+        "  {\"t_s\": 1800000012.5, \"kind\": \"annotation\", \"text\": \"gear \\\"down\\\"\",\n"
+        "   \"device_t_s\": 12.25},\n"
+        "  {\"t_s\": 1800000020, \"kind\": \"annotation\", \"text\": \"old note\"},\n"
+        "  {\"t_s\": 1800000021, \"kind\": \"annotation\", \"text\": \"spurious\"},\n"
+        "  {\"t_s\": 1800000030, \"kind\": \"annotation-edit\", \"text\": \"new note\",\n"
+        "   \"ref\": 2},\n"
+        "  {\"t_s\": 1800000031, \"kind\": \"annotation-delete\", \"text\": \"\", \"ref\": 3}]}");
     m.close();
     const auto r = runCli({"decode", d, "--stats"});
     QCOMPARE(r.exitCode, 0);
     QVERIFY2(r.out.contains(
                  "annotation device_t_s=12.250000 host_t_s=1800000012.500 text=\"gear \\\"down\\\"\"\n"),
              qPrintable(r.out));
-    QVERIFY2(r.out.contains("annotation device_t_s=- host_t_s=1800000020.000 text=\"old note\"\n"),
+    // Corrected in the station (annotation-edit / -delete): as they stand.
+    QVERIFY2(r.out.contains("annotation device_t_s=- host_t_s=1800000020.000 text=\"new note\"\n"),
              qPrintable(r.out));
+    QVERIFY(!r.out.contains("old note") && !r.out.contains("spurious"));
     QVERIFY(!r.out.contains("connected"));
     QVERIFY(r.out.trimmed().split('\n').last().startsWith("frames=15000 "));
   }

@@ -98,6 +98,10 @@ class TestPackagingFiles : public QObject {
         tty = true;
         QVERIFY2(l.contains("TAG+=\"uaccess\""), qPrintable(l));
         QVERIFY2(!l.contains("MODE=\"0666\""), "world-writable ports: use uaccess");
+        // 60-serial.rules (usb_id) runs after this file: ID_SERIAL* are still
+        // empty here, the link must take the USB device's attribute.
+        QVERIFY2(!l.contains("$env{ID_SERIAL"), qPrintable("empty serial in the link: " + l));
+        QVERIFY2(l.contains("SYMLINK+=\"rimu-cube-$attr{serial}\""), qPrintable(l));
       }
       if (l.contains("SUBSYSTEM==\"usb\"")) usb = true;
     }

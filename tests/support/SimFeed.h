@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The simulated cube's bytes through RimuDecoder into a sink, one simulated
-// second at a time, for tests that need a whole motion profile (the mounting
-// check on the turntable). Also the mounting errors those tests inject.
+// The simulated cube's bytes through RimuDecoder into a sink: the one loop
+// every test that needs a whole motion profile uses (the calibration fits,
+// the mounting check, the station's wizard). Also the mounting errors those
+// tests inject.
 #include <Eigen/Core>
 #include <functional>
 #include <string>
@@ -14,28 +15,57 @@
 
 namespace rimu::test {
 
-// Runs `profile` into `sink` until the profile ends or `stop()` is true;
-// `perSecond` (optional) runs after each simulated second.
-inline Status feedSimulation(const sim::SimConfig& cfg, const std::string& profile,
-                             FrameSink& sink, const std::function<bool()>& stop = {},
-                             const std::function<void()>& perSecond = {}, uint64_t seed = 5) {
+struct SimFeedOptions {
+  uint64_t seed = 5;
+  double duration_s = 0;  // 0: the profile's own length
+  double step_s = 1.0;    // simulated seconds per run() call
+  std::function<bool()> stop;          // checked before each step (optional)
+  std::function<void()> afterStep;     // runs after each step (optional)
+  bool finish = true;                  // decoder.finish(sink) at the end
+};
+
+// Runs `profile` into `sink` until it ends or `stop()` is true.
+inline Status simulateInto(const sim::SimConfig& cfg, const std::string& profile, FrameSink& sink,
+                           const SimFeedOptions& o) {
   sim::SimOptions opt;
   opt.profile = profile;
-  opt.seed = seed;
+  opt.seed = o.seed;
+  opt.duration_s = o.duration_s;
   auto s = sim::Simulator::create(cfg, opt);
   if (!s) return s.error();
   RimuDecoder dec;
   std::vector<uint8_t> bytes;
   bool more = true;
-  double t = 0;
-  while (more && !(stop && stop())) {
+  while (more && !(o.stop && o.stop())) {
     bytes.clear();
-    t += 1.0;
-    more = (*s)->run(t, bytes);
+    more = (*s)->run((*s)->time_s() + o.step_s, bytes);
     dec.feed(bytes.data(), bytes.size(), sink);
-    if (perSecond) perSecond();
+    if (o.afterStep) o.afterStep();
   }
+  if (o.finish) dec.finish(sink);
   return okStatus();
+}
+
+// The whole run of `duration_s` (0: the profile's length), 10 s at a time.
+inline Status simulateInto(const sim::SimConfig& cfg, const std::string& profile, double duration_s,
+                           uint64_t seed, FrameSink& sink) {
+  SimFeedOptions o;
+  o.seed = seed;
+  o.duration_s = duration_s;
+  o.step_s = 10;
+  return simulateInto(cfg, profile, sink, o);
+}
+
+// One simulated second at a time; `perSecond` (optional) runs after each.
+inline Status feedSimulation(const sim::SimConfig& cfg, const std::string& profile,
+                             FrameSink& sink, const std::function<bool()>& stop = {},
+                             const std::function<void()>& perSecond = {}, uint64_t seed = 5) {
+  SimFeedOptions o;
+  o.seed = seed;
+  o.stop = stop;
+  o.afterStep = perSecond;
+  o.finish = false;
+  return simulateInto(cfg, profile, sink, o);
 }
 
 // The default cube with board `index` (0-based) mounted turned 180 deg about

@@ -9,9 +9,11 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
+#include <cmath>
 
 #include "attitude/AttitudeIndicator.h"
 #include "attitude/AttitudeView.h"
+#include "plot/ChartsCurvePlot.h"
 #include "attitude/Compass.h"
 #include "plot/CurvePlot.h"
 
@@ -187,6 +189,67 @@ class TestAttitudeView : public QObject {
     QVERIFY2(v.differencePlot()->exportTo(dir.filePath("d.png"), &err), qPrintable(err));
     QVERIFY2(v.anglePlot(0)->exportTo(dir.filePath("h.svg"), &err), qPrintable(err));
     QVERIFY(QImage(dir.filePath("d.png")).width() > 100);
+  }
+
+  // The heading plot shows 0..360°: a turn through north leaves the plot at
+  // one edge and comes back at the other, never a line across the plot.
+  void headingWrapBreaksTheCurveAtTheEdges() {
+    AttitudeView v;
+    AttitudeSnapshot s = sample();
+    s.version = 9;
+    for (size_t i = 0; i < s.plot_t_s.size(); ++i) {
+      // est: 350° → 10° (through north, rising); ref: 10° → −10° = 350° (falling)
+      s.plot_est_deg[0][i] = -10 + 20.0 * double(i) / double(s.plot_t_s.size() - 1);
+      s.plot_ref_deg[0][i] = 10 - 20.0 * double(i) / double(s.plot_t_s.size() - 1);
+    }
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.showSnapshot(s);
+    auto* plot = qobject_cast<rimu::widgets::ChartsCurvePlot*>(v.anglePlot(0));
+    QVERIFY(plot);
+    const auto lines = plot->drawnLines();
+    QCOMPARE(lines.size(), size_t(4));  // two runs for each of the two curves
+    for (const auto& run : lines)
+      for (size_t i = 0; i < run.size(); ++i) {
+        QVERIFY(run[i].y() >= 0 && run[i].y() <= 360);
+        if (i > 0) QVERIFY2(std::abs(run[i].y() - run[i - 1].y()) < 1, "a jump inside a run");
+      }
+    // The runs end and start on the edges, at the instant of the crossing.
+    QCOMPARE(lines[0].back().y(), 360.0);
+    QCOMPARE(lines[1].front().y(), 0.0);
+    QCOMPARE(lines[0].back().x(), lines[1].front().x());
+    QVERIFY(std::abs(lines[0].back().x() - 4.99) < 0.03);  // halfway through 0..9.98 s
+    QCOMPARE(lines[2].back().y(), 0.0);
+    QCOMPARE(lines[3].front().y(), 360.0);
+    QCOMPARE(plot->legendEntries().size(), 2);
+    double x0, x1, y0, y1;
+    plot->range(x0, x1, y0, y1);
+    QCOMPARE(y0, 0.0);  // the whole rose
+    QCOMPARE(y1, 360.0);
+  }
+
+  // A zoom the user made survives the next snapshots (the plots do not jump
+  // back once a second); fitting again follows the data again.
+  void aZoomSurvivesNewSnapshots() {
+    AttitudeView v;
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    AttitudeSnapshot s = sample();
+    v.showSnapshot(s);
+    CurvePlot* pitch = v.anglePlot(1);
+    pitch->setRange(2, 4, 1.5, 2.5);  // as a rubber-band zoom does
+    for (double& t : s.plot_t_s) t += 100;
+    s.version = 8;
+    v.showSnapshot(s);
+    double x0, x1, y0, y1;
+    pitch->range(x0, x1, y0, y1);
+    QCOMPARE(x0, 2.0);
+    QCOMPARE(x1, 4.0);
+    pitch->fitRange();
+    s.version = 9;
+    v.showSnapshot(s);
+    pitch->range(x0, x1, y0, y1);
+    QVERIFY2(x0 >= 90 && x1 >= 109, qPrintable(QString("%1 %2").arg(x0).arg(x1)));
   }
 
   void statusSaysWhenThereIsNoAhrs() {

@@ -7,6 +7,7 @@
 #include <QGraphicsView>
 #include <QTest>
 #include <cmath>
+#include <limits>
 
 #include "plot/ChartsCurvePlot.h"
 
@@ -144,6 +145,34 @@ class TestChartsCurvePlot : public QObject {
     plot.setCurves({allanCurve()});
     plot.range(x0, x1, y0, y1);
     QVERIFY2(x0 <= 0.01 && x1 >= 655, qPrintable(QString("%1 %2").arg(x0).arg(x1)));
+  }
+
+
+  // A NaN breaks a curve into runs: no line is drawn across the gap, and the
+  // curve keeps one legend entry.
+  void aNanBreaksTheCurveWithOneLegendEntry() {
+    ChartsCurvePlot plot;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    CurvePlot::Curve c{"heading", Qt::red, {0, 1, 2, 2, 3, 4}, {10, 20, 30, nan, 5, 6}, {}, {}};
+    CurvePlot::Curve d{"reference", Qt::blue, {0, 4}, {1, 2}, {}, {}};
+    plot.setCurves({c, d});
+    plot.show();  // the legend lays its markers out once shown
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    const auto lines = plot.drawnLines();
+    QCOMPARE(lines.size(), size_t(3));
+    QCOMPARE(lines[0].size(), size_t(3));
+    QCOMPARE(lines[0].back(), QPointF(2, 30));
+    QCOMPARE(lines[1].size(), size_t(2));
+    QCOMPARE(lines[1].front(), QPointF(3, 5));
+    QCOMPARE(lines[2].size(), size_t(2));
+    QCOMPARE(plot.legendEntries(), QStringList({"heading", "reference"}));
+    QCOMPARE(plot.curveCount(), 2);
+    // Leading, trailing and repeated NaNs make no empty runs.
+    CurvePlot::Curve e{"e", Qt::red, {0, 1, 2, 3, 4}, {nan, 1, nan, nan, 2}, {}, {}};
+    plot.setCurves({e});
+    QCOMPARE(plot.drawnLines().size(), size_t(2));
+    QTest::qWait(10);
+    QCOMPARE(plot.legendEntries(), QStringList({"e"}));
   }
 };
 

@@ -251,6 +251,28 @@ class TestLiveView : public QObject {
     QVERIFY(b.isEnabled("axis", "x"));
     QVERIFY(b.isEnabled("source", "b1"));
   }
+
+  // Narrow (a translation, 150-200 % scale, a small laptop): the controls go
+  // below the channel pickers instead of widening the window past the screen.
+  void narrowViewPutsTheControlsOnASecondRow() {
+    LiveView v;
+    v.resize(2400, 500);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    QTRY_VERIFY(!v.controlsOnSecondRow());
+    auto* pickers = v.findChild<QWidget*>("livePickers");
+    auto* controls = v.findChild<QWidget*>("liveControls");
+    QVERIFY(pickers && controls);
+    QCOMPARE(controls->y(), pickers->y());
+    v.resize(500, 500);
+    QTRY_VERIFY(v.controlsOnSecondRow());
+    QTRY_VERIFY(controls->y() > pickers->y());
+    QVERIFY(controls->geometry().right() <= v.width());  // nothing off the right edge
+    // The view can be that narrow: its minimum is the controls', not both groups'.
+    QVERIFY(v.minimumSizeHint().width() <= 500);
+    v.resize(2400, 500);
+    QTRY_VERIFY(!v.controlsOnSecondRow());
+  }
 };
 
 QTEST_MAIN(TestLiveView)

@@ -26,6 +26,10 @@ struct AttitudeRequest {
   double declination_deg = 0;                                      // east positive
   double window_s = 60;      // the windowed statistics (Table 6 of the paper)
   double plot_span_s = 300;  // time the plots show (newest), 0 = all kept
+  // Align the reference's time to the estimate's before comparing: its
+  // delay estimated by cross-correlation of the angle rates (as
+  // `rimu compare --align`), re-estimated every few seconds while moving.
+  bool align_time = true;
 };
 
 struct AttitudeSnapshot {
@@ -51,6 +55,11 @@ struct AttitudeSnapshot {
   std::array<attitude::DiffStats, 3> stats{};
   std::array<double, 3> trend_est_mdegps{kNoAngle, kNoAngle, kNoAngle}, trend_ref_mdegps{kNoAngle, kNoAngle, kNoAngle};
   double heading_offset_deg = kNoAngle;  // constant heading offset (circular mean of the difference)
+  // Time alignment: the reference's delay behind the estimate [s] applied
+  // to the comparison (NaN: none), and how it was found or why not.
+  bool align_time = true;
+  double ref_delay_s = kNoAngle;
+  std::string align_note;
   double window_s = 60;
   std::array<std::vector<attitude::WindowStats>, 3> windows;
   // Distribution comparison: the same reference against the weighted-fused

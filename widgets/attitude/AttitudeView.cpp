@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "attitude/AttitudeView.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -14,6 +15,7 @@
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <cmath>
 
 #include "attitude/AttitudeIndicator.h"
 #include "attitude/Compass.h"
@@ -31,6 +33,33 @@ QString num(double v, int decimals = 3) {
 }
 // Heading for display in [0, 360).
 double heading360(double h) { return h < 0 ? h + 360 : h; }
+
+// Heading in [0, 360): where it wraps the curve leaves at one edge and comes
+// back at the other (a NaN between breaks the line, CurvePlot's convention),
+// instead of a vertical line across the plot.
+void wrapHeading(CurvePlot::Curve& c) {
+  std::vector<double> x, y;
+  x.reserve(c.x.size() + 8);
+  y.reserve(c.y.size() + 8);
+  for (size_t i = 0; i < c.x.size() && i < c.y.size(); ++i) {
+    const double h = std::isfinite(c.y[i]) ? heading360(c.y[i]) : c.y[i];
+    if (!y.empty() && std::isfinite(y.back()) && std::isfinite(h) && std::abs(h - y.back()) > 180) {
+      // Crossing 360 → 0 (rising) or 0 → 360 (falling): the edge is reached
+      // where the unwrapped heading crosses it, linearly between the samples.
+      const bool up = h < y.back();
+      const double unwrapped = up ? h + 360 : h - 360;
+      const double edge = up ? 360.0 : 0.0;
+      const double f = (edge - y.back()) / (unwrapped - y.back());
+      const double xe = x.back() + f * (c.x[i] - x.back());
+      x.insert(x.end(), {xe, xe, xe});
+      y.insert(y.end(), {edge, std::nan(""), 360.0 - edge});
+    }
+    x.push_back(c.x[i]);
+    y.push_back(h);
+  }
+  c.x = std::move(x);
+  c.y = std::move(y);
+}
 
 CurvePlot::Curve curve(const QString& name, const QColor& color, const std::vector<double>& x,
                        const std::vector<double>& y) {
@@ -101,22 +130,34 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   reset->setToolTip(tr("Restart the filters and the statistics (takes the weights view's table "
                        "now)"));
   bar->addWidget(reset);
-  bar->addWidget(new QLabel(tr("Plot")));
+  bar->addStretch(1);
+  top->addLayout(bar);
+  // Second row: what is shown (no restart of the filters).
+  auto* view = new QHBoxLayout;
+  view->addWidget(new QLabel(tr("Plot")));
   span_ = new QComboBox;
   span_->setObjectName("span");
   for (auto [label, s] : {std::pair{tr("1 min"), 60.0}, {tr("5 min"), 300.0},
                           {tr("30 min"), 1800.0}, {tr("all kept"), 0.0}})
     span_->addItem(label, s);
   span_->setCurrentIndex(1);
-  bar->addWidget(span_);
-  bar->addWidget(new QLabel(tr("Windows")));
+  view->addWidget(span_);
+  alignTime_ = new QCheckBox(tr("Align time"));
+  alignTime_->setObjectName("alignTime");
+  alignTime_->setChecked(true);
+  alignTime_->setToolTip(
+      tr("Compare the reference with the estimate of the instant it describes: its delay "
+         "(filter and link latency) estimated by cross-correlation of the angle rates while "
+         "the cube moves, re-estimated every 5 s"));
+  view->addWidget(alignTime_);
+  view->addWidget(new QLabel(tr("Windows")));
   window_ = new QComboBox;
   window_->setObjectName("window");
   for (double w : {10.0, 30.0, 60.0, 300.0}) window_->addItem(tr("%1 s").arg(w), w);
   window_->setCurrentIndex(2);
-  bar->addWidget(window_);
-  bar->addStretch(1);
-  top->addLayout(bar);
+  view->addWidget(window_);
+  view->addStretch(1);
+  top->addLayout(view);
   status_ = new QLabel;
   status_->setObjectName("status");
   status_->setWordWrap(true);
@@ -150,6 +191,7 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
     p->setTitle(names[k]);
     p->setAxes(tr("device time [s]"), CurvePlot::Scale::Linear, tr("angle [deg]"),
                CurvePlot::Scale::Linear);
+    if (k == 0) p->setFitLimitsY(0, 360);  // the whole compass rose, whatever the data
     angle_[k] = p;
     grid->addWidget(p, k / 2, k % 2);
   }
@@ -222,6 +264,7 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   connect(window_, &QComboBox::activated, this, changed);
   connect(span_, &QComboBox::activated, this,
           [this] { emit plotSpanChanged(span_->currentData().toDouble()); });
+  connect(alignTime_, &QCheckBox::toggled, this, &AttitudeView::alignTimeChanged);
   connect(distAxis_, &QComboBox::activated, this, [this] { showDistribution(); });
   connect(reset, &QPushButton::clicked, this, &AttitudeView::resetRequested);
   connect(magCal, &QPushButton::clicked, this, [this] {
@@ -239,6 +282,7 @@ AttitudeRequest AttitudeView::request() const {
   r.declination_deg = declination_->value();
   r.window_s = window_->currentData().toDouble();
   r.plot_span_s = span_->currentData().toDouble();
+  r.align_time = alignTime_->isChecked();
   return r;
 }
 
@@ -345,13 +389,13 @@ void AttitudeView::showPlots(const AttitudeSnapshot& s) {
                                s.plot_t_s, s.plot_est_deg[size_t(k)]);
     CurvePlot::Curve r = curve(tr("AHRS"), refC, s.plot_t_s, s.plot_ref_deg[size_t(k)]);
     if (k == 0) {
-      for (double& v : e.y) v = heading360(v);
-      for (double& v : r.y) v = heading360(v);
+      wrapHeading(e);
+      wrapHeading(r);
     }
     r.dashed = true;
     angle_[k]->setMessage({});
+    // New curves keep a zoom the user made (double click: fit and follow again).
     angle_[k]->setCurves({std::move(e), std::move(r)});
-    angle_[k]->fitRange();
   }
   if (s.plot_t_s.empty()) {
     diff_->setCurves({});
@@ -366,7 +410,6 @@ void AttitudeView::showPlots(const AttitudeSnapshot& s) {
     c.push_back(curve(names[k], colors[k], s.plot_t_s, s.plot_diff_deg[size_t(k)]));
   diff_->setMessage({});
   diff_->setCurves(std::move(c));
-  diff_->fitRange();
 }
 
 void AttitudeView::showTables(const AttitudeSnapshot& s) {
@@ -386,6 +429,18 @@ void AttitudeView::showTables(const AttitudeSnapshot& s) {
                              .arg(num(s.heading_offset_deg))
                              .arg(s.kept_s, 0, 'f', 0)
                        : tr("Constant heading offset: no comparison yet."));
+  QString timing;
+  if (!s.align_time)
+    timing = tr("Time alignment off: the reference is compared at its own time stamps.");
+  else if (std::isfinite(s.ref_delay_s))
+    timing = tr("Reference delay %1 ms behind the estimate, removed before comparing (%2).")
+                 .arg(s.ref_delay_s * 1000, 0, 'f', 1)
+                 .arg(QString::fromStdString(s.align_note));
+  else
+    timing = s.align_note.empty()
+                 ? tr("Reference delay: not estimated yet.")
+                 : tr("Reference delay: not estimated yet (%1).").arg(QString::fromStdString(s.align_note));
+  offset_->setText(offset_->text() + QLatin1Char('\n') + timing);
   const auto& w0 = s.windows[0];
   windows_->setRowCount(int(w0.size()));
   for (size_t i = 0; i < w0.size(); ++i) {

@@ -12,6 +12,7 @@
 
 #include "attitude/AttitudeData.h"
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -52,6 +53,7 @@ class AttitudeView : public QWidget {
   void requestChanged(const rimu::widgets::AttitudeRequest& r);
   void resetRequested();
   void plotSpanChanged(double span_s);
+  void alignTimeChanged(bool on);
   void magCalibrationChosen(const QString& path);  // empty: clear it
 
  private:
@@ -67,6 +69,7 @@ class AttitudeView : public QWidget {
   QDoubleSpinBox* latitude_;
   QDoubleSpinBox* declination_;
   QComboBox* span_;
+  QCheckBox* alignTime_;
   QComboBox* window_;
   QComboBox* distAxis_;
   QLabel* magCal_;

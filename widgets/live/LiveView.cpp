@@ -3,6 +3,7 @@
 
 #include <QAction>
 #include <QComboBox>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QSignalBlocker>
@@ -50,7 +51,15 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
   top->setContentsMargins(4, 4, 4, 4);
   top->setSpacing(2);
 
-  auto* bar = new QHBoxLayout;
+  // Two groups: the channel pickers and the view's controls. Side by side
+  // when the width allows, else the controls on a second row (arrangeBars):
+  // a translation or a 150-200 % scale must not push the window wider than
+  // the screen.
+  pickers_ = new QWidget;
+  pickers_->setObjectName("livePickers");
+  pickers_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  auto* bar = new QHBoxLayout(pickers_);
+  bar->setContentsMargins(0, 0, 0, 0);
   bar->setSpacing(2);
   bar->addWidget(new QLabel(tr("Sources")));
   sourceRow_ = new QHBoxLayout;
@@ -63,7 +72,12 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
   bar->addWidget(new QLabel(tr("Axes")));
   for (const char* a : kAxes) addToggle(bar, "axis", a);
   bar->addStretch(1);
-  bar->addWidget(new QLabel(tr("Window")));
+  controls_ = new QWidget;
+  controls_->setObjectName("liveControls");
+  auto* ctl = new QHBoxLayout(controls_);
+  ctl->setContentsMargins(0, 0, 0, 0);
+  ctl->setSpacing(2);
+  ctl->addWidget(new QLabel(tr("Window")));
   window_ = new QComboBox;
   window_->setObjectName("window");
   for (double s : windowChoices())
@@ -76,14 +90,14 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
   connect(window_, &QComboBox::currentIndexChanged, this, [this] {
     if (hold_) followLive();
   });
-  bar->addWidget(window_);
+  ctl->addWidget(window_);
   pause_ = new QToolButton;
   pause_->setObjectName("pause");
   pause_->setText(tr("Pause"));
   pause_->setCheckable(true);
   pause_->setToolTip(tr("Freeze the plots (Space); the recorder keeps going"));
   connect(pause_, &QToolButton::toggled, this, &LiveView::setPaused);
-  bar->addWidget(pause_);
+  ctl->addWidget(pause_);
   autoscaleBtn_ = new QToolButton;
   autoscaleBtn_->setObjectName("autoscale");
   autoscaleBtn_->setText(tr("Autoscale"));
@@ -91,14 +105,18 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
   autoscaleBtn_->setChecked(true);
   autoscaleBtn_->setToolTip(tr("Fit the value axes to the data (A)"));
   connect(autoscaleBtn_, &QToolButton::toggled, this, &LiveView::setAutoscale);
-  bar->addWidget(autoscaleBtn_);
+  ctl->addWidget(autoscaleBtn_);
   auto* follow = new QToolButton;
   follow->setObjectName("follow");
   follow->setText(tr("Follow live"));
   follow->setToolTip(tr("Back to the newest window with autoscale (Home, double click)"));
   connect(follow, &QToolButton::clicked, this, &LiveView::followLive);
-  bar->addWidget(follow);
-  top->addLayout(bar);
+  ctl->addWidget(follow);
+  bars_ = new QGridLayout;
+  bars_->setContentsMargins(0, 0, 0, 0);
+  bars_->setSpacing(2);
+  top->addLayout(bars_);
+  arrangeBars();
 
   for (const SensorKind& s : sensorKinds()) {
     auto* plot = new PainterPlot;
@@ -230,7 +248,10 @@ void LiveView::setData(const LiveData* source) {
 }
 
 void LiveView::rebuildSources() {
-  for (QToolButton* b : sourceButtons_) b->deleteLater();
+  for (QToolButton* b : sourceButtons_) {
+    b->hide();  // out of the layout's width at once
+    b->deleteLater();
+  }
   sourceButtons_.clear();
   sources_.clear();
   for (const ChannelDesc& c : channels_) {
@@ -244,6 +265,8 @@ void LiveView::rebuildSources() {
     b->setPalette(pal);
     sourceButtons_.push_back(b);
   }
+  arranged_ = -1;  // the pickers changed width
+  arrangeBars();
 }
 
 void LiveView::setWindow_s(double s) {
@@ -301,6 +324,27 @@ PlotView* LiveView::plotFor(const QString& sensor) const {
   for (size_t i = 0; i < k.size(); ++i)
     if (sensor == k[i].sensor) return plots_[i];
   return nullptr;
+}
+
+void LiveView::arrangeBars() {
+  const int need = pickers_->sizeHint().width() + controls_->sizeHint().width() + 8;
+  const int stacked = width() < need ? 1 : 0;
+  if (stacked == arranged_) return;
+  arranged_ = stacked;
+  bars_->removeWidget(pickers_);
+  bars_->removeWidget(controls_);
+  bars_->addWidget(pickers_, 0, 0);
+  if (stacked)
+    bars_->addWidget(controls_, 1, 0, Qt::AlignRight);
+  else
+    bars_->addWidget(controls_, 0, 1);
+}
+
+bool LiveView::controlsOnSecondRow() const { return arranged_ == 1; }
+
+void LiveView::resizeEvent(QResizeEvent* e) {
+  QWidget::resizeEvent(e);
+  arrangeBars();
 }
 
 uint64_t LiveView::framesPainted() const {

@@ -26,6 +26,7 @@
 
 class QAction;
 class QComboBox;
+class QGridLayout;
 class QHBoxLayout;
 class QToolButton;
 
@@ -88,11 +89,19 @@ class LiveView : public QWidget {
   static const std::vector<SensorKind>& sensorKinds();
   PlotView* plotFor(const QString& sensor) const;
 
+  // The controls (window, pause, ...) were moved below the channel pickers
+  // because the view is too narrow for one row.
+  bool controlsOnSecondRow() const;
+
  signals:
   void pausedChanged(bool on);
 
+ protected:
+  void resizeEvent(QResizeEvent* e) override;
+
  private:
   void rebuildSources();
+  void arrangeBars();  // controls beside the pickers, or below them when narrow
   QToolButton* addToggle(QHBoxLayout* row, const QString& group, const QString& name);
   QColor colorOf(const ChannelDesc& c) const;
   void onPlotEdited(PlotView* plot, const PlotView::Viewport& v, bool x, bool y);
@@ -107,6 +116,10 @@ class LiveView : public QWidget {
   QToolButton* pause_ = nullptr;
   QToolButton* autoscaleBtn_ = nullptr;
   QHBoxLayout* sourceRow_ = nullptr;
+  QWidget* pickers_ = nullptr;
+  QWidget* controls_ = nullptr;
+  QGridLayout* bars_ = nullptr;
+  int arranged_ = -1;  // 0 one row, 1 two rows, -1 not yet
   std::vector<QToolButton*> sourceButtons_;
   std::vector<PlotView*> plots_;  // one per sensorKinds() entry
   bool paused_ = false, autoscale_ = true;

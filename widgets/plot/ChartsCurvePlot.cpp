@@ -280,28 +280,44 @@ void ChartsCurvePlot::rebuild() {
       band->attachAxis(ax_);
       band->attachAxis(ay_);
     }
-    auto* line = new QLineSeries;
-    line->setName(c.name);
     QPen pen(c.color);
     pen.setWidthF(1.6);
     if (c.dashed) pen.setStyle(Qt::DashLine);
-    line->setPen(pen);
+    // A NaN in x or y breaks the curve (a gap, a heading wrap): each run of
+    // points between breaks is its own line series, the first one carrying
+    // the legend entry. A point a log axis cannot show is skipped, not a break.
+    bool first = true;
     QList<QPointF> pts;
     pts.reserve(qsizetype(n));
-    for (size_t i = 0; i < n; ++i)
+    auto flush = [&] {
+      if (pts.isEmpty() && !first) return;
+      auto* line = new QLineSeries;
+      line->setName(c.name);
+      line->setPen(pen);
+      line->setProperty("rimu_continuation", !first);
+      line->replace(pts);
+      chart_->addSeries(line);
+      line->attachAxis(ax_);
+      line->attachAxis(ay_);
+      first = false;
+      pts.clear();
+    };
+    for (size_t i = 0; i < n; ++i) {
+      if (std::isnan(c.x[i]) || std::isnan(c.y[i])) {
+        if (!pts.isEmpty()) flush();
+        continue;
+      }
       if (usable(c.x[i], sx_) && usable(c.y[i], sy_))
         pts.append({fwd(c.x[i], sx_), fwd(c.y[i], sy_)});
-    line->replace(pts);
-    chart_->addSeries(line);
-    line->attachAxis(ax_);
-    line->attachAxis(ay_);
+    }
+    flush();
   }
-  // Only the curves go into the legend.
+  // Only the curves go into the legend, each once.
   const auto markers = chart_->legend()->markers();
   for (QLegendMarker* m : markers) {
     auto* s = qobject_cast<QLineSeries*>(m->series());
-    bool show = s != nullptr;
-    if (s)
+    bool show = s != nullptr && !s->property("rimu_continuation").toBool();
+    if (show)
       for (const Curve& c : curves_)
         if (c.name == s->name()) show = c.legend;
     m->setVisible(show);
@@ -335,6 +351,30 @@ void ChartsCurvePlot::rebuildHandles() {
   settingRange_ = wasSetting;
 }
 
+void ChartsCurvePlot::setFitLimitsY(double y0, double y1) {
+  fitY0_ = y0;
+  fitY1_ = y1;
+  if (!userRange_) fitRange();
+}
+
+std::vector<std::vector<QPointF>> ChartsCurvePlot::drawnLines() const {
+  std::vector<std::vector<QPointF>> out;
+  for (QAbstractSeries* a : chart_->series()) {
+    auto* s = qobject_cast<QLineSeries*>(a);
+    if (!s || a == handleSeries_) continue;
+    const QList<QPointF> p = s->points();
+    out.emplace_back(p.begin(), p.end());
+  }
+  return out;
+}
+
+QStringList ChartsCurvePlot::legendEntries() const {
+  QStringList out;
+  for (QLegendMarker* m : chart_->legend()->markers())
+    if (m->isVisible()) out << m->label();
+  return out;
+}
+
 void ChartsCurvePlot::fitRange() {
   double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
   for (const Curve& c : curves_)
@@ -359,12 +399,15 @@ void ChartsCurvePlot::fitRange() {
   }
   padded(x0, x1, sx_);
   padded(y0, y1, sy_);
+  const bool fixedY = std::isfinite(fitY0_) && std::isfinite(fitY1_);
+  if (fixedY) y0 = fitY0_, y1 = fitY1_;
   settingRange_ = true;
   setAxisRange(ax_, x0, x1, sx_);
   setAxisRange(ay_, y0, y1, sy_);
   // Linear axes on round numbers (1, 2, 5 steps) rather than on the data's ends.
   for (QAbstractAxis* a : {ax_, ay_})
-    if (auto* v = qobject_cast<QValueAxis*>(a); v && !qobject_cast<QCategoryAxis*>(a))
+    if (auto* v = qobject_cast<QValueAxis*>(a);
+        v && !qobject_cast<QCategoryAxis*>(a) && !(a == ay_ && fixedY))
       v->applyNiceNumbers();
   settingRange_ = false;
   userRange_ = false;

@@ -10,6 +10,8 @@
 // until the user fits again (new curves or axis titles keep it).
 #include <QPointer>
 
+#include <limits>
+
 #include "plot/CurvePlot.h"
 
 QT_BEGIN_NAMESPACE
@@ -33,12 +35,17 @@ class ChartsCurvePlot : public CurvePlot {
   int curveCount() const override { return int(curves_.size()); }
   void setRange(double x0, double x1, double y0, double y1) override;
   void fitRange() override;
+  void setFitLimitsY(double y0, double y1) override;
   void range(double& x0, double& x1, double& y0, double& y1) const override;
   QPointF toWidget(double x, double y) const override;
   QPointF toData(const QPointF& widgetPos) const override;
   QSize minimumSizeHint() const override { return {300, 200}; }
   // The tick labels shown on the x (Qt::Horizontal) or y axis, in order.
   QStringList tickLabels(Qt::Orientation o) const;
+  // What is drawn, for tests: the line series' points (axis coordinates, one
+  // entry per unbroken run of a curve) and the legend entries shown.
+  std::vector<std::vector<QPointF>> drawnLines() const;
+  QStringList legendEntries() const;
 
  protected:
   bool eventFilter(QObject* o, QEvent* e) override;
@@ -57,6 +64,8 @@ class ChartsCurvePlot : public CurvePlot {
   QAbstractAxis* ay_ = nullptr;
   Scale sx_ = Scale::Linear, sy_ = Scale::Linear;
   std::vector<Curve> curves_;
+  double fitY0_ = std::numeric_limits<double>::quiet_NaN();
+  double fitY1_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<Handle> handles_;
   QScatterSeries* handleSeries_ = nullptr;
   QString message_;

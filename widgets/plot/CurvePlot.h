@@ -43,6 +43,9 @@ class CurvePlot : public QWidget {
   // The data range shown; fitRange() fits it to the curves.
   virtual void setRange(double x0, double x1, double y0, double y1) = 0;
   virtual void fitRange() = 0;
+  // Fitting puts y at [y0, y1] whatever the data (a heading's 0..360);
+  // NaN, NaN: to the data (the default).
+  virtual void setFitLimitsY(double y0, double y1) = 0;
   virtual void range(double& x0, double& x1, double& y0, double& y1) const = 0;
   // Widget position of a data point (for tests and tools), and back.
   virtual QPointF toWidget(double x, double y) const = 0;

@@ -113,10 +113,6 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
   bar->addWidget(redoBtn);
   bar->addWidget(norm);
   bar->addStretch(1);
-  auto* ref = new QPushButton(tr("Compare with file…"));
-  ref->setObjectName("compare");
-  connect(ref, &QPushButton::clicked, this, &WeightsView::loadReferenceInteractively);
-  bar->addWidget(ref);
   format_ = new QComboBox;
   format_->setObjectName("format");
   for (auto f : {fusion::WeightFormat::Json, fusion::WeightFormat::CHeader,
@@ -135,6 +131,11 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
   connect(uploadBtn_, &QPushButton::clicked, this, &WeightsView::requestUpload);
   bar->addWidget(uploadBtn_);
   top->addLayout(bar);
+  note_ = new QLabel;
+  note_->setObjectName("note");
+  note_->setWordWrap(true);
+  note_->setVisible(false);
+  top->addWidget(note_);
 
   grid_ = new QTableWidget(0, 9);
   grid_->setObjectName("weightTable");
@@ -173,7 +174,31 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
 
   diffLabel_ = new QLabel(tr("No table to compare with"));
   diffLabel_->setObjectName("diffLabel");
-  top->addWidget(diffLabel_);
+  diffLabel_->setWordWrap(true);
+  // What the difference is against, and where to take it from.
+  auto* cmpBar = new QHBoxLayout;
+  cmpBar->addWidget(diffLabel_, 1);
+  auto* ref = new QPushButton(tr("Compare with file…"));
+  ref->setObjectName("compare");
+  connect(ref, &QPushButton::clicked, this, &WeightsView::loadReferenceInteractively);
+  cmpBar->addWidget(ref);
+  auto* refDevice = new QPushButton(tr("Compare with device"));
+  refDevice->setObjectName("compareDevice");
+  refDevice->setToolTip(tr("Read the table the connected device holds (READ_WEIGHTS) and show "
+                           "the difference per cell"));
+  connect(refDevice, &QPushButton::clicked, this, [this] {
+    diffLabel_->setText(tr("Reading the device's weights…"));
+    diffLabel_->setStyleSheet(QString());
+    emit compareDeviceRequested();
+  });
+  cmpBar->addWidget(refDevice);
+  auto* refCatalog = new QPushButton(tr("Compare with catalog…"));
+  refCatalog->setObjectName("compareCatalog");
+  refCatalog->setToolTip(tr("Choose a batch's newest weight table in the catalog and show the "
+                            "difference per cell"));
+  connect(refCatalog, &QPushButton::clicked, this, &WeightsView::compareCatalogRequested);
+  cmpBar->addWidget(refCatalog);
+  top->addLayout(cmpBar);
   diff_ = new QTableWidget(0, 9);
   diff_->setObjectName("differenceTable");
   diff_->setHorizontalHeaderLabels(head);
@@ -189,7 +214,15 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
   refreshMethods();
 }
 
+void WeightsView::showNote(const QString& text) {
+  note_->setText(text);
+  note_->setVisible(!text.isEmpty());
+}
+
+QString WeightsView::noteText() const { return note_->text(); }
+
 void WeightsView::setNoise(const fusion::NoiseSet& noise, const fusion::Mounting& mounting) {
+  showNote({});
   for (size_t i = 0; i < std::size(kMethods); ++i) {
     auto t = fusion::computeWeights(noise, mounting, kMethods[i]);
     computed_[i].reset();
@@ -209,6 +242,7 @@ void WeightsView::setNoise(const fusion::NoiseSet& noise, const fusion::Mounting
 }
 
 void WeightsView::setTable(const fusion::WeightTable& t) {
+  showNote({});
   table_ = t;
   undo_->clear();
   refreshGrid();
@@ -373,10 +407,19 @@ void WeightsView::onCellChanged(int row, int col) {
   editWeight(Sensor(col / 3), row, col % 3, w);
 }
 
-void WeightsView::setReference(const fusion::WeightTable& t) {
+void WeightsView::setReference(const fusion::WeightTable& t, const QString& name) {
   reference_ = t;
+  if (!name.isEmpty()) referenceName_ = name;
+  diffLabel_->setStyleSheet(QString());
   refreshDiff();
 }
+
+void WeightsView::showCompareError(const QString& message) {
+  diffLabel_->setText(message);
+  diffLabel_->setStyleSheet(QStringLiteral("color: #b00000"));
+}
+
+QString WeightsView::compareText() const { return diffLabel_->text(); }
 
 bool WeightsView::loadReference(const QString& path, QString* error) {
   QFile f(path);
@@ -390,8 +433,7 @@ bool WeightsView::loadReference(const QString& path, QString* error) {
     if (error) *error = tr("%1: %2").arg(path, QString::fromStdString(t.error().message));
     return false;
   }
-  referenceName_ = QFileInfo(path).fileName();
-  setReference(*t);
+  setReference(*t, QFileInfo(path).fileName());
   return true;
 }
 

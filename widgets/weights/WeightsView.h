@@ -53,7 +53,12 @@ class WeightsView : public QWidget {
 
   // The table to compare with; its difference is shown per cell.
   bool loadReference(const QString& path, QString* error = nullptr);
-  void setReference(const fusion::WeightTable& t);
+  // `name` says what it is in the difference's caption ("the device's table").
+  void setReference(const fusion::WeightTable& t, const QString& name = {});
+  // Why a comparison could not be made (the device did not answer, ...):
+  // shown in red where the difference's caption goes; the last table kept.
+  void showCompareError(const QString& message);
+  QString compareText() const;
   // Largest |this - reference| over all cells (NaN without a reference or
   // when the board counts differ).
   double maxDifference() const;
@@ -64,12 +69,22 @@ class WeightsView : public QWidget {
   void showUploadResult(bool ok, const QString& message);
   QString uploadText() const;
 
+  // A line above the table (e.g. "Computing weights was cancelled …"); empty
+  // hides it. A new table (setNoise, setTable) clears it.
+  void showNote(const QString& text);
+  QString noteText() const;
+
   QTableWidget* weightTable() const { return grid_; }
   QTableWidget* methodTable() const { return methods_; }
   QTableWidget* differenceTable() const { return diff_; }
 
  signals:
   void uploadRequested(const QByteArray& blob);
+  // "Compare with device" (the owner reads the device's table: READ_WEIGHTS)
+  // and "Compare with catalog…" (the owner offers the catalog's tables);
+  // both answer with setReference() or showCompareError().
+  void compareDeviceRequested();
+  void compareCatalogRequested();
 
  private:
   friend class SetWeightsCommand;
@@ -94,6 +109,7 @@ class WeightsView : public QWidget {
   QTableWidget* methods_;
   QTableWidget* diff_;
   QLabel* status_;
+  QLabel* note_;
   QLabel* upload_;
   QLabel* diffLabel_;
   QPushButton* uploadBtn_;

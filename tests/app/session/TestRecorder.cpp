@@ -15,6 +15,7 @@
 #include "CollectingSink.h"
 #include "protocol/RimuDecoder.h"
 #include "record/AtomicFile.h"
+#include "record/Manifest.h"
 #include "session/Recorder.h"
 #include "sim/Simulator.h"
 
@@ -98,6 +99,42 @@ class TestRecorder : public QObject {
     QVERIFY((*r2)->append(bytes.data(), 20000, now + 5));
     QVERIFY((*r2)->close(now + 6, "end"));
     QVERIFY(decode(tmp.filePath("s/stream.rimu")).frames > m.frames);
+  }
+
+  // Flight notes corrected after Enter: appended events with ref; the note
+  // as typed stays; only a note of this recording can be corrected.
+  void annotationCorrectionsAreAppended() {
+    QTemporaryDir tmp;
+    session::RecorderOptions o;
+    o.dir = tmp.filePath("n").toStdString();
+    auto r = session::Recorder::create(o, 1000);
+    QVERIFY(r);
+    (*r)->linkBack(1000, "connected");
+    const auto a = (*r)->annotate(1001, 12.5, "gear dwon");
+    const auto b = (*r)->annotate(1002, 13.5, "spurious");
+    QVERIFY(a && b);
+    QVERIFY((*r)->editAnnotation(1003, *a, "gear down"));
+    QVERIFY((*r)->deleteAnnotation(1004, *b));
+    QVERIFY(!(*r)->editAnnotation(1005, 0, "x"));  // events[0] is "connected"
+    QVERIFY(!(*r)->deleteAnnotation(1005, 9999));  // no such event
+    QVERIFY((*r)->close(1006, "end"));
+    QFile f(tmp.filePath("n/manifest.json"));
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    auto m = record::parseManifest(f.readAll().toStdString());
+    QVERIFY2(m, m ? "" : m.error().message.c_str());
+    int notes = 0, edits = 0, deletions = 0;
+    for (const auto& e : m->events) {
+      notes += e.kind == record::kAnnotation;
+      edits += e.kind == record::kAnnotationEdit && e.ref == *a && e.text == "gear down";
+      deletions += e.kind == record::kAnnotationDelete && e.ref == *b;
+    }
+    QCOMPARE(notes, 2);  // both as typed
+    QCOMPARE(edits, 1);
+    QCOMPARE(deletions, 1);
+    const auto now = record::currentNotes(*m);
+    QCOMPARE(now.size(), size_t(1));
+    QCOMPARE(now[0].note.text, std::string("gear down"));
+    QCOMPARE(*now[0].note.device_t_s, 12.5);
   }
 
   void fullDiskIsOneClearError() {

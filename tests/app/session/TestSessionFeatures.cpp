@@ -18,6 +18,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <utility>
 
 #include "CollectingSink.h"
@@ -91,6 +92,16 @@ Result<record::Manifest> readManifest(const QString& dir) {
 class TestSessionFeatures : public QObject {
   Q_OBJECT
   QTemporaryDir dir_;
+
+  // A demo recording of `seconds` device seconds in the test's folder ("" if it cannot be written).
+  QString writeDemoRecording(double seconds, const char* name) {
+    const std::vector<uint8_t> bytes = demoBytes(demoSpec(seconds, 1));
+    const QString path = dir_.filePath(QString::fromLatin1(name));
+    QFile f(path);
+    if (!f.open(QIODevice::WriteOnly)) return {};
+    f.write(reinterpret_cast<const char*>(bytes.data()), qint64(bytes.size()));
+    return path;
+  }
 
  private slots:
   void recordsTheRawStreamWithAnnotations() {
@@ -254,15 +265,64 @@ class TestSessionFeatures : public QObject {
     }
   }
 
-  void replaySeekShowsNothingBeforeThePositionAndPauseStopsFrames() {
-    const link::SourceSpec spec = demoSpec(30, 1);
-    const std::vector<uint8_t> bytes = demoBytes(spec);
-    const QString path = dir_.filePath("replay.rimu");
-    QFile f(path);
-    QVERIFY(f.open(QIODevice::WriteOnly));
-    f.write(reinterpret_cast<const char*>(bytes.data()), qint64(bytes.size()));
-    f.close();
+  // Latencies: board b1 with a latency of one frame step reads, at each frame
+  // time t, what it sampled at t + L — the next raw frame's values; the other
+  // boards are untouched; the health says how far the stream lags; the frames
+  // held at the end come out (same count); without apply_latency nothing moves.
+  void aCalibrationWithLatenciesShiftsTheBoards() {
+    const link::SourceSpec spec = demoSpec(3, 8);
+    auto run = [&](const std::optional<calib::Calibration>& cal, bool latency,
+                   HealthSnapshot* health) {
+      session::Session s;
+      FrameLog log;
+      s.addTap(&log);
+      if (cal) s.setCalibration(*cal, "lat.json", latency);
+      s.connectTo(spec);
+      waitForState(s, HealthSnapshot::Finished, 30000);
+      s.removeTap(&log);
+      if (health) *health = s.health();
+      return log.take();
+    };
+    const std::vector<SensorFrame> raw = run(std::nullopt, true, nullptr);
+    QVERIFY(raw.size() > 300);
+    const double dt = raw[1].t_s - raw[0].t_s;
+    QVERIFY(dt > 0);
+    calib::Calibration cal;
+    cal.board("b1").latency_ms = dt * 1e3;
+    HealthSnapshot h;
+    const std::vector<SensorFrame> shifted = run(cal, true, &h);
+    QCOMPARE(h.calibrated_boards, 1);
+    QVERIFY2(std::abs(h.calibration_delay_s - dt) < 1e-12,
+             qPrintable(QString::number(h.calibration_delay_s)));
+    QCOMPARE(shifted.size(), raw.size());
+    size_t moved = 0;
+    for (size_t i = 0; i + 1 < raw.size(); ++i) {
+      QCOMPARE(shifted[i].t_s, raw[i].t_s);
+      if (std::abs(raw[i + 1].t_s - raw[i].t_s - dt) > 1e-9) continue;  // a gap: not interpolated
+      for (int a = 0; a < 3; ++a) {
+        const double want = raw[i + 1].boards[0].gyr_radps[size_t(a)];
+        QVERIFY2(std::abs(shifted[i].boards[0].gyr_radps[size_t(a)] - want) <=
+                     1e-9 * (1 + std::abs(want)),
+                 qPrintable(QStringLiteral("frame %1 axis %2").arg(i).arg(a)));
+        QVERIFY(std::abs(shifted[i].boards[0].acc_mps2[size_t(a)] -
+                         raw[i + 1].boards[0].acc_mps2[size_t(a)]) < 1e-9);
+        QCOMPARE(shifted[i].boards[1].gyr_radps[size_t(a)], raw[i].boards[1].gyr_radps[size_t(a)]);
+      }
+      moved += raw[i + 1].boards[0].gyr_radps[0] != raw[i].boards[0].gyr_radps[0];
+    }
+    QVERIFY(moved > raw.size() / 2);  // the values really differ frame to frame
 
+    // The mode flag off: latencies ignored, nothing lags.
+    const std::vector<SensorFrame> plain = run(cal, false, &h);
+    QCOMPARE(h.calibration_delay_s, 0.0);
+    QCOMPARE(plain.size(), raw.size());
+    for (size_t i = 0; i < raw.size(); ++i)
+      QCOMPARE(plain[i].boards[0].gyr_radps[0], raw[i].boards[0].gyr_radps[0]);
+  }
+
+  void replaySeekShowsNothingBeforeThePositionAndPauseStopsFrames() {
+    const QString path = writeDemoRecording(30, "replay.rimu");
+    QVERIFY(!path.isEmpty());
     session::Session s;
     FrameLog log;
     s.addTap(&log);
@@ -297,6 +357,47 @@ class TestSessionFeatures : public QObject {
     // The live buffers were cleared: nothing before 20 s.
     QVERIFY(std::isnan(meanOf(s.store(), "b1.acc.z", 0, 19.9)));
     QVERIFY(!std::isnan(meanOf(s.store(), "b1.acc.z", 20, 2)));
+    s.removeTap(&log);
+  }
+
+  // The end of the file is not the end of the replay: a seek goes on from the
+  // position sought (streaming again, nothing before it), play starts over.
+  void replayCanBeSoughtAndPlayedAfterTheEnd() {
+    const QString path = writeDemoRecording(6, "replay-end.rimu");
+    QVERIFY(!path.isEmpty());
+    session::Session s;
+    FrameLog log;
+    s.addTap(&log);
+    link::SourceSpec rs;
+    rs.kind = link::SourceSpec::Replay;
+    rs.path = path;
+    rs.speed = 0;  // as fast as possible
+    s.connectTo(rs);
+    waitForState(s, HealthSnapshot::Finished, 30000);
+    QVERIFY(s.health().replay);
+    QVERIFY(s.health().device_t_s > 5);
+    const std::vector<SensorFrame> first = log.take();
+    QVERIFY(first.size() > 500);
+
+    // Seek to 3 s after the end: streaming again, then the end again.
+    s.replaySeek(3);
+    QTRY_VERIFY_WITH_TIMEOUT(s.health().state == HealthSnapshot::Streaming || log.size() > 0,
+                             20000);
+    waitForState(s, HealthSnapshot::Finished, 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(log.size() > 0, 20000);
+    const std::vector<SensorFrame> fromThree = log.take();
+    QVERIFY2(fromThree.front().t_s >= 3, qPrintable(QString::number(fromThree.front().t_s)));
+    QVERIFY(fromThree.back().t_s > 5);
+    QVERIFY(fromThree.size() < first.size());
+    QVERIFY(fromThree.size() > first.size() / 4);
+
+    // Play after the end: from the beginning.
+    s.replayPlay();
+    QTRY_VERIFY_WITH_TIMEOUT(log.size() > 100, 20000);
+    waitForState(s, HealthSnapshot::Finished, 30000);
+    const std::vector<SensorFrame> again = log.take();
+    QVERIFY2(again.front().t_s < 1.5, qPrintable(QString::number(again.front().t_s)));
+    QVERIFY(again.back().t_s > 5);
     s.removeTap(&log);
   }
 };

@@ -5,6 +5,7 @@
 // change restarts the comparison on that board; a weight table gives the
 // weighted-fused filter and the a-priori best board; reset starts again.
 #include <QTest>
+#include <cmath>
 
 #include "session/Session.h"
 #include "station/AttitudeRunner.h"
@@ -116,6 +117,82 @@ class TestAttitudeRunner : public QObject {
     runner.reset();
     QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().stats[0].n < before, 10000);
     session.disconnect();
+  }
+
+  // An AHRS that reports 80 ms late (the simulator's ahrs.latency_ms): the
+  // runner finds the delay by cross-correlation and compares the reference
+  // with the estimate of the instant it describes; with the alignment off
+  // the same pairs show the delay as error in the turns.
+  void alignsTheReferenceDelay() {
+    session::Session session;
+    AttitudeRunner runner(session);
+    widgets::AttitudeRequest r;
+    r.latitude_deg = 40.85;
+    QVERIFY(runner.configure(r));
+    link::SourceSpec spec = flight();
+    spec.sim_config_json = R"({"ahrs": {"latency_ms": 80}})";
+    session.connectTo(spec);
+    QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().stats[0].n > 4500 &&
+                                 std::isfinite(runner.snapshot().ref_delay_s),
+                             120000);
+    // Within half the AHRS sample period (20 ms at 50 Hz); the estimate
+    // settles on later passes (every 5 s on the newest 120 s).
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(runner.snapshot().ref_delay_s - 0.080) < 0.010, 30000);
+    const AttitudeSnapshot on = runner.snapshot();
+    QVERIFY(on.align_time);
+    QVERIFY2(on.align_note.find("cross-correlation") == 0, on.align_note.c_str());
+    runner.setAlignTime(false);
+    QTRY_VERIFY_WITH_TIMEOUT(!runner.snapshot().align_time, 5000);
+    const AttitudeSnapshot off = runner.snapshot();
+    QVERIFY(!std::isfinite(off.ref_delay_s));
+    qInfo("reference delay %.1f ms; heading STD aligned %.3f deg, not aligned %.3f deg; pitch RMSE "
+          "%.3f / %.3f deg; roll RMSE %.3f / %.3f deg",
+          on.ref_delay_s * 1e3, on.stats[0].std, off.stats[0].std, on.stats[1].rmse,
+          off.stats[1].rmse, on.stats[2].rmse, off.stats[2].rmse);
+    QVERIFY(off.stats[0].std > 1.2 * on.stats[0].std);
+    QVERIFY(off.stats[2].rmse > on.stats[2].rmse);
+    // On again: found again.
+    runner.setAlignTime(true);
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(runner.snapshot().ref_delay_s - 0.080) < 0.010, 30000);
+    session.disconnect();
+  }
+
+  // At rest the delay cannot be seen: the runner says so and applies none.
+  void aStaticCubeNeedsMotionToAlign() {
+    session::Session session;
+    AttitudeRunner runner(session);
+    QVERIFY(runner.configure(widgets::AttitudeRequest{}));
+    link::SourceSpec spec = flight();
+    spec.profile = QStringLiteral("static");
+    spec.prefill_s = 30;
+    session.connectTo(spec);
+    QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().align_note.find("needs motion") == 0, 60000);
+    QVERIFY(!std::isfinite(runner.snapshot().ref_delay_s));
+    session.disconnect();
+  }
+
+  // Beyond kMaxPlotPoints pairs the plots keep each bucket's extremes: a
+  // single-sample spike in the difference survives the decimation.
+  // (Checked on the plotted series against the full statistics.)
+  void longPlotsKeepTheExtremes() {
+    session::Session session;
+    AttitudeRunner runner(session);
+    widgets::AttitudeRequest r;
+    r.plot_span_s = 0;  // all kept
+    QVERIFY(runner.configure(r));
+    session.connectTo(flight());
+    QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().stats[0].n > 4000, 120000);
+    const AttitudeSnapshot s = runner.snapshot();
+    QVERIFY(s.plot_t_s.size() <= AttitudeRunner::kMaxPlotPoints);
+    QVERIFY(s.plot_t_s.size() >= AttitudeRunner::kMaxPlotPoints - 2);
+    for (size_t i = 1; i < s.plot_t_s.size(); ++i) QVERIFY(s.plot_t_s[i] >= s.plot_t_s[i - 1]);
+    for (size_t k = 0; k < 3; ++k) {
+      double maxAbs = 0;
+      for (double d : s.plot_diff_deg[k]) maxAbs = std::max(maxAbs, std::abs(d));
+      // The largest |difference| of everything kept is on the plot (the
+      // snapshot's statistics cover the same pairs when the span is "all").
+      QCOMPARE(maxAbs, s.stats[k].max_abs);
+    }
   }
 };
 

@@ -178,6 +178,76 @@ class TestCatalogView : public QObject {
     QVERIFY(v.errorText().contains("no characterization session"));
   }
 
+  // Import calibration: a good file becomes the next version of its cube and
+  // the list refreshes; a corrupt one is one error line naming the problem,
+  // and nothing is stored.
+  void importsACalibrationAndRefusesACorruptOne() {
+    const QString db = tmp_.filePath("calimport.sqlite");
+    {
+      auto c = Catalog::open(db);
+      QVERIFY(c.ok());
+      QVERIFY(
+          c->importCalibration(calText_, {"CUBE-1", 0, "2026-12-01T08:00:00Z", "cal.json"}).ok());
+    }
+    CatalogView v;
+    v.setOpenFolderWhenDone(false);
+    v.openDatabase(db);
+    QTRY_VERIFY(v.isOpen() && v.pending() == 0);
+    QCOMPARE(v.calibrationsTable()->rowCount(), 1);
+    QVERIFY(v.findChild<QPushButton*>("importCalibration")->isEnabled());
+
+    calib::Calibration cal;
+    cal.source = "tumble-2.rimu";
+    calib::AccCal acc;
+    acc.bias_mg = {1, 2, 3};
+    cal.board("b2").acc = acc;
+    const QString good = tmp_.filePath("good-cal.json");
+    {
+      QFile f(good);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(QByteArray::fromStdString(calib::toJson(cal)));
+    }
+    QSignalSpy status(&v, &CatalogView::status);
+    v.importCalibrationFile(good, "CUBE-1");
+    QTRY_VERIFY(v.pending() == 0 && v.calibrationsTable()->rowCount() == 2);
+    QVERIFY2(v.errorText().isEmpty(), qPrintable(v.errorText()));
+    QCOMPARE(v.calibrationsTable()->item(1, 1)->text(), QString("CUBE-1"));
+    QCOMPARE(v.calibrationsTable()->item(1, 2)->text(), QString("2"));  // the next version
+    QCOMPARE(v.calibrationsTable()->item(1, 7)->text(), QString("tumble-2.rimu"));
+    QVERIFY(v.calibrationsTable()->item(1, 6)->text().contains("b2"));
+    QVERIFY(!status.isEmpty());
+    QVERIFY2(status.last().at(0).toString().contains("cube CUBE-1, version 2"),
+             qPrintable(status.last().at(0).toString()));
+    QVERIFY(!status.last().at(1).toBool());
+
+    // Corrupt: a latency that is not a number.
+    const QString bad = tmp_.filePath("bad-cal.json");
+    {
+      QFile f(bad);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      std::string text = calib::toJson(cal);
+      const auto at = text.find("\"b2\"");
+      QVERIFY(at != std::string::npos);
+      text.insert(at + 4, ", \"latency_ms\": \"soon\"");  // after the id "b2"
+      f.write(QByteArray::fromStdString(text));
+    }
+    status.clear();
+    v.importCalibrationFile(bad, "CUBE-1");
+    QTRY_VERIFY(v.pending() == 0 && !v.errorText().isEmpty());
+    QVERIFY2(v.errorText().startsWith("Calibration not imported: catalog import-calibration: "),
+             qPrintable(v.errorText()));
+    QVERIFY2(v.errorText().contains("bad-cal.json") && v.errorText().contains("latency_ms"),
+             qPrintable(v.errorText()));
+    QVERIFY(!v.errorText().contains('\n'));
+    int errors = 0;
+    for (const auto& s : status) errors += s.at(1).toBool() ? 1 : 0;
+    QCOMPARE(errors, 1);
+    QCOMPARE(v.calibrationsTable()->rowCount(), 2);  // nothing stored
+    // A file that is not there: one line too.
+    v.importCalibrationFile(tmp_.filePath("missing.json"), "CUBE-1");
+    QTRY_VERIFY(v.pending() == 0 && v.errorText().contains("cannot read"));
+  }
+
   void writesAReportAndCancelsOne() {
     CatalogView v;
     v.setOpenFolderWhenDone(false);

@@ -3,6 +3,7 @@
 // speed: the runner gets the pipeline's frames, its worker computes curves
 // and parameters, the view shows them with progress, stop ends it, and the
 // Allan JSON it hands on is what the weights are computed from.
+#include <QProgressDialog>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
@@ -52,6 +53,8 @@ class TestCharacterizationRunner : public QObject {
     // The view pulls it on its tick: 6 boards of gyr x plus the marker lines.
     QTRY_VERIFY_WITH_TIMEOUT(v->allanPlot()->curveCount() >= 6, 5000);
     QTRY_VERIFY_WITH_TIMEOUT(v->progressText().startsWith("Measuring"), 5000);
+    // The speed (device s per wall s, for the ETA) is measured over >= 0.5 s of wall time.
+    QTRY_VERIFY_WITH_TIMEOUT(w.characterization().snapshot().speed > 5, 10000);
     const widgets::CharacterizationSnapshot s = w.characterization().snapshot();
     QCOMPARE(s.channels.front(), std::string("b1.gyr.x"));
     QVERIFY(s.speed > 5);  // device seconds per wall second, for the ETA
@@ -72,10 +75,45 @@ class TestCharacterizationRunner : public QObject {
     QCOMPARE(w.tabs()->currentWidget(), wv);
     QCOMPARE(int(wv->table().boards()), 6);
     QVERIFY(wv->valid());
+    // The demo device holds no table yet: "Compare with device" says so.
+    wv->findChild<QPushButton*>("compareDevice")->click();
+    QTRY_VERIFY_WITH_TIMEOUT(wv->compareText().contains("holds no weight table"), 10000);
     // Upload to the demo device: CRC in the ACK, read back, compared.
     wv->findChild<QPushButton*>("upload")->click();
     QTRY_VERIFY_WITH_TIMEOUT(wv->uploadText().startsWith("Uploaded and verified"), 10000);
     QVERIFY2(wv->uploadText().contains("CRC verified"), qPrintable(wv->uploadText()));
+    // Now the device's table is this one, cell for cell.
+    wv->findChild<QPushButton*>("compareDevice")->click();
+    QTRY_VERIFY_WITH_TIMEOUT(wv->compareText().contains("the device's table"), 10000);
+    QVERIFY(wv->maxDifference() < 1e-6);  // the blob holds float32 weights
+
+    // "Compute weights" again, cancelled from its progress dialog: whatever the
+    // worker still sends is dropped, the table stays as it was, the weights
+    // view and the status bar say it was cancelled.
+    const fusion::WeightTable before = wv->table();
+    w.tabs()->setCurrentWidget(v);
+    QSignalSpy cancelled(&w.characterization(),
+                         &station::CharacterizationRunner::allanJsonCancelled);
+    ready.clear();
+    v->findChild<QPushButton*>("computeWeights")->click();
+    QVERIFY(w.computingWeights());
+    auto* dialog = w.findChild<QProgressDialog*>("weightsProgress");
+    QVERIFY(dialog);
+    QVERIFY(dialog->isVisible());
+    QPushButton* cancel = dialog->findChild<QPushButton*>();
+    QVERIFY(cancel);
+    QCOMPARE(cancel->text(), QStringLiteral("Cancel"));
+    cancel->click();
+    QVERIFY(!w.computingWeights());
+    QVERIFY2(wv->noteText().contains("cancelled"), qPrintable(wv->noteText()));
+    QVERIFY2(w.statusText().contains("cancelled"), qPrintable(w.statusText()));
+    // The worker answers once (cancelled, or a result that came too late).
+    QTRY_COMPARE_WITH_TIMEOUT(cancelled.count() + ready.count(), 1, 60000);
+    QTest::qWait(50);                        // the queued answer reaches the window
+    QCOMPARE(w.tabs()->currentWidget(), v);  // not switched to the weights view
+    QVERIFY(wv->table().weights == before.weights);
+    QVERIFY(wv->noteText().contains("cancelled"));
+    QTRY_VERIFY(!w.findChild<QProgressDialog*>("weightsProgress"));  // closed and deleted
 
     v->findChild<QPushButton*>("stop")->click();
     QVERIFY(!w.characterization().running());

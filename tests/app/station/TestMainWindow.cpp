@@ -4,16 +4,25 @@
 // the layout comes back from QSettings.
 #include <QDockWidget>
 #include <QLabel>
+#include <QProgressDialog>
+#include <QPushButton>
 #include <QSettings>
+#include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <cmath>
 
+#include "catalog/Catalog.h"
+#include "fusion/EqualWeights.h"
+#include "fusion/Mounting.h"
 #include "live/LiveView.h"
 #include "session/Session.h"
+#include "station/CharacterizationRunner.h"
 #include "station/DevicePanel.h"
 #include "station/HealthPanel.h"
 #include "station/MainWindow.h"
 #include "station/StationOptions.h"
+#include "weights/WeightsView.h"
 
 using namespace rimu;
 using station::MainWindow;
@@ -136,6 +145,72 @@ class TestMainWindow : public QObject {
     QVERIFY(QApplication::topLevelWidgets().size() >= 1);
     for (QWidget* t : QApplication::topLevelWidgets())  // no dialog popped up
       QVERIFY(!t->isVisible() || t == &w || !t->isWindow() || t->windowType() != Qt::Dialog);
+  }
+
+  // "Compute weights" shows a progress dialog with Cancel; cancelled, the
+  // worker's answer (whatever it is) is dropped: no error line, no table, and
+  // the weights view says it was cancelled. (test_characterization_runner
+  // cancels one with real curves and checks the table is unchanged.)
+  void computeWeightsCanBeCancelled() {
+    QSettings settings(dir_.filePath("w.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.show();
+    QSignalSpy ready(&w.characterization(), &station::CharacterizationRunner::allanJsonReady);
+    QSignalSpy cancelled(&w.characterization(),
+                         &station::CharacterizationRunner::allanJsonCancelled);
+    w.computeWeights();
+    QVERIFY(w.computingWeights());
+    auto* dialog = w.findChild<QProgressDialog*>("weightsProgress");
+    QVERIFY(dialog && dialog->isVisible());
+    dialog->findChild<QPushButton*>()->click();  // its Cancel button
+    QVERIFY(!w.computingWeights());
+    QTRY_COMPARE(ready.count() + cancelled.count(), 1);
+    QTest::qWait(50);
+    QVERIFY2(w.statusText().contains("cancelled"), qPrintable(w.statusText()));
+    QVERIFY(w.weightsView()->noteText().contains("cancelled"));
+    QVERIFY(!w.weightsView()->hasTable());
+    QTRY_VERIFY(!w.findChild<QProgressDialog*>("weightsProgress"));
+
+    // Not cancelled: the answer is shown (no session here: the reason, in red).
+    w.computeWeights();
+    QTRY_VERIFY(!w.computingWeights());
+    QVERIFY2(w.statusText().contains("no Allan curves"), qPrintable(w.statusText()));
+  }
+
+  // The weights view against the catalog's tables (the newest of a batch) and
+  // against a device that is not connected: one clear line each.
+  void weightsCompareWithCatalogAndDevice() {
+    const QString db = dir_.filePath("weights-catalog.sqlite");
+    const fusion::WeightTable eq =
+        fusion::equalWeightTable(fusion::Mounting::defaultCube(6), "test");
+    {
+      auto c = catalog::Catalog::open(db);
+      QVERIFY2(c, c ? "" : c.error().message.c_str());
+      QVERIFY(c->importWeights(eq, "B1", 0, "eq.json"));
+      fusion::WeightTable second = eq;
+      second.weights[0][0][0] += 0.05;  // b1 gyr x weighted more in the newer table
+      second.weights[0][1][0] -= 0.05;
+      QVERIFY(c->importWeights(eq, "B2", 0, "eq.json"));
+      QVERIFY(c->importWeights(second, "B2", 0, "second.json"));
+    }
+    QSettings settings(dir_.filePath("weights-compare.ini"), QSettings::IniFormat);
+    settings.setValue("catalog/location", db);
+    MainWindow w(settings);
+    widgets::WeightsView* wv = w.weightsView();
+    wv->setTable(eq);
+    // Not connected: said so, nothing compared.
+    wv->findChild<QPushButton*>("compareDevice")->click();
+    QVERIFY2(wv->compareText().contains("not connected"), qPrintable(wv->compareText()));
+    QVERIFY(std::isnan(wv->maxDifference()));
+    // Two batches have tables: this one is chosen; its newest version.
+    w.compareWithCatalog("B2");
+    QTRY_VERIFY_WITH_TIMEOUT(wv->compareText().contains("catalog batch B2, weight table v2"), 10000);
+    QVERIFY(std::abs(wv->maxDifference() - 0.05) < 1e-6);
+    w.compareWithCatalog("B1");
+    QTRY_VERIFY_WITH_TIMEOUT(wv->compareText().contains("catalog batch B1, weight table v1"), 10000);
+    QCOMPARE(wv->maxDifference(), 0.0);
+    w.compareWithCatalog("B9");
+    QTRY_VERIFY_WITH_TIMEOUT(wv->compareText().contains("batch B9 has no weight table"), 10000);
   }
 };
 

@@ -43,6 +43,9 @@ class TestStationOptions : public QObject {
     QVERIFY(!parseStationOptions({"--demo"})->no_opengl);
     QVERIFY(stationUsage().contains("--no-opengl"));
     QVERIFY(stationUsage().contains("never uses OpenGL"));
+    r = parseStationOptions({"--demo", "--tool", "mounting"});
+    QVERIFY(r && r->tool == "mounting");
+    QVERIFY(stationUsage().contains("--tool NAME"));
   }
 
   void refusesBadOptionsWithOneLine() {
@@ -67,6 +70,9 @@ class TestStationOptions : public QObject {
              "rimu-station: --sim-config applies to --demo only" + tail);
     QCOMPARE(errorOf({"--demo", "--sim-config"}),
              "rimu-station: --sim-config needs a file (a simulator configuration JSON)" + tail);
+    QCOMPARE(errorOf({"--demo", "--tool", "psd"}),
+             "rimu-station: --tool: expected mounting (the mounting and axis-sign check wizard)" +
+                 tail);
     QCOMPARE(errorOf({"--port", "/dev/ttyACM0", "--speed", "2"}),
              "rimu-station: --speed applies to --demo and --replay, not to a serial port" + tail);
   }

@@ -67,7 +67,11 @@ class TestStationWorkflow : public QObject {
       QWidget* modal = QApplication::activeModalWidget();
       if (auto* fd = qobject_cast<QFileDialog*>(modal)) {
         sawFileDialog = true;
+        // QFileDialog::selectFile() leaves the name field alone while it has the
+        // keyboard focus (the dialog is active): take the focus away first.
+        if (QWidget* focus = fd->focusWidget()) focus->clearFocus();
         fd->selectFile(path);
+        if (fd->selectedFiles().value(0) != path) return;  // not taken yet: the next poll
         static_cast<QDialog*>(fd)->accept();  // QFileDialog::accept(), public through QDialog
       } else if (auto* mb = qobject_cast<QMessageBox*>(modal)) {
         *message = mb->text();

@@ -2,12 +2,16 @@
 // The Italian translation: the .ts has no unfinished or obsolete entry, the
 // compiled .qm loads for an Italian locale (and not for English), and the
 // views' strings come out in Italian.
+#include <QDir>
 #include <QFile>
 #include <QRegularExpression>
+#include <QSettings>
+#include <QTabWidget>
 #include <QTest>
 #include <QTranslator>
 
 #include "live/LiveView.h"
+#include "station/MainWindow.h"
 #include "station/Translations.h"
 #include "weights/WeightsView.h"
 
@@ -42,6 +46,35 @@ class TestTranslations : public QObject {
     QCOMPARE(w.findChild<QWidget*>("upload")->property("text").toString(),
              QString("Carica sul dispositivo"));
     QCoreApplication::removeTranslator(t);
+  }
+
+  // The window fits a 1600 px wide screen in either language (the longer
+  // Italian labels once pushed it past the screen's edge), with every view:
+  // its minimum width is the widest view's plus the docks'.
+  void windowFitsTheScreenInItalian() {
+    for (const bool italian : {false, true}) {
+      QTranslator* t = italian ? rimu::station::installTranslators(
+                                     *QCoreApplication::instance(), QLocale(QLocale::Italian),
+                                     RIMU_QM_DIR)
+                               : nullptr;
+      QSettings settings(QDir::temp().filePath("rimu-test-translations-size.ini"),
+                         QSettings::IniFormat);
+      settings.clear();
+      rimu::station::MainWindow w(settings);
+      int widest = 0;
+      QString which;
+      for (int i = 0; i < w.tabs()->count(); ++i) {
+        const int mw = w.tabs()->widget(i)->minimumSizeHint().width();
+        qInfo("%s %s: minimum width %d", italian ? "it" : "en",
+              qPrintable(w.tabs()->widget(i)->objectName()), mw);
+        if (mw > widest) widest = mw, which = w.tabs()->widget(i)->objectName();
+      }
+      const int win = w.minimumSizeHint().width();
+      qInfo("%s window minimum width %d (widest view %s %d)", italian ? "it" : "en", win,
+            qPrintable(which), widest);
+      QVERIFY2(win <= 1580, qPrintable(QString("%1 px, widest view %2").arg(win).arg(which)));
+      if (t) QCoreApplication::removeTranslator(t);
+    }
   }
 };
 

@@ -155,26 +155,41 @@ class TestCliAttitude : public QObject {
     r = runCli({"compare", p("truth.csv"), p("stim.csv"), "--stim-align"});
     QCOMPARE(r.exitCode, 2);
 
-    // The truth turned by a known constant rotation (3 deg about (1, 2, 2)/3).
-    QFile in(p("truth.csv")), out(p("rot.csv"));
-    QVERIFY(in.open(QIODevice::ReadOnly) && out.open(QIODevice::WriteOnly));
+    // The truth turned by a known constant rotation (3 deg about (1, 2, 2)/3),
+    // and, in rh.csv, also by a 5 deg heading offset on the earth side.
+    QFile in(p("truth.csv")), out(p("rot.csv")), outH(p("rh.csv"));
+    QVERIFY(in.open(QIODevice::ReadOnly) && out.open(QIODevice::WriteOnly) &&
+            outH.open(QIODevice::WriteOnly));
     const QList<QByteArray> head = in.readLine().trimmed().split(',');
     out.write("t_s,qw,qx,qy,qz\n");
+    outH.write("t_s,qw,qx,qy,qz\n");
     const double a = 3 * 3.14159265358979323846 / 180, s = std::sin(a / 2) / 3;
     const double mw = std::cos(a / 2), mx = s, my = 2 * s, mz = 2 * s;
+    const double h = 5 * 3.14159265358979323846 / 180, hw = std::cos(h / 2), hz = std::sin(h / 2);
     while (!in.atEnd()) {
       const QList<QByteArray> f = in.readLine().trimmed().split(',');
       if (f.size() < 5) continue;
       const double w = f[1].toDouble(), x = f[2].toDouble(), y = f[3].toDouble(),
                    z = f[4].toDouble();
       // q (x) q_m
-      out.write(QString::asprintf("%s,%.12f,%.12f,%.12f,%.12f\n", f[0].constData(),
-                                  w * mw - x * mx - y * my - z * mz, w * mx + x * mw + y * mz - z * my,
-                                  w * my - x * mz + y * mw + z * mx, w * mz + x * my - y * mx + z * mw)
+      const double rw = w * mw - x * mx - y * my - z * mz, rx = w * mx + x * mw + y * mz - z * my,
+                   ry = w * my - x * mz + y * mw + z * mx, rz = w * mz + x * my - y * mx + z * mw;
+      out.write(QString::asprintf("%s,%.12f,%.12f,%.12f,%.12f\n", f[0].constData(), rw, rx, ry, rz)
                     .toLatin1());
+      // q_h (x) q (x) q_m, q_h = (hw, 0, 0, hz)
+      outH.write(QString::asprintf("%s,%.12f,%.12f,%.12f,%.12f\n", f[0].constData(),
+                                   hw * rw - hz * rz, hw * rx - hz * ry, hw * ry + hz * rx,
+                                   hw * rz + hz * rw)
+                     .toLatin1());
     }
     QCOMPARE(head.value(1), QByteArray("qw"));
     out.close();
+    outH.close();
+    r = runCli({"compare", p("rh.csv"), p("truth.csv"), "--remove-mounting"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(std::abs(numberAfter(r.out, "samples):") - 3.0) < 0.001, qPrintable(r.out));
+    QVERIFY2(std::abs(numberAfter(r.out, "heading offset psi =") - 5.0) < 0.001, qPrintable(r.out));
+    QVERIFY2(numberAfter(r.out, "total RMSE") < 0.001, qPrintable(r.out));
     r = runCli({"compare", p("rot.csv"), p("truth.csv")});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     QVERIFY2(std::abs(numberAfter(r.out, "samples):") - 3.0) < 0.001, qPrintable(r.out));

@@ -270,6 +270,61 @@ class TestEskf : public QObject {
     QVERIFY(tiltDeg(f.q_nb(), q) < 2 && std::abs(headingErrDeg(f.q_nb(), q)) < 3);
   }
 
+  void oneResetPerSampleEqualsAResetPerUpdate() {
+    // step() processes a sample's updates on one error state and resets once;
+    // the public update*() calls reset after each update (the textbook
+    // sequence). Both linearise at states that differ by a second-order
+    // amount, so they must agree closely: a tumble, then rest.
+    Eskf one(quiet()), each(quiet());
+    Synth s;
+    s.bias = Vector3d(0.01, -0.02, 0.005);
+    s.gyrNoise = 2e-3;
+    s.accNoise = 0.05;
+    s.magNoise = 0.3;
+    Vector3d g, a, m;
+    Quaterniond q = hpr(20, 0, 0);
+    const double dt = 0.005;
+    double maxTilt = 0, maxHeading = 0;
+    for (int i = 0; i < 8000; ++i) {  // 20 s moving, 20 s still
+      const double t = i * dt;
+      const Vector3d w =
+          t < 20 ? Vector3d(1.5 * std::sin(t), std::cos(0.7 * t), 0.8 * std::sin(1.3 * t))
+                 : Vector3d::Zero();
+      if (w.norm() > 0)
+        q = (q * Quaterniond(Eigen::AngleAxisd(w.norm() * dt, w.normalized()))).normalized();
+      s.sample(q, w, Vector3d::Zero(), kMagN, g, a, m);
+      one.step(dt, g, a, m);
+      if (i == 0) {
+        each.step(dt, g, a, m);  // initialisation
+        continue;
+      }
+      each.predict(g, dt);
+      if (one.rest()) each.updateRest(g, dt);
+      each.updateGravity(a, dt);
+      each.updateMagHeading(m, dt);
+      maxTilt = std::max(maxTilt, tiltDeg(one.q_nb(), each.q_nb()));
+      maxHeading = std::max(maxHeading, std::abs(headingErrDeg(one.q_nb(), each.q_nb())));
+    }
+    QVERIFY(one.counters().rest_updates > 3000);
+    QCOMPARE(one.counters().rest_updates, each.counters().rest_updates);
+    QCOMPARE(one.counters().gravity_updates, each.counters().gravity_updates);
+    QCOMPARE(one.counters().mag_updates, each.counters().mag_updates);
+    // Measured: tilt 2e-5 deg, heading 8.6e-4 deg (the weakly observed heading
+    // integrates the second-order differences while tumbling at 2 rad/s). A
+    // sign error in the dx terms of the innovations gives 1.5e-3 deg of tilt.
+    qInfo("largest difference: tilt %.2g deg, heading %.2g deg; final |dP|/|P| %.2g", maxTilt,
+          maxHeading,
+          (one.covariance() - each.covariance()).cwiseAbs().maxCoeff() /
+              one.covariance().cwiseAbs().maxCoeff());
+    QVERIFY2(maxTilt < 2e-4, qPrintable(QString::number(maxTilt)));
+    QVERIFY2(maxHeading < 3e-3, qPrintable(QString::number(maxHeading)));
+    QVERIFY2((one.gyroBias() - each.gyroBias()).norm() < 1e-8,
+             qPrintable(QString::number((one.gyroBias() - each.gyroBias()).norm())));
+    const double dP = (one.covariance() - each.covariance()).cwiseAbs().maxCoeff() /
+                      one.covariance().cwiseAbs().maxCoeff();
+    QVERIFY2(dP < 1e-4, qPrintable(QString::number(dP)));
+  }
+
   void parametersAreChecked() {
     EskfParams p = EskfParams::fromNoise(1e-4, 2e-5, 1e-6);
     QCOMPARE(p.gyr_arw_radps_rthz, 1e-4);

@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Test helpers for the calibration tests: a simulated run (in process,
-// through the real decoder) recorded for the fits, and the simulator's true
-// errors of a board at a temperature.
+// through the real decoder: tests/support/SimFeed.h) recorded for the fits,
+// and the boards' steady temperature for the simulator's true errors.
 #include <functional>
 #include <string>
 
+#include "../../support/SimFeed.h"
 #include "calib/Recording.h"
-#include "protocol/RimuDecoder.h"
 #include "sim/SimConfig.h"
-#include "sim/Simulator.h"
 
 namespace rimu::test {
 
@@ -29,27 +28,6 @@ struct Tap : FrameSink {
     if (b) b->onStimSample(s);
   }
 };
-
-// Runs the simulator and feeds every decoded frame to `sink`.
-inline Status simulateInto(const sim::SimConfig& cfg, const std::string& profile, double duration_s,
-                           uint64_t seed, FrameSink& sink) {
-  sim::SimOptions opt;
-  opt.profile = profile;
-  opt.duration_s = duration_s;
-  opt.seed = seed;
-  auto s = sim::Simulator::create(cfg, opt);
-  if (!s) return s.error();
-  RimuDecoder dec;
-  std::vector<uint8_t> bytes;
-  bool more = true;
-  while (more) {
-    bytes.clear();
-    more = (*s)->run((*s)->time_s() + 10, bytes);
-    dec.feed(bytes.data(), bytes.size(), sink);
-  }
-  dec.finish(sink);
-  return okStatus();
-}
 
 inline calib::Recording record(const sim::SimConfig& cfg, const std::string& profile,
                                double duration_s, uint64_t seed) {

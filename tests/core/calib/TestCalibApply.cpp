@@ -82,8 +82,17 @@ class TestCalibApply : public QObject {
                               << "calibration: invalid JSON";
     QTest::newRow("overflow") << R"json({"version":1e999,"boards":[]})json"
                               << "calibration: invalid JSON";
-    QTest::newRow("version") << R"json({"version":3,"boards":[]})json"
-                             << "calibration.version: expected 1 or 2, got 3";
+    QTest::newRow("version") << R"json({"version":4,"boards":[]})json"
+                             << "calibration.version: expected 1, 2 or 3, got 4";
+    QTest::newRow("references")
+        << R"json({"version":3,"references":{"ahrs":{}},"boards":[]})json"
+        << "calibration.references.ahrs: unknown key";
+    QTest::newRow("stim300 latency")
+        << R"json({"version":3,"references":{"stim300":{"latency_ms":70}},"boards":[]})json"
+        << "calibration.references.stim300.latency_ms: expected a number in [0, 65.535], got 70";
+    QTest::newRow("stim300 missing latency")
+        << R"json({"version":3,"references":{"stim300":{"drift_ppm":1}},"boards":[]})json"
+        << "calibration.references.stim300.latency_ms: missing";
     QTest::newRow("no boards") << R"json({"version":1})json"
                                << "calibration.boards: missing";
     QTest::newRow("unknown key") << R"json({"version":1,"boards":[{"id":"b1","acc2":{}}]})json"
@@ -200,9 +209,89 @@ class TestCalibApply : public QObject {
     auto back = calib::parseCalibration(calib::toJson(c));
     QVERIFY2(back.ok(), back.ok() ? "" : back.error().message.c_str());
     QCOMPARE(*back->boards[0].gyr->nonorth_mrad, *b.gyr->nonorth_mrad);
-    QVERIFY(calib::toJson(c).find("\"version\": 2") != std::string::npos);
+    QVERIFY(calib::toJson(c).find("\"version\": 3") != std::string::npos);
     QVERIFY(calib::parseCalibration(R"json({"version":1,"boards":[{"id":"b1","latency_ms":2}]})json")
                 .ok());
+  }
+
+  // The STIM300's own timing (version 3, references.stim300) round-trips and
+  // merges; version 2 files are still read.
+  void referenceTimingRoundTrips() {
+    calib::Calibration c = sample();
+    calib::ReferenceTiming t;
+    t.latency_ms = 0.25;
+    t.latency_std_ms = 0.001;
+    t.latency_min_ms = 0.249;
+    t.latency_max_ms = 0.251;
+    t.drift_ppm = -1.5;
+    t.jitter_rms_ms = 0.002;
+    t.datagrams = 38875;
+    t.gaps = 2;
+    c.stim300 = t;
+    const std::string j = calib::toJson(c);
+    QVERIFY(j.find("\"references\": {") != std::string::npos);
+    auto back = calib::parseCalibration(j);
+    QVERIFY2(back.ok(), back.ok() ? "" : back.error().message.c_str());
+    QVERIFY(back->stim300.has_value());
+    QCOMPARE(*back->stim300, t);
+    QCOMPARE(calib::toJson(*back), j);
+    calib::Calibration other;
+    other.merge(*back);
+    QCOMPARE(*other.stim300, t);
+    QVERIFY(calib::parseCalibration(R"json({"version":2,"boards":[{"id":"b1","latency_ms":2}]})json")
+                .ok());
+  }
+
+  // The magnetometer alignment (mag_alignment_mrad from rimu calibrate mag)
+  // is applied by the Applier built from a mounting: a field sensed through
+  // the simulator's R_m = Exp(m) R_bm (improper R_bm of the LSM303AGR
+  // included) comes out in the nominal magnetometer axes, R_bm^T m_b.
+  void magnetometerAlignmentApplied() {
+    const fusion::Mounting mounting = fusion::Mounting::defaultCube(6);
+    calib::Calibration c;
+    const Eigen::Vector3d mis(4, -2.5, 1.5);  // mrad
+    for (const auto& bm : mounting.boards)
+      c.board(bm.id).mag_alignment_mrad = Vec3{mis[0], mis[1], mis[2]};
+    c.board("b2").mag_alignment_mrad.reset();  // b2: none, its field passes unchanged
+    struct Last : FrameSink {
+      SensorFrame f;
+      void onSensorFrame(const SensorFrame& x) override { f = x; }
+    } last;
+    calib::Applier ap(c, mounting, &last);
+    QCOMPARE(ap.calibratedBoards(), 5);
+    const Eigen::Vector3d mb(22.0, 3.5, 38.0);  // body axes, uT
+    SensorFrame f;
+    f.n_boards = 6;
+    for (size_t b = 0; b < 6; ++b) {
+      const Eigen::Matrix3d Rm = calib::expRotation(mis * 1e-3) * mounting.boards[b].R_bm;
+      const Eigen::Vector3d m = Rm.transpose() * mb;  // R_m^T = R_m^-1, det +-1
+      f.boards[b].mag_uT = {m[0], m[1], m[2]};
+      f.boards[b].gyr_radps = {0.1, 0.2, 0.3};
+      f.boards[b].acc_mps2 = {0, 0, -9.8};
+    }
+    ap.onSensorFrame(f);
+    ap.finish();
+    double worst = 0, before = 0;
+    for (size_t b = 0; b < 6; ++b) {
+      const Vec3& o = last.f.boards[b].mag_uT;
+      const Eigen::Vector3d body = mounting.boards[b].R_bm * Eigen::Vector3d(o[0], o[1], o[2]);
+      if (b == 1) {
+        QCOMPARE(o, f.boards[b].mag_uT);  // untouched
+        before = (body - mb).norm();
+        continue;
+      }
+      worst = std::max(worst, (body - mb).norm());
+      // Gyro and accelerometer of a board without acc/gyr items pass unchanged.
+      QCOMPARE(last.f.boards[b].gyr_radps, f.boards[b].gyr_radps);
+    }
+    qInfo("field error after applying %.2e uT (uncorrected %.3f uT)", worst, before);
+    QVERIFY(worst < 1e-9);
+    QVERIFY(before > 0.1);  // 5 mrad of 46 uT: 0.22 uT, what the correction removes
+    // The ids/R_nom form has no R_bm: it leaves the field as it is.
+    calib::Applier noMag(c, std::vector<std::string>{"b1"}, {mounting.boards[0].R_bs}, &last);
+    f.n_boards = 1;
+    noMag.onSensorFrame(f);
+    QCOMPARE(last.f.boards[0].mag_uT, f.boards[0].mag_uT);
   }
 
   // A ramp in, the shifted ramp out; other frames keep their place.
@@ -245,6 +334,31 @@ class TestCalibApply : public QObject {
     }
     // The end: no frame after it, the sample stays as it was.
     QCOMPARE(log.frames.back().boards[0].gyr_radps[0], log.frames.back().t_s);
+  }
+
+  // A latency of exactly one frame step (8 ms at 125 Hz) lands on the next
+  // frame, which is the newest held when the frame is let out: its values,
+  // not the unshifted ones.
+  void latencyOfWholeFrameStepsTakesThatFrame() {
+    calib::Calibration c;
+    c.board("b1").latency_ms = 8;
+    struct Log : FrameSink {
+      std::vector<SensorFrame> frames;
+      void onSensorFrame(const SensorFrame& f) override { frames.push_back(f); }
+    } log;
+    calib::Applier ap(c, std::vector<std::string>{"b1"}, {Eigen::Matrix3d::Identity()}, &log);
+    for (int i = 0; i < 20; ++i) {
+      SensorFrame f;
+      f.t_s = i * 0.008;
+      f.n_boards = 1;
+      f.boards[0].gyr_radps = {double(i * i), 0, 0};  // not linear: a wrong bracket shows
+      ap.onSensorFrame(f);
+    }
+    ap.finish();
+    QCOMPARE(log.frames.size(), size_t(20));
+    for (int i = 0; i + 1 < 20; ++i)
+      QCOMPARE(log.frames[size_t(i)].boards[0].gyr_radps[0], double((i + 1) * (i + 1)));
+    QCOMPARE(log.frames.back().boards[0].gyr_radps[0], 19.0 * 19.0);  // nothing after the end
   }
 
   // Issue #10 item 5: after applying the fitted latency, the cross-correlation

@@ -9,6 +9,7 @@
 
 #include "CalibSim.h"
 #include "calib/Fits.h"
+#include "calib/KnownRates.h"
 
 using namespace rimu;
 
@@ -77,6 +78,46 @@ ThermalScore thermalScore(const sim::SimConfig& c, double duration_s) {
   }
   out.failed = false;
   return out;
+}
+
+// The first `frames` frames of a recording (the STIM300 timing samples up to
+// the same time): a run cut short.
+calib::Recording firstFrames(const calib::Recording& r, size_t frames) {
+  calib::Recording c = r;
+  c.t_s.resize(frames);
+  for (auto* v : {&c.gyr, &c.acc, &c.mag})
+    for (auto& b : *v) b.resize(frames);
+  for (auto& b : c.temp) b.resize(frames);
+  c.ahrs_mag.resize(frames);
+  c.ref_gyr.resize(frames);
+  c.ref_acc.resize(frames);
+  return c;
+}
+
+// The simulator's gyro truth of board b at its steady temperature.
+struct GyroTruth {
+  Eigen::Vector3d scale_ppm, nonorth_mrad, alignment_mrad;
+};
+GyroTruth gyroTruth(const sim::SimConfig& c, size_t b) {
+  const auto& t = c.boards[b].gyr;
+  const double dT = test::steadyTemp(c, b) - 25;
+  GyroTruth g;
+  for (size_t k = 0; k < 3; ++k) {
+    g.scale_ppm[Eigen::Index(k)] = t.scale_ppm[k] + t.scale_ppm_per_degC[k] * dT;
+    g.nonorth_mrad[Eigen::Index(k)] = t.nonorth_mrad[k];
+    g.alignment_mrad[Eigen::Index(k)] = c.boards[b].misalignment_mrad[k];
+  }
+  return g;
+}
+
+// The settled cube with a non-orthogonal gyro triad on every board.
+sim::SimConfig nonorthGyroCube() {
+  sim::SimConfig c = settledCube();
+  const double no[6][3] = {{0.6, -0.9, 0.4},  {-0.5, 0.7, 1.1}, {0.9, 0.2, -0.6},
+                           {-1.2, -0.3, 0.5}, {0.3, 1.3, -0.8}, {0.5, -0.6, -0.2}};
+  for (size_t b = 0; b < c.boards.size(); ++b)
+    for (size_t k = 0; k < 3; ++k) c.boards[b].gyr.nonorth_mrad[k] = no[b][k];
+  return c;
 }
 
 }  // namespace
@@ -199,6 +240,7 @@ class TestCalibFits : public QObject {
 
   void gyroAndLatencyFromTurntable() {
     sim::SimConfig c = settledCube();
+    c.stim300.latency_us = 1234;  // the STIM300's own latency field (default 250)
     c.boards[0].latency_ms = 3;
     c.boards[1].latency_ms = 11;
     c.boards[3].latency_ms = 20;
@@ -239,6 +281,109 @@ class TestCalibFits : public QObject {
       // Much better than the requirement in practice.
       QVERIFY(std::abs(*bc->latency_ms - c.boards[b].latency_ms) < 1.0);
     }
+    // The reference's own latency against the device clock: the datagrams'
+    // latency field (the simulator writes latency_us into every datagram),
+    // and its counter runs with the device clock (no drift in simulation).
+    QVERIFY(cal.stim300.has_value());
+    QCOMPARE(cal.stim300->latency_ms, 1.234);
+    QVERIFY(cal.stim300->latency_std_ms < 1e-9);  // the same field in every datagram
+    QVERIFY(std::abs(cal.stim300->drift_ppm) < 0.01);
+    QVERIFY(cal.stim300->jitter_rms_ms < 0.01);
+    QCOMPARE(cal.stim300->gaps, 0);
+    QVERIFY(std::abs(cal.stim300->datagrams - int(r.frames())) <= 1);
+    QVERIFY2(lrep->find("stim300 (reference) latency_ms 1.234") != std::string::npos,
+             lrep->c_str());
+  }
+
+  // Scale, non-orthogonality and the gyro's own alignment against the
+  // STIM300 during the tumble's rotations (no turntable, no known rates).
+  // Tolerance from the noise: the boards' ARW (0.11..0.2 deg/sqrt(h)) is
+  // 0.02..0.04 deg/s per 125 Hz sample, which over the tumble's ~1600
+  // near-constant-rate samples gives an entry of A a white-noise sigma of
+  // 25..90 ppm (0.03..0.08 mrad); the bias wander between the rotations
+  // (bias instability 2.6..5 deg/h: a few mdps, the rest poses' scatter)
+  // over the 10..40 deg/s RMS rates adds as much again. The fit reports both
+  // in its sigmas; the errors are held to 4 of them (the worst of 54 is 2.6
+  // sigma, seed 13) and to the 300 ppm and 0.3 mrad.
+  void gyroFullMatrixAgainstStim() {
+    const sim::SimConfig c = nonorthGyroCube();
+    const calib::Recording r = test::record(c, "tumble", 0, 13);
+    auto poses = calib::detectPoses(r, calib::StaticOptions{});
+    QVERIFY(poses.ok());
+    calib::Calibration cal;
+    auto rep = calib::fitGyro(r, *poses, calib::FitOptions{}, cal);
+    QVERIFY2(rep.ok(), rep.ok() ? "" : rep.error().message.c_str());
+    qInfo("%s", rep->c_str());
+    double worstS = 0, worstN = 0, worstM = 0, worstZ = 0;
+    for (size_t b = 0; b < c.boards.size(); ++b) {
+      const auto* bc = cal.find(c.boards[b].id);
+      QVERIFY(bc && bc->gyr && bc->gyr->has_scale && bc->gyr->nonorth_mrad &&
+              bc->gyr->alignment_mrad);
+      const calib::GyrCal& g = *bc->gyr;
+      const GyroTruth t = gyroTruth(c, b);
+      for (size_t k = 0; k < 3; ++k) {
+        const Eigen::Index i = Eigen::Index(k);
+        const double eS = std::abs(g.scale_ppm[k] - t.scale_ppm[i]);
+        const double eN = std::abs((*g.nonorth_mrad)[k] - t.nonorth_mrad[i]);
+        const double eM = std::abs((*g.alignment_mrad)[k] - t.alignment_mrad[i]);
+        worstS = std::max(worstS, eS);
+        worstN = std::max(worstN, eN);
+        worstM = std::max(worstM, eM);
+        QVERIFY(g.scale_sigma_ppm[k] > 0 && g.nonorth_sigma_mrad[k] > 0);
+        worstZ = std::max({worstZ, eS / g.scale_sigma_ppm[k], eN / g.nonorth_sigma_mrad[k],
+                           eM / g.alignment_sigma_mrad[k]});
+        qInfo("%s %c: scale %.1f +- %.1f ppm, nonorth %.4f +- %.4f, alignment %.4f +- %.4f mrad "
+              "(errors)",
+              c.boards[b].id.c_str(), "xyz"[k], g.scale_ppm[k] - t.scale_ppm[i],
+              g.scale_sigma_ppm[k], (*g.nonorth_mrad)[k] - t.nonorth_mrad[i],
+              g.nonorth_sigma_mrad[k], (*g.alignment_mrad)[k] - t.alignment_mrad[i],
+              g.alignment_sigma_mrad[k]);
+      }
+      // The residual is the boards' white noise: 0.02..0.04 deg/s.
+      QVERIFY2(g.residual_dps > 0.01 && g.residual_dps < 0.08, c.boards[b].id.c_str());
+    }
+    qInfo("worst gyro errors against the STIM300: scale %.1f ppm, nonorth %.4f mrad, alignment "
+          "%.4f mrad; worst |error|/sigma %.2f",
+          worstS, worstN, worstM, worstZ);
+    QVERIFY(worstZ < 4);
+    QVERIFY(worstS < 300);
+    QVERIFY(worstN < 0.3);
+    QVERIFY(worstM < 0.3);
+    // (The Applier's inversion of this model is
+    // TestCalibApply::gyroNonorthAndOwnAlignmentInverted.)
+  }
+
+  // A run that turns about x and y only (the turntable cut before its z
+  // plateaus) is refused, naming the missing axis.
+  void gyroAgainstStimRefusesAMissingAxis() {
+    const calib::Recording full = test::record(settledCube(), "turntable", 0, 5);
+    // 5 s lead + 12 plateaus of 17 s, less 2 s: x and y done, z not started.
+    const size_t n = size_t((sim::kTurntableLead_s + 12 * 17.0 - 2) * full.rate_hz);
+    QVERIFY(n < full.frames());
+    const calib::Recording xy = firstFrames(full, n);
+    auto poses = calib::detectPoses(xy, calib::StaticOptions{});
+    QVERIFY(poses.ok() && !poses->empty());
+    calib::Calibration cal;
+    auto rep = calib::fitGyro(xy, *poses, calib::FitOptions{}, cal);
+    QVERIFY(!rep.ok());
+    qInfo("%s", rep.error().message.c_str());
+    QVERIFY2(rep.error().message.find("gyro: b1: no rotation about body z") != std::string::npos,
+             rep.error().message.c_str());
+    QVERIFY(rep.error().message.find("rotations about all three axes") != std::string::npos);
+    QVERIFY(cal.boards.empty());  // nothing written on a refusal
+    // The same from known rates (the first 12 of the turntable's, x and y only).
+    auto plateaus = calib::detectPlateaus(xy, calib::PlateauOptions{});
+    QVERIFY(plateaus.ok());
+    QCOMPARE(plateaus->size(), size_t(12));
+    auto rates = calib::turntableRates();
+    rates.resize(12);
+    calib::FitOptions none;
+    none.reference = "none";
+    auto known = calib::fitGyroRates(xy, *poses, *plateaus, rates, none, cal);
+    QVERIFY(!known.ok());
+    QVERIFY2(known.error().message.find("the known rates do not turn about body z") !=
+                 std::string::npos,
+             known.error().message.c_str());
   }
 
   // Scale, non-orthogonality and alignment of the gyro triad from the known
@@ -290,6 +435,28 @@ class TestCalibFits : public QObject {
     QVERIFY2(bad.error().message.find("18 constant-rate plateaus found, the known rates list 17") !=
                  std::string::npos,
              bad.error().message.c_str());
+    // The same procedure from a rates file (as rimu calibrate --rates reads
+    // it): the same calibration, exactly.
+    auto fromFile = calib::parseKnownRates(calib::formatKnownRates(calib::turntableRates()));
+    QVERIFY(fromFile.ok());
+    QVERIFY(*fromFile == calib::turntableRates());
+    calib::Calibration cal3;
+    QVERIFY(calib::fitGyroRates(r, *poses, *plateaus, *fromFile, o, cal3).ok());
+    QCOMPARE(calib::toJson(cal3), calib::toJson(cal));
+    // A wrong rate or a wrong duration names the plateau.
+    auto wrong = calib::turntableRates();
+    wrong[3].w_dps = {0, 50, 0};
+    auto w1 = calib::fitGyroRates(r, *poses, *plateaus, wrong, o, cal3);
+    QVERIFY(!w1.ok());
+    QVERIFY2(w1.error().message.find("known rate 4 says [0.00 50.00 0.00] deg/s") !=
+                 std::string::npos,
+             w1.error().message.c_str());
+    auto longer = calib::turntableRates();
+    longer[5].duration_s = 30;
+    auto w2 = calib::fitGyroRates(r, *poses, *plateaus, longer, o, cal3);
+    QVERIFY(!w2.ok());
+    QVERIFY2(w2.error().message.find("known rate 6 says 30.00 s") != std::string::npos,
+             w2.error().message.c_str());
   }
 
   // A climate-chamber sweep (three sinusoidal cycles of +-10 degC): the

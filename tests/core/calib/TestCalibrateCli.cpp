@@ -15,6 +15,12 @@ class TestCalibrateCli : public QObject {
   Q_OBJECT
   QTemporaryDir dir_;
   QString path(const char* n) const { return dir_.filePath(QString::fromLatin1(n)); }
+  // A calibration file the CLI wrote, parsed.
+  static Result<calib::Calibration> readCal(const QString& file) {
+    QFile f(file);
+    if (!f.open(QIODevice::ReadOnly)) return Error{"cannot open " + file.toStdString()};
+    return calib::parseCalibration(f.readAll().toStdString());
+  }
 
  private slots:
   void initTestCase() {
@@ -115,12 +121,56 @@ class TestCalibrateCli : public QObject {
                       path("tt.json")});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     QVERIFY2(r.out.contains("18 known-rate plateaus"), qPrintable(r.out));
-    QFile f(path("tt.json"));
-    QVERIFY(f.open(QIODevice::ReadOnly));
-    auto cal = calib::parseCalibration(f.readAll().toStdString());
+    auto cal = readCal(path("tt.json"));
     QVERIFY2(cal.ok(), cal.ok() ? "" : cal.error().message.c_str());
     for (const auto& b : cal->boards)
       QVERIFY(b.gyr && b.gyr->has_scale && b.gyr->nonorth_mrad && b.gyr->alignment_mrad);
+    // The same procedure from a rates file (rimu calibrate --rates): the
+    // calibration file is the same, byte for byte.
+    QFile rates(path("rates.csv"));
+    QVERIFY(rates.open(QIODevice::WriteOnly));
+    rates.write("# the turntable procedure of rimu simulate --profile turntable\n"
+                "wx_dps,wy_dps,wz_dps,duration_s\n");
+    for (int axis = 0; axis < 3; ++axis)
+      for (double w : {10.0, -10.0, 50.0, -50.0, 150.0, -150.0}) {
+        QByteArray row;
+        for (int k = 0; k < 3; ++k) row += QByteArray::number(k == axis ? w : 0.0) + ",";
+        rates.write(row + "10\n");
+      }
+    rates.close();
+    r = test::runCli({"calibrate", "gyro", path("tt.rimu"), "--rates", path("rates.csv"), "--out",
+                      path("tt-rates.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("18 known-rate plateaus"), qPrintable(r.out));
+    QFile f(path("tt.json")), f2(path("tt-rates.json"));
+    QVERIFY(f.open(QIODevice::ReadOnly) && f2.open(QIODevice::ReadOnly));
+    QCOMPARE(f2.readAll(), f.readAll());
+    // A malformed rates file: one line naming the file, line and column.
+    QFile bad(path("bad-rates.csv"));
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("wx_dps,wy_dps,wz_dps\n10,0,0\n0,1O,0\n");
+    bad.close();
+    r = test::runCli({"calibrate", "gyro", path("tt.rimu"), "--rates", path("bad-rates.csv"),
+                      "--out", path("x.json")});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("bad-rates.csv: line 3, column 3 (wy_dps): expected a rate in deg/s, "
+                            "a number in [-2000, 2000], got \"1O\""),
+             qPrintable(r.err));
+    QCOMPARE(r.err.count(QLatin1Char('\n')), 1);
+    r = test::runCli({"calibrate", "gyro", path("tt.rimu"), "--rates", path("rates.csv"),
+                      "--turntable", "--out", path("x.json")});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY(r.err.contains("--turntable and --rates FILE exclude each other"));
+    QVERIFY(!QFile::exists(path("x.json")));
+    // The STIM300's own latency against the device clock goes into the file
+    // (references.stim300; the simulator's default latency field, 250 us).
+    r = test::runCli({"calibrate", "latency", path("tt.rimu"), "--out", path("lat.json")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("stim300 (reference) latency_ms 0.250"), qPrintable(r.out));
+    auto lat = readCal(path("lat.json"));
+    QVERIFY2(lat.ok(), lat.ok() ? "" : lat.error().message.c_str());
+    QVERIFY(lat->stim300.has_value());
+    QCOMPARE(lat->stim300->latency_ms, 0.25);
     // A tumble is not a turntable: the plateaus do not match the known rates.
     r = test::runCli({"calibrate", "gyro", path("tumble.rimu"), "--turntable", "--out",
                       path("x.json")});
@@ -157,7 +207,8 @@ class TestCalibrateCli : public QObject {
              qPrintable(r.err));
     r = test::runCli({"calibrate", "--help"});
     QCOMPARE(r.exitCode, 0);
-    for (const char* o : {"--out", "--in", "--reference", "--latitude", "--order", "--header"})
+    for (const char* o :
+         {"--out", "--in", "--reference", "--latitude", "--order", "--header", "--rates"})
       QVERIFY2(r.out.contains(QString::fromLatin1(o)), o);
   }
 };

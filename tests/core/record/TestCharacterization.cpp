@@ -195,6 +195,40 @@ class TestCharacterization : public QObject {
     QVERIFY((*a)->memoryBytes() < 2u << 20);
   }
 
+  // The cancellable form: asked before each channel and at the end; false
+  // stops the work there and nothing is returned; never asked to stop it is
+  // the same document as the plain form.
+  void allanJsonCanBeCancelledBetweenChannels() {
+    CharacterizationOptions o;
+    o.skip_warmup = true;
+    o.duration_s = 20;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    (*c)->onDeviceInfo(info(2, 50));
+    std::mt19937 rng(3);
+    feed(
+        **c, 2, 50, 0, 25, [](double, int) { return 25.0; }, rng);
+    const size_t n = (*c)->curves().size();
+    QCOMPARE(n, size_t(12));
+    std::vector<std::pair<size_t, size_t>> asked;
+    auto stopAt = [&](size_t k) {
+      return [&asked, k](size_t done, size_t total) {
+        asked.push_back({done, total});
+        return done < k;
+      };
+    };
+    QVERIFY(!(*c)->allanJson("in", stopAt(3)));
+    QCOMPARE(asked.size(), size_t(4));  // channels 0, 1, 2 analysed, stopped before 3
+    QCOMPARE(asked.back(), std::make_pair(size_t(3), n));
+    asked.clear();
+    QVERIFY(!(*c)->allanJson("in", stopAt(n)));  // the last question, at the end
+    QCOMPARE(asked.size(), n + 1);
+    asked.clear();
+    const auto full = (*c)->allanJson("in", stopAt(n + 1));
+    QVERIFY(full);
+    QCOMPARE(full->dump(), (*c)->allanJson("in").dump());
+  }
+
   void deviceChangesStopTheSession() {
     CharacterizationOptions o;
     o.skip_warmup = true;

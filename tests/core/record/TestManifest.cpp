@@ -91,6 +91,70 @@ class TestManifest : public QObject {
              bad.error().message.c_str());
   }
 
+  // Corrections of a note are appended events naming it (ref); readers see
+  // the notes as they stand, the manifest keeps what was typed.
+  void annotationEditsAndDeletionsAreAppended() {
+    Manifest m = sample();  // events[0]: connected
+    auto add = [&](const char* kind, const char* text, std::optional<uint64_t> ref) {
+      SessionEvent e;
+      e.t_s = 1.8e9 + double(m.events.size());
+      e.kind = kind;
+      e.text = text;
+      e.ref = ref;
+      if (std::string(kind) == kAnnotation) e.device_t_s = double(m.events.size());
+      m.events.push_back(e);
+    };
+    add(kAnnotation, "gear dwon", std::nullopt);  // 1
+    add(kAnnotation, "flaps 10", std::nullopt);   // 2
+    add(kAnnotationEdit, "gear down", 1);         // 3
+    add(kAnnotation, "oops", std::nullopt);       // 4
+    add(kAnnotationDelete, "", 4);                // 5
+    add(kAnnotationEdit, "flaps 20", 2);          // 6
+    add(kAnnotationEdit, "flaps 15", 2);          // 7: the latest edit wins
+    const std::string text = toJson(m);
+    auto back = parseManifest(text);
+    QVERIFY2(back, back ? "" : back.error().message.c_str());
+    QCOMPARE(back->events.size(), size_t(8));
+    QVERIFY(back->events[3].ref && *back->events[3].ref == 1);
+    QVERIFY(!back->events[1].ref);
+    QCOMPARE(back->events[1].text, std::string("gear dwon"));  // as typed, kept
+    const std::vector<NoteView> notes = currentNotes(*back);
+    QCOMPARE(notes.size(), size_t(2));
+    QCOMPARE(notes[0].note.text, std::string("gear down"));
+    QCOMPARE(notes[0].event, size_t(1));
+    QVERIFY(notes[0].edited);
+    QVERIFY(notes[0].note.device_t_s && *notes[0].note.device_t_s == 1.0);  // the original's time
+    QCOMPARE(notes[0].note.t_s, 1.8e9 + 1);
+    QCOMPARE(notes[1].note.text, std::string("flaps 15"));
+    // No corrections: the notes as typed, not edited.
+    Manifest plain = sample();
+    plain.events.push_back(back->events[1]);
+    QCOMPARE(currentNotes(plain).size(), size_t(1));
+    QVERIFY(!currentNotes(plain)[0].edited);
+
+    // A correction must name an earlier note, and the field is named.
+    for (const auto& [ref, why] : std::vector<std::pair<nlohmann::json, std::string>>{
+             {nlohmann::json(0),
+              "events[3].ref' expected the index of an earlier \"annotation\" "
+              "event, got 0"},
+             {nlohmann::json(7), "events[3].ref' expected the index of an earlier"},
+             {nlohmann::json(-1), "events[3].ref' expected a non-negative integer"},
+             {nlohmann::json(nullptr),
+              "events[3].ref' expected a non-negative integer, got null"}}) {
+      auto j = nlohmann::json::parse(text);
+      j["events"][3]["ref"] = ref;
+      auto bad = parseManifest(j.dump(), "S/manifest.json");
+      QVERIFY(!bad);
+      QVERIFY2(bad.error().message.find(why) != std::string::npos, bad.error().message.c_str());
+    }
+    auto j = nlohmann::json::parse(text);
+    j["events"][3].erase("ref");
+    auto missing = parseManifest(j.dump(), "S/manifest.json");
+    QVERIFY(!missing);
+    QVERIFY2(missing.error().message.find("events[3].ref' is missing") != std::string::npos,
+             missing.error().message.c_str());
+  }
+
   void malformedIsRefusedWithTheField_data() {
     QTest::addColumn<QString>("edit");  // a JSON Pointer and a replacement value
     QTest::addColumn<QString>("value");

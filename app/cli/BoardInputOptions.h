@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The options every command that reads a cube recording with its mounting
+// shares (fuse, calibrate): --mounting M and --format F, with one loader.
+//   {..., mountingOptionSpec(), inputFormatOptionSpec(), ...}
+//   auto fmt = inputFormat(*args);                 // formats::Format or Error
+//   auto m = loadMounting("fuse", *args);          // optional Mounting or Error
+#include <optional>
+#include <string>
+
+#include "Args.h"
+#include "ReadText.h"
+#include "formats/FormatDetect.h"
+#include "fusion/Mounting.h"
+
+namespace rimu::cli {
+
+inline OptionSpec mountingOptionSpec() {
+  return {"--mounting", "M", "mounting JSON (docs/fusion.md); default: the reference cube"};
+}
+
+inline OptionSpec inputFormatOptionSpec() {
+  return {"--format", "F",
+          "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"};
+}
+
+// --format, checked against the known names.
+inline Result<formats::Format> inputFormat(const Args& args) {
+  auto name = args.choice("--format", "auto", formats::formatChoices());
+  if (!name) return name.error();
+  return *formats::parseFormat(*name);
+}
+
+// The mounting named by --mounting, parsed; nullopt without the option. The
+// Error starts with "rimu <command>: " and names the file.
+inline Result<std::optional<fusion::Mounting>> loadMounting(const std::string& command,
+                                                            const Args& args) {
+  const auto path = args.get("--mounting");
+  if (!path) return std::optional<fusion::Mounting>{};
+  auto text = readTextFile(*path);
+  if (!text) return Error{"rimu " + command + ": " + text.error().message};
+  auto m = fusion::Mounting::parse(*text);
+  if (!m) return Error{"rimu " + command + ": " + *path + ": " + m.error().message};
+  return std::optional<fusion::Mounting>(std::move(*m));
+}
+
+}  // namespace rimu::cli
