@@ -33,7 +33,10 @@ shot() {
 
 shot live 8 --demo
 shot characterization 40 --demo --profile static --speed 200 --characterize 2
-shot weights 3 --demo
+# A weight table computed from the reference Allan JSON, opened in the weights view.
+"$build/app/cli/rimu" weights "$here/../tests/data/fusion/allan-cube.json" --method inverse-variance \
+  --out "$tmp/weights.json" >/dev/null
+shot weights 3 --demo --weights "$tmp/weights.json"
 shot psd 12 --demo --speed 4
 # The tumble profile turns the cube through 21 poses: the coverage map fills, the fits pass.
 shot magcal 20 --demo --profile tumble --speed 20

@@ -2279,5 +2279,25 @@ bias giroscopio %7, %8, %9 deg/s</translation>
         <source>Choose a batch&apos;s newest weight table in the catalog and show the difference per cell</source>
         <translation>Scegli la tabella dei pesi più recente di un lotto nel catalogo e mostra la differenza per cella</translation>
     </message>
+    <message>
+        <source>Open…</source>
+        <translation>Apri…</translation>
+    </message>
+    <message>
+        <source>Open a weight file (json, C header or blob) as the table, to inspect, edit, export or upload it</source>
+        <translation>Apri un file di pesi (json, header C o blob) come tabella, per esaminarlo, modificarlo, esportarlo o caricarlo</translation>
+    </message>
+    <message>
+        <source>Opened %1: %2 boards.</source>
+        <translation>Aperto %1: %2 schede.</translation>
+    </message>
+    <message>
+        <source>Open weight file</source>
+        <translation>Apri un file di pesi</translation>
+    </message>
+    <message>
+        <source>Open weights</source>
+        <translation>Apri i pesi</translation>
+    </message>
 </context>
 </TS>

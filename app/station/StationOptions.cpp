@@ -54,6 +54,9 @@ QString stationUsage() {
       "                         mg / deg/s, scale ppm, alignment mrad) to every frame before\n"
       "                         the plots, the fusion and the characterization\n"
       "                         (e.g. --demo --calibration cube7.json); File > Load calibration\n"
+      "  --weights W            open the weight file W (json, C header or blob) in the\n"
+      "                         weights view, to inspect, edit, export or upload it\n"
+      "                         (e.g. --port /dev/ttyACM0 --weights w.json --view weights)\n"
       "  --no-opengl            accepted for scripts that pass it: the station draws\n"
       "                         with QPainter and never uses OpenGL, so it changes nothing\n"
       "  --version              print the version\n"
@@ -107,6 +110,9 @@ Result<StationOptions> parseStationOptions(const QStringList& args) {
     } else if (a == "--calibration") {
       if (!value(&o.calibration) || o.calibration.isEmpty())
         return err("--calibration needs a file (CAL.json from rimu calibrate)");
+    } else if (a == "--weights") {
+      if (!value(&o.weights) || o.weights.isEmpty())
+        return err("--weights needs a file (a weight table: json, C header or blob)");
     } else if (a == "--settings") {
       if (!value(&o.settings) || o.settings.isEmpty()) return err("--settings needs a file");
     } else if (a == "--view") {

@@ -25,6 +25,7 @@ struct StationOptions {
   double benchmark_s = 0;     // --benchmark-live
   QString view;               // --view: the tab to open on
   QString tool;               // --tool: a tool window to open ("mounting")
+  QString weights;            // --weights: a weight file for the weights view
   double characterize_h = 0;  // --characterize: start a session of this many hours
   bool help = false, version = false;
   bool no_opengl = false;  // --no-opengl: accepted; nothing draws with OpenGL

@@ -13,6 +13,7 @@
 #include "station/Benchmark.h"
 #include "station/Log.h"
 #include "station/MainWindow.h"
+#include "weights/WeightsView.h"
 #include "station/SessionControls.h"
 #include "station/StationOptions.h"
 #include "station/Translations.h"
@@ -72,6 +73,13 @@ int main(int argc, char** argv) {
     QString why;
     if (!w.sessionControls()->loadCalibration(opt->calibration, &why)) {
       std::fprintf(stderr, "rimu-station: --calibration: %s\n", qPrintable(why));
+      return 2;
+    }
+  }
+  if (!opt->weights.isEmpty()) {
+    QString why;
+    if (!w.weightsView()->openTable(opt->weights, &why)) {
+      std::fprintf(stderr, "rimu-station: --weights: %s\n", qPrintable(why));
       return 2;
     }
   }

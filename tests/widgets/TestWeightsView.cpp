@@ -185,6 +185,39 @@ class TestWeightsView : public QObject {
     QCOMPARE(v.maxDifference(), d);
   }
 
+  // "Open…": a saved file in any format becomes the table (edits cleared);
+  // a corrupt or missing file is one message naming it, the table kept.
+  void opensAWeightFileAsTheTable() {
+    WeightsView source;
+    source.setNoise(noiseSet(6), fusion::Mounting::defaultCube(6));
+    QTemporaryDir dir;
+    QString error;
+    QVERIFY(source.saveTo(dir.filePath("w.bin"), fusion::WeightFormat::Blob, &error));
+    QVERIFY(source.saveTo(dir.filePath("w.h"), fusion::WeightFormat::CHeader, &error));
+    WeightsView v;
+    QVERIFY(!v.hasTable());
+    QVERIFY2(v.openTable(dir.filePath("w.bin"), &error), qPrintable(error));
+    QVERIFY(v.hasTable());
+    QCOMPARE(int(v.table().boards()), 6);
+    QVERIFY(std::abs(v.table().weights[0][2][1] - source.table().weights[0][2][1]) < 1e-6);
+    QVERIFY2(v.noteText().contains("Opened w.bin: 6 boards"), qPrintable(v.noteText()));
+    QVERIFY(v.valid());
+    QVERIFY(v.editWeight(fusion::Sensor::Gyr, 0, 0, 0.3));
+    QVERIFY(v.undoStack()->canUndo());
+    QVERIFY2(v.openTable(dir.filePath("w.h"), &error), qPrintable(error));
+    QVERIFY(!v.undoStack()->canUndo());  // a new table, no edits to undo
+    const auto kept = v.table().weights;
+    QFile bad(dir.filePath("bad.bin"));
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("RIMW\x01garbage");
+    bad.close();
+    QVERIFY(!v.openTable(dir.filePath("bad.bin"), &error));
+    QVERIFY2(error.startsWith(dir.filePath("bad.bin") + ": "), qPrintable(error));
+    QVERIFY(!v.openTable(dir.filePath("missing.json"), &error));
+    QVERIFY2(error.contains("missing.json"), qPrintable(error));
+    QVERIFY(v.table().weights == kept);
+  }
+
   void uploadIsRequestedWithTheBlob() {
     WeightsView v;
     v.setNoise(noiseSet(6), fusion::Mounting::defaultCube(6));

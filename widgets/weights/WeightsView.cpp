@@ -118,6 +118,12 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
   for (auto f : {fusion::WeightFormat::Json, fusion::WeightFormat::CHeader,
                  fusion::WeightFormat::Blob, fusion::WeightFormat::Kalibr})
     format_->addItem(QString::fromLatin1(fusion::formatName(f)), int(f));
+  auto* open = new QPushButton(tr("Open…"));
+  open->setObjectName("open");
+  open->setToolTip(tr("Open a weight file (json, C header or blob) as the table, to inspect, "
+                      "edit, export or upload it"));
+  connect(open, &QPushButton::clicked, this, &WeightsView::openInteractively);
+  bar->addWidget(open);
   bar->addWidget(format_);
   auto* save = new QPushButton(tr("Save / export…"));
   save->setObjectName("save");
@@ -248,6 +254,32 @@ void WeightsView::setTable(const fusion::WeightTable& t) {
   refreshGrid();
   refreshMethods();
   refreshDiff();
+}
+
+bool WeightsView::openTable(const QString& path, QString* error) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) {
+    if (error) *error = tr("Cannot read %1: %2").arg(path, f.errorString());
+    return false;
+  }
+  const QByteArray bytes = f.readAll();
+  auto t = fusion::readWeightTable(std::string(bytes.constData(), size_t(bytes.size())));
+  if (!t) {
+    if (error) *error = tr("%1: %2").arg(path, QString::fromStdString(t.error().message));
+    return false;
+  }
+  setTable(*t);
+  showNote(tr("Opened %1: %2 boards.").arg(QFileInfo(path).fileName()).arg(t->boards()));
+  return true;
+}
+
+void WeightsView::openInteractively() {
+  const QString path =
+      QFileDialog::getOpenFileName(this, tr("Open weight file"), QString(),
+                                   tr("Weight files (*.json *.h *.bin);;All files (*)"));
+  if (path.isEmpty()) return;
+  QString error;
+  if (!openTable(path, &error)) QMessageBox::warning(this, tr("Open weights"), error);
 }
 
 void WeightsView::setMethod(Method m) { method_->setCurrentIndex(method_->findData(int(m))); }

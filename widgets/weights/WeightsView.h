@@ -35,6 +35,9 @@ class WeightsView : public QWidget {
   void setNoise(const fusion::NoiseSet& noise, const fusion::Mounting& mounting);
   // A table from elsewhere (a file): shown as is, undo history cleared.
   void setTable(const fusion::WeightTable& t);
+  // "Open…": a weight file (json, C header or blob, by its content) becomes
+  // the table; false with the reason (file and what is wrong), table kept.
+  bool openTable(const QString& path, QString* error = nullptr);
   bool hasTable() const { return table_.has_value(); }
   const fusion::WeightTable& table() const { return *table_; }
 
@@ -96,6 +99,7 @@ class WeightsView : public QWidget {
   void onCellChanged(int row, int col);
   void saveInteractively();
   void loadReferenceInteractively();
+  void openInteractively();
   void requestUpload();
 
   std::array<std::optional<fusion::WeightTable>, 3> computed_;  // per Method

@@ -46,6 +46,11 @@ class TestStationOptions : public QObject {
     r = parseStationOptions({"--demo", "--tool", "mounting"});
     QVERIFY(r && r->tool == "mounting");
     QVERIFY(stationUsage().contains("--tool NAME"));
+    r = parseStationOptions({"--weights", "w.json"});
+    QVERIFY(r && r->weights == "w.json");
+    QCOMPARE(errorOf({"--weights"}),
+             QString("rimu-station: --weights needs a file (a weight table: json, C header or "
+                     "blob) (see rimu-station --help)"));
   }
 
   void refusesBadOptionsWithOneLine() {
