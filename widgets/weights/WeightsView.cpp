@@ -256,18 +256,25 @@ void WeightsView::setTable(const fusion::WeightTable& t) {
   refreshDiff();
 }
 
-bool WeightsView::openTable(const QString& path, QString* error) {
+std::optional<fusion::WeightTable> WeightsView::readTableFile(const QString& path,
+                                                               QString* error) const {
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly)) {
     if (error) *error = tr("Cannot read %1: %2").arg(path, f.errorString());
-    return false;
+    return std::nullopt;
   }
   const QByteArray bytes = f.readAll();
   auto t = fusion::readWeightTable(std::string(bytes.constData(), size_t(bytes.size())));
   if (!t) {
     if (error) *error = tr("%1: %2").arg(path, QString::fromStdString(t.error().message));
-    return false;
+    return std::nullopt;
   }
+  return *t;
+}
+
+bool WeightsView::openTable(const QString& path, QString* error) {
+  const auto t = readTableFile(path, error);
+  if (!t) return false;
   setTable(*t);
   showNote(tr("Opened %1: %2 boards.").arg(QFileInfo(path).fileName()).arg(t->boards()));
   return true;
@@ -454,17 +461,8 @@ void WeightsView::showCompareError(const QString& message) {
 QString WeightsView::compareText() const { return diffLabel_->text(); }
 
 bool WeightsView::loadReference(const QString& path, QString* error) {
-  QFile f(path);
-  if (!f.open(QIODevice::ReadOnly)) {
-    if (error) *error = tr("Cannot read %1: %2").arg(path, f.errorString());
-    return false;
-  }
-  const QByteArray bytes = f.readAll();
-  auto t = fusion::readWeightTable(std::string(bytes.constData(), size_t(bytes.size())));
-  if (!t) {
-    if (error) *error = tr("%1: %2").arg(path, QString::fromStdString(t.error().message));
-    return false;
-  }
+  const auto t = readTableFile(path, error);
+  if (!t) return false;
   setReference(*t, QFileInfo(path).fileName());
   return true;
 }

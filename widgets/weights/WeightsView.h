@@ -100,6 +100,8 @@ class WeightsView : public QWidget {
   void saveInteractively();
   void loadReferenceInteractively();
   void openInteractively();
+  // A weight file's table, or nullopt with the message (file and reason).
+  std::optional<fusion::WeightTable> readTableFile(const QString& path, QString* error) const;
   void requestUpload();
 
   std::array<std::optional<fusion::WeightTable>, 3> computed_;  // per Method
