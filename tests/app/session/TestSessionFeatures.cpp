@@ -36,6 +36,15 @@ using test::demoBytes;
 using test::waitForState;
 
 namespace {
+// A replay of `path` at `speed` times real time (0: as fast as possible).
+link::SourceSpec replayOf(const QString& path, double speed) {
+  link::SourceSpec s;
+  s.kind = link::SourceSpec::Replay;
+  s.path = path;
+  s.speed = speed;
+  return s;
+}
+
 link::SourceSpec demoSpec(double duration_s, double speed) {
   link::SourceSpec s;
   s.kind = link::SourceSpec::Demo;
@@ -164,11 +173,7 @@ class TestSessionFeatures : public QObject {
 
     // Replayed, the session directory shows its note again.
     session::Session r;
-    link::SourceSpec rs;
-    rs.kind = link::SourceSpec::Replay;
-    rs.path = dir;
-    rs.speed = 0;  // as fast as possible
-    r.connectTo(rs);
+    r.connectTo(replayOf(dir, 0));  // as fast as possible
     QTRY_COMPARE(int(r.annotations().size()), 1);
     QVERIFY(r.annotations().front().from_recording);
     QCOMPARE(r.annotations().front().device_t_s, a.device_t_s);
@@ -326,11 +331,7 @@ class TestSessionFeatures : public QObject {
     session::Session s;
     FrameLog log;
     s.addTap(&log);
-    link::SourceSpec rs;
-    rs.kind = link::SourceSpec::Replay;
-    rs.path = path;
-    rs.speed = 2;
-    s.connectTo(rs);
+    s.connectTo(replayOf(path, 2));
     QTRY_VERIFY_WITH_TIMEOUT(s.health().device_t_s > 1, 20000);
     QTRY_VERIFY(s.health().replay_end_s > 29);
     QVERIFY(s.health().replay);
@@ -368,11 +369,7 @@ class TestSessionFeatures : public QObject {
     session::Session s;
     FrameLog log;
     s.addTap(&log);
-    link::SourceSpec rs;
-    rs.kind = link::SourceSpec::Replay;
-    rs.path = path;
-    rs.speed = 0;  // as fast as possible
-    s.connectTo(rs);
+    s.connectTo(replayOf(path, 0));  // as fast as possible
     waitForState(s, HealthSnapshot::Finished, 30000);
     QVERIFY(s.health().replay);
     QVERIFY(s.health().device_t_s > 5);
