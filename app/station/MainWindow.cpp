@@ -444,13 +444,10 @@ void MainWindow::showCurrentView() {
 void MainWindow::tick() {
   live_->tick();
   controls_->tick(ticks_);
-  // The engines run whatever is shown; a view that is not on screen is not
-  // redrawn (its Qt Charts plots cost a live frame each) and catches up with
-  // the newest snapshot when its tab is opened (showCurrentView).
-  const QWidget* shown = tabs_->currentWidget();
-  if (ticks_ % 8 == 4 && shown == charView_) charView_->showSnapshot(runner_->snapshot());
-  if (ticks_ % 8 == 6 && shown == attitudeView_) attitudeView_->showSnapshot(attitude_->snapshot());
-  if (ticks_ % 8 == 2 && shown == magView_) magView_->showSnapshot(magcal_->snapshot());
+  // The engines run whatever is shown; only the view on screen is redrawn
+  // (a hidden one's Qt Charts plots cost live frames), at ~4 Hz, and a view
+  // catches up with the newest snapshot as soon as its tab is opened.
+  if (ticks_ % 8 == 4) showCurrentView();
   if (++ticks_ % 8 == 0) {  // panels at ~4 Hz: enough for counters, cheap
     const session::HealthSnapshot h = session_->health();
     device_->showHealth(h);
