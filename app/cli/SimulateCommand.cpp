@@ -2,9 +2,9 @@
 // rimu simulate: the virtual cube, to a file (as fast as possible) or on a
 // pseudo-terminal (in real time x speed, answering commands like firmware).
 #include <poll.h>
-#include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -19,6 +19,7 @@
 #include "Args.h"
 #include "Commands.h"
 #include "Pty.h"
+#include "protocol/PacketFifo.h"
 #include "sim/Simulator.h"
 #include "sim/Truth.h"
 #include "sim/VirtualDevice.h"
@@ -76,6 +77,11 @@ int runToFile(sim::VirtualDevice& dev, const std::string& path) {
   return 0;
 }
 
+// The firmware's output FIFO in bytes at 1x: about 2.5 s of the default
+// cube's stream (six boards, STIM300 and AHRS: ~26 kB/s). Scaled with
+// --speed so a reader on a loaded host gets the same slack in wall time.
+constexpr size_t kFifoBytesAt1x = 64 * 1024;
+
 int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
   auto pty = Pty::open(link);
   if (!pty) return fail("rimu simulate: " + pty.error().message);
@@ -83,37 +89,44 @@ int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
   std::fflush(stdout);
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  // Whole packets only: a slow reader makes the FIFO drop whole packets
+  // (a gap in seq for the host), never cut one (docs/protocol.md section 1).
+  PacketFifo fifo(size_t(double(kFifoBytesAt1x) * std::max(1.0, speed)));
   std::vector<uint8_t> out, in(4096);
-  size_t sent = 0;
+  uint64_t reported = 0;
   bool more = true;
   while (more && !gStop) {
     const double t = std::chrono::duration<double>(clock::now() - start).count() * speed;
     more = dev.produce(t, out);
-    // Write what the port takes. A reader that is only slow (a loaded host
-    // at a high --speed) gets back-pressure, so frames are never cut in the
-    // middle; when nobody reads for 250 ms the firmware's USB FIFO
-    // overflows: drop, and discard what is stale so a new client sees now.
-    while (sent < out.size()) {
-      const ssize_t w = ::write(pty->fd(), out.data() + sent, out.size() - sent);
+    fifo.push(out.data(), out.size());
+    out.clear();
+    if (fifo.droppedPackets() > reported) {
+      if (reported == 0)
+        std::fprintf(stderr,
+                     "rimu simulate: the reader is too slow: output FIFO (%zu bytes) full, "
+                     "dropping whole packets\n",
+                     fifo.capacity());
+      reported = fifo.droppedPackets();
+    }
+    while (!fifo.empty()) {
+      const ssize_t w = ::write(pty->fd(), fifo.data(), fifo.size());
       if (w > 0) {
-        sent += size_t(w);
+        fifo.consume(size_t(w));
         continue;
       }
       if (w < 0 && errno == EINTR) continue;
-      pollfd wp{pty->fd(), POLLOUT, 0};
-      if (w < 0 && errno == EAGAIN && !gStop && ::poll(&wp, 1, 250) > 0 && (wp.revents & POLLOUT))
-        continue;
-      tcflush(pty->fd(), TCOFLUSH);
-      sent = out.size();
+      break;  // EAGAIN: the pty is full; the rest waits in the FIFO
     }
-    out.clear();
-    sent = 0;
-    pollfd p{pty->fd(), POLLIN, 0};
+    pollfd p{pty->fd(), short(POLLIN | (fifo.empty() ? 0 : POLLOUT)), 0};
     if (::poll(&p, 1, 4) > 0 && (p.revents & POLLIN)) {
       const ssize_t r = ::read(pty->fd(), in.data(), in.size());
       if (r > 0) dev.receive(in.data(), size_t(r));
     }
   }
+  if (fifo.droppedPackets() > 0)
+    std::fprintf(stderr, "rimu simulate: %llu packets (%llu bytes) dropped whole by a slow reader\n",
+                 static_cast<unsigned long long>(fifo.droppedPackets()),
+                 static_cast<unsigned long long>(fifo.droppedBytes()));
   return 0;
 }
 

@@ -92,6 +92,9 @@ void Pipeline::start(const link::SourceSpec& spec) {
     source_.release()->deleteLater();
   });
   connect(source_.get(), &link::Source::reconnecting, this, [this](const QString& m) {
+    // What comes after the reconnection does not continue what came before:
+    // the packet the link was cut in is skipped input, not a CRC error.
+    if (decoder_) decoder_->discontinuity();
     if (recorder_) recorder_->linkLost(hostNow_s(), m.toStdString());
     setState(HealthSnapshot::Connecting, m);
   });

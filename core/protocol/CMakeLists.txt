@@ -3,6 +3,7 @@
 # header rimu_protocol.h), STIM300 datagrams.
 rimu_core_library(rimu_protocol
   Frames.cpp
+  PacketFifo.cpp
   RimuDecoder.cpp
   Stim300.cpp
 )

@@ -199,6 +199,12 @@ class Decoder {
   virtual ~Decoder() = default;
   virtual void feed(const uint8_t* data, size_t n, FrameSink& sink) = 0;
   virtual void finish(FrameSink& sink) = 0;  // end of input
+  // The bytes that follow do not continue the previous ones (the link was
+  // lost and is back, the port was reopened): a decoder drops what it holds
+  // of an unfinished unit as skipped input and resynchronises, so a cut is
+  // never counted as a damaged packet. Counters and sequence state are kept
+  // (the packets lost meanwhile are a gap).
+  virtual void discontinuity() {}
   const DecodeStats& stats() const { return stats_; }
   const std::string& error() const { return error_; }  // empty when fine
 

@@ -103,6 +103,16 @@ void RimuDecoder::feed(const uint8_t* data, size_t n, FrameSink& sink) {
   }
 }
 
+void RimuDecoder::discontinuity() {
+  // The unfinished chunk can never be completed; the next bytes may be the
+  // tail of a packet sent while nobody listened.
+  stats_.skipped_bytes += pending_.size() + discard_count_;
+  pending_.clear();
+  discarding_ = false;
+  discard_count_ = 0;
+  synced_ = false;
+}
+
 void RimuDecoder::chunk(const uint8_t* p, size_t n, FrameSink& sink) {
   const bool first = !synced_;
   synced_ = true;

@@ -60,6 +60,7 @@ class RimuDecoder : public Decoder {
 
   void feed(const uint8_t* data, size_t n, FrameSink& sink) override;
   void finish(FrameSink& sink) override;
+  void discontinuity() override;
 
   // The latest DEVICE_INFO, if one arrived.
   const DeviceInfo* deviceInfo() const { return info_ ? &*info_ : nullptr; }

@@ -8,6 +8,11 @@
 #include <QSerialPort>
 #include <QTemporaryDir>
 #include <QTest>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <functional>
 #include <random>
 
 #include "CollectingSink.h"
@@ -27,17 +32,21 @@ class Client {
   bool ok() const { return ok_; }
   QString error() const { return port_.errorString(); }
 
-  void pump(int ms) {
+  // Reads and decodes until `done` holds; the time-out only stops a broken
+  // test (the device is waited for, never timed).
+  bool pumpUntil(const std::function<bool()>& done, int timeout_ms = 30000) {
     QElapsedTimer t;
     t.start();
-    while (t.elapsed() < ms) {
+    while (!done()) {
+      if (t.elapsed() > timeout_ms) return false;
       if (port_.waitForReadyRead(20)) {
         const QByteArray b = port_.readAll();
         dec_.feed(reinterpret_cast<const uint8_t*>(b.constData()), size_t(b.size()), sink_);
       }
     }
+    return true;
   }
-  // Sends a command and waits (up to 3 s) for its ACK.
+  // Sends a command and waits for its ACK.
   const Ack* command(uint8_t type, const std::vector<uint8_t>& args = {}) {
     uint8_t pkt[RIMU_MAX_PACKET], wire[RIMU_MAX_WIRE];
     const uint32_t seq = seq_++;
@@ -45,14 +54,19 @@ class Client {
     const size_t w = rimu_frame_packet(pkt, n, wire, sizeof wire);
     port_.write(reinterpret_cast<const char*>(wire), qint64(w));
     port_.waitForBytesWritten(1000);
-    QElapsedTimer t;
-    t.start();
-    while (t.elapsed() < 3000) {
+    const Ack* found = nullptr;
+    pumpUntil([&] {
       for (const Ack& a : sink_.acks)
-        if (a.cmd_seq == seq && a.cmd_type == type) return &a;
-      pump(20);
-    }
-    return nullptr;
+        if (a.cmd_seq == seq && a.cmd_type == type) found = &a;
+      return found != nullptr;
+    });
+    return found;
+  }
+  // Packets of a kind sent after device packet `seq` (the device has one
+  // counter for everything it sends: docs/protocol.md section 1).
+  template <class T>
+  static size_t after(const std::vector<T>& v, uint32_t seq) {
+    return size_t(std::count_if(v.begin(), v.end(), [&](const T& x) { return x.seq > seq; }));
   }
   test::CollectingSink sink_;
   RimuDecoder dec_;
@@ -90,30 +104,25 @@ class TestPtyDevice : public QObject {
 
     Client c(link);
     QVERIFY2(c.ok(), qPrintable(c.error()));
-    c.pump(1500);
-    QVERIFY(!c.sink_.infos.empty());
+    QVERIFY(c.pumpUntil([&] {
+      return !c.sink_.infos.empty() && c.sink_.frames.size() > 80 && !c.sink_.stims.empty() &&
+             !c.sink_.ahrs.empty();
+    }));
     QCOMPARE(c.sink_.infos.back().boards.size(), size_t(6));
     QVERIFY(c.sink_.infos.back().hasStim());
-    const size_t before = c.sink_.frames.size();
-    QVERIFY2(before > 80, qPrintable(QString::number(before)));  // ~125 frames/s
-    QVERIFY(!c.sink_.stims.empty());
-    QVERIFY(!c.sink_.ahrs.empty());
 
     const Ack* a = c.command(RIMU_CMD_STOP);
     QVERIFY(a && a->status == RIMU_ACK_OK);
-    c.pump(300);
-    const size_t stopped = c.sink_.frames.size();
-    c.pump(1200);
-    QCOMPARE(c.sink_.frames.size(), stopped);  // no frames while stopped...
-    const size_t infos = c.sink_.infos.size();
-    c.pump(1100);
-    QVERIFY(c.sink_.infos.size() > infos);  // ...but DEVICE_INFO keeps coming
+    const uint32_t stoppedAt = a->seq;
+    // DEVICE_INFO keeps coming (once a second of device time)...
+    QVERIFY(c.pumpUntil([&] { return Client::after(c.sink_.infos, stoppedAt) >= 2; }));
+    QCOMPARE(Client::after(c.sink_.frames, stoppedAt), size_t(0));  // ...but no frame
     QVERIFY(!(c.sink_.infos.back().flags & RIMU_INFO_STREAMING));
 
     a = c.command(RIMU_CMD_START);
     QVERIFY(a && a->status == RIMU_ACK_OK);
-    c.pump(500);
-    QVERIFY(c.sink_.frames.size() > stopped + 30);
+    const uint32_t startedAt = a->seq;
+    QVERIFY(c.pumpUntil([&] { return Client::after(c.sink_.frames, startedAt) > 30; }));
 
     std::vector<uint8_t> blob(900);
     std::mt19937 rng(9);
@@ -127,12 +136,23 @@ class TestPtyDevice : public QObject {
 
     a = c.command(RIMU_CMD_SET_RATE, le32(250000));
     QVERIFY(a && a->status == RIMU_ACK_OK);
-    c.pump(300);
-    QCOMPARE(c.sink_.infos.back().rate_hz, 250.0);
-    const size_t f0 = c.sink_.frames.size();
-    c.pump(1000);
-    const size_t perSecond = c.sink_.frames.size() - f0;
-    QVERIFY2(perSecond > 180 && perSecond < 320, qPrintable(QString::number(perSecond)));
+    const uint32_t rateAt = a->seq;
+    QVERIFY(c.pumpUntil([&] {
+      return Client::after(c.sink_.infos, rateAt) >= 1 && Client::after(c.sink_.frames, rateAt) > 100;
+    }));
+    const auto info = std::find_if(c.sink_.infos.begin(), c.sink_.infos.end(),
+                                   [&](const DeviceInfo& i) { return i.seq > rateAt; });
+    QCOMPARE(info->rate_hz, 250.0);
+    // The device's own clock says the rate: 4 ms between the frames that follow.
+    int checked = 0;
+    for (size_t i = 1; i < c.sink_.frames.size(); ++i) {
+      const SensorFrame &p = c.sink_.frames[i - 1], &q = c.sink_.frames[i];
+      if (p.seq <= info->seq || q.seq != p.seq + 1) continue;
+      QVERIFY2(q.t_us - p.t_us >= 3999 && q.t_us - p.t_us <= 4001,
+               qPrintable(QString::number(q.t_us - p.t_us)));
+      ++checked;
+    }
+    QVERIFY2(checked > 50, qPrintable(QString::number(checked)));
     a = c.command(RIMU_CMD_SET_RATE, le32(0));
     QVERIFY(a && a->status == RIMU_ACK_BAD_ARGUMENT);
     a = c.command(RIMU_CMD_SET_RATE, le32(125000));
@@ -179,6 +199,63 @@ class TestPtyDevice : public QObject {
     QVERIFY(!QFileInfo::exists(link));  // the link goes with its simulator
   }
 
+  // Issue 16: a reader that joins while the device streams starts in the
+  // middle of a packet: skipped bytes, never a CRC error.
+  void joiningMidPacketCountsSkippedBytes() {
+    const QString link = dir_.filePath("cube3");
+    QProcess sim;
+    QString pty;
+    QVERIFY(startSim(sim, link, &pty));
+    {  // a first reader takes 7 bytes (inside the first packet) and goes
+      const int fd = ::open(pty.toLocal8Bit().constData(), O_RDONLY | O_NOCTTY);
+      QVERIFY(fd >= 0);
+      uint8_t head[7];
+      size_t got = 0;
+      while (got < sizeof head) {
+        const ssize_t r = ::read(fd, head + got, sizeof head - got);
+        QVERIFY(r > 0);
+        got += size_t(r);
+      }
+      ::close(fd);
+    }
+    Client c(link);
+    QVERIFY2(c.ok(), qPrintable(c.error()));
+    QVERIFY(c.pumpUntil([&] { return c.sink_.frames.size() > 50; }));
+    QCOMPARE(c.dec_.stats().crc_errors, uint64_t(0));
+    QVERIFY(c.dec_.stats().skipped_bytes > 0);
+    sim.terminate();
+    QVERIFY(sim.waitForFinished(5000));
+  }
+
+  // Issue 16: a reader too slow for the stream loses whole packets, counted
+  // as lost by the sequence counter, never a CRC error or a cut packet.
+  void aSlowReaderLosesWholePackets() {
+    const QString link = dir_.filePath("cube4");
+    QProcess sim;
+    sim.start(QStringLiteral(RIMU_CLI), {"simulate", "--pty", "--link", link, "--profile",
+                                         "static", "--seed", "4", "--speed", "8"});
+    QVERIFY(sim.waitForStarted(5000) && sim.waitForReadyRead(10000));
+    QVERIFY(QString::fromUtf8(sim.readLine()).startsWith("/dev/pts/"));
+    // Nobody reads (the pty keeps its slave open, so the kernel's buffer
+    // fills first) until the device says its FIFO overflowed...
+    QByteArray err;
+    QTRY_VERIFY_WITH_TIMEOUT((err += sim.readAllStandardError()).contains("dropping whole packets"),
+                             60000);
+    // ...then a reader takes everything, until the stream has gone on well
+    // past the drop.
+    Client c(link);
+    QVERIFY2(c.ok(), qPrintable(c.error()));
+    QVERIFY(c.pumpUntil([&] { return c.dec_.stats().gaps > 0 && c.sink_.frames.size() > 3000; }));
+    const DecodeStats& s = c.dec_.stats();
+    QCOMPARE(s.crc_errors, uint64_t(0));
+    QCOMPARE(s.skipped_bytes, uint64_t(0));
+    QVERIFY(s.lost_packets > 100);
+    sim.terminate();
+    QVERIFY(sim.waitForFinished(5000));
+    err += sim.readAllStandardError();
+    QVERIFY2(err.contains("dropped whole by a slow reader"), err.constData());
+  }
+
   void linkSurvivesARestart() {
     const QString link = dir_.filePath("cube2");
     QProcess a, b;
@@ -192,8 +269,8 @@ class TestPtyDevice : public QObject {
     QCOMPARE(QFileInfo(link).symLinkTarget(), ptyB);  // ...and the old one left it alone
     Client c(link);
     QVERIFY(c.ok());
-    c.pump(800);
-    QVERIFY(c.sink_.frames.size() > 40);
+    QVERIFY(c.pumpUntil([&] { return c.sink_.frames.size() > 40; }));
+    QCOMPARE(c.dec_.stats().crc_errors, uint64_t(0));
     b.terminate();
     QVERIFY(b.waitForFinished(5000));
   }

@@ -4,6 +4,8 @@
 // alike), the C header's CRC, Kalibr values and refusals, and every
 // validation message.
 #include <QTest>
+#include <map>
+#include <set>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -463,6 +465,79 @@ class TestWeightFiles : public QObject {
     QCOMPARE(err(readWeightTable(y)),
              QString("a Kalibr imu.yaml holds noise densities, not weights: give the weight JSON, "
                      "C header or blob"));
+  }
+
+  // Issue 16: the file is read by Kalibr, not only by us. Kalibr's imu.yaml
+  // (ethz-asl/kalibr wiki, "YAML formats" and "IMU Noise Model") has exactly
+  // these keys: accelerometer_noise_density [m/s^2/sqrt(Hz)],
+  // accelerometer_random_walk [m/s^3/sqrt(Hz)], gyroscope_noise_density
+  // [rad/s/sqrt(Hz)], gyroscope_random_walk [rad/s^2/sqrt(Hz)], rostopic and
+  // update_rate [Hz]. The values are checked against a datasheet-style
+  // specification converted here by hand, through an independent reader.
+  void kalibrKeysAndUnitsAreKalibrs() {
+    const double pi = 3.14159265358979323846;
+    // ADIS16448-like (the example in Kalibr's issue 63): ARW 0.66 deg/sqrt(h),
+    // RRW 10 deg/h/sqrt(h); VRW 0.11 m/s/sqrt(h), acceleration random walk
+    // 0.02 m/s/h/sqrt(h).
+    const double gN = 0.66 * pi / 180 / 60;          // rad/s/sqrt(Hz) = rad/sqrt(s)
+    const double gK = 10.0 * pi / 180 / 3600 / 60;   // rad/s^2/sqrt(Hz)
+    const double aN = 0.11 / 60;                     // m/s^2/sqrt(Hz)
+    const double aK = 0.02 / 3600 / 60;              // m/s^3/sqrt(Hz)
+    NoiseSet s = cubeNoise();
+    for (BoardSensorNoise& b : s.boards)
+      for (size_t a = 0; a < 3; ++a) {
+        b.axes[G][a] = {gN, 1e-5, gK, "", "", ""};
+        b.axes[A][a] = {aN, 1e-4, aK, "", "", ""};
+      }
+    auto t = computeWeights(s, Mounting::defaultCube(6), Method::Equal, "b");
+    QVERIFY2(t, err(t).toUtf8());
+    auto k = kalibrFor(*t);
+    QVERIFY2(k, err(k).toUtf8());
+    const std::string y = toKalibrYaml(*k, "spec");
+    std::map<std::string, std::string> kv, unit;
+    size_t at = 0;
+    while (at < y.size()) {
+      const size_t end = y.find('\n', at);
+      std::string line = y.substr(at, end - at);
+      at = end == std::string::npos ? y.size() : end + 1;
+      if (line.empty() || line[0] == '#') continue;
+      const size_t colon = line.find(':');
+      QVERIFY2(colon != std::string::npos, line.c_str());
+      std::string value = line.substr(colon + 1);
+      const size_t hash = value.find('#');
+      if (hash != std::string::npos) {
+        unit[line.substr(0, colon)] = value.substr(hash + 1);
+        value = value.substr(0, hash);
+      }
+      value.erase(0, value.find_first_not_of(' '));
+      value.erase(value.find_last_not_of(' ') + 1);
+      kv[line.substr(0, colon)] = value;
+    }
+    const std::set<std::string> keys{"accelerometer_noise_density", "accelerometer_random_walk",
+                                     "gyroscope_noise_density",     "gyroscope_random_walk",
+                                     "rostopic",                    "update_rate"};
+    std::set<std::string> got;
+    for (const auto& [key, v] : kv) got.insert(key);
+    QVERIFY(got == keys);
+    // Six equal boards with equal weights: each density divided by sqrt(6).
+    auto near = [](const std::string& text, double want) {
+      return std::abs(std::stod(text) / want - 1) < 1e-6;
+    };
+    QVERIFY2(near(kv["gyroscope_noise_density"], gN / std::sqrt(6.0)),
+             kv["gyroscope_noise_density"].c_str());
+    QVERIFY2(near(kv["gyroscope_random_walk"], gK / std::sqrt(6.0)),
+             kv["gyroscope_random_walk"].c_str());
+    QVERIFY2(near(kv["accelerometer_noise_density"], aN / std::sqrt(6.0)),
+             kv["accelerometer_noise_density"].c_str());
+    QVERIFY2(near(kv["accelerometer_random_walk"], aK / std::sqrt(6.0)),
+             kv["accelerometer_random_walk"].c_str());
+    QCOMPARE(std::stod(kv["update_rate"]), 125.0);
+    QCOMPARE(kv["rostopic"], std::string("/imu0"));
+    QCOMPARE(unit["gyroscope_noise_density"], std::string(" [rad/s/sqrt(Hz)]"));
+    QCOMPARE(unit["gyroscope_random_walk"], std::string(" [rad/s^2/sqrt(Hz)]"));
+    QCOMPARE(unit["accelerometer_noise_density"], std::string(" [m/s^2/sqrt(Hz)]"));
+    QCOMPARE(unit["accelerometer_random_walk"], std::string(" [m/s^3/sqrt(Hz)]"));
+    QCOMPARE(unit["update_rate"], std::string(" [Hz]"));
   }
 
   void kalibrRefusals() {

@@ -8,3 +8,4 @@ target_compile_options(test_c99_header PRIVATE -pedantic-errors -Wall -Wextra -W
 add_test(NAME test_c99_header COMMAND test_c99_header)
 set_tests_properties(test_c99_header PROPERTIES LABELS unit)
 rimu_test(test_stim300 SOURCES TestStim300.cpp LABELS unit)
+rimu_test(test_packet_fifo SOURCES TestPacketFifo.cpp LABELS unit)

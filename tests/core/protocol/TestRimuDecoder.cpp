@@ -168,6 +168,46 @@ class TestRimuDecoder : public QObject {
     QCOMPARE(sink.frames.front().seq, 1u);
   }
 
+  // A link lost in the middle of a packet and back in the middle of another
+  // (issue 16): the cut is skipped input and a gap, never a CRC error — once
+  // the decoder is told of the break. Without it the two halves join into one
+  // chunk whose CRC fails.
+  void reconnectionMidPacketIsSkippedNotCrc() {
+    StreamBuilder sb(6);
+    sb.frames(400);
+    // Packet boundaries (the byte after each delimiter).
+    std::vector<size_t> starts{0};
+    for (size_t i = 0; i < sb.bytes.size(); ++i)
+      if (sb.bytes[i] == 0) starts.push_back(i + 1);
+    const size_t cutA = starts[100] + 23;  // inside packet 100: the link drops
+    auto decode = [&](size_t joinB, bool told) {
+      RimuDecoder dec;
+      CollectingSink sink;
+      dec.feed(sb.bytes.data(), cutA, sink);
+      if (told) dec.discontinuity();
+      dec.feed(sb.bytes.data() + joinB, sb.bytes.size() - joinB, sink);
+      dec.finish(sink);
+      return std::make_pair(dec.stats(), sink.frames.size());
+    };
+    // Where the link comes back inside packet 200: an offset at which the
+    // two halves happen to form valid COBS, so that an untold decoder counts
+    // a CRC error (what the station showed before the fix).
+    size_t joinB = 0;
+    for (size_t k = 1; k < starts[201] - starts[200] - 1 && joinB == 0; ++k)
+      if (decode(starts[200] + k, false).first.crc_errors == 1) joinB = starts[200] + k;
+    QVERIFY2(joinB != 0, "no join offset gives a CRC error without discontinuity()");
+    // Told of the break, at that offset and at every other one: no CRC error.
+    for (size_t k = 1; k + 1 < starts[201] - starts[200]; ++k) {
+      const auto [s, frames] = decode(starts[200] + k, true);
+      QCOMPARE(s.crc_errors, uint64_t(0));
+      QCOMPARE(s.skipped_bytes, uint64_t(23 + (starts[201] - starts[200] - k)));
+      QCOMPARE(s.gaps, uint64_t(1));
+      QCOMPARE(s.lost_packets, uint64_t(101));  // packets 100..200
+      QCOMPARE(s.frames, uint64_t(frames));
+      QVERIFY(s.frames > 290);
+    }
+  }
+
   void unterminatedLastPacketIsTruncated() {
     StreamBuilder sb(2);
     sb.frames(10);
