@@ -60,6 +60,7 @@ NetworkSource::NetworkSource(const SourceSpec& spec, QObject* parent)
   retry_.setSingleShot(true);
   connect(&retry_, &QTimer::timeout, this, [this] {
     tcp_.abort();
+    ++attempts_;
     tcp_.connectToHost(addr_.host, addr_.port);
   });
 }
@@ -96,6 +97,7 @@ void NetworkSource::open() {
     return;
   }
   announced_ = false;
+  ++attempts_;
   tcp_.connectToHost(addr_.host, addr_.port);  // connected() or errorOccurred() follows
 }
 

@@ -42,6 +42,8 @@ class NetworkSource final : public Source {
   void close() override;
   QString describe() const override;
   void write(const QByteArray& bytes) override;
+  // TCP connection attempts since the source opened (the first included).
+  int connectAttempts() const { return attempts_; }
 
  private:
   void deliver(const QByteArray& b);
@@ -54,6 +56,7 @@ class NetworkSource final : public Source {
   QTimer retry_;
   bool announced_ = false;  // tcp: reconnecting() was emitted for this outage
   bool closing_ = false;
+  int attempts_ = 0;
   QHostAddress peer_;
   quint16 peerPort_ = 0;
 };

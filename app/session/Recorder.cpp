@@ -335,6 +335,18 @@ Status Recorder::close(double now_s, const std::string& reason) {
           {lost_s_, now_s, lost_reason_ + " (not back when the recording ended)", lost_offset_});
     lost_ = false;
   }
+  // The packet the device was sending when we stopped listening can never
+  // be completed: the file keeps whole packets only (as at a link loss).
+  if (const size_t cut = buf_.size() - fed_; cut > 0 && !failed()) {
+    const void* z = buf_.empty() ? nullptr : ::memrchr(buf_.data(), 0, buf_.size());
+    const size_t keep = z ? size_t(static_cast<const uint8_t*>(z) - buf_.data()) + 1 : 0;
+    if (keep >= fed_ && keep < buf_.size()) {
+      addEvent(now_s, "stop-cut",
+               std::to_string(buf_.size() - keep) +
+                   " bytes of an unfinished packet dropped at the end of the recording");
+      buf_.resize(keep);
+    }
+  }
   if (!failed()) (void)writeOut(true);
   if (!failed()) (void)syncNow();
   m_.stop_s = now_s;

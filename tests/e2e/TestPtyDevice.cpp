@@ -143,11 +143,13 @@ class TestPtyDevice : public QObject {
     const auto info = std::find_if(c.sink_.infos.begin(), c.sink_.infos.end(),
                                    [&](const DeviceInfo& i) { return i.seq > rateAt; });
     QCOMPARE(info->rate_hz, 250.0);
-    // The device's own clock says the rate: 4 ms between the frames that follow.
+    // The device's own clock says the rate: 4 ms between the frames that
+    // follow (nothing is lost on a pty that is read: see the decoder's gaps).
+    QCOMPARE(c.dec_.stats().gaps, uint64_t(0));
     int checked = 0;
     for (size_t i = 1; i < c.sink_.frames.size(); ++i) {
       const SensorFrame &p = c.sink_.frames[i - 1], &q = c.sink_.frames[i];
-      if (p.seq <= info->seq || q.seq != p.seq + 1) continue;
+      if (p.seq <= info->seq) continue;
       QVERIFY2(q.t_us - p.t_us >= 3999 && q.t_us - p.t_us <= 4001,
                qPrintable(QString::number(q.t_us - p.t_us)));
       ++checked;

@@ -14,10 +14,12 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QTest>
+#include <functional>
 
 #include "CliRunner.h"
 #include "CollectingSink.h"
 #include "protocol/RimuDecoder.h"
+#include "record/AtomicFile.h"
 #include "record/Manifest.h"
 
 using namespace rimu;
@@ -70,6 +72,24 @@ bool startSim(QProcess& p, const QString& link, double speed, QElapsedTimer* sta
   if (!p.waitForStarted(5000) || !p.waitForReadyRead(10000)) return false;
   if (started) started->start();
   return QString::fromUtf8(p.readLine()).trimmed().startsWith("/dev/pts/");
+}
+
+// What the recording holds so far (the recorder writes whole packets at most
+// every 0.25 s): waited for, never timed.
+bool waitForRecorded(const QString& dir, const std::function<bool(const Decoded&)>& done,
+                     int timeout_ms = 60000) {
+  QElapsedTimer t;
+  t.start();
+  while (t.elapsed() < timeout_ms) {
+    if (done(decodeFile(dir + "/stream.rimu"))) return true;
+    QTest::qWait(50);  // poll interval, not a timing assumption
+  }
+  return false;
+}
+bool manifestHasEvent(const QString& dir, const std::string& kind) {
+  for (const auto& e : readManifest(dir).events)
+    if (e.kind == kind) return true;
+  return false;
 }
 
 void startRecorder(QProcess& p, const QStringList& args) {
@@ -133,12 +153,17 @@ class TestRecord : public QObject {
   void sigkillLosesAtMostTheLastSecond() {
     const QString link = dir_.filePath("cube-kill"), out = dir_.filePath("skill");
     QProcess sim, rec;
-    QElapsedTimer simClock;
-    QVERIFY(startSim(sim, link, 1, &simClock));
+    QVERIFY(startSim(sim, link, 1));
     startRecorder(rec, {"--port", link, "--out", out, "--quiet"});
     QVERIFY(rec.waitForStarted(5000));
-    QTest::qWait(3700);
-    const double deviceNow_s = double(simClock.nsecsElapsed()) * 1e-9;  // speed 1
+    // Kill it once the file holds three seconds of the device's frames. What it
+    // had on disk must survive whole; how much of its last 0.25 s buffer goes
+    // is pinned by the recorder's unit test (time injected), not timed here.
+    double onDisk_s = 0;
+    QVERIFY(waitForRecorded(out, [&](const Decoded& d) {
+      onDisk_s = d.last_t;
+      return d.frames > 250 && d.last_t - d.first_t > 3.0;
+    }));
     ::kill(pid_t(rec.processId()), SIGKILL);
     QVERIFY(rec.waitForFinished(5000));
     QCOMPARE(rec.exitStatus(), QProcess::CrashExit);
@@ -150,11 +175,10 @@ class TestRecord : public QObject {
     QCOMPARE(d.stats.crc_errors, uint64_t(0));
     QCOMPARE(d.stats.truncated, uint64_t(0));  // written up to packet ends only
     QCOMPARE(d.stats.gaps, uint64_t(0));
-    // The simulator's device clock started before simClock: deviceNow_s is a lower bound.
-    QVERIFY2(d.last_t >= deviceNow_s - 1.0,
-             qPrintable(QString("last frame %1 s, device time at the kill >= %2 s")
+    QVERIFY2(d.last_t >= onDisk_s,
+             qPrintable(QString("last frame %1 s, on disk before the kill %2 s")
                             .arg(d.last_t)
-                            .arg(deviceNow_s)));
+                            .arg(onDisk_s)));
     const record::Manifest m = readManifest(out);
     QVERIFY(!m.complete);  // never closed
     QVERIFY(!m.stop_s);
@@ -183,12 +207,18 @@ class TestRecord : public QObject {
     QVERIFY(startSim(a, link, 1));
     startRecorder(rec, {"--port", link, "--out", out, "--quiet"});
     QVERIFY(rec.waitForStarted(5000));
-    QTest::qWait(2000);
+    uint64_t fromA = 0;
+    QVERIFY(waitForRecorded(out, [&](const Decoded& d) { return (fromA = d.frames) > 200; }));
+    const double killed_s = record::hostNow_s();
     ::kill(pid_t(a.processId()), SIGKILL);  // the device vanishes, the link dangles
     QVERIFY(a.waitForFinished(5000));
-    QTest::qWait(1500);
-    QVERIFY(startSim(b, link, 1));  // a new pty behind the same name
-    QTest::qWait(2500);
+    // The recorder notices (the manifest says so at once), then a new pty
+    // comes up behind the same name.
+    QTRY_VERIFY_WITH_TIMEOUT(manifestHasEvent(out, "link-lost"), 30000);
+    const double restarted_s = record::hostNow_s();
+    QVERIFY(startSim(b, link, 1));
+    QTRY_VERIFY_WITH_TIMEOUT(manifestHasEvent(out, "reconnected"), 30000);
+    QVERIFY(waitForRecorded(out, [&](const Decoded& d) { return d.frames > fromA + 200; }));
     ::kill(pid_t(rec.processId()), SIGTERM);
     QVERIFY(rec.waitForFinished(10000));
     QCOMPARE(rec.exitStatus(), QProcess::NormalExit);
@@ -201,13 +231,19 @@ class TestRecord : public QObject {
     QCOMPARE(QString::fromStdString(m.stop_reason), QString("SIGTERM"));
     QCOMPARE(m.gaps.size(), size_t(1));
     const record::Gap& g = m.gaps[0];
-    QVERIFY2(g.end_s - g.start_s > 1.0 && g.end_s - g.start_s < 4.0,
-             qPrintable(QString::number(g.end_s - g.start_s)));
+    // The gap starts after the kill, before the restart, and ends after it.
+    QVERIFY2(g.start_s >= killed_s - 0.01 && g.start_s <= restarted_s + 0.01 &&
+                 g.end_s >= restarted_s - 0.01 && g.end_s > g.start_s,
+             qPrintable(QString("gap %1..%2, killed %3, restarted %4")
+                            .arg(g.start_s, 0, 'f', 3)
+                            .arg(g.end_s, 0, 'f', 3)
+                            .arg(killed_s, 0, 'f', 3)
+                            .arg(restarted_s, 0, 'f', 3)));
     QVERIFY(!g.reason.empty());
     QVERIFY(g.stream_offset > 0 && g.stream_offset < m.bytes);
     const Decoded d = decodeFile(out + "/stream.rimu");
-    // Both devices' frames are in the one file (~2 s + ~2.5 s at 125 Hz).
-    QVERIFY2(d.frames > 400, qPrintable(QString::number(d.frames)));
+    // Both devices' frames are in the one file.
+    QVERIFY2(d.frames > fromA + 200, qPrintable(QString::number(d.frames)));
     QCOMPARE(d.stats.crc_errors, uint64_t(0));  // whole packets only, at the join too
     QCOMPARE(d.stats.truncated, uint64_t(0));
   }

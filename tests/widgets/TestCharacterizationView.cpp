@@ -133,7 +133,11 @@ class TestCharacterizationView : public QObject {
     const SlopeFitResult f0 = v.markerFit(allan::Term::N);
     const QString before = v.markerTable()->item(1, 3)->text();
     // Drag the N read-out point from its place to tau = 0.05 s.
-    QTest::qWait(50);  // the chart lays itself out
+    // The chart lays itself out in posted events: deliver them all.
+    for (int i = 0; i < 3; ++i) {
+      QCoreApplication::sendPostedEvents();
+      QCoreApplication::processEvents();
+    }
     const QPointF from = plot->toWidget(r0.center_s(), lineAt(f0, r0.center_s()));
     const QPointF to = plot->toWidget(0.05, lineAt(f0, 0.05));
     QWidget* vp = plot->childAt(from.toPoint());

@@ -3,6 +3,7 @@
 // narrow plot (the labels drawn in the chart's scene are the whole text);
 // linear axes land on round numbers; a user's zoom survives new curves and
 // new axis titles until "fit".
+#include <algorithm>
 #include <QGraphicsTextItem>
 #include <QGraphicsView>
 #include <QTest>
@@ -78,9 +79,13 @@ class TestChartsCurvePlot : public QObject {
     const QStringList y = plot.tickLabels(Qt::Vertical);
     QVERIFY2(y.contains("10⁻⁴") || y.contains("10⁻⁵"), qPrintable(y.join(' ')));
     // What the scene draws is the whole label, never an elided one.
-    QTest::qWait(50);
+    // The scene lays the labels out in posted events: wait until it has.
+    auto allDrawn = [&] {
+      const QStringList d = sceneTexts(plot);
+      return std::all_of(x.begin(), x.end(), [&](const QString& l) { return d.contains(l); });
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(allDrawn(), 10000);
     const QStringList drawn = sceneTexts(plot);
-    for (const QString& l : x) QVERIFY2(drawn.contains(l), qPrintable(l + " | " + drawn.join(' ')));
     for (const QString& t : drawn) QVERIFY2(!t.contains(u'…') && !t.contains("..."), qPrintable(t));
   }
 
@@ -171,8 +176,7 @@ class TestChartsCurvePlot : public QObject {
     CurvePlot::Curve e{"e", Qt::red, {0, 1, 2, 3, 4}, {nan, 1, nan, nan, 2}, {}, {}};
     plot.setCurves({e});
     QCOMPARE(plot.drawnLines().size(), size_t(2));
-    QTest::qWait(10);
-    QCOMPARE(plot.legendEntries(), QStringList({"e"}));
+    QTRY_COMPARE(plot.legendEntries(), QStringList({"e"}));
   }
 };
 

@@ -2,13 +2,20 @@
 // The network source against a local QTcpServer and QUdpSocket: bytes arrive
 // unchanged and in order, commands go back, a TCP server that goes away is
 // one reconnecting() message and the source is back when the server is.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <QNetworkDatagram>
 #include <QSignalSpy>
 #include <QTcpServer>
 #include <QTcpSocket>
 #include <QTest>
 #include <QUdpSocket>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "link/NetworkSource.h"
@@ -16,6 +23,39 @@
 using namespace rimu::link;
 
 namespace {
+// A TCP socket on 127.0.0.1 with SO_REUSEPORT, bound (to *port, or to a port
+// the kernel chooses when it is 0) but not listening; -1 on error.
+int reuseSocket(quint16* port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  const int one = 1;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(*port);
+  socklen_t len = sizeof a;
+  if (::setsockopt(fd, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one) != 0 ||
+      ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  *port = ntohs(a.sin_port);
+  return fd;
+}
+int reusePortSocket(quint16* port) {
+  *port = 0;
+  return reuseSocket(port);
+}
+// `server` listens on `port` (held by a reusePortSocket) through its own socket.
+bool listenOn(QTcpServer& server, quint16 port) {
+  server.close();
+  quint16 p = port;
+  const int fd = reuseSocket(&p);
+  if (fd < 0 || ::listen(fd, 8) != 0) return false;
+  return server.setSocketDescriptor(fd);
+}
+
 struct Bytes : ByteSink {
   QByteArray got;
   void onBytes(const uint8_t* p, size_t n) override {
@@ -89,9 +129,14 @@ class TestNetworkSource : public QObject {
   }
 
   void tcpReconnectsAfterTheServerWentAway() {
+    // The port stays ours for the whole test (issue 16: nothing re-bound by a
+    // race): a bound, never listening socket holds it while the server is
+    // away, so connections are refused; both use SO_REUSEPORT.
+    quint16 port = 0;
+    const int holder = reusePortSocket(&port);
+    QVERIFY2(holder >= 0, strerror(errno));
     QTcpServer server;
-    QVERIFY(server.listen(QHostAddress::LocalHost, 0));
-    const quint16 port = server.serverPort();
+    QVERIFY(listenOn(server, port));
     auto src = makeSource(netSpec(QString("tcp://127.0.0.1:%1").arg(port)));
     Bytes sink;
     src->setSink(&sink);
@@ -108,29 +153,34 @@ class TestNetworkSource : public QObject {
     server.close();
     peer->close();
     QTRY_COMPARE(reconnecting.count(), 1);
-    QTest::qWait(1600);  // ~3 refused retries
+    // Three refused retries later: still the one message, no failure.
+    auto* net = qobject_cast<NetworkSource*>(src.get());
+    QVERIFY(net);
+    const int attempts = net->connectAttempts();
+    QTRY_VERIFY_WITH_TIMEOUT(net->connectAttempts() >= attempts + 3, 20000);
     QCOMPARE(reconnecting.count(), 1);
     QCOMPARE(failed.count(), 0);
     // Back on the same port: the source picks it up by itself.
-    QVERIFY(server.listen(QHostAddress::LocalHost, port));
+    QVERIFY(listenOn(server, port));
     QTRY_VERIFY_WITH_TIMEOUT(server.hasPendingConnections(), 5000);  // event loop runs the retries
     peer = server.nextPendingConnection();
     QTRY_COMPARE(opened.count(), 2);
     peer->write("two");
     QTRY_COMPARE(sink.got, QByteArray("onetwo"));
     src->close();
+    ::close(holder);
   }
 
   void tcpWithoutReconnectFailsOnce() {
-    QTcpServer server;
-    QVERIFY(server.listen(QHostAddress::LocalHost, 0));
-    const quint16 port = server.serverPort();
-    server.close();  // nobody listens there now
+    quint16 port = 0;
+    const int holder = reusePortSocket(&port);  // bound, never listening: refused
+    QVERIFY2(holder >= 0, strerror(errno));
     auto src = makeSource(netSpec(QString("tcp://127.0.0.1:%1").arg(port), false));
     QSignalSpy failed(src.get(), &Source::failed);
     src->open();
     QTRY_COMPARE(failed.count(), 1);
     QVERIFY(failed.at(0).at(0).toString().contains(QString::number(port)));
+    ::close(holder);
   }
 
   void udpTakesDatagramsAndAnswersTheSender() {
@@ -154,7 +204,8 @@ class TestNetworkSource : public QObject {
       const QByteArray d = pattern(400, i);
       sent += d;
       bridge.writeDatagram(d, QHostAddress::LocalHost, port);
-      QTest::qWait(1);  // keep them in order on the loopback
+      // One at a time (UDP may reorder): the next goes when this one is in.
+      QTRY_COMPARE_WITH_TIMEOUT(sink.got.size(), sent.size(), 5000);
     }
     QTRY_COMPARE_WITH_TIMEOUT(sink.got.size(), sent.size(), 5000);
     QCOMPARE(sink.got, sent);

@@ -176,11 +176,16 @@ class TestPipeline : public QObject {
     spec.prefill_s = 2;
     session::Session s;
     s.connectTo(spec);
+    QElapsedTimer wall;
+    wall.start();
     QVERIFY(waitForState(s, HealthSnapshot::Streaming, 10000));
-    QTest::qWait(1000);
-    const double t = s.health().device_t_s;
-    // The prefill is there at once, then real time: far below a free run.
-    QVERIFY2(t >= 2.0 && t < 30.0, qPrintable(QString::number(t)));
+    // The prefill is there at once, then real time: a second of device time
+    // past the prefill takes at least a second of wall time (a loaded machine
+    // can only make it slower), far from a free run (~100x real time).
+    QTRY_VERIFY_WITH_TIMEOUT(s.health().device_t_s > 3.0, 20000);
+    const double t = s.health().device_t_s, elapsed_s = double(wall.elapsed()) / 1000.0;
+    QVERIFY2(t - 2.0 <= elapsed_s * 1.05 + 0.25,
+             qPrintable(QString("%1 s of device time after %2 s").arg(t).arg(elapsed_s)));
     s.disconnect();
     QVERIFY(waitForState(s, HealthSnapshot::Idle, 10000));
     const uint64_t frames = s.health().stats.frames;

@@ -339,7 +339,9 @@ class TestSessionFeatures : public QObject {
     // Pause: no more frames.
     s.replayPause();
     QTRY_VERIFY(s.health().replay_paused);
-    QTest::qWait(100);
+    // The pipeline thread published "paused" after the last frame it handed
+    // to the taps: from here nothing may come. A window to watch that (a
+    // negative check: a loaded machine can only make it easier to pass).
     const size_t paused = log.size();
     QTest::qWait(400);
     QCOMPARE(log.size(), paused);

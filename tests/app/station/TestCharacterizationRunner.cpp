@@ -109,7 +109,9 @@ class TestCharacterizationRunner : public QObject {
     QVERIFY2(w.statusText().contains("cancelled"), qPrintable(w.statusText()));
     // The worker answers once (cancelled, or a result that came too late).
     QTRY_COMPARE_WITH_TIMEOUT(cancelled.count() + ready.count(), 1, 60000);
-    QTest::qWait(50);                        // the queued answer reaches the window
+    // The spies count in the worker's thread; the window's queued slot was
+    // posted before them: deliver it, then look.
+    QCoreApplication::sendPostedEvents();
     QCOMPARE(w.tabs()->currentWidget(), v);  // not switched to the weights view
     QVERIFY(wv->table().weights == before.weights);
     QVERIFY(wv->noteText().contains("cancelled"));

@@ -64,14 +64,13 @@ class TestMainWindow : public QObject {
     w.connectTo(demo());
     QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > 400, 30000);
     QTRY_VERIFY2(w.statusText().startsWith("connected to demo device"), qPrintable(w.statusText()));
-    QTest::qWait(500);  // a few ticks of the UI (panels refresh at ~4 Hz)
-
     widgets::PlotView* gyr = w.liveView()->plotFor("gyr");
     QVERIFY(gyr->isVisible());
-    QVERIFY(gyr->paintCount() > 0);
-    const int coloured = colouredPixels(gyr->grab().toImage());
-    QVERIFY2(coloured > 300, qPrintable(QString::number(coloured)));
-    QCOMPARE(w.liveView()->visibleSeries(), 6 * 10 + 7 + 6 + 9);  // boards, STIM300, AHRS, fused
+    // The UI's own ticks draw it (panels refresh at ~4 Hz): wait for them.
+    QTRY_VERIFY_WITH_TIMEOUT(gyr->paintCount() > 0, 20000);
+    QTRY_VERIFY_WITH_TIMEOUT(colouredPixels(gyr->grab().toImage()) > 300, 20000);
+    // boards, STIM300, AHRS, fused
+    QTRY_COMPARE_WITH_TIMEOUT(w.liveView()->visibleSeries(), 6 * 10 + 7 + 6 + 9, 20000);
 
     auto* fw = w.devicePanel()->findChild<QLabel*>("firmware");
     QVERIFY(fw && fw->text().startsWith("1.0.0"));
@@ -164,8 +163,10 @@ class TestMainWindow : public QObject {
     QVERIFY(dialog && dialog->isVisible());
     dialog->findChild<QPushButton*>()->click();  // its Cancel button
     QVERIFY(!w.computingWeights());
-    QTRY_COMPARE(ready.count() + cancelled.count(), 1);
-    QTest::qWait(50);
+    QTRY_COMPARE_WITH_TIMEOUT(ready.count() + cancelled.count(), 1, 60000);
+    // The spy counts in the worker's thread; the window's queued slot was
+    // posted before it: deliver it.
+    QCoreApplication::sendPostedEvents();
     QVERIFY2(w.statusText().contains("cancelled"), qPrintable(w.statusText()));
     QVERIFY(w.weightsView()->noteText().contains("cancelled"));
     QVERIFY(!w.weightsView()->hasTable());

@@ -206,7 +206,7 @@ class TestSessionControls : public QObject {
       QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > 1, 30000);
       w.sessionControls()->startRecording(dir);
       QTRY_VERIFY(w.sessionControls()->recording());
-      QTest::qWait(300);
+      QTRY_VERIFY_WITH_TIMEOUT(w.session().health().record_bytes > 0, 20000);  // bytes on disk
       w.close();
     }
     QFile f(dir + "/manifest.json");

@@ -49,9 +49,8 @@ class TestStationE2E : public QObject {
     QCOMPARE(h.info.boards.size(), size_t(6));
     QCOMPARE(h.stats.crc_errors, uint64_t(0));
     QVERIFY(h.stim_samples > 0);
-    QTest::qWait(400);
-    QVERIFY(w.liveView()->visibleSeries() > 60);
-    QVERIFY(w.liveView()->plotFor("acc")->paintCount() > 0);
+    QTRY_VERIFY_WITH_TIMEOUT(w.liveView()->visibleSeries() > 60, 20000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.liveView()->plotFor("acc")->paintCount() > 0, 20000);
 
     sim.terminate();
     QVERIFY(sim.waitForFinished(5000));
