@@ -27,6 +27,10 @@
         <source>Equal</source>
         <translation>Uguali</translation>
     </message>
+    <message>
+        <source>RIMU cube (ST VCP 0483:5740)</source>
+        <translation>cubo RIMU (ST VCP 0483:5740)</translation>
+    </message>
 </context>
 <context>
     <name>QWidget</name>
@@ -41,6 +45,165 @@
     <message>
         <source>unknown file type &quot;%1&quot; (expected .png or .svg)</source>
         <translation>tipo di file sconosciuto &quot;%1&quot; (atteso .png o .svg)</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::link::DemoSource</name>
+    <message>
+        <source>demo device (%1 profile, x%2)</source>
+        <translation>dispositivo demo (profilo %1, x%2)</translation>
+    </message>
+    <message>
+        <source>demo device: simulator configuration: %1</source>
+        <translation>dispositivo demo: configurazione del simulatore: %1</translation>
+    </message>
+    <message>
+        <source>demo device: %1</source>
+        <translation>dispositivo demo: %1</translation>
+    </message>
+    <message>
+        <source>demo device: end of its %1 s run</source>
+        <translation>dispositivo demo: fine della sua corsa di %1 s</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::link::NetworkSource</name>
+    <message>
+        <source>udp %1:%2</source>
+        <translation>udp %1:%2</translation>
+    </message>
+    <message>
+        <source>tcp %1:%2</source>
+        <translation>tcp %1:%2</translation>
+    </message>
+    <message>
+        <source>%1: udp needs a numeric local address to bind (0.0.0.0 for every interface), not &apos;%2&apos;</source>
+        <translation>%1: udp richiede un indirizzo locale numerico a cui legarsi (0.0.0.0 per ogni interfaccia), non &apos;%2&apos;</translation>
+    </message>
+    <message>
+        <source>%1: cannot bind: %2</source>
+        <translation>%1: impossibile legarsi alla porta: %2</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>%1: %2; reconnecting</source>
+        <translation>%1: %2; riconnessione in corso</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::link::ReplaySource</name>
+    <message>
+        <source>replay %1 (%2)</source>
+        <translation>riproduzione %1 (%2)</translation>
+    </message>
+    <message>
+        <source>replay %1: cannot open: %2</source>
+        <translation>riproduzione %1: impossibile aprire: %2</translation>
+    </message>
+    <message>
+        <source>replay %1: not a RIMU recording (looks like %2); convert it with rimu decode</source>
+        <translation>riproduzione %1: non è una registrazione RIMU (sembra %2); convertila con rimu decode</translation>
+    </message>
+    <message>
+        <source>replay %1: end of file</source>
+        <translation>riproduzione %1: fine del file</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::link::SerialSource</name>
+    <message>
+        <source>serial %1: connected again</source>
+        <translation>seriale %1: di nuovo connessa</translation>
+    </message>
+    <message>
+        <source>no data for %1 s</source>
+        <translation>nessun dato da %1 s</translation>
+    </message>
+    <message>
+        <source>serial %1</source>
+        <translation>seriale %1</translation>
+    </message>
+    <message>
+        <source>serial %1: cannot open: %2</source>
+        <translation>seriale %1: impossibile aprire: %2</translation>
+    </message>
+    <message>
+        <source>serial %1: connected</source>
+        <translation>seriale %1: connessa</translation>
+    </message>
+    <message>
+        <source>the device went away (unplugged?)</source>
+        <translation>il dispositivo è sparito (scollegato?)</translation>
+    </message>
+    <message>
+        <source>serial %1: %2; reconnecting every %3 s</source>
+        <translation>seriale %1: %2; nuovo tentativo ogni %3 s</translation>
+    </message>
+    <message>
+        <source>serial %1: %2</source>
+        <translation>seriale %1: %2</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::session::Pipeline</name>
+    <message>
+        <source>station closed</source>
+        <translation>stazione chiusa</translation>
+    </message>
+    <message>
+        <source>connected to %1</source>
+        <translation>connesso a %1</translation>
+    </message>
+    <message>
+        <source>the source failed: %1</source>
+        <translation>la sorgente non funziona: %1</translation>
+    </message>
+    <message>
+        <source>connecting to %1</source>
+        <translation>connessione a %1</translation>
+    </message>
+    <message>
+        <source>disconnected</source>
+        <translation>disconnesso</translation>
+    </message>
+    <message>
+        <source>disconnected from %1</source>
+        <translation>disconnesso da %1</translation>
+    </message>
+    <message>
+        <source>the weight table does not fit this device (%1); equal weights</source>
+        <translation>la tabella dei pesi non è adatta a questo dispositivo (%1); pesi uguali</translation>
+    </message>
+    <message>
+        <source>already recording to %1</source>
+        <translation>registrazione già in corso in %1</translation>
+    </message>
+    <message>
+        <source>Cannot record: %1</source>
+        <translation>Impossibile registrare: %1</translation>
+    </message>
+    <message>
+        <source>Recording to %1</source>
+        <translation>Registrazione in %1</translation>
+    </message>
+    <message>
+        <source>stopped by the user</source>
+        <translation>fermata dall&apos;utente</translation>
+    </message>
+    <message>
+        <source>Recording finished: %1 (%2)</source>
+        <translation>Registrazione terminata: %1 (%2)</translation>
+    </message>
+    <message>
+        <source>Recording stopped: %1</source>
+        <translation>Registrazione fermata: %1</translation>
+    </message>
+    <message>
+        <source>replaying %1 from %2 s</source>
+        <translation>riproduzione di %1 da %2 s</translation>
     </message>
 </context>
 <context>
@@ -311,7 +474,7 @@
     </message>
     <message>
         <source>Sigma A</source>
-        <translation>Sigma A</translation>
+        <translation>σ robusta A</translation>
     </message>
     <message>
         <source>n B</source>
@@ -323,7 +486,7 @@
     </message>
     <message>
         <source>Sigma B</source>
-        <translation>Sigma B</translation>
+        <translation>σ robusta B</translation>
     </message>
     <message>
         <source>B/A</source>
@@ -697,7 +860,7 @@
     </message>
     <message>
         <source>ok</source>
-        <translation>ok</translation>
+        <translation>regolare</translation>
     </message>
     <message>
         <source>frames %1 · CRC errors %2 · gaps %3 (lost %4) · skipped bytes %5 · malformed %6&lt;br&gt;STIM300 %7 · AHRS %8 · device time %9 s</source>
@@ -1938,11 +2101,11 @@ bias giroscopio %7, %8, %9 deg/s</translation>
     </message>
     <message>
         <source>Hard iron [µT]: %1, %2, %3</source>
-        <translation>Hard iron [µT]: %1, %2, %3</translation>
+        <translation>Ferro duro [µT]: %1, %2, %3</translation>
     </message>
     <message>
         <source>Soft iron:</source>
-        <translation>Soft iron:</translation>
+        <translation>Ferro dolce:</translation>
     </message>
     <message>
         <source>Field: %1 µT (%2–%3)</source>

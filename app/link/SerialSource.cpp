@@ -18,24 +18,36 @@ constexpr int kWatchdogMs = 250;
 
 bool isStVcp(quint16 vid, quint16 pid) { return vid == kStVid && pid == kStVcpPid; }
 
-std::vector<PortEntry> listPorts() {
+std::vector<PortEntry> portList(const std::vector<PortDescription>& ports) {
   std::vector<PortEntry> out;
-  for (const QSerialPortInfo& p : QSerialPortInfo::availablePorts()) {
+  for (const PortDescription& p : ports) {
     PortEntry e;
-    e.path = p.systemLocation();
-    e.stVcp = p.hasVendorIdentifier() && p.hasProductIdentifier() &&
-              isStVcp(p.vendorIdentifier(), p.productIdentifier());
-    QString what = e.stVcp ? QObject::tr("RIMU cube (ST VCP 0483:5740)") : p.description();
-    if (what.isEmpty() && p.hasVendorIdentifier())
-      what = QStringLiteral("%1:%2")
-                 .arg(p.vendorIdentifier(), 4, 16, QChar('0'))
-                 .arg(p.productIdentifier(), 4, 16, QChar('0'));
-    e.label = what.isEmpty() ? p.portName() : p.portName() + QStringLiteral(" - ") + what;
+    e.path = p.systemLocation;
+    e.stVcp = p.hasIds && isStVcp(p.vid, p.pid);
+    QString what = e.stVcp ? QObject::tr("RIMU cube (ST VCP 0483:5740)") : p.description;
+    if (what.isEmpty() && p.hasIds)
+      what = QStringLiteral("%1:%2").arg(p.vid, 4, 16, QChar('0')).arg(p.pid, 4, 16, QChar('0'));
+    e.label = what.isEmpty() ? p.portName : p.portName + QStringLiteral(" - ") + what;
     out.push_back(e);
   }
   std::stable_sort(out.begin(), out.end(),
                    [](const PortEntry& a, const PortEntry& b) { return a.stVcp > b.stVcp; });
   return out;
+}
+
+std::vector<PortEntry> listPorts() {
+  std::vector<PortDescription> ports;
+  for (const QSerialPortInfo& p : QSerialPortInfo::availablePorts()) {
+    PortDescription d;
+    d.portName = p.portName();
+    d.systemLocation = p.systemLocation();
+    d.description = p.description();
+    d.hasIds = p.hasVendorIdentifier() && p.hasProductIdentifier();
+    d.vid = p.vendorIdentifier();
+    d.pid = p.productIdentifier();
+    ports.push_back(d);
+  }
+  return portList(ports);
 }
 
 SerialSource::SerialSource(const SourceSpec& spec, QObject* parent)

@@ -55,6 +55,19 @@ struct PortEntry {
   QString label;  // "ttyACM0 - RIMU cube (ST VCP 0483:5740)"
   bool stVcp = false;
 };
+// What the system says of one port (QSerialPortInfo's fields), so the list
+// can be built — and tested — from given descriptions.
+struct PortDescription {
+  QString portName;        // ttyACM0
+  QString systemLocation;  // /dev/ttyACM0
+  QString description;     // the USB product string, may be empty
+  bool hasIds = false;
+  quint16 vid = 0, pid = 0;
+};
+// The port list of these descriptions: ST virtual COM ports first (in the
+// system's order), each labelled "NAME - WHAT" where WHAT is "RIMU cube (ST
+// VCP 0483:5740)", else the description, else "vid:pid" in hex, else just NAME.
+std::vector<PortEntry> portList(const std::vector<PortDescription>& ports);
 // The ports QSerialPortInfo sees, ST virtual COM ports first.
 std::vector<PortEntry> listPorts();
 // STM32 USB CDC "Virtual COM Port": ST's vendor id 0x0483 and the VCP

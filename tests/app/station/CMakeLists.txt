@@ -6,10 +6,13 @@ rimu_test(test_main_window SOURCES TestMainWindow.cpp LIBS rimu_station LABELS w
 rimu_test(test_e2e_station SOURCES TestStationE2E.cpp LIBS rimu_station LABELS e2e)
 add_dependencies(test_e2e_station rimu)
 rimu_test(test_characterization_runner SOURCES TestCharacterizationRunner.cpp LIBS rimu_station LABELS e2e slow)
+list(JOIN RIMU_LUPDATE_ARGS "|" RIMU_LUPDATE_ARGS_JOINED)
 rimu_test(test_translations SOURCES TestTranslations.cpp LIBS rimu_station LABELS widget)
 target_compile_definitions(test_translations PRIVATE
   RIMU_TS_FILE="${CMAKE_SOURCE_DIR}/translations/rimu_it.ts"
-  RIMU_QM_DIR="${CMAKE_BINARY_DIR}/app/station")
+  RIMU_QM_DIR="${CMAKE_BINARY_DIR}/app/station"
+  RIMU_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RIMU_LUPDATE="$<TARGET_FILE:Qt6::lupdate>"
+  RIMU_LUPDATE_ARGS="${RIMU_LUPDATE_ARGS_JOINED}")
 add_dependencies(test_translations rimu-station)
 rimu_test(test_e2e_station_workflow SOURCES TestStationWorkflow.cpp LIBS rimu_station LABELS e2e slow)
 add_dependencies(test_e2e_station_workflow rimu)

@@ -4,9 +4,11 @@
 // views' strings come out in Italian.
 #include <QDir>
 #include <QFile>
+#include <QProcess>
 #include <QRegularExpression>
 #include <QSettings>
 #include <QTabWidget>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QTranslator>
 
@@ -28,6 +30,39 @@ class TestTranslations : public QObject {
     QCOMPARE(int(text.count("type=\"unfinished\"")), 0);
     QCOMPARE(int(text.count("type=\"vanished\"")) + int(text.count("type=\"obsolete\"")), 0);
     QVERIFY(!text.contains(QRegularExpression("<translation>\\s*</translation>")));
+  }
+
+  // Issue 16: the .ts is what lupdate makes of today's sources. A string
+  // added, changed or removed without refreshing the .ts (target
+  // update_translations) fails here, before it reaches a user in English.
+  void tsFileIsInSyncWithTheSources() {
+    QTemporaryDir tmp;
+    QVERIFY(tmp.isValid());
+    const QString copy = tmp.filePath("rimu_it.ts");
+    QVERIFY(QFile::copy(QStringLiteral(RIMU_TS_FILE), copy));
+    QFile::setPermissions(copy, QFileDevice::ReadOwner | QFileDevice::WriteOwner);
+    QProcess lupdate;
+    lupdate.setWorkingDirectory(QStringLiteral(RIMU_SOURCE_DIR));
+    QStringList args = QStringLiteral(RIMU_LUPDATE_ARGS).split('|', Qt::SkipEmptyParts);
+    args << "-ts" << copy;
+    lupdate.start(QStringLiteral(RIMU_LUPDATE), args);
+    QVERIFY(lupdate.waitForFinished(120000));
+    QVERIFY2(lupdate.exitStatus() == QProcess::NormalExit && lupdate.exitCode() == 0,
+             lupdate.readAllStandardError().constData());
+    QFile a(QStringLiteral(RIMU_TS_FILE)), b(copy);
+    QVERIFY(a.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly));
+    const QByteArray before = a.readAll(), after = b.readAll();
+    if (before != after) {
+      // Name the first message that differs.
+      const QList<QByteArray> x = before.split('\n'), y = after.split('\n');
+      int i = 0;
+      while (i < x.size() && i < y.size() && x[i] == y[i]) ++i;
+      QFAIL(qPrintable(QString("translations/rimu_it.ts is out of date (line %1: '%2' would "
+                               "become '%3'): run the update_translations target and translate")
+                           .arg(i + 1)
+                           .arg(QString::fromUtf8(x.value(i)).trimmed(),
+                                QString::fromUtf8(y.value(i)).trimmed())));
+    }
   }
 
   void italianLoadsAndTranslatesTheViews() {

@@ -2,6 +2,7 @@
 // Magnetometer ellipsoid fit (Li & Griffiths 2004) on synthetic data with a
 // known hard iron and soft iron.
 #include <QtTest>
+#include <Eigen/LU>  // determinant()
 #include <cmath>
 #include <random>
 
@@ -64,13 +65,36 @@ class TestMagCalibration : public QObject {
     QVERIFY(std::abs(m.norm() - cal->field_uT) < 0.05);
   }
 
+  // Issue 16: a test that asserts. Directions from one cap of the sphere
+  // (a quarter of it, z > 0.5) determine an ellipsoid, but the coverage is
+  // poor: the fit must be returned and fail on coverage, with a hint.
   void poorCoverageFails() {
-    auto cal = fitMagCalibration(samples(false, 0.2));
-    if (!cal.ok()) return;  // a one-axis rotation may not determine the ellipsoid at all: fine
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> g(0, 1);
+    std::vector<Vector3d> cap;
+    while (cap.size() < 3000) {
+      Vector3d d(g(rng), g(rng), g(rng));
+      d.normalize();
+      if (d.z() < 0.5) continue;
+      cap.push_back(softTrue() * (45.0 * d) + kHard + Vector3d(g(rng), g(rng), g(rng)) * 0.2);
+    }
+    auto cal = fitMagCalibration(cap);
+    QVERIFY2(cal.ok(), cal.ok() ? "" : cal.error().message.c_str());
     QVERIFY(!cal->pass);
     QVERIFY2(cal->verdict.find("coverage") != std::string::npos, cal->verdict.c_str());
-    QVERIFY(cal->coverage_pct < 50);
-    QVERIFY(cal->max_gap_deg > 45);
+    QVERIFY2(cal->coverage_pct < 50, qPrintable(QString::number(cal->coverage_pct)));
+    QVERIFY2(cal->max_gap_deg > 45, qPrintable(QString::number(cal->max_gap_deg)));
+  }
+
+  // A rotation about one axis only (an equatorial band, |z| < 0.05): the
+  // ellipsoid is fitted (the band's noise spans the third axis) but the
+  // result must fail on coverage, not pass.
+  void oneAxisRotationFailsOnCoverage() {
+    auto cal = fitMagCalibration(samples(false, 0.2));
+    QVERIFY2(cal.ok(), cal.ok() ? "" : cal.error().message.c_str());
+    QVERIFY(!cal->pass);
+    QVERIFY2(cal->verdict.find("coverage") != std::string::npos, cal->verdict.c_str());
+    QVERIFY2(cal->coverage_pct < 50, qPrintable(QString::number(cal->coverage_pct)));
   }
 
   void noisyFitIsFlagged() {
