@@ -3,8 +3,10 @@
 # The two commands of the README, and a few more for developers.
 #   ./run.sh demo    install what is missing, build (release), start RIMU Station on the built-in
 #                    demo device (without a display: rimu monitor --demo)
-#   ./run.sh test    install what is missing, build (clang, ASan+UBSan, fuzzers, -Werror), run every test,
-#                    then build, install (into a temporary prefix), run and lint the Debian package
+#   ./run.sh test    install what is missing, build the release tree (gcc, as demo does, tests
+#                    included) and the CI tree (clang, ASan+UBSan, fuzzers, -Werror), run every
+#                    test in the CI tree and the unit tests in the release tree, then package the
+#                    release tree, install it (into a temporary prefix), run and lint it
 #   ./run.sh package the package step alone (packaging/ci-package.sh)
 #   ./run.sh build   release build only
 #   ./run.sh bench   release build, then every benchmark
@@ -17,8 +19,15 @@ packaging/install-deps.sh
 # ccache across clones: CI builds a fresh clone in another folder each time;
 # relative paths let it reuse the cache (debug info included).
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
+# Two trees (release and the sanitizer CI tree with debug info) outgrow ccache's 5 GB default.
+export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-25G}"
 
 jobs=$(nproc 2>/dev/null || echo 2)
+t_start=$(date +%s)
+stamp() {  # stamp STEP: one line per step with the minutes and seconds since the start
+  local s=$(($(date +%s) - t_start))
+  printf 'run.sh: [%2d:%02d] %s\n' $((s / 60)) $((s % 60)) "$1" >&2
+}
 case "$what" in
   demo)
     cmake --preset release >/dev/null
@@ -31,12 +40,25 @@ case "$what" in
     exec build/release/app/cli/rimu monitor --demo "$@"
     ;;
   test)
+    # 1. The release tree exactly as './run.sh demo' builds it (gcc, tests and benchmarks
+    #    included): a break there fails CI too.
+    stamp "release build (gcc)"
+    cmake --preset release >/dev/null
+    cmake --build --preset release -j "$jobs"
+    # 2. The CI tree: clang 14, ASan + UBSan, libFuzzer targets, -Werror; every test runs here.
+    stamp "ci build (clang, sanitizers)"
     cmake --preset ci >/dev/null
     cmake --build --preset ci -j "$jobs"
+    stamp "ci tests"
     ctest --preset ci -j "$jobs" "$@"
-    # then the Debian package: lean release build, cpack, unpacked into a temporary prefix, run,
-    # validated and linted (packaging/ci-package.sh; RIMU_SKIP_PACKAGE=1 leaves it out)
-    [ "${RIMU_SKIP_PACKAGE:-0}" = 1 ] || packaging/ci-package.sh
+    # 3. The release tree's unit tests: gcc at -O2 without sanitizers is what users run.
+    stamp "release unit tests"
+    ctest --preset release -L unit -j "$jobs"
+    # 4. The Debian package from that release tree: cpack, unpacked into a temporary prefix, run,
+    #    validated and linted (packaging/ci-package.sh; RIMU_SKIP_PACKAGE=1 leaves it out).
+    stamp "package"
+    [ "${RIMU_SKIP_PACKAGE:-0}" = 1 ] || RIMU_PACKAGE_BUILD_DIR=build/release packaging/ci-package.sh
+    stamp "done"
     ;;
   package)
     packaging/ci-package.sh

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # CI step after the sanitizer test build (./run.sh test calls it; ./run.sh package runs it alone):
-#   1. a lean release build of rimu and rimu-station only (the release preset's settings, no
-#      tests, no benchmarks; ccache makes a re-run cheap);
+#   1. rimu and rimu-station from a release tree: RIMU_PACKAGE_BUILD_DIR (./run.sh test passes
+#      build/release, which it has just built) or else a lean one in build/package (no tests, no
+#      benchmarks; ccache makes a re-run cheap);
 #   2. cpack -G DEB (dependencies computed by dpkg-shlibdeps);
 #   3. the package unpacked with `dpkg -x` into a fresh temporary prefix — not `dpkg -i`: CI and the
 #      developers' machines must not change the system's /usr; the runtime libraries are there
@@ -32,10 +33,16 @@ die() {
   exit 1
 }
 
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRIMU_BUILD_TESTS=OFF \
-  -DRIMU_BUILD_BENCH=OFF >/dev/null
+# A release tree that exists already (./run.sh test builds build/release, tests included) is
+# used as it is: no second release build. Otherwise a lean one: no tests, no benchmarks.
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRIMU_BUILD_TESTS=OFF \
+    -DRIMU_BUILD_BENCH=OFF >/dev/null
+fi
+grep -q '^CMAKE_BUILD_TYPE:STRING=Release$' "$build/CMakeCache.txt" ||
+  die "$build is not a Release tree: the package is built from release binaries"
 cmake --build "$build" --target rimu rimu-station rimu_packaging_files -j "$jobs"
-step "lean release build"
+step "release build"
 
 rm -f "$build"/rimu_*.deb
 (cd "$build" && cpack -G DEB >/dev/null) || die "cpack -G DEB failed (see $build/_CPack_Packages)"
