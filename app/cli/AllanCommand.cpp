@@ -262,8 +262,12 @@ int runAllan(int argc, char** argv, int first) {
     for (size_t i : idx) longest = std::max<uint64_t>(longest, cols[i].values.size());
     if (auto f = averagingFactors(opt.taus, longest, tau0, opt.type); !f)
       return fail("rimu allan: --taus: " + f.error().message, 2);
-    std::vector<std::span<const double>> data;
-    for (size_t i : idx) data.emplace_back(cols[i].values);
+    // Each worker decodes its channel's compact samples into its own phase
+    // buffer: the channels never exist as doubles all at once.
+    std::vector<ChannelSource> data;
+    for (size_t i : idx)
+      data.push_back({cols[i].values.size(),
+                      [&v = cols[i].values](double* out) { v.copyTo(out); }});
     auto devs = computeMany(data, static_cast<InputKind>(key.second), tau0, opt);
     for (size_t j = 0; j < idx.size(); ++j) results[idx[j]].dev = std::move(devs[j]);
   }

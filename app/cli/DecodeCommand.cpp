@@ -78,7 +78,10 @@ int runDecode(int argc, char** argv, int first) {
   if (!csvOut) return fail(csvOut.error().message);
   std::FILE* out = csvOut->get();
   formats::CsvFrameWriter writer(out);
-  if (auto st = input->decodeInto(writer); !st) return fail(st.error().message);
+  // Counters only (--stats without --csv): frames go nowhere, nothing is formatted.
+  FrameSink counterOnly;
+  FrameSink& sink = out ? static_cast<FrameSink&>(writer) : counterOnly;
+  if (auto st = input->decodeInto(sink); !st) return fail(st.error().message);
   if (auto st = writer.flush(csvPath ? *csvPath : "output"); !st)
     return fail("rimu decode: " + st.error().message);
 

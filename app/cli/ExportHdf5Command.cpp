@@ -182,7 +182,7 @@ int runExportHdf5(int argc, char** argv, int first) {
       timeWritten[timeGroup] = true;
     }
     H5 g(H5Gopen2(file.id, group.c_str(), H5P_DEFAULT), H5Gclose);
-    if (!g.ok() || !dataset(g.id, name, c.values, c.unit, c.rate_hz))
+    if (!g.ok() || !dataset(g.id, name, c.values.toVector(), c.unit, c.rate_hz))
       return fail(what + " (/" + group + "/" + name + ")");
     ++written;
     samples += c.values.size();

@@ -660,25 +660,26 @@ Result<DevResult> deviation(std::span<const double> data, InputKind kind, double
   return deviation(p, options);
 }
 
-std::vector<DevResult> computeMany(const std::vector<std::span<const double>>& channels,
-                                   InputKind kind, double tau0_s, const Options& options,
-                                   unsigned threads) {
-  std::vector<DevResult> out(channels.size());
+namespace {
+// One channel per task on `threads` workers; `prepare(c, p, in)` builds
+// channel c's phase in the worker's `p` (`in`: the worker's scratch for
+// integrated input) and returns its sample count on failure through r.
+template <class Prepare>
+std::vector<DevResult> runMany(size_t count, double tau0_s, const Options& options,
+                               unsigned threads, const Prepare& prepare) {
+  std::vector<DevResult> out(count);
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<size_t>(threads, channels.size()));
+  threads = static_cast<unsigned>(std::min<size_t>(threads, count));
   std::atomic<size_t> next{0};
   auto work = [&]() {
     Phase p;
-    for (size_t c = next++; c < channels.size(); c = next++) {
+    std::vector<double> in;
+    for (size_t c = next++; c < count; c = next++) {
       DevResult& r = out[c];
       r.type = options.type;
       r.tau0_s = tau0_s;
       r.confidence = options.confidence;
-      if (!toPhase(channels[c], kind, tau0_s, p)) {
-        r.samples = kind == InputKind::Integrated && !channels[c].empty() ? channels[c].size() - 1
-                                                                          : channels[c].size();
-        continue;
-      }
+      if (!prepare(c, p, in, r)) continue;
       if (auto res = deviation(p, options)) {
         r = std::move(*res);
       } else {
@@ -696,6 +697,49 @@ std::vector<DevResult> computeMany(const std::vector<std::span<const double>>& c
   for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work);
   for (auto& t : pool) t.join();
   return out;
+}
+
+uint64_t samplesOf(InputKind kind, uint64_t n) {
+  return kind == InputKind::Integrated && n > 0 ? n - 1 : n;
+}
+}  // namespace
+
+std::vector<DevResult> computeMany(const std::vector<std::span<const double>>& channels,
+                                   InputKind kind, double tau0_s, const Options& options,
+                                   unsigned threads) {
+  return runMany(channels.size(), tau0_s, options, threads,
+                 [&](size_t c, Phase& p, std::vector<double>&, DevResult& r) {
+                   if (toPhase(channels[c], kind, tau0_s, p)) return true;
+                   r.samples = samplesOf(kind, channels[c].size());
+                   return false;
+                 });
+}
+
+std::vector<DevResult> computeMany(const std::vector<ChannelSource>& channels, InputKind kind,
+                                   double tau0_s, const Options& options, unsigned threads) {
+  return runMany(
+      channels.size(), tau0_s, options, threads,
+      [&](size_t c, Phase& p, std::vector<double>& in, DevResult& r) {
+        const ChannelSource& ch = channels[c];
+        const auto n = static_cast<size_t>(ch.size);
+        std::span<const double> data;
+        if (kind == InputKind::Integrated) {
+          // The phase is the input itself: the worker's scratch holds it.
+          in.resize(n);
+          if (n) ch.read(in.data());
+          data = std::span<const double>(in.data(), n);
+        } else {
+          // The samples go to buffer[1 .. n]; toPhase's resize keeps them
+          // and its cumulative sum reads each sample before it writes that
+          // slot, so the phase is built in place.
+          p.buffer.resize(n + 1);
+          if (n) ch.read(p.buffer.data() + 1);
+          data = std::span<const double>(p.buffer.data() + 1, n);
+        }
+        if (toPhase(data, kind, tau0_s, p)) return true;
+        r.samples = samplesOf(kind, n);
+        return false;
+      });
 }
 
 namespace detail {

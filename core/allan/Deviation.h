@@ -88,6 +88,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <new>
 #include <span>
 #include <string>
@@ -151,7 +152,8 @@ struct Phase {
 // Builds the phase of `data` (rate, integrated or increment samples) in `out`,
 // reusing out.buffer's memory. tau0_s must be positive and finite. An input
 // with fewer than 2 phase points (1 rate sample) or no finite value is an
-// Error.
+// Error. `data` may lie in out.buffer itself, at out.buffer[1 .. n] with
+// out.buffer.size() == n + 1 (computeMany's in-place phase).
 Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phase& out);
 
 struct Options {
@@ -178,6 +180,20 @@ Result<DevResult> deviation(std::span<const double> data, InputKind kind, double
 std::vector<DevResult> computeMany(const std::vector<std::span<const double>>& channels,
                                    InputKind kind, double tau0_s, const Options& options,
                                    unsigned threads = 0);
+
+// A channel given by its length and a function that writes its samples, in
+// order, to out[0 .. size): e.g. decoding a compact store
+// (formats/CompactSamples.h) on the worker thread that needs it, straight into
+// that worker's phase buffer. The input then never exists as doubles, and
+// computeMany on C such channels peaks at the compact data + threads (N + 1)
+// 8 bytes. Results are bit for bit those of the span overload on the same
+// values (the phase is built in place by the same code).
+struct ChannelSource {
+  uint64_t size = 0;
+  std::function<void(double* out)> read;
+};
+std::vector<DevResult> computeMany(const std::vector<ChannelSource>& channels, InputKind kind,
+                                   double tau0_s, const Options& options, unsigned threads = 0);
 
 namespace detail {
 // Non-overlapping Hadamard deviation (Stable32's HDEV, stop ratio 5) of a

@@ -7,5 +7,5 @@ rimu_core_library(rimu_formats
   FrameTable.cpp
 )
 target_link_libraries(rimu_formats PUBLIC rimu_protocol)
-target_sources(rimu_formats PRIVATE ChannelCollector.cpp)
+target_sources(rimu_formats PRIVATE ChannelCollector.cpp CompactSamples.cpp)
 target_sources(rimu_formats PRIVATE TableDecoder.cpp)

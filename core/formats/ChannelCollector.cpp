@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "formats/FrameTable.h"
+#include "protocol/RimuDecoder.h"
 
 namespace rimu::formats {
 
@@ -99,7 +100,8 @@ ChannelCollector::~ChannelCollector() {
 
 ChannelCollector::Source& ChannelCollector::source(int which, const std::vector<std::string>& names,
                                                    const std::vector<std::string>& units,
-                                                   double nominal_hz) {
+                                                   double nominal_hz,
+                                                   const std::vector<double>& lsb) {
   for (Source* s : sources_)
     if (s->which == which) return *s;
   auto* s = new Source;
@@ -113,6 +115,7 @@ ChannelCollector::Source& ChannelCollector::source(int which, const std::vector<
     if (!sel) continue;
     s->selected.push_back(static_cast<int>(i));
     Column c;
+    c.values = CompactSamples(i < lsb.size() ? lsb[i] : 0.0);
     c.name = names[i];
     c.unit = units[i];
     s->cols.push_back(std::move(c));
@@ -188,7 +191,7 @@ void ChannelCollector::place(Source& s, double t, const double* v) {
     }
     const auto missing = static_cast<uint64_t>(steps) - 1;
     for (Column& c : s.cols) {
-      c.values.insert(c.values.end(), missing, kNaN);
+      c.values.pushMissing(missing);
       c.missing += missing;
     }
     s.slot += static_cast<int64_t>(steps);
@@ -230,6 +233,7 @@ void ChannelCollector::onSensorFrame(const SensorFrame& f) {
     if (q->which == kCube) s = q;
   if (!s) {
     std::vector<std::string> names, units;
+    std::vector<double> lsb;  // the counts' LSB of each channel (0: none, doubles)
     for (int b = 0; b < nb; ++b) {
       const std::string p = "b" + std::to_string(b + 1);
       triad(names, units, p + ".gyr", "rad/s");
@@ -237,11 +241,15 @@ void ChannelCollector::onSensorFrame(const SensorFrame& f) {
       triad(names, units, p + ".mag", "uT");
       names.push_back(p + ".temp");
       units.push_back("degC");
+      const BoardLsb l = boardLsb(info_.boards[static_cast<size_t>(b)]);
+      for (double v : {l.gyr_radps, l.acc_mps2, l.mag_uT}) lsb.insert(lsb.end(), 3, v);
+      lsb.push_back(0.0);
     }
-    s = &source(kCube, names, units, info_.rate_hz);
+    s = &source(kCube, names, units, info_.rate_hz, lsb);
     for (const auto& n : names) available_.push_back(n);
   }
-  std::vector<double> row(static_cast<size_t>(nb) * 10, kNaN);
+  std::vector<double>& row = row_;
+  row.assign(static_cast<size_t>(nb) * 10, kNaN);
   for (int b = 0; b < nb && b < f.n_boards; ++b) {
     const BoardSample& bs = f.boards[static_cast<size_t>(b)];
     for (int k = 0; k < 3; ++k) {

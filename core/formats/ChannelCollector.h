@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "common/Result.h"
+#include "formats/CompactSamples.h"
 #include "protocol/Frames.h"
 
 namespace rimu::formats {
@@ -54,7 +55,11 @@ struct Column {
   std::string unit;            // SI unit of the values: rad/s, m/s^2, rad, m/s, uT, degC, deg
   double rate_hz = 0;          // grid rate (tau0 = 1 / rate_hz)
   double t0_s = 0;             // time of values[0]
-  std::vector<double> values;  // NaN = missing
+  // NaN = missing. Cube boards' gyroscope, accelerometer and magnetometer
+  // axes are kept as their LSB counts (exact, 6-9 bits a sample at rest:
+  // formats/CompactSamples.h), so memory grows with the channels and the
+  // duration at a fraction of the doubles' 8 bytes a sample.
+  CompactSamples values;
   uint64_t missing = 0;        // NaN slots inserted for missing samples
 };
 
@@ -88,7 +93,8 @@ class ChannelCollector : public FrameSink {
  private:
   struct Source;
   Source& source(int which, const std::vector<std::string>& names,
-                 const std::vector<std::string>& units, double nominal_hz);
+                 const std::vector<std::string>& units, double nominal_hz,
+                 const std::vector<double>& lsb = {});
   void add(Source& s, double t, const double* v);
   void place(Source& s, double t, const double* v);
   void settle(Source& s);
@@ -101,6 +107,7 @@ class ChannelCollector : public FrameSink {
   bool haveT0_ = false;
   double t0_ = 0;
   std::vector<Source*> sources_;  // owned
+  std::vector<double> row_;       // scratch: one cube frame's values
   std::vector<Column> columns_;
   std::vector<std::string> available_;
   std::vector<std::string> warnings_;

@@ -62,7 +62,18 @@ std::vector<std::string> cubeChannelNames(const DeviceInfo& info) {
   return v;
 }
 
-CsvFrameWriter::CsvFrameWriter(std::FILE* out) : out_(out) { line_.reserve(4096); }
+namespace {
+constexpr int kCacheBits = 14;
+constexpr size_t kFlushAt = size_t(1) << 16;  // bytes of rows buffered before a write
+}  // namespace
+
+CsvFrameWriter::CsvFrameWriter(std::FILE* out) : out_(out) {
+  line_.reserve(kFlushAt + 4096);
+  Cached empty;
+  const double nan = kNaN;
+  std::memcpy(&empty.bits, &nan, sizeof nan);  // never looked up: NaN is written as ""
+  cache_.assign(size_t(1) << kCacheBits, empty);
+}
 
 void CsvFrameWriter::begin(Mode m, std::vector<std::string> cols) {
   mode_ = m;
@@ -78,22 +89,29 @@ void CsvFrameWriter::begin(Mode m, std::vector<std::string> cols) {
 void CsvFrameWriter::num(double v) {
   line_ += ',';
   if (std::isnan(v)) return;
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  line_.append(buf, r.ptr);
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof v);
+  Cached& c = cache_[(bits * 0x9E3779B97F4A7C15ull) >> (64 - kCacheBits)];
+  if (c.bits != bits) {
+    auto r = std::to_chars(c.text, c.text + sizeof c.text, v);
+    c.bits = bits;
+    c.len = static_cast<uint8_t>(r.ptr - c.text);
+  }
+  line_.append(c.text, c.len);
 }
 
 void CsvFrameWriter::rowStart(double t_s, uint64_t seq) {
   char buf[32];
   auto r = std::to_chars(buf, buf + sizeof buf, t_s);
+  *r.ptr++ = ',';
+  r = std::to_chars(r.ptr, buf + sizeof buf, seq);
   line_.append(buf, r.ptr);
-  line_ += ',';
-  line_ += std::to_string(seq);
 }
 
 void CsvFrameWriter::endRow() {
   line_ += '\n';
   ++rows_;
+  if (line_.size() < kFlushAt) return;
   if (out_ && std::fwrite(line_.data(), 1, line_.size(), out_) != line_.size()) failed_ = true;
   line_.clear();
 }
@@ -198,6 +216,9 @@ void CsvFrameWriter::onFusedSample(const FusedSample& s) {
 }
 
 Status CsvFrameWriter::flush(const std::string& what) {
+  if (out_ && !line_.empty() && std::fwrite(line_.data(), 1, line_.size(), out_) != line_.size())
+    failed_ = true;
+  line_.clear();
   if (out_ && std::fflush(out_) != 0) failed_ = true;
   if (failed_) return Error{"cannot write " + what + ": " + std::strerror(errno)};
   return okStatus();

@@ -37,7 +37,8 @@ class CsvFrameWriter : public FrameSink {
   void onFusedSample(const FusedSample& s) override;
   const std::vector<std::string>& columns() const { return columns_; }
   uint64_t rows() const { return rows_; }
-  // Flushes; a write error (disk full, closed pipe) becomes an Error.
+  // Rows are written in 64 KiB batches: flush() writes the rest and flushes
+  // the FILE; a write error (disk full, closed pipe) becomes an Error.
   Status flush(const std::string& what);
 
  private:
@@ -47,6 +48,16 @@ class CsvFrameWriter : public FrameSink {
   void rowStart(double t_s, uint64_t seq);  // "t_s,seq"
   void endRow();
   void stimFields(const StimSample& s);
+
+  // The shortest text of recently written values, by their bits: a cube's
+  // values are counts times an LSB and repeat (an axis at rest spans a few
+  // dozen counts), so most fields are a copy instead of a to_chars.
+  struct Cached {
+    uint64_t bits = 0;
+    char text[31] = {};
+    uint8_t len = 0;
+  };
+  std::vector<Cached> cache_;
 
   std::FILE* out_;
   Mode mode_ = Mode::None;

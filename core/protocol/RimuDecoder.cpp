@@ -64,6 +64,15 @@ struct StimForward final : FrameSink {
 
 }  // namespace
 
+BoardLsb boardLsb(const BoardInfo& bi) {
+  // Scale factors: LSM6DSM / LSM303AGR sensitivities as DEVICE_INFO states them.
+  BoardLsb l;
+  l.gyr_radps = bi.gyr_mdps_per_lsb * 1e-3 * kDegToRad;
+  l.acc_mps2 = bi.acc_mg_per_lsb * 1e-3 * kStandardGravity;
+  l.mag_uT = bi.mag_mgauss_per_lsb * 0.1;  // 1 mgauss = 0.1 uT
+  return l;
+}
+
 RimuDecoder::RimuDecoder() : RimuDecoder(Options{}) {}
 RimuDecoder::RimuDecoder(Options opt) : opt_(opt) {
   pending_.reserve(RIMU_MAX_WIRE);
@@ -313,10 +322,8 @@ void RimuDecoder::decodeSensorFrame(const uint8_t* p, size_t n, FrameSink& sink)
       ++stats_.invalid_samples;
       continue;
     }
-    // Scale factors: LSM6DSM / LSM303AGR sensitivities as DEVICE_INFO states them.
-    const double kg = bi.gyr_mdps_per_lsb * 1e-3 * kDegToRad;
-    const double ka = bi.acc_mg_per_lsb * 1e-3 * kStandardGravity;
-    const double km = bi.mag_mgauss_per_lsb * 0.1;  // 1 mgauss = 0.1 uT
+    const BoardLsb lsb = boardLsb(bi);
+    const double kg = lsb.gyr_radps, ka = lsb.acc_mps2, km = lsb.mag_uT;
     for (int k = 0; k < 3; ++k) {
       s.gyr_radps[k] = seen_[i] & RIMU_ST_GYR_FRESH ? i16(b + 2 * k) * kg : kNaN;
       s.acc_mps2[k] = seen_[i] & RIMU_ST_ACC_FRESH ? i16(b + 6 + 2 * k) * ka : kNaN;

@@ -48,6 +48,15 @@ struct Command {
   std::vector<uint8_t> args;
 };
 
+// The SI value of one LSB of a board's gyroscope (rad/s), accelerometer
+// (m/s^2) and magnetometer (uT) from DEVICE_INFO's sensitivities: every value
+// decodeSensorFrame emits is exactly double(count) * lsb (formats/CompactSamples.h
+// stores the counts).
+struct BoardLsb {
+  double gyr_radps = 0, acc_mps2 = 0, mag_uT = 0;
+};
+BoardLsb boardLsb(const BoardInfo& bi);
+
 class RimuDecoder : public Decoder {
  public:
   struct Options {
