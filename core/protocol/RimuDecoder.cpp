@@ -34,13 +34,20 @@ std::string text(const uint8_t* p, size_t n) {
 }
 
 // Strict COBS decode of one chunk (no 0x00 inside). Returns the decoded
-// length, or SIZE_MAX when the chunk is not valid COBS.
+// length, or SIZE_MAX when the chunk is not valid COBS. `out` has
+// kCobsSlack bytes beyond the longest output: a run of up to 16 bytes (most
+// of a sensor frame's runs, its small counts hold zero bytes) is moved as
+// one 16-byte copy instead of a memcpy call of its length.
+constexpr size_t kCobsSlack = 16;
 size_t cobsDecode(const uint8_t* in, size_t n, uint8_t* out) {
   size_t r = 0, w = 0;
   while (r < n) {
     const size_t code = in[r];
     if (code == 0 || r + code > n) return SIZE_MAX;
-    std::memcpy(out + w, in + r + 1, code - 1);
+    if (code <= 17 && r + 17 <= n)
+      std::memcpy(out + w, in + r + 1, 16);  // in bounds; the extra bytes are overwritten
+    else
+      std::memcpy(out + w, in + r + 1, code - 1);
     w += code - 1;
     r += code;
     if (code != 0xFF && r < n) out[w++] = 0;
@@ -76,7 +83,7 @@ BoardLsb boardLsb(const BoardInfo& bi) {
 RimuDecoder::RimuDecoder() : RimuDecoder(Options{}) {}
 RimuDecoder::RimuDecoder(Options opt) : opt_(opt) {
   pending_.reserve(RIMU_MAX_WIRE);
-  decoded_.resize(RIMU_MAX_WIRE);
+  decoded_.resize(RIMU_MAX_WIRE + kCobsSlack);
 }
 RimuDecoder::~RimuDecoder() = default;
 

@@ -25,14 +25,21 @@ constexpr int32_t kInt24Min = -(1 << 23);
 // ---------------------------------------------------------------- CRC ------
 // CRC-32/MPEG-2, MSB first (TS1524 5.5.7): poly 0x04C11DB7, seed 0xFFFFFFFF,
 // no reflection, no final XOR.
+// t is the bytewise table; s[k] advances a byte followed by k zero bytes,
+// for the four-bytes-at-a-time loop of crc32Mpeg2 (slicing-by-4, MSB first).
 struct CrcTable {
   uint32_t t[256];
-  constexpr CrcTable() : t{} {
+  uint32_t s[4][256];
+  constexpr CrcTable() : t{}, s{} {
     for (uint32_t i = 0; i < 256; ++i) {
       uint32_t c = i << 24;
       for (int k = 0; k < 8; ++k) c = (c & 0x80000000u) ? (c << 1) ^ 0x04C11DB7u : (c << 1);
       t[i] = c;
+      s[0][i] = c;
     }
+    for (int k = 1; k < 4; ++k)
+      for (uint32_t i = 0; i < 256; ++i)
+        s[k][i] = (s[k - 1][i] << 8) ^ t[s[k - 1][i] >> 24];
   }
 };
 constexpr CrcTable kCrc;
@@ -301,7 +308,13 @@ size_t specialDatagramLength(uint8_t id) {
 
 uint32_t crc32Mpeg2(const uint8_t* p, size_t n) {
   uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < n; ++i) c = crcUpdate(c, p[i]);
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {  // the same CRC, four bytes per step
+    c ^= readU32(p + i);
+    c = kCrc.s[3][c >> 24] ^ kCrc.s[2][(c >> 16) & 0xFF] ^ kCrc.s[1][(c >> 8) & 0xFF] ^
+        kCrc.s[0][c & 0xFF];
+  }
+  for (; i < n; ++i) c = crcUpdate(c, p[i]);
   return c;
 }
 
