@@ -30,14 +30,12 @@ namespace {
 
 using namespace rimu::allan;
 
-const std::vector<OptionSpec> kSpecs = {
+const std::vector<OptionSpec> kSpecs = withInputOptions(
+    {
     {"--channels", "GLOB",
      "channels to analyse, comma-separated globs (default *.gyr.*,*.acc.*,*.dang.*,*.dvel.*), "
      "e.g. b*.gyr.*,stim.gyr.z"},
     {"--skip", "S", "drop the first S seconds (warm-up; default 0)"},
-    {"--rate", "HZ",
-     "sample rate in Hz (default: the stream's DEVICE_INFO, else the time stamps; needed for a "
-     "CSV without a time column)"},
     {"--input-kind", "K",
      "rate, integrated (angle / velocity) or increments (dtheta, dv per sample); default: "
      "increments for stim.dang / stim.dvel, rate otherwise"},
@@ -50,7 +48,9 @@ const std::vector<OptionSpec> kSpecs = {
     {"--json", "OUT", "write curves and noise parameters as JSON to OUT ('-' = stdout)"},
     {"--params", "", "print the noise parameter table (IEEE 952 fit, with units)"},
     calibrationOptionSpec(),
-};
+    },
+    "sample rate in Hz (default: the stream's DEVICE_INFO, else the time stamps; needed for a "
+    "CSV without a time column)");
 
 
 Result<TauSpec> parseTaus(const std::string& s) {
@@ -170,8 +170,9 @@ int runAllan(int argc, char** argv, int first) {
     return fail("rimu allan: expected exactly one INPUT (see 'rimu allan --help')", 2);
   auto skip = args->number("--skip", 0, 0, 1e9);
   if (!skip) return fail(skip.error().message, 2);
-  auto rate = args->number("--rate", 0, 1e-6, 1e7);
-  if (!rate) return fail(rate.error().message, 2);
+  auto inOpt = inputOptions("allan", *args);
+  if (!inOpt) return fail(inOpt.error().message, 2);
+  const double* rate = &inOpt->rate_hz;
   auto kindArg = args->choice("--input-kind", "auto", {"auto", "rate", "integrated", "increments"});
   if (!kindArg) return fail(kindArg.error().message, 2);
   auto taus = parseTaus(args->get("--taus").value_or("octave"));
@@ -203,11 +204,7 @@ int runAllan(int argc, char** argv, int first) {
   if (!calibration) return fail(calibration.error().message);
 
   // Decode.
-  formats::DecoderOptions dopt;
-  auto csvOpt = CsvDecoder::makeOptions("", "", *rate);
-  if (!csvOpt) return fail("rimu allan: " + csvOpt.error().message, 2);
-  dopt.csv = *csvOpt;
-  auto input = InputFile::open("allan", args->positional()[0], formats::Format::Auto, dopt);
+  auto input = InputFile::open("allan", args->positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   const formats::Format fmt = input->format();

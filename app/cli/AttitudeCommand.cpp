@@ -24,7 +24,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-const std::vector<OptionSpec> kSpecs = {
+const std::vector<OptionSpec> kSpecs = withInputOptions({
     calibrationOptionSpec(),
     {"--input", "FILE", "recording or CSV to read (any format the decoders read)"},
     {"--output", "OUT",
@@ -48,9 +48,7 @@ const std::vector<OptionSpec> kSpecs = {
     {"--acc-noise", "D", "gravity-update noise density [m/s^2/sqrt(Hz)] (default 0.5)"},
     {"--mag-noise", "D", "heading-update noise density [rad/sqrt(Hz)] (default 0.5)"},
     {"--scale-noise", "K", "rate-proportional gyro noise [1/sqrt(Hz)] (default 0.005)"},
-    {"--format", "F",
-     "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
-};
+});
 
 }  // namespace
 
@@ -82,8 +80,8 @@ int runAttitude(int argc, char** argv, int first) {
   if (!outPath) return fail("rimu attitude: --output OUT is required ('-' = stdout)", 2);
   auto frame = args->choice("--frame", "ned", {"ned", "enu"});
   if (!frame) return fail(frame.error().message, 2);
-  auto fmtName = args->choice("--format", "auto", formats::formatChoices());
-  if (!fmtName) return fail(fmtName.error().message, 2);
+  auto inOpt = inputOptions("attitude", *args);
+  if (!inOpt) return fail(inOpt.error().message, 2);
   auto lat = args->number("--latitude", std::nan(""), -90, 90);
   if (!lat) return fail(lat.error().message, 2);
   auto height = args->number("--height", 0, -1e4, 1e5);
@@ -197,8 +195,7 @@ int runAttitude(int argc, char** argv, int first) {
 
   auto boardCal = loadCalibration("attitude", *args);
   if (!boardCal) return fail(boardCal.error().message);
-  auto input = InputFile::open("attitude", *inPath, *formats::parseFormat(*fmtName),
-                               formats::DecoderOptions{});
+  auto input = InputFile::open("attitude", *inPath, *inOpt);
   if (!input) return fail(input.error().message);
   auto out = OutputFile::open("attitude", outPath);
   if (!out) return fail(out.error().message);

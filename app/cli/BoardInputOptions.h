@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The options every command that reads a cube recording with its mounting
-// shares (fuse, calibrate): --mounting M and --format F, with one loader.
-//   {..., mountingOptionSpec(), inputFormatOptionSpec(), ...}
-//   auto fmt = inputFormat(*args);                 // formats::Format or Error
+// The option every command that reads a cube recording with its mounting
+// shares (fuse, calibrate): --mounting M, with one loader. The input options
+// (--format, --csv-units, ...) are InputFile.h's withInputOptions().
+//   {..., mountingOptionSpec(), ...}
 //   auto m = loadMounting("fuse", *args);          // optional Mounting or Error
 #include <optional>
 #include <string>
@@ -17,18 +17,6 @@ namespace rimu::cli {
 
 inline OptionSpec mountingOptionSpec() {
   return {"--mounting", "M", "mounting JSON (docs/fusion.md); default: the reference cube"};
-}
-
-inline OptionSpec inputFormatOptionSpec() {
-  return {"--format", "F",
-          "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"};
-}
-
-// --format, checked against the known names.
-inline Result<formats::Format> inputFormat(const Args& args) {
-  auto name = args.choice("--format", "auto", formats::formatChoices());
-  if (!name) return name.error();
-  return *formats::parseFormat(*name);
 }
 
 // The mounting named by --mounting, parsed; nullopt without the option. The

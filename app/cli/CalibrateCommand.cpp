@@ -22,7 +22,7 @@
 namespace rimu::cli {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {
+const std::vector<OptionSpec> kSpecs = withInputOptions({
     {"--out", "CAL",
      "write the calibration JSON to CAL (docs/calibration.schema.json; '-' = stdout)"},
     {"--in", "CAL",
@@ -36,7 +36,6 @@ const std::vector<OptionSpec> kSpecs = {
     {"--order", "N", "thermal polynomial order 1..3 (default 1)"},
     mountingOptionSpec(),
     {"--header", "OUT", "also write the firmware C header (rimu_calibration.h) to OUT"},
-    inputFormatOptionSpec(),
     {"--rest-gyr", "DPS", "rest detector: gyro standard deviation limit in deg/s (default 0.3)"},
     {"--rest-acc", "MG", "rest detector: accelerometer standard deviation limit in mg (default 6)"},
     {"--min-pose", "S", "shortest static pose in seconds (default 3)"},
@@ -48,7 +47,7 @@ const std::vector<OptionSpec> kSpecs = {
      "gyro as --turntable, with the known body rates of your own procedure from FILE: CSV with "
      "the header wx_dps,wy_dps,wz_dps[,duration_s], one row per plateau in deg/s (and its "
      "nominal length in s), # comments (docs/file-formats.md)"},
-};
+});
 
 const std::vector<std::string> kKinds = {"accel", "gyro", "align", "mag", "latency", "thermal"};
 
@@ -134,8 +133,8 @@ int runCalibrate(int argc, char** argv, int first) {
   if (!restA) return fail(restA.error().message, 2);
   auto minPose = args->number("--min-pose", 3, 0.1, 1e6);
   if (!minPose) return fail(minPose.error().message, 2);
-  auto inFormat = inputFormat(*args);
-  if (!inFormat) return fail(inFormat.error().message, 2);
+  auto inOpt = inputOptions("calibrate", *args);
+  if (!inOpt) return fail(inOpt.error().message, 2);
   const std::string refName = args->get("--reference").value_or("stim");
   if (!(refName == "stim" || refName == "none" ||
         (refName.size() >= 2 && refName[0] == 'b' &&
@@ -178,8 +177,7 @@ int runCalibrate(int argc, char** argv, int first) {
   const bool haveMounting = mFile->has_value();
   if (haveMounting) fo.mounting = **mFile;
 
-  auto input = InputFile::open("calibrate", args->positional()[1], *inFormat,
-                               formats::DecoderOptions{});
+  auto input = InputFile::open("calibrate", args->positional()[1], *inOpt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   calib::Recorder rec;

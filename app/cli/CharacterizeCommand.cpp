@@ -17,7 +17,7 @@
 namespace rimu::cli {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {
+const std::vector<OptionSpec> kSpecs = withInputOptions({
     {"--port", "PATH", "measure live from this serial port / pty (recorded into DIR)"},
     {"--input", "FILE", "measure a recording (a file or a session directory) instead"},
     {"--duration", "S", "data seconds of Allan measurement wanted after warm-up (required)"},
@@ -37,7 +37,7 @@ const std::vector<OptionSpec> kSpecs = {
      "with --port: continue DIR's session after a crash (the recording is replayed)"},
     {"--baud", "B", "with --port: baud rate in bit/s (default 115200)"},
     {"--quiet", "", "no progress lines"},
-};
+});
 
 Result<std::vector<int>> parseBoards(const std::string& s) {
   std::vector<int> out;
@@ -177,7 +177,9 @@ int runCharacterize(int argc, char** argv, int first) {
   int rc = 0;
   std::unique_ptr<Saver> saver;
   if (input) {
-    auto in = InputFile::open("characterize", *input, formats::Format::Rimu, {});
+    auto inOpt = inputOptions("characterize", *args);
+    if (!inOpt) return fail(inOpt.error().message, 2);
+    auto in = InputFile::open("characterize", *input, *inOpt);
     if (!in) return fail(in.error().message);
     saver = std::make_unique<Saver>(c, *out, in->path());
     if (auto s = in->decodeInto(*saver); !s) return fail(s.error().message);

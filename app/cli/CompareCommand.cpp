@@ -25,7 +25,8 @@ namespace {
 
 using attitude::ColumnTable;
 
-const std::vector<OptionSpec> kSpecs = {
+// The input options (InputFile.h) apply to the --stim recording.
+const std::vector<OptionSpec> kSpecs = withInputOptions({
     {"--columns", "LIST",
      "channels to compare: a or a:b pairs separated by commas (A's column a against B's b); "
      "default: every column both tables have"},
@@ -50,7 +51,7 @@ const std::vector<OptionSpec> kSpecs = {
      "(latency field [ms], sample counter against the device clock: drift [ppm], jitter [ms])"},
     {"--stim-align", "", "shift B's time by -latency of the --stim recording (its sampling instants)"},
     {"--skip", "S", "leave out the first S seconds of A (default 0)"},
-};
+});
 
 bool isAngleName(const std::string& n) {
   std::string s;
@@ -213,7 +214,9 @@ int runCompare(int argc, char** argv, int first) {
     if (args->has("--time-offset")) std::printf("time offset applied: %+.4f s\n", offset);
   }
   if (const auto rec = args->get("--stim")) {
-    auto input = InputFile::open("compare", *rec, formats::Format::Auto, formats::DecoderOptions{});
+    auto inOpt = inputOptions("compare", *args);
+    if (!inOpt) return fail(inOpt.error().message, 2);
+    auto input = InputFile::open("compare", *rec, *inOpt);
     if (!input) return fail(input.error().message);
     StimCollector sc;
     if (auto st = input->decodeInto(sc); !st) return fail(st.error().message);

@@ -14,24 +14,13 @@
 namespace rimu::cli {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {
-    {"--format", "F",
-     "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
-    {"--stim300-acc-range", "G",
-     "STIM300 accelerometer range in g (5, 10, 30, 80; default 10) when the stream has no "
-     "configuration datagram"},
+const std::vector<OptionSpec> kSpecs = withInputOptions({
     {"--csv", "OUT", "write the frames as CSV (SI units) to OUT ('-' = stdout)"},
     {"--stats", "",
      "print the decoder's counters (and a session directory's flight annotations, "
      "one line each, as corrected in the station: edits applied, deleted notes "
      "left out); the last line is frames=N crc_errors=N ..."},
-    {"--csv-columns", "MAP",
-     "generic CSV: field=column pairs, e.g. t_s=time,gyr_x=wx (fields t_s, gyr_x..z, acc_x..z, "
-     "mag_x..z, temp)"},
-    {"--csv-units", "UNITS",
-     "generic CSV: group=unit pairs, e.g. time=ms,gyr=deg/s,acc=g,mag=uT (default SI)"},
-    {"--rate", "HZ", "generic CSV without a time column: sample rate in Hz"},
-};
+});
 
 }  // namespace
 
@@ -51,24 +40,9 @@ int runDecode(int argc, char** argv, int first) {
   if (!args) return fail(args.error().message, 2);
   if (args->positional().size() != 1)
     return fail("rimu decode: expected exactly one FILE (see 'rimu decode --help')", 2);
-  auto fmtName = args->choice("--format", "auto", formats::formatChoices());
-  if (!fmtName) return fail(fmtName.error().message, 2);
-  auto range = args->integer("--stim300-acc-range", 10, 5, 80);
-  if (!range) return fail(range.error().message, 2);
-  if (*range != 5 && *range != 10 && *range != 30 && *range != 80)
-    return fail("rimu decode: --stim300-acc-range must be 5, 10, 30 or 80 (g)", 2);
-  auto rate = args->number("--rate", 0, 0, 1e6);
-  if (!rate) return fail(rate.error().message, 2);
-
-  formats::DecoderOptions dopt;
-  dopt.stim300.acc_range_g = int(*range);
-  auto csvOpt = CsvDecoder::makeOptions(args->get("--csv-columns").value_or(""),
-                                        args->get("--csv-units").value_or(""), *rate);
-  if (!csvOpt) return fail("rimu decode: " + csvOpt.error().message, 2);
-  dopt.csv = *csvOpt;
-
-  auto input =
-      InputFile::open("decode", args->positional()[0], *formats::parseFormat(*fmtName), dopt);
+  auto inOpt = inputOptions("decode", *args);
+  if (!inOpt) return fail(inOpt.error().message, 2);
+  auto input = InputFile::open("decode", args->positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   const formats::Format fmt = input->format();

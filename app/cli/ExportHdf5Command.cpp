@@ -24,14 +24,13 @@
 namespace rimu::cli {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {
+const std::vector<OptionSpec> kSpecs = withInputOptions(
+    {
     {"--out", "FILE.h5", "the HDF5 file to write (replaced if it exists)"},
     {"--channels", "GLOBS", "channels to export, comma-separated globs (default: all, '*')"},
     {"--skip", "S", "drop the first S seconds of the recording (seconds, default 0)"},
-    {"--rate", "HZ",
-     "nominal sample rate in Hz of CSV inputs without DEVICE_INFO (default: from "
-     "the data)"},
-};
+    },
+    "nominal sample rate in Hz of CSV inputs without DEVICE_INFO (default: from the data)");
 
 // RAII for HDF5 ids.
 struct H5 {
@@ -123,14 +122,10 @@ int runExportHdf5(int argc, char** argv, int first) {
   if (!out || out->empty()) return fail("rimu export-hdf5: --out FILE.h5 is required", 2);
   auto skip = args->number("--skip", 0, 0, 1e9);
   if (!skip) return fail(skip.error().message, 2);
-  auto rate = args->number("--rate", 0, 0, 1e6);
-  if (!rate) return fail(rate.error().message, 2);
-
-  formats::DecoderOptions dopt;
-  auto csvOpt = CsvDecoder::makeOptions("", "", *rate);
-  if (!csvOpt) return fail("rimu export-hdf5: " + csvOpt.error().message, 2);
-  dopt.csv = *csvOpt;
-  auto input = InputFile::open("export-hdf5", args->positional()[0], formats::Format::Auto, dopt);
+  auto inOpt = inputOptions("export-hdf5", *args);
+  if (!inOpt) return fail(inOpt.error().message, 2);
+  const double* rate = &inOpt->rate_hz;
+  auto input = InputFile::open("export-hdf5", args->positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   formats::CollectorOptions copt;
   copt.channels = args->get("--channels").value_or("*");

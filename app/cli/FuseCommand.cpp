@@ -23,7 +23,7 @@
 namespace rimu::cli {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {
+const std::vector<OptionSpec> kSpecs = withInputOptions({
     {"--weights", "W", "weight table (JSON, C header or blob from rimu weights / rimu export)"},
     mountingOptionSpec(),
     {"--csv", "OUT", "write the fused samples as CSV (t_s,seq,fused.gyr.x ...; '-' = stdout)"},
@@ -32,13 +32,12 @@ const std::vector<OptionSpec> kSpecs = {
      "print the Figure 8 (weighted / plain mean / best board) and Table 5 (vs STIM300) "
      "comparisons"},
     {"--skip", "S", "leave the first S seconds out of --distribution (warm-up; default 0)"},
-    inputFormatOptionSpec(),
     {"--no-lever-arm", "", "do not compensate the accelerometer lever arm"},
     {"--no-fdi", "", "no consistency test (dropout, clipping and stuck values still excluded)"},
     {"--false-alarm", "P", "false-alarm probability of one window test (default 1e-9)"},
     {"--restore", "S", "seconds an isolated board axis must behave before it returns (default 5)"},
     calibrationOptionSpec(),
-};
+});
 
 const char* const kSensorNames[3] = {"gyr", "acc", "mag"};
 
@@ -99,8 +98,8 @@ int runFuse(int argc, char** argv, int first) {
   if (!pfa) return fail(pfa.error().message, 2);
   auto restore = args->number("--restore", 5, 0, 1e6);
   if (!restore) return fail(restore.error().message, 2);
-  auto inFormat = inputFormat(*args);
-  if (!inFormat) return fail(inFormat.error().message, 2);
+  auto inOpt = inputOptions("fuse", *args);
+  if (!inOpt) return fail(inOpt.error().message, 2);
 
   auto wText = readTextFile(*wPath);
   if (!wText) return fail("rimu fuse: " + wText.error().message);
@@ -115,7 +114,7 @@ int runFuse(int argc, char** argv, int first) {
   if (!calibration) return fail(calibration.error().message);
 
   auto input =
-      InputFile::open("fuse", args->positional()[0], *inFormat, formats::DecoderOptions{});
+      InputFile::open("fuse", args->positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   const formats::Format fmt = input->format();

@@ -12,6 +12,46 @@
 
 namespace rimu::cli {
 
+std::vector<OptionSpec> withInputOptions(std::vector<OptionSpec> own,
+                                         const std::string& rateHelp) {
+  own.push_back({"--format", "F",
+                 "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's "
+                 "own CSV)"});
+  own.push_back({"--stim300-acc-range", "G",
+                 "STIM300 accelerometer range in g (5, 10, 30, 80; default 10) when a raw "
+                 "STIM300 stream has no configuration datagram"});
+  own.push_back({"--csv-columns", "MAP",
+                 "generic CSV: field=column pairs, e.g. t_s=time,gyr_x=wx (fields t_s, gyr_x..z, "
+                 "acc_x..z, mag_x..z, temp)"});
+  own.push_back({"--csv-units", "UNITS",
+                 "generic CSV: group=unit pairs, e.g. time=ms,gyr=deg/s,acc=g,mag=uT (default SI)"});
+  own.push_back({"--rate", "HZ",
+                 rateHelp.empty() ? "generic CSV without a time column: sample rate in Hz"
+                                  : rateHelp});
+  return own;
+}
+
+Result<InputOptions> inputOptions(const std::string& command, const Args& args) {
+  const std::string who = "rimu " + command + ": ";
+  InputOptions o;
+  auto name = args.choice("--format", "auto", formats::formatChoices());
+  if (!name) return name.error();
+  o.format = *formats::parseFormat(*name);
+  auto range = args.integer("--stim300-acc-range", 10, 5, 80);
+  if (!range) return range.error();
+  if (*range != 5 && *range != 10 && *range != 30 && *range != 80)
+    return Error{who + "--stim300-acc-range must be 5, 10, 30 or 80 (g)"};
+  o.decoder.stim300.acc_range_g = int(*range);
+  auto rate = args.number("--rate", 0, 0, 1e7);
+  if (!rate) return rate.error();
+  o.rate_hz = *rate;
+  auto csv = CsvDecoder::makeOptions(args.get("--csv-columns").value_or(""),
+                                     args.get("--csv-units").value_or(""), o.rate_hz);
+  if (!csv) return Error{who + csv.error().message};
+  o.decoder.csv = *csv;
+  return o;
+}
+
 Result<InputFile> InputFile::open(const std::string& command, const std::string& arg,
                                   formats::Format requested, const formats::DecoderOptions& opt) {
   namespace fs = std::filesystem;

@@ -13,16 +13,38 @@
 #include <string>
 #include <vector>
 
+#include "Args.h"
 #include "common/Result.h"
 #include "formats/FormatDetect.h"
 #include "record/Manifest.h"
 
 namespace rimu::cli {
 
+// The input options of every command that reads a recording (decode, allan,
+// fuse, attitude, characterize --input, magcal, calibrate, export-hdf5,
+// compare --stim), declared here once:
+//   --format F  --stim300-acc-range G  --csv-columns MAP  --csv-units UNITS  --rate HZ
+// A command appends them to its own:  kSpecs = withInputOptions({...});
+// `rateHelp` replaces the help of --rate where the command gives it more
+// meaning (allan, export-hdf5: also the grid rate of every source).
+std::vector<OptionSpec> withInputOptions(std::vector<OptionSpec> own,
+                                         const std::string& rateHelp = "");
+struct InputOptions {
+  formats::Format format = formats::Format::Auto;
+  formats::DecoderOptions decoder;
+  double rate_hz = 0;  // --rate; 0 when not given
+};
+// The parsed options; an Error (exit code 2) starts with "rimu <command>: ".
+Result<InputOptions> inputOptions(const std::string& command, const Args& args);
+
 class InputFile {
  public:
   static Result<InputFile> open(const std::string& command, const std::string& arg,
                                 formats::Format requested, const formats::DecoderOptions& opt);
+  static Result<InputFile> open(const std::string& command, const std::string& arg,
+                                const InputOptions& opt) {
+    return open(command, arg, opt.format, opt.decoder);
+  }
   // Feeds the whole input to the decoder and finishes it.
   Status decodeInto(FrameSink& sink);
   const std::string& path() const { return path_; }

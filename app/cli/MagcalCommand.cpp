@@ -20,7 +20,7 @@
 namespace rimu::cli {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {
+const std::vector<OptionSpec> kSpecs = withInputOptions({
     calibrationOptionSpec(),
     {"--out", "CAL", "write the calibration JSON (for rimu attitude --mag-cal; '-' = stdout)"},
     {"--source", "S",
@@ -30,9 +30,7 @@ const std::vector<OptionSpec> kSpecs = {
     {"--max-fit-error", "PCT", "pass threshold: RMS residual [% of the field] (default 2)"},
     {"--min-coverage", "PCT", "pass threshold: sphere cells visited [%] (default 50)"},
     {"--max-gap", "DEG", "pass threshold: largest unvisited cap [deg] (default 60)"},
-    {"--format", "F",
-     "input format: auto (default), rimu, stim300, st-datalog, csv, rimu-csv (RIMU's own CSV)"},
-};
+});
 
 }  // namespace
 
@@ -67,8 +65,8 @@ int runMagcal(int argc, char** argv, int first) {
   th.max_fit_error_pct = *fe;
   th.min_coverage_pct = *cov;
   th.max_gap_deg = *gap;
-  auto fmtName = args->choice("--format", "auto", formats::formatChoices());
-  if (!fmtName) return fail(fmtName.error().message, 2);
+  auto inOpt = inputOptions("magcal", *args);
+  if (!inOpt) return fail(inOpt.error().message, 2);
 
   const auto wPath = args->get("--weights");
   std::string source = wPath ? "fused" : "auto";
@@ -104,8 +102,7 @@ int runMagcal(int argc, char** argv, int first) {
   });
   auto boardCal = loadCalibration("magcal", *args);
   if (!boardCal) return fail(boardCal.error().message);
-  auto input = InputFile::open("magcal", args->positional()[0], *formats::parseFormat(*fmtName),
-                               formats::DecoderOptions{});
+  auto input = InputFile::open("magcal", args->positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   auto out = OutputFile::open("magcal", outPath);
   if (!out) return fail(out.error().message);
