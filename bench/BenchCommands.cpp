@@ -10,6 +10,8 @@
 // generated there with `rimu simulate --profile static --seed 7` when missing:
 //   RIMU_BENCH_DATA=/work/data-bench build/release/bench/bench_commands
 // Counters: wall_s (whole process), peak_rss_MB, frames_per_s / rows_per_s.
+// RIMU_BENCH_CLI=/path/to/rimu runs another build of the program instead
+// (the same runs before and after a change).
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -33,12 +35,14 @@ struct Run {
   bool ok = false;
   double wall_s = 0;
   double peak_rss_mb = 0;
+  double cpu_s = 0;  // user + system CPU of the child: the load of others hardly moves it
 };
 
 // Runs RIMU_CLI with args, stdout and stderr to /dev/null.
 Run run(const std::vector<std::string>& args) {
   std::vector<char*> argv;
-  std::string exe = RIMU_CLI;
+  const char* other = std::getenv("RIMU_BENCH_CLI");  // another build, e.g. the one before a change
+  std::string exe = other ? other : RIMU_CLI;
   argv.push_back(exe.data());
   std::vector<std::string> copy = args;
   for (auto& a : copy) argv.push_back(a.data());
@@ -56,6 +60,8 @@ Run run(const std::vector<std::string>& args) {
   if (wait4(pid, &status, 0, &ru) != pid) return r;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.peak_rss_mb = double(ru.ru_maxrss) / 1024.0;  // KiB -> MiB
+  auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  r.cpu_s = sec(ru.ru_utime) + sec(ru.ru_stime);
   r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   posix_spawn_file_actions_destroy(&fa);
   return r;
@@ -99,6 +105,7 @@ void command(benchmark::State& state, int hours, std::vector<std::string> args, 
   }
   state.counters["wall_s"] = r.wall_s;
   state.counters["peak_rss_MB"] = r.peak_rss_mb;
+  state.counters["cpu_s"] = r.cpu_s;
   if (perHour > 0) state.counters[rateName] = perHour * hours / r.wall_s;
 }
 

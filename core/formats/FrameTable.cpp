@@ -65,10 +65,11 @@ std::vector<std::string> cubeChannelNames(const DeviceInfo& info) {
 namespace {
 constexpr int kCacheBits = 14;
 constexpr size_t kFlushAt = size_t(1) << 16;  // bytes of rows buffered before a write
+constexpr size_t kRowRoom = size_t(1) << 14;  // free bytes at a row's start: > any row + 32
 }  // namespace
 
 CsvFrameWriter::CsvFrameWriter(std::FILE* out) : out_(out) {
-  line_.reserve(kFlushAt + 4096);
+  line_.resize(kFlushAt + kRowRoom);
   Cached empty;
   const double nan = kNaN;
   std::memcpy(&empty.bits, &nan, sizeof nan);  // never looked up: NaN is written as ""
@@ -87,7 +88,9 @@ void CsvFrameWriter::begin(Mode m, std::vector<std::string> cols) {
 }
 
 void CsvFrameWriter::num(double v) {
-  line_ += ',';
+  char* p = line_.data() + pos_;
+  *p++ = ',';
+  ++pos_;
   if (std::isnan(v)) return;
   uint64_t bits;
   std::memcpy(&bits, &v, sizeof v);
@@ -97,23 +100,28 @@ void CsvFrameWriter::num(double v) {
     c.bits = bits;
     c.len = static_cast<uint8_t>(r.ptr - c.text);
   }
-  line_.append(c.text, c.len);
+  std::memcpy(p, c.text, sizeof c.text);  // fixed size: one move; the row room covers it
+  pos_ += c.len;
 }
 
 void CsvFrameWriter::rowStart(double t_s, uint64_t seq) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, t_s);
+  // Room for the widest row (16 boards and the references: < 200 fields of
+  // at most 25 characters) and the 32-byte moves of num().
+  if (line_.size() - pos_ < kRowRoom) line_.resize(pos_ + kRowRoom);
+  char* p = line_.data() + pos_;
+  char* end = p + 64;
+  auto r = std::to_chars(p, end, t_s);
   *r.ptr++ = ',';
-  r = std::to_chars(r.ptr, buf + sizeof buf, seq);
-  line_.append(buf, r.ptr);
+  r = std::to_chars(r.ptr, end, seq);
+  pos_ = size_t(r.ptr - line_.data());
 }
 
 void CsvFrameWriter::endRow() {
-  line_ += '\n';
+  line_[pos_++] = '\n';
   ++rows_;
-  if (line_.size() < kFlushAt) return;
-  if (out_ && std::fwrite(line_.data(), 1, line_.size(), out_) != line_.size()) failed_ = true;
-  line_.clear();
+  if (pos_ < kFlushAt) return;
+  if (out_ && std::fwrite(line_.data(), 1, pos_, out_) != pos_) failed_ = true;
+  pos_ = 0;
 }
 
 void CsvFrameWriter::onDeviceInfo(const DeviceInfo& info) {
@@ -216,9 +224,8 @@ void CsvFrameWriter::onFusedSample(const FusedSample& s) {
 }
 
 Status CsvFrameWriter::flush(const std::string& what) {
-  if (out_ && !line_.empty() && std::fwrite(line_.data(), 1, line_.size(), out_) != line_.size())
-    failed_ = true;
-  line_.clear();
+  if (out_ && pos_ > 0 && std::fwrite(line_.data(), 1, pos_, out_) != pos_) failed_ = true;
+  pos_ = 0;
   if (out_ && std::fflush(out_) != 0) failed_ = true;
   if (failed_) return Error{"cannot write " + what + ": " + std::strerror(errno)};
   return okStatus();

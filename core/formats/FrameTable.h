@@ -62,7 +62,8 @@ class CsvFrameWriter : public FrameSink {
   std::FILE* out_;
   Mode mode_ = Mode::None;
   std::vector<std::string> columns_;
-  std::string line_;
+  std::string line_;  // rows not yet written: line_[0 .. pos_), room beyond
+  size_t pos_ = 0;
   uint64_t rows_ = 0;
   bool haveInfo_ = false;
   DeviceInfo info_;
