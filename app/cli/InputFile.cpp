@@ -94,14 +94,9 @@ Result<InputFile> InputFile::open(const std::string& command, const std::string&
   if (std::ferror(in.file_.get()))
     return Error{who + "cannot read " + in.path_ + ": " + std::strerror(errno)};
   if (in.n_ == 0) return Error{who + in.path_ + " is empty"};
-  in.format_ = requested;
-  if (in.format_ == formats::Format::Auto) {
-    in.format_ = formats::detectFormat(in.buf_.data(), std::min<size_t>(in.n_, 64 << 10));
-    if (in.format_ == formats::Format::Auto)
-      return Error{who + in.path_ +
-                   ": format not recognised (no RIMU packet, STIM300 datagram or CSV header "
-                   "found in the first 64 KiB); name it with --format"};
-  }
+  auto fmt = formats::identifyFormat(in.buf_.data(), in.n_, requested);
+  if (!fmt) return Error{who + in.path_ + ": " + fmt.error().message};
+  in.format_ = *fmt;
   in.decoder_ = formats::makeDecoder(in.format_, opt);
   return in;
 }

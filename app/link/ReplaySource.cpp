@@ -6,7 +6,6 @@
 #include <algorithm>
 
 #include "formats/FormatDetect.h"
-#include "protocol/RimuDecoder.h"
 
 namespace rimu::link {
 
@@ -28,6 +27,7 @@ class TimeSink final : public FrameSink {
   void onSensorFrame(const SensorFrame& f) override { see(f.t_s); }
   void onStimSample(const StimSample& s) override { see(s.t_s); }
   void onAhrsSample(const AhrsSample& a) override { see(a.t_s); }
+  void onImuSample(const ImuSample& s) override { see(s.t_s); }
 };
 
 QString resolve(const QString& path) {
@@ -51,14 +51,32 @@ QString ReplaySource::describe() const {
   return tr("replay %1 (%2)").arg(QFileInfo(path_).fileName(), x);
 }
 
+std::unique_ptr<Decoder> ReplaySource::makeDecoder() const {
+  return formats::makeDecoder(format_, formats::DecoderOptions{});
+}
+
+void ReplaySource::newClock() {
+  clockDec_ = makeDecoder();
+  if (!header_.isEmpty()) {
+    TimeSink none;
+    clockDec_->feed(reinterpret_cast<const uint8_t*>(header_.constData()), size_t(header_.size()),
+                    none);
+  }
+}
+
 double ReplaySource::probe(qint64 offset, bool last) {
   QFile f(path_);
   if (!f.open(QIODevice::ReadOnly) || !f.seek(offset)) return std::nan("");
-  const QByteArray b = f.read(kProbe);
-  RimuDecoder d;
+  QByteArray b = f.read(kProbe);
+  if (!header_.isEmpty() && offset > 0) {
+    // A text format from the middle: the header, then from the next line on.
+    const int nl = b.indexOf('\n');
+    b = nl < 0 ? QByteArray() : header_ + b.mid(nl + 1);
+  }
+  auto d = makeDecoder();
   TimeSink s;
-  d.feed(reinterpret_cast<const uint8_t*>(b.constData()), size_t(b.size()), s);
-  d.finish(s);
+  d->feed(reinterpret_cast<const uint8_t*>(b.constData()), size_t(b.size()), s);
+  d->finish(s);
   return last ? s.last : s.first;
 }
 
@@ -68,17 +86,24 @@ void ReplaySource::open() {
     return;
   }
   const QByteArray head = file_.peek(64 * 1024);
-  const auto fmt = formats::detectFormat(reinterpret_cast<const uint8_t*>(head.constData()),
-                                         size_t(head.size()));
-  if (fmt != formats::Format::Rimu) {
+  const auto* h = reinterpret_cast<const uint8_t*>(head.constData());
+  const auto fmt = formats::identifyFormat(h, size_t(head.size()), formats::Format::Auto);
+  if (!fmt) {
     file_.close();
-    emit failed(tr("replay %1: not a RIMU recording (looks like %2); convert it with rimu decode")
-                    .arg(path_, QString::fromStdString(formats::formatName(fmt))));
+    emit failed(tr("replay %1: %2").arg(path_, QString::fromStdString(fmt.error().message)));
     return;
   }
-  start_s_ = probe(0, false);
-  end_s_ = probe(std::max<qint64>(0, file_.size() - kProbe), true);
-  clockDec_ = std::make_unique<RimuDecoder>();
+  format_ = *fmt;
+  header_ = head.left(qsizetype(formats::textHeaderLength(format_, h, size_t(head.size()))));
+  sendHeader_ = false;
+  if (format_ == formats::Format::Stim300) {
+    start_s_ = 0;  // no absolute time: the counter's, from the first datagram
+    end_s_ = std::numeric_limits<double>::quiet_NaN();
+  } else {
+    start_s_ = probe(0, false);
+    end_s_ = probe(std::max<qint64>(0, file_.size() - kProbe), true);
+  }
+  newClock();
   t_s_ = anchor_s_ = std::numeric_limits<double>::quiet_NaN();
   clock_.start();
   if (!paused_) timer_.start();
@@ -120,7 +145,7 @@ void ReplaySource::setSpeed(double x) {
 }
 
 void ReplaySource::seek(double t_s) {
-  if (!file_.isOpen() || std::isnan(t_s)) return;
+  if (!file_.isOpen() || std::isnan(t_s) || format_ == formats::Format::Stim300) return;
   // The last offset whose first packet is at or before t_s.
   qint64 lo = 0, hi = file_.size();
   while (hi - lo > 4096) {
@@ -132,8 +157,17 @@ void ReplaySource::seek(double t_s) {
       lo = mid;
   }
   file_.seek(lo);
+  if (!header_.isEmpty()) {
+    // Text: from the next whole line (the first one when lo is 0), after the header.
+    if (lo == 0) {
+      file_.seek(header_.size());
+    } else {
+      file_.readLine();
+    }
+    sendHeader_ = true;
+  }
   atEnd_ = false;
-  clockDec_ = std::make_unique<RimuDecoder>();
+  newClock();
   t_s_ = std::nan("");
   anchor_s_ = std::nan("");
   emit seeked(t_s);
@@ -146,6 +180,10 @@ void ReplaySource::tick() {
   qint64 sent = 0;
   char buf[kChunk];
   TimeSink ts;
+  if (sendHeader_) {  // a fresh decoder after a seek: the text format's header first
+    sendHeader_ = false;
+    sink_->onBytes(reinterpret_cast<const uint8_t*>(header_.constData()), size_t(header_.size()));
+  }
   while (sent < kMaxPerTick) {
     if (std::isnan(anchor_s_) && !std::isnan(t_s_)) reanchor();
     if (paced && !std::isnan(anchor_s_) &&

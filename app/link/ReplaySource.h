@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// A RIMU recording (rimu simulate --out, a session directory's stream.rimu,
-// the microSD log) played back through the same pipeline as live data, paced
-// on its own device time: bytes are read ahead only while the device time
+// A recording in any format the decoders read (a RIMU stream: rimu simulate
+// --out, a session directory's stream.rimu, the microSD log; the CSV that
+// rimu decode writes; an ST DataLog file; a generic IMU CSV; a raw STIM300
+// stream), detected as the CLI detects it (formats::identifyFormat), played
+// back through the same pipeline as live data, paced on its own device time: bytes are read ahead only while the device time
 // decoded so far is behind anchor + elapsed * speed. The source keeps its own
 // small decoder for the clock, so pacing does not depend on the sink.
 //
@@ -10,8 +12,10 @@
 // play()/pause(), setSpeed(x) from 1x to as fast as possible (x <= 0 or
 // infinite), seek(t_s) to a device time (a binary search over the file by
 // byte offset, each probe decoding at most 256 KiB; the bytes then continue
-// from the packet boundary found; seeked() tells the pipeline to reset its
-// decoder). A session directory is accepted as the path. At the end of the
+// from the packet boundary found - for text formats from the next line, after
+// the header line again; seeked() tells the pipeline to reset its decoder,
+// makeDecoder() gives the one for the file's format). A raw STIM300 stream
+// has no absolute time (its counter starts anywhere): it plays, seek() is ignored. A session directory is accepted as the path. At the end of the
 // file the source emits finished() but keeps the file open: seek() goes on
 // from the position sought, play() starts again from the beginning.
 #include <QElapsedTimer>
@@ -21,11 +25,8 @@
 #include <limits>
 #include <memory>
 
+#include "formats/FormatDetect.h"
 #include "link/Source.h"
-
-namespace rimu {
-class RimuDecoder;
-}
 
 namespace rimu::link {
 
@@ -48,6 +49,9 @@ class ReplaySource final : public Source {
   // The last byte was delivered (finished() was emitted); a seek() or play()
   // continues.
   bool atEnd() const { return atEnd_; }
+  // The file's format (after open()) and a fresh decoder for it.
+  formats::Format format() const { return format_; }
+  std::unique_ptr<Decoder> makeDecoder() const;
 
  public slots:
   void play();
@@ -67,7 +71,11 @@ class ReplaySource final : public Source {
   QFile file_;
   QTimer timer_;
   QElapsedTimer clock_;
-  std::unique_ptr<RimuDecoder> clockDec_;
+  void newClock();
+  formats::Format format_ = formats::Format::Rimu;
+  QByteArray header_;  // text formats: the header line, sent again after a seek
+  bool sendHeader_ = false;
+  std::unique_ptr<Decoder> clockDec_;
   double speed_ = 1;
   bool paused_ = false;
   bool atEnd_ = false;

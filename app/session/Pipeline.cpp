@@ -80,6 +80,9 @@ void Pipeline::start(const link::SourceSpec& spec) {
   }
   source_->setSink(this);
   connect(source_.get(), &link::Source::opened, this, [this] {
+    // A replay knows its format once open: its decoder reads that format.
+    if (auto* replay = qobject_cast<link::ReplaySource*>(source_.get()))
+      decoder_ = replay->makeDecoder();
     if (recorder_) recorder_->linkBack(hostNow_s(), live_.source.toStdString());
     setState(HealthSnapshot::Streaming, tr("connected to %1").arg(live_.source));
   });
@@ -236,6 +239,15 @@ void Pipeline::rebuildChain() {
 
 void Pipeline::onSensorFrame(const SensorFrame& f) {
   if (f.t_s < seekFloor_s_) return;  // before the replay position sought
+  if (!info_) {
+    // A replayed file format without DEVICE_INFO (the CSV rimu decode
+    // writes, an ST DataLog file): the boards the frame has, rate from the
+    // data. (A RIMU stream's decoder holds frames until DEVICE_INFO.)
+    DeviceInfo d;
+    d.t_s = f.t_s;
+    d.boards.resize(size_t(std::max(f.n_boards, 0)));
+    onDeviceInfo(d);
+  }
   if (applier_)
     applier_->onSensorFrame(f);  // -> calibrated_ -> consumeFrame()
   else
@@ -526,7 +538,10 @@ void Pipeline::onSeeked(double t_s) {
   // The bytes continue from a packet boundary at or before t_s: a fresh
   // decoder (it waits for the next DEVICE_INFO, at least once a second),
   // empty plots, a fresh fuser, and nothing shown from before t_s.
-  decoder_ = std::make_unique<RimuDecoder>();
+  if (auto* replay = qobject_cast<link::ReplaySource*>(source_.get()))
+    decoder_ = replay->makeDecoder();
+  else
+    decoder_ = std::make_unique<RimuDecoder>();
   store_.clear();
   if (fuser_) takeFusionEvents();
   fuser_.reset();

@@ -127,7 +127,7 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   LiveStore& store_;
   std::vector<FrameSink*> taps_;
   std::unique_ptr<link::Source> source_;
-  std::unique_ptr<RimuDecoder> decoder_;
+  std::unique_ptr<Decoder> decoder_;  // a replay's: its file's format (ReplaySource::makeDecoder)
   HealthSnapshot live_;  // pipeline thread only
   mutable std::mutex mu_;
   HealthSnapshot published_;

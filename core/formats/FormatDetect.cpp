@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "formats/FormatDetect.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "formats/StDatalogDecoder.h"
@@ -89,6 +90,26 @@ Format detectFormat(const uint8_t* p, size_t n) {
   const uint64_t b = validPackets(stim, p, n);
   if (a == 0 && b == 0) return Format::Auto;
   return a >= b ? Format::Rimu : Format::Stim300;
+}
+
+Result<Format> identifyFormat(const uint8_t* head, size_t n, Format requested) {
+  if (requested != Format::Auto) return requested;
+  if (n == 0) return Error{"empty (no byte to recognise a format by)"};
+  const Format f = detectFormat(head, std::min<size_t>(n, 64 << 10));
+  if (f != Format::Auto) return f;
+  return Error{"format not recognised (not text; no valid RIMU packet - COBS frame with "
+               "CRC-32 - and no STIM300 datagram with its CRC in the first 64 KiB); name it "
+               "with --format"};
+}
+
+bool isTextFormat(Format f) {
+  return f == Format::Csv || f == Format::StDatalog || f == Format::Table;
+}
+
+size_t textHeaderLength(Format f, const uint8_t* head, size_t n) {
+  if (!isTextFormat(f)) return 0;
+  const auto* nl = static_cast<const uint8_t*>(std::memchr(head, '\n', n));
+  return nl ? size_t(nl - head) + 1 : 0;
 }
 
 std::unique_ptr<Decoder> makeDecoder(Format f, const DecoderOptions& opt) {

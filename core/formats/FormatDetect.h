@@ -28,6 +28,17 @@ std::string formatName(Format f);
 // are whichever of rimu / stim300 finds more valid packets. Auto = unknown.
 Format detectFormat(const uint8_t* p, size_t n);
 
+// The format of an input whose first bytes are head[0..n): `requested`
+// when it is not Auto, else detectFormat(). The Error (nothing recognised)
+// names what was tried, for the CLI and the station's replay alike:
+// "format not recognised (not text; no valid RIMU packet - COBS frame with
+// CRC-32 - and no STIM300 datagram with its CRC in the first 64 KiB)".
+Result<Format> identifyFormat(const uint8_t* head, size_t n, Format requested);
+// The bytes a text format needs before any data line (its header line,
+// with the line end): empty for binary formats or when none is found.
+size_t textHeaderLength(Format f, const uint8_t* head, size_t n);
+bool isTextFormat(Format f);
+
 struct DecoderOptions {
   stim300::Config stim300;  // for raw STIM300 streams without a config datagram
   CsvOptions csv;

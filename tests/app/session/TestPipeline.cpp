@@ -9,6 +9,7 @@
 
 #include "CollectingSink.h"
 #include "DemoSession.h"
+#include "formats/FrameTable.h"
 #include "protocol/RimuDecoder.h"
 #include "session/Session.h"
 #include "sim/VirtualDevice.h"
@@ -140,11 +141,52 @@ class TestPipeline : public QObject {
     QCOMPARE(s.store().samples(LiveStore::kCube), dec.stats().frames);
   }
 
-  void replayOfAnotherFormatFailsWithOneLine() {
-    const QString path = dir_.filePath("table.csv");
+  // Replay reads every format the decoders read (issue 17 item 11), through
+  // the same detection as the CLI: the CSV `rimu decode` writes gives the
+  // frames of the recording it came from; an ST DataLog file plays.
+  void replayOfTheCsvThatDecodeWrites() {
+    link::SourceSpec demo = demoSpec();
+    const std::vector<uint8_t> bytes = demoBytes(demo);
+    const QString path = dir_.filePath("decoded.csv");
+    std::FILE* f = std::fopen(path.toUtf8().constData(), "wb");
+    QVERIFY(f);
+    formats::CsvFrameWriter w(f);
+    RimuDecoder dec;
+    dec.feed(bytes.data(), bytes.size(), w);
+    dec.finish(w);
+    QVERIFY(w.flush("decoded.csv").ok());
+    std::fclose(f);
+    link::SourceSpec spec;
+    spec.kind = link::SourceSpec::Replay;
+    spec.path = path;
+    spec.speed = 0;  // as fast as possible
+    session::Session s;
+    s.connectTo(spec);
+    QVERIFY(waitForState(s, HealthSnapshot::Finished, 60000));
+    QCOMPARE(s.health().stats.frames, dec.stats().frames);
+    QCOMPARE(s.store().samples(LiveStore::kCube), dec.stats().frames);
+  }
+
+  void replayOfAnStDatalogFile() {
+    link::SourceSpec spec;
+    spec.kind = link::SourceSpec::Replay;
+    spec.path = QStringLiteral(RIMU_TEST_DATA) + "/st-datalog/SensorTile_Log_N000.csv";
+    spec.speed = 0;
+    session::Session s;
+    s.connectTo(spec);
+    QVERIFY(waitForState(s, HealthSnapshot::Finished, 60000));
+    QVERIFY(s.health().stats.frames > 0);
+    QCOMPARE(s.store().samples(LiveStore::kCube), s.health().stats.frames);
+  }
+
+  void replayOfAnUnknownFileNamesWhatWasTried() {
+    const QString path = dir_.filePath("random.bin");
     QFile f(path);
     QVERIFY(f.open(QIODevice::WriteOnly));
-    f.write("t_s,gyr_x\n0,1\n0.01,2\n");
+    QByteArray junk;
+    for (int i = 0; i < 4096; ++i) junk.append(char((i * 7919 + 13) % 251 + 1));  // no 0x00
+    junk.append('\0');
+    f.write(junk);
     f.close();
     link::SourceSpec spec;
     spec.kind = link::SourceSpec::Replay;
@@ -152,9 +194,12 @@ class TestPipeline : public QObject {
     session::Session s;
     s.connectTo(spec);
     QVERIFY(waitForState(s, HealthSnapshot::Failed, 10000));
-    QCOMPARE(s.health().message, "replay " + path +
-                                     ": not a RIMU recording (looks like csv); convert it with "
-                                     "rimu decode");
+    const QString m = s.health().message;
+    QVERIFY2(m.startsWith("replay " + path + ": format not recognised"), qPrintable(m));
+    QVERIFY2(m.contains("RIMU packet") && m.contains("STIM300") && m.contains("not text"),
+             qPrintable(m));
+    QVERIFY(!m.contains("looks like"));
+    QVERIFY(!m.contains('\n'));
   }
 
   void missingSerialPortFailsWithOneLine() {
