@@ -4,8 +4,9 @@
 # over a pseudo-terminal at SPEED x real time, `rimu record` records it, and
 # every INTERVAL seconds of wall time one line is logged:
 #   wall_s device_h rss_kib stream_bytes
-# (rss_kib = VmRSS of the record process, device_h = hours of stream
-# recorded, from the stream size and the first minute's bytes per device second).
+# (rss_kib = VmRSS of the record process; device_h = wall time x SPEED, the
+# simulator's pace: divide stream_bytes by the bytes per device second, 31 434
+# for the default cube, for what was really recorded when the link stalled).
 # Usage: bench/record_rss.sh RIMU OUTDIR [SPEED=200] [MINUTES=15] [INTERVAL=60]
 #   bench/record_rss.sh build/release/app/cli/rimu /work/data-rec48 200 15
 # At --speed 200, 15 minutes of wall time are 50 hours of device time.
@@ -26,7 +27,6 @@ while kill -0 $REC 2>/dev/null; do
   NOW=$(date +%s)
   RSS=$(awk '/VmRSS/ {print $2}' /proc/$REC/status 2>/dev/null || echo 0)
   BYTES=$(stat -c %s "$OUT/stream.rimu" 2>/dev/null || echo 0)
-  # device hours from the wall time and the speed (the pty keeps the pace)
   echo "$((NOW - START)) $(awk "BEGIN {printf \"%.2f\", ($NOW - $START) * $SPEED / 3600}") ${RSS:-0} $BYTES"
   sleep "$INTERVAL"
 done
