@@ -155,6 +155,10 @@ void CsvFrameWriter::onSensorFrame(const SensorFrame& f) {
     begin(Mode::Cube, cubeChannelNames(info_));
   }
   if (mode_ != Mode::Cube) return;
+  if (!out_) {  // statistics only: count, format nothing
+    ++rows_;
+    return;
+  }
   rowStart(f.t_s, f.seq);
   const int n = std::min<int>(f.n_boards, int(info_.boards.size()));
   for (int b = 0; b < int(info_.boards.size()); ++b) {
@@ -188,6 +192,10 @@ void CsvFrameWriter::onStimSample(const StimSample& s) {
                                        s.acc_output == StimOutput::Increment, stimIncl_));
   }
   if (mode_ == Mode::Stim) {
+    if (!out_) {
+      ++rows_;
+      return;
+    }
     rowStart(s.t_s, s.seq);
     stimFields(s);
     endRow();
@@ -205,6 +213,10 @@ void CsvFrameWriter::onAhrsSample(const AhrsSample& a) {
 void CsvFrameWriter::onImuSample(const ImuSample& s) {
   if (mode_ == Mode::None) begin(Mode::Imu, imuChannelNames());
   if (mode_ != Mode::Imu) return;
+  if (!out_) {
+    ++rows_;
+    return;
+  }
   rowStart(s.t_s, s.index);
   for (double v : s.gyr_radps) num(v);
   for (double v : s.acc_mps2) num(v);
@@ -216,6 +228,10 @@ void CsvFrameWriter::onImuSample(const ImuSample& s) {
 void CsvFrameWriter::onFusedSample(const FusedSample& s) {
   if (mode_ == Mode::None) begin(Mode::Fused, fusedChannelNames());
   if (mode_ != Mode::Fused) return;
+  if (!out_) {
+    ++rows_;
+    return;
+  }
   rowStart(s.t_s, s.seq);
   for (double v : s.gyr_radps) num(v);
   for (double v : s.acc_mps2) num(v);

@@ -25,7 +25,8 @@ std::vector<std::string> fusedChannelNames();
 
 class CsvFrameWriter : public FrameSink {
  public:
-  // `out` may be nullptr: then nothing is written (statistics-only decode).
+  // `out` may be nullptr: then nothing is written or formatted, rows are
+  // only counted (statistics-only decode).
   explicit CsvFrameWriter(std::FILE* out);
   void onDeviceInfo(const DeviceInfo& info) override;
   void onSensorFrame(const SensorFrame& f) override;
