@@ -20,9 +20,9 @@ using namespace rimu::formats;
 namespace {
 BoardInfo board() {
   BoardInfo b;
-  b.acc_mg_per_lsb = 0.061f;    // LSM6DSM at +-2 g (as DEVICE_INFO's float32)
-  b.gyr_mdps_per_lsb = 8.75f;   // LSM6DSM at 245 dps
-  b.mag_mgauss_per_lsb = 1.5f;  // LSM303AGR
+  b.acc_mg_per_lsb = double(0.061f);  // LSM6DSM at +-2 g (DEVICE_INFO's float32)
+  b.gyr_mdps_per_lsb = double(8.75f);  // LSM6DSM at 245 dps
+  b.mag_mgauss_per_lsb = double(1.5f);  // LSM303AGR
   b.temp_lsb_per_degC = 256;
   return b;
 }
