@@ -22,3 +22,6 @@ target_link_libraries(bench_recorder PRIVATE rimu_recorder)
 rimu_bench(bench_commands BenchCommands.cpp)
 target_compile_definitions(bench_commands PRIVATE RIMU_CLI="$<TARGET_FILE:rimu>")
 add_dependencies(bench_commands rimu)
+# The station's replay open / seek on the 48 h recording (issue 19); skipped unless RIMU_BENCH_DATA is set.
+add_executable(bench_replay BenchReplay.cpp)
+target_link_libraries(bench_replay PRIVATE rimu_link benchmark::benchmark)
