@@ -62,7 +62,19 @@ std::vector<std::string> cubeChannelNames(const DeviceInfo& info) {
   return v;
 }
 
-CsvFrameWriter::CsvFrameWriter(std::FILE* out) : out_(out) { line_.reserve(4096); }
+namespace {
+constexpr int kCacheBits = 14;
+constexpr size_t kFlushAt = size_t(1) << 16;  // bytes of rows buffered before a write
+constexpr size_t kRowRoom = size_t(1) << 14;  // free bytes at a row's start: > any row + 32
+}  // namespace
+
+CsvFrameWriter::CsvFrameWriter(std::FILE* out) : out_(out) {
+  line_.resize(kFlushAt + kRowRoom);
+  Cached empty;
+  const double nan = kNaN;
+  std::memcpy(&empty.bits, &nan, sizeof nan);  // never looked up: NaN is written as ""
+  cache_.assign(size_t(1) << kCacheBits, empty);
+}
 
 void CsvFrameWriter::begin(Mode m, std::vector<std::string> cols) {
   mode_ = m;
@@ -76,26 +88,40 @@ void CsvFrameWriter::begin(Mode m, std::vector<std::string> cols) {
 }
 
 void CsvFrameWriter::num(double v) {
-  line_ += ',';
+  char* p = line_.data() + pos_;
+  *p++ = ',';
+  ++pos_;
   if (std::isnan(v)) return;
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  line_.append(buf, r.ptr);
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof v);
+  Cached& c = cache_[(bits * 0x9E3779B97F4A7C15ull) >> (64 - kCacheBits)];
+  if (c.bits != bits) {
+    auto r = std::to_chars(c.text, c.text + sizeof c.text, v);
+    c.bits = bits;
+    c.len = static_cast<uint8_t>(r.ptr - c.text);
+  }
+  std::memcpy(p, c.text, sizeof c.text);  // fixed size: one move; the row room covers it
+  pos_ += c.len;
 }
 
 void CsvFrameWriter::rowStart(double t_s, uint64_t seq) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, t_s);
-  line_.append(buf, r.ptr);
-  line_ += ',';
-  line_ += std::to_string(seq);
+  // Room for the widest row (16 boards and the references: < 200 fields of
+  // at most 25 characters) and the 32-byte moves of num().
+  if (line_.size() - pos_ < kRowRoom) line_.resize(pos_ + kRowRoom);
+  char* p = line_.data() + pos_;
+  char* end = p + 64;
+  auto r = std::to_chars(p, end, t_s);
+  *r.ptr++ = ',';
+  r = std::to_chars(r.ptr, end, seq);
+  pos_ = size_t(r.ptr - line_.data());
 }
 
 void CsvFrameWriter::endRow() {
-  line_ += '\n';
+  line_[pos_++] = '\n';
   ++rows_;
-  if (out_ && std::fwrite(line_.data(), 1, line_.size(), out_) != line_.size()) failed_ = true;
-  line_.clear();
+  if (pos_ < kFlushAt) return;
+  if (out_ && std::fwrite(line_.data(), 1, pos_, out_) != pos_) failed_ = true;
+  pos_ = 0;
 }
 
 void CsvFrameWriter::onDeviceInfo(const DeviceInfo& info) {
@@ -129,6 +155,10 @@ void CsvFrameWriter::onSensorFrame(const SensorFrame& f) {
     begin(Mode::Cube, cubeChannelNames(info_));
   }
   if (mode_ != Mode::Cube) return;
+  if (!out_) {  // statistics only: count, format nothing
+    ++rows_;
+    return;
+  }
   rowStart(f.t_s, f.seq);
   const int n = std::min<int>(f.n_boards, int(info_.boards.size()));
   for (int b = 0; b < int(info_.boards.size()); ++b) {
@@ -162,6 +192,10 @@ void CsvFrameWriter::onStimSample(const StimSample& s) {
                                        s.acc_output == StimOutput::Increment, stimIncl_));
   }
   if (mode_ == Mode::Stim) {
+    if (!out_) {
+      ++rows_;
+      return;
+    }
     rowStart(s.t_s, s.seq);
     stimFields(s);
     endRow();
@@ -179,6 +213,10 @@ void CsvFrameWriter::onAhrsSample(const AhrsSample& a) {
 void CsvFrameWriter::onImuSample(const ImuSample& s) {
   if (mode_ == Mode::None) begin(Mode::Imu, imuChannelNames());
   if (mode_ != Mode::Imu) return;
+  if (!out_) {
+    ++rows_;
+    return;
+  }
   rowStart(s.t_s, s.index);
   for (double v : s.gyr_radps) num(v);
   for (double v : s.acc_mps2) num(v);
@@ -190,6 +228,10 @@ void CsvFrameWriter::onImuSample(const ImuSample& s) {
 void CsvFrameWriter::onFusedSample(const FusedSample& s) {
   if (mode_ == Mode::None) begin(Mode::Fused, fusedChannelNames());
   if (mode_ != Mode::Fused) return;
+  if (!out_) {
+    ++rows_;
+    return;
+  }
   rowStart(s.t_s, s.seq);
   for (double v : s.gyr_radps) num(v);
   for (double v : s.acc_mps2) num(v);
@@ -198,6 +240,8 @@ void CsvFrameWriter::onFusedSample(const FusedSample& s) {
 }
 
 Status CsvFrameWriter::flush(const std::string& what) {
+  if (out_ && pos_ > 0 && std::fwrite(line_.data(), 1, pos_, out_) != pos_) failed_ = true;
+  pos_ = 0;
   if (out_ && std::fflush(out_) != 0) failed_ = true;
   if (failed_) return Error{"cannot write " + what + ": " + std::strerror(errno)};
   return okStatus();

@@ -25,7 +25,8 @@ std::vector<std::string> fusedChannelNames();
 
 class CsvFrameWriter : public FrameSink {
  public:
-  // `out` may be nullptr: then nothing is written (statistics-only decode).
+  // `out` may be nullptr: then nothing is written or formatted, rows are
+  // only counted (statistics-only decode).
   explicit CsvFrameWriter(std::FILE* out);
   void onDeviceInfo(const DeviceInfo& info) override;
   void onSensorFrame(const SensorFrame& f) override;
@@ -37,7 +38,8 @@ class CsvFrameWriter : public FrameSink {
   void onFusedSample(const FusedSample& s) override;
   const std::vector<std::string>& columns() const { return columns_; }
   uint64_t rows() const { return rows_; }
-  // Flushes; a write error (disk full, closed pipe) becomes an Error.
+  // Rows are written in 64 KiB batches: flush() writes the rest and flushes
+  // the FILE; a write error (disk full, closed pipe) becomes an Error.
   Status flush(const std::string& what);
 
  private:
@@ -48,10 +50,21 @@ class CsvFrameWriter : public FrameSink {
   void endRow();
   void stimFields(const StimSample& s);
 
+  // The shortest text of recently written values, by their bits: a cube's
+  // values are counts times an LSB and repeat (an axis at rest spans a few
+  // dozen counts), so most fields are a copy instead of a to_chars.
+  struct Cached {
+    uint64_t bits = 0;
+    char text[31] = {};
+    uint8_t len = 0;
+  };
+  std::vector<Cached> cache_;
+
   std::FILE* out_;
   Mode mode_ = Mode::None;
   std::vector<std::string> columns_;
-  std::string line_;
+  std::string line_;  // rows not yet written: line_[0 .. pos_), room beyond
+  size_t pos_ = 0;
   uint64_t rows_ = 0;
   bool haveInfo_ = false;
   DeviceInfo info_;

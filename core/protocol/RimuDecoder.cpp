@@ -34,13 +34,20 @@ std::string text(const uint8_t* p, size_t n) {
 }
 
 // Strict COBS decode of one chunk (no 0x00 inside). Returns the decoded
-// length, or SIZE_MAX when the chunk is not valid COBS.
+// length, or SIZE_MAX when the chunk is not valid COBS. `out` has
+// kCobsSlack bytes beyond the longest output: a run of up to 16 bytes (most
+// of a sensor frame's runs, its small counts hold zero bytes) is moved as
+// one 16-byte copy instead of a memcpy call of its length.
+constexpr size_t kCobsSlack = 16;
 size_t cobsDecode(const uint8_t* in, size_t n, uint8_t* out) {
   size_t r = 0, w = 0;
   while (r < n) {
     const size_t code = in[r];
     if (code == 0 || r + code > n) return SIZE_MAX;
-    std::memcpy(out + w, in + r + 1, code - 1);
+    if (code <= 17 && r + 17 <= n)
+      std::memcpy(out + w, in + r + 1, 16);  // in bounds; the extra bytes are overwritten
+    else
+      std::memcpy(out + w, in + r + 1, code - 1);
     w += code - 1;
     r += code;
     if (code != 0xFF && r < n) out[w++] = 0;
@@ -64,10 +71,19 @@ struct StimForward final : FrameSink {
 
 }  // namespace
 
+BoardLsb boardLsb(const BoardInfo& bi) {
+  // Scale factors: LSM6DSM / LSM303AGR sensitivities as DEVICE_INFO states them.
+  BoardLsb l;
+  l.gyr_radps = bi.gyr_mdps_per_lsb * 1e-3 * kDegToRad;
+  l.acc_mps2 = bi.acc_mg_per_lsb * 1e-3 * kStandardGravity;
+  l.mag_uT = bi.mag_mgauss_per_lsb * 0.1;  // 1 mgauss = 0.1 uT
+  return l;
+}
+
 RimuDecoder::RimuDecoder() : RimuDecoder(Options{}) {}
 RimuDecoder::RimuDecoder(Options opt) : opt_(opt) {
   pending_.reserve(RIMU_MAX_WIRE);
-  decoded_.resize(RIMU_MAX_WIRE);
+  decoded_.resize(RIMU_MAX_WIRE + kCobsSlack);
 }
 RimuDecoder::~RimuDecoder() = default;
 
@@ -323,10 +339,8 @@ void RimuDecoder::decodeSensorFrame(const uint8_t* p, size_t n, FrameSink& sink)
       ++stats_.invalid_samples;
       continue;
     }
-    // Scale factors: LSM6DSM / LSM303AGR sensitivities as DEVICE_INFO states them.
-    const double kg = bi.gyr_mdps_per_lsb * 1e-3 * kDegToRad;
-    const double ka = bi.acc_mg_per_lsb * 1e-3 * kStandardGravity;
-    const double km = bi.mag_mgauss_per_lsb * 0.1;  // 1 mgauss = 0.1 uT
+    const BoardLsb lsb = boardLsb(bi);
+    const double kg = lsb.gyr_radps, ka = lsb.acc_mps2, km = lsb.mag_uT;
     for (int k = 0; k < 3; ++k) {
       s.gyr_radps[k] = seen_[i] & RIMU_ST_GYR_FRESH ? i16(b + 2 * k) * kg : kNaN;
       s.acc_mps2[k] = seen_[i] & RIMU_ST_ACC_FRESH ? i16(b + 6 + 2 * k) * ka : kNaN;
