@@ -54,7 +54,22 @@ const char* const kSlopeName[kTerms] = {"-1", "-1/2", "flat", "+1/2", "+1"};
 
 struct Pt {
   double tau, s2, edf;
+  std::array<double, kTerms> f{};  // the basis at tau (N band-limited when T > 0)
 };
+
+// White noise through a first-order low-pass of time constant T: the Allan
+// variance of a Gauss-Markov process of the same low-frequency density
+// (N^2 = 2 s^2 T), divided by N^2 (allan-variance.md 5.1; sim/Noise.h).
+double bandLimitedWhite(double tau, double T) {
+  if (!(T > 0)) return 1.0 / tau;
+  const double x = tau / T;
+  return (1.0 / tau) * (1.0 - (3.0 - 4.0 * std::exp(-x) + std::exp(-2.0 * x)) / (2.0 * x));
+}
+
+void setBasis(Pt& p, double T) {
+  for (int j = 0; j < kTerms; ++j) p.f[j] = basis(j, p.tau);
+  p.f[1] = bandLimitedWhite(p.tau, T);
+}
 
 // z such that P(|Z| < z) = p for a standard normal Z (bisection on erf).
 double twoSidedZ(double p) {
@@ -103,7 +118,7 @@ Fit solveSubset(const std::vector<Pt>& pts, const std::vector<double>& s, unsign
   Eigen::MatrixXd A(n, k);
   Eigen::VectorXd b(n);
   for (int i = 0; i < n; ++i) {
-    for (int q = 0; q < k; ++q) A(i, q) = basis(cols[q], pts[i].tau) / s[i];
+    for (int q = 0; q < k; ++q) A(i, q) = pts[i].f[cols[q]] / s[i];
     b(i) = pts[i].s2 / s[i];
   }
   Eigen::VectorXd scale(k);
@@ -147,6 +162,11 @@ double model(const std::array<double, kTerms>& c, double tau) {
   for (int j = 0; j < kTerms; ++j) v += c[j] * basis(j, tau);
   return v;
 }
+double model(const std::array<double, kTerms>& c, const Pt& p) {
+  double v = 0;
+  for (int j = 0; j < kTerms; ++j) v += c[j] * p.f[j];
+  return v;
+}
 
 // Least-squares slope of log sigma vs log tau over points [a, b].
 double localSlope(const DevResult& r, const std::vector<int>& idx, int a, int b) {
@@ -180,11 +200,60 @@ double modelAllanVariance(const std::array<double, kTerms>& coeff, double tau_s)
   return model(c, tau_s);
 }
 
+double NoiseParams::modelDeviation(double tau_s) const {
+  Pt p{tau_s, 0, 0, {}};
+  setBasis(p, filter_time_constant_s);
+  double v = 0;
+  for (int j = 0; j < kTerms; ++j) v += model_coeff[j] * model_coeff[j] * p.f[j];
+  return std::sqrt(v);
+}
+
 Result<double> NoiseParams::require(Term t) const {
   const FittedParam& p = (*this)[t];
   if (p.determined) return p.value;
   return Error{std::string(termName(t)) + " not determined: " + p.reason};
 }
+
+const char* paramSourceName(ParamSource s) { return s == ParamSource::Fit ? "fit" : "readout"; }
+
+namespace {
+
+// Slopes of log sigma over log tau, each from point i to the first point at
+// least twice its tau (one octave: precise where the edf is large).
+std::vector<std::pair<int, double>> octaveSlopes(const std::vector<Pt>& pts) {
+  std::vector<std::pair<int, double>> out;
+  const int n = static_cast<int>(pts.size());
+  for (int i = 0, j = 0; i < n; ++i) {
+    j = std::max(j, i + 1);
+    while (j < n && pts[j].tau < 1.99 * pts[i].tau) ++j;
+    if (j >= n) break;
+    out.push_back({i, 0.5 * std::log(pts[j].s2 / pts[i].s2) / std::log(pts[j].tau / pts[i].tau)});
+  }
+  return out;
+}
+
+// IRLS NNLS over `allowed` terms: s_i = sigma_model^2 sqrt(2 / edf_i) * spread_i.
+Fit irls(const std::vector<Pt>& pts, const std::vector<double>& edf_w,
+         const std::vector<double>& spread, unsigned allowed, std::vector<double>& s) {
+  const int n = static_cast<int>(pts.size());
+  s.assign(n, 0);
+  for (int i = 0; i < n; ++i) s[i] = pts[i].s2 * std::sqrt(2.0 / edf_w[i]) * spread[i];
+  Fit fit;
+  for (int iter = 0; iter < 50; ++iter) {
+    Fit f = nnls(pts, s, allowed);
+    if (!f.ok) break;
+    bool converged = fit.ok && f.mask == fit.mask;
+    for (int j = 0; converged && j < kTerms; ++j)
+      converged = std::abs(f.c[j] - fit.c[j]) <= 1e-12 * std::max(f.c[j], 1e-300);
+    fit = std::move(f);
+    if (converged) break;
+    for (int i = 0; i < n; ++i)
+      s[i] = model(fit.c, pts[i]) * std::sqrt(2.0 / edf_w[i]) * spread[i];
+  }
+  return fit;
+}
+
+}  // namespace
 
 Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
                                         const ParamOptions& opt) {
@@ -192,22 +261,22 @@ Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
     return Error{
         "noise parameters need an Allan deviation (oadev or adev): the IEEE 952 model's "
         "coefficients do not apply to the modified or Hadamard deviation"};
-  std::vector<int> idx;  // usable points, ascending tau
+  std::vector<int> all;  // usable points, ascending tau
   for (size_t i = 0; i < curve.points.size(); ++i) {
     const DevPoint& p = curve.points[i];
     if (!(std::isfinite(p.tau_s) && p.tau_s > 0))
       return Error{"noise parameters: point " + std::to_string(i) +
                    " has a tau that is not a positive number"};
-    if (std::isfinite(p.dev) && p.dev > 0) idx.push_back(static_cast<int>(i));
+    if (std::isfinite(p.dev) && p.dev > 0) all.push_back(static_cast<int>(i));
   }
-  std::sort(idx.begin(), idx.end(),
+  std::sort(all.begin(), all.end(),
             [&](int a, int b) { return curve.points[a].tau_s < curve.points[b].tau_s; });
-  if (idx.size() < 3)
+  if (all.size() < 3)
     return Error{"noise parameters need at least 3 points with a positive deviation, got " +
-                 std::to_string(idx.size())};
+                 std::to_string(all.size())};
 
-  std::vector<Pt> pts;
-  for (int i : idx) {
+  std::vector<Pt> allPts;
+  for (int i : all) {
     const DevPoint& p = curve.points[i];
     // The white FM edf is the largest any FM noise type (alpha <= 0) gives;
     // rate data have no phase noise at the taus that matter, so a larger edf
@@ -217,37 +286,96 @@ Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
         whiteFmEdf(static_cast<double>(curve.samples) + 1.0, static_cast<double>(p.m));
     double edf = p.edf;
     if (!(edf > 0) || !std::isfinite(edf) || edf > wfm) edf = wfm;
-    pts.push_back({p.tau_s, p.dev * p.dev, edf});
+    Pt q{p.tau_s, p.dev * p.dev, edf, {}};
+    setBasis(q, 0);
+    allPts.push_back(q);
   }
-  const int n = static_cast<int>(pts.size());
 
   NoiseParams out;
   out.kind = kind;
-  out.fit_points = n;
 
-  // Iteratively reweighted NNLS: s_i = sigma_model^2 sqrt(2 / edf).
-  std::vector<double> s(n);
-  for (int i = 0; i < n; ++i) s[i] = pts[i].s2 * std::sqrt(2.0 / pts[i].edf);
-  Fit fit;
-  for (int iter = 0; iter < 50; ++iter) {
-    Fit f = nnls(pts, s);
-    if (!f.ok) break;
-    bool converged = fit.ok && f.mask == fit.mask;
-    for (int j = 0; converged && j < kTerms; ++j)
-      converged = std::abs(f.c[j] - fit.c[j]) <= 1e-12 * std::max(f.c[j], 1e-300);
-    fit = std::move(f);
-    if (converged) break;
-    for (int i = 0; i < n; ++i) s[i] = model(fit.c, pts[i].tau) * std::sqrt(2.0 / pts[i].edf);
+  // --- The output filter's region (see NoiseParams.h) ----------------------
+  int first = 0;
+  if (opt.detect_filter) {
+    const auto sl = octaveSlopes(allPts);
+    constexpr double kShallow = -0.45, kWhiteLike = -0.40, kStep = 0.01;
+    if (sl.size() >= 2 && sl[0].second > kShallow && sl[1].second < sl[0].second - kStep) {
+      size_t k = 0;
+      while (k + 1 < sl.size() && sl[k].second > kWhiteLike &&
+             sl[k + 1].second < sl[k].second - kStep)
+        ++k;
+      // Window k reached the white-noise slope, or has the steepest slope
+      // before the curve turns flatter again: the model holds from its start.
+      const int cut = sl[k].first;
+      if (static_cast<int>(allPts.size()) - cut >= 3) {
+        first = cut;
+        out.filter_tau_s = allPts[cut].tau;
+        out.filter_slope = sl[0].second;
+      }
+    }
+  }
+  std::vector<Pt> pts(allPts.begin() + first, allPts.end());
+  std::vector<int> idx(all.begin() + first, all.end());
+  const int n = static_cast<int>(pts.size());
+  out.fit_points = n;
+  out.fit_tau_min_s = pts.front().tau;
+  out.fit_tau_max_s = pts.back().tau;
+
+  // --- Weights: edf capped, dense decades share their weight ----------------
+  std::vector<double> edf_w(n), spread(n, 1.0);
+  for (int i = 0; i < n; ++i) {
+    edf_w[i] = opt.max_edf > 0 ? std::min(pts[i].edf, opt.max_edf) : pts[i].edf;
+    if (opt.points_per_decade > 0) {
+      int inDecade = 0;
+      for (int j = 0; j < n; ++j)
+        if (std::abs(std::log10(pts[j].tau / pts[i].tau)) <= 0.5) ++inDecade;
+      const double share = static_cast<double>(inDecade) / opt.points_per_decade;
+      if (share > 1) spread[i] = std::sqrt(share);
+    }
+  }
+
+  // --- The fit: plain, or with band-limited white noise above the filter ----
+  const unsigned allTerms = (1u << kTerms) - 1;
+  const unsigned allowed = out.filter_tau_s > 0 ? allTerms & ~1u : allTerms;  // no Q in the filter
+  std::vector<double> s;
+  Fit fit = irls(pts, edf_w, spread, allowed, s);
+  if (out.filter_tau_s > 0) {
+    // T on a log grid from tau0 / 20 to half the region's edge.
+    const double tlo = std::max(1e-9, allPts.front().tau / 20.0), thi = out.filter_tau_s / 2.0;
+    double bestT = 0;
+    for (int g = 0; g <= 30 && thi > tlo; ++g) {
+      const double T = tlo * std::pow(thi / tlo, g / 30.0);
+      std::vector<Pt> q = pts;
+      for (Pt& p : q) setBasis(p, T);
+      std::vector<double> sT;
+      Fit f = irls(q, edf_w, spread, allowed, sT);
+      if (f.ok && (!fit.ok || f.chi2 < fit.chi2)) {
+        fit = std::move(f);
+        bestT = T;
+        s = std::move(sT);
+      }
+    }
+    for (Pt& p : pts) setBasis(p, bestT);
+    out.filter_time_constant_s = bestT;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "tau < %s s left out: the curve starts with slope %.2f, shallower than -1/2 "
+                  "and steepening, which no IEEE 952 term does (the output filter); white noise "
+                  "fitted as band-limited (T = %s s, corner %s Hz)",
+                  fmt(out.filter_tau_s).c_str(), out.filter_slope, fmt(bestT).c_str(),
+                  bestT > 0 ? fmt(1.0 / (2.0 * kPi * bestT)).c_str() : "-");
+    out.filter_note = buf;
   }
   if (!fit.ok) return Error{"noise parameters: the five-term fit failed (degenerate curve)"};
 
+  for (int j = 0; j < kTerms; ++j) out.model_coeff[j] = std::sqrt(fit.c[j]);
   int k = 0;
   for (int j = 0; j < kTerms; ++j) k += (fit.mask >> j) & 1u;
   const int dof = n - k;
   out.chi2_per_dof = dof > 0 ? fit.chi2 / dof : 0.0;
   const double inflate = dof > 0 ? std::max(1.0, std::sqrt(out.chi2_per_dof)) : 1.0;
-  const double z =
-      twoSidedZ(curve.confidence > 0 && curve.confidence < 1 ? curve.confidence : 0.683);
+  const double conf = curve.confidence > 0 && curve.confidence < 1 ? curve.confidence : 0.683;
+  const double z = twoSidedZ(conf);
   const double tauLo = pts.front().tau, tauHi = pts.back().tau;
   const std::string range = "tau = " + fmt(tauLo) + " .. " + fmt(tauHi) + " s";
 
@@ -258,8 +386,12 @@ Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
     const TermUnit& u = termUnit(kind, t);
     const std::string name = termName(t);
     if (!(fit.mask & (1u << j))) {
-      p.reason = "the data do not support it (the non-negative fit sets " + name +
-                 " to zero over " + range + ")";
+      if (!(allowed & (1u << j)))
+        p.reason = "its -1 slope region lies inside the output filter's (tau < " +
+                   fmt(out.filter_tau_s) + " s, left out of the fit)";
+      else
+        p.reason = "the data do not support it (the non-negative fit sets " + name +
+                   " to zero over " + range + ")";
       continue;
     }
     const double c = fit.c[j];
@@ -274,14 +406,14 @@ Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
     // 95 % Bonferroni-corrected for the number of points, so that one
     // high-lying long-tau point out of twenty (which a 95 % bound lets through
     // once per curve) does not invent a random walk.
-    Fit without = nnls(pts, s, ((1u << kTerms) - 1) & ~(1u << j));
+    Fit without = nnls(pts, s, allowed & ~(1u << j));
     const double level = 1.0 - 0.05 / static_cast<double>(n);
     bool significant = false;
     double closest_tau = 0, closest = -std::numeric_limits<double>::infinity();
     for (const Pt& pt : pts) {
-      const double mod = model(fit.c, pt.tau), part = c * basis(j, pt.tau);
+      const double mod = model(fit.c, pt), part = c * pt.f[j];
       share[j] = std::max(share[j], part / mod);
-      const double rest = without.ok ? model(without.c, pt.tau) : mod - part;
+      const double rest = without.ok ? model(without.c, pt) : mod - part;
       const double lo = pt.s2 * pt.edf / chi2Quantile(level, pt.edf);
       const double excess = (lo - rest) / part;
       if (part >= opt.dominance * mod && excess > closest) {
@@ -315,7 +447,9 @@ Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
     if (!p.determined) p.value = p.lo = p.hi = p.sigma = 0;
   }
 
-  // Slope read-outs.
+  // --- Slope read-outs (over the fitted range: the filter's region is not
+  // the sensor's white noise) ----------------------------------------------
+  std::array<int, kTerms> touch{};
   for (int j = 0; j < kTerms; ++j) {
     SlopeReadout& r = out.readout[j];
     r.slope = kSlope[j];
@@ -329,10 +463,12 @@ Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
         best = i;
       }
     }
+    touch[j] = best;
     r.tau_s = pts[best].tau;
     r.value = bestC;
     std::string why;
-    if (best == 0 || best == n - 1) {
+    if (j == 0 && out.filter_tau_s > 0) why = out.fit[0].reason;
+    if (why.empty() && (best == 0 || best == n - 1)) {
       const int a = best == 0 ? 0 : std::max(0, n - 3), b = best == 0 ? std::min(2, n - 1) : n - 1;
       const double sl = localSlope(curve, idx, a, b);
       if (std::abs(sl - kSlope[j]) > opt.slope_tolerance)
@@ -349,6 +485,116 @@ Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
     } else {
       r.reason = why;
       r.value = 0;
+    }
+  }
+
+  // --- Goodness of fit: the model against each point's band ---------------
+  if (opt.check_fit) {
+    const double edfBand = opt.max_edf > 0 ? opt.max_edf : std::numeric_limits<double>::infinity();
+    auto band = [&](const Pt& pt, const DevPoint& dp, double level, double& lo, double& hi) {
+      const double e = std::min(pt.edf, edfBand);
+      const double d = std::sqrt(pt.s2);
+      lo = d * std::sqrt(e / chi2Quantile(0.5 + 0.5 * level, e));
+      hi = d * std::sqrt(e / chi2Quantile(0.5 - 0.5 * level, e));
+      // The curve's own interval (Greenhall edf) when it is the wider one.
+      if (std::abs(level - conf) < 1e-9 && dp.lo > 0 && dp.hi > dp.lo) {
+        lo = std::min(lo, dp.lo);
+        hi = std::max(hi, dp.hi);
+      }
+    };
+    std::vector<int> side(n, 0);  // -1 model below the band, +1 above, 0 inside
+    std::vector<bool> far(n, false);
+    std::vector<double> ratio(n, 1.0);
+    for (int i = 0; i < n; ++i) {
+      const DevPoint& dp = curve.points[idx[i]];
+      const double m = std::sqrt(model(fit.c, pts[i]));
+      double lo, hi, lo95, hi95;
+      band(pts[i], dp, conf, lo, hi);
+      band(pts[i], dp, 0.95, lo95, hi95);
+      ratio[i] = m / std::sqrt(pts[i].s2);
+      side[i] = m > hi ? 1 : m < lo ? -1 : 0;
+      far[i] = m > hi95 || m < lo95;
+    }
+    for (int i = 0; i < n;) {
+      if (side[i] == 0) {
+        ++i;
+        continue;
+      }
+      int e = i;
+      bool anyFar = far[i];
+      while (e + 1 < n && side[e + 1] == side[i]) {
+        ++e;
+        anyFar = anyFar || far[e];
+      }
+      if (e > i && anyFar) {
+        Misfit mf;
+        mf.tau_lo_s = pts[i].tau;
+        mf.tau_hi_s = pts[e].tau;
+        int w = i;
+        for (int q = i; q <= e; ++q)
+          if (std::abs(std::log(ratio[q])) > std::abs(std::log(ratio[w]))) w = q;
+        mf.ratio = ratio[w];
+        mf.tau_worst_s = pts[w].tau;
+        std::array<bool, kTerms> hit{};
+        for (int q = i; q <= e; ++q) {
+          const double mod = model(fit.c, pts[q]);
+          for (int j = 0; j < kTerms; ++j)
+            if (fit.mask & (1u << j))
+              hit[j] = hit[j] || fit.c[j] * pts[q].f[j] >= opt.dominance * mod;
+        }
+        for (int j = 0; j < kTerms; ++j)
+          if (hit[j]) mf.terms += std::string(mf.terms.empty() ? "" : ", ") + termName(kAllTerms[j]);
+        const std::string where = "the fitted model leaves the data's " + fmt(100.0 * conf) +
+                                  " % band at tau = " + fmt(mf.tau_lo_s) + " .. " +
+                                  fmt(mf.tau_hi_s) + " s (model " + fmt(mf.ratio) +
+                                  " x the data at " + fmt(mf.tau_worst_s) + " s)";
+        for (int j = 0; j < kTerms; ++j) {
+          if (!hit[j]) continue;
+          FittedParam& p = out.fit[j];
+          const SlopeReadout& r = out.readout[j];
+          if (p.inconsistent) continue;  // the first (shortest-tau) range says it
+          p.inconsistent = true;
+          p.sigma = 0;
+          if (r.determined) {
+            const DevPoint& dp = curve.points[idx[touch[j]]];
+            const double g = lineShape(j, dp.tau_s);
+            p.determined = true;
+            p.source = ParamSource::Readout;
+            p.value = r.value;
+            p.lo = dp.lo > 0 ? dp.lo / g : r.value;
+            p.hi = dp.hi > 0 ? dp.hi / g : r.value;
+            p.reason.clear();
+            p.note = where + "; " + termName(kAllTerms[j]) + " from the " + kSlopeName[j] +
+                     " read-out at tau = " + fmt(r.tau_s) + " s";
+          } else {
+            p.determined = false;
+            p.value = p.lo = p.hi = 0;
+            p.reason = where + ", and its " + std::string(kSlopeName[j]) +
+                       " read-out is not determined either";
+            p.note = p.reason;
+          }
+        }
+        out.misfits.push_back(mf);
+      }
+      i = e + 1;
+    }
+    if (!out.misfits.empty()) {
+      const Misfit& mf = out.misfits.front();
+      out.warning = "model does not fit: it leaves the data's " + fmt(100.0 * conf) +
+                    " % band at tau = " + fmt(mf.tau_lo_s) + " .. " + fmt(mf.tau_hi_s) +
+                    " s (model " + fmt(mf.ratio) + " x the data at " + fmt(mf.tau_worst_s) +
+                    " s)";
+      if (out.misfits.size() > 1)
+        out.warning += " and in " + std::to_string(out.misfits.size() - 1) + " more range(s)";
+      std::string fromRo, none;
+      for (int j = 0; j < kTerms; ++j) {
+        const FittedParam& p = out.fit[j];
+        if (!p.inconsistent) continue;
+        std::string& list = p.determined ? fromRo : none;
+        list += std::string(list.empty() ? "" : ", ") + termName(kAllTerms[j]);
+      }
+      if (!fromRo.empty()) out.warning += "; " + fromRo + " from the slope read-out";
+      if (!none.empty()) out.warning += "; " + none + " not determined";
     }
   }
   return out;

@@ -38,6 +38,39 @@
 //  data do not require it: a last point that came out high cannot create a
 //  K), or when its fit uncertainty exceeds its value.
 //
+// Real curves (issue 18). Three guards keep the fit on the part of the curve
+// the model describes, and say when it does not:
+//  * The output filter. IEEE 952's terms only ever make the log-log slope of
+//    the Allan deviation rise with tau (the slope of a sum of power laws is
+//    non-decreasing), so a curve that starts shallower than -1/2 and gets
+//    STEEPER with tau is shaped by something outside the model: the sensor's
+//    digital low-pass filter, which correlates the white noise over a few
+//    samples (LSM6DSM datasheet DocID028165 section 5.4; the ADIS16405 curve
+//    of issue 18). That short-tau region is found from the data (slopes over
+//    a factor of 2 in tau; the run of steepening slopes from the first point
+//    until the slope reaches -0.40) and left out of the fit and of the
+//    read-outs; above it the white noise is fitted as band-limited white
+//    noise (white noise through a first-order low-pass of time constant T,
+//    whose Allan variance is the Gauss-Markov formula
+//    N^2/tau [1 - T/(2 tau) (3 - 4 e^(-tau/T) + e^(-2 tau/T))]; any low-pass
+//    of unit DC gain has the same N^2/tau - c N^2/tau^2 tail), T chosen from a
+//    grid by the best fit. Q is then "not determined" (its -1 region lies
+//    inside the filter's). The region and T are reported.
+//  * Weights. A point's edf is capped at `max_edf` (a real curve is never
+//    the model to better than ~1.6 % in sigma; edf 1e5..1e6 at short tau would
+//    otherwise decide the fit alone), and a decade with more than
+//    `points_per_decade` points shares that many points' weight.
+//  * Goodness of fit. The model is compared with every fitted point's
+//    interval at the curve's confidence level (68.3 %), widened to at least
+//    the interval of edf = max_edf. A tau range where the model leaves that
+//    band at two or more consecutive points on the same side, one of them
+//    also outside its 95 % interval, is a misfit: it is listed, the first
+//    line of the result (`warning`) says so, and every term that carries at
+//    least `dominance` of the model there is marked inconsistent and taken
+//    from its slope read-out (with the read-out point's interval) or, without
+//    a read-out, "not determined" with the reason. The fit never keeps a
+//    tight interval around a value the data contradict.
+//
 // Everything is SI inside; display units are in the one table below.
 
 #include <array>
@@ -101,12 +134,22 @@ inline double fromDisplay(SensorKind kind, Term t, double display) {
 }
 
 // --- Results ------------------------------------------------------------------
+enum class ParamSource { Fit, Readout };
+const char* paramSourceName(ParamSource s);  // "fit", "readout"
+
 struct FittedParam {
   bool determined = false;
   double value = 0;       // SI
   double lo = 0, hi = 0;  // SI, bounds at the curve's confidence level
   double sigma = 0;       // SI, one-sigma uncertainty from the fit covariance
   std::string reason;     // why not determined (empty when determined)
+  // Where a determined value comes from: the fit, or (when the fitted model
+  // leaves the data's band where this term matters) the slope read-out.
+  ParamSource source = ParamSource::Fit;
+  // The fit of this term was rejected by the goodness-of-fit check; `note`
+  // says where and by how much (value then from the read-out, or none).
+  bool inconsistent = false;
+  std::string note;
 };
 
 struct SlopeReadout {
@@ -117,12 +160,38 @@ struct SlopeReadout {
   std::string reason;
 };
 
+// A tau range where the fitted model leaves the data's confidence band.
+struct Misfit {
+  double tau_lo_s = 0, tau_hi_s = 0;
+  double ratio = 1;  // model / data deviation at the worst point of the range
+  double tau_worst_s = 0;
+  std::string terms;  // the terms that carry the model there, e.g. "N, B"
+};
+
 struct NoiseParams {
   SensorKind kind = SensorKind::Gyro;
   std::array<FittedParam, kTerms> fit;
   std::array<SlopeReadout, kTerms> readout;
   int fit_points = 0;       // curve points used
   double chi2_per_dof = 0;  // of the final fit (0 when dof = 0)
+  double fit_tau_min_s = 0, fit_tau_max_s = 0;  // the tau range fitted
+  // The short-tau region shaped by the output filter (0: none found): points
+  // below filter_tau_s are excluded; the white noise is band-limited with
+  // time constant filter_time_constant_s (0: plain white noise fitted).
+  double filter_tau_s = 0;
+  double filter_time_constant_s = 0;
+  double filter_slope = 0;  // the curve's slope at its first points
+  std::string filter_note;  // one line for the user ("" when none)
+  std::vector<Misfit> misfits;
+  // "" when the model holds over the fitted range; else the first thing to
+  // show: where the model leaves the band and which terms are affected.
+  std::string warning;
+  bool consistent() const { return misfits.empty(); }
+  // The fitted model as fitted (every term the fit used, SI coefficients,
+  // N band-limited with filter_time_constant_s): what the check compared
+  // with the data, for plots.
+  std::array<double, kTerms> model_coeff{};
+  double modelDeviation(double tau_s) const;
   const FittedParam& operator[](Term t) const { return fit[static_cast<int>(t)]; }
   const SlopeReadout& line(Term t) const { return readout[static_cast<int>(t)]; }
   // For consumers that need a term (weights, exports): the SI value, or an
@@ -137,6 +206,12 @@ struct ParamOptions {
   // A slope line touching only at an end of the curve counts if the curve's
   // slope there is within this of the line's.
   double slope_tolerance = 0.25;
+  // Issue 18 guards (see the top of this file). Turning all three off gives
+  // the pre-issue-18 fit (kept for the regression test that shows its failure).
+  bool detect_filter = true;
+  double max_edf = 2000;
+  int points_per_decade = 10;
+  bool check_fit = true;
 };
 
 // `curve` must be an Allan deviation (OADEV or ADEV) of rate data in SI units

@@ -4,9 +4,12 @@
 // (The simulated 6-hour record is TestNoiseParamsSim.cpp, label slow.)
 #include <QTest>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "allan/NoiseParams.h"
+#include "FilteredAllan.h"
 
 using namespace rimu::allan;
 
@@ -226,6 +229,124 @@ class TestNoiseParams : public QObject {
     p = estimateNoiseParams(r, SensorKind::Gyro);
     QVERIFY(!p.ok());
     QVERIFY(p.error().message.find("point 1") != std::string::npos);
+  }
+
+  // Issue 18: a 100 Hz, 2.8 h gyro whose digital filter correlates the
+  // white noise over a few samples (slope shallower than -1/2 below ~0.1 s,
+  // those points with edf 1e5..1e6), a flat floor and a rise at the end: the
+  // curve of the issue's table (1180, 516, 135, 55, 36, 33.4, 33.5, 43
+  // deg/h at its taus against 1213, 528, 137, 53.9, 33.1, 30.3, 30.3, 43.0).
+  // Truth N 2.5 deg/sqrt(h), B 40 deg/h, K 135 deg/h/sqrt(h); two first-order
+  // sections with pole 0.08 (time constant 4 ms each at 100 Hz).
+  static rimu::test::FilteredCurveSpec kneeSpec() {
+    const SensorKind g = SensorKind::Gyro;
+    rimu::test::FilteredCurveSpec c;
+    c.dt_s = 0.01;
+    c.N = fromDisplay(g, Term::N, 2.5);
+    c.B = fromDisplay(g, Term::B, 40.0);
+    c.K = fromDisplay(g, Term::K, 135.0);
+    c.pole = 0.08;
+    c.stages = 2;
+    return c;
+  }
+  static void printCurve(const char* what, const DevResult& r, const NoiseParams& p) {
+    const SensorKind g = SensorKind::Gyro;
+    std::string line;
+    for (const DevPoint& pt : r.points) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " %.3g:%.4g", pt.tau_s,
+                    toDisplay(g, Term::B, pt.dev));
+      line += buf;
+    }
+    qInfo("%s curve [tau s: OADEV deg/h]:%s", what, line.c_str());
+    qInfo("%s: N %s %.4g [%.4g, %.4g] deg/sqrt(h); B %s %.4g [%.4g, %.4g] deg/h; B read-out "
+          "%.4g deg/h at %.4g s; filter tau %.3g s T %.3g s; warning '%s'",
+          what, p.fit[1].determined ? paramSourceName(p.fit[1].source) : "-",
+          toDisplay(g, Term::N, p.fit[1].value), toDisplay(g, Term::N, p.fit[1].lo),
+          toDisplay(g, Term::N, p.fit[1].hi),
+          p.fit[2].determined ? paramSourceName(p.fit[2].source) : "-",
+          toDisplay(g, Term::B, p.fit[2].value), toDisplay(g, Term::B, p.fit[2].lo),
+          toDisplay(g, Term::B, p.fit[2].hi), toDisplay(g, Term::B, p.line(Term::B).value),
+          p.line(Term::B).tau_s, p.filter_tau_s, p.filter_time_constant_s, p.warning.c_str());
+  }
+
+  void filterKneeReproducesTheIssueWithTheOldFit() {
+    // The pre-issue-18 fit (all three guards off): B far above the floor's
+    // read-out with a tight interval, and nothing says so.
+    const DevResult r = rimu::test::filteredKneeCurve(kneeSpec());
+    // The shape of the issue's curve: slope over the first octaves shallower
+    // than -1/2, points there with edf above 1e5.
+    QVERIFY(std::log(r.points[3].dev / r.points[0].dev) / std::log(8.0) > -0.45);
+    QVERIFY(r.points[0].edf > 1e5);
+    ParamOptions old;
+    old.detect_filter = false;
+    old.max_edf = 0;
+    old.points_per_decade = 0;
+    old.check_fit = false;
+    auto p = estimateNoiseParams(r, SensorKind::Gyro, old);
+    QVERIFY(p.ok());
+    printCurve("before (old fit)", r, *p);
+    QVERIFY((*p)[Term::B].determined);
+    const double ratio = (*p)[Term::B].value / p->line(Term::B).value;
+    qInfo("before: B fit / floor read-out = %.2f", ratio);
+    QVERIFY2(ratio > 1.8, "the old fit no longer reproduces the issue's failure");
+    QVERIFY((*p)[Term::B].lo > 1.3 * p->line(Term::B).value);  // a tight, wrong interval
+    QVERIFY(p->warning.empty());
+  }
+
+  void filterKneeIsExcludedAndTheFitMatchesTheFloor() {
+    const auto spec = kneeSpec();
+    const DevResult r = rimu::test::filteredKneeCurve(spec);
+    auto p = estimateNoiseParams(r, SensorKind::Gyro);
+    QVERIFY(p.ok());
+    printCurve("after", r, *p);
+    // The filter's region is found and reported.
+    QVERIFY(p->filter_tau_s > 0.01 && p->filter_tau_s <= 0.2);
+    QVERIFY2(p->filter_note.find("shallower than -1/2") != std::string::npos,
+             p->filter_note.c_str());
+    QVERIFY(p->fit_tau_min_s >= p->filter_tau_s);
+    QVERIFY(!(*p)[Term::Q].determined);
+    QVERIFY((*p)[Term::Q].reason.find("output filter") != std::string::npos);
+    // N and B from the fit, within 3 % and 10 % of the truth, and the B fit
+    // agrees with the floor's read-out within their intervals.
+    const FittedParam& n = (*p)[Term::N];
+    const FittedParam& b = (*p)[Term::B];
+    QVERIFY2(n.determined && b.determined, (n.reason + " / " + b.reason).c_str());
+    QCOMPARE(b.source, ParamSource::Fit);
+    QVERIFY2(rel(n.value, spec.N) < 0.03, std::to_string(n.value / spec.N).c_str());
+    QVERIFY2(rel(b.value, spec.B) < 0.10, std::to_string(b.value / spec.B).c_str());
+    const SlopeReadout& rb = p->line(Term::B);
+    QVERIFY(rb.determined);
+    QVERIFY(b.value <= rb.value * 1.05);  // the model cannot pass above the data's floor
+    // Inside the data's 68 % band at every fitted point; no warning.
+    QVERIFY2(p->consistent(), p->warning.c_str());
+    QVERIFY(p->warning.empty());
+  }
+
+  void misfitIsTheFirstThingTheResultSays() {
+    // Filter detection off but the goodness-of-fit check on: the fit bends
+    // B up; the check sees the model leave the band, says so, and takes B
+    // from the read-out with the read-out point's interval.
+    const DevResult r = rimu::test::filteredKneeCurve(kneeSpec());
+    ParamOptions o;
+    o.detect_filter = false;
+    o.max_edf = 0;
+    o.points_per_decade = 0;
+    auto p = estimateNoiseParams(r, SensorKind::Gyro, o);
+    QVERIFY(p.ok());
+    printCurve("check only", r, *p);
+    QVERIFY(!p->consistent());
+    QVERIFY2(p->warning.rfind("model does not fit: it leaves the data's 68.3 % band at tau = ",
+                              0) == 0,
+             p->warning.c_str());
+    const FittedParam& b = (*p)[Term::B];
+    QVERIFY(b.inconsistent);
+    QVERIFY(b.determined);
+    QCOMPARE(b.source, ParamSource::Readout);
+    QCOMPARE(b.value, p->line(Term::B).value);
+    QVERIFY(b.lo < b.value && b.value < b.hi);
+    QVERIFY(b.note.find("from the flat read-out") != std::string::npos);
+    QVERIFY(p->warning.find("B") != std::string::npos);
   }
 
   void edfMissingFallsBackToWhiteFm() {
