@@ -502,18 +502,23 @@ Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
         hi = std::max(hi, dp.hi);
       }
     };
+    // "Far": outside the 95 % interval Bonferroni-corrected for the number of
+    // points (as the significance test above), so that the chance excursion
+    // of two neighbouring long-tau points (overlapping estimates of flicker
+    // noise are strongly correlated) is not called a misfit.
+    const double farLevel = 1.0 - 0.05 / static_cast<double>(n);
     std::vector<int> side(n, 0);  // -1 model below the band, +1 above, 0 inside
     std::vector<bool> far(n, false);
     std::vector<double> ratio(n, 1.0);
     for (int i = 0; i < n; ++i) {
       const DevPoint& dp = curve.points[idx[i]];
       const double m = std::sqrt(model(fit.c, pts[i]));
-      double lo, hi, lo95, hi95;
+      double lo, hi, loFar, hiFar;
       band(pts[i], dp, conf, lo, hi);
-      band(pts[i], dp, 0.95, lo95, hi95);
+      band(pts[i], dp, farLevel, loFar, hiFar);
       ratio[i] = m / std::sqrt(pts[i].s2);
       side[i] = m > hi ? 1 : m < lo ? -1 : 0;
-      far[i] = m > hi95 || m < lo95;
+      far[i] = m > hiFar || m < loFar;
     }
     for (int i = 0; i < n;) {
       if (side[i] == 0) {

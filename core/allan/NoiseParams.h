@@ -64,7 +64,8 @@
 //    interval at the curve's confidence level (68.3 %), widened to at least
 //    the interval of edf = max_edf. A tau range where the model leaves that
 //    band at two or more consecutive points on the same side, one of them
-//    also outside its 95 % interval, is a misfit: it is listed, the first
+//    also outside its 95 % interval Bonferroni-corrected for the number of
+//    points (1 - 0.05/n), is a misfit: it is listed, the first
 //    line of the result (`warning`) says so, and every term that carries at
 //    least `dominance` of the model there is marked inconsistent and taken
 //    from its slope read-out (with the read-out point's interval) or, without

@@ -120,4 +120,32 @@ void NoiseChannel::setRate(double rate_hz) {
   }
 }
 
+OutputFilter::OutputFilter(double corner_hz, double rate_hz, int sections)
+    : corner_hz_(corner_hz), sections_(std::max(1, std::min(2, sections))) {
+  setRate(rate_hz);
+}
+
+void OutputFilter::setRate(double rate_hz) {
+  n_ = 0;
+  if (!(corner_hz_ > 0) || !(rate_hz > 0) || corner_hz_ >= 0.45 * rate_hz) return;
+  // Second-order Butterworth low-pass, bilinear transform with pre-warping:
+  // K = tan(pi fc / fs), Q = 1/sqrt(2).
+  const double K = std::tan(3.14159265358979323846 * corner_hz_ / rate_hz);
+  const double Q = 0.70710678118654752440;
+  const double norm = 1.0 / (1.0 + K / Q + K * K);
+  Biquad b;
+  b.b0 = K * K * norm;
+  b.b1 = 2.0 * b.b0;
+  b.b2 = b.b0;
+  b.a1 = 2.0 * (K * K - 1.0) * norm;
+  b.a2 = (1.0 - K / Q + K * K) * norm;
+  for (int i = 0; i < sections_; ++i) {
+    // Keep the state across a rate change (a SET_RATE): only the taps change.
+    b.z1 = q_[i].z1;
+    b.z2 = q_[i].z2;
+    q_[i] = b;
+  }
+  n_ = sections_;
+}
+
 }  // namespace rimu::sim

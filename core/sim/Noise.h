@@ -180,4 +180,41 @@ class NoiseChannel {
   std::array<Gm, kFlickerProcesses> gm_{};
 };
 
+// A sensor's digital output low-pass, run at the output rate on the noise
+// (docs/simulator.md "Output filters"): `sections` cascaded second-order
+// Butterworth sections (bilinear transform with the corner pre-warped), unit
+// DC gain, so the white-noise density at low frequency, the flicker floor and
+// the random walk are unchanged and only the short-tau end of the Allan curve
+// bends (slope shallower than -1/2 below a few filter time constants, as on a
+// real LSM6DSM or ADIS16405). A corner at or above 0.45 x the output rate is
+// outside the output's band: the filter is then a pass-through (the sampled
+// output of a sensor filtered above its read-out Nyquist is white).
+class OutputFilter {
+ public:
+  OutputFilter() = default;
+  OutputFilter(double corner_hz, double rate_hz, int sections = 1);
+  bool active() const { return n_ > 0; }
+  double corner_hz() const { return corner_hz_; }
+  void setRate(double rate_hz);
+  double step(double x) {
+    for (int i = 0; i < n_; ++i) {
+      Biquad& q = q_[i];
+      const double y = q.b0 * x + q.z1;
+      q.z1 = q.b1 * x - q.a1 * y + q.z2;
+      q.z2 = q.b2 * x - q.a2 * y;
+      x = y;
+    }
+    return x;
+  }
+
+ private:
+  struct Biquad {
+    double b0 = 1, b1 = 0, b2 = 0, a1 = 0, a2 = 0, z1 = 0, z2 = 0;
+  };
+  double corner_hz_ = 0;
+  int sections_ = 1;
+  int n_ = 0;
+  std::array<Biquad, 2> q_{};
+};
+
 }  // namespace rimu::sim

@@ -97,6 +97,10 @@ BoardModel::BoardModel(const BoardConfig& b, const SensorSettings& s, const Temp
                                  board_index, kGyr, ku);
     acc_noise_[k] = NoiseChannel(accNoise(b.acc.vrw[k], b.acc.bi[k], b.acc.rrw[k]), rate_hz, seed,
                                  board_index, kAcc, ku);
+    const FilterChain fc = lsm6dsmFilterChain(s);
+    gyr_filt_[k] = OutputFilter(fc.gyr_hz, rate_hz);
+    acc_lpf1_[k] = OutputFilter(fc.acc_lpf1_hz, rate_hz);
+    acc_lpf2_[k] = OutputFilter(fc.acc_lpf2_hz, rate_hz);
     // Sampled once per magnetometer sample: unit rate, sigma = RMS per sample.
     mag_noise_[k] = NoiseChannel({b.mag.noise_uT[k], 0, 0}, 1.0, seed, board_index, kMag, ku);
   }
@@ -116,6 +120,9 @@ void BoardModel::setRate(double rate_hz) {
   for (int k = 0; k < 3; ++k) {
     gyr_noise_[k].setRate(rate_hz);
     acc_noise_[k].setRate(rate_hz);
+    gyr_filt_[k].setRate(rate_hz);
+    acc_lpf1_[k].setRate(rate_hz);
+    acc_lpf2_[k].setRate(rate_hz);
   }
 }
 
@@ -161,10 +168,12 @@ void BoardModel::sample(double t_s, double warm, bool mag_due, bool temp_due,
   for (int k = 0; k < 3; ++k) {
     gn[k] = gyr_noise_[k].next();
     an[k] = acc_noise_[k].next();
+    const double gnf = gyr_filt_[k].step(gn[k].total());
+    const double anf = acc_lpf2_[k].step(acc_lpf1_[k].step(an[k].total()));
     g[k] = (gyr_scale_[k] + gyr_scale_tc_[k] * dT) * wg[k] + gyr_bias_[k] + gyr_bias_tc_[k] * dT +
-           gn[k].total();
+           gnf;
     a[k] = (acc_scale_[k] + acc_scale_tc_[k] * dT) * fa[k] + acc_bias_[k] + acc_bias_tc_[k] * dT +
-           an[k].total();
+           anf;
   }
   double m[3] = {0, 0, 0};
   NoiseChannel::Sample mn[3];
@@ -259,6 +268,12 @@ Stim300Model::Stim300Model(const Stim300Config& c, double rate_hz, uint64_t seed
     acc_[k] = NoiseChannel(accNoise(c.acc_vrw, c.acc_bi, 0), rate_hz, seed, kStimSource, kAcc, k);
     incl_[k] =
         NoiseChannel(accNoise(c.incl_vrw, c.incl_bi, 0), rate_hz, seed, kStimSource, kIncl, k);
+    // The configured low-pass runs on the 2 kHz internal samples; at the
+    // trigger rate it bends the curve only when its corner lies below 0.45 x
+    // that rate (OutputFilter), e.g. 16 Hz at 125 Hz.
+    gyr_filt_[k] = OutputFilter(c.lpf_hz, rate_hz);
+    acc_filt_[k] = OutputFilter(c.lpf_hz, rate_hz);
+    incl_filt_[k] = OutputFilter(c.lpf_hz, rate_hz);
   }
   setRate(rate_hz);
 }
@@ -268,6 +283,9 @@ void Stim300Model::setRate(double rate_hz) {
     gyr_[k].setRate(rate_hz);
     acc_[k].setRate(rate_hz);
     incl_[k].setRate(rate_hz);
+    gyr_filt_[k].setRate(rate_hz);
+    acc_filt_[k].setRate(rate_hz);
+    incl_filt_[k].setRate(rate_hz);
   }
   // The sample counter counts the internal 2 kHz samples (TS1524; hardware.md 1.5).
   counter_step_ = 2000.0 / rate_hz;
@@ -278,9 +296,9 @@ size_t Stim300Model::sample(const SensorInputs& in, uint8_t* out, size_t cap) {
   const Eigen::Vector3d w = R_T_ * in.w_meas_b;
   const Eigen::Vector3d f = R_T_ * (in.f_b + in.dw_b.cross(r_) + in.w_b.cross(in.w_b.cross(r_)));
   for (int k = 0; k < 3; ++k) {
-    v.gyr[static_cast<size_t>(k)] = w[k] + gyr_[k].next().total();
-    v.acc[static_cast<size_t>(k)] = f[k] + acc_[k].next().total();
-    v.incl[static_cast<size_t>(k)] = f[k] + incl_[k].next().total();
+    v.gyr[static_cast<size_t>(k)] = w[k] + gyr_filt_[k].step(gyr_[k].next().total());
+    v.acc[static_cast<size_t>(k)] = f[k] + acc_filt_[k].step(acc_[k].next().total());
+    v.incl[static_cast<size_t>(k)] = f[k] + incl_filt_[k].step(incl_[k].next().total());
   }
   v.temp_degC.fill(c_.temp_degC);
   v.counter = static_cast<uint8_t>(static_cast<uint64_t>(counter_) & 0xFF);

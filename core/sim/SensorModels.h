@@ -10,6 +10,9 @@
 // with N = I for the gyro and N = T^-1 (acc.nonorth_mrad, Tedaldi et al. 2014,
 // SimConfig.h) for the accelerometer; a board with latency_ms samples the
 // inputs of t - latency (the Simulator passes them).
+// where the noise has passed the LSM6DSM's digital filter chain at the output
+// rate (sensors.filter_chain; the true motion is not filtered, so motion
+// tests keep their timing: docs/simulator.md "Output filters"), and
 //   raw = round(y / LSB), clamped to int16 (clip status bit when clamped)
 // with v = w_b + C_bn w_ie (gyro) or f_b + dw x r + w x (w x r) (acc) and
 // T(t) = ambient + offset - warmup_amplitude exp(-t / warmup_tau).
@@ -75,6 +78,8 @@ class BoardModel {
   double gyr_lsb_per_si_, acc_lsb_per_si_, mag_lsb_per_uT_;
   double temp_steady_, temp_amp_, sweep_amp_ = 0, sweep_period_s_ = 600;
   NoiseChannel gyr_noise_[3], acc_noise_[3], mag_noise_[3], temp_noise_;
+  // The LSM6DSM's digital chain on the noise (SimConfig.h FilterChain).
+  OutputFilter gyr_filt_[3], acc_lpf1_[3], acc_lpf2_[3];
   int16_t mag_raw_[3] = {0, 0, 0};
   int16_t temp_raw_ = 0;
   bool mag_clip_ = false;
@@ -95,6 +100,7 @@ class Stim300Model {
   Eigen::Matrix3d R_T_;
   Eigen::Vector3d r_;
   NoiseChannel gyr_[3], acc_[3], incl_[3];
+  OutputFilter gyr_filt_[3], acc_filt_[3], incl_filt_[3];  // the configured low-pass
   double counter_ = 0, counter_step_ = 16;
 };
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "protocol/Stim300.h"
@@ -522,6 +523,11 @@ void walk(V& v, SimConfig& c) {
     v.num("mag_rate_hz", c.sensors.mag_rate_hz, 1, 255);
     v.num("temp_rate_hz", c.sensors.temp_rate_hz, 1, 255);
     v.intRange("filter_code", c.sensors.filter_code, 0, 255);
+    v.section("filter_chain", [&] {
+      v.boolean("enabled", c.sensors.filters);
+      v.num("odr_hz", c.sensors.odr_hz, 12.5, 6664);
+      v.integer("acc_lpf2_div", c.sensors.acc_lpf2_div, {0, 9, 50, 100, 400});
+    });
   });
   v.section("temperature", [&] {
     v.num("ambient_degC", c.temperature.ambient_degC, -40, 85);
@@ -599,6 +605,7 @@ void walk(V& v, SimConfig& c) {
     v.integer("acc_range_g", c.stim300.acc_range_g, {5, 10, 30, 80});
     v.intRange("latency_us", c.stim300.latency_us, 0, 65535);
     v.num("temp_degC", c.stim300.temp_degC, -40, 85);
+    v.integer("lpf_hz", c.stim300.lpf_hz, {0, 16, 33, 66, 131, 262});
   });
   v.section("ahrs", [&] {
     v.boolean("enabled", c.ahrs.enabled);
@@ -635,6 +642,21 @@ std::string checkRotation(const Mat3& m, bool allow_reflection) {
   return {};
 }
 
+// The LSM6DSM's ODRs (datasheet Table 3, LA_ODR / G_ODR) and, per ODR, the
+// corner of the gyro's fixed digital low-pass. The LSM6DSM datasheet's own
+// bandwidth table (Table 69) was not available here: these corners are the
+// ODR column that ST's tables give for this sensor family (ASM330LHH Table 53,
+// LSM6DSR Table 18: 4.3 Hz at 12.5 Hz ... 33 Hz at 104 Hz), ~ODR/3
+// (unverified for the LSM6DSM itself; docs/simulator.md says so).
+constexpr double kLsm6dsmOdr[] = {12.5, 26, 52, 104, 208, 416, 833, 1666, 3332, 6664};
+constexpr double kGyroCorner[] = {4.3, 8.3, 16.7, 33, 67, 133, 222, 274, 292, 297};
+
+std::optional<int> lsm6dsmOdrIndex(double odr_hz) {
+  for (int i = 0; i < 10; ++i)
+    if (std::abs(odr_hz - kLsm6dsmOdr[i]) < 1e-6) return i;
+  return std::nullopt;
+}
+
 Status crossChecks(const SimConfig& c) {
   if (c.boards.empty() || c.boards.size() > static_cast<size_t>(kMaxBoards))
     return Error{"boards: expected an array of 1.." + std::to_string(kMaxBoards) +
@@ -666,6 +688,9 @@ Status crossChecks(const SimConfig& c) {
   }
   const std::string e = checkRotation(c.stim300.rotation, false);
   if (!e.empty()) return Error{"stim300.rotation: " + e};
+  if (!lsm6dsmOdrIndex(c.sensors.odr_hz))
+    return Error{"sensors.filter_chain.odr_hz: expected an LSM6DSM ODR (12.5, 26, 52, 104, 208, "
+                 "416, 833, 1666, 3332, 6664), got " + fmtNum(c.sensors.odr_hz)};
   return okStatus();
 }
 
@@ -713,6 +738,20 @@ Status validateConfig(const SimConfig& cfg) {
   auto r = parseConfig(toJson(cfg));
   if (!r) return r.error();
   return okStatus();
+}
+
+FilterChain lsm6dsmFilterChain(const SensorSettings& s) {
+  FilterChain f;
+  const auto i = lsm6dsmOdrIndex(s.odr_hz);
+  if (!s.filters || !i) return f;
+  f.gyr_hz = kGyroCorner[*i];
+  // Accelerometer chain (section 5.4.2, Figure 8): analog anti-aliasing, the
+  // digital LPF1 at ODR/2 (LPF1_BW_SEL = 0), then the composite filter's
+  // LPF2 at ODR/9, /50, /100 or /400 when enabled (CTRL8_XL; the register
+  // values of ST's lsm6dsm_reg.h, XL_LOW_NOISE_LP_ODR_DIV_50 etc.).
+  f.acc_lpf1_hz = s.odr_hz / 2.0;
+  if (s.acc_lpf2_div > 0) f.acc_lpf2_hz = s.odr_hz / s.acc_lpf2_div;
+  return f;
 }
 
 std::string toJson(const SimConfig& cfg) {

@@ -99,8 +99,23 @@ struct SensorSettings {
   double mag_rate_hz = 100;  // LSM303AGR ODR 10/20/50/100 Hz
   double temp_rate_hz = 52;  // LSM6DSM temperature refresh (~52 Hz)
   int filter_code = 0;       // reported in DEVICE_INFO
+  // The LSM6DSM's digital filter chain (datasheet DocID028165 Rev 7 section
+  // 5.4, Figures 6, 8 and 9; docs/simulator.md "Output filters"). Off gives
+  // the unfiltered noise of RIMU before issue 18.
+  bool filters = true;
+  double odr_hz = 104;   // LSM6DSM ODR: 12.5, 26, 52, 104, 208, 416, 833, 1666, 3332, 6664 Hz
+  int acc_lpf2_div = 0;  // accelerometer composite LPF2 at ODR/div: 0 off, 9, 50, 100, 400
   bool operator==(const SensorSettings&) const = default;
 };
+// The chain's corners for the settings (0 = that stage is off):
+// gyro: the fixed digital low-pass after the ADC at ~ODR/3 (4.3, 8.3, 16.7,
+// 33, 67, 133, 222, 274, 292, 297 Hz for 12.5 .. 6664 Hz);
+// accelerometer: the digital LPF1 at ODR/2 (LPF1_BW_SEL = 0), then LPF2 at
+// ODR/acc_lpf2_div when enabled (CTRL8_XL LPF2_XL_EN, HPCF_XL).
+struct FilterChain {
+  double gyr_hz = 0, acc_lpf1_hz = 0, acc_lpf2_hz = 0;
+};
+FilterChain lsm6dsmFilterChain(const SensorSettings& s);
 double gyrMdpsPerLsb(int gyr_fs_dps);            // 0 when the range is unknown
 double accMgPerLsb(int acc_fs_g);                // 0 when the range is unknown
 inline constexpr double kMagMgaussPerLsb = 1.5;  // LSM303AGR, hardware.md 2.2
@@ -141,6 +156,9 @@ struct Stim300Config {
   int acc_range_g = 10;         // 5, 10, 30, 80
   int latency_us = 250;         // paper: 2 kHz sampling triggered at 125 Hz, mean delay 250 us
   double temp_degC = 35;
+  // Configured low-pass filter -3 dB frequency [Hz] (TS1524: 16, 33, 66,
+  // 131 or 262 Hz; hardware.md 1.7 quotes the 262 Hz setting); 0 = off.
+  int lpf_hz = 262;
   bool operator==(const Stim300Config&) const = default;
 };
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The noise building blocks: RNG streams, normals, the flicker bank's design.
 #include <QTest>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -102,6 +103,49 @@ class TestNoise : public QObject {
     QVERIFY(std::sqrt(flickerAllanVariance(B, 0.002)) < 0.5 * kAllanFloorFactor * B);
     QVERIFY(std::sqrt(flickerAllanVariance(B, 1e6)) < 0.5 * kAllanFloorFactor * B);
     for (double v : flickerUnitVariances()) QVERIFY(v >= 0);
+  }
+
+  void outputFilterHasUnitDcGainAndButterworthCorner() {
+    // 33 Hz at 125 Hz (the LSM6DSM gyro's chain at ODR 104 Hz): DC gain 1,
+    // -3 dB at the corner (|H|^2 = 1/2), and the output of white noise has
+    // the same long-tau level (sum of the impulse response = 1).
+    const double fs = 125, fc = 33;
+    OutputFilter f(fc, fs);
+    QVERIFY(f.active());
+    double y = 0;
+    for (int i = 0; i < 2000; ++i) y = f.step(1.0);
+    QVERIFY(std::abs(y - 1.0) < 1e-12);
+    // Gain at fc from a long sine, after the transient.
+    OutputFilter g(fc, fs);
+    double peak = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const double out = g.step(std::sin(2 * std::numbers::pi * fc * i / fs));
+      if (i > 10000) peak = std::max(peak, std::abs(out));
+    }
+    QVERIFY2(std::abs(peak - std::sqrt(0.5)) < 0.01, qPrintable(QString::number(peak)));
+    // Per-sample variance of filtered white noise is below the input's
+    // (the noise is correlated over a few samples), the mean of many samples is not.
+    Rng r(3, 4);
+    OutputFilter h(fc, fs);
+    double s2 = 0, sum = 0;
+    const int n = 400000;
+    for (int i = 0; i < n; ++i) {
+      const double v = h.step(r.normal());
+      s2 += v * v;
+      sum += v;
+    }
+    QVERIFY(s2 / n < 0.8);
+    QVERIFY(std::abs(sum / n) < 5.0 / std::sqrt(static_cast<double>(n)));
+  }
+
+  void outputFilterAboveTheBandIsAPassThrough() {
+    OutputFilter f(262, 125);  // the STIM300's 262 Hz at a 125 Hz trigger
+    QVERIFY(!f.active());
+    QCOMPARE(f.step(0.25), 0.25);
+    f.setRate(1000);  // SET_RATE 1000 Hz: now inside the band
+    QVERIFY(f.active());
+    OutputFilter off(0, 125);
+    QVERIFY(!off.active());
   }
 
   void whiteNoiseSigmaPerSample() {

@@ -67,6 +67,36 @@ class TestSimConfig : public QObject {
     QCOMPARE(c.earth.inclination_deg, 56.0);
     QCOMPARE(c.earth.declination_deg, 0.0);
     QVERIFY(validateConfig(c).ok());
+    // Filters on by default (issue 18): LSM6DSM at ODR 104 Hz, gyro chain
+    // 33 Hz, accelerometer LPF1 ODR/2, LPF2 off; STIM300 262 Hz.
+    QVERIFY(c.sensors.filters);
+    QCOMPARE(c.sensors.odr_hz, 104.0);
+    QCOMPARE(c.sensors.acc_lpf2_div, 0);
+    QCOMPARE(c.stim300.lpf_hz, 262);
+    const FilterChain fc = lsm6dsmFilterChain(c.sensors);
+    QCOMPARE(fc.gyr_hz, 33.0);
+    QCOMPARE(fc.acc_lpf1_hz, 52.0);
+    QCOMPARE(fc.acc_lpf2_hz, 0.0);
+    SensorSettings s = c.sensors;
+    s.acc_lpf2_div = 50;
+    s.odr_hz = 208;
+    QCOMPARE(lsm6dsmFilterChain(s).acc_lpf2_hz, 208.0 / 50);
+    QCOMPARE(lsm6dsmFilterChain(s).gyr_hz, 67.0);
+    s.filters = false;  // the pre-issue-18 simulator
+    QCOMPARE(lsm6dsmFilterChain(s).gyr_hz, 0.0);
+    QCOMPARE(lsm6dsmFilterChain(s).acc_lpf1_hz, 0.0);
+  }
+
+  void filterChainKeysAreChecked() {
+    QCOMPARE(errorWith([](Json& j) { j["sensors"]["filter_chain"]["odr_hz"] = 100; }),
+             std::string("sensors.filter_chain.odr_hz: expected an LSM6DSM ODR (12.5, 26, 52, 104, "
+                         "208, 416, 833, 1666, 3332, 6664), got 100"));
+    QVERIFY(errorWith([](Json& j) { j["sensors"]["filter_chain"]["acc_lpf2_div"] = 7; })
+                .rfind("sensors.filter_chain.acc_lpf2_div", 0) == 0);
+    QVERIFY(errorWith([](Json& j) { j["stim300"]["lpf_hz"] = 100; }).rfind("stim300.lpf_hz", 0) ==
+            0);
+    QCOMPARE(errorWith([](Json& j) { j["sensors"]["filter_chain"]["enabled"] = false; }),
+             std::string("(accepted)"));
   }
 
   void roundTripIsExact() {
