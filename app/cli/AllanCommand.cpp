@@ -303,14 +303,23 @@ int runAllan(int argc, char** argv, int first) {
   if (args->has("--params")) {
     const bool stdoutTaken = (csvPath && *csvPath == "-") || (jsonPath && *jsonPath == "-");
     std::FILE* f = stdoutTaken ? stderr : stdout;
-    std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s %s\n", "channel", "term",
-                 "value", "lo", "hi", "unit", "readout", "tau_s", "note");
+    // First what the user must not miss: where the model does not fit (the
+    // affected terms then come from the read-out or are not determined), then
+    // the short-tau region the output filter shaped and that was left out.
+    for (const ChannelResult& r : results)
+      if (!r.dev.points.empty() && r.haveParams && !r.params.warning.empty())
+        std::fprintf(f, "warning: %s: %s\n", r.name.c_str(), r.params.warning.c_str());
+    for (const ChannelResult& r : results)
+      if (!r.dev.points.empty() && r.haveParams && !r.params.filter_note.empty())
+        std::fprintf(f, "note: %s: %s\n", r.name.c_str(), r.params.filter_note.c_str());
+    std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-8s %-12s %-10s %s\n", "channel",
+                 "term", "value", "lo", "hi", "unit", "from", "readout", "tau_s", "note");
     for (const ChannelResult& r : results) {
       if (r.dev.points.empty()) continue;
       for (Term t : kAllTerms) {
         if (!r.haveParams) {
-          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s %s\n",
-                       r.name.c_str(), termName(t), "-", "-", "-", "-", "-", "-",
+          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-8s %-12s %-10s %s\n",
+                       r.name.c_str(), termName(t), "-", "-", "-", "-", "-", "-", "-",
                        ("not determined: " + r.paramsError).c_str());
           continue;
         }
@@ -320,13 +329,14 @@ int runAllan(int argc, char** argv, int first) {
         const std::string ro = l.determined ? sig(l.value * u.display_per_si) : "-";
         const std::string rt = l.determined ? sig(l.tau_s, 4) : "-";
         if (p.determined)
-          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s\n", r.name.c_str(),
-                       termName(t), sig(p.value * u.display_per_si).c_str(),
+          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-8s %-12s %-10s %s\n",
+                       r.name.c_str(), termName(t), sig(p.value * u.display_per_si).c_str(),
                        sig(p.lo * u.display_per_si).c_str(), sig(p.hi * u.display_per_si).c_str(),
-                       u.display, ro.c_str(), rt.c_str());
+                       u.display, paramSourceName(p.source), ro.c_str(), rt.c_str(),
+                       p.inconsistent ? ("fit rejected: " + p.note).c_str() : "");
         else
-          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-12s %-10s %s\n",
-                       r.name.c_str(), termName(t), "-", "-", "-", u.display, ro.c_str(),
+          std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-8s %-12s %-10s %s\n",
+                       r.name.c_str(), termName(t), "-", "-", "-", u.display, "-", ro.c_str(),
                        rt.c_str(), ("not determined: " + p.reason).c_str());
       }
     }

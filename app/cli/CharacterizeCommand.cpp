@@ -62,6 +62,10 @@ class Saver final : public FrameSink {
   Saver(record::Characterization& c, std::string dir, std::string input)
       : c_(c), dir_(std::move(dir)), input_(std::move(input)) {}
   void onDeviceInfo(const DeviceInfo& i) override { c_.onDeviceInfo(i); }
+  void onImuSample(const ImuSample& s) override {
+    c_.onImuSample(s);
+    if (c_.takeAutosaveDue()) (void)save();
+  }
   void onSensorFrame(const SensorFrame& f) override {
     c_.onSensorFrame(f);
     if (c_.takeAutosaveDue()) (void)save();
@@ -177,7 +181,9 @@ int runCharacterize(int argc, char** argv, int first) {
   int rc = 0;
   std::unique_ptr<Saver> saver;
   if (input) {
-    auto in = InputFile::open("characterize", *input, formats::Format::Rimu, {});
+    // Any format `rimu decode` reads: a RIMU recording, or an SI CSV (`rimu
+    // decode --csv`, a generic IMU CSV) without DEVICE_INFO or temperatures.
+    auto in = InputFile::open("characterize", *input, formats::Format::Auto, {});
     if (!in) return fail(in.error().message);
     saver = std::make_unique<Saver>(c, *out, in->path());
     if (auto s = in->decodeInto(*saver); !s) return fail(s.error().message);
@@ -210,8 +216,27 @@ int runCharacterize(int argc, char** argv, int first) {
     (void)saver->save();
     return fail("rimu characterize: " + c.error());
   }
+  // How the warm-up ended (settled, skipped, not settled in time, could not
+  // run for want of temperatures) is part of the result, not only of
+  // characterization.json.
+  {
+    const nlohmann::json wu = c.summaryJson()["warmup"];
+    const std::string note = wu["note"].is_string() ? wu["note"].get<std::string>() : "";
+    if (wu["settled_at_s"].is_number() && !note.empty())
+      std::fprintf(stderr, "rimu characterize: warm-up: %s (measuring from t = %.0f s)\n",
+                   note.c_str(), wu["settled_at_s"].get<double>());
+    else if (c.progress().phase == record::CharacterizationProgress::Phase::WarmingUp)
+      std::fprintf(stderr, "rimu characterize: warm-up: not settled when the data ended\n");
+  }
   for (const auto& w : c.warnings())
     std::fprintf(stderr, "rimu characterize: warning: t = %.0f s: %s\n", w.t_s, w.text.c_str());
+  bool anyTemp = false;
+  for (const auto& t : c.temperatureStats()) anyTemp = anyTemp || std::isfinite(t.mean_degC);
+  if (c.warnings().empty() && anyTemp)
+    std::fprintf(stderr,
+                 "rimu characterize: temperatures stayed within +-%.2g degC of the settled "
+                 "values\n",
+                 co.stability_band_degC);
   if (auto s = saver->save(); !s) return fail("rimu characterize: " + s.error().message);
   if (!quiet) std::fprintf(stderr, "rimu characterize: %s\n", progressLine(c).c_str());
   if (!c.done() && input) {

@@ -5,6 +5,7 @@
 #include <QGuiApplication>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,18 @@ Result<report::ReportInput> fromSession(const std::string& path) {
   in.info.push_back({"Allan deviation", (s->allan.dev.empty() ? "oadev" : s->allan.dev) +
                                             ", confidence " + fmt(s->allan.confidence, -1) +
                                             ", skip " + fmt(s->allan.skip_s, 0) + " s"});
+  // A `rimu characterize --input FILE` directory holds no stream.rimu: the
+  // recording is the Allan JSON's "input" (absolute, or relative to the
+  // working directory or the session directory). Its DEVICE_INFO and frames
+  // give the faces and temperatures of the board pages.
+  if (!s->scan && !s->allan.input.empty()) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path rec(s->allan.input);
+    if (!fs::is_regular_file(rec, ec) && s->is_dir) rec = fs::path(path) / s->allan.input;
+    if (fs::is_regular_file(rec, ec))
+      if (auto scan = scanRecording(rec.string())) s->scan = std::move(*scan);
+  }
   if (s->scan) {
     const RecordingScan& sc = *s->scan;
     for (auto& b : in.boards) {

@@ -65,7 +65,12 @@ json paramsJson(const AllanChannel& r) {
                    {"hi", p.hi * u.display_per_si},
                    {"unit", u.display},
                    {"value_si", p.value},
-                   {"unit_si", u.si}};
+                   {"unit_si", u.si},
+                   {"source", paramSourceName(p.source)}};
+      if (p.inconsistent) {
+        params[k]["inconsistent"] = true;
+        params[k]["note"] = p.note;
+      }
     } else {
       params[k] = nullptr;
       reasons[k] = p.reason;
@@ -76,7 +81,31 @@ json paramsJson(const AllanChannel& r) {
     else
       readout[k] = nullptr;
   }
-  return json{{"params", params}, {"readout", readout}, {"not_determined", reasons}};
+  json doc{{"params", params}, {"readout", readout}, {"not_determined", reasons}};
+  if (r.haveParams) doc["fit"] = fitJson(r.params);
+  return doc;
+}
+
+json fitJson(const NoiseParams& p) {
+  json misfits = json::array();
+  for (const Misfit& m : p.misfits)
+    misfits.push_back({{"tau_lo", m.tau_lo_s},
+                       {"tau_hi", m.tau_hi_s},
+                       {"ratio", m.ratio},
+                       {"tau_worst", m.tau_worst_s},
+                       {"terms", m.terms}});
+  json f{{"tau_min", p.fit_tau_min_s}, {"tau_max", p.fit_tau_max_s},
+         {"points", p.fit_points},     {"chi2_per_dof", p.chi2_per_dof},
+         {"consistent", p.consistent()}, {"warning", p.warning},
+         {"misfits", misfits}};
+  if (p.filter_tau_s > 0)
+    f["filter"] = {{"tau", p.filter_tau_s},
+                   {"time_constant", p.filter_time_constant_s},
+                   {"slope", p.filter_slope},
+                   {"note", p.filter_note}};
+  else
+    f["filter"] = nullptr;
+  return f;
 }
 
 json channelJson(const AllanChannel& r) {

@@ -38,6 +38,10 @@ void estimateParams(AllanChannel& c);
 
 // {"params", "readout", "not_determined"} of one channel.
 nlohmann::json paramsJson(const AllanChannel& c);
+// The fit's range, the output filter's region, the goodness-of-fit result
+// (docs/allan-json.md "fit"): {"tau_min", "tau_max", "points", "chi2_per_dof",
+// "consistent", "warning", "misfits": [...], "filter": {...} or null}.
+nlohmann::json fitJson(const allan::NoiseParams& p);
 // One entry of "channels".
 nlohmann::json channelJson(const AllanChannel& c);
 // The whole document.

@@ -52,13 +52,27 @@ Result<std::unique_ptr<Characterization>> Characterization::create(
 void Characterization::onDeviceInfo(const DeviceInfo& info) {
   if (!error_.empty()) return;
   const int n = int(info.boards.size());
+  have_info_ = true;
   if (n_boards_ == 0) {
     if (!(info.rate_hz > 0)) {
       error_ = "DEVICE_INFO has no frame rate";
       return;
     }
+    start(n, info.rate_hz);
+    return;
+  }
+  if (n != n_boards_)
+    error_ = "the device changed from " + std::to_string(n_boards_) + " to " + std::to_string(n) +
+             " boards during the session";
+  else if (std::abs(info.rate_hz - rate_hz_) > 1e-9 * rate_hz_)
+    error_ = "the frame rate changed from " + std::to_string(rate_hz_) + " Hz to " +
+             std::to_string(info.rate_hz) + " Hz during the session";
+}
+
+void Characterization::start(int n, double rate_hz) {
+  {
     n_boards_ = n;
-    rate_hz_ = info.rate_hz;
+    rate_hz_ = rate_hz;
     if (opt_.boards.empty()) {
       for (int b = 0; b < n; ++b) sel_.push_back(b);
     } else {
@@ -89,7 +103,8 @@ void Characterization::onDeviceInfo(const DeviceInfo& info) {
     for (int b : sel_)
       for (const char* s : kSensors)
         for (const char* a : kAxes)
-          names_.push_back("b" + std::to_string(b + 1) + "." + s + "." + a);
+          names_.push_back((source_prefix_ == "b" ? "b" + std::to_string(b + 1) : source_prefix_) +
+                           "." + s + "." + a);
     values_.assign(names_.size(), kNaN);
     allan::StreamingOptions so;
     so.tau0_s = 1.0 / rate_hz_;
@@ -101,19 +116,53 @@ void Characterization::onDeviceInfo(const DeviceInfo& info) {
     }
     allan_ = std::make_unique<allan::StreamingAllan>(std::move(*a));
     phase_ = opt_.skip_warmup ? Phase::Measuring : Phase::WarmingUp;
+  }
+}
+
+namespace {
+constexpr size_t kProbeFrames = 32;
+}
+
+void Characterization::probe(const SensorFrame& f) {
+  if (!probe_.empty() && f.t_s <= probe_.back().t_s) return;
+  probe_.push_back(f);
+  if (probe_.size() < kProbeFrames) return;
+  std::vector<double> steps;
+  for (size_t i = 1; i < probe_.size(); ++i) steps.push_back(probe_[i].t_s - probe_[i - 1].t_s);
+  std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
+  const double dt = steps[steps.size() / 2];
+  if (!(dt > 0) || !std::isfinite(dt)) {
+    error_ = "the recording has no DEVICE_INFO and its time stamps give no rate";
     return;
   }
-  if (n != n_boards_)
-    error_ = "the device changed from " + std::to_string(n_boards_) + " to " + std::to_string(n) +
-             " boards during the session";
-  else if (std::abs(info.rate_hz - rate_hz_) > 1e-9 * rate_hz_)
-    error_ = "the frame rate changed from " + std::to_string(rate_hz_) + " Hz to " +
-             std::to_string(info.rate_hz) + " Hz during the session";
+  start(f.n_boards, 1.0 / dt);
+  if (!error_.empty()) return;
+  std::vector<SensorFrame> held;
+  held.swap(probe_);
+  for (const SensorFrame& h : held) onSensorFrame(h);
+}
+
+void Characterization::onImuSample(const ImuSample& s) {
+  if (!error_.empty() || phase_ == Phase::Done) return;
+  if (n_boards_ > 0 && source_prefix_ != "imu") return;  // a cube's session: not its channels
+  source_prefix_ = "imu";
+  SensorFrame f;
+  f.t_s = s.t_s;
+  f.n_boards = 1;
+  BoardSample& b = f.boards[0];
+  b.gyr_radps = s.gyr_radps;
+  b.acc_mps2 = s.acc_mps2;
+  b.temp_degC = s.temp_degC;
+  onSensorFrame(f);
 }
 
 void Characterization::onSensorFrame(const SensorFrame& f) {
   if (!error_.empty() || phase_ == Phase::Done) return;
-  if (n_boards_ == 0) return;  // the decoder holds frames until DEVICE_INFO: not reached
+  if (n_boards_ == 0) {
+    // A recording without DEVICE_INFO (an SI CSV): learn the rate first.
+    probe(f);
+    return;
+  }
   if (f.n_boards != n_boards_) {
     error_ = "a sensor frame has " + std::to_string(f.n_boards) + " boards, DEVICE_INFO " +
              std::to_string(n_boards_);
@@ -131,6 +180,7 @@ void Characterization::onSensorFrame(const SensorFrame& f) {
     if (!s.has(kBoardError) && std::isfinite(s.temp_degC)) {
       sum_[size_t(b)] += s.temp_degC;
       n_[size_t(b)] += 1;
+      any_temperature_ = true;
     }
   }
   last_t_s_ = f.t_s;
@@ -142,6 +192,15 @@ void Characterization::onSensorFrame(const SensorFrame& f) {
 }
 
 void Characterization::secondDone(double t_s) {
+  // Warm-up detection needs temperatures: a recording without them (a CSV
+  // without temperature columns) is measured from the end of its first data
+  // second, and the note says why.
+  if (phase_ == Phase::WarmingUp && second_ == 0 && !any_temperature_) {
+    startMeasuring(t_s, std::string("warm-up detection could not run: the recording has no board "
+                                    "temperatures") +
+                            (have_info_ ? "" : " and no DEVICE_INFO") +
+                            "; measuring from its first second");
+  }
   const size_t ring = seconds_.empty() ? 0 : seconds_[0].size();
   for (size_t b = 0; b < size_t(n_boards_); ++b) {
     const double mean = n_[b] > 0 ? sum_[b] / n_[b] : kNaN;

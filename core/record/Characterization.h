@@ -82,6 +82,9 @@ class Characterization final : public FrameSink {
 
   void onDeviceInfo(const DeviceInfo& info) override;
   void onSensorFrame(const SensorFrame& f) override;
+  // A generic IMU's samples (a foreign CSV, `rimu decode` of it): one
+  // sensor, channels imu.gyr.* / imu.acc.*.
+  void onImuSample(const ImuSample& s) override;
 
   CharacterizationProgress progress() const;
   bool done() const { return phase_ == CharacterizationProgress::Phase::Done; }
@@ -110,6 +113,10 @@ class Characterization final : public FrameSink {
 
  private:
   explicit Characterization(const CharacterizationOptions& opt) : opt_(opt) {}
+  // Without DEVICE_INFO (a CSV): the board count from the frames, the rate
+  // from the median step of the first kProbeFrames time stamps.
+  void probe(const SensorFrame& f);
+  void start(int n_boards, double rate_hz);
   void secondDone(double t_s);
   void startMeasuring(double t_s, const std::string& why);
   void measure(const SensorFrame& f);
@@ -139,6 +146,10 @@ class Characterization final : public FrameSink {
   std::vector<std::string> names_;
   std::vector<double> values_;
   std::unique_ptr<allan::StreamingAllan> allan_;
+  bool have_info_ = false;           // a DEVICE_INFO was seen
+  std::string source_prefix_ = "b";  // channel names: b<N>.* or imu.*
+  std::vector<SensorFrame> probe_;   // frames held until the rate is known
+  bool any_temperature_ = false;     // a board reported a temperature
 };
 
 }  // namespace rimu::record

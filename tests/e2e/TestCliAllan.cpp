@@ -181,7 +181,13 @@ class TestCliAllan : public QObject {
     QCOMPARE(f[6].toInt(), p0["n"].toInt());
 
     // --params: a table with units; K not determined with its reason.
-    QVERIFY(r.out.startsWith("channel "));
+    // Warnings and filter notes come first, then the table.
+    QStringList table = r.out.trimmed().split('\n');
+    while (!table.isEmpty() && (table[0].startsWith("warning: ") || table[0].startsWith("note: ")))
+      table.removeFirst();
+    QVERIFY(!r.out.contains("warning: "));  // the simulator's curves fit
+    QVERIFY(!table.isEmpty() && table[0].startsWith("channel "));
+    QVERIFY(table[0].contains(" from "));
     QVERIFY(
         r.out.contains(QRegularExpression("\\nb1\\.gyr\\.x +N +[0-9.]+ +[0-9.]+ +[0-9.]+ +"
                                           "deg/sqrt\\(h\\)")));
@@ -189,7 +195,8 @@ class TestCliAllan : public QObject {
     QVERIFY(
         r.out.contains(QRegularExpression("\\nb1\\.gyr\\.x +K +- .*deg/h/sqrt\\(h\\).*not "
                                           "determined: ")));
-    QCOMPARE(r.out.trimmed().split('\n').size(), 1 + 7 * 5);
+    QCOMPARE(table.size(), 1 + 7 * 5);
+    QVERIFY(r.out.contains(QRegularExpression("\\nb1\\.gyr\\.x +N +[0-9.].* fit ")));
   }
 
   void csvToStdoutByDefaultAndOtherDeviations() {

@@ -229,6 +229,56 @@ class TestCharacterization : public QObject {
     QCOMPARE(full->dump(), (*c)->allanJson("in").dump());
   }
 
+  void csvWithoutDeviceInfoOrTemperaturesIsCharacterized() {
+    // Issue 18 item 4: an SI CSV (rimu decode --csv) has no DEVICE_INFO and,
+    // from a foreign IMU, no temperatures. The board count comes from the
+    // frames, the rate from the time stamps, and warm-up detection says it
+    // could not run instead of waiting forever.
+    CharacterizationOptions o;
+    o.duration_s = 20;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    std::mt19937 rng(7);
+    feed(**c, 2, 50, 0, 30, [](double, int) { return kNaN; }, rng);
+    QVERIFY2((*c)->error().empty(), (*c)->error().c_str());
+    QVERIFY((*c)->done());
+    const auto p = (*c)->progress();
+    QVERIFY(std::abs(p.measured_s - 20) < 0.05);
+    QCOMPARE((*c)->channelNames().size(), size_t{12});
+    const auto sum = (*c)->summaryJson();
+    QCOMPARE(sum["rate_hz"].get<double>(), 50.0);
+    const std::string note = sum["warmup"]["note"].get<std::string>();
+    QVERIFY2(note.rfind("warm-up detection could not run: the recording has no board temperatures "
+                        "and no DEVICE_INFO",
+                        0) == 0,
+             note.c_str());
+    const auto doc = (*c)->allanJson("x.csv");
+    QCOMPARE(doc["channels"].size(), size_t{12});
+    QVERIFY(!doc["channels"][0]["points"].empty());
+  }
+
+  void genericImuSamplesAreOneSensor() {
+    CharacterizationOptions o;
+    o.duration_s = 10;
+    o.skip_warmup = true;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    std::normal_distribution<double> n(0, 1e-3);
+    std::mt19937 rng(3);
+    for (int k = 0; k < 1500; ++k) {
+      ImuSample s;
+      s.t_s = k * 0.01;
+      s.index = uint64_t(k);
+      s.gyr_radps = {n(rng), n(rng), n(rng)};
+      s.acc_mps2 = {n(rng), n(rng), 9.81 + n(rng)};
+      (*c)->onImuSample(s);
+    }
+    QVERIFY2((*c)->error().empty(), (*c)->error().c_str());
+    QVERIFY((*c)->done());
+    QCOMPARE((*c)->channelNames().front(), std::string("imu.gyr.x"));
+    QCOMPARE((*c)->channelNames().size(), size_t{6});
+  }
+
   void deviceChangesStopTheSession() {
     CharacterizationOptions o;
     o.skip_warmup = true;
