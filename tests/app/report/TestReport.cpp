@@ -8,6 +8,7 @@
 #include <QFile>
 #include <QImage>
 #include <QProcess>
+#include <QRegularExpression>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
@@ -100,6 +101,27 @@ class TestReport : public QObject {
     QImage t(png9 + ".png");
     QVERIFY(!t.isNull());
     QVERIFY(colouredPixels(t, 0.08, 0.1, 0.95, 0.4) > 300);
+  }
+
+  void characterizeInputDirectoryHasFacesAndTemperatures() {
+    // Issue 16 item 5: `rimu characterize --input FILE` writes its results
+    // into a directory without the recording; the board pages showed
+    // "face - . temperature -". The report now reads the recording named by
+    // the Allan JSON's "input".
+    const QString dir = tmp_.filePath("char");
+    auto c = runCli({"characterize", "--input", session_ + "/stream.rimu", "--duration", "30",
+                     "--no-warmup", "--quiet", "--out", dir});
+    QVERIFY2(c.exitCode == 0, qPrintable(c.err));
+    QVERIFY(!QFile::exists(dir + "/stream.rimu"));
+    const QString pdf = tmp_.filePath("char.pdf");
+    auto r = runCli({"report", dir, "--pdf", pdf});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    int code = 0;
+    const QString text = run("pdftotext", {"-f", "2", "-l", "2", pdf, "-"}, &code);
+    QCOMPARE(code, 0);
+    QVERIFY2(text.contains("face +X"), qPrintable(text.left(400)));
+    QVERIFY2(QRegularExpression("temperature [0-9]").match(text).hasMatch(),
+             qPrintable(text.left(400)));
   }
 
   void batchReportFromTheCatalog() {
