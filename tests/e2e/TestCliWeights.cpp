@@ -9,6 +9,7 @@
 #include <QProcess>
 #include <QStandardPaths>
 #include <QTemporaryDir>
+#include <QRegularExpression>
 #include <QTest>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -123,6 +124,42 @@ class TestCliWeights : public QObject {
     // Inverse variance does not need B.
     r = runCli({"weights", path("noB.json"), "--method", "inverse-variance"});
     QCOMPARE(r.exitCode, 0);
+  }
+
+  void inconsistentParameterIsRefusedOrWarned() {
+    // Issue 18 item 5: the weights say what they rest on, per board and
+    // axis, and a method resting on a parameter marked inconsistent (the
+    // fitted model leaves the data's band; value from the read-out) is
+    // refused unless --accept-readout, which warns.
+    nlohmann::json j = nlohmann::json::parse(readAll(allan_).toStdString());
+    for (auto& c : j["channels"])
+      if (c["name"] == "b2.acc.z") {
+        c["params"]["B"]["source"] = "readout";
+        c["params"]["B"]["inconsistent"] = true;
+        c["params"]["B"]["note"] = "the fitted model leaves the data's 68.3 % band at tau = 41 .. 164 s";
+      }
+    QVERIFY(writeAll(path("incons.json"), QByteArray::fromStdString(j.dump())));
+    auto r = runCli({"weights", path("incons.json"), "--method", "paper", "--out", path("i.json")});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.startsWith("rimu weights: refused: the paper weights rest on 1 parameter(s) "
+                              "marked inconsistent: b2.acc.z B (readout: the fitted model leaves"),
+             qPrintable(r.err));
+    QCOMPARE(r.err.count('\n'), 1);  // one line
+    QVERIFY(!QFile::exists(path("i.json")));
+    // The provenance table: per board and axis, fit / readout / -.
+    QVERIFY(r.out.contains("parameters per board and axis"));
+    QVERIFY(r.out.contains(QRegularExpression("\\nb2\\.acc\\.z +fit +readout! +fit")));
+    QVERIFY(r.out.contains(QRegularExpression("\\nb1\\.gyr\\.x +fit +fit +")));
+    // --accept-readout: the weights, with a warning.
+    r = runCli({"weights", path("incons.json"), "--method", "paper", "--accept-readout", "--out",
+                path("i.json")});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.err.startsWith("rimu weights: warning: the paper weights rest on 1 parameter(s)"));
+    QVERIFY(QFile::exists(path("i.json")));
+    // A method that does not need B is not affected.
+    r = runCli({"weights", path("incons.json"), "--method", "inverse-variance"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.err.isEmpty());
   }
 
   void mountingFileChangesTheBodyAxes() {
