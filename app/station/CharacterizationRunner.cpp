@@ -242,6 +242,7 @@ void CharacterizationRunner::publish(bool force) {
       s.temp_t_s = tempT_;
       s.temp_degC = temp_;
       for (const auto& b : engine_->temperatureStats()) s.settled_degC.push_back(b.settled_degC);
+      s.warmup_note = engine_->settleNote();
       const auto& w = engine_->warnings();
       for (size_t i = w.size() > 20 ? w.size() - 20 : 0; i < w.size(); ++i)
         s.warnings.push_back(w[i].text);

@@ -208,6 +208,9 @@ void Characterization::secondDone(double t_s) {
     latest_[b] = mean;
     seconds_[b][ring_head_] = mean;
     if (phase_ == Phase::Measuring && std::isfinite(mean)) {
+      // Warm-up skipped (or no temperature when it ended): the band is
+      // around the first measured second, so a drift still shows.
+      if (!std::isfinite(ref_[b])) ref_[b] = mean;
       tmin_[b] = std::isfinite(tmin_[b]) ? std::min(tmin_[b], mean) : mean;
       tmax_[b] = std::isfinite(tmax_[b]) ? std::max(tmax_[b], mean) : mean;
       tsum_[b] += mean;

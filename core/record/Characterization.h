@@ -91,6 +91,8 @@ class Characterization final : public FrameSink {
   // A reason the session cannot go on (board count or rate changed, no DEVICE_INFO).
   const std::string& error() const { return error_; }
   const std::vector<TemperatureWarning>& warnings() const { return warnings_; }
+  // How the warm-up ended (summaryJson "warmup.note"); "" while warming up.
+  const std::string& settleNote() const { return settle_note_; }
   std::vector<BoardTemperatureStats> temperatureStats() const;
   const std::vector<std::string>& channelNames() const { return names_; }
   // The live curves (octave taus), one per channel; empty before measuring.

@@ -119,6 +119,45 @@ class TestCharacterizationView : public QObject {
     QVERIFY(v.temperaturePlot()->exportTo(dir.filePath("temp.png")));
   }
 
+  void misfitIsShownAboveTheTableAndReadoutsAreMarked() {
+    // Issue 18: where the fitted model leaves the data's band the result
+    // says so first, and a term taken from the read-out is marked as such.
+    CharacterizationSnapshot s = snapshot();
+    auto& p = *s.params[0];  // b1.gyr.x
+    p.warning = "model does not fit: it leaves the data's 68.3 % band at tau = 41 .. 164 s";
+    p.misfits.push_back({41, 164, 2.5, 82, "B"});
+    allan::FittedParam& b = p.fit[2];
+    b.source = allan::ParamSource::Readout;
+    b.inconsistent = true;
+    b.note = "B from the flat read-out at tau = 82 s";
+    CharacterizationView v;
+    v.resize(1400, 900);
+    v.show();
+    v.showSnapshot(s);
+    QVERIFY2(v.fitWarningText().startsWith("b1.gyr.x: model does not fit"),
+             qPrintable(v.fitWarningText()));
+    QTableWidget* t = v.parameterTable();
+    QVERIFY2(t->item(0, 3)->text().endsWith("(read-out)"), qPrintable(t->item(0, 3)->text()));
+    QCOMPARE(t->item(0, 3)->toolTip(), QString("B from the flat read-out at tau = 82 s"));
+    QVERIFY(!t->item(0, 1)->text().contains("read-out"));  // N still from the fit
+    // The accelerometer channels fit: no warning there.
+    v.setSensor("acc");
+    QVERIFY(v.fitWarningText().isEmpty());
+    // Warm-up that was skipped is not "settled"; no temperatures, no "no warnings".
+    s.warmup_note = "warm-up skipped";
+    s.temp_degC = {{std::nan(""), std::nan(""), std::nan("")}};
+    s.version = 2;
+    v.showSnapshot(s);
+    QVERIFY2(v.warmupText().contains("Warm-up skipped"), qPrintable(v.warmupText()));
+    QVERIFY(!v.warmupText().contains("Settled"));
+    QVERIFY(v.temperatureWarningText().startsWith("No temperatures"));
+    s.warmup_note = "not settled after 300 s: measuring anyway";
+    s.version = 3;
+    v.showSnapshot(s);
+    QVERIFY(v.warmupText().contains("Not settled"));
+    QVERIFY(v.warmupText().contains("not settled after 300 s"));
+  }
+
   void draggingAMarkerMovesItsRegionAndTheReadout() {
     CharacterizationView v;
     v.resize(1400, 900);

@@ -35,6 +35,10 @@ struct CharacterizationSnapshot {
   double drift_threshold_degC_per_min = 0.05;
   double band_degC = 1.0;
   std::vector<std::string> warnings;
+  // How the warm-up ended: "every board drifts less than ...", "warm-up
+  // skipped", "not settled after ... s: measuring anyway", "warm-up detection
+  // could not run: ..." (core/record/Characterization.h); "" while warming up.
+  std::string warmup_note;
   uint64_t version = 0;  // changes with every new snapshot
 };
 

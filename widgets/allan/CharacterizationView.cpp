@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "allan/CharacterizationView.h"
 
+#include <QBrush>
 #include <QCheckBox>
+#include <QColor>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -165,6 +167,12 @@ CharacterizationView::CharacterizationView(QWidget* parent) : QWidget(parent) {
   markers_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   tl->addWidget(markers_, 1);
   tl->addWidget(new QLabel(tr("Noise parameters (IEEE 952 fit, 68.3 % intervals)")));
+  fitWarning_ = new QLabel;
+  fitWarning_->setObjectName("fitWarning");
+  fitWarning_->setWordWrap(true);
+  fitWarning_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold"));
+  fitWarning_->hide();
+  tl->addWidget(fitWarning_);
   params_ = new QTableWidget(0, 7);
   params_->setObjectName("parameterTable");
   params_->verticalHeader()->hide();
@@ -420,23 +428,45 @@ void CharacterizationView::refreshTable() {
     if (p.size() == 3 && p[1] == sensor) rows.push_back(i);
   }
   params_->setRowCount(int(rows.size()));
+  // What the user must not miss comes first: where the model does not fit.
+  QString warn;
+  for (size_t i : rows) {
+    const auto& p = snap_.params[i];
+    if (p && !p->warning.empty())
+      warn += QStringLiteral("%1: %2\n").arg(QString::fromStdString(snap_.channels[i]),
+                                             QString::fromStdString(p->warning));
+  }
+  fitWarning_->setText(warn.trimmed());
+  fitWarning_->setVisible(!warn.isEmpty());
   for (size_t r = 0; r < rows.size(); ++r) {
     const size_t i = rows[r];
     QStringList cells = {QString::fromStdString(snap_.channels[i])};
+    QStringList tips = {QString()};
+    std::vector<bool> readout = {false};
     const auto& p = snap_.params[i];
     for (Term t : {Term::N, Term::B, Term::K}) {
       const double k = allan::termUnit(kind, t).display_per_si;
       if (p && (*p)[t].determined) {
-        cells << num((*p)[t].value * k)
+        const bool ro = (*p)[t].source == allan::ParamSource::Readout;
+        cells << (ro ? tr("%1 (read-out)").arg(num((*p)[t].value * k)) : num((*p)[t].value * k))
               << QStringLiteral("[%1, %2]").arg(num((*p)[t].lo * k), num((*p)[t].hi * k));
+        const QString tip = QString::fromStdString((*p)[t].note);
+        tips << tip << tip;
+        readout.push_back(ro);
+        readout.push_back(ro);
       } else {
         cells << tr("n/d") << (p ? QString::fromStdString((*p)[t].reason) : tr("no fit yet"));
+        tips << QString() << QString();
+        readout.push_back(false);
+        readout.push_back(false);
       }
     }
     for (int c = 0; c < cells.size(); ++c) {
       auto* item = params_->item(int(r), c);
       if (!item) params_->setItem(int(r), c, item = new QTableWidgetItem);
       item->setText(cells[c]);
+      item->setToolTip(tips[c]);
+      item->setBackground(readout[size_t(c)] ? QBrush(QColor(255, 224, 192)) : QBrush());
       if (c == 0) item->setForeground(sourceColor(parts(snap_.channels[i])[0].toStdString()));
     }
   }
@@ -478,10 +508,20 @@ void CharacterizationView::refreshTemperatures() {
   if (snap_.phase == P::WarmingUp)
     html += tr("<b>Warming up</b> — settled when every board drifts less than %1 °C/min")
                 .arg(snap_.drift_threshold_degC_per_min);
-  else if (snap_.phase == P::Measuring || snap_.phase == P::Done)
-    html += tr("<b>Settled</b> after %1; stability band ±%2 °C")
-                .arg(duration(snap_.warmup_s))
-                .arg(snap_.band_degC);
+  else if (snap_.phase == P::Measuring || snap_.phase == P::Done) {
+    // Only a warm-up that ended by settling "settled"; skipped, timed out or
+    // impossible (no temperatures) say so.
+    const QString note = QString::fromStdString(snap_.warmup_note);
+    if (note.isEmpty() || note.startsWith(QLatin1String("every board drifts")))
+      html += tr("<b>Settled</b> after %1; stability band ±%2 °C")
+                  .arg(duration(snap_.warmup_s))
+                  .arg(snap_.band_degC);
+    else if (note == QLatin1String("warm-up skipped"))
+      html += tr("<b>Warm-up skipped</b>; stability band ±%1 °C around the first measured second")
+                  .arg(snap_.band_degC);
+    else
+      html += tr("<b>Not settled</b>: %1").arg(note.toHtmlEscaped());
+  }
   html += QStringLiteral("<br>");
   for (size_t b = 0; b < snap_.drift_degC_per_min.size(); ++b) {
     const double d = snap_.drift_degC_per_min[b];
@@ -496,7 +536,19 @@ void CharacterizationView::refreshTemperatures() {
   warmup_->setText(html);
   QString w;
   for (const std::string& s : snap_.warnings) w += QString::fromStdString(s) + '\n';
-  warnings_->setText(w.isEmpty() ? tr("No temperature warnings") : w.trimmed());
+  bool anyTemp = false;
+  for (const auto& b : snap_.temp_degC)
+    for (double v : b) anyTemp = anyTemp || std::isfinite(v);
+  warnings_->setText(!w.isEmpty() ? w.trimmed()
+                     : anyTemp    ? tr("No temperature warnings")
+                                  : tr("No temperatures: the band cannot be checked"));
 }
+
+QString CharacterizationView::fitWarningText() const {
+  return fitWarning_->isVisible() || !fitWarning_->text().isEmpty() ? fitWarning_->text()
+                                                                     : QString();
+}
+
+QString CharacterizationView::temperatureWarningText() const { return warnings_->text(); }
 
 }  // namespace rimu::widgets

@@ -53,6 +53,10 @@ class CharacterizationView : public QWidget {
   QTableWidget* markerTable() const { return markers_; }
   QString progressText() const;
   QString warmupText() const;
+  // Above the parameter table: channels whose fitted model leaves the data's
+  // band (their terms then come from the read-out), "" when every fit holds.
+  QString fitWarningText() const;
+  QString temperatureWarningText() const;
 
  signals:
   void startRequested(const rimu::widgets::CharacterizationRequest& r);
@@ -84,6 +88,7 @@ class CharacterizationView : public QWidget {
   CurvePlot* allan_;
   CurvePlot* temp_;
   QTableWidget* params_;
+  QLabel* fitWarning_;
   QTableWidget* markers_;
   QLabel* warnings_;
   // Regions the user set, per channel and term (else the default).

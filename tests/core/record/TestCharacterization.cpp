@@ -257,6 +257,25 @@ class TestCharacterization : public QObject {
     QVERIFY(!doc["channels"][0]["points"].empty());
   }
 
+  void skippedWarmUpStillChecksTheBand() {
+    // Issue 17 item 5: with the warm-up skipped the band had no reference,
+    // so a 4 degC rise gave "No temperature warnings". The reference is now
+    // the first measured second.
+    CharacterizationOptions o;
+    o.duration_s = 100;
+    o.skip_warmup = true;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    (*c)->onDeviceInfo(info(1, 20));
+    std::mt19937 rng(5);
+    feed(**c, 1, 20, 0, 101, [](double t, int) { return 30 + 0.04 * t; }, rng);
+    QVERIFY((*c)->done());
+    QCOMPARE((*c)->settleNote(), std::string("warm-up skipped"));
+    QVERIFY(!(*c)->warnings().empty());
+    QCOMPARE((*c)->warnings().front().board, 1);
+    QVERIFY(std::abs((*c)->warnings().front().ref_degC - 30.02) < 0.05);
+  }
+
   void genericImuSamplesAreOneSensor() {
     CharacterizationOptions o;
     o.duration_s = 10;
