@@ -148,6 +148,9 @@ bool parseChannel(Ctx& c, const json& ch, const std::string& path, ChannelResult
   const json* why = nullptr;
   if (auto it = ch.find("not_determined"); it != ch.end() && it->is_object()) why = &*it;
 
+  if (auto f = ch.find("fit"); f != ch.end() && f->is_object())
+    if (auto w = f->find("warning"); w != f->end() && w->is_string())
+      out->fit_warning = w->get<std::string>();
   for (allan::Term t : allan::kAllTerms) {
     const int k = int(t);
     const char* tn = allan::termName(t);
@@ -186,6 +189,13 @@ bool parseChannel(Ctx& c, const json& ch, const std::string& path, ChannelResult
         tv.value_si = v;
         tv.lo_si = lo * f;
         tv.hi_si = hi * f;
+        // Issue 18 (optional; older files have neither): where the value comes from.
+        if (auto src = it->find("source"); src != it->end() && src->is_string())
+          tv.from_readout = src->get<std::string>() == "readout";
+        if (auto inc = it->find("inconsistent"); inc != it->end() && inc->is_boolean())
+          tv.inconsistent = inc->get<bool>();
+        if (auto note = it->find("note"); note != it->end() && note->is_string())
+          tv.note = note->get<std::string>();
       }
     }
     if (!tv.determined && why) {

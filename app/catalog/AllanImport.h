@@ -21,6 +21,10 @@ struct TermValue {
   bool determined = false;
   double value_si = 0, lo_si = 0, hi_si = 0;  // interval at the file's confidence level
   std::string reason;                         // why not determined
+  // Allan JSON "source" / "inconsistent" / "note" (issue 18): the value is the
+  // slope read-out because the fitted model leaves the data's band there.
+  bool from_readout = false, inconsistent = false;
+  std::string note;
 };
 struct TermReadout {
   bool determined = false;
@@ -41,7 +45,8 @@ struct ChannelResult {
   std::vector<CurvePoint> points;
   std::array<TermValue, allan::kTerms> params{};
   std::array<TermReadout, allan::kTerms> readout{};
-  bool isBoard() const;  // source is b<N>
+  std::string fit_warning;  // Allan JSON "fit.warning": "" when the model holds
+  bool isBoard() const;     // source is b<N>
 };
 
 struct AllanResult {

@@ -81,6 +81,17 @@ bool passes(const ReportBoard& b, const Thresholds& t, int* judged) {
   return ok;
 }
 
+// A judged term (one with a limit) whose fit was rejected (issue 18): the
+// verdict cannot rest on it, the board is "CHECK" (docs/reports.md).
+bool judgesInconsistent(const ReportBoard& b, const Thresholds& t) {
+  for (const ChannelResult& c : b.channels)
+    for (Term term : allan::kAllTerms) {
+      const auto& p = c.params[size_t(term)];
+      if (t.limit(c.sensor, term) && p.determined && p.inconsistent) return true;
+    }
+  return false;
+}
+
 int pageCount(const ReportInput& in) {
   bool temps = false;
   for (const auto& b : in.boards) temps = temps || !b.temperature.empty();
@@ -477,6 +488,7 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
     for (const auto& b : in.boards) {
       int judged = 0;
       const bool ok = passes(b, in.thresholds, &judged);
+      const bool check = judgesInconsistent(b, in.thresholds);
       rows.push_back({{QString::fromStdString(b.slot)},
                       {QString::fromStdString(b.serial)},
                       {b.face.empty() ? QStringLiteral("\u2013") : QString::fromStdString(b.face)},
@@ -486,9 +498,11 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
                       cell(worst(b, "acc", Term::B)),
                       {tempText(b.temp)},
                       {judged == 0 ? QStringLiteral("not judged")
+                       : check     ? QStringLiteral("CHECK")
                        : ok        ? QStringLiteral("PASS")
                                    : QStringLiteral("FAIL"),
                        judged == 0 ? kInk
+                       : check     ? kFail
                        : ok        ? kPass
                                    : kFail,
                        true}});
@@ -497,7 +511,8 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
     d.font(7, false, true);
     d.text(QRectF(0, y - d.mm(2), W, d.mm(5)),
            QStringLiteral("Largest value over the board's three axes; the verdict judges every "
-                          "axis and term that has a limit."),
+                          "axis and term that has a limit. CHECK: a judged value is the slope "
+                          "read-out because the IEEE 952 fit does not hold there (board page)."),
            Qt::AlignLeft | Qt::AlignVCenter, QColor(0x55, 0x55, 0x55));
     y += d.mm(4);
   }
@@ -551,6 +566,16 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
     y += d.mm(8);
     y = d.section(y, QStringLiteral("Noise parameters (IEEE Std 952 fit; interval at the curve's "
                                     "confidence level)"));
+    // First: where the fitted model leaves the data's band (issue 18).
+    for (const auto& c : b.channels) {
+      if (c.fit_warning.empty()) continue;
+      d.font(8, true);
+      d.text(QRectF(0, y, W, d.mm(9)),
+             QString::fromStdString(c.name) + QStringLiteral(": ") +
+                 QString::fromStdString(c.fit_warning),
+             Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, kFail);
+      y += d.mm(9);
+    }
     std::vector<std::vector<Doc::Cell>> rows{{{"channel"},
                                               {"term"},
                                               {"value"},
@@ -570,13 +595,17 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
         Doc::Cell verdict{QStringLiteral("\u2013")};
         if (pv.determined && lim) {
           const bool ok = allan::toDisplay(c.kind, t, pv.value_si) <= *lim;
-          verdict = {ok ? QStringLiteral("PASS") : QStringLiteral("FAIL"), ok ? kPass : kFail,
-                     true};
+          verdict = {pv.inconsistent ? QStringLiteral("CHECK")
+                     : ok            ? QStringLiteral("PASS")
+                                     : QStringLiteral("FAIL"),
+                     ok && !pv.inconsistent ? kPass : kFail, true};
         }
         rows.push_back({{QString::fromStdString(c.name)},
                         {QString::fromLatin1(allan::termName(t)) + QStringLiteral(" (") +
                          QString::fromUtf8(kSlopeText[int(t)]) + QStringLiteral(")")},
-                        {pv.determined ? num(allan::toDisplay(c.kind, t, pv.value_si))
+                        {pv.determined ? num(allan::toDisplay(c.kind, t, pv.value_si)) +
+                                             (pv.from_readout ? QStringLiteral(" (read-out)")
+                                                              : QString())
                                        : QStringLiteral("n.d.")},
                         {pv.determined ? num(allan::toDisplay(c.kind, t, pv.lo_si)) : QString()},
                         {pv.determined ? num(allan::toDisplay(c.kind, t, pv.hi_si)) : QString()},
@@ -588,7 +617,7 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
                         {lim ? num(*lim, 3) : QStringLiteral("\u2013")},
                         verdict});
       }
-    y = d.table(y, {1.1, 0.8, 1.0, 1.0, 1.0, 1.5, 1.6, 0.8, 0.8}, rows, 7, 2);
+    y = d.table(y, {1.1, 0.8, 1.6, 0.9, 0.9, 1.2, 1.4, 0.7, 0.8}, rows, 7, 2);
   }
 
   // --- Weights --------------------------------------------------------------------

@@ -13,6 +13,8 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <nlohmann/json.hpp>
+
 #include "CliRunner.h"
 
 using rimu::test::runCli;
@@ -122,6 +124,35 @@ class TestReport : public QObject {
     QVERIFY2(text.contains("face +X"), qPrintable(text.left(400)));
     QVERIFY2(QRegularExpression("temperature [0-9]").match(text).hasMatch(),
              qPrintable(text.left(400)));
+  }
+
+  void misfitIsTheVerdictsFirstWord() {
+    // Issue 18: a judged term taken from the read-out because the fit does
+    // not hold is "CHECK", not PASS/FAIL, and the board page says why first.
+    QFile f(session_ + "/allan.json");
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    nlohmann::json j = nlohmann::json::parse(f.readAll().toStdString());
+    for (auto& c : j["channels"])
+      if (c["name"] == "b1.gyr.x" && c["params"]["N"].is_object()) {
+        c["params"]["N"]["source"] = "readout";
+        c["params"]["N"]["inconsistent"] = true;
+        c["fit"]["warning"] = "model does not fit: it leaves the data's 68.3 % band";
+      }
+    const QString dir = tmp_.filePath("misfit");
+    QVERIFY(QDir().mkpath(dir));
+    QFile o(dir + "/allan.json");
+    QVERIFY(o.open(QIODevice::WriteOnly));
+    o.write(QByteArray::fromStdString(j.dump()));
+    o.close();
+    const QString pdf = tmp_.filePath("misfit.pdf");
+    auto r = runCli({"report", dir, "--pdf", pdf});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    int code = 0;
+    const QString p1 = run("pdftotext", {"-f", "1", "-l", "1", "-layout", pdf, "-"}, &code);
+    QVERIFY2(QRegularExpression("\\bb1\\b.*CHECK").match(p1).hasMatch(), qPrintable(p1));
+    const QString p2 = run("pdftotext", {"-f", "2", "-l", "2", pdf, "-"}, &code);
+    QVERIFY2(p2.contains("b1.gyr.x: model does not "), qPrintable(p2.left(600)));  // pdftotext writes the "fi" ligature
+    QVERIFY(p2.contains("(read-out)"));
   }
 
   void batchReportFromTheCatalog() {
