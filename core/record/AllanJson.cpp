@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "record/AllanJson.h"
 
+#include <cmath>
+
 namespace rimu::record {
 
 using nlohmann::json;
@@ -47,6 +49,17 @@ void estimateParams(AllanChannel& c) {
   }
 }
 
+void applyMotion(AllanChannel& c, const MotionReport& m) {
+  c.motion = m;
+  if (m.is_static || !c.haveParams) return;
+  c.params.warning = m.text + (c.params.warning.empty() ? "" : "; " + c.params.warning);
+  for (auto& p : c.params.fit)
+    if (p.determined) {
+      p.inconsistent = true;
+      p.note = m.text + (p.note.empty() ? "" : "; " + p.note);
+    }
+}
+
 json paramsJson(const AllanChannel& r) {
   json params = json::object(), readout = json::object(), reasons = json::object();
   for (Term t : kAllTerms) {
@@ -83,6 +96,14 @@ json paramsJson(const AllanChannel& r) {
   }
   json doc{{"params", params}, {"readout", readout}, {"not_determined", reasons}};
   if (r.haveParams) doc["fit"] = fitJson(r.params);
+  if (r.motion) {
+    const MotionReport& m = *r.motion;
+    auto n = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    doc["motion"] = {{"static", m.is_static},        {"windows", m.windows},
+                     {"moving", m.moving},           {"floor", m.floor},
+                     {"first_t", n(m.first_t_s)},    {"worst_t", n(m.worst_t_s)},
+                     {"worst_ratio", m.worst_ratio}, {"text", m.text}};
+  }
   return doc;
 }
 

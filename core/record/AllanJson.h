@@ -4,6 +4,7 @@
 // (docs/allan-json.md, docs/allan.schema.json), so that a characterization
 // session stores its final noise parameters in exactly the format `rimu allan`
 // writes and every reader of one reads the other.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 
 #include "allan/NoiseParams.h"
 #include "allan/Types.h"
+#include "record/MotionCheck.h"
 
 namespace rimu::record {
 
@@ -25,7 +27,11 @@ struct AllanChannel {
   allan::SensorKind sensor = allan::SensorKind::Gyro;
   allan::NoiseParams params;
   std::string paramsError;  // why there are no parameters at all
+  std::optional<MotionReport> motion;  // the static check, when it was run
 };
+// Records the static check; a record that is not static puts its text first
+// in the parameters' warning and marks every determined term inconsistent.
+void applyMotion(AllanChannel& c, const MotionReport& m);
 
 // gyro / accel from the channel name (".gyr.", ".dang." / ".acc.", ".dvel.", ".incl.").
 enum class ChannelSensor { Gyro, Accel, Other };

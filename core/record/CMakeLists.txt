@@ -8,5 +8,6 @@ rimu_core_library(rimu_record
   Manifest.cpp
   AllanJson.cpp
   Characterization.cpp
+  MotionCheck.cpp
 )
 target_link_libraries(rimu_record PUBLIC rimu_allan rimu_protocol nlohmann_json::nlohmann_json)

@@ -199,6 +199,36 @@ class TestCliAllan : public QObject {
     QVERIFY(r.out.contains(QRegularExpression("\\nb1\\.gyr\\.x +N +[0-9.].* fit ")));
   }
 
+  void movingCubeIsNotStaticAndSaysSo() {
+    // Issue 17 item 5: `rimu allan flight.rimu --params` must not give K and
+    // R with tight intervals silently: the warning comes first, the JSON says
+    // so, and the parameters are marked inconsistent.
+    auto r = runCli({"simulate", "--profile", "flight", "--seed", "3", "--out", path("f.rimu")});
+    QCOMPARE(r.exitCode, 0);
+    r = runCli({"allan", path("f.rimu"), "--channels", "b1.gyr.x,b1.acc.z", "--params", "--json",
+                path("f.json")});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY2(r.out.startsWith("warning: b1.gyr.x: not static: "), qPrintable(r.out.left(300)));
+    QVERIFY(r.err.contains("rimu allan: warning: b1.acc.z: not static: "));
+    QFile jf(path("f.json"));
+    QVERIFY(jf.open(QIODevice::ReadOnly));
+    const QJsonObject c = QJsonDocument::fromJson(jf.readAll()).object()["channels"].toArray()[0]
+                              .toObject();
+    QCOMPARE(c["motion"].toObject()["static"].toBool(true), false);
+    QVERIFY(c["motion"].toObject()["moving"].toInt() > 10);
+    QVERIFY(c["fit"].toObject()["warning"].toString().startsWith("not static"));
+    for (const QString k : {"Q", "N", "B", "K", "R"}) {
+      const QJsonValue p = c["params"].toObject()[k];
+      if (p.isObject()) QVERIFY(p.toObject()["inconsistent"].toBool());
+    }
+    // The static recording is static.
+    r = runCli({"allan", rec_, "--channels", "b1.gyr.x", "--json", "-"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject s =
+        QJsonDocument::fromJson(r.out.toUtf8()).object()["channels"].toArray()[0].toObject();
+    QVERIFY(s["motion"].toObject()["static"].toBool());
+  }
+
   void csvToStdoutByDefaultAndOtherDeviations() {
     auto r = runCli({"allan", rec_, "--channels", "b2.gyr.z", "--taus", "1,10,100"});
     QCOMPARE(r.exitCode, 0);
