@@ -228,6 +228,14 @@ int runCharacterize(int argc, char** argv, int first) {
     else if (c.progress().phase == record::CharacterizationProgress::Phase::WarmingUp)
       std::fprintf(stderr, "rimu characterize: warm-up: not settled when the data ended\n");
   }
+  {
+    const auto reps = c.motionReports();
+    const auto& names = c.channelNames();
+    for (size_t i = 0; i < reps.size() && i < names.size(); ++i)
+      if (!reps[i].is_static)
+        std::fprintf(stderr, "rimu characterize: warning: %s: %s\n", names[i].c_str(),
+                     reps[i].text.c_str());
+  }
   for (const auto& w : c.warnings())
     std::fprintf(stderr, "rimu characterize: warning: t = %.0f s: %s\n", w.t_s, w.text.c_str());
   bool anyTemp = false;

@@ -243,6 +243,10 @@ void CharacterizationRunner::publish(bool force) {
       s.temp_degC = temp_;
       for (const auto& b : engine_->temperatureStats()) s.settled_degC.push_back(b.settled_degC);
       s.warmup_note = engine_->settleNote();
+      // The static check (motion, bumps) is a warning of the session too.
+      const auto reps = engine_->motionReports();
+      for (size_t i = 0; i < reps.size() && i < s.channels.size(); ++i)
+        if (!reps[i].is_static) s.warnings.push_back(s.channels[i] + ": " + reps[i].text);
       const auto& w = engine_->warnings();
       for (size_t i = w.size() > 20 ? w.size() - 20 : 0; i < w.size(); ++i)
         s.warnings.push_back(w[i].text);

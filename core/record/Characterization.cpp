@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace rimu::record {
 
@@ -308,6 +309,13 @@ void Characterization::measure(const SensorFrame& f) {
     for (int i = 0; i < 3; ++i) values_[k++] = bad ? kNaN : s.acc_mps2[size_t(i)];
   }
   allan_->push(values_.data());
+  if (motion_.size() != values_.size()) motion_.assign(values_.size(), MotionChannel{});
+  if (motion_frames_ == 0) motion_t0_s_ = f.t_s;  // the window's start
+  for (size_t i = 0; i < values_.size(); ++i) motionSample(i, values_[i]);
+  if (++motion_frames_ >= std::max<int64_t>(2, std::llround(rate_hz_))) {
+    motionWindowDone(motion_t0_s_);
+    motion_frames_ = 0;
+  }
   ++measured_frames_;
   last_measured_t_s_ = f.t_s;
   const double measured = double(allan_->frames()) / rate_hz_;
@@ -319,6 +327,86 @@ void Characterization::measure(const SensorFrame& f) {
     phase_ = Phase::Done;
     autosave_due_ = true;
   }
+}
+
+namespace {
+constexpr size_t kFloorWindows = 120;
+}
+
+void Characterization::motionSample(size_t k, double v) {
+  if (!std::isfinite(v)) return;
+  MotionChannel& m = motion_[k];
+  m.s += v;
+  m.s2 += v * v;
+  ++m.n;
+}
+
+void Characterization::judgeWindow(MotionChannel& m, double mean, double sd, double t_s) {
+  MotionReport& r = m.rep;
+  ++r.windows;
+  r.floor = m.floor;
+  if (m.floor > 0) {
+    double raw = sd / m.floor, ratio = raw / kMotionStd;
+    if (std::isfinite(m.prev_mean)) {
+      const double step = std::abs(mean - m.prev_mean) / m.floor;
+      raw = std::max(raw, step);
+      ratio = std::max(ratio, step / kMotionStep);
+    }
+    if (ratio > 1) {
+      ++r.moving;
+      if (!std::isfinite(r.first_t_s)) r.first_t_s = t_s;
+      if (raw > r.worst_ratio) {
+        r.worst_ratio = raw;
+        r.worst_t_s = t_s;
+      }
+    }
+  }
+  m.prev_mean = mean;
+  const double frac = r.windows > 0 ? double(r.moving) / r.windows : 0;
+  r.is_static = !(frac > kMaxMovingFraction || r.worst_ratio > kMotionBump);
+  r.text.clear();
+  if (!r.is_static) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "not static: %d of %d 1 s windows move (%.1f %%), from t = %.0f s, up to %.0f x "
+                  "the noise floor at t = %.0f s: the Allan curve holds the motion, its parameters "
+                  "are not the sensor's noise",
+                  r.moving, r.windows, 100.0 * frac, r.first_t_s, r.worst_ratio, r.worst_t_s);
+    r.text = buf;
+  }
+}
+
+void Characterization::motionWindowDone(double t_s) {
+  const double t = t_s - first_t_s_;  // data seconds, as the warnings
+  for (MotionChannel& m : motion_) {
+    const double mean = m.n > 0 ? m.s / m.n : kNaN;
+    const double sd =
+        m.n > 1 ? std::sqrt(std::max(0.0, (m.s2 - m.s * m.s / m.n) / (m.n - 1))) : kNaN;
+    m.s = m.s2 = 0;
+    m.n = 0;
+    if (!std::isfinite(sd)) continue;
+    if (!std::isfinite(m.floor)) {
+      m.early.push_back({mean, sd});
+      if (m.early.size() < kFloorWindows) continue;
+      std::vector<double> sds;
+      for (const auto& e : m.early) sds.push_back(e.second);
+      std::nth_element(sds.begin(), sds.begin() + long(sds.size() / 10), sds.end());
+      m.floor = sds[sds.size() / 10];
+      const double t_first = t - double(m.early.size() - 1);
+      for (size_t i = 0; i < m.early.size(); ++i)
+        judgeWindow(m, m.early[i].first, m.early[i].second, t_first + double(i));
+      m.early.clear();
+      m.early.shrink_to_fit();
+      continue;
+    }
+    judgeWindow(m, mean, sd, t);
+  }
+}
+
+std::vector<MotionReport> Characterization::motionReports() const {
+  std::vector<MotionReport> out;
+  for (const MotionChannel& m : motion_) out.push_back(m.rep);
+  return out;
 }
 
 bool Characterization::takeAutosaveDue() {
@@ -374,12 +462,33 @@ std::optional<json> Characterization::allanJson(
       estimateParams(c);
     else
       c.paramsError = "no tau could be computed yet";
+    if (i < motion_.size() && motion_[i].rep.windows > 0) applyMotion(c, motion_[i].rep);
     chans.push_back(std::move(c));
   }
   if (keep_going && !keep_going(devs.size(), devs.size())) return std::nullopt;
   const double skip =
       std::isfinite(measure_t0_s_) && std::isfinite(first_t_s_) ? measure_t0_s_ - first_t_s_ : 0.0;
   return allanDocument(input, "rimu", allan::DevType::OADEV, opt_.confidence, skip, chans);
+}
+
+json Characterization::motionJson() const {
+  // The rule (MotionCheck.h): a channel that is not static is listed; the
+  // session is static when every channel is.
+  json moving = json::array();
+  bool all = true;
+  for (size_t i = 0; i < motion_.size() && i < names_.size(); ++i) {
+    const MotionReport& r = motion_[i].rep;
+    if (r.is_static) continue;
+    all = false;
+    moving.push_back({{"channel", names_[i]},
+                      {"moving", r.moving},
+                      {"windows", r.windows},
+                      {"first_t_s", num(r.first_t_s)},
+                      {"worst_t_s", num(r.worst_t_s)},
+                      {"worst_ratio", r.worst_ratio},
+                      {"text", r.text}});
+  }
+  return json{{"static", all}, {"channels", moving}};
 }
 
 json Characterization::summaryJson() const {
@@ -420,7 +529,8 @@ json Characterization::summaryJson() const {
               {"stability_band_degC", opt_.stability_band_degC},
               {"temperatures", temps},
               {"warnings", warns},
-              {"warnings_dropped", warnings_dropped_}};
+              {"warnings_dropped", warnings_dropped_},
+              {"motion", motionJson()}};
 }
 
 size_t Characterization::memoryBytes() const {

@@ -34,6 +34,7 @@
 #include "common/Result.h"
 #include "protocol/Frames.h"
 #include "record/AllanJson.h"
+#include "record/MotionCheck.h"
 
 namespace rimu::record {
 
@@ -111,6 +112,8 @@ class Characterization final : public FrameSink {
       const std::function<bool(size_t done, size_t total)>& keep_going) const;
   // The session's own record: options, phase, warm-up, temperatures, warnings.
   nlohmann::json summaryJson() const;
+  // {"static": bool, "channels": [the channels that moved, when and how much]}.
+  nlohmann::json motionJson() const;
   size_t memoryBytes() const;
 
  private:
@@ -148,6 +151,29 @@ class Characterization final : public FrameSink {
   std::vector<std::string> names_;
   std::vector<double> values_;
   std::unique_ptr<allan::StreamingAllan> allan_;
+  // The static check while measuring (record/MotionCheck.h, streaming): per
+  // channel the current 1 s window's sums, the previous window's mean; the
+  // noise floor from the first kFloorWindows windows (10th percentile of
+  // their standard deviations; those windows are judged once it is known).
+  struct MotionChannel {
+    double s = 0, s2 = 0;
+    int n = 0;
+    double prev_mean = kNaN, floor = kNaN;
+    std::vector<std::pair<double, double>> early;  // (mean, sd) until the floor is known
+    MotionReport rep;
+  };
+  void motionSample(size_t k, double v);
+  void motionWindowDone(double t_s);
+  void judgeWindow(MotionChannel& m, double mean, double sd, double t_s);
+  std::vector<MotionChannel> motion_;
+  int64_t motion_frames_ = 0;
+  double motion_t0_s_ = kNaN;
+
+ public:
+  // Per channel (channelNames order): the static check so far.
+  std::vector<MotionReport> motionReports() const;
+
+ private:
   bool have_info_ = false;           // a DEVICE_INFO was seen
   std::string source_prefix_ = "b";  // channel names: b<N>.* or imu.*
   std::vector<SensorFrame> probe_;   // frames held until the rate is known

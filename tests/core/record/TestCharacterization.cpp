@@ -276,6 +276,50 @@ class TestCharacterization : public QObject {
     QVERIFY(std::abs((*c)->warnings().front().ref_degC - 30.02) < 0.05);
   }
 
+  void motionIsDetectedAndMarksTheParameters() {
+    // Issue 17 item 5: a static characterization with bumps says when and
+    // how much, the Allan JSON marks the parameters inconsistent.
+    CharacterizationOptions o;
+    o.duration_s = 300;
+    o.skip_warmup = true;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    (*c)->onDeviceInfo(info(1, 50));
+    std::mt19937 rng(9);
+    std::normal_distribution<double> n(0, 1e-3);
+    SensorFrame f;
+    f.n_boards = 1;
+    for (int k = 0; k < 50 * 301; ++k) {
+      f.t_s = k / 50.0;
+      auto& s = f.boards[0];
+      s.status = kGyrFresh | kAccFresh;
+      const bool bump = (k / 50) % 40 == 39;  // one second in 40: a knock
+      const double a = bump ? 0.2 * std::sin(k * 0.7) : 0.0;
+      s.gyr_radps = {n(rng) + a, n(rng), n(rng)};
+      s.acc_mps2 = {n(rng), n(rng), 9.81 + n(rng)};
+      s.temp_degC = 30;
+      (*c)->onSensorFrame(f);
+    }
+    QVERIFY((*c)->done());
+    const auto reps = (*c)->motionReports();
+    QCOMPARE(reps.size(), size_t{6});
+    QVERIFY(!reps[0].is_static);  // b1.gyr.x
+    qInfo("b1.gyr.x: %s", reps[0].text.c_str());
+    QVERIFY2(reps[0].moving >= 7 && reps[0].moving <= 16, std::to_string(reps[0].moving).c_str());
+    QVERIFY(std::abs(reps[0].first_t_s - 39) < 0.5);
+    QVERIFY2(reps[0].text.rfind("not static: ", 0) == 0, reps[0].text.c_str());
+    QVERIFY(reps[1].is_static && reps[5].is_static);
+    const auto sum = (*c)->summaryJson();
+    QCOMPARE(sum["motion"]["static"].get<bool>(), false);
+    QCOMPARE(sum["motion"]["channels"][0]["channel"].get<std::string>(), std::string("b1.gyr.x"));
+    const auto doc = (*c)->allanJson("x");
+    const auto& ch = doc["channels"][0];
+    QVERIFY(ch["motion"]["static"] == false);
+    QVERIFY(ch["fit"]["warning"].get<std::string>().rfind("not static", 0) == 0);
+    QVERIFY(ch["params"]["N"].is_null() || ch["params"]["N"]["inconsistent"] == true);
+    QVERIFY(doc["channels"][1]["motion"]["static"] == true);
+  }
+
   void genericImuSamplesAreOneSensor() {
     CharacterizationOptions o;
     o.duration_s = 10;
