@@ -11,7 +11,7 @@
 // one floor). The same idea as the calibration's rest detector (core/calib
 // Recording.h: window standard deviation against a limit), with the limit
 // taken from the channel's own noise floor instead of a fixed value.
-// Rule (docs/allan-json.md "Motion"): more than kMaxMovingFraction of the
+// Rule (docs/recording.md "Static check"): more than kMaxMovingFraction of the
 // windows moving, or any window above kBump x the floor, and the record is
 // not static: the result says when and how much, and every parameter of the
 // channel is marked inconsistent (rimu weights then refuses it).
