@@ -126,6 +126,41 @@ class TestReport : public QObject {
              qPrintable(text.left(400)));
   }
 
+  void characterizeReadsAnSiCsvWithoutTemperatures() {
+    // Issue 18 item 4: a recording converted by `rimu decode --csv`, its
+    // temperature columns dropped (a foreign IMU has none), is characterized;
+    // warm-up detection says it could not run and why.
+    auto d = runCli({"decode", session_ + "/stream.rimu", "--csv", tmp_.filePath("s.csv")});
+    QVERIFY2(d.exitCode == 0, qPrintable(d.err));
+    QFile in(tmp_.filePath("s.csv")), out(tmp_.filePath("nt.csv"));
+    QVERIFY(in.open(QIODevice::ReadOnly) && out.open(QIODevice::WriteOnly));
+    QList<int> keep;
+    bool header = true;
+    while (!in.atEnd()) {
+      const QList<QByteArray> f = in.readLine().trimmed().split(',');
+      if (header)
+        for (int i = 0; i < f.size(); ++i)
+          if (!f[i].endsWith(".temp")) keep.push_back(i);
+      header = false;
+      QByteArrayList row;
+      for (int i : keep) row.push_back(i < f.size() ? f[i] : QByteArray());
+      out.write(row.join(',') + '\n');
+    }
+    out.close();
+    const QString dir = tmp_.filePath("charcsv");
+    auto c = runCli({"characterize", "--input", tmp_.filePath("nt.csv"), "--duration", "30",
+                     "--quiet", "--out", dir});
+    QVERIFY2(c.exitCode == 0, qPrintable(c.err));
+    QVERIFY2(c.err.contains("warm-up: warm-up detection could not run: the recording has no board "
+                            "temperatures and no DEVICE_INFO"),
+             qPrintable(c.err));
+    QFile a(dir + "/allan.json");
+    QVERIFY(a.open(QIODevice::ReadOnly));
+    const nlohmann::json j = nlohmann::json::parse(a.readAll().toStdString());
+    QCOMPARE(j["channels"].size(), size_t{36});
+    QVERIFY(!j["channels"][0]["points"].empty());
+  }
+
   void misfitIsTheVerdictsFirstWord() {
     // Issue 18: a judged term taken from the read-out because the fit does
     // not hold is "CHECK", not PASS/FAIL, and the board page says why first.
