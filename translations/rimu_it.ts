@@ -1689,6 +1689,22 @@ bias giroscopio %7, %8, %9 deg/s</translation>
         <source>No temperature warnings</source>
         <translation>Nessun avviso di temperatura</translation>
     </message>
+    <message>
+        <source>%1 (read-out)</source>
+        <translation>%1 (lettura)</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;Warm-up skipped&lt;/b&gt;; stability band ±%1 °C around the first measured second</source>
+        <translation>&lt;b&gt;Riscaldamento saltato&lt;/b&gt;; banda di stabilità ±%1 °C attorno al primo secondo misurato</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;Not settled&lt;/b&gt;: %1</source>
+        <translation>&lt;b&gt;Non stabile&lt;/b&gt;: %1</translation>
+    </message>
+    <message>
+        <source>No temperatures: the band cannot be checked</source>
+        <translation>Nessuna temperatura: la banda non può essere verificata</translation>
+    </message>
 </context>
 <context>
     <name>rimu::widgets::ChartsCurvePlot</name>
