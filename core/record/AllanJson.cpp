@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "record/AllanJson.h"
 
+#include <cmath>
+
 namespace rimu::record {
 
 using nlohmann::json;
@@ -47,6 +49,17 @@ void estimateParams(AllanChannel& c) {
   }
 }
 
+void applyMotion(AllanChannel& c, const MotionReport& m) {
+  c.motion = m;
+  if (m.is_static || !c.haveParams) return;
+  c.params.warning = m.text + (c.params.warning.empty() ? "" : "; " + c.params.warning);
+  for (auto& p : c.params.fit)
+    if (p.determined) {
+      p.inconsistent = true;
+      p.note = m.text + (p.note.empty() ? "" : "; " + p.note);
+    }
+}
+
 json paramsJson(const AllanChannel& r) {
   json params = json::object(), readout = json::object(), reasons = json::object();
   for (Term t : kAllTerms) {
@@ -65,7 +78,12 @@ json paramsJson(const AllanChannel& r) {
                    {"hi", p.hi * u.display_per_si},
                    {"unit", u.display},
                    {"value_si", p.value},
-                   {"unit_si", u.si}};
+                   {"unit_si", u.si},
+                   {"source", paramSourceName(p.source)}};
+      if (p.inconsistent) {
+        params[k]["inconsistent"] = true;
+        params[k]["note"] = p.note;
+      }
     } else {
       params[k] = nullptr;
       reasons[k] = p.reason;
@@ -76,7 +94,39 @@ json paramsJson(const AllanChannel& r) {
     else
       readout[k] = nullptr;
   }
-  return json{{"params", params}, {"readout", readout}, {"not_determined", reasons}};
+  json doc{{"params", params}, {"readout", readout}, {"not_determined", reasons}};
+  if (r.haveParams) doc["fit"] = fitJson(r.params);
+  if (r.motion) {
+    const MotionReport& m = *r.motion;
+    auto n = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    doc["motion"] = {{"static", m.is_static},        {"windows", m.windows},
+                     {"moving", m.moving},           {"floor", m.floor},
+                     {"first_t", n(m.first_t_s)},    {"worst_t", n(m.worst_t_s)},
+                     {"worst_ratio", m.worst_ratio}, {"text", m.text}};
+  }
+  return doc;
+}
+
+json fitJson(const NoiseParams& p) {
+  json misfits = json::array();
+  for (const Misfit& m : p.misfits)
+    misfits.push_back({{"tau_lo", m.tau_lo_s},
+                       {"tau_hi", m.tau_hi_s},
+                       {"ratio", m.ratio},
+                       {"tau_worst", m.tau_worst_s},
+                       {"terms", m.terms}});
+  json f{{"tau_min", p.fit_tau_min_s}, {"tau_max", p.fit_tau_max_s},
+         {"points", p.fit_points},     {"chi2_per_dof", p.chi2_per_dof},
+         {"consistent", p.consistent()}, {"warning", p.warning},
+         {"misfits", misfits}};
+  if (p.filter_tau_s > 0)
+    f["filter"] = {{"tau", p.filter_tau_s},
+                   {"time_constant", p.filter_time_constant_s},
+                   {"slope", p.filter_slope},
+                   {"note", p.filter_note}};
+  else
+    f["filter"] = nullptr;
+  return f;
 }
 
 json channelJson(const AllanChannel& r) {

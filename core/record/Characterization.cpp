@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace rimu::record {
 
@@ -52,13 +53,27 @@ Result<std::unique_ptr<Characterization>> Characterization::create(
 void Characterization::onDeviceInfo(const DeviceInfo& info) {
   if (!error_.empty()) return;
   const int n = int(info.boards.size());
+  have_info_ = true;
   if (n_boards_ == 0) {
     if (!(info.rate_hz > 0)) {
       error_ = "DEVICE_INFO has no frame rate";
       return;
     }
+    start(n, info.rate_hz);
+    return;
+  }
+  if (n != n_boards_)
+    error_ = "the device changed from " + std::to_string(n_boards_) + " to " + std::to_string(n) +
+             " boards during the session";
+  else if (std::abs(info.rate_hz - rate_hz_) > 1e-9 * rate_hz_)
+    error_ = "the frame rate changed from " + std::to_string(rate_hz_) + " Hz to " +
+             std::to_string(info.rate_hz) + " Hz during the session";
+}
+
+void Characterization::start(int n, double rate_hz) {
+  {
     n_boards_ = n;
-    rate_hz_ = info.rate_hz;
+    rate_hz_ = rate_hz;
     if (opt_.boards.empty()) {
       for (int b = 0; b < n; ++b) sel_.push_back(b);
     } else {
@@ -89,7 +104,8 @@ void Characterization::onDeviceInfo(const DeviceInfo& info) {
     for (int b : sel_)
       for (const char* s : kSensors)
         for (const char* a : kAxes)
-          names_.push_back("b" + std::to_string(b + 1) + "." + s + "." + a);
+          names_.push_back((source_prefix_ == "b" ? "b" + std::to_string(b + 1) : source_prefix_) +
+                           "." + s + "." + a);
     values_.assign(names_.size(), kNaN);
     allan::StreamingOptions so;
     so.tau0_s = 1.0 / rate_hz_;
@@ -101,19 +117,53 @@ void Characterization::onDeviceInfo(const DeviceInfo& info) {
     }
     allan_ = std::make_unique<allan::StreamingAllan>(std::move(*a));
     phase_ = opt_.skip_warmup ? Phase::Measuring : Phase::WarmingUp;
+  }
+}
+
+namespace {
+constexpr size_t kProbeFrames = 32;
+}
+
+void Characterization::probe(const SensorFrame& f) {
+  if (!probe_.empty() && f.t_s <= probe_.back().t_s) return;
+  probe_.push_back(f);
+  if (probe_.size() < kProbeFrames) return;
+  std::vector<double> steps;
+  for (size_t i = 1; i < probe_.size(); ++i) steps.push_back(probe_[i].t_s - probe_[i - 1].t_s);
+  std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
+  const double dt = steps[steps.size() / 2];
+  if (!(dt > 0) || !std::isfinite(dt)) {
+    error_ = "the recording has no DEVICE_INFO and its time stamps give no rate";
     return;
   }
-  if (n != n_boards_)
-    error_ = "the device changed from " + std::to_string(n_boards_) + " to " + std::to_string(n) +
-             " boards during the session";
-  else if (std::abs(info.rate_hz - rate_hz_) > 1e-9 * rate_hz_)
-    error_ = "the frame rate changed from " + std::to_string(rate_hz_) + " Hz to " +
-             std::to_string(info.rate_hz) + " Hz during the session";
+  start(f.n_boards, 1.0 / dt);
+  if (!error_.empty()) return;
+  std::vector<SensorFrame> held;
+  held.swap(probe_);
+  for (const SensorFrame& h : held) onSensorFrame(h);
+}
+
+void Characterization::onImuSample(const ImuSample& s) {
+  if (!error_.empty() || phase_ == Phase::Done) return;
+  if (n_boards_ > 0 && source_prefix_ != "imu") return;  // a cube's session: not its channels
+  source_prefix_ = "imu";
+  SensorFrame f;
+  f.t_s = s.t_s;
+  f.n_boards = 1;
+  BoardSample& b = f.boards[0];
+  b.gyr_radps = s.gyr_radps;
+  b.acc_mps2 = s.acc_mps2;
+  b.temp_degC = s.temp_degC;
+  onSensorFrame(f);
 }
 
 void Characterization::onSensorFrame(const SensorFrame& f) {
   if (!error_.empty() || phase_ == Phase::Done) return;
-  if (n_boards_ == 0) return;  // the decoder holds frames until DEVICE_INFO: not reached
+  if (n_boards_ == 0) {
+    // A recording without DEVICE_INFO (an SI CSV): learn the rate first.
+    probe(f);
+    return;
+  }
   if (f.n_boards != n_boards_) {
     error_ = "a sensor frame has " + std::to_string(f.n_boards) + " boards, DEVICE_INFO " +
              std::to_string(n_boards_);
@@ -131,6 +181,7 @@ void Characterization::onSensorFrame(const SensorFrame& f) {
     if (!s.has(kBoardError) && std::isfinite(s.temp_degC)) {
       sum_[size_t(b)] += s.temp_degC;
       n_[size_t(b)] += 1;
+      any_temperature_ = true;
     }
   }
   last_t_s_ = f.t_s;
@@ -142,6 +193,15 @@ void Characterization::onSensorFrame(const SensorFrame& f) {
 }
 
 void Characterization::secondDone(double t_s) {
+  // Warm-up detection needs temperatures: a recording without them (a CSV
+  // without temperature columns) is measured from the end of its first data
+  // second, and the note says why.
+  if (phase_ == Phase::WarmingUp && second_ == 0 && !any_temperature_) {
+    startMeasuring(t_s, std::string("warm-up detection could not run: the recording has no board "
+                                    "temperatures") +
+                            (have_info_ ? "" : " and no DEVICE_INFO") +
+                            "; measuring from its first second");
+  }
   const size_t ring = seconds_.empty() ? 0 : seconds_[0].size();
   for (size_t b = 0; b < size_t(n_boards_); ++b) {
     const double mean = n_[b] > 0 ? sum_[b] / n_[b] : kNaN;
@@ -149,6 +209,9 @@ void Characterization::secondDone(double t_s) {
     latest_[b] = mean;
     seconds_[b][ring_head_] = mean;
     if (phase_ == Phase::Measuring && std::isfinite(mean)) {
+      // Warm-up skipped (or no temperature when it ended): the band is
+      // around the first measured second, so a drift still shows.
+      if (!std::isfinite(ref_[b])) ref_[b] = mean;
       tmin_[b] = std::isfinite(tmin_[b]) ? std::min(tmin_[b], mean) : mean;
       tmax_[b] = std::isfinite(tmax_[b]) ? std::max(tmax_[b], mean) : mean;
       tsum_[b] += mean;
@@ -246,6 +309,13 @@ void Characterization::measure(const SensorFrame& f) {
     for (int i = 0; i < 3; ++i) values_[k++] = bad ? kNaN : s.acc_mps2[size_t(i)];
   }
   allan_->push(values_.data());
+  if (motion_.size() != values_.size()) motion_.assign(values_.size(), MotionChannel{});
+  if (motion_frames_ == 0) motion_t0_s_ = f.t_s;  // the window's start
+  for (size_t i = 0; i < values_.size(); ++i) motionSample(i, values_[i]);
+  if (++motion_frames_ >= std::max<int64_t>(2, std::llround(rate_hz_))) {
+    motionWindowDone(motion_t0_s_);
+    motion_frames_ = 0;
+  }
   ++measured_frames_;
   last_measured_t_s_ = f.t_s;
   const double measured = double(allan_->frames()) / rate_hz_;
@@ -257,6 +327,86 @@ void Characterization::measure(const SensorFrame& f) {
     phase_ = Phase::Done;
     autosave_due_ = true;
   }
+}
+
+namespace {
+constexpr size_t kFloorWindows = 120;
+}
+
+void Characterization::motionSample(size_t k, double v) {
+  if (!std::isfinite(v)) return;
+  MotionChannel& m = motion_[k];
+  m.s += v;
+  m.s2 += v * v;
+  ++m.n;
+}
+
+void Characterization::judgeWindow(MotionChannel& m, double mean, double sd, double t_s) {
+  MotionReport& r = m.rep;
+  ++r.windows;
+  r.floor = m.floor;
+  if (m.floor > 0) {
+    double raw = sd / m.floor, ratio = raw / kMotionStd;
+    if (std::isfinite(m.prev_mean)) {
+      const double step = std::abs(mean - m.prev_mean) / m.floor;
+      raw = std::max(raw, step);
+      ratio = std::max(ratio, step / kMotionStep);
+    }
+    if (ratio > 1) {
+      ++r.moving;
+      if (!std::isfinite(r.first_t_s)) r.first_t_s = t_s;
+      if (raw > r.worst_ratio) {
+        r.worst_ratio = raw;
+        r.worst_t_s = t_s;
+      }
+    }
+  }
+  m.prev_mean = mean;
+  const double frac = r.windows > 0 ? double(r.moving) / r.windows : 0;
+  r.is_static = !(frac > kMaxMovingFraction || r.worst_ratio > kMotionBump);
+  r.text.clear();
+  if (!r.is_static) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "not static: %d of %d 1 s windows move (%.1f %%), from t = %.0f s, up to %.0f x "
+                  "the noise floor at t = %.0f s: the Allan curve holds the motion, its parameters "
+                  "are not the sensor's noise",
+                  r.moving, r.windows, 100.0 * frac, r.first_t_s, r.worst_ratio, r.worst_t_s);
+    r.text = buf;
+  }
+}
+
+void Characterization::motionWindowDone(double t_s) {
+  const double t = t_s - first_t_s_;  // data seconds, as the warnings
+  for (MotionChannel& m : motion_) {
+    const double mean = m.n > 0 ? m.s / m.n : kNaN;
+    const double sd =
+        m.n > 1 ? std::sqrt(std::max(0.0, (m.s2 - m.s * m.s / m.n) / (m.n - 1))) : kNaN;
+    m.s = m.s2 = 0;
+    m.n = 0;
+    if (!std::isfinite(sd)) continue;
+    if (!std::isfinite(m.floor)) {
+      m.early.push_back({mean, sd});
+      if (m.early.size() < kFloorWindows) continue;
+      std::vector<double> sds;
+      for (const auto& e : m.early) sds.push_back(e.second);
+      std::nth_element(sds.begin(), sds.begin() + long(sds.size() / 10), sds.end());
+      m.floor = sds[sds.size() / 10];
+      const double t_first = t - double(m.early.size() - 1);
+      for (size_t i = 0; i < m.early.size(); ++i)
+        judgeWindow(m, m.early[i].first, m.early[i].second, t_first + double(i));
+      m.early.clear();
+      m.early.shrink_to_fit();
+      continue;
+    }
+    judgeWindow(m, mean, sd, t);
+  }
+}
+
+std::vector<MotionReport> Characterization::motionReports() const {
+  std::vector<MotionReport> out;
+  for (const MotionChannel& m : motion_) out.push_back(m.rep);
+  return out;
 }
 
 bool Characterization::takeAutosaveDue() {
@@ -312,12 +462,33 @@ std::optional<json> Characterization::allanJson(
       estimateParams(c);
     else
       c.paramsError = "no tau could be computed yet";
+    if (i < motion_.size() && motion_[i].rep.windows > 0) applyMotion(c, motion_[i].rep);
     chans.push_back(std::move(c));
   }
   if (keep_going && !keep_going(devs.size(), devs.size())) return std::nullopt;
   const double skip =
       std::isfinite(measure_t0_s_) && std::isfinite(first_t_s_) ? measure_t0_s_ - first_t_s_ : 0.0;
   return allanDocument(input, "rimu", allan::DevType::OADEV, opt_.confidence, skip, chans);
+}
+
+json Characterization::motionJson() const {
+  // The rule (MotionCheck.h): a channel that is not static is listed; the
+  // session is static when every channel is.
+  json moving = json::array();
+  bool all = true;
+  for (size_t i = 0; i < motion_.size() && i < names_.size(); ++i) {
+    const MotionReport& r = motion_[i].rep;
+    if (r.is_static) continue;
+    all = false;
+    moving.push_back({{"channel", names_[i]},
+                      {"moving", r.moving},
+                      {"windows", r.windows},
+                      {"first_t_s", num(r.first_t_s)},
+                      {"worst_t_s", num(r.worst_t_s)},
+                      {"worst_ratio", r.worst_ratio},
+                      {"text", r.text}});
+  }
+  return json{{"static", all}, {"channels", moving}};
 }
 
 json Characterization::summaryJson() const {
@@ -358,7 +529,8 @@ json Characterization::summaryJson() const {
               {"stability_band_degC", opt_.stability_band_degC},
               {"temperatures", temps},
               {"warnings", warns},
-              {"warnings_dropped", warnings_dropped_}};
+              {"warnings_dropped", warnings_dropped_},
+              {"motion", motionJson()}};
 }
 
 size_t Characterization::memoryBytes() const {

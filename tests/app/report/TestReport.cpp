@@ -8,9 +8,12 @@
 #include <QFile>
 #include <QImage>
 #include <QProcess>
+#include <QRegularExpression>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include <nlohmann/json.hpp>
 
 #include "CliRunner.h"
 
@@ -100,6 +103,91 @@ class TestReport : public QObject {
     QImage t(png9 + ".png");
     QVERIFY(!t.isNull());
     QVERIFY(colouredPixels(t, 0.08, 0.1, 0.95, 0.4) > 300);
+  }
+
+  void characterizeInputDirectoryHasFacesAndTemperatures() {
+    // Issue 16 item 5: `rimu characterize --input FILE` writes its results
+    // into a directory without the recording; the board pages showed
+    // "face - . temperature -". The report now reads the recording named by
+    // the Allan JSON's "input".
+    const QString dir = tmp_.filePath("char");
+    auto c = runCli({"characterize", "--input", session_ + "/stream.rimu", "--duration", "30",
+                     "--no-warmup", "--quiet", "--out", dir});
+    QVERIFY2(c.exitCode == 0, qPrintable(c.err));
+    QVERIFY(!QFile::exists(dir + "/stream.rimu"));
+    const QString pdf = tmp_.filePath("char.pdf");
+    auto r = runCli({"report", dir, "--pdf", pdf});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    int code = 0;
+    const QString text = run("pdftotext", {"-f", "2", "-l", "2", pdf, "-"}, &code);
+    QCOMPARE(code, 0);
+    QVERIFY2(text.contains("face +X"), qPrintable(text.left(400)));
+    QVERIFY2(QRegularExpression("temperature [0-9]").match(text).hasMatch(),
+             qPrintable(text.left(400)));
+  }
+
+  void characterizeReadsAnSiCsvWithoutTemperatures() {
+    // Issue 18 item 4: a recording converted by `rimu decode --csv`, its
+    // temperature columns dropped (a foreign IMU has none), is characterized;
+    // warm-up detection says it could not run and why.
+    auto d = runCli({"decode", session_ + "/stream.rimu", "--csv", tmp_.filePath("s.csv")});
+    QVERIFY2(d.exitCode == 0, qPrintable(d.err));
+    QFile in(tmp_.filePath("s.csv")), out(tmp_.filePath("nt.csv"));
+    QVERIFY(in.open(QIODevice::ReadOnly) && out.open(QIODevice::WriteOnly));
+    QList<int> keep;
+    bool header = true;
+    while (!in.atEnd()) {
+      const QList<QByteArray> f = in.readLine().trimmed().split(',');
+      if (header)
+        for (int i = 0; i < f.size(); ++i)
+          if (!f[i].endsWith(".temp")) keep.push_back(i);
+      header = false;
+      QByteArrayList row;
+      for (int i : keep) row.push_back(i < f.size() ? f[i] : QByteArray());
+      out.write(row.join(',') + '\n');
+    }
+    out.close();
+    const QString dir = tmp_.filePath("charcsv");
+    auto c = runCli({"characterize", "--input", tmp_.filePath("nt.csv"), "--duration", "30",
+                     "--quiet", "--out", dir});
+    QVERIFY2(c.exitCode == 0, qPrintable(c.err));
+    QVERIFY2(c.err.contains("warm-up: warm-up detection could not run: the recording has no board "
+                            "temperatures and no DEVICE_INFO"),
+             qPrintable(c.err));
+    QFile a(dir + "/allan.json");
+    QVERIFY(a.open(QIODevice::ReadOnly));
+    const nlohmann::json j = nlohmann::json::parse(a.readAll().toStdString());
+    QCOMPARE(j["channels"].size(), size_t{36});
+    QVERIFY(!j["channels"][0]["points"].empty());
+  }
+
+  void misfitIsTheVerdictsFirstWord() {
+    // Issue 18: a judged term taken from the read-out because the fit does
+    // not hold is "CHECK", not PASS/FAIL, and the board page says why first.
+    QFile f(session_ + "/allan.json");
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    nlohmann::json j = nlohmann::json::parse(f.readAll().toStdString());
+    for (auto& c : j["channels"])
+      if (c["name"] == "b1.gyr.x" && c["params"]["N"].is_object()) {
+        c["params"]["N"]["source"] = "readout";
+        c["params"]["N"]["inconsistent"] = true;
+        c["fit"]["warning"] = "model does not fit: it leaves the data's 68.3 % band";
+      }
+    const QString dir = tmp_.filePath("misfit");
+    QVERIFY(QDir().mkpath(dir));
+    QFile o(dir + "/allan.json");
+    QVERIFY(o.open(QIODevice::WriteOnly));
+    o.write(QByteArray::fromStdString(j.dump()));
+    o.close();
+    const QString pdf = tmp_.filePath("misfit.pdf");
+    auto r = runCli({"report", dir, "--pdf", pdf});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    int code = 0;
+    const QString p1 = run("pdftotext", {"-f", "1", "-l", "1", "-layout", pdf, "-"}, &code);
+    QVERIFY2(QRegularExpression("\\bb1\\b.*CHECK").match(p1).hasMatch(), qPrintable(p1));
+    const QString p2 = run("pdftotext", {"-f", "2", "-l", "2", pdf, "-"}, &code);
+    QVERIFY2(p2.contains("b1.gyr.x: model does not "), qPrintable(p2.left(600)));  // pdftotext writes the "fi" ligature
+    QVERIFY(p2.contains("(read-out)"));
   }
 
   void batchReportFromTheCatalog() {

@@ -229,6 +229,119 @@ class TestCharacterization : public QObject {
     QCOMPARE(full->dump(), (*c)->allanJson("in").dump());
   }
 
+  void csvWithoutDeviceInfoOrTemperaturesIsCharacterized() {
+    // Issue 18 item 4: an SI CSV (rimu decode --csv) has no DEVICE_INFO and,
+    // from a foreign IMU, no temperatures. The board count comes from the
+    // frames, the rate from the time stamps, and warm-up detection says it
+    // could not run instead of waiting forever.
+    CharacterizationOptions o;
+    o.duration_s = 20;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    std::mt19937 rng(7);
+    feed(**c, 2, 50, 0, 30, [](double, int) { return kNaN; }, rng);
+    QVERIFY2((*c)->error().empty(), (*c)->error().c_str());
+    QVERIFY((*c)->done());
+    const auto p = (*c)->progress();
+    QVERIFY(std::abs(p.measured_s - 20) < 0.05);
+    QCOMPARE((*c)->channelNames().size(), size_t{12});
+    const auto sum = (*c)->summaryJson();
+    QCOMPARE(sum["rate_hz"].get<double>(), 50.0);
+    const std::string note = sum["warmup"]["note"].get<std::string>();
+    QVERIFY2(note.rfind("warm-up detection could not run: the recording has no board temperatures "
+                        "and no DEVICE_INFO",
+                        0) == 0,
+             note.c_str());
+    const auto doc = (*c)->allanJson("x.csv");
+    QCOMPARE(doc["channels"].size(), size_t{12});
+    QVERIFY(!doc["channels"][0]["points"].empty());
+  }
+
+  void skippedWarmUpStillChecksTheBand() {
+    // Issue 17 item 5: with the warm-up skipped the band had no reference,
+    // so a 4 degC rise gave "No temperature warnings". The reference is now
+    // the first measured second.
+    CharacterizationOptions o;
+    o.duration_s = 100;
+    o.skip_warmup = true;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    (*c)->onDeviceInfo(info(1, 20));
+    std::mt19937 rng(5);
+    feed(**c, 1, 20, 0, 101, [](double t, int) { return 30 + 0.04 * t; }, rng);
+    QVERIFY((*c)->done());
+    QCOMPARE((*c)->settleNote(), std::string("warm-up skipped"));
+    QVERIFY(!(*c)->warnings().empty());
+    QCOMPARE((*c)->warnings().front().board, 1);
+    QVERIFY(std::abs((*c)->warnings().front().ref_degC - 30.02) < 0.05);
+  }
+
+  void motionIsDetectedAndMarksTheParameters() {
+    // Issue 17 item 5: a static characterization with bumps says when and
+    // how much, the Allan JSON marks the parameters inconsistent.
+    CharacterizationOptions o;
+    o.duration_s = 300;
+    o.skip_warmup = true;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    (*c)->onDeviceInfo(info(1, 50));
+    std::mt19937 rng(9);
+    std::normal_distribution<double> n(0, 1e-3);
+    SensorFrame f;
+    f.n_boards = 1;
+    for (int k = 0; k < 50 * 301; ++k) {
+      f.t_s = k / 50.0;
+      auto& s = f.boards[0];
+      s.status = kGyrFresh | kAccFresh;
+      const bool bump = (k / 50) % 40 == 39;  // one second in 40: a knock
+      const double a = bump ? 0.2 * std::sin(k * 0.7) : 0.0;
+      s.gyr_radps = {n(rng) + a, n(rng), n(rng)};
+      s.acc_mps2 = {n(rng), n(rng), 9.81 + n(rng)};
+      s.temp_degC = 30;
+      (*c)->onSensorFrame(f);
+    }
+    QVERIFY((*c)->done());
+    const auto reps = (*c)->motionReports();
+    QCOMPARE(reps.size(), size_t{6});
+    QVERIFY(!reps[0].is_static);  // b1.gyr.x
+    qInfo("b1.gyr.x: %s", reps[0].text.c_str());
+    QVERIFY2(reps[0].moving >= 7 && reps[0].moving <= 16, std::to_string(reps[0].moving).c_str());
+    QVERIFY(std::abs(reps[0].first_t_s - 39) < 0.5);
+    QVERIFY2(reps[0].text.rfind("not static: ", 0) == 0, reps[0].text.c_str());
+    QVERIFY(reps[1].is_static && reps[5].is_static);
+    const auto sum = (*c)->summaryJson();
+    QCOMPARE(sum["motion"]["static"].get<bool>(), false);
+    QCOMPARE(sum["motion"]["channels"][0]["channel"].get<std::string>(), std::string("b1.gyr.x"));
+    const auto doc = (*c)->allanJson("x");
+    const auto& ch = doc["channels"][0];
+    QVERIFY(ch["motion"]["static"] == false);
+    QVERIFY(ch["fit"]["warning"].get<std::string>().rfind("not static", 0) == 0);
+    QVERIFY(ch["params"]["N"].is_null() || ch["params"]["N"]["inconsistent"] == true);
+    QVERIFY(doc["channels"][1]["motion"]["static"] == true);
+  }
+
+  void genericImuSamplesAreOneSensor() {
+    CharacterizationOptions o;
+    o.duration_s = 10;
+    o.skip_warmup = true;
+    auto c = Characterization::create(o);
+    QVERIFY(c);
+    std::normal_distribution<double> n(0, 1e-3);
+    std::mt19937 rng(3);
+    for (int k = 0; k < 1500; ++k) {
+      ImuSample s;
+      s.t_s = k * 0.01;
+      s.index = uint64_t(k);
+      s.gyr_radps = {n(rng), n(rng), n(rng)};
+      s.acc_mps2 = {n(rng), n(rng), 9.81 + n(rng)};
+      (*c)->onImuSample(s);
+    }
+    QVERIFY2((*c)->error().empty(), (*c)->error().c_str());
+    QVERIFY((*c)->done());
+    QCOMPARE((*c)->channelNames().front(), std::string("imu.gyr.x"));
+    QCOMPARE((*c)->channelNames().size(), size_t{6});
+  }
+
   void deviceChangesStopTheSession() {
     CharacterizationOptions o;
     o.skip_warmup = true;
