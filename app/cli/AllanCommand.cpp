@@ -280,10 +280,15 @@ int runAllan(int argc, char** argv, int first) {
   }
   // Is the record static? (record/MotionCheck.h) Motion or bumps make K and
   // R out of the motion: the result says so instead of giving tight intervals.
+  // One channel at a time through one reused buffer: the compact columns'
+  // doubles never exist all at once.
+  std::vector<double> samples;
   for (size_t i = 0; i < cols.size(); ++i)
-    if (!results[i].dev.points.empty() && results[i].kind == InputKind::Rate)
-      record::applyMotion(results[i],
-                          record::checkMotion(cols[i].values, cols[i].rate_hz, cols[i].t0_s));
+    if (!results[i].dev.points.empty() && results[i].kind == InputKind::Rate) {
+      samples.resize(size_t(cols[i].values.size()));
+      cols[i].values.copyTo(samples.data());
+      record::applyMotion(results[i], record::checkMotion(samples, cols[i].rate_hz, cols[i].t0_s));
+    }
   for (const ChannelResult& r : results)
     if (r.motion && !r.motion->is_static)
       std::fprintf(stderr, "rimu allan: warning: %s: %s\n", r.name.c_str(), r.motion->text.c_str());
