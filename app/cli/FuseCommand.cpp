@@ -47,12 +47,15 @@ struct InSink : FrameSink {
   fusion::Fuser* fuser = nullptr;
   fusion::Comparison* cmp = nullptr;
   uint64_t frames = 0;
+  double t_first = kNaN, t_last = kNaN;
   void onDeviceInfo(const DeviceInfo& i) override {
     fuser->onDeviceInfo(i);
     if (cmp) cmp->onDeviceInfo(i);
   }
   void onSensorFrame(const SensorFrame& f) override {
     ++frames;
+    if (frames == 1) t_first = f.t_s;
+    t_last = f.t_s;
     fuser->onSensorFrame(f);
     if (cmp) cmp->onSensorFrame(f);
   }
@@ -174,6 +177,16 @@ int runFuse(int argc, char** argv, int first) {
     }
     if (std::fflush(f) != 0 || std::ferror(f))
       return fail("rimu fuse: cannot write " + *evPath + ": " + std::strerror(errno));
+  }
+  // --skip past the end leaves the comparison nothing: a table of NaN would
+  // look like a result.
+  if (cmp && cmp->distribution().front().weighted.n == 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "--skip %g s leaves no sample for --distribution: the recording spans %.3f s "
+                  "(%llu frames)",
+                  *skip, is.t_last - is.t_first, (unsigned long long)is.frames);
+    return fail("rimu fuse: " + name + ": " + buf);
   }
   std::FILE* so = out == stdout ? stderr : stdout;
   if (cmp) std::fputs(cmp->report().c_str(), so);

@@ -6,10 +6,13 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 
 #include "link/Commander.h"
 #include "link/SerialSource.h"
 #include "record/AtomicFile.h"
+#include "record/Manifest.h"
 #include "session/Recorder.h"
 
 namespace rimu::cli {
@@ -30,11 +33,21 @@ class RecorderSink final : public link::ByteSink {
 }  // namespace
 
 int runLive(const LiveOptions& opt) {
+  namespace fs = std::filesystem;
   const std::string who = "rimu " + opt.command + ": ";
+  auto spec = link::portSpec(QString::fromStdString(opt.port), opt.baud);
+  if (!spec) {
+    std::fprintf(stderr, "%s--port: %s\n", who.c_str(), spec.error().message.c_str());
+    return 2;
+  }
+  const bool network = spec->kind == link::SourceSpec::Network;
+  std::error_code ec;
+  const bool dirExisted = fs::exists(opt.dir, ec);
   session::RecorderOptions ro;
   ro.dir = opt.dir;
   ro.resume = opt.resume;
-  ro.source = {{"kind", "serial"}, {"path", opt.port}, {"baud", opt.baud}};
+  ro.source = {{"kind", network ? "network" : "serial"}, {"path", opt.port}};
+  if (!network) ro.source["baud"] = opt.baud;
   ro.configuration = opt.configuration;
   ro.frames = opt.frames;
   auto rec = session::Recorder::create(ro, record::hostNow_s());
@@ -49,15 +62,17 @@ int runLive(const LiveOptions& opt) {
   static char* argv[] = {arg0, nullptr};
   QCoreApplication app(argc, argv);
 
-  link::SourceSpec spec;
-  spec.kind = link::SourceSpec::Serial;
-  spec.path = QString::fromStdString(opt.port);
-  spec.baud = opt.baud;
-  spec.reconnect = true;
-  spec.silence_s = opt.silence_s;
-  link::SerialSource source(spec);
+  spec->reconnect = true;
+  spec->silence_s = opt.silence_s;
+  std::unique_ptr<link::Source> sourcePtr = link::makeSource(*spec);
+  link::Source& source = *sourcePtr;
   RecorderSink sink(recorder);
   source.setSink(&sink);
+  bool everOpened = false;
+  const auto status = [&] {
+    if (auto* serial = dynamic_cast<link::SerialSource*>(&source)) return serial->status();
+    return source.describe() + QStringLiteral(": connected");
+  };
 
   link::Commander commander([&](const std::vector<uint8_t>& b) {
     source.write(QByteArray(reinterpret_cast<const char*>(b.data()), qsizetype(b.size())));
@@ -82,9 +97,10 @@ int runLive(const LiveOptions& opt) {
   };
 
   QObject::connect(&source, &link::Source::opened, [&] {
+    everOpened = true;
     const double now = record::hostNow_s();
-    recorder.linkBack(now, source.status().toStdString());
-    if (!opt.quiet) std::fprintf(stderr, "%s%s\n", who.c_str(), qPrintable(source.status()));
+    recorder.linkBack(now, status().toStdString());
+    if (!opt.quiet) std::fprintf(stderr, "%s%s\n", who.c_str(), qPrintable(status()));
     // On every connection: ask who it is, configure, start.
     commander.getInfo(now, report);
     if (opt.rate_hz) commander.setRate(*opt.rate_hz, now, report);
@@ -131,6 +147,21 @@ int runLive(const LiveOptions& opt) {
   if (auto s = recorder.close(record::hostNow_s(), stopReason); !s) {
     if (rc == 0) std::fprintf(stderr, "%s%s\n", who.c_str(), s.error().message.c_str());
     rc = 1;
+  }
+  // The port never opened (a typo): nothing was recorded, so what create()
+  // made goes again and the corrected command can use the same DIR.
+  if (!everOpened && rc != 0 && !opt.resume) {
+    sourcePtr.reset();
+    rec->reset();
+    if (!dirExisted) {
+      fs::remove_all(opt.dir, ec);
+    } else {
+      for (const char* f : {record::kStreamName, record::kHostTimesName, record::kManifestName})
+        fs::remove(fs::path(opt.dir) / f, ec);
+    }
+    std::fprintf(stderr, "%snothing recorded; %s %s\n", who.c_str(), opt.dir.c_str(),
+                 dirExisted ? "left as it was" : "removed");
+    return rc;
   }
   if (!opt.quiet) {
     const DecodeStats& st = recorder.stats();

@@ -6,15 +6,14 @@
 #include "Args.h"
 #include "Commands.h"
 #include "LiveRecording.h"
+#include "link/Source.h"
 #include "record/AtomicFile.h"
 
 namespace rimu::cli {
 namespace {
 
 const std::vector<OptionSpec> kSpecs = {
-    {"--port", "PATH",
-     "serial port or pseudo-terminal by path: /dev/ttyACM0, /dev/pts/5, a 'rimu simulate --link' "
-     "symlink"},
+    {"--port", "PATH", link::kPortHelp},
     {"--baud", "B", "baud rate in bit/s (default 115200; a USB VCP or a pty ignores it)"},
     {"--out", "DIR", "session directory to create (stream.rimu, host-times.bin, manifest.json)"},
     {"--duration", "S",

@@ -22,4 +22,17 @@ std::unique_ptr<Source> makeSource(const SourceSpec& spec) {
   return nullptr;
 }
 
+Result<SourceSpec> portSpec(const QString& text, qint32 baud) {
+  SourceSpec s;
+  s.path = text;
+  s.baud = baud;
+  if (isNetworkUrl(text)) {
+    if (auto a = parseNetworkAddress(text); !a) return a.error();
+    s.kind = SourceSpec::Network;
+  } else {
+    s.kind = SourceSpec::Serial;
+  }
+  return s;
+}
+
 }  // namespace rimu::link

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "common/Result.h"
+
 namespace rimu::link {
 
 class ByteSink {
@@ -67,5 +69,15 @@ struct SourceSpec {
 };
 
 std::unique_ptr<Source> makeSource(const SourceSpec& spec);
+
+// What a --port names, for every command and the station: tcp://HOST:PORT or
+// udp://HOST:PORT is a network source (NetworkSource.h), anything else a
+// serial port or pseudo-terminal by path. A malformed network URL is an Error
+// naming it and what is expected.
+Result<SourceSpec> portSpec(const QString& text, qint32 baud = 115200);
+// The --port help text: what portSpec accepts.
+inline constexpr const char* kPortHelp =
+    "serial port or pseudo-terminal by path (/dev/ttyACM0, /dev/pts/5, a 'rimu simulate --link' "
+    "symlink), or a network stream tcp://HOST:PORT or udp://HOST:PORT";
 
 }  // namespace rimu::link

@@ -5,6 +5,7 @@
 // "true", "null", "12.5". Strings are shown JSON-escaped (a newline in a
 // corrupt file must not break the one line) and cut at 40 characters.
 #include <cstdio>
+#include <exception>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -28,6 +29,30 @@ inline std::string oneLine(const std::string& s) {
       out += buf;
     } else {
       out += ch;
+    }
+  }
+  return out;
+}
+
+// What nlohmann::json's parse error says, for a one-line message: its
+// "[json.exception.parse_error.101] parse error at line 1, column 1: " prefix
+// becomes "at line 1, column 1: ", control bytes are escaped and the text is
+// cut at 160 characters.
+inline std::string jsonParseWhy(const std::exception& e) {
+  std::string why = e.what();
+  if (const size_t at = why.find("] "); why.rfind("[json.exception.", 0) == 0 && at != why.npos)
+    why = why.substr(at + 2);
+  if (why.rfind("parse error ", 0) == 0) why = why.substr(12);
+  if (why.size() > 160) why = why.substr(0, 160) + "...";
+  std::string out;
+  for (const char ch : oneLine(why)) {  // and the bytes of a binary file as \xHH
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x80) {
+      out += ch;
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
     }
   }
   return out;

@@ -10,6 +10,21 @@
 namespace rimu {
 namespace csv {
 
+std::string badRowVerdict(uint64_t good, uint64_t bad, const std::string& first_problem) {
+  const uint64_t rows = good + bad;
+  if (bad == 0 || static_cast<double>(bad) <= kMaxBadRowFraction * static_cast<double>(rows))
+    return {};
+  return std::to_string(bad) + " of " + std::to_string(rows) +
+         " data rows are malformed (more than 1 % are refused); first: " + first_problem;
+}
+
+std::string timeBackwards(uint64_t line, double t_s, uint64_t prev_line, double prev_t_s) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "time %.9g s is before the previous row's %.9g s (line %llu)",
+                t_s, prev_t_s, static_cast<unsigned long long>(prev_line));
+  return "line " + std::to_string(line) + ": " + buf + "; time stamps must not go backwards";
+}
+
 void GapCounter::add(double t_s) {
   if (!has_prev_) {
     has_prev_ = true;
@@ -366,6 +381,11 @@ void CsvDecoder::finish(FrameSink& sink) {
   }
   if (col_[kTime] >= 0) gaps_.finish();
   stats_.gaps = gaps_.gaps();
+  if (phase_ == Phase::Data) {
+    if (auto v = csv::badRowVerdict(stats_.frames, stats_.malformed, stats_.first_problem);
+        !v.empty())
+      fail("CSV: " + v);
+  }
 }
 
 void CsvDecoder::onLine(std::string_view line, uint64_t number, bool overlong, bool terminated,
@@ -585,7 +605,12 @@ void CsvDecoder::dataRow(std::string_view line, uint64_t number, bool terminated
   s.index = index;
   if (col_[kTime] >= 0) {
     s.t_s = v[kTime];
+    if (gaps_.before(s.t_s)) {
+      fail("CSV " + csv::timeBackwards(number, s.t_s, prev_line_, gaps_.previous()));
+      return;
+    }
     gaps_.add(s.t_s);
+    prev_line_ = number;
   } else {
     s.t_s = static_cast<double>(index) / opt_.rate_hz;
   }

@@ -29,11 +29,14 @@
 //   delimiters and spaces are skipped like blank lines.
 // Counted, not fatal (DecodeStats): a row with the wrong number of fields, a
 // non-number, an empty or NaN time, a line over 64 KiB -> malformed (a bad
-// unterminated last line -> truncated); time going backwards or a step over
-// 1.5x the median of the first steps -> gaps (final after finish()).
+// unterminated last line -> truncated) and skipped; a step over 1.5x the
+// median of the first steps -> gaps (final after finish()).
 // Fatal (error(), one line, nothing emitted): no header and no rate; no time
 // column and no rate; a mapped column missing from the header; an unknown
 // unit; a header without any usable column.
+// Fatal after the rows before it (error(), one line naming the line): a time
+// stamp before the previous row's (csv::kTimeBackwards); more than
+// csv::kMaxBadRowFraction of the data rows malformed (judged by finish()).
 
 #include <array>
 #include <cstdint>
@@ -118,6 +121,25 @@ class LineSplitter {
   uint64_t line_no_ = 0;
 };
 
+// The bad-row rule of every text decoder (CSV, ST DataLog, RIMU table;
+// docs/file-formats.md "Bad rows"): a file with more than 1 % of its data
+// rows malformed is refused, since what is left is no longer the recording
+// (one corrupt row in a hundred, an SD card sector say, is skipped and
+// counted). Rows = rows emitted + malformed rows; a bad last line without a
+// line end (an interrupted write) is truncated, not malformed, and does not
+// count.
+inline constexpr double kMaxBadRowFraction = 0.01;
+// Empty when `bad` malformed rows beside `good` rows pass the rule, else the
+// one-line reason: "3 of 4 data rows are malformed (more than 1 % are
+// refused); first: line 2: ...".
+std::string badRowVerdict(uint64_t good, uint64_t bad, const std::string& first_problem);
+
+// Time stamps must not go backwards in a text recording (a time column, the
+// DataLog's T [ms]): "line 31: time 0.2 s is before the previous row's 0.3 s
+// (line 30); time stamps must not go backwards". Equal stamps are fine (the
+// ALLMEMS1 log has 1 s resolution).
+std::string timeBackwards(uint64_t line, double t_s, uint64_t prev_line, double prev_t_s);
+
 // Counts discontinuities of a time column: a step backwards, or a step more
 // than 1.5x the median of the first kWarmup positive steps. The warm-up steps
 // are judged once the median is known, so the count is final after finish().
@@ -125,6 +147,9 @@ class GapCounter {
  public:
   static constexpr int kWarmup = 16;
   static constexpr double kFactor = 1.5;
+  // True when t_s is before the previous time stamp added.
+  bool before(double t_s) const { return has_prev_ && t_s < prev_; }
+  double previous() const { return prev_; }
   void add(double t_s);
   void finish();
   uint64_t gaps() const { return gaps_; }
@@ -232,6 +257,7 @@ class CsvDecoder : public Decoder {
   std::vector<std::string> ignored_;
   std::vector<std::string_view> fields_;  // reused per row
   uint64_t row_index_ = 0;
+  uint64_t prev_line_ = 0;  // line of the previous time stamp
   csv::LineSplitter lines_;
   csv::GapCounter gaps_;
 };

@@ -95,6 +95,13 @@ void StDatalogDecoder::finish(FrameSink& sink) {
   }
   gaps_.finish();
   stats_.gaps = gaps_.gaps();
+  if (!failed_) {
+    if (auto v = csv::badRowVerdict(stats_.frames, stats_.malformed, stats_.first_problem);
+        !v.empty()) {
+      failed_ = true;
+      error_ = "ST DataLog: " + v;
+    }
+  }
 }
 
 
@@ -196,7 +203,7 @@ void StDatalogDecoder::row(std::string_view line, uint64_t number, bool terminat
       return;
     }
     // The RTC restarts at 00:00:00: a jump back by more than half a day is
-    // the next day, a smaller one a real step back (counted as a gap).
+    // the next day, a smaller one a real step back (an error below).
     if (has_tod_ && tod < prev_tod_s_ - kSecondsPerDay / 2) ++days_;
     has_tod_ = true;
     prev_tod_s_ = tod;
@@ -235,7 +242,13 @@ void StDatalogDecoder::row(std::string_view line, uint64_t number, bool terminat
   b.temp_degC = (v[tc] == 0 && v[hc] == 0) ? kNaN : v[tc];
   b.status = kGyrFresh | kAccFresh | kMagFresh;
   if (!std::isnan(b.temp_degC)) b.status |= kTempFresh;
+  if (gaps_.before(t_s)) {
+    failed_ = true;
+    error_ = "ST DataLog " + csv::timeBackwards(number, t_s, prev_line_, gaps_.previous());
+    return;
+  }
   gaps_.add(t_s);
+  prev_line_ = number;
   ++stats_.frames;
   sink.onSensorFrame(f);
 }

@@ -32,8 +32,10 @@
 // A wrong or missing header is fatal (error(), nothing emitted). A bad row
 // (field count, non-number, a line over 64 KiB) is counted in
 // stats().malformed (a bad unterminated last line in stats().truncated) with
-// the first one in first_problem, and skipped. Time going backwards or a step
-// over 1.5x the median of the first steps counts in stats().gaps (final after
+// the first one in first_problem, and skipped; more than 1 % of the rows bad
+// is an error (csv::kMaxBadRowFraction, judged by finish()). Time going
+// backwards is an error naming the line (csv::timeBackwards); a step over
+// 1.5x the median of the first steps counts in stats().gaps (final after
 // finish()).
 
 #include <cstdint>
@@ -74,6 +76,7 @@ class StDatalogDecoder : public Decoder {
   Variant variant_ = Variant::Unknown;
   bool failed_ = false;
   uint64_t row_index_ = 0;
+  uint64_t prev_line_ = 0;  // line of the previous time stamp
   // AllMems: midnight unwrapping.
   bool has_tod_ = false;
   double prev_tod_s_ = 0;

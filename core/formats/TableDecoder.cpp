@@ -138,6 +138,8 @@ void TableDecoder::finish(FrameSink& sink) {
   gaps_.finish();
   stats_.gaps = gaps_.gaps();
   if (error_.empty() && !haveHeader_) error_ = "empty file: expected a RIMU table header";
+  if (error_.empty()) error_ = csv::badRowVerdict(stats_.frames, stats_.malformed,
+                                                   stats_.first_problem);
 }
 
 void TableDecoder::line(std::string_view s, uint64_t number, bool overlong, bool terminated,
@@ -188,8 +190,17 @@ void TableDecoder::row(uint64_t number, bool terminated, FrameSink& sink) {
       return;
     }
   }
-  gaps_.add(t);
   const auto useq = static_cast<uint32_t>(seq);
+  // Time going back is an error, except where the device restarted (its seq
+  // starts again too): `rimu decode` writes such a recording as it came.
+  if (gaps_.before(t) && !(havePrevSeq_ && useq < prevSeq_)) {
+    error_ = csv::timeBackwards(number, t, prevLine_, gaps_.previous());
+    return;
+  }
+  gaps_.add(t);
+  prevLine_ = number;
+  prevSeq_ = useq;
+  havePrevSeq_ = true;
   double stim[kStimFields], ahrs[kAhrsFields], imu[kFields], fused[kFields];
   std::fill(std::begin(stim), std::end(stim), kNaN);
   std::fill(std::begin(ahrs), std::end(ahrs), kNaN);

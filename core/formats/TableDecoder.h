@@ -10,7 +10,9 @@
 //               latest reference sample, so a sample is emitted only when
 //               its values differ from the previous row's, at that row's time
 // Unknown columns are an error naming them (a table is ours; a foreign CSV
-// goes to the generic CSV decoder).
+// goes to the generic CSV decoder). Bad rows are counted and skipped; more
+// than 1 % of them is an error (csv::kMaxBadRowFraction), and so is t_s going
+// backwards unless seq goes back too (a device restart in the recording).
 
 #include <string>
 #include <vector>
@@ -45,6 +47,9 @@ class TableDecoder : public Decoder {
   std::vector<std::string_view> fields_;
   std::vector<double> values_, prevStim_, prevAhrs_;
   int boards_ = 0;
+  uint64_t prevLine_ = 0;
+  uint32_t prevSeq_ = 0;
+  bool havePrevSeq_ = false;
   bool hasStim_ = false, hasAhrs_ = false, hasImu_ = false, hasFused_ = false;
   bool stimDang_ = false, stimDvel_ = false;
 };

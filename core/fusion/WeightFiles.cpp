@@ -17,6 +17,7 @@
 #include <set>
 #include <tuple>
 
+#include "common/JsonDescribe.h"
 #include "protocol/Crc32.h"
 
 namespace rimu::fusion {
@@ -255,7 +256,7 @@ Result<WeightTable> parseWeightsJson(const std::string& text) {
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    return jerr(std::string("invalid JSON: ") + e.what());
+    return jerr("invalid JSON " + jsonParseWhy(e));
   }
   static const std::vector<const char*> kTop{
       "format", "schema_version", "batch",        "method",  "boards", "sensors",

@@ -4,6 +4,8 @@
 // fused noise (docs/fusion.md "Weights").
 #include "fusion/WeightTable.h"
 
+#include "common/JsonDescribe.h"
+
 #include "fusion/EqualWeights.h"
 
 #include <algorithm>
@@ -100,7 +102,8 @@ Result<NoiseSet> parseAllanJson(const std::string& text, const std::string& sour
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    return Error{source + ": invalid JSON: " + e.what()};
+    return Error{source + ": not JSON, expected rimu allan --json output (docs/allan-json.md): " +
+                 jsonParseWhy(e)};
   }
   if (!doc.is_object() || !doc.contains("channels") || !doc["channels"].is_array())
     return Error{source +

@@ -220,6 +220,76 @@ class TestCliDecode : public QObject {
     QVERIFY2(r.err.contains("bad.json") && r.err.contains("boards"), qPrintable(r.err));
   }
 
+  // Issue #17 item 7: bad input that exited 0. Each is refused with one line and exit 1, and
+  // the rule lives in the decoder, so every reading command refuses the same file.
+  void badInputIsRefusedByEveryCommand() {
+    auto write = [&](const QString& name, const QByteArray& b) {
+      QFile f(path(name));
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(b);
+    };
+    // 3 of 4 rows malformed.
+    write("bad-rows.csv", "t_s,gyr_x,gyr_y,gyr_z\n0,1,1,1\n0.01,x,1,1\n0.02,1\n0.03,1,1,1,1\n");
+    for (const QStringList& cmd :
+         {QStringList{"decode", path("bad-rows.csv"), "--stats"},
+          QStringList{"allan", path("bad-rows.csv"), "--params"},
+          QStringList{"export-hdf5", path("bad-rows.csv"), "--out", path("bad-rows.h5")}}) {
+      const auto r = runCli(cmd);
+      QVERIFY2(r.exitCode == 1, qPrintable(cmd.join(' ') + ": " + r.err));
+      QVERIFY2(r.err.contains("bad-rows.csv: CSV: 3 of 4 data rows are malformed (more than 1 % "
+                              "are refused); first: line 3"),
+               qPrintable(r.err));
+      QCOMPARE(r.err.count('\n'), 1);
+    }
+    // Time going backwards: an error naming the line, not gaps=19.
+    QByteArray back = "t_s,gyr_x\n";
+    for (int i = 0; i < 40; ++i) back += QByteArray::number(i % 20 * 0.01) + ",1\n";
+    write("backwards.csv", back);
+    auto r = runCli({"decode", path("backwards.csv"), "--stats"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("CSV line 22: time 0 s is before the previous row's 0.19 s (line 21); "
+                            "time stamps must not go backwards"),
+             qPrintable(r.err));
+    // fuse --distribution --skip past the end: no table of NaN.
+    QCOMPARE(runCli({"weights", RIMU_TEST_DATA "/fusion/allan-cube.json", "--method",
+                     "inverse-variance", "--out", path("w.json")})
+                 .exitCode,
+             0);
+    r = runCli({"fuse", clean_, "--weights", path("w.json"), "--distribution", "--skip", "5000"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("--skip 5000 s leaves no sample for --distribution: the recording "
+                            "spans 119.992 s (15000 frames)"),
+             qPrintable(r.err));
+    QVERIFY(!r.out.contains("nan") && !r.out.contains("STIM300 reference"));
+    // A random file given to rimu weights: our words, not nlohmann's.
+    QByteArray noise(4096, 0);
+    std::mt19937 rng(5);
+    for (auto& c : noise) c = char(rng());
+    write("random.bin", noise);
+    r = runCli({"weights", path("random.bin"), "--method", "equal"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.startsWith("rimu weights: random.bin: not JSON, expected rimu allan --json "
+                              "output"),
+             qPrintable(r.err));
+    QVERIFY2(!r.err.contains("json.exception"), qPrintable(r.err));
+    QCOMPARE(r.err.count('\n'), 1);
+    // record --port with a typo: fails and leaves no run1/ behind, so the retry is not refused.
+    r = runCli({"record", "--port", path("no-such-tty"), "--out", path("run1")});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("cannot open"), qPrintable(r.err));
+    QVERIFY2(!QDir(path("run1")).exists(), qPrintable(r.err));
+    QDir().mkpath(path("existing"));
+    r = runCli({"record", "--port", path("no-such-tty"), "--out", path("existing")});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(QDir(path("existing")).exists());
+    QVERIFY(QDir(path("existing")).isEmpty());
+    // --port takes network specs too, and says what it expects when one is malformed.
+    r = runCli({"record", "--port", "tcp://127.0.0.1", "--out", path("run2")});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("expected a port 1..65535 after the host"), qPrintable(r.err));
+    QVERIFY(!QDir(path("run2")).exists());
+  }
+
   void printedConfigRoundTrips() {
     auto r = runCli({"simulate", "--print-config"});
     QCOMPARE(r.exitCode, 0);

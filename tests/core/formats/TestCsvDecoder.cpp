@@ -364,7 +364,9 @@ class TestCsvDecoder : public QObject {
                              ",,,,,,,,,,\n" +                              // 7: spreadsheet filler
                              "0.06,1,1,1,1,1,1,1,1,1,20\n";                // 8
     const Run r = decode(text);
-    QCOMPARE(r.error, std::string());
+    // 3 bad rows of 6: refused (more than 1 %), after the good rows went out.
+    QCOMPARE(r.error, std::string("CSV: 3 of 6 data rows are malformed (more than 1 % are "
+                                  "refused); first: line 3: 10 fields, expected 11"));
     QCOMPARE(r.stats.frames, uint64_t(3));
     QCOMPARE(r.stats.malformed, uint64_t(3));
     QCOMPARE(r.stats.first_problem, std::string("line 3: 10 fields, expected 11"));
@@ -387,6 +389,7 @@ class TestCsvDecoder : public QObject {
     QCOMPARE(u.stats.frames, uint64_t(2));  // "1," is a row with an empty gyr_x
     const Run u2 = decode("t_s,gyr_x\n0,1\n1");
     QCOMPARE(u2.stats.truncated, uint64_t(1));
+    QCOMPARE(u2.error, std::string());  // an interrupted last write is not a bad row
     QCOMPARE(u2.stats.first_problem,
              std::string("line 3: 1 fields, expected 2 (last line, no line end)"));
   }
@@ -398,14 +401,42 @@ class TestCsvDecoder : public QObject {
       text += std::to_string(t) + ",0\n";
       t += 0.01;
       if (i == 2) t += 0.01;    // step 0.02 in the warm-up window
-      if (i == 30) t -= 0.1;    // backwards
+      if (i == 30) t += 0.1;    // a jump
       if (i == 35) t += 0.004;  // 0.014 < 1.5 * 0.01: no gap
     }
     const Run r = decode(text);
+    QCOMPARE(r.error, std::string());
     QCOMPARE(r.stats.frames, uint64_t(40));
     QCOMPARE(r.stats.gaps, uint64_t(2));
     // No gaps from a rate.
     QCOMPARE(decode("gyr_x\n1\n2\n3\n", rate(10)).stats.gaps, uint64_t(0));
+  }
+
+  // Issue #17 item 7: time going backwards was a mere gap; now an error with its line.
+  void timeBackwardsIsAnError() {
+    std::string text = "t_s,gyr_x\n";
+    for (int i = 0; i < 40; ++i) text += std::to_string(0.01 * (i == 30 ? 20 : i)) + ",0\n";
+    const Run r = decode(text);
+    QCOMPARE(r.error, std::string("CSV line 32: time 0.2 s is before the previous row's 0.29 s "
+                                  "(line 31); time stamps must not go backwards"));
+    QCOMPARE(r.stats.frames, uint64_t(30));  // the rows before it, none after
+    // Equal time stamps are fine.
+    QCOMPARE(decode("t_s,gyr_x\n0,1\n0,2\n1,3\n").error, std::string());
+  }
+
+  // Issue #17 item 7: 3 of 4 rows malformed decoded 1 frame and passed.
+  void mostlyBadRowsAreRefused() {
+    const Run r = decode("t_s,gyr_x\n0,1\n0.01,x\n0.02,y\n0.03\n");
+    QCOMPARE(r.error, std::string("CSV: 3 of 4 data rows are malformed (more than 1 % are "
+                                  "refused); first: line 3: column \"gyr_x\": \"x\" is not a "
+                                  "number"));
+    // 1 bad row in 100 is skipped and counted; 2 in 100 are refused.
+    std::string ok = "t_s,gyr_x\n";
+    for (int i = 0; i < 99; ++i) ok += std::to_string(i) + ",1\n";
+    const Run one = decode(ok + "bad,1\n");
+    QCOMPARE(one.error, std::string());
+    QCOMPARE(one.stats.malformed, uint64_t(1));
+    QVERIFY(!decode(ok + "bad,1\nbad,2\n").error.empty());
   }
 
   void overlongLine() {
@@ -424,16 +455,16 @@ class TestCsvDecoder : public QObject {
     std::string text =
         "\xEF\xBB\xBF"
         "t_s;gyr_x [deg/s];acc_z [g];note\r\n";
-    for (int i = 0; i < 50; ++i) {
+    for (int i = 0; i < 250; ++i) {  // 2 bad rows stay under the 1 % rule
       text += std::to_string(i * 0.004) + ";" + std::to_string(i % 7) + ",5;" +
               (i % 9 == 0 ? "" : "1") + ";x\r\n";
       if (i == 20) text += "bad;row\r\n";
       if (i == 30) text += "0.3;1;1;1;1\r\n";
     }
-    text += "0.5;1;1;x";  // unterminated
+    text += "1.5;1;1;x";  // unterminated
     const Run whole = decode(text);
     QCOMPARE(whole.error, std::string());
-    QCOMPARE(whole.stats.frames, uint64_t(51));
+    QCOMPARE(whole.stats.frames, uint64_t(251));
     QCOMPARE(whole.stats.malformed, uint64_t(2));
     QCOMPARE(whole.ignored, std::vector<std::string>{"note"});
     QVERIFY(std::abs(whole.sink.samples[0].gyr_radps[0] - 0.5 * kDegToRad) < 1e-15);  // "0,5"

@@ -255,7 +255,7 @@ class TestStDatalogDecoder : public QObject {
     QVERIFY(r.error.find("\\x01\\x02\\xFF,x") != std::string::npos);
     // Blank lines before the header are tolerated; line numbers count them.
     r = decode("\r\n" + kHeader + simpleRow(0) + "oops\r\n");
-    QCOMPARE(r.error, std::string());
+    QVERIFY2(r.error.find("1 of 2 data rows are malformed") != std::string::npos, r.error.c_str());
     QCOMPARE(r.stats.first_problem, std::string("line 4: 1 fields, expected 13"));
   }
 
@@ -267,7 +267,9 @@ class TestStDatalogDecoder : public QObject {
                              "\r\n" +         // 7: blank, no row
                              simpleRow(100);  // 8
     const Run r = decode(text);
-    QCOMPARE(r.error, std::string());
+    // 2 bad rows of 6: refused by the 1 % rule, after the good rows went out.
+    QCOMPARE(r.error, std::string("ST DataLog: 2 of 6 data rows are malformed (more than 1 % are "
+                                  "refused); first: line 4: 12 fields, expected 13"));
     QCOMPARE(r.stats.frames, uint64_t(4));
     QCOMPARE(r.stats.malformed, uint64_t(2));
     QCOMPARE(r.stats.first_problem, std::string("line 4: 12 fields, expected 13"));
@@ -298,11 +300,18 @@ class TestStDatalogDecoder : public QObject {
       text += simpleRow(t);
       t += 20;
       if (i == 3) t += 40;    // a 60 ms step inside the warm-up window
-      if (i == 20) t -= 200;  // backwards
+      if (i == 20) t += 200;  // a jump
     }
     Run r = decode(text);
+    QCOMPARE(r.error, std::string());
     QCOMPARE(r.stats.frames, uint64_t(30));
     QCOMPARE(r.stats.gaps, uint64_t(2));
+    // Issue #17 item 7: backwards is an error naming the line, no longer a gap.
+    const Run b = decode(kHeader + simpleRow(0) + simpleRow(20) + simpleRow(40) + simpleRow(30) +
+                         simpleRow(60));
+    QCOMPARE(b.error, std::string("ST DataLog line 5: time 0.03 s is before the previous row's "
+                                  "0.04 s (line 4); time stamps must not go backwards"));
+    QCOMPARE(b.stats.frames, uint64_t(3));
     // 1.5x is the bound: 30 ms is fine, 31 ms a gap.
     r = decode(kHeader + simpleRow(0) + simpleRow(20) + simpleRow(40) + simpleRow(70) +
                simpleRow(90) + simpleRow(121));
@@ -352,7 +361,8 @@ class TestStDatalogDecoder : public QObject {
     const std::string text = h + "23:59:59" + tail + "23:59:59" + tail + "00:00:00" + tail +
                              "00:00:01" + tail + "0:00:02" + tail + "25:00:00" + tail;
     const Run r = decode(text);
-    QCOMPARE(r.error, std::string());
+    // The bad time of day is 1 row of 6: over the 1 % rule, so refused after the good rows.
+    QVERIFY2(r.error.find("1 of 6 data rows are malformed") != std::string::npos, r.error.c_str());
     QVERIFY(r.variant == StDatalogDecoder::Variant::AllMems);
     QCOMPARE(r.stats.frames, uint64_t(5));
     QCOMPARE(r.stats.malformed, uint64_t(1));

@@ -119,7 +119,10 @@ class TestTableDecoder : public QObject {
 
     const DecodeStats st =
         readTable("t_s,seq,b1.gyr.x\n0,0,1\n0.008,1,abc\n0.016,2\n0.024,3,4\n0.032,4,", sink, &err);
-    QVERIFY(err.empty());
+    // 2 bad rows of 5: refused by the 1 % rule (issue #17 item 7).
+    QVERIFY2(err.find("2 of 5 data rows are malformed (more than 1 % are refused); first: line 3") ==
+                 0,
+             err.c_str());
     QCOMPARE(st.frames, uint64_t(3));  // rows 0, 3 and the last (empty value = NaN)
     QCOMPARE(st.malformed, uint64_t(2));
     QVERIFY2(st.first_problem.find("line 3: column 3: 'abc' is not a number") == 0,
@@ -130,6 +133,12 @@ class TestTableDecoder : public QObject {
     QCOMPARE(big.frames, uint64_t(1));
     readTable("", sink, &err);
     QVERIFY(err.find("empty file") == 0);
+    // t_s going back is an error naming the line, unless seq restarts too (a device restart).
+    readTable("t_s,seq,b1.gyr.x\n0,0,1\n0.008,1,1\n0.004,2,1\n", sink, &err);
+    QCOMPARE(err, std::string("line 4: time 0.004 s is before the previous row's 0.008 s (line 3); "
+                              "time stamps must not go backwards"));
+    readTable("t_s,seq,b1.gyr.x\n5,900,1\n5.008,901,1\n0,0,1\n0.008,1,1\n", sink, &err);
+    QCOMPARE(err, std::string());
   }
 };
 
