@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `rimu monitor --port` on a real pseudo-terminal (issue #17 item 9): the
+// text table of the simulated cube as it streams, an ALARM line when the
+// simulator is killed midway (the link goes away, the data stop), an OK line
+// when a new simulator comes up behind the same link, and a board alarm on the
+// demo device with a dropout fault. Nothing sleeps: every step waits for the
+// monitor's own output.
+#include <signal.h>
+
+#include <QProcess>
+#include <QRegularExpression>
+#include <QTemporaryDir>
+#include <QTest>
+
+using namespace std::chrono_literals;
+
+namespace {
+
+bool startSim(QProcess& p, const QString& link) {
+  p.start(QStringLiteral(RIMU_CLI),
+          {"simulate", "--pty", "--link", link, "--profile", "static", "--seed", "4"});
+  if (!p.waitForStarted(5000) || !p.waitForReadyRead(10000)) return false;
+  return QString::fromUtf8(p.readLine()).trimmed().startsWith("/dev/pts/");
+}
+
+// Rows of the table that show data: "   12.0     125     0     0 |  b1 ...".
+int dataRows(const QString& out) {
+  static const QRegularExpression row(QStringLiteral("^\\s+\\d+\\.\\d\\s+([1-9]\\d*)\\s+\\d+\\s+"
+                                                     "\\d+ \\|\\s+b1 "),
+                                      QRegularExpression::MultilineOption);
+  int n = 0;
+  for (auto it = row.globalMatch(out); it.hasNext(); it.next()) ++n;
+  return n;
+}
+
+}  // namespace
+
+class TestCliMonitor : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+
+ private slots:
+  void realDeviceTableAndAlarmWhenTheSimulatorDies() {
+    QVERIFY(dir_.isValid());
+    const QString link = dir_.filePath("cube");
+    QProcess sim, mon;
+    QVERIFY(startSim(sim, link));
+    QString out;
+    QObject::connect(&mon, &QProcess::readyReadStandardOutput,
+                     [&] { out += QString::fromUtf8(mon.readAllStandardOutput()); });
+    mon.start(QStringLiteral(RIMU_CLI), {"monitor", "--port", link});
+    QVERIFY(mon.waitForStarted(5000));
+    // The table of the real stream: its header with the six boards, then rows with frames.
+    QTRY_VERIFY2_WITH_TIMEOUT(dataRows(out) >= 2, qPrintable(out), 30000);
+    QVERIFY2(out.contains("link: serial " + link + ": connected"), qPrintable(out));
+    QVERIFY2(out.contains(" b6  |w| dps |f| g  T degC"), qPrintable(out));
+    QVERIFY(!out.contains("ALARM"));
+
+    // The simulator dies midway: the link's alarm, then the data alarm.
+    ::kill(pid_t(sim.processId()), SIGKILL);
+    QVERIFY(sim.waitForFinished(5000));
+    QTRY_VERIFY2_WITH_TIMEOUT(out.contains("ALARM: no data since t = "), qPrintable(out), 30000);
+    QVERIFY2(out.contains("ALARM: serial " + link + ": "), qPrintable(out));
+    QVERIFY2(out.contains(" no data\n"), qPrintable(out));
+
+    // A new simulator behind the same link: the monitor reconnects by itself.
+    const int before = dataRows(out);
+    QProcess sim2;
+    QVERIFY(startSim(sim2, link));
+    QTRY_VERIFY2_WITH_TIMEOUT(out.contains("OK: data again at t = "), qPrintable(out), 30000);
+    QTRY_VERIFY2_WITH_TIMEOUT(dataRows(out) > before, qPrintable(out), 30000);
+
+    // SIGTERM ends it cleanly with the totals line.
+    mon.terminate();
+    QVERIFY(mon.waitForFinished(10000));
+    out += QString::fromUtf8(mon.readAllStandardOutput());
+    QCOMPARE(mon.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(mon.exitCode(), 0);
+    QVERIFY2(out.contains(QRegularExpression("\nframes=[1-9]\\d* crc_errors=0 ")), qPrintable(out));
+    sim2.terminate();
+    QVERIFY(sim2.waitForFinished(5000));
+  }
+
+  void portThatCannotOpenIsOneLineAndExit1() {
+    QProcess mon;
+    mon.start(QStringLiteral(RIMU_CLI), {"monitor", "--port", dir_.filePath("no-such-tty")});
+    QVERIFY(mon.waitForFinished(30000));
+    QCOMPARE(mon.exitCode(), 1);
+    const QString err = QString::fromUtf8(mon.readAllStandardError());
+    QVERIFY2(err.contains("rimu monitor: serial " + dir_.filePath("no-such-tty") +
+                          ": cannot open"),
+             qPrintable(err));
+    // Neither a source nor both.
+    mon.start(QStringLiteral(RIMU_CLI), {"monitor"});
+    QVERIFY(mon.waitForFinished(30000));
+    QCOMPARE(mon.exitCode(), 2);
+  }
+
+  void boardFailureAlarm() {
+    QProcess mon;
+    mon.start(QStringLiteral(RIMU_CLI),
+              {"monitor", "--demo", "--profile", "static", "--speed", "50", "--duration", "8",
+               "--fault", "b3:dropout@2+3"});
+    QVERIFY(mon.waitForFinished(60000));
+    QCOMPARE(mon.exitCode(), 0);
+    const QString out = QString::fromUtf8(mon.readAllStandardOutput());
+    QVERIFY2(out.contains("ALARM: b3 failed at t = 3.0 s: no valid sample in 125 frames"),
+             qPrintable(out));
+    QVERIFY2(out.contains("OK: b3 valid again at t = 6.0 s"), qPrintable(out));
+    QVERIFY(!out.contains("ALARM: b1") && !out.contains("ALARM: no data"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCliMonitor)
+#include "TestCliMonitor.moc"
