@@ -2,6 +2,8 @@
 #include "catalog/SessionDir.h"
 
 #include <algorithm>
+#include <cmath>
+#include <ctime>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include <sstream>
 
 #include "fusion/WeightFiles.h"
+#include "record/Manifest.h"
 
 namespace rimu::catalog {
 
@@ -23,6 +26,90 @@ Result<std::string> readWholeFile(const std::string& path) {
 }
 
 namespace {
+
+// Unix seconds -> "2026-12-14T09:30:00Z".
+std::string isoUtc(double unix_s) {
+  const auto t = static_cast<std::time_t>(std::floor(unix_s));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// The recorder's manifest of a session directory (docs/recording.md): the
+// start time (host clock) as UTC, the kind from the command that recorded it.
+Status readManifest(SessionFiles& s, const std::filesystem::path& dir) {
+  std::error_code ec;
+  const std::filesystem::path mpath = dir / record::kManifestName;
+  if (!std::filesystem::exists(mpath, ec)) return okStatus();
+  auto m = readWholeFile(mpath.string());
+  if (!m) return m.error();
+  nlohmann::json j = nlohmann::json::parse(*m, nullptr, false);
+  if (!j.is_object())
+    return Error{mpath.string() + ": not valid JSON (expected the recorder's manifest object)"};
+  for (const char* k : {"start_utc", "start"})
+    if (j.contains(k) && j[k].is_string() && s.start_utc.empty())
+      s.start_utc = j[k].get<std::string>();
+  if (j.contains("kind") && j["kind"].is_string()) s.kind = j["kind"].get<std::string>();
+  if (j.contains("duration_s") && j["duration_s"].is_number())
+    s.duration_s = j["duration_s"].get<double>();
+  // The recorder's own manifest: start_s (Unix s), configuration.command.
+  if (auto rec = record::parseManifest(*m, mpath.string())) {
+    if (s.start_utc.empty() && rec->start_s > 0) s.start_utc = isoUtc(rec->start_s);
+    if (s.kind.empty() && rec->configuration.is_object() &&
+        rec->configuration.contains("command") && rec->configuration["command"] == "characterize")
+      s.kind = "characterization";
+    if (s.duration_s <= 0 && rec->stop_s && *rec->stop_s > rec->start_s)
+      s.duration_s = *rec->stop_s - rec->start_s;
+  }
+  return okStatus();
+}
+
+// The recording (and its session's manifest) an Allan JSON names in "input",
+// for the serials, faces and temperatures of DEVICE_INFO and the start time.
+// Looked up as given and beside the JSON; not finding it is no error (a note).
+Status findInput(SessionFiles& s, const std::string& json_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (s.allan.input.empty()) return okStatus();
+  std::vector<fs::path> tries{fs::path(s.allan.input),
+                              fs::path(json_path).parent_path() / s.allan.input,
+                              fs::path(json_path).parent_path() /
+                                  fs::path(s.allan.input).filename()};
+  fs::path found;
+  for (const auto& p : tries)
+    if (!p.empty() && fs::exists(p, ec)) {
+      found = p;
+      break;
+    }
+  if (found.empty()) {
+    s.note = "the recording \"" + s.allan.input + "\" that " + json_path +
+             " names is not found: serials, faces and start time come from the options only";
+    return okStatus();
+  }
+  fs::path stream = found, dir = found.parent_path();
+  if (fs::is_directory(found, ec)) {
+    dir = found;
+    stream = found / record::kStreamName;
+  }
+  if (fs::exists(stream, ec) && !fs::is_directory(stream, ec)) {
+    auto scan = scanRecording(stream.string());
+    if (!scan) {
+      s.note = "the recording " + stream.string() + " cannot be read (" + scan.error().message +
+               "): serials, faces and start time come from the options only";
+      return okStatus();
+    }
+    s.scan = std::move(*scan);
+    if (s.duration_s <= 0) s.duration_s = s.scan->duration_s();
+  }
+  // Its manifest, when the recording is a session's stream.
+  if (fs::exists(dir / record::kManifestName, ec) &&
+      fs::equivalent(dir / record::kStreamName, stream, ec))
+    return readManifest(s, dir);
+  return okStatus();
+}
+
 enum class JsonKind { Allan, Weights, Other };
 JsonKind kindOf(const std::string& text) {
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
@@ -64,6 +151,7 @@ Result<SessionFiles> loadSession(const std::string& path) {
       return Error{path + ": not an Allan JSON"};
     }
     if (auto st = addAllan(s, path, *text); !st) return st.error();
+    if (auto st = findInput(s, path); !st) return st.error();
     return s;
   }
   s.is_dir = true;
@@ -74,20 +162,7 @@ Result<SessionFiles> loadSession(const std::string& path) {
     s.scan = std::move(*scan);
     s.duration_s = s.scan->duration_s();
   }
-  if (std::filesystem::exists(dir / "manifest.json", ec)) {
-    const std::string mpath = (dir / "manifest.json").string();
-    auto m = readWholeFile(mpath);
-    if (!m) return m.error();
-    nlohmann::json j = nlohmann::json::parse(*m, nullptr, false);
-    if (!j.is_object())
-      return Error{mpath + ": not valid JSON (expected the recorder's manifest object)"};
-    for (const char* k : {"start_utc", "start"})
-      if (j.contains(k) && j[k].is_string() && s.start_utc.empty())
-        s.start_utc = j[k].get<std::string>();
-    if (j.contains("kind") && j["kind"].is_string()) s.kind = j["kind"].get<std::string>();
-    if (j.contains("duration_s") && j["duration_s"].is_number())
-      s.duration_s = j["duration_s"].get<double>();
-  }
+  if (auto st = readManifest(s, dir); !st) return st.error();
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
     if (e.path().extension() == ".json" && e.path().filename() != "manifest.json")

@@ -4,7 +4,13 @@
 // `rimu catalog import` and `rimu report`: the recorder's manifest.json
 // (start, kind, duration), stream.rimu (scanned: DEVICE_INFO serials and
 // faces, temperatures), every Allan JSON (*.json with "channels", merged) and
-// every weight table (*.json with "format": "rimu-weights").
+// every weight table (*.json with "format": "rimu-weights"). For a single
+// Allan JSON the recording its "input" names (as given, else beside the JSON)
+// is scanned the same way, with its session's manifest when it is one: so a
+// plain `rimu allan --json` import gets DEVICE_INFO's serials and faces and
+// the recorder's start time too. The start is the manifest's start_s (host
+// clock, Unix s) as UTC.
+
 #include <optional>
 #include <string>
 #include <utility>
@@ -24,6 +30,9 @@ struct SessionFiles {
   std::optional<RecordingScan> scan;
   AllanResult allan;
   std::vector<std::pair<std::string, fusion::WeightTable>> weights;  // file, table
+  // Why serials, faces or start are missing (an Allan JSON whose recording is
+  // not found), for the user; empty when all is known.
+  std::string note;
 };
 
 // A directory or an Allan JSON file. Errors: unreadable files, a manifest or

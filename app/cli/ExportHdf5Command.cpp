@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // rimu export-hdf5: a recording as HDF5 for MATLAB and Python users (HDF5 C
 // API, Debian libhdf5-dev). Layout (docs/file-formats.md "HDF5 export"):
-//   /                     attributes rimu_version, input, format
+//   /                     attributes rimu_version, input, format; from DEVICE_INFO
+//                         device_serial, firmware, device_rate_hz; from a session's
+//                         manifest start_utc, start_unix_s
 //   /boards/time_s        the cube boards' time grid [s]
+//   /boards/b1            attributes serial, face (DEVICE_INFO)
 //   /boards/b1/gyr.x ...  one float64 dataset per channel, attribute "units"
 //   /stim/time_s, /stim/gyr.x ...   /ahrs/..., /imu/..., /fused/...
 // Each group shares one regular time grid; missing samples are NaN.
@@ -10,8 +13,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +26,10 @@
 #include "Commands.h"
 #include "InputFile.h"
 #include "formats/ChannelCollector.h"
+#include "catalog/AllanImport.h"
 #include "formats/CsvDecoder.h"
+#include "record/AtomicFile.h"
+#include "record/Manifest.h"
 
 namespace rimu::cli {
 namespace {
@@ -98,6 +108,47 @@ void place(const std::string& channel, std::string* group, std::string* name,
   *group = board ? "boards/" + src : src;
 }
 
+// The collector's input, keeping the newest DEVICE_INFO for the attributes.
+struct InfoTee final : FrameSink {
+  FrameSink* next = nullptr;
+  std::optional<DeviceInfo> info;
+  void onDeviceInfo(const DeviceInfo& i) override {
+    info = i;
+    next->onDeviceInfo(i);
+  }
+  void onSensorFrame(const SensorFrame& f) override { next->onSensorFrame(f); }
+  void onStimSample(const StimSample& x) override { next->onStimSample(x); }
+  void onAhrsSample(const AhrsSample& a) override { next->onAhrsSample(a); }
+  void onImuSample(const ImuSample& x) override { next->onImuSample(x); }
+  void onFusedSample(const FusedSample& x) override { next->onFusedSample(x); }
+};
+
+// The recorder's manifest of the session INPUT is (or whose stream it is).
+std::optional<record::Manifest> sessionManifest(const std::string& arg) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path dir = fs::is_directory(arg, ec) ? fs::path(arg) : fs::path(arg).parent_path();
+  if (dir.empty()) dir = ".";
+  const fs::path m = dir / record::kManifestName;
+  if (!fs::exists(m, ec)) return std::nullopt;
+  auto text = record::readWholeFile(m.string(), 16u << 20);
+  if (!text) return std::nullopt;
+  auto parsed = record::parseManifest(*text, m.string());
+  if (!parsed) return std::nullopt;
+  if (!fs::is_directory(arg, ec) && !fs::equivalent(dir / parsed->stream, arg, ec))
+    return std::nullopt;  // another file beside a session's stream
+  return *parsed;
+}
+
+std::string isoUtc(double unix_s) {
+  const auto t = static_cast<std::time_t>(std::floor(unix_s));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
 }  // namespace
 
 int runExportHdf5(int argc, char** argv, int first) {
@@ -137,7 +188,9 @@ int runExportHdf5(int argc, char** argv, int first) {
   copt.skip_s = *skip;
   copt.rate_hz = *rate;
   formats::ChannelCollector collector(copt);
-  if (auto st = input->decodeInto(collector); !st) return fail(st.error().message);
+  InfoTee tee;
+  tee.next = &collector;
+  if (auto st = input->decodeInto(tee); !st) return fail(st.error().message);
   if (auto s = collector.finish(); !s)
     return fail("rimu export-hdf5: " + input->path() + ": " + s.error().message);
   for (const auto& w : collector.warnings())
@@ -151,6 +204,21 @@ int runExportHdf5(int argc, char** argv, int first) {
       !stringAttr(file.id, "input", input->path()) ||
       !stringAttr(file.id, "format", formats::formatName(input->format())))
     return fail(what + " (file attributes)");
+  // Who and when (issue #17 item 12): DEVICE_INFO and the session's manifest.
+  if (tee.info) {
+    const DeviceInfo& d = *tee.info;
+    const std::string fw = std::to_string(d.fw_major) + "." + std::to_string(d.fw_minor) + "." +
+                           std::to_string(d.fw_patch) +
+                           (d.fw_build.empty() ? "" : " (" + d.fw_build + ")");
+    if (!stringAttr(file.id, "device_serial", d.device_serial) ||
+        !stringAttr(file.id, "firmware", fw) || !doubleAttr(file.id, "device_rate_hz", d.rate_hz))
+      return fail(what + " (device attributes)");
+  }
+  if (const auto m = sessionManifest(args->positional()[0]); m && m->start_s > 0) {
+    if (!stringAttr(file.id, "start_utc", isoUtc(m->start_s)) ||
+        !doubleAttr(file.id, "start_unix_s", m->start_s))
+      return fail(what + " (start attributes)");
+  }
   std::map<std::string, bool> groups;
   auto ensure = [&](const std::string& g) {
     if (groups.count(g)) return true;
@@ -164,6 +232,16 @@ int runExportHdf5(int argc, char** argv, int first) {
     H5 h(H5Gcreate2(file.id, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     if (!h.ok()) return false;
     groups[g] = true;
+    // A board's group: its serial and face from DEVICE_INFO ("boards/b3" -> board 3).
+    if (tee.info && g.rfind("boards/b", 0) == 0) {
+      const int b = std::atoi(g.c_str() + 8);
+      if (b >= 1 && size_t(b) <= tee.info->boards.size()) {
+        const BoardInfo& bi = tee.info->boards[size_t(b - 1)];
+        if (!stringAttr(h.id, "serial", bi.serial) ||
+            !stringAttr(h.id, "face", catalog::faceName(bi.face)))
+          return false;
+      }
+    }
     return true;
   };
   std::map<std::string, bool> timeWritten;

@@ -5,6 +5,7 @@
 // vector; bad input is one clear line.
 #include <hdf5.h>
 
+#include <QDir>
 #include <QFile>
 #include <QProcess>
 #include <QStandardPaths>
@@ -115,6 +116,33 @@ class TestCliHdf5 : public QObject {
       QVERIFY(out.contains("\"rad/s\""));
       QVERIFY(out.contains("DATASET \"/boards/b1/gyr.x\""));
     }
+  }
+
+  // Issue #17 item 12: who and when. A session directory's export carries the device and
+  // board serials and faces of DEVICE_INFO and the recorder's start time.
+  void carriesSerialsFacesAndStart() {
+    const QString d = tmp_.filePath("session");
+    QVERIFY(QDir().mkpath(d));
+    auto s = runCli({"simulate", "--duration", "3", "--seed", "2", "--out", d + "/stream.rimu"});
+    QVERIFY2(s.exitCode == 0, qPrintable(s.err));
+    QFile m(d + "/manifest.json");
+    QVERIFY(m.open(QIODevice::WriteOnly));
+    m.write("{\"format\": \"rimu-session\", \"version\": 1, \"stream\": \"stream.rimu\", "
+            "\"start_s\": 1800000000, \"complete\": true, \"bytes\": 1, \"gaps\": [], "
+            "\"events\": []}");
+    m.close();
+    const QString h5 = tmp_.filePath("session.h5");
+    auto r = runCli({"export-hdf5", d, "--out", h5});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    hid_t f = H5Fopen(h5.toUtf8().constData(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    QVERIFY(f >= 0);
+    QCOMPARE(readStringAttr(f, "/", "start_utc"), std::string("2027-01-15T08:00:00Z"));
+    QVERIFY(!readStringAttr(f, "/", "device_serial").empty());
+    QVERIFY(!readStringAttr(f, "/", "firmware").empty());
+    QCOMPARE(readStringAttr(f, "/boards/b3", "serial"), std::string("SIM-B3"));
+    QCOMPARE(readStringAttr(f, "/boards/b3", "face"), std::string("+Y"));
+    QCOMPARE(readStringAttr(f, "/boards/b6", "face"), std::string("-Z"));
+    H5Fclose(f);
   }
 
   void badInputIsOneClearLine() {
