@@ -8,6 +8,7 @@
 #include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -148,6 +149,7 @@ int doImport(Catalog& cat, const Args& a) {
   // An Allan JSON or a session directory.
   auto s = loadSession(in);
   if (!s) return fail("rimu catalog import: " + s.error().message);
+  if (!s->note.empty()) std::fprintf(stderr, "rimu catalog import: note: %s\n", s->note.c_str());
   opt.kind = a.get("--kind").value_or(
       !s->kind.empty() ? s->kind : (s->is_dir ? "characterization" : "allan"));
   opt.start_utc = a.get("--start").value_or(s->start_utc);
@@ -250,6 +252,28 @@ int doShow(Catalog& cat, const Args& a) {
       for (const auto& x : t.values)
         std::printf("  %-20s %12s  z %+6.2f%s\n", x.serial.c_str(),
                     disp(t.sensor, t.term, x.value_si).c_str(), x.z, x.outlier ? "  OUTLIER" : "");
+    }
+    // How to drop an outlier from the fusion: its slot in its newest session
+    // and that session's Allan JSON, as a `rimu weights --exclude` command.
+    std::vector<std::string> flagged;
+    for (const auto& t : v->terms)
+      for (const auto& x : t.values)
+        if (x.outlier && std::find(flagged.begin(), flagged.end(), x.serial) == flagged.end())
+          flagged.push_back(x.serial);
+    if (!flagged.empty())
+      std::printf("\nto leave an outlier out of the fusion (weight 0, the others renormalised):\n");
+    for (const auto& serial : flagged) {
+      auto h = cat.boardHistory(serial);
+      if (!h || h->sessions.empty()) continue;
+      const BoardSession& last = h->sessions.back();
+      std::string allan = last.session.file;
+      std::error_code ec;
+      if (std::filesystem::is_directory(allan, ec)) allan = (std::filesystem::path(allan) /
+                                                              "allan.json").string();
+      std::printf("  %s (%s in session %lld): rimu weights %s --method inverse-variance "
+                  "--exclude %s --out weights.json\n",
+                  serial.c_str(), last.slot.c_str(), static_cast<long long>(last.session.id),
+                  allan.empty() ? "ALLAN.json" : allan.c_str(), last.slot.c_str());
     }
     return 0;
   }

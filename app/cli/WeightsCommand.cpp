@@ -31,6 +31,10 @@ const std::vector<OptionSpec> kSpecs = {
     {"--mounting", "M.json", "mounting file (docs/fusion.md); default: the reference cube"},
     {"--batch", "NAME", "batch name stored in the weight file"},
     {"--out", "W.json", "write the weight table (canonical JSON) to W.json"},
+    {"--exclude", "BOARD",
+     "leave a bad board out: weight 0 for every sensor and axis, the others renormalised "
+     "(repeat it or give a list: --exclude b5,b2)",
+     true},
 };
 
 Result<std::string> readText(const std::string& path) {
@@ -99,11 +103,28 @@ int runWeights(int argc, char** argv, int first) {
                 " boards but the default cube has 6 faces: give --mounting");
   }
 
+  auto excluded = parseBoardList(args->all("--exclude"));
+  if (!excluded) return fail("rimu weights: --exclude: " + excluded.error().message, 2);
+  for (const auto& id : *excluded) {
+    bool known = false;
+    for (const auto& b : noise->boards) known = known || b.id == id;
+    if (!known) {
+      std::string ids;
+      for (const auto& b : noise->boards) ids += (ids.empty() ? "" : ", ") + b.id;
+      return fail("rimu weights: --exclude " + id + ": no such board in " + allanPath +
+                      " (boards: " + ids + ")",
+                  2);
+    }
+  }
+  if (!excluded->empty() && excluded->size() >= noise->boards.size())
+    return fail("rimu weights: --exclude: that is every board; at least one must remain", 2);
+
   const Method methods[3] = {Method::Paper, Method::InverseVariance, Method::Equal};
   std::optional<WeightTable> tables[3];
   std::string refused[3];
   for (int i = 0; i < 3; ++i) {
-    auto t = computeWeights(*noise, mounting, methods[i], args->get("--batch").value_or(""));
+    auto t = computeWeights(*noise, mounting, methods[i], args->get("--batch").value_or(""),
+                            *excluded);
     if (t)
       tables[i] = std::move(*t);
     else
@@ -113,8 +134,14 @@ int runWeights(int argc, char** argv, int first) {
   if (!tables[0] && !tables[1] && !tables[2]) return fail("rimu weights: " + refused[2]);
 
   const WeightTable& any = tables[2] ? *tables[2] : tables[1] ? *tables[1] : *tables[0];
-  std::string out = "predicted fused noise per body axis (" + std::to_string(any.boards()) +
-                    " boards, " + noise->source + "; * = --method)\n";
+  std::string out = "predicted fused noise per body axis (" +
+                    std::to_string(any.boards() - any.excluded.size()) + " boards, " +
+                    noise->source + "; * = --method)\n";
+  if (!any.excluded.empty()) {
+    out += "excluded:";
+    for (const auto& id : any.excluded) out += " " + id;
+    out += " (weight 0 for every sensor and axis; the other boards renormalised)\n";
+  }
   for (int term = 0; term < 2; ++term) {
     out += term == 0 ? "white noise N\n" : "bias instability B\n";
     out += pad("sensor", 6) + pad("axis", 4);
@@ -134,7 +161,7 @@ int runWeights(int argc, char** argv, int first) {
           }
           out += pad(tables[i] ? cell(v, u.display_per_si) : "refused", 17);
         }
-        const SingleBest best = bestSingleBoard(axisNoise(any, s, k), term);
+        const SingleBest best = bestSingleBoard(any, s, k, term);
         std::string bestCell = "-";
         if (best.board >= 0)
           bestCell = cell(best.value, u.display_per_si) + " (" +
@@ -160,8 +187,11 @@ int runWeights(int argc, char** argv, int first) {
     f << toJson(t);
     f.close();
     if (!f) return fail("rimu weights: cannot write " + *outPath);
-    std::printf("wrote %s: %s weights, %zu boards\n", outPath->c_str(), methodName(t.method),
-                t.boards());
+    std::printf("wrote %s: %s weights, %zu boards%s\n", outPath->c_str(), methodName(t.method),
+                t.boards(),
+                t.excluded.empty() ? ""
+                                   : (", " + std::to_string(t.excluded.size()) + " excluded")
+                                         .c_str());
   }
   return 0;
 }

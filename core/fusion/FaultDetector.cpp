@@ -251,7 +251,9 @@ void FaultDetector::process(Sensor s, double t_s, const std::array<Vec3, kMaxBoa
         if (!(L.seen & bit)) continue;
         h = FaultReason::Dropout;
       }
-      if (L.seen & bit) hardFault(s, k, b, t_s, h);
+      // A board of weight 0 (excluded from the table) is out of the fusion
+      // anyway: no isolation events for it.
+      if ((L.seen & bit) && (L.wpos & bit)) hardFault(s, k, b, t_s, h);
     }
     avail[size_t(k)] = av;
     const uint32_t act = av & ~L.isolated & L.wpos;

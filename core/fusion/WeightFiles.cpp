@@ -123,6 +123,18 @@ WeightTable weightsOnly(size_t n, const std::string& source) {
 
 bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
 
+// The blob and the C header carry no list: a board whose weights are all 0
+// is an excluded one.
+void excludedFromZeros(WeightTable& t) {
+  t.excluded.clear();
+  for (size_t i = 0; i < t.boards(); ++i) {
+    bool zero = true;
+    for (const auto& w : t.weights)
+      for (double v : w[i]) zero = zero && v == 0;
+    if (zero) t.excluded.push_back(t.board_ids[i]);
+  }
+}
+
 }  // namespace
 
 const char* formatName(WeightFormat f) {
@@ -165,6 +177,17 @@ Status validate(const WeightTable& t) {
                  " boards"};
   if (!(std::isfinite(t.rate_hz) && t.rate_hz >= 0))
     return Error{"rate_hz: expected a finite non-negative number, got " + fmt(t.rate_hz)};
+  size_t excludedKnown = 0;
+  for (size_t e = 0; e < t.excluded.size(); ++e) {
+    if (!ids.count(t.excluded[e]))
+      return Error{"excluded[" + std::to_string(e) + "]: \"" + t.excluded[e] +
+                   "\" is not a board of the table"};
+    for (size_t f = 0; f < e; ++f)
+      if (t.excluded[f] == t.excluded[e])
+        return Error{"excluded[" + std::to_string(e) + "]: " + t.excluded[e] + " given twice"};
+    ++excludedKnown;
+  }
+  if (excludedKnown >= n) return Error{"excluded: every board is excluded; at least one must remain"};
   for (int s = 0; s < kSensors; ++s) {
     const auto su = static_cast<size_t>(s);
     const std::string sn = sensorName(static_cast<Sensor>(s));
@@ -175,12 +198,22 @@ Status validate(const WeightTable& t) {
       double sum = 0;
       for (size_t i = 0; i < n; ++i) {
         const double w = t.weights[su][i][static_cast<size_t>(k)];
-        // At least the smallest normal float32, so that the blob and the C
-        // header carry it (the C99 reader refuses zero and subnormals).
+        const std::string where = sn + " weights[" + std::to_string(i) + "][" +
+                                  std::to_string(k) + "] (" + t.board_ids[i] + " body " +
+                                  kAxisNames[k] + "): ";
+        // An excluded board has weight 0 everywhere, any other at least the
+        // smallest normal float32, so that the blob and the C header carry it
+        // (the C99 reader refuses subnormals, and 0 but for a whole board).
+        if (t.isExcluded(i)) {
+          if (w != 0) return Error{where + "expected 0 for an excluded board, got " + fmt(w)};
+          continue;
+        }
         if (!std::isfinite(w) || !(w >= static_cast<double>(std::numeric_limits<float>::min())))
-          return Error{sn + " weights[" + std::to_string(i) + "][" + std::to_string(k) + "] (" +
-                       t.board_ids[i] + " body " + kAxisNames[k] +
-                       "): expected a finite positive weight >= 1.17549435e-38 (the smallest "
+          return Error{where + (w == 0 ? "0, but " + t.board_ids[i] +
+                                             " is not excluded: an excluded board has weight 0 "
+                                             "for every sensor and axis, "
+                                       : std::string()) +
+                       "expected a finite positive weight >= 1.17549435e-38 (the smallest "
                        "normal float32), got " +
                        fmt(w)};
         sum += w;
@@ -248,6 +281,8 @@ std::string toJson(const WeightTable& t) {
               {"tool_version", t.tool_version},
               {"rate_hz", t.rate_hz},
               {"units", unitsJson()}};
+  // Only when a board is excluded, so that tables without one stay as before.
+  if (!t.excluded.empty()) doc["excluded"] = t.excluded;
   return doc.dump(2) + "\n";
 }
 
@@ -261,8 +296,11 @@ Result<WeightTable> parseWeightsJson(const std::string& text) {
   static const std::vector<const char*> kTop{
       "format", "schema_version", "batch",        "method",  "boards", "sensors",
       "source", "created_utc",    "tool_version", "rate_hz", "units"};
+  static const std::vector<const char*> kTopAllowed{
+      "format", "schema_version", "batch",   "method", "boards",  "sensors",
+      "source", "created_utc",    "tool_version", "rate_hz", "units", "excluded"};
   if (!doc.is_object()) return jerr("expected an object (docs/weights.schema.json)");
-  if (auto e = checkKeys(doc, "", kTop, kTop); !e.empty()) return jerr(e);
+  if (auto e = checkKeys(doc, "", kTopAllowed, kTop); !e.empty()) return jerr(e);
   if (doc["format"] != "rimu-weights") return jerr("format: expected \"rimu-weights\"");
   WeightTable t;
   if (!doc["schema_version"].is_number_integer() || doc["schema_version"] != kWeightsSchemaVersion)
@@ -300,6 +338,16 @@ Result<WeightTable> parseWeightsJson(const std::string& text) {
     anySerial = anySerial || !t.serials.back().empty();
   }
   if (!anySerial) t.serials.clear();
+  if (doc.contains("excluded")) {
+    const json& ex = doc["excluded"];
+    if (!ex.is_array() || ex.empty())
+      return jerr("excluded: expected a non-empty array of board ids (leave it out for none)");
+    for (size_t i = 0; i < ex.size(); ++i) {
+      if (!ex[i].is_string())
+        return jerr("excluded[" + std::to_string(i) + "]: expected a board id string");
+      t.excluded.push_back(ex[i].get<std::string>());
+    }
+  }
   const json& sensors = doc["sensors"];
   if (auto e = checkKeys(sensors, "sensors", {"gyr", "acc", "mag"}, {"gyr", "acc", "mag"});
       !e.empty())
@@ -445,13 +493,18 @@ Result<WeightTable> parseBlob(const uint8_t* p, size_t size) {
         const uint32_t u = getU32(p + off);
         float f;
         std::memcpy(&f, &u, 4);
-        if (!finitePositive(static_cast<double>(f)) || f < std::numeric_limits<float>::min())
+        // +0 is an excluded board (all its weights are; validate() checks).
+        if (u != 0 &&
+            (!finitePositive(static_cast<double>(f)) || f < std::numeric_limits<float>::min()))
           return Error{e + sensorName(static_cast<Sensor>(s)) + " weight [board " +
                        std::to_string(i) + "][axis " + kAxisNames[k] + "] at byte " +
-                       std::to_string(off) + ": expected a finite positive normal float32, got " +
+                       std::to_string(off) +
+                       ": expected a finite positive normal float32 (or 0 for an excluded "
+                       "board), got " +
                        fmt(static_cast<double>(f))};
         t.weights[static_cast<size_t>(s)][i][static_cast<size_t>(k)] = static_cast<double>(f);
       }
+  excludedFromZeros(t);
   if (auto v = validate(t); !v) return Error{e + v.error().message};
   return t;
 }
@@ -477,7 +530,13 @@ Result<std::string> toCHeader(const WeightTable& t) {
     h += " " + std::to_string(i) + ": " + commentSafe(t.board_ids[i]) +
          (i < t.serials.size() && !t.serials[i].empty() ? " " + commentSafe(t.serials[i]) : "") +
          (i + 1 < n ? "," : "");
-  h += "\n *\n";
+  h += "\n";
+  if (!t.excluded.empty()) {
+    h += " * excluded (weight 0 for every sensor and axis):";
+    for (const auto& id : t.excluded) h += " " + commentSafe(id);
+    h += "\n";
+  }
+  h += " *\n";
   h += " * rimu_w_<sensor>[board][body axis x, y, z]: dimensionless weights (unit 1); each body\n";
   h += " * axis sums to 1 over the boards. Fused body axis k: sum_i w[i][k] * (R_bs,i y_i)[k],\n";
   h += " * y_i in board i's sensor axes (R_bm,i for the magnetometer; docs/fusion.md).\n";
@@ -661,10 +720,11 @@ Result<WeightTable> parseCHeader(const std::string& text) {
                        "]: expected a float literal, got \"" + tokens[j].text + "\""};
         ++j;
         if (neg) f = -f;
-        if (!finitePositive(static_cast<double>(f)))
+        if (!(finitePositive(static_cast<double>(f)) || (f == 0 && !neg)))
           return Error{e + "line " + std::to_string(numLine) + ": " + name + "[" +
                        std::to_string(rows) + "][" + std::to_string(k) +
-                       "]: expected a finite positive weight, got " + fmt(static_cast<double>(f))};
+                       "]: expected a finite positive weight (or 0 for an excluded board), got " +
+                       fmt(static_cast<double>(f))};
         t.weights[su][rows][static_cast<size_t>(k)] = static_cast<double>(f);
       }
       if (!expect("}")) return Error{where() + ": expected '}' after 3 weights"};
@@ -681,6 +741,7 @@ Result<WeightTable> parseCHeader(const std::string& text) {
     if (!seen[static_cast<size_t>(s)])
       return Error{e + "static const float rimu_w_" + sensorName(static_cast<Sensor>(s)) +
                    "[RIMU_WEIGHTS_N_BOARDS][3]: missing"};
+  excludedFromZeros(t);
   if (auto v = validate(t); !v) return Error{e + v.error().message};
   auto computed = blobCrc(t);
   if (!computed) return computed.error();
@@ -818,6 +879,11 @@ Result<CheckedFile> checkWeightFile(const std::string& bytes) {
   CheckedFile c;
   auto summary = [](const WeightTable& t, const std::string& what) {
     std::string s = "valid " + what + ": " + std::to_string(t.boards()) + " boards";
+    if (!t.excluded.empty()) {
+      s += " (excluded:";
+      for (const auto& id : t.excluded) s += " " + id;
+      s += ")";
+    }
     if (auto crc = blobCrc(t)) s += ", CRC-32 " + hex32(*crc);
     return s;
   };

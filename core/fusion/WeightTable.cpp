@@ -261,8 +261,82 @@ Result<std::vector<double>> axisWeights(Method method, const std::vector<AxisNoi
   return w;
 }
 
+bool WeightTable::isExcluded(size_t board) const {
+  return board < board_ids.size() &&
+         std::find(excluded.begin(), excluded.end(), board_ids[board]) != excluded.end();
+}
+
+Result<std::vector<std::string>> parseBoardList(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const std::string& item : items) {
+    size_t start = 0;
+    for (;;) {
+      const size_t end = item.find(',', start);
+      std::string id = item.substr(start, end == std::string::npos ? std::string::npos
+                                                                    : end - start);
+      while (!id.empty() && id.front() == ' ') id.erase(id.begin());
+      while (!id.empty() && id.back() == ' ') id.pop_back();
+      if (id.empty())
+        return Error{"board list \"" + item + "\": an empty board id (expected e.g. b5 or b2,b5)"};
+      if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+std::string idList(const std::vector<std::string>& ids) {
+  std::string s;
+  for (const auto& id : ids) s += (s.empty() ? "" : ", ") + id;
+  return s;
+}
+
+// Every id of `ids` is a board of `boards`, and not all of them are named.
+Status checkExcluded(const std::vector<std::string>& boards, const std::vector<std::string>& ids) {
+  for (const auto& id : ids)
+    if (std::find(boards.begin(), boards.end(), id) == boards.end())
+      return Error{"exclude " + id + ": no such board (boards: " + idList(boards) + ")"};
+  size_t left = 0;
+  for (const auto& b : boards) left += std::find(ids.begin(), ids.end(), b) == ids.end() ? 1 : 0;
+  if (left == 0)
+    return Error{"exclude " + idList(ids) + ": that is every board; at least one must remain"};
+  return okStatus();
+}
+
+}  // namespace
+
+Result<WeightTable> excludeBoards(WeightTable t, const std::vector<std::string>& ids) {
+  std::vector<std::string> all = t.excluded;
+  for (const auto& id : ids)
+    if (std::find(all.begin(), all.end(), id) == all.end()) all.push_back(id);
+  if (auto st = checkExcluded(t.board_ids, all); !st) return st.error();
+  // Kept in table board order.
+  t.excluded.clear();
+  for (const auto& b : t.board_ids)
+    if (std::find(all.begin(), all.end(), b) != all.end()) t.excluded.push_back(b);
+  for (int s = 0; s < kSensors; ++s) {
+    auto& w = t.weights[static_cast<size_t>(s)];
+    for (size_t k = 0; k < 3; ++k) {
+      double sum = 0;
+      for (size_t i = 0; i < w.size(); ++i) {
+        if (t.isExcluded(i)) w[i][k] = 0;
+        sum += w[i][k];
+      }
+      if (!(sum > 0) || !std::isfinite(sum))
+        return Error{std::string("exclude: the ") + sensorName(static_cast<Sensor>(s)) +
+                     " weights of body " + kAxisNames[k] + " left sum to " + fmt(sum)};
+      for (auto& row : w) row[k] /= sum;
+    }
+  }
+  return t;
+}
+
 Result<WeightTable> computeWeights(const NoiseSet& noise, const Mounting& m, Method method,
-                                   const std::string& batch) {
+                                   const std::string& batch,
+                                   const std::vector<std::string>& excluded) {
   const size_t n = noise.boards.size();
   if (n == 0 || n > static_cast<size_t>(kMaxBoards))
     return Error{"weights: expected 1.." + std::to_string(kMaxBoards) + " boards, got " +
@@ -289,6 +363,18 @@ Result<WeightTable> computeWeights(const NoiseSet& noise, const Mounting& m, Met
     t.board_ids.push_back(b.id);
     t.serials.push_back(m.boards[static_cast<size_t>(m.indexOf(b.id))].serial);
   }
+  if (auto st = checkExcluded(t.board_ids, excluded); !st) return st.error();
+  for (const auto& b : t.board_ids)
+    if (std::find(excluded.begin(), excluded.end(), b) != excluded.end()) t.excluded.push_back(b);
+  // The method runs over the boards that stay.
+  std::vector<size_t> kept;
+  std::vector<std::string> keptIds;
+  for (size_t i = 0; i < n; ++i)
+    if (!t.isExcluded(i)) {
+      kept.push_back(i);
+      keptIds.push_back(t.board_ids[i]);
+    }
+  const double nKept = static_cast<double>(kept.size());
   for (int s = 0; s < kSensors; ++s) {
     const auto su = static_cast<size_t>(s);
     const Sensor sensor = static_cast<Sensor>(s);
@@ -318,9 +404,11 @@ Result<WeightTable> computeWeights(const NoiseSet& noise, const Mounting& m, Met
     }
     t.sensor_method[su] = method;
     for (int k = 0; k < 3; ++k) {
-      const auto axisNoiseK = axisNoise(t, sensor, k);
+      const auto all = axisNoise(t, sensor, k);
+      std::vector<AxisNoise> axisNoiseK;
+      for (size_t i : kept) axisNoiseK.push_back(all[i]);
       const std::string what = std::string(sensorName(sensor)) + " body " + kAxisNames[k];
-      auto w = axisWeights(method, axisNoiseK, t.board_ids, what);
+      auto w = axisWeights(method, axisNoiseK, keptIds, what);
       if (!w && sensor == Sensor::Mag) {
         // The Allan engine gives no magnetometer parameters: equal weights.
         t.sensor_method[su] = Method::Equal;
@@ -328,12 +416,14 @@ Result<WeightTable> computeWeights(const NoiseSet& noise, const Mounting& m, Met
         break;
       }
       if (!w) return w.error();
-      for (size_t i = 0; i < n; ++i) t.weights[su][i][static_cast<size_t>(k)] = (*w)[i];
+      for (size_t j = 0; j < kept.size(); ++j)
+        t.weights[su][kept[j]][static_cast<size_t>(k)] = (*w)[j];
     }
     if (t.sensor_method[su] == Method::Equal)
-      for (size_t i = 0; i < n; ++i)
-        t.weights[su][i] = {1.0 / static_cast<double>(n), 1.0 / static_cast<double>(n),
-                            1.0 / static_cast<double>(n)};
+      for (size_t i = 0; i < n; ++i) {
+        const double w = t.isExcluded(i) ? 0.0 : 1.0 / nKept;
+        t.weights[su][i] = {w, w, w};
+      }
   }
   return t;
 }
@@ -345,6 +435,7 @@ AxisNoise predictFused(const std::vector<double>& w, const std::vector<AxisNoise
     double var = 0;
     bool ok = !noise.empty() && w.size() == noise.size();
     for (size_t i = 0; i < noise.size() && ok; ++i) {
+      if (w[i] == 0) continue;  // an excluded board adds nothing
       const auto& x = termOf(noise[i], t);
       if (!x) {
         ok = false;
@@ -391,6 +482,20 @@ SingleBest bestSingleBoard(const std::vector<AxisNoise>& noise, int term) {
   }
   if (best.value) best.sqrt_n_bound = *best.value / std::sqrt(static_cast<double>(noise.size()));
   return best;
+}
+
+SingleBest bestSingleBoard(const WeightTable& t, Sensor s, int axis, int term) {
+  const auto all = axisNoise(t, s, axis);
+  std::vector<AxisNoise> kept;
+  std::vector<int> index;
+  for (size_t i = 0; i < all.size(); ++i)
+    if (!t.isExcluded(i)) {
+      kept.push_back(all[i]);
+      index.push_back(static_cast<int>(i));
+    }
+  SingleBest b = bestSingleBoard(kept, term);
+  if (b.board >= 0) b.board = index[static_cast<size_t>(b.board)];
+  return b;
 }
 
 WeightTable equalWeightTable(const Mounting& m, std::string source) {

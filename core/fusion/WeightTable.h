@@ -60,8 +60,13 @@ struct WeightTable {
                                              Method::InverseVariance};
   std::array<std::string, kSensors> note;
   double rate_hz = 0;  // sample rate of the characterised data (0 = unknown)
+  // Boards left out of the fusion (a bad board; `rimu weights --exclude`):
+  // weight 0 for every sensor and axis, the others renormalised over the
+  // rest. Their noise parameters stay in the table. In table board order.
+  std::vector<std::string> excluded;
 
   size_t boards() const { return board_ids.size(); }
+  bool isExcluded(size_t board) const;
   bool operator==(const WeightTable&) const = default;
 };
 
@@ -112,14 +117,29 @@ Result<std::vector<double>> axisWeights(Method method, const std::vector<AxisNoi
 // id). Gyroscope and accelerometer need the method's inputs (refused with the
 // reason otherwise); the magnetometer falls back to equal weights when its
 // parameters are missing (note says so).
+// `excluded` boards (ids) get weight 0 for every sensor and axis and the
+// method runs over the others (so a bad board's missing terms do not refuse
+// it); an unknown id or every board excluded is an Error.
 Result<WeightTable> computeWeights(const NoiseSet& noise, const Mounting& m, Method method,
-                                   const std::string& batch = {});
+                                   const std::string& batch = {},
+                                   const std::vector<std::string>& excluded = {});
+
+// `t` with the boards `ids` excluded as well: their weights become 0 and every
+// sensor's body axis is renormalised over the boards left (for the inverse-
+// variance, paper and equal methods this is the same as computing over them).
+// An unknown id or no board left is an Error.
+Result<WeightTable> excludeBoards(WeightTable t, const std::vector<std::string>& ids);
+
+// "b5,b2" or repeated options -> ids, in order, without duplicates; empty
+// items are an Error.
+Result<std::vector<std::string>> parseBoardList(const std::vector<std::string>& items);
 
 // Predicted noise of the weighted sum of independent boards, per term:
 // X_fused = sqrt(sum_i w_i^2 X_i^2) for X = N (white noise), B (flicker: the
 // Allan variance floor is linear in B^2) and K (rate random walk). With
 // inverse-variance weights N_fused = (sum N_i^-2)^-1/2. A term is not
-// determined (with the first board's reason) if any board lacks it.
+// determined (with the first board's reason) if any board of weight > 0
+// lacks it (an excluded board adds nothing).
 AxisNoise predictFused(const std::vector<double>& w, const std::vector<AxisNoise>& noise,
                        const std::vector<std::string>& ids);
 // For every sensor and body axis of a table.
@@ -136,6 +156,8 @@ struct SingleBest {
   std::optional<double> sqrt_n_bound;  // value / sqrt(n)
 };
 SingleBest bestSingleBoard(const std::vector<AxisNoise>& noise, int term = 0);
+// The same over the boards of `t` that are not excluded (board = index in t).
+SingleBest bestSingleBoard(const WeightTable& t, Sensor s, int axis, int term = 0);
 
 // The body-axis noise of every board of one sensor and axis of a table.
 std::vector<AxisNoise> axisNoise(const WeightTable& t, Sensor s, int axis);

@@ -381,7 +381,8 @@ static inline size_t rimu_build_command(uint8_t *out, size_t cap, uint32_t seq, 
  *     12      36 n_boards float32 weights [sensor][board][body axis x, y, z]
  *     12+36n  4           CRC-32/ISO-HDLC (rimu_crc32) of bytes 0 .. 11+36n
  * all little-endian; size RIMU_WBLOB_SIZE(n_boards). Every weight is finite
- * and positive (a normal float32) and every sensor's body axis sums to 1 over the boards within
+ * and positive (a normal float32), or +0 for every sensor and axis of an excluded board
+ * (`rimu weights --exclude`), and every sensor's body axis sums to 1 over the boards within
  * RIMU_WBLOB_SUM_TOL. rimu_weights_parse checks all of it (in this order)
  * and returns RIMU_WBLOB_OK or the first problem; `out` is written only on
  * success. No malloc, no stdio, no libm. */
@@ -404,7 +405,8 @@ enum rimu_wblob_status {
   RIMU_WBLOB_ERR_RESERVED = 7, /* reserved bytes not 0                      */
   RIMU_WBLOB_ERR_LENGTH = 8,   /* size != RIMU_WBLOB_SIZE(n_boards)         */
   RIMU_WBLOB_ERR_CRC = 9,      /* CRC-32 mismatch                           */
-  RIMU_WBLOB_ERR_VALUE = 10,   /* a weight not finite or not positive       */
+  RIMU_WBLOB_ERR_VALUE = 10,   /* a weight not finite or not positive, or 0
+                                  for only part of a board                  */
   RIMU_WBLOB_ERR_SUM = 11      /* an axis does not sum to 1                 */
 };
 
@@ -421,7 +423,6 @@ static inline uint32_t rimu_wblob_u32(const uint8_t *p) {
 
 static inline int rimu_weights_parse(const uint8_t *p, size_t n, rimu_weights *out) {
   unsigned s, b, k, boards;
-  size_t off;
   if (!p || !out) return RIMU_WBLOB_ERR_ARG;
   if (n < RIMU_WBLOB_SIZE(1u)) return RIMU_WBLOB_ERR_SHORT;
   if (p[0] != 'R' || p[1] != 'I' || p[2] != 'M' || p[3] != 'W') return RIMU_WBLOB_ERR_MAGIC;
@@ -434,11 +435,21 @@ static inline int rimu_weights_parse(const uint8_t *p, size_t n, rimu_weights *o
   if (rimu_crc32(p, n - RIMU_CRC_SIZE) != rimu_wblob_u32(p + n - RIMU_CRC_SIZE))
     return RIMU_WBLOB_ERR_CRC;
   /* Finite, positive and normal from the bits: sign 0, exponent neither all
-   * ones (inf, NaN) nor 0 (zero, subnormal). */
-  for (off = RIMU_WBLOB_HEADER_SIZE; off + RIMU_CRC_SIZE < n; off += 4u) {
-    uint32_t u = rimu_wblob_u32(p + off);
-    if ((u >> 31) != 0u || ((u >> 23) & 0xFFu) == 0xFFu || ((u >> 23) & 0xFFu) == 0u)
-      return RIMU_WBLOB_ERR_VALUE;
+   * ones (inf, NaN) nor 0 (subnormal); or exactly +0, for all nine weights of
+   * a board (an excluded board) and for none of another. */
+  for (b = 0; b < boards; ++b) {
+    unsigned zeros = 0;
+    for (s = 0; s < RIMU_WBLOB_SENSORS; ++s)
+      for (k = 0; k < 3u; ++k) {
+        uint32_t u = rimu_wblob_u32(p + RIMU_WBLOB_HEADER_SIZE + 4u * ((s * boards + b) * 3u + k));
+        if (u == 0u) {
+          ++zeros;
+          continue;
+        }
+        if ((u >> 31) != 0u || ((u >> 23) & 0xFFu) == 0xFFu || ((u >> 23) & 0xFFu) == 0u)
+          return RIMU_WBLOB_ERR_VALUE;
+      }
+    if (zeros != 0u && zeros != RIMU_WBLOB_SENSORS * 3u) return RIMU_WBLOB_ERR_VALUE;
   }
   for (s = 0; s < RIMU_WBLOB_SENSORS; ++s)
     for (k = 0; k < 3u; ++k) {

@@ -2,7 +2,9 @@
 // `rimu catalog` as a user runs it: import an Allan JSON and a weight table,
 // list, show a board and a batch, compare two batches; garbage JSON, a
 // corrupt catalog and bad options are one clear line and a non-zero exit.
+#include <QDir>
 #include <QFile>
+#include <QRegularExpression>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -61,10 +63,50 @@ class TestCliCatalog : public QObject {
     r = runCli({"catalog", "show", "batch", "A", "--db", db_});
     QCOMPARE(r.exitCode, 0);
     QVERIFY(r.out.contains("robust"));
+    // Issue #17 item 10: the outlier flag says how to exclude the board, and the command works.
+    QVERIFY2(r.out.contains("to leave an outlier out of the fusion"), qPrintable(r.out));
+    const QString offer = "A-b5 (b5 in session 1): rimu weights " + allan_ +
+                          " --method inverse-variance --exclude b5 --out weights.json";
+    QVERIFY2(r.out.contains(offer), qPrintable(r.out));
+    QStringList cmd = offer.section(": rimu ", 1).split(' ');
+    cmd.last() = tmp_.filePath("no-b5.json");
+    auto x = runCli(cmd);
+    QVERIFY2(x.exitCode == 0, qPrintable(x.err));
+    QVERIFY2(x.out.contains("excluded: b5"), qPrintable(x.out));
     r = runCli({"catalog", "compare", "A", "B", "--db", db_});
     QCOMPARE(r.exitCode, 0);
     QVERIFY(r.out.contains("same"));
     QVERIFY(!r.out.contains("DIFFERS"));
+  }
+
+  // Issue #17 item 12: a plain Allan JSON import took no serials, faces or start time. Now
+  // the recording its "input" names is read: DEVICE_INFO's serials and faces, the session
+  // manifest's start (start_s, host clock) as UTC.
+  void allanImportTakesSerialsFacesAndStartFromItsRecording() {
+    const QString d = tmp_.filePath("sess");
+    QVERIFY(QDir().mkpath(d));
+    auto r = runCli({"simulate", "--duration", "30", "--seed", "6", "--out", d + "/stream.rimu"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    write("sess/manifest.json",
+          "{\"format\": \"rimu-session\", \"version\": 1, \"stream\": \"stream.rimu\", "
+          "\"start_s\": 1800000000, \"complete\": true, \"bytes\": 1, \"gaps\": [], "
+          "\"events\": []}");
+    const QString json = tmp_.filePath("sess-allan.json");
+    r = runCli({"allan", d, "--json", json, "--channels", "b*.gyr.*"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const QString db = tmp_.filePath("fill.sqlite");
+    r = runCli({"catalog", "import", json, "--batch", "S", "--db", db});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"catalog", "list", "boards", "--batch", "S", "--db", db});
+    QVERIFY2(r.out.contains(QRegularExpression("SIM-B1\\s+S\\s+\\+X")), qPrintable(r.out));
+    QVERIFY2(r.out.contains(QRegularExpression("SIM-B6\\s+S\\s+-Z")), qPrintable(r.out));
+    r = runCli({"catalog", "list", "sessions", "--batch", "S", "--db", db});
+    QVERIFY2(r.out.contains("2027-01-15T08:00:00Z"), qPrintable(r.out));
+    // An Allan JSON whose recording is gone: imported, with a note saying what is missing.
+    QFile::remove(d + "/stream.rimu");
+    r = runCli({"catalog", "import", json, "--batch", "T", "--db", db});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.err.contains("note: the recording"), qPrintable(r.err));
   }
 
   // Calibrations (issue #10 item 7): import two versions of one cube and one

@@ -148,6 +148,7 @@ struct RunSpec {
   uint64_t seed = 7;
   std::vector<std::string> faults;
   W weights = W::InverseVariance;
+  std::vector<std::string> exclude;  // boards given weight 0 (fusion::excludeBoards)
   fusion::FuserOptions fuser;
   bool keepBoards = false;
   bool truth = false;
@@ -171,7 +172,9 @@ inline Result<RunResult> runFusion(const RunSpec& spec) {
     cmp = std::make_unique<fusion::Comparison>(m, fusion::ComparisonOptions{});
     col.also = cmp.get();
   }
-  auto fuser = fusion::Fuser::create(m, weightsOf(spec.cfg, spec.weights), spec.fuser, &col);
+  auto table = fusion::excludeBoards(weightsOf(spec.cfg, spec.weights), spec.exclude);
+  if (!table) return table.error();
+  auto fuser = fusion::Fuser::create(m, *table, spec.fuser, &col);
   if (!fuser) return fuser.error();
   if (spec.truth) {
     const sim::EarthModel earth{spec.cfg.earth.latitude_deg, spec.cfg.earth.height_m,

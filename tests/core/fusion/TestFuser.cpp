@@ -213,6 +213,28 @@ class TestFuser : public QObject {
     }
   }
 
+  // Issue #17 item 10: a board excluded from the table (weight 0) is out of the fusion and of
+  // the fault detection: a dropout on it is no event and no fused sample uses it; with it in,
+  // the same dropout is isolated.
+  void excludedBoardIsLeftOut() {
+    RunSpec spec;
+    spec.duration_s = 20;
+    spec.faults = {"b5:dropout@5+5"};
+    auto in = runFusion(spec);
+    QVERIFY(in.ok());
+    QVERIFY2(!in->events.empty(), "the dropout of b5 is isolated when b5 is in the table");
+    spec.exclude = {"b5"};
+    auto out = runFusion(spec);
+    QVERIFY2(out.ok(), out ? "" : out.error().message.c_str());
+    QVERIFY2(out->events.empty(), eventsText(out->events).c_str());
+    QCOMPARE(out->fused.size(), in->fused.size());
+    for (const auto& f : out->fused)
+      for (int s = 0; s < 3; ++s)
+        for (int k = 0; k < 3; ++k) QCOMPARE(f.used[size_t(s)][size_t(k)] & 0x10u, 0u);
+    // The rest fuse as before the dropout: every other board in use.
+    QCOMPARE(out->fused[500].used[0][0], 0x2fu);
+  }
+
   void csvWriterWritesTheFusedTable() {
     std::FILE* f = std::tmpfile();
     QVERIFY(f);

@@ -133,7 +133,8 @@ class TestWeightFiles : public QObject {
                           << "weights JSON: sensors.acc.note: expected a string";
     QTest::newRow("syntax") << "\"batch\": \"batch-7\","
                             << "\"batch\": \"batch-7\""
-                            << "weights JSON: invalid JSON: ";
+                            << "weights JSON: invalid JSON at line 3, column 10: syntax error "
+                               "while parsing object - unexpected string literal; expected '}'";
   }
   void jsonRefusals() {
     QFETCH(QString, from);
@@ -321,10 +322,10 @@ class TestWeightFiles : public QObject {
     // A valid CRC over a bad value: the value check names it.
     float w00;
     std::memcpy(&w00, good.data() + 12, 4);
-    char valMsg[160];
+    char valMsg[200];
     std::snprintf(valMsg, sizeof valMsg,
                   "blob: gyr weight [board 0][axis x] at byte 12: expected a finite positive "
-                  "normal float32, got %.9g",
+                  "normal float32 (or 0 for an excluded board), got %.9g",
                   -double(w00));
     QCOMPARE(bad(15, uint8_t(good[15] | 0x80), true).first, QString(valMsg));
     QCOMPARE(bad(15, uint8_t(good[15] | 0x80), true).second, int(RIMU_WBLOB_ERR_VALUE));
@@ -337,7 +338,7 @@ class TestWeightFiles : public QObject {
         c[c.size() - 4 + static_cast<size_t>(i)] = uint8_t(crc >> (8 * i));
       QCOMPARE(err(parseBlob(c.data(), c.size())),
                QString("blob: gyr weight [board 2][axis y] at byte 40: expected a finite positive "
-                       "normal float32, got inf"));
+                       "normal float32 (or 0 for an excluded board), got inf"));
       rimu_weights w;
       QCOMPARE(rimu_weights_parse(c.data(), c.size(), &w), int(RIMU_WBLOB_ERR_VALUE));
     }
@@ -378,6 +379,92 @@ class TestWeightFiles : public QObject {
     QVERIFY(parseCHeader(eh));
   }
 
+  // Issue #17 item 10: an excluded board (weight 0, the others renormalised) in every format,
+  // and in the C99 firmware reader.
+  void excludedBoardInEveryFormat() {
+    Mounting cube = Mounting::defaultCube(6);
+    cube.boards[2].serial = "ST-3";  // (all-empty serials read back as none)
+    auto t = computeWeights(cubeNoise(), cube, Method::InverseVariance, "batch-7", {"b5"});
+    QVERIFY2(t, err(t).toUtf8());
+    QCOMPARE(t->excluded, std::vector<std::string>{"b5"});
+    QVERIFY(validate(*t));
+    const WeightTable all = table();
+    for (size_t s = 0; s < 3; ++s)
+      for (size_t k = 0; k < 3; ++k) {
+        QCOMPARE(t->weights[s][4][k], 0.0);
+        double sum = 0, rest = 0;
+        for (size_t i = 0; i < 6; ++i) sum += t->weights[s][i][k];
+        for (size_t i = 0; i < 6; ++i) rest += i == 4 ? 0 : all.weights[s][i][k];
+        QVERIFY(std::abs(sum - 1) < 1e-12);
+        // Renormalised over the rest: the same ratios as with every board in.
+        for (size_t i = 0; i < 6; ++i)
+          if (i != 4) QVERIFY(std::abs(t->weights[s][i][k] - all.weights[s][i][k] / rest) < 1e-12);
+      }
+    // excludeBoards on the full table gives the same weights.
+    auto ex = excludeBoards(all, {"b5"});
+    QVERIFY(ex);
+    QCOMPARE(ex->excluded, t->excluded);
+    for (size_t s = 0; s < 3; ++s)
+      for (size_t k = 0; k < 3; ++k)
+        for (size_t i = 0; i < 6; ++i)
+          QVERIFY(std::abs(ex->weights[s][i][k] - t->weights[s][i][k]) < 1e-12);
+    // The prediction leaves it out; so does the best single board.
+    const auto fused = predictFused(*t);
+    QVERIFY(fused[G][0].N.has_value());
+    QVERIFY(bestSingleBoard(*t, Sensor::Gyr, 0).board != 4);
+    // JSON: "excluded" only when there is one; the round trip is exact.
+    const std::string j = toJson(*t);
+    QVERIFY(j.find("\"excluded\": [\n    \"b5\"\n  ]") != std::string::npos);
+    QVERIFY(toJson(all).find("excluded") == std::string::npos);
+    auto jb = parseWeightsJson(j);
+    QVERIFY2(jb, err(jb).toUtf8());
+    QVERIFY(*jb == *t);
+    // Blob: +0 weights, read back as excluded by both readers.
+    auto b = toBlob(*t);
+    QVERIFY2(b, err(b).toUtf8());
+    auto bb = parseBlob(b->data(), b->size());
+    QVERIFY2(bb, err(bb).toUtf8());
+    QCOMPARE(bb->excluded, std::vector<std::string>{"b5"});
+    rimu_weights w;
+    QCOMPARE(rimu_weights_parse(b->data(), b->size(), &w), int(RIMU_WBLOB_OK));
+    QCOMPARE(w.w[0][4][0], 0.0f);
+    QVERIFY(w.w[0][3][0] > 0.0f);
+    // Zero for part of a board only: refused by both.
+    std::vector<uint8_t> part = *toBlob(all);
+    for (size_t i = 0; i < 4; ++i) part[12 + i] = 0;  // gyr b1 x
+    const uint32_t crc = crc32(part.data(), part.size() - 4);
+    for (size_t i = 0; i < 4; ++i) part[part.size() - 4 + i] = uint8_t(crc >> (8 * i));
+    QVERIFY(err(parseBlob(part.data(), part.size())).contains("b1 is not excluded"));
+    QCOMPARE(rimu_weights_parse(part.data(), part.size(), &w), int(RIMU_WBLOB_ERR_VALUE));
+    // C header: 0.0f rows, the comment names it, read back as excluded.
+    auto h = toCHeader(*t);
+    QVERIFY2(h, err(h).toUtf8());
+    QVERIFY(h->find("{0.0f, 0.0f, 0.0f}, /* b5 */") != std::string::npos);
+    QVERIFY(h->find(" * excluded (weight 0 for every sensor and axis): b5\n") != std::string::npos);
+    auto hb = parseCHeader(*h);
+    QVERIFY2(hb, err(hb).toUtf8());
+    QCOMPARE(hb->excluded, std::vector<std::string>{"b5"});
+    // Kalibr: the fused IMU without it.
+    QVERIFY(kalibrFor(*t));
+    // `rimu check` says so.
+    auto c = checkWeightFile(str(*b));
+    QVERIFY(c);
+    QVERIFY2(c->summary.find("6 boards (excluded: b5)") != std::string::npos, c->summary.c_str());
+    // Refusals.
+    QCOMPARE(err(computeWeights(cubeNoise(), cube, Method::Equal, "", {"b9"})),
+             QString("exclude b9: no such board (boards: b1, b2, b3, b4, b5, b6)"));
+    QVERIFY(err(excludeBoards(all, {"b1", "b2", "b3", "b4", "b5", "b6"}))
+                .contains("that is every board; at least one must remain"));
+    WeightTable bad = *t;
+    bad.weights[G][4][1] = 0.1;
+    QVERIFY(err(validate(bad)).contains("expected 0 for an excluded board"));
+    bad = *t;
+    bad.excluded = {"b7"};
+    QVERIFY(err(validate(bad)).contains("\"b7\" is not a board of the table"));
+    QCOMPARE(*parseBoardList({"b5,b2", " b5 "}), (std::vector<std::string>{"b5", "b2"}));
+    QVERIFY(!parseBoardList({"b5,,b2"}));
+  }
+
   void cHeaderRefusals() {
     const std::string h = *toCHeader(table());
     auto edited = [&](const std::string& from, const std::string& to) {
@@ -411,7 +498,7 @@ class TestWeightFiles : public QObject {
     QVERIFY(edited(w0 + ",", "0.5f,").startsWith("c-header: gyr body x: weights sum to "));
     QVERIFY(edited(w0 + ",", "-" + w0 + ",")
                 .startsWith(QString("c-header: line %1: rimu_w_gyr[0][0]: expected a finite "
-                                    "positive weight, got -0.2")
+                                    "positive weight (or 0 for an excluded board), got -0.2")
                                 .arg(firstRow)));
     QCOMPARE(edited(w0 + ",", "abc,"),
              QString("c-header: line %1: rimu_w_gyr[0][0]: expected a float literal, got \"abc\"")

@@ -341,7 +341,10 @@ class TestWeights : public QObject {
     QTest::addColumn<QString>("json");
     QTest::addColumn<QString>("message");
     QTest::newRow("syntax") << "{"
-                            << "a.json: invalid JSON: ";
+                            << "a.json: not JSON, expected rimu allan --json output "
+                               "(docs/allan-json.md): at line 1, column 2: syntax error while "
+                               "parsing object key - unexpected end of input; expected string "
+                               "literal";
     QTest::newRow("shape") << "{\"curves\": []}"
                            << "a.json: expected rimu allan --json output, an object with a "
                               "\"channels\" array (docs/allan-json.md)";
