@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "Args.h"
@@ -23,6 +24,18 @@ namespace rimu::cli {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
+
+// The filter's default gyro noise (attitude::EskfParams) as --noise takes
+// it, "ARW,BI,RRW" in deg/sqrt(h), deg/h, deg/h/sqrt(h): the help says what
+// the command then prints (rad/sqrt(s) -> deg/sqrt(h): x 60 / kDeg; rad/s ->
+// deg/h: x 3600 / kDeg; rad/s/sqrt(s) -> deg/h/sqrt(h): x 3600 x 60 / kDeg).
+std::string defaultNoiseText() {
+  const attitude::EskfParams d;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.4g,%.4g,%.4g", d.gyr_arw_radps_rthz / kDeg * 60,
+                d.gyr_bi_radps / kDeg * 3600, d.gyr_rrw_radps2_rthz / kDeg * 3600 * 60);
+  return buf;
+}
 
 const std::vector<OptionSpec> kSpecs = {
     calibrationOptionSpec(),
@@ -41,7 +54,8 @@ const std::vector<OptionSpec> kSpecs = {
     {"--frame", "F", "output quaternion frame: ned (body->NED, default) or enu (body->ENU)"},
     {"--noise", "ARW,BI,RRW",
      "gyro Allan parameters: ARW [deg/sqrt(h)], BI [deg/h], RRW [deg/h/sqrt(h)] (default: from "
-     "--allan, else from --weights' noise, else 0.23,10,0.4: a consumer MEMS gyro)"},
+     "--allan, else from --weights' noise, else " +
+         defaultNoiseText() + ": a consumer MEMS gyro)"},
     {"--allan", "A.json",
      "per-board Allan result (rimu allan --json): the gyro noise of the source (board bN, or the "
      "fused cube predicted with --weights) sets the filter's process noise"},

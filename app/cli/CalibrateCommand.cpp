@@ -31,7 +31,8 @@ const std::vector<OptionSpec> kSpecs = {
      "reference for gyro scale / non-orthogonality / alignment, align and latency: stim "
      "(STIM300, default), bN (a master board) or none"},
     {"--latitude", "DEG",
-     "latitude in degrees for WGS-84 gravity and the Earth rate (default 40.85, Naples)"},
+     "latitude in degrees for WGS-84 gravity and the Earth rate (default 40.85, Naples; "
+     "without it a note says so: give your site's)"},
     {"--height", "M", "height above the ellipsoid in metres (default 0)"},
     {"--order", "N", "thermal polynomial order 1..3 (default 1)"},
     mountingOptionSpec(),
@@ -168,6 +169,12 @@ int runCalibrate(int argc, char** argv, int first) {
     if (!c) return fail("rimu calibrate: " + *inPath + ": " + c.error().message);
     cal = *c;
   }
+  // accel (gravity), gyro (Earth rate) and thermal (both) depend on the site.
+  if (!args->has("--latitude") &&
+      (kinds.count("accel") || kinds.count("gyro") || kinds.count("thermal")))
+    std::fprintf(stderr,
+                 "rimu calibrate: note: --latitude not given: using 40.85 deg (Naples) for "
+                 "WGS-84 gravity and the Earth rate; give --latitude DEG for your site\n");
   calib::FitOptions fo;
   fo.latitude_deg = *lat;
   fo.height_m = *height;

@@ -70,6 +70,15 @@ class TestCliAttitude : public QObject {
     r = runCli({"magcal", kImu, "--out", cal, "--max-fit-error", "0.01"});
     QCOMPARE(r.exitCode, 3);
     QVERIFY(r.out.contains("verdict: fit error"));
+    // Issue #17 item 6: the simulated cube at rest (it said coverage 100 %, gap 7.9 deg).
+    r = runCli({"simulate", "--profile", "static", "--duration", "30", "--out",
+                dir.filePath("still.rimu")});
+    QCOMPARE(r.exitCode, 0);
+    r = runCli({"magcal", dir.filePath("still.rimu"), "--source", "b1", "--out", cal});
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.out.contains("coverage 0.0 %") && r.out.contains("largest gap 180.0 deg"),
+             qPrintable(r.out));
+    QVERIFY2(r.out.contains("directions not resolved"), qPrintable(r.out));
   }
 
   // --calibration with a real file from `rimu calibrate` on a simulated
@@ -127,6 +136,17 @@ class TestCliAttitude : public QObject {
     QVERIFY(r.out.contains("from the defaults"));
     // The default gyro noise density (EskfParams) printed in deg/sqrt(h).
     QVERIFY2(std::abs(numberAfter(r.out, "gyro noise: ARW") - 0.2269) < 1e-3, qPrintable(r.out));
+    // Issue #17 item 8: the help's default is what the command uses and prints (it said
+    // 0.23,10,0.4 while the filter ran with RRW 24.75 deg/h/sqrt(h)).
+    const QString defaults = r.out.section("gyro noise: ", 1).section(" from ", 0, 0);
+    const auto help = runCli({"attitude", "--help"});
+    const QString helpText = help.out.simplified();
+    const QString given = helpText.section("else from --weights' noise, else ", 1).section(':', 0, 0);
+    QVERIFY2(given.count(',') == 2, qPrintable(helpText));
+    r = runCli({"attitude", "--input", p("s.rimu"), "--source", "b2", "--noise", given, "--output",
+                p("e.csv")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QCOMPARE(r.out.section("gyro noise: ", 1).section(" from ", 0, 0), defaults);
     r = runCli({"attitude", "--input", p("s.rimu"), "--source", "stim", "--allan", p("allan.json"),
                 "--output", p("e.csv")});
     QCOMPARE(r.exitCode, 2);
