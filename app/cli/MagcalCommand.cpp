@@ -133,9 +133,11 @@ int runMagcal(int argc, char** argv, int first) {
     std::fprintf(so, "  %9.6f %9.6f %9.6f\n", c.soft_iron(i, 0), c.soft_iron(i, 1),
                  c.soft_iron(i, 2));
   std::fprintf(so,
-               "field %.2f uT, fit error %.3f %% (max %.2f), coverage %.1f %% (min %.1f), "
+               "field %.2f uT, fit error %.3f %% (max %.2f), direction noise %.2f deg (max "
+               "%.1f), coverage %.1f %% (min %.1f), "
                "largest gap %.1f deg (max %.1f)\n",
-               c.field_uT, c.fit_error_pct, th.max_fit_error_pct, c.coverage_pct,
+               c.field_uT, c.fit_error_pct, th.max_fit_error_pct, c.direction_noise_deg,
+               th.max_direction_noise_deg, c.coverage_pct,
                th.min_coverage_pct, c.max_gap_deg, th.max_gap_deg);
   std::fprintf(so, "verdict: %s\n", c.verdict.c_str());
   return c.pass ? 0 : 3;

@@ -147,10 +147,24 @@ Result<MagCalibration> fitMagCalibration(const std::vector<Eigen::Vector3d>& raw
     dirs.push_back(m.normalized());
   }
   cal.fit_error_pct = 100 * std::sqrt(e2 / double(pts.size())) / F;
-  sphereCoverage(dirs, &cal.coverage_pct, &cal.max_gap_deg);
+  cal.direction_noise_deg = std::atan(cal.fit_error_pct / 100) * 180 / kPi;
+  cal.directions_resolved = cal.direction_noise_deg <= th.max_direction_noise_deg;
+  if (cal.directions_resolved) {
+    sphereCoverage(dirs, &cal.coverage_pct, &cal.max_gap_deg);
+  } else {
+    cal.coverage_pct = 0;  // no direction was resolved, so none was visited
+    cal.max_gap_deg = 180;
+  }
   std::string why;
-  char buf[160];
+  char buf[200];
   auto add = [&](const std::string& what) { why += (why.empty() ? "" : "; ") + what; };
+  if (!cal.directions_resolved) {
+    std::snprintf(buf, sizeof buf,
+                  "directions not resolved: the samples scatter %.1f %% of the fitted field "
+                  "(%.1f deg > %.1f deg), a field that did not turn: rotate the sensor",
+                  cal.fit_error_pct, cal.direction_noise_deg, th.max_direction_noise_deg);
+    add(buf);
+  }
   if (cal.fit_error_pct > th.max_fit_error_pct) {
     std::snprintf(buf, sizeof buf, "fit error %.2f %% > %.2f %%", cal.fit_error_pct,
                   th.max_fit_error_pct);
@@ -186,6 +200,7 @@ std::string MagCalibration::toJson() const {
   j["fit_error_pct"] = fit_error_pct;
   j["coverage_pct"] = coverage_pct;
   j["max_gap_deg"] = max_gap_deg;
+  j["direction_noise_deg"] = direction_noise_deg;
   j["samples"] = samples;
   j["pass"] = pass;
   j["verdict"] = verdict;
@@ -227,6 +242,8 @@ Result<MagCalibration> MagCalibration::fromJson(const std::string& text) {
   if (auto f = j.find("fit_error_pct"); f != j.end()) num(*f, c.fit_error_pct);
   if (auto f = j.find("coverage_pct"); f != j.end()) num(*f, c.coverage_pct);
   if (auto f = j.find("max_gap_deg"); f != j.end()) num(*f, c.max_gap_deg);
+  c.direction_noise_deg = std::nan("");
+  if (auto f = j.find("direction_noise_deg"); f != j.end()) num(*f, c.direction_noise_deg);
   if (auto f = j.find("pass"); f != j.end() && f->is_boolean()) c.pass = f->get<bool>();
   c.verdict = c.pass ? "pass" : "unknown";
   return c;

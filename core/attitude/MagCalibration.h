@@ -19,6 +19,14 @@
 // 8 x 16 equal-area cells of the unit sphere (8 bands equal in z, 16 sectors)
 // that hold at least one corrected direction; the largest gap = the largest
 // angle from any cell centre to the nearest sample direction.
+// Coverage counts directions the field actually visited, so it needs the
+// directions resolved: the corrected samples scatter about the sphere by the
+// fit residual, RMS(|m| - F), in every direction alike (isotropic noise), so
+// one direction is known to atan(residual / F), the direction noise. A cube
+// that never turned gives a blob of noise, which the ellipsoid fit turns into
+// a tiny "sphere" through it (field ~0.5 uT, residual ~40 %: every direction
+// and none); above max_direction_noise_deg the coverage is 0 % and the gap
+// 180 deg, with the reason in the verdict (issue #17 item 6).
 // Thresholds (MagCalThresholds) give pass/fail with the reason.
 
 #include <Eigen/Core>
@@ -33,6 +41,9 @@ struct MagCalThresholds {
   double max_fit_error_pct = 2.0;  // residual of a good consumer-MEMS calibration is ~0.5-2 %
   double min_coverage_pct = 50.0;  // half the sphere's cells: rotations about >= 2 axes
   double max_gap_deg = 60.0;       // no unvisited cap wider than this
+  // Directions count as visited only when one is known this well (a residual
+  // of 8.7 % of the field; a good fit has 0.5-2 %).
+  double max_direction_noise_deg = 5.0;
   // The geomagnetic field is 22-67 uT over the Earth (WMM2020 report, fig. 19);
   // outside that range the sensor scale or the environment is wrong.
   double min_field_uT = 20.0;
@@ -46,6 +57,8 @@ struct MagCalibration {
   double field_uT = 0;                                      // radius of the corrected sphere
   // Quality (NaN when unknown, e.g. read from a file without them).
   double fit_error_pct = 0, coverage_pct = 0, max_gap_deg = 0;
+  double direction_noise_deg = 0;  // atan(RMS residual / F): how well one direction is known
+  bool directions_resolved = true;  // direction_noise_deg <= the threshold: coverage means something
   size_t samples = 0;
   bool pass = false;
   std::string verdict;  // "pass", or the failed checks

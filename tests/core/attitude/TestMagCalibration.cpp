@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Magnetometer ellipsoid fit (Li & Griffiths 2004) on synthetic data with a
 // known hard iron and soft iron.
+#include <Eigen/LU>
 #include <QtTest>
 #include <cmath>
 #include <random>
@@ -71,6 +72,31 @@ class TestMagCalibration : public QObject {
     QVERIFY2(cal->verdict.find("coverage") != std::string::npos, cal->verdict.c_str());
     QVERIFY(cal->coverage_pct < 50);
     QVERIFY(cal->max_gap_deg > 45);
+  }
+
+  // Issue #17 item 6: a cube that never moved reported 99-100 % coverage and a 7.4 deg gap
+  // (the fit makes a tiny sphere out of the noise blob). Its directions are not resolved:
+  // coverage 0 %, gap 180 deg, and the verdict says why.
+  void staticSensorCoversNothing() {
+    std::mt19937_64 rng(9);
+    std::normal_distribution<double> g(0, 1);
+    std::vector<Vector3d> still;
+    const Vector3d field = softTrue() * Vector3d(20, -35, 22) + kHard;
+    for (int i = 0; i < 3000; ++i)
+      still.push_back(field + Vector3d(g(rng), g(rng), g(rng)) * 0.3);
+    auto cal = fitMagCalibration(still);
+    QVERIFY2(cal.ok(), cal.ok() ? "" : cal.error().message.c_str());
+    QVERIFY(!cal->directions_resolved);
+    QVERIFY2(cal->direction_noise_deg > 5, qPrintable(QString::number(cal->direction_noise_deg)));
+    QCOMPARE(cal->coverage_pct, 0.0);
+    QCOMPARE(cal->max_gap_deg, 180.0);
+    QVERIFY(!cal->pass);
+    QVERIFY2(cal->verdict.find("directions not resolved") != std::string::npos,
+             cal->verdict.c_str());
+    QVERIFY2(cal->verdict.find("coverage 0.0 %") != std::string::npos, cal->verdict.c_str());
+    // A real rotation is resolved to a fraction of a degree.
+    auto good = fitMagCalibration(samples(true, 0.2));
+    QVERIFY(good.ok() && good->directions_resolved && good->direction_noise_deg < 1);
   }
 
   void noisyFitIsFlagged() {
