@@ -485,6 +485,26 @@
         <source>Calibration not imported: %1</source>
         <translation>Calibrazione non importata: %1</translation>
     </message>
+    <message>
+        <source>E&amp;xclude from the fusion</source>
+        <translation>E&amp;scludi dalla fusione</translation>
+    </message>
+    <message>
+        <source>The batch&apos;s newest weight table without the selected outlier board (weight 0, the others renormalised), opened in the Weights view</source>
+        <translation>La tabella dei pesi più recente del lotto senza la scheda anomala selezionata (peso 0, le altre rinormalizzate), aperta nella vista Pesi</translation>
+    </message>
+    <message>
+        <source>Exclude: select a board first.</source>
+        <translation>Escludi: seleziona prima una scheda.</translation>
+    </message>
+    <message>
+        <source>%1 (%2) excluded from batch %3&apos;s weight table version %4</source>
+        <translation>%1 (%2) esclusa dalla tabella dei pesi del lotto %3, versione %4</translation>
+    </message>
+    <message>
+        <source>Exclude: %1</source>
+        <translation>Escludi: %1</translation>
+    </message>
 </context>
 <context>
     <name>rimu::station::DevicePanel</name>
@@ -2000,6 +2020,14 @@ bias giroscopio %7, %8, %9 deg/s</translation>
         <source>Saved %1 (rimu attitude --source %2 --mag-cal %1).</source>
         <translation>Salvato %1 (rimu attitude --source %2 --mag-cal %1).</translation>
     </message>
+    <message>
+        <source>%1: %2 — the field has not turned yet: rotate the cube through many orientations.</source>
+        <translation>%1: %2 — il campo non è ancora cambiato: ruota il cubo in molti orientamenti.</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
 </context>
 <context>
     <name>rimu::widgets::MagSphereWidget</name>
@@ -2184,10 +2212,6 @@ bias giroscopio %7, %8, %9 deg/s</translation>
         <translation>Ancora nessun peso: esegui una caratterizzazione e premi &quot;Calcola i pesi&quot;, o confronta con un file.</translation>
     </message>
     <message>
-        <source>Valid: %1 boards, method %2%3</source>
-        <translation>Valida: %1 schede, metodo %2%3</translation>
-    </message>
-    <message>
         <source>, edited</source>
         <translation>, modificata</translation>
     </message>
@@ -2298,6 +2322,42 @@ bias giroscopio %7, %8, %9 deg/s</translation>
     <message>
         <source>Open weights</source>
         <translation>Apri i pesi</translation>
+    </message>
+    <message>
+        <source>Exclude board</source>
+        <translation>Escludi scheda</translation>
+    </message>
+    <message>
+        <source>Leave the board of the selected row out of the fusion: weight 0 for every sensor and axis, the other boards renormalised</source>
+        <translation>Esclude dalla fusione la scheda della riga selezionata: peso 0 per ogni sensore e asse, le altre schede rinormalizzate</translation>
+    </message>
+    <message>
+        <source>Cannot exclude: %1</source>
+        <translation>Impossibile escludere: %1</translation>
+    </message>
+    <message>
+        <source>select a board&apos;s row first</source>
+        <translation>seleziona prima la riga di una scheda</translation>
+    </message>
+    <message>
+        <source>%1 is excluded already</source>
+        <translation>%1 è già esclusa</translation>
+    </message>
+    <message>
+        <source>Exclude %1</source>
+        <translation>Escludi %1</translation>
+    </message>
+    <message>
+        <source>%1 (excluded)</source>
+        <translation>%1 (esclusa)</translation>
+    </message>
+    <message>
+        <source>Valid: %1 boards, method %2%3%4</source>
+        <translation>Valida: %1 schede, metodo %2%3%4</translation>
+    </message>
+    <message>
+        <source>, excluded: %1</source>
+        <translation>, escluse: %1</translation>
     </message>
 </context>
 </TS>

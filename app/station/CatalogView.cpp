@@ -187,10 +187,21 @@ CatalogView::CatalogView(QSettings* settings, QWidget* parent)
   sigmaRow->addWidget(new QLabel(tr("Outliers beyond")));
   sigmaRow->addWidget(sigma_);
   sigmaRow->addWidget(batchSummary_, 1);
+  excludeButton_ = new QPushButton(tr("E&xclude from the fusion"));
+  excludeButton_->setObjectName("excludeOutlier");
+  excludeButton_->setToolTip(
+      tr("The batch's newest weight table without the selected outlier board (weight 0, the "
+         "others renormalised), opened in the Weights view"));
+  excludeButton_->setEnabled(false);
+  connect(excludeButton_, &QPushButton::clicked, this, &CatalogView::excludeSelectedBoard);
   auto* bl = new QVBoxLayout(boardsPage);
   bl->addLayout(sigmaRow);
   bl->addWidget(boards_, 1);
-  bl->addWidget(new QLabel(tr("Each board's newest session; select a board for its history.")));
+  auto* brow = new QHBoxLayout;
+  brow->addWidget(
+      new QLabel(tr("Each board's newest session; select a board for its history.")), 1);
+  brow->addWidget(excludeButton_);
+  bl->addLayout(brow);
   pages_->addTab(boardsPage, tr("&Boards"));
 
   auto* historyPage = new QWidget;
@@ -560,8 +571,49 @@ void CatalogView::selectBoard(const QString& serial) {
     }
 }
 
+void CatalogView::excludeSelectedBoard() {
+  const auto sel = boards_->selectionModel()->selectedRows();
+  if (sel.isEmpty() || !boards_->item(sel.first().row(), 0)) {
+    showError(tr("Exclude: select a board first."));
+    return;
+  }
+  const std::string serial = boards_->item(sel.first().row(), 0)->text().toStdString();
+  const std::string batch = selectedBatch().toStdString();
+  struct Offer {
+    CatalogWeights weights;
+    std::string slot;
+  };
+  query<Offer>(
+      [serial, batch](Catalog& c) -> Result<Offer> {
+        auto h = c.boardHistory(serial);
+        if (!h) return h.error();
+        if (h->sessions.empty()) return Error{serial + " has no session in the catalog"};
+        const std::string slot = h->sessions.back().slot;
+        auto w = c.latestWeights(batch);
+        if (!w) return w.error();
+        if (!*w)
+          return Error{"batch " + batch + " has no weight table in the catalog: make one without " +
+                       serial + " with rimu weights ALLAN.json --method inverse-variance "
+                       "--exclude " + slot + ", or import one first"};
+        auto t = fusion::excludeBoards((*w)->second, {slot});
+        if (!t)
+          return Error{"batch " + batch + "'s weight table version " +
+                       std::to_string((*w)->first) + ": " + t.error().message};
+        return Offer{CatalogWeights{batch, (*w)->first, std::move(*t)}, slot};
+      },
+      [this, serial](const Offer& o) {
+        emit excludeOffered(o.weights,
+                            tr("%1 (%2) excluded from batch %3's weight table version %4")
+                                .arg(q(serial), q(o.slot), q(o.weights.batch))
+                                .arg(o.weights.version));
+      },
+      [this](const Error& e) { showError(tr("Exclude: %1").arg(q(e.message))); });
+}
+
 void CatalogView::loadHistory() {
   const auto sel = boards_->selectionModel()->selectedRows();
+  excludeButton_->setEnabled(!sel.isEmpty() && boards_->item(sel.first().row(), 0) &&
+                             boards_->item(sel.first().row(), 0)->data(kOutlierRole).toBool());
   if (sel.isEmpty() || !boards_->item(sel.first().row(), 0)) return;
   const std::string serial = boards_->item(sel.first().row(), 0)->text().toStdString();
   query<BoardHistory>([serial](Catalog& c) { return c.boardHistory(serial); },

@@ -13,6 +13,7 @@
 // Every query, import and report runs on the CatalogService thread; the
 // view only shows results. It lives in app/station, not widgets/, because it
 // drives a database.
+#include <QMetaType>
 #include <QWidget>
 #include <functional>
 #include <memory>
@@ -103,6 +104,11 @@ class CatalogView : public QWidget {
                           std::function<void(Result<std::vector<CatalogWeights>>)> done);
   // After a report: open its folder with the desktop's file manager (off in tests).
   void setOpenFolderWhenDone(bool on) { openFolder_ = on; }
+  // "Exclude from the fusion" for the selected (outlier) board: the batch's
+  // newest weight table with the board's slot in its newest session excluded
+  // (fusion::excludeBoards) goes out with excludeOffered(); a batch without a
+  // weight table, or a board not in it, is one error line.
+  void excludeSelectedBoard();
 
   QTableWidget* batchesTable() const { return batches_; }
   QTableWidget* boardsTable() const { return boards_; }
@@ -120,6 +126,10 @@ class CatalogView : public QWidget {
   void status(const QString& text, bool error);
   // A report finished (ok) or failed/was cancelled (message says which).
   void reportDone(bool ok, const QString& message);
+  // A weight table without an outlier board, for the weights view; `what`
+  // says which board and table ("A-b3 (b3) excluded from batch A's weight
+  // table version 1").
+  void excludeOffered(const rimu::station::CatalogWeights& table, const QString& what);
 
  protected:
   void showEvent(QShowEvent* e) override;
@@ -162,6 +172,7 @@ class CatalogView : public QWidget {
   QDoubleSpinBox* sigma_;
   QLabel* batchSummary_;
   QTableWidget* boards_;
+  QPushButton* excludeButton_;
   QLabel* boardTitle_;
   QComboBox* term_;
   widgets::CurvePlot* plot_;
@@ -179,3 +190,5 @@ class CatalogView : public QWidget {
 };
 
 }  // namespace rimu::station
+
+Q_DECLARE_METATYPE(rimu::station::CatalogWeights)

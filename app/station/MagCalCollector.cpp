@@ -147,7 +147,10 @@ void MagCalCollector::work(bool fitNow) {
       centre /= double(src.pts.size());
     }
     size_t hit = 0;
+    // Unresolved directions (a field that never turned) visit no cell.
+    const bool resolved = !fit.have || fit.cal.directions_resolved;
     for (const auto& p : src.pts) {
+      if (!resolved) break;
       const Eigen::Vector3d d = fit.have ? fit.cal.apply(p) : Eigen::Vector3d(p - centre);
       if (d.norm() < 1e-9) continue;
       uint32_t& c = s.cells[size_t(attitude::sphereCell(d.normalized()))];

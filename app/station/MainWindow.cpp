@@ -95,6 +95,13 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
     return h.have_info ? std::optional<DeviceInfo>(h.info) : std::nullopt;
   });
   connect(catalogView_, &CatalogView::status, this, &MainWindow::showStatus);
+  // The catalog's outlier offer: the batch's weights without that board, in the Weights view.
+  connect(catalogView_, &CatalogView::excludeOffered, this,
+          [this](const CatalogWeights& w, const QString& what) {
+            weightsView_->setTable(w.table);
+            weightsView_->showNote(what);
+            showView(QStringLiteral("weights"));
+          });
   connect(charView_, &widgets::CharacterizationView::weightsRequested, this,
           &MainWindow::computeWeights);
   connect(runner_.get(), &CharacterizationRunner::allanJsonReady, this, &MainWindow::onAllanJson);

@@ -126,6 +126,49 @@ class TestWeightsView : public QObject {
     QVERIFY(!v.editWeight(Sensor::Gyr, 9, 0, 0.1));  // no such board
   }
 
+  // Issue #17 item 10: a user selects a bad board's row and presses "Exclude board": its
+  // weights become 0, the others are renormalised, the table stays valid (and uploadable,
+  // blob included), and Undo brings it back.
+  void excludesTheSelectedBoard() {
+    WeightsView v;
+    v.resize(900, 700);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setNoise(noiseSet(6), fusion::Mounting::defaultCube(6));
+    QTableWidget* g = v.weightTable();
+    auto* exclude = v.findChild<QPushButton*>("exclude");
+    QVERIFY(exclude && exclude->isEnabled());
+    const double before = v.table().weights[0][0][0];
+    // Click a cell of b5's row, then the button.
+    QTest::mouseClick(g->viewport(), Qt::LeftButton, {},
+                      g->visualItemRect(g->item(4, 2)).center());
+    QCOMPARE(g->currentRow(), 4);
+    QTest::mouseClick(exclude, Qt::LeftButton);
+    QCOMPARE(v.table().excluded, std::vector<std::string>{"b5"});
+    for (int s = 0; s < 3; ++s)
+      for (int a = 0; a < 3; ++a) QCOMPARE(v.table().weights[size_t(s)][4][size_t(a)], 0.0);
+    QVERIFY(v.table().weights[0][0][0] > before);  // renormalised over five boards
+    QCOMPARE(g->item(6, 0)->text(), QString("1.000000"));
+    QCOMPARE(g->item(4, 0)->data(Qt::EditRole).toDouble(), 0.0);
+    QCOMPARE(g->verticalHeaderItem(4)->text(), QString("b5 (excluded)"));
+    QVERIFY(v.valid());
+    QVERIFY2(v.findChild<QLabel*>("status")->text().contains("excluded: b5"),
+             qPrintable(v.findChild<QLabel*>("status")->text()));
+    QVERIFY(v.findChild<QPushButton*>("upload")->isEnabled());
+    auto b = v.blob();
+    QVERIFY(b);
+    auto back = fusion::parseBlob(b->data(), b->size());
+    QVERIFY(back && back->excluded == std::vector<std::string>{"b5"});
+    // The same board again: refused with the reason.
+    QTest::mouseClick(exclude, Qt::LeftButton);
+    QVERIFY(v.findChild<QLabel*>("status")->text().contains("b5 is excluded already"));
+    // Undo restores it.
+    v.findChild<QPushButton*>("undo")->click();
+    QVERIFY(v.table().excluded.empty());
+    QCOMPARE(v.table().weights[0][0][0], before);
+    QCOMPARE(g->verticalHeaderItem(4)->text(), QString("b5"));
+  }
+
   void undoAndRedoFromTheKeyboard() {
     WeightsView v;
     v.resize(900, 700);

@@ -220,7 +220,14 @@ void MagCalView::updateDetails() {
   status_->setText(c.pass ? tr("%1: calibration passes; save it as CAL.json for rimu attitude "
                                "--mag-cal.")
                                 .arg(QString::fromStdString(s->name))
-                          : tr("%1: %2 — keep rotating, especially towards the empty cells.")
+                          // Empty cells only where there are some (issue #17 item 6).
+                          : (!c.directions_resolved
+                                 ? tr("%1: %2 — the field has not turned yet: rotate the cube "
+                                      "through many orientations.")
+                             : c.coverage_pct < th.min_coverage_pct || c.max_gap_deg > th.max_gap_deg
+                                 ? tr("%1: %2 — keep rotating, especially towards the empty "
+                                      "cells.")
+                                 : tr("%1: %2"))
                                 .arg(QString::fromStdString(s->name),
                                      QString::fromStdString(c.verdict)));
 }

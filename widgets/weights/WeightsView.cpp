@@ -70,6 +70,20 @@ class SetWeightsCommand : public QUndoCommand {
   Weights before_, after_;
 };
 
+// One undoable change of the whole table (excluding a board).
+class SetTableCommand : public QUndoCommand {
+ public:
+  SetTableCommand(WeightsView* v, fusion::WeightTable before, fusion::WeightTable after,
+                  const QString& text)
+      : QUndoCommand(text), v_(v), before_(std::move(before)), after_(std::move(after)) {}
+  void undo() override { v_->applyTable(before_); }
+  void redo() override { v_->applyTable(after_); }
+
+ private:
+  WeightsView* v_;
+  fusion::WeightTable before_, after_;
+};
+
 WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStack(this)) {
   auto* top = new QVBoxLayout(this);
   top->setContentsMargins(4, 4, 4, 4);
@@ -109,9 +123,16 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
     addAction(a);
   }
   connect(norm, &QPushButton::clicked, this, &WeightsView::normalize);
+  excludeBtn_ = new QPushButton(tr("Exclude board"));
+  excludeBtn_->setObjectName("exclude");
+  excludeBtn_->setToolTip(
+      tr("Leave the board of the selected row out of the fusion: weight 0 for every sensor "
+         "and axis, the other boards renormalised"));
+  connect(excludeBtn_, &QPushButton::clicked, this, &WeightsView::excludeSelected);
   bar->addWidget(undoBtn);
   bar->addWidget(redoBtn);
   bar->addWidget(norm);
+  bar->addWidget(excludeBtn_);
   bar->addStretch(1);
   format_ = new QComboBox;
   format_->setObjectName("format");
@@ -350,6 +371,37 @@ void WeightsView::normalize() {
   undo_->push(new SetWeightsCommand(this, table_->weights, after, tr("Normalise")));
 }
 
+void WeightsView::applyTable(const fusion::WeightTable& t) {
+  table_ = t;
+  refreshGrid();
+  refreshMethods();
+  refreshDiff();
+}
+
+bool WeightsView::excludeBoard(int board, QString* error) {
+  auto refuse = [&](const QString& why) {
+    if (error) *error = why;
+    status_->setText(tr("Cannot exclude: %1").arg(why));
+    status_->setStyleSheet(QStringLiteral("color: #b00000"));
+    return false;
+  };
+  if (!table_) return refuse(tr("no weight table yet"));
+  if (board < 0 || board >= int(table_->boards())) return refuse(tr("select a board's row first"));
+  const std::string id = table_->board_ids[size_t(board)];
+  if (table_->isExcluded(size_t(board)))
+    return refuse(tr("%1 is excluded already").arg(QString::fromStdString(id)));
+  auto t = fusion::excludeBoards(*table_, {id});
+  if (!t) return refuse(QString::fromStdString(t.error().message));
+  undo_->push(new SetTableCommand(this, *table_, *t,
+                                  tr("Exclude %1").arg(QString::fromStdString(id))));
+  return true;
+}
+
+void WeightsView::excludeSelected() {
+  const int row = grid_->currentRow();
+  excludeBoard(table_ && row >= 0 && row < int(table_->boards()) ? row : -1);
+}
+
 bool WeightsView::valid(QString* why) const {
   if (!table_) {
     if (why) *why = tr("no weight table yet");
@@ -365,7 +417,10 @@ void WeightsView::refreshGrid() {
   const int boards = table_ ? int(table_->boards()) : 0;
   grid_->setRowCount(boards + (boards ? 1 : 0));
   QStringList rows;
-  for (int b = 0; b < boards; ++b) rows << QString::fromStdString(table_->board_ids[size_t(b)]);
+  for (int b = 0; b < boards; ++b)
+    rows << (table_->isExcluded(size_t(b))
+                 ? tr("%1 (excluded)").arg(QString::fromStdString(table_->board_ids[size_t(b)]))
+                 : QString::fromStdString(table_->board_ids[size_t(b)]));
   if (boards) rows << tr("sum");
   grid_->setVerticalHeaderLabels(rows);
   for (int s = 0; s < fusion::kSensors && boards; ++s)
@@ -377,7 +432,9 @@ void WeightsView::refreshGrid() {
         auto* item = grid_->item(b, s * 3 + a);
         if (!item) grid_->setItem(b, s * 3 + a, item = new QTableWidgetItem);
         item->setData(Qt::EditRole, w);
-        item->setForeground(sourceColor(table_->board_ids[size_t(b)]).darker(130));
+        item->setForeground(table_->isExcluded(size_t(b))
+                                ? QColor(Qt::gray)
+                                : sourceColor(table_->board_ids[size_t(b)]).darker(130));
       }
       auto* item = grid_->item(boards, s * 3 + a);
       if (!item) grid_->setItem(boards, s * 3 + a, item = new QTableWidgetItem);
@@ -392,14 +449,24 @@ void WeightsView::refreshGrid() {
         tr("No weights yet: run a characterization and press \"Compute weights\", "
            "or compare with a file."));
   else if (valid(&why))
-    status_->setText(tr("Valid: %1 boards, method %2%3")
+    status_->setText(tr("Valid: %1 boards, method %2%3%4")
                          .arg(boards)
                          .arg(QString::fromLatin1(fusion::methodName(table_->method)))
+                         .arg(table_->excluded.empty()
+                                  ? QString()
+                                  : tr(", excluded: %1")
+                                        .arg(QString::fromStdString([this] {
+                                          std::string s;
+                                          for (const auto& id : table_->excluded)
+                                            s += (s.empty() ? "" : " ") + id;
+                                          return s;
+                                        }())))
                          .arg(undo_->count() ? tr(", edited") : QString()));
   else
     status_->setText(tr("Not valid: %1").arg(why));
   status_->setStyleSheet(table_ && why.isEmpty() ? QString() : QStringLiteral("color: #b00000"));
   uploadBtn_->setEnabled(table_ && why.isEmpty());
+  excludeBtn_->setEnabled(table_.has_value());
   updating_ = false;
 }
 

@@ -4,6 +4,7 @@
 // (core/fusion/WeightTable.h); a method selector (paper, inverse-variance,
 // equal) with the predicted fused noise of each method and of the edited
 // table; editing with undo/redo (QUndoStack) and an undoable "normalise";
+// excluding a bad board (undoable: weight 0, the others renormalised);
 // the difference against another table read from a file (json, C header or
 // blob); save / export in every format of core/fusion/WeightFiles; "upload
 // to device", which the owner carries out (blob through the source, read
@@ -50,6 +51,11 @@ class WeightsView : public QWidget {
   bool editWeight(fusion::Sensor s, int board, int axis, double w);
   // Scales every axis to sum 1 (undoable).
   void normalize();
+  // Leaves a bad board out (undoable): weight 0 for every sensor and axis,
+  // the others renormalised (fusion::excludeBoards). The "Exclude board"
+  // button does it for the board of the selected row. False with the reason
+  // (no table, the last board left, ...).
+  bool excludeBoard(int board, QString* error = nullptr);
   QUndoStack* undoStack() const { return undo_; }
   // Every axis sums to 1 and every weight is positive (validate()).
   bool valid(QString* why = nullptr) const;
@@ -91,6 +97,9 @@ class WeightsView : public QWidget {
 
  private:
   friend class SetWeightsCommand;
+  friend class SetTableCommand;
+  void applyTable(const fusion::WeightTable& t);
+  void excludeSelected();
   void applyWeights(const std::array<std::vector<std::array<double, 3>>, fusion::kSensors>& w);
   void showMethod();
   void refreshGrid();
@@ -119,6 +128,7 @@ class WeightsView : public QWidget {
   QLabel* upload_;
   QLabel* diffLabel_;
   QPushButton* uploadBtn_;
+  QPushButton* excludeBtn_;
   QUndoStack* undo_;
   bool updating_ = false;
 };

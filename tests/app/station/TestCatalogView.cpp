@@ -24,6 +24,7 @@
 #include "SyntheticAllan.h"
 #include "calib/Calibration.h"
 #include "catalog/Catalog.h"
+#include "fusion/EqualWeights.h"
 #include "plot/CurvePlot.h"
 #include "station/CatalogView.h"
 
@@ -140,6 +141,54 @@ class TestCatalogView : public QObject {
     QFile f(out);
     QVERIFY(f.open(QIODevice::ReadOnly));
     QCOMPARE(f.readAll().toStdString(), calText_);
+  }
+
+  // Issue #17 item 10: the outlier flag offers to exclude the board: "Exclude from the fusion"
+  // (enabled on an outlier row only) gives the batch's weights with its slot at weight 0.
+  void outlierOffersToExcludeTheBoard() {
+    // A copy: the weight table added here must not change the other tests' batch A.
+    const QString db = tmp_.filePath("exclude.sqlite");
+    QVERIFY(QFile::copy(db_, db));
+    {
+      auto c = Catalog::open(db);
+      QVERIFY(c.ok());
+      const auto w = fusion::equalWeightTable(fusion::Mounting::defaultCube(6), "test");
+      QVERIFY(c->importWeights(w, "A", 0, "w.json").ok());
+    }
+    CatalogView v;
+    v.setOpenFolderWhenDone(false);
+    v.resize(1400, 800);
+    v.openDatabase(db);
+    v.show();
+    QTRY_VERIFY(v.isOpen() && v.pending() == 0);
+    v.selectBatch("A");
+    QTRY_VERIFY(v.pending() == 0 && v.boardsTable()->rowCount() == 6);
+    auto* exclude = v.findChild<QPushButton*>("excludeOutlier");
+    QVERIFY(exclude);
+    QTableWidget* b = v.boardsTable();
+    b->selectRow(rowOf(b, "A-b1"));
+    QVERIFY(!exclude->isEnabled());  // not an outlier
+    b->selectRow(rowOf(b, "A-b3"));
+    QTRY_VERIFY(v.pending() == 0);
+    QVERIFY(exclude->isEnabled());
+    QSignalSpy offered(&v, &CatalogView::excludeOffered);
+    QTest::mouseClick(exclude, Qt::LeftButton);
+    QTRY_COMPARE(offered.count(), 1);
+    const auto w = offered.at(0).at(0).value<rimu::station::CatalogWeights>();
+    QCOMPARE(w.batch, std::string("A"));
+    QCOMPARE(w.table.excluded, std::vector<std::string>{"b3"});
+    QCOMPARE(w.table.weights[0][2][0], 0.0);
+    QVERIFY(std::abs(w.table.weights[0][0][0] - 0.2) < 1e-12);  // equal over five
+    QVERIFY(offered.at(0).at(1).toString().contains("A-b3 (b3) excluded from batch A"));
+    // A batch without a weight table: one error line saying what to do.
+    v.selectBatch("B");
+    QTRY_VERIFY(v.pending() == 0 && v.boardsTable()->rowCount() == 6);
+    v.boardsTable()->selectRow(0);
+    QTRY_VERIFY(v.pending() == 0);
+    v.excludeSelectedBoard();
+    QTRY_VERIFY(v.pending() == 0 && !v.errorText().isEmpty());
+    QVERIFY2(v.errorText().contains("batch B has no weight table in the catalog"),
+             qPrintable(v.errorText()));
   }
 
   void importsAnAllanFileThroughTheDialog() {
