@@ -7,8 +7,11 @@
 // monitor's own output.
 #include <signal.h>
 
+#include <QFile>
 #include <QProcess>
 #include <QRegularExpression>
+#include <QTcpServer>
+#include <QTcpSocket>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -79,6 +82,45 @@ class TestCliMonitor : public QObject {
     QVERIFY2(out.contains(QRegularExpression("\nframes=[1-9]\\d* crc_errors=0 ")), qPrintable(out));
     sim2.terminate();
     QVERIFY(sim2.waitForFinished(5000));
+  }
+
+  // Issue #17 item 12: --port takes the network specs the README lists. A TCP server that
+  // sends a simulated recording is monitored like the pty; one that refuses is an alarm.
+  void networkPortSpecs() {
+    const QString rec = dir_.filePath("tcp.rimu");
+    QProcess sim;
+    sim.start(QStringLiteral(RIMU_CLI), {"simulate", "--duration", "20", "--out", rec});
+    QVERIFY(sim.waitForFinished(60000) && sim.exitCode() == 0);
+    QFile f(rec);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QByteArray bytes = f.readAll();
+    QTcpServer server;
+    QVERIFY(server.listen(QHostAddress::LocalHost));
+    QObject::connect(&server, &QTcpServer::newConnection, [&] {
+      QTcpSocket* c = server.nextPendingConnection();
+      c->write(bytes);  // 20 device seconds at once: the monitor counts them in its first row
+    });
+    QProcess mon;
+    QString out;
+    QObject::connect(&mon, &QProcess::readyReadStandardOutput,
+                     [&] { out += QString::fromUtf8(mon.readAllStandardOutput()); });
+    const QString url = QStringLiteral("tcp://127.0.0.1:%1").arg(server.serverPort());
+    mon.start(QStringLiteral(RIMU_CLI), {"monitor", "--port", url, "--no-start"});
+    QVERIFY(mon.waitForStarted(5000));
+    QTRY_VERIFY2_WITH_TIMEOUT(dataRows(out) >= 1, qPrintable(out), 30000);
+    QVERIFY2(out.contains("RIMU monitor: tcp 127.0.0.1:"), qPrintable(out));
+    mon.terminate();
+    QVERIFY(mon.waitForFinished(10000));
+    QCOMPARE(mon.exitCode(), 0);
+    // Nobody listening: the link's alarm, not "cannot open" a serial port of that name.
+    server.close();
+    QProcess none;
+    none.start(QStringLiteral(RIMU_CLI), {"monitor", "--port", url, "--duration", "2"});
+    QVERIFY(none.waitForFinished(30000));
+    const QString o = QString::fromUtf8(none.readAllStandardOutput());
+    QCOMPARE(none.exitCode(), 0);
+    QVERIFY2(o.contains("ALARM: tcp 127.0.0.1:") && o.contains("reconnecting"), qPrintable(o));
+    QVERIFY(!o.contains("cannot open"));
   }
 
   void portThatCannotOpenIsOneLineAndExit1() {
