@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "allan/CharacterizationData.h"
+#include "link/Source.h"
 #include "sim/SimConfig.h"
 #include "station/Benchmark.h"
 #include "station/Log.h"
@@ -109,7 +110,13 @@ int main(int argc, char** argv) {
       w.connectTo(spec);
       break;
     case StationOptions::Start::Port:
-      spec.kind = rimu::link::SourceSpec::Serial;
+      // A serial port or pty by path, or tcp:// / udp:// (link::portSpec, as every --port).
+      if (auto ps = rimu::link::portSpec(opt->path); !ps) {
+        std::fprintf(stderr, "rimu-station: --port: %s\n", ps.error().message.c_str());
+        return 2;
+      } else {
+        spec.kind = ps->kind;
+      }
       w.connectTo(spec);
       break;
     case StationOptions::Start::Replay:
