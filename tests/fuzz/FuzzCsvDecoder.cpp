@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "formats/CsvDecoder.h"
@@ -66,6 +67,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       s.frames != a.samples.size()) {
     __builtin_trap();
   }
-  if (!whole.error().empty() && !a.samples.empty()) __builtin_trap();
+  // Fatal errors emit nothing, except the two judged on the rows (issue #17 item 7): time
+  // going backwards and more than 1 % bad rows, which come after the rows before them.
+  const std::string& e = whole.error();
+  const bool late = e.find("must not go backwards") != std::string::npos ||
+                    e.find("data rows are malformed") != std::string::npos;
+  if (!e.empty() && !a.samples.empty() && !late) __builtin_trap();
   return 0;
 }

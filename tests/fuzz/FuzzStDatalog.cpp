@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "formats/StDatalogDecoder.h"
@@ -61,6 +62,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     __builtin_trap();
   }
   // An error means nothing was emitted.
-  if (!whole.error().empty() && !a.frames.empty()) __builtin_trap();
+  // Fatal errors emit nothing, except the two judged on the rows (issue #17 item 7): time
+  // going backwards and more than 1 % bad rows, which come after the rows before them.
+  const std::string& e = whole.error();
+  const bool late = e.find("must not go backwards") != std::string::npos ||
+                    e.find("data rows are malformed") != std::string::npos;
+  if (!e.empty() && !a.frames.empty() && !late) __builtin_trap();
   return 0;
 }
