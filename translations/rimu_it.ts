@@ -104,12 +104,12 @@
         <translation>riproduzione %1: impossibile aprire: %2</translation>
     </message>
     <message>
-        <source>replay %1: not a RIMU recording (looks like %2); convert it with rimu decode</source>
-        <translation>riproduzione %1: non è una registrazione RIMU (sembra %2); convertila con rimu decode</translation>
-    </message>
-    <message>
         <source>replay %1: end of file</source>
         <translation>riproduzione %1: fine del file</translation>
+    </message>
+    <message>
+        <source>replay %1: %2</source>
+        <translation>riproduzione %1: %2</translation>
     </message>
 </context>
 <context>
