@@ -229,8 +229,22 @@ class Doc {
     for (double w : widths) total += w;
     const double W = page().width();
     font(pt);
-    const double h = lineH() * 1.35;
+    const double line = lineH();
+    // A cell too wide for its column wraps at word boundaries (a header such
+    // as "acc N [m/s/sqrt(h)]" or a long item name is never cut); the row
+    // grows to its tallest cell, up to three lines, and only a fourth is
+    // elided.
+    constexpr int kMaxLines = 3;
     for (size_t r = 0; r < rows.size(); ++r) {
+      int lines = 1;
+      for (size_t c = 0; c < rows[r].size() && c < widths.size(); ++c) {
+        font(pt, r == 0 || rows[r][c].bold);
+        const double cw = widths[c] / total * W - mm(2);
+        const QRectF need = QFontMetricsF(p_.font(), &w_).boundingRect(
+            QRectF(0, 0, cw, line * 100), Qt::TextWordWrap, rows[r][c].text);
+        lines = std::max(lines, std::min(kMaxLines, int(std::ceil(need.height() / line - 0.01))));
+      }
+      const double h = line * (double(lines) + 0.35);
       if (r == 0)
         p_.fillRect(QRectF(0, y, W, h), QColor(0xe8, 0xee, 0xf3));
       else if (r % 2 == 0)
@@ -239,10 +253,14 @@ class Doc {
       for (size_t c = 0; c < rows[r].size() && c < widths.size(); ++c) {
         const double cw = widths[c] / total * W;
         font(pt, r == 0 || rows[r][c].bold);
-        const QString t =
-            QFontMetricsF(p_.font(), &w_).elidedText(rows[r][c].text, Qt::ElideRight, cw - mm(2));
+        const QFontMetricsF fm(p_.font(), &w_);
+        QString t = rows[r][c].text;
+        if (fm.boundingRect(QRectF(0, 0, cw - mm(2), line * 100), Qt::TextWordWrap, t).height() >
+            line * (kMaxLines + 0.5))
+          t = fm.elidedText(t, Qt::ElideRight, (cw - mm(2)) * kMaxLines);
         text(QRectF(x + mm(1), y, cw - mm(2), h), t,
-             (c < left_cols ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, rows[r][c].color);
+             (c < left_cols ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter | Qt::TextWordWrap,
+             rows[r][c].color);
         x += cw;
       }
       y += h;

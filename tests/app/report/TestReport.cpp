@@ -9,6 +9,7 @@
 #include <QImage>
 #include <QProcess>
 #include <QRegularExpression>
+#include <QSet>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
@@ -188,6 +189,74 @@ class TestReport : public QObject {
     const QString p2 = run("pdftotext", {"-f", "2", "-l", "2", pdf, "-"}, &code);
     QVERIFY2(p2.contains("b1.gyr.x: model does not "), qPrintable(p2.left(600)));  // pdftotext writes the "fi" ligature
     QVERIFY(p2.contains("(read-out)"));
+  }
+
+  // Issue 16: what the report says, read back with pdftotext: every board's
+  // serial, face and temperature range, each parameter's value as the Allan
+  // JSON has it with its verdict against the limit on the same line, and the
+  // weight table. (The pixel checks above only prove something is drawn.)
+  void reportTextSaysWhatTheSessionHolds() {
+    if (QStandardPaths::findExecutable("pdftotext").isEmpty())
+      QFAIL("pdftotext missing: install poppler-utils (packaging/install-deps.sh)");
+    const QString pdf = tmp_.filePath("text.pdf");
+    auto r = runCli({"report", session_, "--pdf", pdf});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    int code = 0;
+    const QString text = run("pdftotext", {"-layout", pdf, "-"}, &code);
+    QCOMPARE(code, 0);
+    QSet<QString> faces;
+    for (int b = 1; b <= 6; ++b) {
+      const QString serial = QStringLiteral("SIM-B%1").arg(b);
+      QVERIFY2(text.contains(QStringLiteral("Board b%1 \u2014 %2").arg(b).arg(serial)),
+               qPrintable(serial));
+      // The board page's second line: face and temperature range, both known.
+      const QRegularExpression line(QStringLiteral(
+          "Board b%1 \u2014 \\S+\\s*\\n\\s*.*\u00b7 +face ([+-][XYZ]) +\u00b7 +temperature +"
+          "([0-9.]+) +\u2026 +([0-9.]+) +\u00b0C").arg(b));
+      const QRegularExpressionMatch m = line.match(text);
+      QVERIFY2(m.hasMatch(), qPrintable(QStringLiteral("b%1: no face/temperature line").arg(b)));
+      faces.insert(m.captured(1));
+      const double lo = m.captured(2).toDouble(), hi = m.captured(3).toDouble();
+      QVERIFY2(lo > 15 && lo <= hi && hi < 60, qPrintable(m.captured(0)));
+    }
+    QCOMPARE(faces.size(), 6);  // the six faces of the cube, once each
+    // No cell is cut: an elided text ends in "…" right after a character (a
+    // range "30.96 … 32.49" has spaces round it). Issue 17: the summary's
+    // "acc N [m/s/√…" header.
+    const QRegularExpressionMatch cut = QRegularExpression("\\S\u2026").match(text);
+    QVERIFY2(!cut.hasMatch(), qPrintable(text.mid(std::max(0, int(cut.capturedStart()) - 60), 80)));
+    // Every determined N: the JSON's value (4 significant digits, display
+    // units), and PASS exactly when it is within the limit printed beside it.
+    QFile jf(session_ + "/allan.json");
+    QVERIFY(jf.open(QIODevice::ReadOnly));
+    const auto j = nlohmann::json::parse(jf.readAll().toStdString());
+    int checked = 0;
+    for (const auto& c : j["channels"]) {
+      const auto& n = c["params"]["N"];
+      if (n.is_null()) continue;
+      const QString name = QString::fromStdString(c["name"].get<std::string>());
+      const QRegularExpression row(
+          QStringLiteral("\\n%1\\s+N \\(\u2212\u00bd\\)\\s+(\\S+).*\\s(\\S+)\\s+(PASS|FAIL|CHECK)\\s*\\n")
+              .arg(QRegularExpression::escape(name)));
+      const QRegularExpressionMatch m = row.match(text);
+      QVERIFY2(m.hasMatch(), qPrintable(name));
+      QCOMPARE(m.captured(1), QString::number(n["value"].get<double>(), 'g', 4));
+      const double limit = m.captured(2).toDouble();
+      QVERIFY(limit > 0);
+      if (m.captured(3) != "CHECK")
+        QCOMPARE(m.captured(3),
+                 QString(n["value"].get<double>() <= limit ? "PASS" : "FAIL"));
+      ++checked;
+    }
+    QCOMPARE(checked, 36);  // 6 boards x (3 gyro + 3 accelerometer axes)
+    // The weight table of the session's equal weights: six rows of nine 1/6.
+    const QRegularExpression weights(
+        QStringLiteral("\\nb[1-6]\\s+(?:\\S+\\s+)?((?:0\\.1667\\s+){8}0\\.1667)\\s*\\n"));
+    int rows = 0;
+    for (auto it = weights.globalMatch(text); it.hasNext(); it.next()) ++rows;
+    QCOMPARE(rows, 6);
+    QVERIFY(text.contains(QRegularExpression("\\nmethod\\s+equal\\s*\\n")));
+    QVERIFY(text.contains(QRegularExpression("\\nbatch\\s+R1\\s*\\n")));
   }
 
   void batchReportFromTheCatalog() {
