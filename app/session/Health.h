@@ -17,6 +17,10 @@ struct BoardHealth {
   uint64_t errors = 0;   // frames in which it reported an error (RIMU_ST_ERROR)
   bool error_now = false;
   double temp_degC = kNaN;
+  // Host Unix time [s] of the newest frame in which the board answered (NaN:
+  // none yet): the health panel's "no data since" when the link goes quiet
+  // (the device clock stands still then, so rates on device time cannot tell).
+  double last_sample_host_s = kNaN;
   // Fault detection (fusion/FaultDetector): sensor axes isolated now (of 9),
   // isolations so far and the latest ("acc.z spike").
   int isolated_axes = 0;
@@ -34,6 +38,7 @@ struct HealthSnapshot {
   DeviceInfo info;
   DecodeStats stats;  // the decoder's, as of the last chunk
   double device_t_s = kNaN;
+  double last_frame_host_s = kNaN;  // host Unix time [s] of the newest sensor frame
   int n_boards = 0;
   std::array<BoardHealth, kMaxBoards> boards{};
   uint64_t stim_samples = 0, ahrs_samples = 0, events = 0;

@@ -93,6 +93,14 @@ void Pipeline::start(const link::SourceSpec& spec) {
   });
   connect(source_.get(), &link::Source::reconnecting, this, [this](const QString& m) {
     if (recorder_) recorder_->linkLost(hostNow_s(), m.toStdString());
+    // The stream restarts when the link comes back (the device may have
+    // restarted too, with new turn-on biases): the fault detector learns
+    // again instead of judging the new stream by the old one. The held
+    // frame goes out now; an isolation still on is restored ("restart").
+    if (fuser_) {
+      fuser_->restart();
+      takeFusionEvents();
+    }
     setState(HealthSnapshot::Connecting, m);
   });
   connect(source_.get(), &link::Source::finished, this, [this](const QString& m) {
@@ -144,6 +152,7 @@ void Pipeline::onBytes(const uint8_t* p, size_t n) {
     else
       live_.record_bytes = recorder_->bytes();
   }
+  bytesHost_s_ = hostNow_s();  // the frames of this chunk arrived now
   decoder_->feed(p, n, *this);
   publish();
 }
@@ -244,6 +253,7 @@ void Pipeline::onSensorFrame(const SensorFrame& f) {
 
 void Pipeline::consumeFrame(const SensorFrame& f) {
   live_.device_t_s = f.t_s;
+  live_.last_frame_host_s = bytesHost_s_;
   live_.n_boards = f.n_boards;
   for (int b = 0; b < f.n_boards; ++b) {
     const BoardSample& s = f.boards[size_t(b)];
@@ -254,6 +264,7 @@ void Pipeline::consumeFrame(const SensorFrame& f) {
       continue;
     }
     ++h.samples;
+    h.last_sample_host_s = bytesHost_s_;
     if (!std::isnan(s.temp_degC)) h.temp_degC = s.temp_degC;
   }
   store_.addFrame(f);

@@ -129,6 +129,7 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   std::unique_ptr<link::Source> source_;
   std::unique_ptr<RimuDecoder> decoder_;
   HealthSnapshot live_;  // pipeline thread only
+  double bytesHost_s_ = kNaN;  // host time of the chunk being decoded
   mutable std::mutex mu_;
   HealthSnapshot published_;
 

@@ -18,7 +18,6 @@
 #include "fusion/Mounting.h"
 #include "attitude/AttitudeView.h"
 #include "session/Session.h"
-#include "weights/WeightsView.h"
 
 namespace rimu::station {
 
@@ -199,6 +198,15 @@ AttitudeRunner::~AttitudeRunner() {
 
 Status AttitudeRunner::configure(const widgets::AttitudeRequest& r,
                                  std::optional<fusion::WeightTable> table) {
+  return configureWith(r, true, std::move(table));
+}
+
+Status AttitudeRunner::setRequest(const widgets::AttitudeRequest& r) {
+  return configureWith(r, false, std::nullopt);
+}
+
+Status AttitudeRunner::configureWith(const widgets::AttitudeRequest& r, bool setTable,
+                                     std::optional<fusion::WeightTable> table) {
   if (r.source != "fused" && r.source != "stim") {
     auto s = attitude::AttitudeFeeder::checkSource(r.source);
     if (!s || r.source == "imu" || r.source == "auto")
@@ -208,16 +216,37 @@ Status AttitudeRunner::configure(const widgets::AttitudeRequest& r,
     return Error{"attitude: latitude " + std::to_string(r.latitude_deg) +
                  " deg out of range (expected -90..90)"};
   if (!(r.window_s > 0)) return Error{"attitude: the statistics window must be positive"};
-  QMetaObject::invokeMethod(worker_, [this, r, t = std::move(table)]() mutable {
+  // On the worker, in order with setWeightTable(): a request keeps whatever
+  // table the jobs before it left.
+  QMetaObject::invokeMethod(worker_, [this, r, setTable, t = std::move(table)]() mutable {
     {
       std::lock_guard lock(mu_);
       request_ = r;
-      table_ = std::move(t);
+      if (setTable) {
+        table_ = std::move(t);
+        tableName_.clear();
+      }
       rebuild();
     }
     publish(true);  // takes mu_ itself
   });
   return okStatus();
+}
+
+void AttitudeRunner::setWeightTable(const std::optional<fusion::WeightTable>& table,
+                                    const QString& name) {
+  QMetaObject::invokeMethod(worker_, [this, table, n = name.toStdString()] {
+    {
+      std::lock_guard lock(mu_);
+      const bool same = table_.has_value() == table.has_value() && (!table || *table_ == *table);
+      tableName_ = table ? n : std::string();
+      if (!same) {
+        table_ = table;
+        rebuild();
+      }
+    }
+    publish(true);
+  });
 }
 
 void AttitudeRunner::reset() {
@@ -356,13 +385,9 @@ Status AttitudeRunner::loadMagCalibration(const QString& path) {
   return okStatus();
 }
 
-void AttitudeRunner::attach(widgets::AttitudeView* view, const widgets::WeightsView* weights) {
-  const auto table = [weights]() -> std::optional<fusion::WeightTable> {
-    if (weights && weights->hasTable() && weights->valid()) return weights->table();
-    return std::nullopt;
-  };
-  const auto apply = [this, view, table] {
-    if (const Status st = configure(view->request(), table()); !st)
+void AttitudeRunner::attach(widgets::AttitudeView* view) {
+  const auto apply = [this, view] {
+    if (const Status st = setRequest(view->request()); !st)
       view->showError(QString::fromStdString(st.error().message));
   };
   connect(view, &widgets::AttitudeView::requestChanged, this, apply);
@@ -532,10 +557,12 @@ void AttitudeRunner::publish(bool force) {
     s.sources.push_back("fused");
     for (size_t b = 0; b < boards_.size(); ++b) s.sources.push_back("b" + std::to_string(b + 1));
     if (info_ && info_->hasStim()) s.sources.push_back("stim");
-    s.weights = request_.source != "fused" ? std::string()
-                : weighted_ >= 0 ? "weights view table (" +
-                                       std::string(fusion::methodName(table_->method)) + ")"
-                                 : "equal weights";
+    s.fused = request_.source == "fused";
+    s.weights = !s.fused || weighted_ < 0 ? std::string()
+                : !tableName_.empty()
+                    ? tableName_
+                    : "weights view table (" + std::string(fusion::methodName(table_->method)) +
+                          ")";
     s.source_missing = info_ && primary_ < 0;
     if (primary_ >= 0) {
       const Engine& e = *engines_[size_t(primary_)];

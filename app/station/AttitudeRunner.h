@@ -33,7 +33,6 @@ class Session;
 }
 namespace rimu::widgets {
 class AttitudeView;
-class WeightsView;
 }  // namespace rimu::widgets
 
 namespace rimu::station {
@@ -48,6 +47,14 @@ class AttitudeRunner final : public QObject {
   // equal weights for "fused"). Errors: an unknown source.
   Status configure(const widgets::AttitudeRequest& r,
                    std::optional<fusion::WeightTable> table = std::nullopt);
+  // Restarts every filter with this configuration, weight table kept.
+  Status setRequest(const widgets::AttitudeRequest& r);
+  // The weight table the fused source uses (nullopt: equal weights) and its
+  // name as the device panel shows it: the table the pipeline fuses with,
+  // handed over by the station whenever it changes (SessionControls), so the
+  // attitude view and the device panel never disagree. A different table
+  // restarts the filters; the same one again changes nothing.
+  void setWeightTable(const std::optional<fusion::WeightTable>& table, const QString& name);
   // Restarts every filter, configuration kept.
   void reset();
   // Plot span only (no restart).
@@ -58,10 +65,9 @@ class AttitudeRunner final : public QObject {
   // the filters with it; empty path clears it. Error names the file.
   Status loadMagCalibration(const QString& path);
   widgets::AttitudeSnapshot snapshot() const;  // any thread
-  // Wires the view's requests to this runner; the fused source takes the
-  // weights view's table (if it holds one) whenever the view asks for a
-  // configuration or a reset. Both must outlive the runner's use of them.
-  void attach(widgets::AttitudeView* view, const widgets::WeightsView* weights);
+  // Wires the view's requests to this runner (the weight table comes from
+  // setWeightTable()). The view must outlive the runner's use of it.
+  void attach(widgets::AttitudeView* view);
 
   // Bounds: frames queued for the worker, AHRS pairs kept per filter (at
   // the AHRS's 50 Hz about 87 min), points per plot curve.
@@ -80,6 +86,8 @@ class AttitudeRunner final : public QObject {
  private:
   class Tap;
   struct Engine;
+  Status configureWith(const widgets::AttitudeRequest& r, bool setTable,
+                       std::optional<fusion::WeightTable> table);
   void drain();              // worker thread
   void rebuild();            // worker thread, under mu_
   void publish(bool force);  // worker thread
@@ -94,6 +102,7 @@ class AttitudeRunner final : public QObject {
   mutable std::mutex mu_;  // everything below but the snapshot
   widgets::AttitudeRequest request_;
   std::optional<fusion::WeightTable> table_;
+  std::string tableName_;  // as the device panel says it; empty: "weights view table (method)"
   std::optional<attitude::MagCalibration> magCal_;
   std::string magCalName_;
   std::string errors_;  // filters that could not be made (e.g. a table of other boards)

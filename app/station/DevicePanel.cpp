@@ -31,6 +31,7 @@ const char* faceName(int face) {
 DevicePanel::DevicePanel(QWidget* parent) : QWidget(parent) {
   auto* v = new QVBoxLayout(this);
   auto* form = new QFormLayout;
+  form_ = form;
   kind_ = new QComboBox;
   kind_->setObjectName("sourceKind");
   kind_->addItems({tr("Demo device"), tr("Serial port"), tr("Replay file")});
@@ -130,8 +131,13 @@ DevicePanel::DevicePanel(QWidget* parent) : QWidget(parent) {
   for (double x : replaySpeeds())
     replaySpeed_->addItem(x > 0 ? QStringLiteral("%1 x").arg(x) : tr("as fast as possible"), x);
   replaySpeed_->setCurrentIndex(2);  // 1 x
-  connect(replaySpeed_, &QComboBox::activated, this,
-          [this](int i) { emit replaySpeedRequested(replaySpeed_->itemData(i).toDouble()); });
+  connect(replaySpeed_, &QComboBox::activated, this, [this](int i) {
+    const double x = replaySpeed_->itemData(i).toDouble();
+    // One speed: the spin box (hidden while the replay controls show) keeps
+    // the choice for the next connect.
+    if (x > 0) speed_->setValue(x);
+    emit replaySpeedRequested(x);
+  });
   rrow->addWidget(playPause_);
   rrow->addWidget(new QLabel(tr("Speed")));
   rrow->addWidget(replaySpeed_, 1);
@@ -171,6 +177,22 @@ DevicePanel::DevicePanel(QWidget* parent) : QWidget(parent) {
   v->addLayout(info);
   v->addStretch(1);
   refreshPorts();
+}
+
+QString DevicePanel::stateText(int state) {
+  switch (state) {
+    case session::HealthSnapshot::Idle:
+      return tr("idle");
+    case session::HealthSnapshot::Connecting:
+      return tr("connecting");
+    case session::HealthSnapshot::Streaming:
+      return tr("streaming");
+    case session::HealthSnapshot::Finished:
+      return tr("finished");
+    case session::HealthSnapshot::Failed:
+      return tr("failed");
+  }
+  return QStringLiteral("?");
 }
 
 void DevicePanel::refreshPorts() {
@@ -216,7 +238,7 @@ void DevicePanel::showHealth(const session::HealthSnapshot& h) {
     kind_->setEnabled(!active);
     pages_->setEnabled(!active);
   }
-  state_->setText(QString::fromLatin1(session::stateName(h.state)) +
+  state_->setText(stateText(h.state) +
                   (h.source.isEmpty() ? QString() : QStringLiteral(": ") + h.source));
   const QString weights = h.weights.isEmpty() ? tr("equal weights (no table yet)") : h.weights;
   fusion_->setText(h.fusion_error.isEmpty() ? weights
@@ -282,6 +304,9 @@ void DevicePanel::showReplay(const session::HealthSnapshot& h) {
   const bool on = h.replay && (h.state == session::HealthSnapshot::Streaming ||
                                h.state == session::HealthSnapshot::Connecting || atEnd);
   replayBox_->setVisible(on);
+  // While a replay plays its own speed box rules; the form's Speed row would
+  // say something else.
+  form_->setRowVisible(speed_, !on);
   if (!on) return;
   replayPaused_ = h.replay_paused || atEnd;
   playPause_->setText(atEnd ? tr("Play again") : h.replay_paused ? tr("Play") : tr("Pause"));

@@ -14,6 +14,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QFormLayout;
 class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
@@ -27,6 +28,8 @@ namespace rimu::station {
 class DevicePanel : public QWidget {
   Q_OBJECT
  public:
+  // The link's state in the user's language ("streaming", "connecting", …).
+  static QString stateText(int state);
   explicit DevicePanel(QWidget* parent = nullptr);
   link::SourceSpec spec() const;
   void setSpec(const link::SourceSpec& spec);
@@ -57,6 +60,7 @@ class DevicePanel : public QWidget {
   QCheckBox* reconnect_;
   QLineEdit* replay_;
   QDoubleSpinBox* speed_;
+  QFormLayout* form_ = nullptr;
   QComboBox* profile_;  // demo motion
   QPushButton* connect_;
   QLabel *state_, *firmware_, *serial_, *boards_, *rate_, *refs_, *fusion_, *calibration_;

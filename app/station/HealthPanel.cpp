@@ -1,15 +1,26 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "station/HealthPanel.h"
 
+#include "station/DevicePanel.h"
+
+#include <QDateTime>
 #include <QHeaderView>
 #include <QLabel>
 #include <QTableWidget>
+#include <QTextDocumentFragment>
 #include <QVBoxLayout>
+#include <cmath>
 
 namespace rimu::station {
 
 HealthPanel::HealthPanel(QWidget* parent) : QWidget(parent) {
   auto* v = new QVBoxLayout(this);
+  silence_ = new QLabel;
+  silence_->setObjectName("silence");
+  silence_->setWordWrap(true);
+  silence_->setStyleSheet(QStringLiteral("color: #b00000"));
+  silence_->hide();
+  v->addWidget(silence_);
   table_ = new QTableWidget(0, 6);
   table_->setObjectName("boards");
   table_->setHorizontalHeaderLabels(
@@ -19,6 +30,12 @@ HealthPanel::HealthPanel(QWidget* parent) : QWidget(parent) {
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionMode(QAbstractItemView::NoSelection);
   v->addWidget(table_, 1);
+  isolation_ = new QLabel;
+  isolation_->setObjectName("isolation");
+  isolation_->setWordWrap(true);
+  isolation_->setTextFormat(Qt::RichText);
+  isolation_->hide();
+  v->addWidget(isolation_);
   counters_ = new QLabel;
   counters_->setObjectName("counters");
   counters_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -33,7 +50,26 @@ QString HealthPanel::cell(int row, int column) const {
 
 QString HealthPanel::counter(const QString& name) const { return shown_.value(name); }
 
-void HealthPanel::showHealth(const session::HealthSnapshot& h) {
+QString HealthPanel::isolationText() const {
+  return isolation_->isHidden() ? QString() : QTextDocumentFragment::fromHtml(isolation_->text()).toPlainText();
+}
+
+QString HealthPanel::silenceText() const { return silence_->isHidden() ? QString() : silence_->text(); }
+
+namespace {
+QString clockOf(double host_s) {
+  return QDateTime::fromMSecsSinceEpoch(qint64(std::llround(host_s * 1e3)))
+      .toString(QStringLiteral("HH:mm:ss"));
+}
+QString agoText(double s) {
+  return s < 120 ? HealthPanel::tr("%1 s").arg(s, 0, 'f', 0)
+                 : HealthPanel::tr("%1 min").arg(s / 60, 0, 'f', 0);
+}
+}  // namespace
+
+void HealthPanel::showHealth(const session::HealthSnapshot& h, double now_host_s) {
+  const double now =
+      std::isfinite(now_host_s) ? now_host_s : double(QDateTime::currentMSecsSinceEpoch()) * 1e-3;
   const int n = h.n_boards;
   if (table_->rowCount() != n) {
     table_->setRowCount(n);
@@ -60,29 +96,67 @@ void HealthPanel::showHealth(const session::HealthSnapshot& h) {
     }
     lastT_s_ = h.device_t_s;
   }
+  // A paused replay is quiet on purpose; anything else without samples for
+  // kStale_s of host time has stopped: rate 0, and since when.
+  const bool paused = h.replay && h.replay_paused;
+  QStringList details;
   for (int b = 0; b < n; ++b) {
     const session::BoardHealth& bh = h.boards[size_t(b)];
+    const double last = bh.last_sample_host_s;
+    const bool stale = !paused && std::isfinite(last) && now - last > kStale_s;
+    if (stale) rate_hz_[size_t(b)] = 0;
     table_->item(b, 0)->setText(QString::number(rate_hz_[size_t(b)], 'f', 1));
     table_->item(b, 1)->setText(QString::number(bh.samples));
     table_->item(b, 2)->setText(QString::number(bh.errors));
     table_->item(b, 3)->setText(std::isnan(bh.temp_degC) ? QStringLiteral("-")
                                                          : QString::number(bh.temp_degC, 'f', 2));
-    table_->item(b, 4)->setText(bh.error_now ? tr("ERROR") : tr("ok"));
-    table_->item(b, 4)->setForeground(bh.error_now ? QColor(200, 0, 0) : palette().text().color());
+    QTableWidgetItem* st = table_->item(b, 4);
+    if (stale) {
+      st->setText(tr("no data"));
+      st->setToolTip(tr("The last sample of this board arrived at %1, %2 ago.")
+                         .arg(clockOf(last), agoText(now - last)));
+    } else {
+      st->setText(paused ? tr("paused") : bh.error_now ? tr("ERROR") : tr("ok"));
+      st->setToolTip({});
+    }
+    st->setForeground(bh.error_now || stale ? QColor(200, 0, 0) : palette().text().color());
     // The fault detector (fusion/FaultDetector): axes out of the fusion now,
     // isolations so far and the latest reason.
+    // In the column a word that fits the dock ("2 out", "in"); the whole
+    // story on the board's line under the table (and in the tooltip).
     QTableWidgetItem* iso = table_->item(b, 5);
-    if (bh.isolations == 0 && bh.isolated_axes == 0)
+    QString detail;
+    if (bh.isolations == 0 && bh.isolated_axes == 0) {
       iso->setText(QStringLiteral("-"));
-    else if (bh.isolated_axes > 0)
-      iso->setText(tr("%1 axes out: %2 (%3 events)")
-                       .arg(bh.isolated_axes)
-                       .arg(bh.last_isolation)
-                       .arg(bh.isolations));
-    else
-      iso->setText(tr("in (%1 events, last %2)").arg(bh.isolations).arg(bh.last_isolation));
+    } else if (bh.isolated_axes > 0) {
+      iso->setText(tr("%1 out").arg(bh.isolated_axes));
+      detail = tr("%1 axes out: %2 (%3 events)")
+                   .arg(bh.isolated_axes)
+                   .arg(bh.last_isolation)
+                   .arg(bh.isolations);
+    } else {
+      iso->setText(tr("in"));
+      detail = tr("in (%1 events, last %2)").arg(bh.isolations).arg(bh.last_isolation);
+    }
+    iso->setToolTip(detail);
     iso->setForeground(bh.isolated_axes > 0 ? QColor(200, 0, 0) : palette().text().color());
+    if (!detail.isEmpty())
+      details << QStringLiteral("<span style='color:%1'>b%2: %3</span>")
+                     .arg(bh.isolated_axes > 0 ? QStringLiteral("#c80000")
+                                               : palette().text().color().name())
+                     .arg(b + 1)
+                     .arg(detail.toHtmlEscaped());
   }
+  isolation_->setText(details.isEmpty() ? QString()
+                                        : tr("Isolation: %1").arg(details.join(QStringLiteral("<br>"))));
+  isolation_->setVisible(!details.isEmpty());
+  const double lastFrame = h.last_frame_host_s;
+  const bool silent = !paused && std::isfinite(lastFrame) && now - lastFrame > kStale_s;
+  if (silent)
+    silence_->setText(tr("No data since %1 (%2): %3")
+                          .arg(clockOf(lastFrame), agoText(now - lastFrame),
+                               DevicePanel::stateText(h.state)));
+  silence_->setVisible(silent);
   const DecodeStats& s = h.stats;
   shown_ = {{"frames", QString::number(s.frames)},
             {"crc_errors", QString::number(s.crc_errors)},

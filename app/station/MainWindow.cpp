@@ -88,7 +88,7 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   connect(magView_, &widgets::MagCalView::fitRequested, magcal_.get(), &MagCalCollector::requestFit);
   connect(magView_, &widgets::MagCalView::clearRequested, magcal_.get(), &MagCalCollector::clear);
   // New views: one addView() line here (before the View menu is built).
-  attitude_->attach(attitudeView_, weightsView_);
+  attitude_->attach(attitudeView_);
   catalogView_->setCharacterization(runner_.get());
   catalogView_->setDeviceInfoSource([this]() -> std::optional<DeviceInfo> {
     const session::HealthSnapshot h = session_->health();
@@ -161,6 +161,9 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   controls_ = new SessionControls(*this, *session_, settings_, live_, weightsView_, device_);
   file->addActions(controls_->fileActions());
   connect(controls_, &SessionControls::status, this, &MainWindow::showStatus);
+  // One weight table for the live fusion and the attitude view's fused ESKF.
+  connect(controls_, &SessionControls::weightTableHanded, attitude_.get(),
+          &AttitudeRunner::setWeightTable);
   QAction* openLog = file->addAction(tr("Open &log"));
   openLog->setObjectName("actionOpenLog");
   openLog->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
@@ -189,6 +192,10 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   view->addSeparator();
   view->addAction(deviceDock->toggleViewAction());
   view->addAction(healthDock->toggleViewAction());
+  // A closed Annotations dock comes back from here too.
+  QAction* notes = controls_->annotationsDock()->toggleViewAction();
+  notes->setObjectName("actionAnnotationsDock");
+  view->addAction(notes);
   QMenu* tools = menuBar()->addMenu(tr("&Tools"));
   QAction* mounting = tools->addAction(tr("Check &mounting and axis signs…"));
   mounting->setObjectName("actionCheckMounting");
@@ -334,6 +341,7 @@ void MainWindow::startCharacterization(const widgets::CharacterizationRequest& r
         true);
     return;
   }
+  charView_->showRequest(r);  // --characterize: the Duration box says what runs
   showStatus(tr("Characterization started: %1 h of Allan data after warm-up.")
                  .arg(r.duration_s / 3600.0, 0, 'g', 3),
              false);

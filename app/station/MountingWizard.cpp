@@ -50,11 +50,11 @@ class MountingWizard::StepPage final : public QWizardPage {
   bool isComplete() const override { return done_; }
   void display(const calib::MountingCheck& c) {
     using S = calib::MountingCheck::State;
-    const bool done = c.step() > axis_;
+    const bool done = c.have(axis_);
     QString s;
     if (done) {
       s = MountingWizard::tr("Done: %1° about +%2")
-              .arg(c.steps()[size_t(axis_)].angle_deg, 0, 'f', 0)
+              .arg(c.stepAbout(axis_).angle_deg, 0, 'f', 0)
               .arg(QChar('X' + axis_));
     } else {
       switch (c.state()) {
@@ -110,7 +110,9 @@ MountingWizard::MountingWizard(session::Session* session, QWidget* parent)
          "y right, z down) and compares every board's gyro, accelerometer and magnetometer "
          "with the mounting the device reports (its faces in DEVICE_INFO).\n\n"
          "Hold the cube still for a second before and after each turn. Turn by about 90° "
-         "(at least 45°). Turns about another axis are ignored and shown.\n\n"
+         "(at least 45°). The check watches the stream from the moment this window opens: "
+         "every turn it finds counts, in any order, also while you read this page; turns "
+         "about another axis are ignored and shown.\n\n"
          "On the demo device, start it with --profile turntable: it turns about x, y and z "
          "by itself."));
   text->setWordWrap(true);
@@ -139,11 +141,9 @@ MountingWizard::MountingWizard(session::Session* session, QWidget* parent)
   setPage(Result, result);
   resize(900, 560);
 
+  // No restart on Next: the turns found since the window opened count (the
+  // turntable of the demo turns before anyone presses Next).
   connect(this, &QWizard::currentIdChanged, this, [this](int id) {
-    if (id == StepX) {
-      std::lock_guard lock(tap_->mu);
-      tap_->check.restart();
-    }
     if (id == Result) showResult();
   });
   poll_.setInterval(100);

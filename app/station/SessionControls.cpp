@@ -132,6 +132,7 @@ SessionControls::SessionControls(QMainWindow& window, session::Session& session,
   nv->addLayout(nb);
   updateNoteButtons();
   auto* dock = new QDockWidget(tr("Annotations"), &window);
+  dock_ = dock;
   dock->setObjectName("annotationsDock");
   dock->setWidget(notesBox);
   window.addDockWidget(Qt::LeftDockWidgetArea, dock);
@@ -342,6 +343,7 @@ void SessionControls::tick(int tick) {
     if (!handed_->batch.empty())
       name += QStringLiteral(", ") + QString::fromStdString(handed_->batch);
     session_.setWeightTable(handed_, name);
+    emit weightTableHanded(handed_, name);
   }
 }
 

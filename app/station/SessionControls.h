@@ -27,6 +27,7 @@
 #include "session/Health.h"
 
 class QAction;
+class QDockWidget;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -80,9 +81,16 @@ class SessionControls : public QObject {
   // notes change; every 8th tick the recording label and the weight table.
   void tick(int tick);
 
+  // The Annotations dock (the window's View menu shows and hides it).
+  QDockWidget* annotationsDock() const { return dock_; }
+
  signals:
   // One line for the status bar; error: shown in red.
   void status(const QString& text, bool error);
+  // The weights view's table went to the pipeline's fuser under this name
+  // (the device panel's "Fusion" row): the attitude engine takes the same.
+  void weightTableHanded(const std::optional<rimu::fusion::WeightTable>& table,
+                         const QString& name);
 
  private:
   void recordInteractively();
@@ -107,6 +115,7 @@ class SessionControls : public QObject {
   bool recording_ = false;
   uint64_t annGen_ = ~uint64_t(0);
   std::optional<fusion::WeightTable> handed_;  // the table the pipeline has
+  QDockWidget* dock_ = nullptr;
 };
 
 }  // namespace rimu::station

@@ -206,9 +206,20 @@ void MountingCheck::setMounting(const fusion::Mounting& m) {
   restart();
 }
 
+std::string MountingCheck::wanted() const {
+  std::vector<std::string> w;
+  for (int k = 0; k < 3; ++k)
+    if (!found_[size_t(k)]) w.push_back(std::string("+") + char('X' + k));
+  std::string s;
+  for (size_t i = 0; i < w.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == w.size() ? " or " : ", ") + w[i];
+  return s;
+}
+
 void MountingCheck::restart() {
-  steps_.clear();
-  data_.clear();
+  steps_ = {};
+  data_ = {};
+  found_ = {};
   verdicts_.clear();
   message_.clear();
   resetBoards();
@@ -246,8 +257,9 @@ void MountingCheck::onSensorFrame(const SensorFrame& f) {
     if (!mountingGiven_ && mounting_.boards.size() != n)
       mounting_ = fusion::Mounting::defaultCube(int(n));
     b_.assign(n, BoardState{});
-    steps_.clear();
-    data_.clear();
+    steps_ = {};
+    data_ = {};
+    found_ = {};
     haveT_ = false;
     stillFor_s_ = 0;
     state_ = State::Settling;
@@ -361,22 +373,27 @@ void MountingCheck::endTurn() {
     rot_b[i] = mounting_.boards[i].R_bs * rot_s[i];
   }
   const Eigen::Vector3d ref = median3(rot_b);
-  const int asked = int(steps_.size());
   const double angle = ref.allFinite() ? ref.norm() / kDeg : 0;
-  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(asked);
-  const std::string want = std::string("+") + char('X' + asked);
+  // The body axis the turn is about (the nearest of +X, +Y, +Z), if close enough.
+  int axis = -1;
+  for (int k = 0; k < 3 && angle > 0; ++k)
+    if (angleDeg(ref, Eigen::Vector3d::Unit(k)) <= o_.max_axis_error_deg) axis = k;
+  const std::string want = wanted();
   if (angle < o_.min_angle_deg) {
     message_ = "turn of " + fmt0(angle) + " deg ignored: turn at least " +
                fmt0(o_.min_angle_deg) + " deg about " + want;
-  } else if (angleDeg(ref, axis) > o_.max_axis_error_deg) {
+  } else if (axis < 0) {
     message_ = "turn of " + fmt0(angle) + " deg about " + axisName(ref) + " ignored: turn about " +
                want + " (right hand, positive)";
+  } else if (found_[size_t(axis)]) {
+    message_ = "turn of " + fmt0(angle) + " deg about " + axisName(ref) + " ignored: +" +
+               char('X' + axis) + " is done, turn about " + want;
   } else {
     MountingStep st;
-    st.axis = asked;
+    st.axis = axis;
     st.rotation_b = ref;
     st.angle_deg = angle;
-    steps_.push_back(st);
+    steps_[size_t(axis)] = st;
     StepData d;
     for (size_t i = 0; i < n; ++i) {
       const bool seen = b_[i].tailGyr.n > 0;
@@ -386,8 +403,10 @@ void MountingCheck::endTurn() {
       d.magBefore.push_back(b_[i].magBefore);
       d.magAfter.push_back(b_[i].tailMag.mean());
     }
-    data_.push_back(std::move(d));
-    message_ = "turn " + std::to_string(asked + 1) + " of 3: " + fmt0(angle) + " deg about " + want;
+    data_[size_t(axis)] = std::move(d);
+    found_[size_t(axis)] = true;
+    message_ = "turn about +" + std::string(1, char('X' + axis)) + ": " + fmt0(angle) + " deg (" +
+               std::to_string(found()) + " of 3)";
   }
   // The cube is still now: this rest is the next step's "before".
   for (auto& b : b_) {
@@ -398,7 +417,7 @@ void MountingCheck::endTurn() {
     b.q = Eigen::Quaterniond::Identity();
   }
   state_ = State::Ready;
-  if (steps_.size() == 3) {
+  if (found() == 3) {
     evaluate();
     state_ = State::Finished;
   }

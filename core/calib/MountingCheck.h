@@ -2,10 +2,12 @@
 #pragma once
 // Mounting / axis-sign check of a cube (the station's wizard, issue #8 item 7).
 //
-// The user turns the cube about body +X, then +Y, then +Z (right hand,
-// positive; docs/fusion.md body frame: x forward, y right, z down), resting
-// still before and after each turn. For every turn the check integrates each
-// board's gyro (bias from the rest before), and keeps each board's mean
+// The user turns the cube about body +X, +Y and +Z (right hand, positive;
+// docs/fusion.md body frame: x forward, y right, z down), resting still
+// before and after each turn, in any order: the check finds each turn in the
+// stream by itself (a turntable that starts turning before the user has
+// read the instructions still counts). For every turn the check integrates
+// each board's gyro (bias from the rest before), and keeps each board's mean
 // accelerometer and magnetometer over the rests before and after.
 //
 // References are the consensus of the boards, so one wrong board cannot
@@ -14,10 +16,11 @@
 // median of R_bs * mean acc; the field change of a step is the median of
 // R_bm * (mean mag after - before), a difference so that every board's hard
 // iron cancels. A step counts when that rotation is at least min_angle_deg and
-// its axis is within max_axis_error_deg of the asked axis; any other rotation
-// is reported (e.g. "about -Y") and the step waits for the right one.
+// its axis is within max_axis_error_deg of body +X, +Y or +Z not found yet;
+// the first such turn about each axis is kept, any other rotation is
+// reported (e.g. "about -Y", or an axis already done) and ignored.
 //
-// After the third step every sensor of every board is matched against the 48
+// Once all three axes have their turn every sensor of every board is matched against the 48
 // signed permutations P of its axes: the sensor is read as R_expected * P,
 // and the pattern with the smallest worst-vector angle wins. P = I within
 // match_tolerance_deg is "OK"; otherwise P is named in the sensor's own axes
@@ -31,6 +34,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -70,7 +74,7 @@ struct BoardVerdict {
 
 struct MountingStep {
   int axis = 0;                  // asked: 0 = +X, 1 = +Y, 2 = +Z
-  Eigen::Vector3d rotation_b{};  // consensus rotation vector [rad], body axes
+  Eigen::Vector3d rotation_b = Eigen::Vector3d::Zero();  // consensus rotation vector [rad], body axes
   double angle_deg = 0;
 };
 
@@ -81,24 +85,28 @@ class MountingCheck final : public FrameSink {
     Settling,  // waiting for the cube to be still before the step
     Ready,     // still: turn now
     Turning,   // a turn is in progress
-    Finished,  // three steps done: verdicts()
+    Finished,  // a turn about each axis: verdicts()
   };
   explicit MountingCheck(MountingCheckOptions o = {});
 
   // The mounting the boards are checked against; without one, the check
   // takes Mounting::fromDeviceInfo (or defaultCube when the faces are unknown).
   void setMounting(const fusion::Mounting& m);
-  // Starts again from step +X.
+  // Forgets the turns found so far.
   void restart();
 
   void onDeviceInfo(const DeviceInfo& info) override;
   void onSensorFrame(const SensorFrame& f) override;
 
   State state() const { return state_; }
-  int step() const { return int(steps_.size()); }  // the asked axis 0..2; 3 when finished
-  // The latest remark (an ignored turn, a missing board), empty if none.
+  // The turn found about body axis 0 (+X), 1 (+Y), 2 (+Z), if any.
+  bool have(int axis) const { return axis >= 0 && axis < 3 && found_[size_t(axis)]; }
+  const MountingStep& stepAbout(int axis) const { return steps_[size_t(axis)]; }
+  int found() const { return int(found_[0]) + int(found_[1]) + int(found_[2]); }
+  // The axes still wanted, e.g. "+Y or +Z" (empty when all are found).
+  std::string wanted() const;
+  // The latest remark (a turn kept or ignored, a missing board), empty if none.
   const std::string& message() const { return message_; }
-  const std::vector<MountingStep>& steps() const { return steps_; }
   const fusion::Mounting& mounting() const { return mounting_; }
   // Per board, after the third step (empty before).
   const std::vector<BoardVerdict>& verdicts() const { return verdicts_; }
@@ -120,7 +128,7 @@ class MountingCheck final : public FrameSink {
     Acc3 restGyr, restAcc, restMag;  // the current rest
     Acc3 tailGyr, tailAcc, tailMag;  // still frames at the end of a turn
     Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-    Eigen::Vector3d accBefore{}, magBefore{};
+    Eigen::Vector3d accBefore = Eigen::Vector3d::Zero(), magBefore = Eigen::Vector3d::Zero();
   };
   struct StepData {  // per board, sensor axes
     std::vector<Eigen::Vector3d> rot_s, accBefore, accAfter, magBefore, magAfter;
@@ -135,8 +143,9 @@ class MountingCheck final : public FrameSink {
   State state_ = State::NoData;
   std::string message_;
   std::vector<BoardState> b_;
-  std::vector<MountingStep> steps_;
-  std::vector<StepData> data_;
+  std::array<MountingStep, 3> steps_{};  // per body axis, valid where found_
+  std::array<StepData, 3> data_{};
+  std::array<bool, 3> found_{};
   std::vector<BoardVerdict> verdicts_;
   double tPrev_ = 0;
   bool haveT_ = false;

@@ -23,6 +23,8 @@ const char* faultReasonName(FaultReason r) {
       return "dropout";
     case FaultReason::Behaved:
       return "behaved";
+    case FaultReason::Restart:
+      return "restart";
   }
   return "none";
 }
@@ -110,6 +112,29 @@ FaultDetector::FaultDetector(const std::array<std::vector<std::array<double, 3>>
       }
     }
   events_.reserve(64);
+}
+
+void FaultDetector::restart(double t_s) {
+  ++restarts_;
+  for (int s = 0; s < kSensors; ++s)
+    for (int k = 0; k < 3; ++k) {
+      Lane& L = lane(Sensor(s), k);
+      for (uint32_t m = L.isolated; m; m &= m - 1)
+        record(t_s, std::countr_zero(m), Sensor(s), k, false, FaultReason::Restart);
+      L.seen = L.isolated = L.learned = L.relearn = L.good = 0;
+      L.fmask = ~0u;  // setActive() recomputes W and f at the next frame
+      for (int b = 0; b < n_; ++b) {
+        const size_t i = size_t(b);
+        L.bias[i] = 0;
+        L.n[i] = 0;
+        L.var[i] = std::max(cfg_.var_floor[size_t(s)], 1e-300);
+        resetWindow(L, b);
+      }
+    }
+  std::fill(cold_.begin(), cold_.end(), Cold{});
+  std::fill(ring_.begin(), ring_.end(), 0.0);
+  cslow_ = {};
+  nslow_ = {};
 }
 
 std::vector<FdiEvent> FaultDetector::takeEvents() {

@@ -52,6 +52,9 @@
 // new turn-on bias, so its bias is learned again (learn_s) before the
 // restore timer starts.
 // Every isolation and restoration is an FdiEvent.
+// A restart of the stream (restart(): a device restart or a long gap, found
+// by the Fuser) starts the learning again; the axes isolated then are
+// restored with reason "restart".
 //
 // No allocation per frame: all state is sized at construction (an event
 // that is recorded appends to a vector). The hot state is laid out per
@@ -74,9 +77,11 @@ enum class FaultReason : uint8_t {
   Stuck,
   Clipping,
   Dropout,
-  Behaved
+  Behaved,
+  Restart  // restored because the stream restarted (FaultDetector::restart)
 };
-// "none", "inconsistent", "spike", "stuck", "clipping", "dropout", "behaved"
+// "none", "inconsistent", "spike", "stuck", "clipping", "dropout", "behaved",
+// "restart"
 const char* faultReasonName(FaultReason r);
 
 struct FdiEvent {
@@ -85,7 +90,7 @@ struct FdiEvent {
   Sensor sensor = Sensor::Gyr;
   int axis = 0;                            // body axis 0..2
   bool isolated = true;                    // false: restored
-  FaultReason reason = FaultReason::None;  // restored: Behaved
+  FaultReason reason = FaultReason::None;  // restored: Behaved or Restart
 };
 
 // Every parameter of the detector; the defaults need no tuning for the
@@ -104,6 +109,10 @@ struct FdiConfig {
   std::array<double, 3> kappa{0.01, 0.01, 0.05};
   int stuck_samples = 40;  // consecutive identical fresh samples
   double restore_s = 5.0;  // clean time before an isolated board axis returns
+  // A gap in the device time longer than this restarts the detector (Fuser:
+  // the link was lost and came back, the device may have been powered off):
+  // what it learned describes the stream before the gap.
+  double restart_gap_s = 1.0;
   // A floor for v_b (the residual variance), per sensor, in SI^2: keeps a
   // perfectly quiet (quantised to one value) sensor from dividing by zero.
   std::array<double, 3> var_floor{1e-12, 1e-10, 1e-6};
@@ -157,6 +166,17 @@ class FaultDetector {
   void process(Sensor s, double t_s, const std::array<Vec3, kMaxBoards>& y,
                const std::array<std::array<FaultReason, 3>, kMaxBoards>& hard, Vec3& fused,
                std::array<uint32_t, 3>& used, uint32_t fresh = ~0u);
+
+  // The stream restarted (a device restart: its sequence counter or clock
+  // went back or it sent a new DEVICE_INFO after a gap; a gap longer than
+  // restart_gap_s): the relative biases, residual variances and windows
+  // learned before describe another power-on (new turn-on biases) and would
+  // isolate healthy boards, so everything is learned again from the next
+  // frame (learn_s without a test, as at the start). A board axis isolated
+  // now is restored with reason Restart at t_s (an event), so that every
+  // isolation keeps its restoration. The weights and the configuration stay.
+  void restart(double t_s);
+  uint64_t restarts() const { return restarts_; }
 
   int boards() const { return n_; }
   bool isolated(Sensor s, int board, int axis) const {
@@ -241,6 +261,7 @@ class FaultDetector {
   std::array<Vec3, kSensors> cslow_{};
   std::array<uint64_t, kSensors> nslow_{};
   std::vector<FdiEvent> events_;
+  uint64_t restarts_ = 0;
 };
 
 }  // namespace rimu::fusion

@@ -114,9 +114,30 @@ const std::vector<FdiEvent>& Fuser::events() const { return det_ ? det_->events(
 
 void Fuser::onDeviceInfo(const DeviceInfo& info) {
   if (info.rate_hz > 0 && infoRate_ == 0) infoRate_ = info.rate_hz;
+  // The device repeats DEVICE_INFO (about once a second); one from before the
+  // newest frame is a device that started again.
+  if (haveLast_ && info.t_s < lastT_s_) restart();
+}
+
+void Fuser::restart() {
+  ++restarts_;
+  const double t_s = lastT_s_;
+  finish();  // the held frame goes out, with a backward difference
+  havePrev2_ = false;
+  haveLast_ = false;
+  for (auto& b : stuck_) b = {};
+  if (det_) det_->restart(t_s);
 }
 
 void Fuser::onSensorFrame(const SensorFrame& f) {
+  if (haveLast_ && det_) {
+    const double dt = f.t_s - lastT_s_;
+    const bool back = dt < 0 || int32_t(f.seq - lastSeq_) < 0;
+    if (back || dt > opt_.fdi.restart_gap_s) restart();
+  }
+  haveLast_ = true;
+  lastT_s_ = f.t_s;
+  lastSeq_ = f.seq;
   if (!det_) {
     double rate = infoRate_ > 0 ? infoRate_ : tableRate_;
     if (rate <= 0) {

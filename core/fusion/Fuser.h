@@ -67,6 +67,15 @@ class Fuser : public FrameSink {
   void onSensorFrame(const SensorFrame& f) override;
   // End of input: fuses and emits the frame still held.
   void finish();
+  // The stream starts again (a reconnect): the frame still held is fused and
+  // emitted, then the fault detector learns again from the next frame
+  // (FaultDetector::restart) and the lever-arm derivative and stuck counters
+  // start afresh. Called by onSensorFrame() itself when the device time or
+  // the sequence counter goes back (a device restart) or jumps by more than
+  // FdiConfig::restart_gap_s, and by onDeviceInfo() when a DEVICE_INFO is
+  // older than the last frame.
+  void restart();
+  uint64_t restarts() const { return restarts_; }
 
   uint64_t samples() const { return samples_; }
   // Events so far (the detector exists from the first frame on).
@@ -129,6 +138,10 @@ class Fuser : public FrameSink {
   std::array<Vec3, kMaxBoards> yb_{};
   std::array<std::array<FaultReason, 3>, kMaxBoards> hard_{};
   uint64_t samples_ = 0;
+  uint64_t restarts_ = 0;
+  bool haveLast_ = false;  // the newest frame processed (restart detection)
+  double lastT_s_ = 0;
+  uint32_t lastSeq_ = 0;
   std::vector<FdiEvent> noEvents_;
 };
 

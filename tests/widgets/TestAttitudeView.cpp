@@ -9,6 +9,7 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
+#include <algorithm>
 #include <cmath>
 
 #include "attitude/AttitudeIndicator.h"
@@ -191,20 +192,23 @@ class TestAttitudeView : public QObject {
     QVERIFY(QImage(dir.filePath("d.png")).width() > 100);
   }
 
-  // The heading plot shows 0..360°: a turn through north leaves the plot at
-  // one edge and comes back at the other, never a line across the plot.
+  // The heading plot shows one turn of the compass, the same window for both
+  // traces: a turn past the window's edge leaves the plot at one edge and
+  // comes back at the other, never a line across the plot.
   void headingWrapBreaksTheCurveAtTheEdges() {
     AttitudeView v;
     AttitudeSnapshot s = sample();
     s.version = 9;
+    const double n = double(s.plot_t_s.size() - 1);
     for (size_t i = 0; i < s.plot_t_s.size(); ++i) {
-      // est: 350° → 10° (through north, rising); ref: 10° → −10° = 350° (falling)
-      s.plot_est_deg[0][i] = -10 + 20.0 * double(i) / double(s.plot_t_s.size() - 1);
-      s.plot_ref_deg[0][i] = 10 - 20.0 * double(i) / double(s.plot_t_s.size() - 1);
+      // est: 90° → 400° (= 40°), rising through north; ref 1° behind it.
+      s.plot_est_deg[0][i] = 90 + 310.0 * double(i) / n;
+      s.plot_ref_deg[0][i] = s.plot_est_deg[0][i] - 1;
     }
     v.show();
     QVERIFY(QTest::qWaitForWindowExposed(&v));
     v.showSnapshot(s);
+    QCOMPARE(v.headingWindowStart(), 0.0);  // mostly the southern half: 0..360
     auto* plot = qobject_cast<rimu::widgets::ChartsCurvePlot*>(v.anglePlot(0));
     QVERIFY(plot);
     const auto lines = plot->drawnLines();
@@ -218,14 +222,110 @@ class TestAttitudeView : public QObject {
     QCOMPARE(lines[0].back().y(), 360.0);
     QCOMPARE(lines[1].front().y(), 0.0);
     QCOMPARE(lines[0].back().x(), lines[1].front().x());
-    QVERIFY(std::abs(lines[0].back().x() - 4.99) < 0.03);  // halfway through 0..9.98 s
-    QCOMPARE(lines[2].back().y(), 0.0);
-    QCOMPARE(lines[3].front().y(), 360.0);
+    QVERIFY(std::abs(lines[0].back().x() - 270.0 / 310 * 9.98) < 0.03);
+    QCOMPARE(lines[2].back().y(), 360.0);
+    QCOMPARE(lines[3].front().y(), 0.0);
     QCOMPARE(plot->legendEntries().size(), 2);
     double x0, x1, y0, y1;
     plot->range(x0, x1, y0, y1);
     QCOMPARE(y0, 0.0);  // the whole rose
     QCOMPARE(y1, 360.0);
+  }
+
+  // Issue 17 item 4: near north the ESKF reads -0.2° and the AHRS +0.1°; on
+  // a 0..360 axis one was drawn at 359.8 and the other at 0.1. Both are
+  // wrapped into the same window, centred on north: side by side around 0.
+  void nearNorthBothTracesMeetAroundZero() {
+    AttitudeView v;
+    AttitudeSnapshot s = sample();
+    s.version = 10;
+    for (size_t i = 0; i < s.plot_t_s.size(); ++i) {
+      s.plot_est_deg[0][i] = -0.2 + 0.05 * std::sin(double(i) * 0.1);
+      s.plot_ref_deg[0][i] = 0.1 + 0.05 * std::cos(double(i) * 0.1);
+    }
+    s.est_deg[0] = -0.2;
+    s.ref_deg[0] = 0.1;
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.showSnapshot(s);
+    QCOMPARE(v.headingWindowStart(), -180.0);
+    auto* plot = qobject_cast<rimu::widgets::ChartsCurvePlot*>(v.anglePlot(0));
+    const auto lines = plot->drawnLines();
+    QCOMPARE(lines.size(), size_t(2));  // no wrap: one run per trace
+    for (const auto& run : lines)
+      for (const QPointF& p : run) QVERIFY2(std::abs(p.y()) < 1, qPrintable(QString::number(p.y())));
+    double x0, x1, y0, y1;
+    plot->range(x0, x1, y0, y1);
+    QCOMPARE(y0, -180.0);
+    QCOMPARE(y1, 180.0);
+  }
+
+  // Issue 17 item 4: the pitch and roll plots fitted the ESKF only (the
+  // dashed AHRS trace counted as a guide), leaving the AHRS off the plot.
+  void pitchAndRollFitBothTraces() {
+    AttitudeView v;
+    AttitudeSnapshot s = sample();
+    s.version = 11;
+    for (size_t i = 0; i < s.plot_t_s.size(); ++i) {
+      s.plot_est_deg[1][i] = 2 + 0.01 * double(i % 7);
+      s.plot_ref_deg[1][i] = 6 + 0.01 * double(i % 5);  // 4° above the estimate
+      s.plot_est_deg[2][i] = -3 + 0.01 * double(i % 3);
+      s.plot_ref_deg[2][i] = -9;
+    }
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.showSnapshot(s);
+    for (int k : {1, 2}) {
+      double x0, x1, y0, y1;
+      v.anglePlot(k)->range(x0, x1, y0, y1);
+      const auto [lo, hi] = std::minmax_element(s.plot_ref_deg[size_t(k)].begin(),
+                                                s.plot_ref_deg[size_t(k)].end());
+      const auto [elo, ehi] = std::minmax_element(s.plot_est_deg[size_t(k)].begin(),
+                                                  s.plot_est_deg[size_t(k)].end());
+      QVERIFY2(y0 <= std::min(*lo, *elo) && y1 >= std::max(*hi, *ehi),
+               qPrintable(QString("plot %1: %2..%3").arg(k).arg(y0).arg(y1)));
+    }
+  }
+
+  // Issue 17 item 4: the status line says the weights the fused filter uses,
+  // in the words of the device panel, translated when equal.
+  void statusSaysWhichWeights() {
+    AttitudeView v;
+    AttitudeSnapshot s = sample();
+    s.fused = true;
+    s.version = 12;
+    v.showSnapshot(s);
+    QVERIFY2(v.statusText().endsWith("Fused with equal weights (no weight table yet)."),
+             qPrintable(v.statusText()));
+    s.weights = "weights view table (inverse-variance)";
+    s.version = 13;
+    v.showSnapshot(s);
+    QVERIFY2(v.statusText().endsWith("Fused with weights view table (inverse-variance)."),
+             qPrintable(v.statusText()));
+  }
+
+  // Issue 17 item 4: opening the tab widened the window: the delay note and a
+  // long calibration name made the view's minimum width grow with the text.
+  void longTextsDoNotWidenTheView() {
+    AttitudeView v;
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.showSnapshot(AttitudeSnapshot{});
+    const int before = v.minimumSizeHint().width();
+    AttitudeSnapshot s = sample();
+    s.align_time = true;
+    s.ref_delay_s = 0.0803;
+    s.align_note =
+        "cross-correlation of the angle rates over the last 120 s, a note long enough to be a "
+        "whole sentence about how the delay was found and what it means for the comparison";
+    s.mag_cal = "cube7-bench-2026-12-23-magnetometer-calibration-after-the-long-flight.json";
+    s.est_deg = {359.99, -12.345, -123.456};
+    s.ref_deg = {0.01, -12.3, -123.4};
+    s.bias_dps = {-0.1234, 0.5678, -0.9012};
+    v.showSnapshot(s);
+    QCoreApplication::processEvents();
+    QVERIFY2(v.minimumSizeHint().width() <= before,
+             qPrintable(QString("%1 -> %2").arg(before).arg(v.minimumSizeHint().width())));
   }
 
   // A zoom the user made survives the next snapshots (the plots do not jump

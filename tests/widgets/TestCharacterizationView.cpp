@@ -156,6 +156,54 @@ class TestCharacterizationView : public QObject {
     QVERIFY(std::abs(v.markerRegion(allan::Term::N).center_s() - 0.05) > 0.01);
   }
 
+  // Issue 17 item 1: during the warm-up the runner's snapshot names every
+  // channel (from DEVICE_INFO) but holds no curve and no fit yet; the marker
+  // channel box lists the names at once, and the view indexed the empty
+  // curves with the chosen channel (SIGSEGV in refreshCurves() from
+  // MainWindow::tick with "Skip warm-up" off). Then the first curves arrive.
+  void warmUpSnapshotWithChannelsButNoCurves() {
+    CharacterizationView v;
+    v.resize(1400, 900);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    CharacterizationSnapshot warm = snapshot();
+    warm.phase = CharacterizationSnapshot::Phase::WarmingUp;
+    warm.measured_s = 0;
+    warm.fraction = 0;
+    warm.curves.clear();
+    warm.params.clear();
+    warm.settled_degC = {std::nan(""), std::nan("")};
+    v.showSnapshot(warm);
+    QCOMPARE(v.markerChannel(), QString("b1.gyr.x"));  // the names are there
+    QCOMPARE(v.allanPlot()->curveCount(), 0);
+    QVERIFY(!v.markerFit(allan::Term::N).ok);
+    QCOMPARE(v.markerTable()->item(1, 3)->text(), QString("no points"));
+    QCOMPARE(v.parameterTable()->rowCount(), 6);
+    QCOMPARE(v.parameterTable()->item(0, 1)->text(), QString("n/d"));
+    QCOMPARE(v.parameterTable()->item(0, 2)->text(), QString("no fit yet"));
+    QVERIFY(v.progressText().startsWith("Warming up"));
+    // The user looks at another axis and sensor meanwhile.
+    v.setAxis("y");
+    v.setSensor("acc");
+    v.setSensor("gyr");
+    v.setAxis("x");
+    // Curves for part of the channels only (a snapshot between two fits).
+    CharacterizationSnapshot part = snapshot();
+    part.curves.resize(2);
+    part.params.clear();
+    part.version = 2;
+    v.showSnapshot(part);
+    QCOMPARE(v.allanPlot()->curveCount(), 1 + 4);  // b1.gyr.x and its markers
+    v.setMarkerChannel("b2.gyr.x");                // listed, no curve yet
+    QVERIFY(!v.markerFit(allan::Term::N).ok);
+    // Then the measurement: every curve.
+    CharacterizationSnapshot full = snapshot();
+    full.version = 3;
+    v.showSnapshot(full);
+    QCOMPARE(v.allanPlot()->curveCount(), 2 + 4);
+    QVERIFY(v.markerFit(allan::Term::N).ok);
+  }
+
   void startAndStopAreRequested() {
     CharacterizationView v;
     QSignalSpy start(&v, &CharacterizationView::startRequested);

@@ -24,6 +24,9 @@ struct CharacterizationSnapshot {
   double speed = 1;        // device seconds per wall second lately (ETA = remaining / speed)
   uint64_t frames = 0, missing_frames = 0;
   // Curves, one per channel ("b1.gyr.x"), with their noise parameters (fit).
+  // The channels are known before the first curve: during the warm-up (and
+  // before the first measured frame) curves and params are empty while
+  // channels is not, so a consumer indexes them only below their own size.
   std::vector<std::string> channels;
   std::vector<allan::DevResult> curves;
   std::vector<std::optional<allan::NoiseParams>> params;

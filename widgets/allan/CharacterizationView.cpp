@@ -213,11 +213,20 @@ CharacterizationView::CharacterizationView(QWidget* parent) : QWidget(parent) {
   refresh();
 }
 
+// The channel's index into the snapshot's curves, -1 when it has no curve
+// yet: during the warm-up the channels are known (from DEVICE_INFO) but the
+// curves and parameters are still empty, and the marker channel box already
+// lists the names.
 int CharacterizationView::channelIndex(const QString& name) const {
   const std::string n = name.toStdString();
-  for (size_t i = 0; i < snap_.channels.size(); ++i)
+  for (size_t i = 0; i < snap_.channels.size() && i < snap_.curves.size(); ++i)
     if (snap_.channels[i] == n) return int(i);
   return -1;
+}
+
+const std::optional<allan::NoiseParams>& CharacterizationView::paramsOf(size_t i) const {
+  static const std::optional<allan::NoiseParams> none;
+  return i < snap_.params.size() ? snap_.params[i] : none;
 }
 
 allan::SensorKind CharacterizationView::kindOf(const std::string& channel) const {
@@ -243,7 +252,7 @@ SlopeRegion CharacterizationView::markerRegion(Term t) const {
   if (it != regions_.end()) return it->second;
   const int i = channelIndex(markerChannel());
   if (i < 0) return regionAround(t, 1.0);
-  const auto& p = snap_.params[size_t(i)];
+  const auto& p = paramsOf(size_t(i));
   return defaultRegion(snap_.curves[size_t(i)], p ? &*p : nullptr, t);
 }
 
@@ -264,6 +273,11 @@ void CharacterizationView::showSnapshot(const CharacterizationSnapshot& s) {
   shownVersion_ = s.version;
   snap_ = s;
   refresh();
+}
+
+void CharacterizationView::showRequest(const CharacterizationRequest& r) {
+  hours_->setValue(r.duration_s / 3600.0);
+  skipWarmup_->setChecked(r.skip_warmup);
 }
 
 QString CharacterizationView::progressText() const { return progressLabel_->text(); }
@@ -423,7 +437,7 @@ void CharacterizationView::refreshTable() {
   for (size_t r = 0; r < rows.size(); ++r) {
     const size_t i = rows[r];
     QStringList cells = {QString::fromStdString(snap_.channels[i])};
-    const auto& p = snap_.params[i];
+    const auto& p = paramsOf(i);
     for (Term t : {Term::N, Term::B, Term::K}) {
       const double k = allan::termUnit(kind, t).display_per_si;
       if (p && (*p)[t].determined) {

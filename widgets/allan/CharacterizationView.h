@@ -11,6 +11,7 @@
 #include <QWidget>
 #include <array>
 #include <map>
+#include <optional>
 
 #include "allan/CharacterizationData.h"
 #include "allan/SlopeFit.h"
@@ -32,6 +33,9 @@ class CharacterizationView : public QWidget {
  public:
   explicit CharacterizationView(QWidget* parent = nullptr);
   void showSnapshot(const CharacterizationSnapshot& s);
+  // The session the owner started without the Start button (rimu-station
+  // --characterize): the Duration and Skip warm-up boxes show it.
+  void showRequest(const CharacterizationRequest& r);
   const CharacterizationSnapshot& snapshot() const { return snap_; }
 
   // The markers' terms, in the order of the marker table.
@@ -67,6 +71,8 @@ class CharacterizationView : public QWidget {
   void refreshTable();
   void refreshTemperatures();
   int channelIndex(const QString& name) const;
+  // The fit of channel i; nullopt also when the snapshot has none for it.
+  const std::optional<allan::NoiseParams>& paramsOf(size_t i) const;
   allan::SensorKind kindOf(const std::string& channel) const;
 
   CharacterizationSnapshot snap_;

@@ -36,7 +36,10 @@ struct AttitudeSnapshot {
   uint64_t version = 0;
   std::string source;                // the primary estimate's source
   std::vector<std::string> sources;  // what the source selector offers
-  std::string weights;               // "weights view table (inverse-variance)" / "equal weights"
+  bool fused = false;  // the primary source is the fused cube
+  // fused: the weight table's name as the device panel shows it (e.g.
+  // "weights view table (inverse-variance)"); empty: equal weights.
+  std::string weights;
   std::string mag_cal;               // the loaded magnetometer calibration, empty = none
   std::string error;                 // filters that could not be made, empty = none
   bool have_data = false, have_ahrs = false, initialised = false;

@@ -26,6 +26,7 @@ namespace rimu::widgets {
 
 namespace {
 constexpr double kNoLatitude = -91;  // the latitude box's "unknown"
+constexpr int kMagCalWidth_px = 240;  // the calibration's name in the bar, at most
 const QChar kDegree(0x00b0);
 
 QString num(double v, int decimals = 3) {
@@ -34,25 +35,52 @@ QString num(double v, int decimals = 3) {
 // Heading for display in [0, 360).
 double heading360(double h) { return h < 0 ? h + 360 : h; }
 
-// Heading in [0, 360): where it wraps the curve leaves at one edge and comes
-// back at the other (a NaN between breaks the line, CurvePlot's convention),
-// instead of a vertical line across the plot.
-void wrapHeading(CurvePlot::Curve& c) {
+// Heading into [lo, lo + 360).
+double wrapInto(double h, double lo) {
+  double w = std::fmod(h - lo, 360.0);
+  if (w < 0) w += 360.0;
+  return lo + w;
+}
+
+// The heading plot's window [lo, lo + 360), the same for both traces:
+// [-180, 180) while the reference (else the estimate) points into the
+// northern half on the circular mean, else [0, 360). So the data stay at
+// least 90 deg from the edges, and near north the ESKF at -0.2 deg and the
+// AHRS at +0.1 deg are drawn side by side around 0 instead of one at 359.8
+// and the other at 0.1.
+double headingWindow(const std::vector<double>& ref, const std::vector<double>& est) {
+  constexpr double kRad = 3.14159265358979323846 / 180;
+  for (const std::vector<double>* v : {&ref, &est}) {
+    double sx = 0, sy = 0;
+    for (double h : *v)
+      if (std::isfinite(h)) sx += std::cos(h * kRad), sy += std::sin(h * kRad);
+    if (sx == 0 && sy == 0) continue;
+    return sx > 0 ? -180.0 : 0.0;  // mean within 90 deg of north
+  }
+  return 0;  // [0, 360): the compass rose
+}
+
+// Heading in [lo, lo + 360): where it wraps the curve leaves at one edge and
+// comes back at the other (a NaN between breaks the line, CurvePlot's
+// convention), instead of a vertical line across the plot.
+void wrapHeading(CurvePlot::Curve& c, double lo) {
+  const double hi = lo + 360.0;
   std::vector<double> x, y;
   x.reserve(c.x.size() + 8);
   y.reserve(c.y.size() + 8);
   for (size_t i = 0; i < c.x.size() && i < c.y.size(); ++i) {
-    const double h = std::isfinite(c.y[i]) ? heading360(c.y[i]) : c.y[i];
+    const double h = std::isfinite(c.y[i]) ? wrapInto(c.y[i], lo) : c.y[i];
     if (!y.empty() && std::isfinite(y.back()) && std::isfinite(h) && std::abs(h - y.back()) > 180) {
-      // Crossing 360 → 0 (rising) or 0 → 360 (falling): the edge is reached
-      // where the unwrapped heading crosses it, linearly between the samples.
+      // Crossing the top edge (rising) or the bottom one (falling): the edge
+      // is reached where the unwrapped heading crosses it, linearly between
+      // the samples.
       const bool up = h < y.back();
       const double unwrapped = up ? h + 360 : h - 360;
-      const double edge = up ? 360.0 : 0.0;
+      const double edge = up ? hi : lo;
       const double f = (edge - y.back()) / (unwrapped - y.back());
       const double xe = x.back() + f * (c.x[i] - x.back());
       x.insert(x.end(), {xe, xe, xe});
-      y.insert(y.end(), {edge, std::nan(""), 360.0 - edge});
+      y.insert(y.end(), {edge, std::nan(""), up ? lo : hi});
     }
     x.push_back(c.x[i]);
     y.push_back(h);
@@ -173,7 +201,7 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   compass_->setObjectName("compass");
   readout_ = new QLabel;
   readout_->setObjectName("readout");
-  readout_->setTextFormat(Qt::PlainText);
+  readout_->setTextFormat(Qt::RichText);  // a small table: narrower than three long lines
   il->addWidget(indicator_, 1);
   il->addWidget(compass_, 1);
   il->addWidget(readout_);
@@ -191,7 +219,7 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
     p->setTitle(names[k]);
     p->setAxes(tr("device time [s]"), CurvePlot::Scale::Linear, tr("angle [deg]"),
                CurvePlot::Scale::Linear);
-    if (k == 0) p->setFitLimitsY(0, 360);  // the whole compass rose, whatever the data
+    if (k == 0) p->setFitLimitsY(0, 360);  // the whole compass rose (moved with the data: showPlots)
     angle_[k] = p;
     grid->addWidget(p, k / 2, k % 2);
   }
@@ -217,6 +245,7 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   sl->addWidget(stats_);
   offset_ = new QLabel;
   offset_->setObjectName("offset");
+  offset_->setWordWrap(true);  // the delay note is long: it wraps, the window keeps its width
   sl->addWidget(offset_);
   tabs->addTab(statsPage, tr("Statistics"));
   windows_ = makeTable({tr("window [s]"), tr("heading mean [deg]"), tr("heading STD [deg]"),
@@ -325,21 +354,32 @@ void AttitudeView::showSnapshot(const AttitudeSnapshot& s) {
     for (const QString& w : want) source_->addItem(w == "fused" ? tr("fused") : w, w);
     setSource(current);
   }
-  magCal_->setText(s.mag_cal.empty() ? tr("no mag. calibration")
-                                     : tr("mag. calibration: %1")
-                                           .arg(QString::fromStdString(s.mag_cal)));
+  // A long file name is elided (whole in the tooltip): the bar must not grow.
+  const QString cal = s.mag_cal.empty()
+                          ? tr("no mag. calibration")
+                          : tr("mag. calibration: %1").arg(QString::fromStdString(s.mag_cal));
+  magCal_->setText(magCal_->fontMetrics().elidedText(cal, Qt::ElideMiddle, kMagCalWidth_px));
+  magCal_->setToolTip(cal);
   if (!error_) showStatus(s);
   indicator_->setAttitude(s.est_deg[1], s.est_deg[2]);
   indicator_->setReference(s.ref_deg[1], s.ref_deg[2]);
   compass_->setHeading(s.est_deg[0], s.ref_deg[0]);
+  const auto row = [](const QString& name, const QString& a, const QString& b, const QString& c) {
+    return QStringLiteral("<tr><td>%1</td><td align=right>&nbsp;%2</td><td align=right>&nbsp;%3"
+                          "</td><td align=right>&nbsp;%4</td></tr>")
+        .arg(name.toHtmlEscaped(), a, b, c);
+  };
   readout_->setText(
-      tr("ESKF    heading %1  pitch %2  roll %3\nreference heading %4  pitch %5  roll %6\n"
-         "gyro bias %7, %8, %9 deg/s")
-          .arg(num(std::isfinite(s.est_deg[0]) ? heading360(s.est_deg[0]) : kNoAngle, 2),
-               num(s.est_deg[1], 2), num(s.est_deg[2], 2),
-               num(std::isfinite(s.ref_deg[0]) ? heading360(s.ref_deg[0]) : kNoAngle, 2),
-               num(s.ref_deg[1], 2), num(s.ref_deg[2], 2), num(s.bias_dps[0], 4),
-               num(s.bias_dps[1], 4), num(s.bias_dps[2], 4)));
+      QStringLiteral("<table cellspacing=0>") +
+      row({}, tr("heading"), tr("pitch"), tr("roll")) +
+      row(tr("ESKF"), num(std::isfinite(s.est_deg[0]) ? heading360(s.est_deg[0]) : kNoAngle, 2),
+          num(s.est_deg[1], 2), num(s.est_deg[2], 2)) +
+      row(tr("reference"),
+          num(std::isfinite(s.ref_deg[0]) ? heading360(s.ref_deg[0]) : kNoAngle, 2),
+          num(s.ref_deg[1], 2), num(s.ref_deg[2], 2)) +
+      row(tr("gyro bias [deg/s]"), num(s.bias_dps[0], 4), num(s.bias_dps[1], 4),
+          num(s.bias_dps[2], 4)) +
+      QStringLiteral("</table>"));
   showPlots(s);
   showTables(s);
   showDistribution();
@@ -367,7 +407,10 @@ void AttitudeView::showStatus(const AttitudeSnapshot& s) {
                .arg(s.stats[0].n)
                .arg(s.kept_s, 0, 'f', 0);
   }
-  if (!s.weights.empty()) text += QLatin1Char(' ') + tr("Fused with %1.").arg(QString::fromStdString(s.weights));
+  if (s.fused)
+    text += QLatin1Char(' ') +
+            (s.weights.empty() ? tr("Fused with equal weights (no weight table yet).")
+                               : tr("Fused with %1.").arg(QString::fromStdString(s.weights)));
   if (!s.error.empty()) {
     text += QLatin1Char(' ') + tr("Not run: %1").arg(QString::fromStdString(s.error));
     bad = true;
@@ -389,8 +432,11 @@ void AttitudeView::showPlots(const AttitudeSnapshot& s) {
                                s.plot_t_s, s.plot_est_deg[size_t(k)]);
     CurvePlot::Curve r = curve(tr("AHRS"), refC, s.plot_t_s, s.plot_ref_deg[size_t(k)]);
     if (k == 0) {
-      wrapHeading(e);
-      wrapHeading(r);
+      const double lo = headingWindow(s.plot_ref_deg[0], s.plot_est_deg[0]);
+      wrapHeading(e, lo);
+      wrapHeading(r, lo);
+      headingLo_ = lo;
+      if (auto* p = qobject_cast<ChartsCurvePlot*>(angle_[0])) p->setFitLimitsY(lo, lo + 360);
     }
     r.dashed = true;
     angle_[k]->setMessage({});

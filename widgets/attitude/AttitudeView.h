@@ -48,6 +48,8 @@ class AttitudeView : public QWidget {
   QTableWidget* distributionTable() const { return distTable_; }
   QString offsetText() const;
   QString bestBoardText() const;
+  // The heading plot's window starts here: both traces wrapped into [lo, lo + 360).
+  double headingWindowStart() const { return headingLo_; }
 
  signals:
   void requestChanged(const rimu::widgets::AttitudeRequest& r);
@@ -86,6 +88,7 @@ class AttitudeView : public QWidget {
   QTableWidget* windows_;
   QTableWidget* distTable_;
   AttitudeSnapshot last_;
+  double headingLo_ = 0;  // the heading plot shows [headingLo_, headingLo_ + 360)
   bool error_ = false;
 };
 

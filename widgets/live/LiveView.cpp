@@ -51,13 +51,13 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
   top->setContentsMargins(4, 4, 4, 4);
   top->setSpacing(2);
 
-  // Two groups: the channel pickers and the view's controls. Side by side
-  // when the width allows, else the controls on a second row (arrangeBars):
-  // a translation or a 150-200 % scale must not push the window wider than
-  // the screen.
+  // Three groups: the source toggles, the sensor and axis toggles, the
+  // view's controls. On one row when the width allows, else wrapped onto two
+  // or three rows (arrangeBars): a translation, many boards or a 150-200 %
+  // scale must neither push the window wider than the screen nor squeeze a
+  // button below its text (they read "used" for "fused" once).
   pickers_ = new QWidget;
   pickers_->setObjectName("livePickers");
-  pickers_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   auto* bar = new QHBoxLayout(pickers_);
   bar->setContentsMargins(0, 0, 0, 0);
   bar->setSpacing(2);
@@ -65,13 +65,17 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
   sourceRow_ = new QHBoxLayout;
   sourceRow_->setSpacing(2);
   bar->addLayout(sourceRow_);
-  bar->addSpacing(10);
-  bar->addWidget(new QLabel(tr("Sensors")));
-  for (const SensorKind& s : sensorKinds()) addToggle(bar, "sensor", s.sensor);
-  bar->addSpacing(10);
-  bar->addWidget(new QLabel(tr("Axes")));
-  for (const char* a : kAxes) addToggle(bar, "axis", a);
-  bar->addStretch(1);
+  filters_ = new QWidget;
+  filters_->setObjectName("liveFilters");
+  auto* fbar = new QHBoxLayout(filters_);
+  fbar->setContentsMargins(0, 0, 0, 0);
+  fbar->setSpacing(2);
+  fbar->addWidget(new QLabel(tr("Sensors")));
+  for (const SensorKind& s : sensorKinds()) addToggle(fbar, "sensor", s.sensor);
+  fbar->addSpacing(10);
+  fbar->addWidget(new QLabel(tr("Axes")));
+  for (const char* a : kAxes) addToggle(fbar, "axis", a);
+  for (QWidget* w : {pickers_, filters_}) w->setSizePolicy(QSizePolicy::Fixed, QSizePolicy::Preferred);
   controls_ = new QWidget;
   controls_->setObjectName("liveControls");
   auto* ctl = new QHBoxLayout(controls_);
@@ -327,20 +331,50 @@ PlotView* LiveView::plotFor(const QString& sensor) const {
 }
 
 void LiveView::arrangeBars() {
-  const int need = pickers_->sizeHint().width() + controls_->sizeHint().width() + 8;
-  const int stacked = width() < need ? 1 : 0;
-  if (stacked == arranged_) return;
-  arranged_ = stacked;
-  bars_->removeWidget(pickers_);
-  bars_->removeWidget(controls_);
-  bars_->addWidget(pickers_, 0, 0);
-  if (stacked)
-    bars_->addWidget(controls_, 1, 0, Qt::AlignRight);
-  else
-    bars_->addWidget(controls_, 0, 1);
+  // Each group keeps its full width (no button is ever squeezed); the groups
+  // wrap: all on one row, sources + sensors over the controls, sources over
+  // sensors + controls, or one group per row.
+  const int gap = 12;
+  const int ws = pickers_->sizeHint().width(), wf = filters_->sizeHint().width(),
+            wc = controls_->sizeHint().width(), w = width() - 8;
+  const int mode = ws + wf + wc + 2 * gap <= w ? 0
+                   : ws + wf + gap <= w        ? 1
+                   : wf + wc + gap <= w        ? 2
+                                               : 3;
+  if (mode == arranged_) return;
+  arranged_ = mode;
+  for (QWidget* x : {pickers_, filters_, controls_}) bars_->removeWidget(x);
+  const Qt::Alignment left = Qt::AlignLeft | Qt::AlignVCenter,
+                      right = Qt::AlignRight | Qt::AlignVCenter;
+  bars_->setHorizontalSpacing(gap);
+  bars_->setColumnStretch(0, 0);
+  bars_->setColumnStretch(1, 0);
+  bars_->setColumnStretch(2, 1);
+  switch (mode) {
+    case 0:
+      bars_->addWidget(pickers_, 0, 0, left);
+      bars_->addWidget(filters_, 0, 1, left);
+      bars_->addWidget(controls_, 0, 2, right);
+      break;
+    case 1:
+      bars_->addWidget(pickers_, 0, 0, left);
+      bars_->addWidget(filters_, 0, 1, 1, 2, left);
+      bars_->addWidget(controls_, 1, 0, 1, 3, right);
+      break;
+    case 2:
+      bars_->addWidget(pickers_, 0, 0, 1, 3, left);
+      bars_->addWidget(filters_, 1, 0, left);
+      bars_->addWidget(controls_, 1, 1, 1, 2, right);
+      break;
+    default:
+      bars_->addWidget(pickers_, 0, 0, 1, 3, left);
+      bars_->addWidget(filters_, 1, 0, 1, 3, left);
+      bars_->addWidget(controls_, 2, 0, 1, 3, right);
+      break;
+  }
 }
 
-bool LiveView::controlsOnSecondRow() const { return arranged_ == 1; }
+bool LiveView::controlsOnSecondRow() const { return arranged_ > 0; }
 
 void LiveView::resizeEvent(QResizeEvent* e) {
   QWidget::resizeEvent(e);

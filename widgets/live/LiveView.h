@@ -90,7 +90,7 @@ class LiveView : public QWidget {
   PlotView* plotFor(const QString& sensor) const;
 
   // The controls (window, pause, ...) were moved below the channel pickers
-  // because the view is too narrow for one row.
+  // because the view is too narrow for one row (the groups wrap, never shrink).
   bool controlsOnSecondRow() const;
 
  signals:
@@ -116,10 +116,11 @@ class LiveView : public QWidget {
   QToolButton* pause_ = nullptr;
   QToolButton* autoscaleBtn_ = nullptr;
   QHBoxLayout* sourceRow_ = nullptr;
-  QWidget* pickers_ = nullptr;
-  QWidget* controls_ = nullptr;
+  QWidget* pickers_ = nullptr;   // the source toggles ("livePickers")
+  QWidget* filters_ = nullptr;   // sensor and axis toggles ("liveFilters")
+  QWidget* controls_ = nullptr;  // window, pause, autoscale, follow ("liveControls")
   QGridLayout* bars_ = nullptr;
-  int arranged_ = -1;  // 0 one row, 1 two rows, -1 not yet
+  int arranged_ = -1;  // arrangeBars(): 0 one row … 3 three rows, -1 not yet
   std::vector<QToolButton*> sourceButtons_;
   std::vector<PlotView*> plots_;  // one per sensorKinds() entry
   bool paused_ = false, autoscale_ = true;

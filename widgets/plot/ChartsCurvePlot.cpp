@@ -384,7 +384,10 @@ void ChartsCurvePlot::fitRange() {
       x1 = std::max(x1, c.x[i]);
       const double lo = c.lo.size() > i && usable(c.lo[i], sy_) ? c.lo[i] : c.y[i];
       const double hi = c.hi.size() > i && usable(c.hi[i], sy_) ? c.hi[i] : c.y[i];
-      if (!c.dashed) {  // guides do not set the range
+      // Guides (the curves left out of the legend: slope lines, bands) do
+      // not set the range; every listed curve does, dashed or not (the
+      // attitude view's dashed AHRS trace must not fall off its plot).
+      if (c.legend) {
         y0 = std::min(y0, lo);
         y1 = std::max(y1, hi);
       }

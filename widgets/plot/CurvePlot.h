@@ -22,7 +22,7 @@ class CurvePlot : public QWidget {
     std::vector<double> x, y;
     std::vector<double> lo, hi;  // confidence band (same size as x) or empty
     bool dashed = false;
-    bool legend = true;  // listed in the legend
+    bool legend = true;  // listed in the legend; unlisted curves are guides: fitRange() ignores them
   };
   // A point the user can drag (a slope marker's read-out point).
   struct Handle {

@@ -56,7 +56,7 @@ class TestAttitudeRunner : public QObject {
     AttitudeSnapshot s = runner.snapshot();
     QVERIFY(s.have_data && s.have_ahrs && s.initialised);
     QCOMPARE(s.source, std::string("fused"));
-    QCOMPARE(s.weights, std::string("equal weights"));
+    QVERIFY(s.fused && s.weights.empty());  // equal weights: the view says so in its language
     qInfo("fused, equal weights: %zu pairs over %.0f s; RMSE heading %.3f pitch %.3f roll %.3f deg; "
           "heading offset %.3f deg; best board %s",
           s.stats[0].n, s.kept_s, s.stats[0].rmse, s.stats[1].rmse, s.stats[2].rmse,

@@ -2,7 +2,11 @@
 // The main window on the demo device: it connects, the live view draws
 // data, the panels show the device and its health, the shortcuts work, and
 // the layout comes back from QSettings.
+#include <QCheckBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QMenuBar>
+#include <QTabWidget>
 #include <QLabel>
 #include <QProgressDialog>
 #include <QPushButton>
@@ -17,6 +21,7 @@
 #include "fusion/Mounting.h"
 #include "live/LiveView.h"
 #include "session/Session.h"
+#include "allan/CharacterizationView.h"
 #include "station/CharacterizationRunner.h"
 #include "station/DevicePanel.h"
 #include "station/HealthPanel.h"
@@ -99,6 +104,80 @@ class TestMainWindow : public QObject {
     for (const QString& v : w.viewNames()) QVERIFY(w.showView(v));
     QVERIFY(!w.showView("nonsense"));
     QTRY_VERIFY2(w.statusText().startsWith("Catalog "), qPrintable(w.statusText()));
+  }
+
+  // Issue 17 item 1, as the user guide (section 4) does it: static demo at
+  // 50x, Ctrl+2, Duration 0.05 h, "Skip warm-up" left off, Start session.
+  // During the warm-up the runner's snapshot names the channels but has no
+  // curve yet: the view indexed the empty curves (SIGSEGV in refreshCurves()
+  // from MainWindow::tick within seconds). The session runs into the
+  // warm-up and the window survives its ticks.
+  void characterizationWithWarmUpDoesNotCrash() {
+    QSettings settings(dir_.filePath("warm.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    link::SourceSpec s = demo();
+    s.profile = "static";
+    s.speed = 50;
+    w.devicePanel()->setSpec(s);
+    QTest::keyClick(&w, Qt::Key_2, Qt::ControlModifier);
+    QCOMPARE(w.tabs()->currentWidget(), static_cast<QWidget*>(w.characterizationView()));
+    auto* hours = w.characterizationView()->findChild<QDoubleSpinBox*>("hours");
+    auto* skip = w.characterizationView()->findChild<QCheckBox*>("skipWarmup");
+    QVERIFY(hours && skip && !skip->isChecked());
+    hours->selectAll();
+    QTest::keyClicks(hours, "0.05");
+    QTest::keyClick(hours, Qt::Key_Tab);
+    QCOMPARE(hours->value(), 0.05);
+    QTest::mouseClick(w.characterizationView()->findChild<QPushButton*>("start"), Qt::LeftButton);
+    // The warm-up: channels known, no curves; many ticks redraw the view.
+    QTRY_VERIFY_WITH_TIMEOUT(!w.characterization().snapshot().channels.empty(), 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.characterizationView()->progressText().startsWith("Warming up"),
+                             30000);
+    const double t0 = w.session().health().device_t_s;
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > t0 + 150, 60000);
+    QVERIFY(w.characterizationView()->progressText().startsWith("Warming up"));
+    QVERIFY(w.isVisible());
+    w.disconnectSource();
+  }
+
+  // Issue 17 item 12: rimu-station --characterize H starts the session
+  // without the Start button; the Duration box said 48.00 h meanwhile.
+  void characterizeOptionShowsItsDuration() {
+    QSettings settings(dir_.filePath("char.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    widgets::CharacterizationRequest r;
+    r.duration_s = 0.05 * 3600;
+    r.skip_warmup = true;
+    w.startCharacterization(r);
+    auto* hours = w.characterizationView()->findChild<QDoubleSpinBox*>("hours");
+    QCOMPARE(hours->value(), 0.05);
+    QVERIFY(w.characterizationView()->findChild<QCheckBox*>("skipWarmup")->isChecked());
+    w.characterization().stop();
+    w.disconnectSource();
+  }
+
+  // Issue 17 item 12: a closed Annotations dock comes back from the View menu.
+  void annotationsDockReopensFromTheViewMenu() {
+    QSettings settings(dir_.filePath("dock.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    auto* dock = w.findChild<QDockWidget*>("annotationsDock");
+    QVERIFY(dock && dock->isVisible());
+    dock->close();  // its title bar's close button
+    QVERIFY(!dock->isVisible());
+    QAction* a = w.findChild<QAction*>("actionAnnotationsDock");
+    QVERIFY(a);
+    bool inViewMenu = false;
+    for (QAction* m : w.menuBar()->actions())
+      if (m->menu() && m->text().remove('&') == "View")
+        inViewMenu = m->menu()->actions().contains(a);
+    QVERIFY(inViewMenu);
+    a->trigger();
+    QTRY_VERIFY(dock->isVisible());
   }
 
   void layoutComesBackFromSettings() {

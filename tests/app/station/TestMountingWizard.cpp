@@ -3,6 +3,7 @@
 // about body x, then y, then z): on the default cube every board is OK; with
 // one board mounted turned on its face that board is named and the others
 // stay OK. The wizard moves through its steps by itself.
+#include <QAbstractButton>
 #include <QLabel>
 #include <cmath>
 #include <QTableWidget>
@@ -16,30 +17,53 @@ using station::MountingWizard;
 
 namespace {
 
-void drive(MountingWizard& w, const sim::SimConfig& cfg) {
+// The turntable turns about +X, +Y and +Z (and back, and faster) while the
+// wizard is open. nextAfter: how many axes the check has found when the user
+// presses Next on the intro page: 0 at once, 1 after the +X turn, 3 only
+// once the turntable has done everything (the documented demo: `--tool
+// mounting` opens the wizard while the turntable already turns, issue 17
+// item 14: the turns made before Next count).
+void drive(MountingWizard& w, const sim::SimConfig& cfg, int nextAfter) {
   w.show();
   QVERIFY(QTest::qWaitForWindowExposed(&w));
   QCOMPARE(w.currentId(), int(MountingWizard::Intro));
-  w.next();
-  QCOMPARE(w.currentId(), int(MountingWizard::StepX));
-  QVERIFY(!w.currentPage()->isComplete());  // Next waits for the turn
-  bool sawIgnored = false;
+  QAbstractButton* next = w.button(QWizard::NextButton);
+  bool pressed = false, sawIgnored = false;
+  auto press = [&] {
+    QTest::mouseClick(next, Qt::LeftButton);
+    pressed = true;
+    QCOMPARE(w.currentId(), int(MountingWizard::StepX));
+  };
+  if (nextAfter == 0) {
+    press();
+    QVERIFY(!w.currentPage()->isComplete());  // the +X page waits for its turn
+  }
   const Status st = test::feedSimulation(
-      cfg, "turntable", *w.sink(), [&w] { return w.currentId() == MountingWizard::Result; },
+      cfg, "turntable", *w.sink(),
+      [&w] { return w.check().state() == calib::MountingCheck::State::Finished; },
       [&] {
         QCoreApplication::processEvents();
         w.poll();
-        if (w.currentId() == MountingWizard::StepY &&
-            w.stepText(1).contains("about -X ignored"))
+        if (!pressed && w.check().found() >= nextAfter && nextAfter < 3) press();
+        if (w.currentId() == MountingWizard::StepY && w.stepText(1).contains("about -X ignored"))
           sawIgnored = true;
       });
   QVERIFY2(st, st ? "" : st.error().message.c_str());
-  QTRY_COMPARE(w.currentId(), int(MountingWizard::Result));
-  QVERIFY(sawIgnored);  // the turntable turns back about x before y: shown, not counted
+  if (nextAfter < 3) {
+    QTRY_COMPARE(w.currentId(), int(MountingWizard::Result));
+    QVERIFY(sawIgnored);  // the turntable turns back about x before y: shown, not counted
+  } else {
+    // Everything happened on the intro page; Next goes straight to the result.
+    QCOMPARE(w.currentId(), int(MountingWizard::Intro));
+    press();
+    w.poll();
+    QCOMPARE(w.currentId(), int(MountingWizard::Result));
+  }
   // ~110 deg about +X: the first +10 deg/s plateau of 10 s and its ramps.
   const QString done = w.stepText(0);
   QVERIFY2(done.startsWith("Done: ") && done.contains("about +X"), qPrintable(done));
-  QVERIFY(std::abs(w.check().steps()[0].angle_deg - 110) < 5);
+  QVERIFY(std::abs(w.check().stepAbout(0).angle_deg - 110) < 5);
+  for (int k = 0; k < 3; ++k) QVERIFY(w.check().have(k));
 }
 
 QString cell(MountingWizard& w, int row, int col) {
@@ -54,7 +78,7 @@ class TestMountingWizard : public QObject {
  private slots:
   void defaultCubePasses() {
     MountingWizard w(nullptr);
-    drive(w, sim::defaultConfig());
+    drive(w, sim::defaultConfig(), 1);
     QCOMPARE(w.resultTable()->rowCount(), 6);
     for (int r = 0; r < 6; ++r) {
       QCOMPARE(cell(w, r, 0), QString("b%1").arg(r + 1));
@@ -66,9 +90,17 @@ class TestMountingWizard : public QObject {
     QVERIFY(w.resultTable()->item(0, 2)->toolTip().contains("measured"));
   }
 
+  // The documented demo: the turntable turns before Next is pressed.
+  void turnsBeforeNextCount() {
+    MountingWizard w(nullptr);
+    drive(w, sim::defaultConfig(), 3);
+    QCOMPARE(w.resultTable()->rowCount(), 6);
+    for (int r = 0; r < 6; ++r) QCOMPARE(cell(w, r, 1), QString("OK"));
+  }
+
   void turnedBoardIsNamed() {
     MountingWizard w(nullptr);
-    drive(w, test::turnedBoardConfig(2));
+    drive(w, test::turnedBoardConfig(2), 0);
     QCOMPARE(w.resultTable()->rowCount(), 6);
     QCOMPARE(cell(w, 2, 0), QString("b3"));
     QVERIFY2(cell(w, 2, 1).startsWith("gyro, accelerometer: turned 180 deg about z"),

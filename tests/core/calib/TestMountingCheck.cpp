@@ -106,9 +106,10 @@ class TestMountingCheck : public QObject {
     Run r;
     runTurntable(r, sim::defaultConfig());
     QCOMPARE(int(r.check.state()), int(MountingCheck::State::Finished));
-    QCOMPARE(r.check.steps().size(), size_t(3));
+    QCOMPARE(r.check.found(), 3);
     for (int k = 0; k < 3; ++k) {
-      const MountingStep& s = r.check.steps()[size_t(k)];
+      QVERIFY(r.check.have(k));
+      const MountingStep& s = r.check.stepAbout(k);
       QCOMPARE(s.axis, k);
       // The first plateau of each axis: +10 deg/s for 10 s plus the ramps.
       QVERIFY2(std::abs(s.angle_deg - 110) < 5,
@@ -118,7 +119,8 @@ class TestMountingCheck : public QObject {
     // turns are reported and ignored.
     bool ignored = false;
     for (const auto& m : r.messages)
-      if (m.find("about -X ignored: turn about +Y") != std::string::npos) ignored = true;
+      if (m.find("about -X ignored: turn about +Y or +Z (right hand") != std::string::npos)
+        ignored = true;
     QVERIFY(ignored);
     QCOMPARE(r.check.verdicts().size(), size_t(6));
     for (const auto& v : r.check.verdicts()) {
@@ -231,27 +233,41 @@ class TestMountingCheck : public QObject {
     QCOMPARE(int(c.state()), int(MountingCheck::State::NoData));
     feed({0, 0, 0}, 2);
     QCOMPARE(int(c.state()), int(MountingCheck::State::Ready));
-    feed({0, 0, 45}, 2);  // 90 deg about +Z while +X is asked
+    QCOMPARE(str(c.wanted()), QString("+X, +Y or +Z"));
+    // Any order: 90 deg about +Z first is kept for +Z.
+    feed({0, 0, 45}, 2);
     QCOMPARE(int(c.state()), int(MountingCheck::State::Turning));
     feed({0, 0, 0}, 2);
-    QCOMPARE(str(c.message()),
-             QString("turn of 90 deg about +Z ignored: turn about +X (right hand, positive)"));
-    QCOMPARE(c.step(), 0);
+    QCOMPARE(str(c.message()), QString("turn about +Z: 90 deg (1 of 3)"));
+    QVERIFY(c.have(2) && !c.have(0) && !c.have(1));
+    QCOMPARE(c.found(), 1);
     feed({-45, 0, 0}, 2);  // the wrong way
     feed({0, 0, 0}, 2);
-    QVERIFY(str(c.message()).contains("about -X ignored"));
+    QCOMPARE(str(c.message()),
+             QString("turn of 90 deg about -X ignored: turn about +X or +Y (right hand, positive)"));
     feed({15, 0, 0}, 2);  // too small
     feed({0, 0, 0}, 2);
-    QCOMPARE(str(c.message()), QString("turn of 30 deg ignored: turn at least 45 deg about +X"));
+    QCOMPARE(str(c.message()), QString("turn of 30 deg ignored: turn at least 45 deg about +X or +Y"));
     feed({45, 0, 0}, 2);
     feed({0, 0, 0}, 2);
-    QCOMPARE(c.step(), 1);
-    QCOMPARE(str(c.message()), QString("turn 1 of 3: 90 deg about +X"));
+    QCOMPARE(c.found(), 2);
+    QCOMPARE(str(c.message()), QString("turn about +X: 90 deg (2 of 3)"));
+    QCOMPARE(c.stepAbout(0).axis, 0);
+    QVERIFY(std::abs(c.stepAbout(0).angle_deg - 90) < 1);
+    feed({0, 0, 45}, 2);  // +Z again: already done
+    feed({0, 0, 0}, 2);
+    QCOMPARE(str(c.message()), QString("turn of 90 deg about +Z ignored: +Z is done, turn about +Y"));
     // A gap in the device time interrupts a turn.
     feed({0, 45, 0}, 1);
     t += 2;
     feed({0, 0, 0}, 2);
-    QCOMPARE(c.step(), 1);
+    QCOMPARE(c.found(), 2);
+    QVERIFY(!c.have(1));
+    feed({0, 45, 0}, 2);
+    feed({0, 0, 0}, 2);
+    QCOMPARE(c.found(), 3);
+    QCOMPARE(int(c.state()), int(MountingCheck::State::Finished));
+    QCOMPARE(c.verdicts().size(), size_t(1));
   }
 };
 

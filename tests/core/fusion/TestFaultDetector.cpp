@@ -88,6 +88,61 @@ class TestFaultDetector : public QObject {
     QVERIFY(std::abs(d.residualVariance(Sensor::Gyr, 0, 0) / (1.2e-6) - 1) < 0.15);
   }
 
+  // Issue 17 item 3: the device powers on again with new turn-on biases. The
+  // relative biases learned before would take healthy boards out; restart()
+  // learns them again (no test for learn_s), an axis isolated at the restart
+  // is restored with reason "restart", and nothing is isolated afterwards.
+  void restartForgetsTheOldPowerOn() {
+    constexpr double dps = 0.01745329;
+    const std::array<double, kMaxBoards> before{0.5 * dps, -3 * dps, 1.2 * dps, 2.9 * dps,
+                                                -0.7 * dps, 0};
+    const std::array<double, kMaxBoards> after{-2 * dps, 1 * dps, 2.5 * dps, -1.5 * dps,
+                                               0.3 * dps, 1.8 * dps};
+    for (const bool restart : {false, true}) {
+      Synth s;
+      s.bias = before;
+      FaultDetector d(equalWeights(6), 125, FdiConfig{});
+      Hard hard{};
+      Vec3 fused;
+      std::array<uint32_t, 3> used{};
+      int i = 0;
+      for (; i < 125 * 20; ++i) d.process(Sensor::Gyr, i / 125.0, s.frame(0), hard, fused, used);
+      // A spike on b3 z just before the link drops: isolated at the restart.
+      auto y = s.frame(0);
+      y[2][2] += 0.5;
+      d.process(Sensor::Gyr, i++ / 125.0, y, hard, fused, used);
+      QCOMPARE(d.events().size(), size_t(1));
+      QVERIFY(d.isolated(Sensor::Gyr, 2, 2));
+      if (restart) d.restart(i / 125.0);
+      s.bias = after;
+      for (int j = 0; j < 125 * 60; ++j)
+        d.process(Sensor::Gyr, j / 125.0, s.frame(0), hard, fused, used);
+      size_t isolations = 0;
+      for (const FdiEvent& e : d.events()) isolations += e.isolated;
+      if (!restart) {
+        QVERIFY2(isolations > 1, qPrintable(QString::number(isolations)));  // the stale biases
+        continue;
+      }
+      QCOMPARE(d.restarts(), uint64_t(1));
+      QCOMPARE(isolations, size_t(1));  // only the spike before the restart
+      QCOMPARE(d.events().size(), size_t(2));
+      const FdiEvent& back = d.events()[1];
+      QVERIFY(!back.isolated);
+      QCOMPARE(back.board, 2);
+      QCOMPARE(back.axis, 2);
+      QCOMPARE(back.reason, FaultReason::Restart);
+      QCOMPARE(QString(faultReasonName(back.reason)), QString("restart"));
+      for (int b = 0; b < 6; ++b)
+        for (int k = 0; k < 3; ++k) QVERIFY(!d.isolated(Sensor::Gyr, b, k));
+      QCOMPARE(used[0], 0x3fu);
+      // The new power-on's biases, relative to their mean.
+      double mean = 0;
+      for (int b = 0; b < 6; ++b) mean += after[size_t(b)] / 6;
+      for (int b = 0; b < 6; ++b)
+        QVERIFY(std::abs(d.relativeBias(Sensor::Gyr, b, 0) - (after[size_t(b)] - mean)) < 2e-4);
+    }
+  }
+
   // A 20-sigma spike on one board: isolated in the frame it happens, the
   // fused value is the mean of the other five (bias-corrected), restored
   // after restore_s, all as events.

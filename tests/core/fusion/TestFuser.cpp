@@ -33,6 +33,49 @@ std::vector<double> channel(const std::vector<FusedSample>& f, int c) {
   for (const auto& s : f) v.push_back(c < 3 ? s.gyr_radps[size_t(c)] : s.acc_mps2[size_t(c - 3)]);
   return v;
 }
+
+// Feeds a simulated static run to `sink` through a decoder, the device time
+// and sequence counter moved by (dt_s, dseq): a second power-on of the cube
+// reaches the station with its clock from 0 (dt 0), a link that was away for
+// a while with its clock gone on (dt > 0).
+struct Shifted : FrameSink {
+  fusion::Fuser* fuser = nullptr;
+  double dt_s = 0;
+  uint32_t dseq = 0;
+  double last_t_s = 0;
+  uint32_t last_seq = 0;
+  void onDeviceInfo(const DeviceInfo& i) override {
+    DeviceInfo c = i;
+    c.t_s += dt_s;
+    c.seq += dseq;
+    fuser->onDeviceInfo(c);
+  }
+  void onSensorFrame(const SensorFrame& f) override {
+    SensorFrame c = f;
+    c.t_s += dt_s;
+    c.seq += dseq;
+    last_t_s = c.t_s;
+    last_seq = c.seq;
+    fuser->onSensorFrame(c);
+  }
+};
+Status feedStatic(const sim::SimConfig& cfg, double duration_s, uint64_t seed, Shifted& sink) {
+  sim::SimOptions opt;
+  opt.profile = "static";
+  opt.duration_s = duration_s;
+  opt.seed = seed;
+  auto sim = sim::Simulator::create(cfg, opt);
+  if (!sim) return sim.error();
+  RimuDecoder dec;
+  std::vector<uint8_t> bytes;
+  for (bool more = true; more;) {
+    bytes.clear();
+    more = (*sim)->run((*sim)->time_s() + 10, bytes);
+    dec.feed(bytes.data(), bytes.size(), sink);
+  }
+  dec.finish(sink);
+  return okStatus();
+}
 }  // namespace
 
 class TestFuser : public QObject {
@@ -233,6 +276,64 @@ class TestFuser : public QObject {
                      "fused.acc.z,fused.mag.x,fused.mag.y,fused.mag.z\n"
                      "0.008,1,0.5,-0.25,0,0,0,-9.81,,,\n"));
     QCOMPARE(w.rows(), uint64_t(1));
+  }
+
+  // Issue 17 item 3: the station's Fuser lives across a reconnect. The cube
+  // powers on again (every board's turn-on bias changes: bias repeatability)
+  // and streams from t = 0, or the link comes back after a 5 s gap: the
+  // detector must learn the new biases instead of isolating healthy boards
+  // with the old ones. Each case once with the restart detection (the
+  // default) and once with it defeated (restart_gap_s huge and the clock
+  // moved forward instead of back), which is what the station did before.
+  void streamRestartRelearnsTheBiases() {
+    const sim::SimConfig a = sim::defaultConfig();
+    sim::SimConfig b = a;
+    const double sign[6] = {1, -1, 1, -1, -1, 1};
+    for (size_t i = 0; i < b.boards.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        b.boards[i].gyr.bias[size_t(k)] += 0.4 * sign[i] * (k + 1) / 3;  // deg/s
+        b.boards[i].acc.bias[size_t(k)] -= 15 * sign[(i + size_t(k)) % 6];  // mg
+      }
+    struct Case {
+      const char* name;
+      bool detect;
+      bool clockBack;
+    };
+    for (const Case c : {Case{"power-on, clock from 0", true, true},
+                         Case{"link back after a 5 s gap", true, false},
+                         Case{"no restart (before the fix)", false, false}}) {
+      std::vector<FusedSample> out;
+      FusedCollector col;
+      col.out = &out;
+      fusion::FuserOptions opt;
+      if (!c.detect) opt.fdi.restart_gap_s = 1e9;
+      auto f = fusion::Fuser::create(mountingOf(a), weightsOf(a, W::InverseVariance), opt, &col);
+      QVERIFY(f);
+      Shifted sink;
+      sink.fuser = f->get();
+      QVERIFY(feedStatic(a, 30, 7, sink));
+      QVERIFY2((*f)->events().empty(), eventsText((*f)->events()).c_str());
+      const size_t first = out.size();
+      if (c.clockBack) {
+        sink.dt_s = 0;
+        sink.dseq = 0;
+      } else {
+        sink.dt_s = sink.last_t_s + (c.detect ? 5.0 : 0.008);
+        sink.dseq = sink.last_seq + 1000;
+      }
+      QVERIFY(feedStatic(b, 60, 8, sink));
+      (*f)->finish();
+      const auto& ev = (*f)->events();
+      if (!c.detect) {
+        QVERIFY2(!ev.empty(), c.name);  // healthy boards isolated by stale biases
+        continue;
+      }
+      QVERIFY2(ev.empty(), (std::string(c.name) + ": " + eventsText(ev)).c_str());
+      QCOMPARE((*f)->restarts(), uint64_t(1));
+      QCOMPARE(out.size(), first + 1 + 7500);  // the held frame, then all of the second run
+      for (size_t i = first + 250; i < out.size(); ++i)
+        QCOMPARE(out[i].used[1][0], 0x3fu);
+    }
   }
 };
 
