@@ -27,6 +27,10 @@
         <source>Equal</source>
         <translation>Uguali</translation>
     </message>
+    <message>
+        <source>RIMU cube (ST VCP 0483:5740)</source>
+        <translation>cubo RIMU (ST VCP 0483:5740)</translation>
+    </message>
 </context>
 <context>
     <name>QWidget</name>
@@ -41,6 +45,165 @@
     <message>
         <source>unknown file type &quot;%1&quot; (expected .png or .svg)</source>
         <translation>tipo di file sconosciuto &quot;%1&quot; (atteso .png o .svg)</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::link::DemoSource</name>
+    <message>
+        <source>demo device (%1 profile, x%2)</source>
+        <translation>dispositivo demo (profilo %1, x%2)</translation>
+    </message>
+    <message>
+        <source>demo device: simulator configuration: %1</source>
+        <translation>dispositivo demo: configurazione del simulatore: %1</translation>
+    </message>
+    <message>
+        <source>demo device: %1</source>
+        <translation>dispositivo demo: %1</translation>
+    </message>
+    <message>
+        <source>demo device: end of its %1 s run</source>
+        <translation>dispositivo demo: fine della sua corsa di %1 s</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::link::NetworkSource</name>
+    <message>
+        <source>udp %1:%2</source>
+        <translation>udp %1:%2</translation>
+    </message>
+    <message>
+        <source>tcp %1:%2</source>
+        <translation>tcp %1:%2</translation>
+    </message>
+    <message>
+        <source>%1: udp needs a numeric local address to bind (0.0.0.0 for every interface), not &apos;%2&apos;</source>
+        <translation>%1: udp richiede un indirizzo locale numerico a cui legarsi (0.0.0.0 per ogni interfaccia), non &apos;%2&apos;</translation>
+    </message>
+    <message>
+        <source>%1: cannot bind: %2</source>
+        <translation>%1: impossibile legarsi: %2</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>%1: %2; reconnecting</source>
+        <translation>%1: %2; riconnessione in corso</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::link::ReplaySource</name>
+    <message>
+        <source>replay %1 (%2)</source>
+        <translation>riproduzione %1 (%2)</translation>
+    </message>
+    <message>
+        <source>replay %1: cannot open: %2</source>
+        <translation>riproduzione %1: impossibile aprire: %2</translation>
+    </message>
+    <message>
+        <source>replay %1: not a RIMU recording (looks like %2); convert it with rimu decode</source>
+        <translation>riproduzione %1: non è una registrazione RIMU (sembra %2); convertila con rimu decode</translation>
+    </message>
+    <message>
+        <source>replay %1: end of file</source>
+        <translation>riproduzione %1: fine del file</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::link::SerialSource</name>
+    <message>
+        <source>serial %1: connected again</source>
+        <translation>seriale %1: di nuovo connesso</translation>
+    </message>
+    <message>
+        <source>no data for %1 s</source>
+        <translation>nessun dato da %1 s</translation>
+    </message>
+    <message>
+        <source>serial %1</source>
+        <translation>seriale %1</translation>
+    </message>
+    <message>
+        <source>serial %1: cannot open: %2</source>
+        <translation>seriale %1: impossibile aprire: %2</translation>
+    </message>
+    <message>
+        <source>serial %1: connected</source>
+        <translation>seriale %1: connesso</translation>
+    </message>
+    <message>
+        <source>the device went away (unplugged?)</source>
+        <translation>il dispositivo è sparito (scollegato?)</translation>
+    </message>
+    <message>
+        <source>serial %1: %2; reconnecting every %3 s</source>
+        <translation>seriale %1: %2; nuovo tentativo ogni %3 s</translation>
+    </message>
+    <message>
+        <source>serial %1: %2</source>
+        <translation>seriale %1: %2</translation>
+    </message>
+</context>
+<context>
+    <name>rimu::session::Pipeline</name>
+    <message>
+        <source>station closed</source>
+        <translation>stazione chiusa</translation>
+    </message>
+    <message>
+        <source>connected to %1</source>
+        <translation>connesso a %1</translation>
+    </message>
+    <message>
+        <source>the source failed: %1</source>
+        <translation>la sorgente ha fallito: %1</translation>
+    </message>
+    <message>
+        <source>connecting to %1</source>
+        <translation>connessione a %1</translation>
+    </message>
+    <message>
+        <source>disconnected</source>
+        <translation>disconnesso</translation>
+    </message>
+    <message>
+        <source>disconnected from %1</source>
+        <translation>disconnesso da %1</translation>
+    </message>
+    <message>
+        <source>the weight table does not fit this device (%1); equal weights</source>
+        <translation>la tabella dei pesi non si adatta a questo dispositivo (%1); pesi uguali</translation>
+    </message>
+    <message>
+        <source>already recording to %1</source>
+        <translation>registrazione già in corso in %1</translation>
+    </message>
+    <message>
+        <source>Cannot record: %1</source>
+        <translation>Impossibile registrare: %1</translation>
+    </message>
+    <message>
+        <source>Recording to %1</source>
+        <translation>Registrazione in %1</translation>
+    </message>
+    <message>
+        <source>stopped by the user</source>
+        <translation>fermata dall&apos;utente</translation>
+    </message>
+    <message>
+        <source>Recording finished: %1 (%2)</source>
+        <translation>Registrazione terminata: %1 (%2)</translation>
+    </message>
+    <message>
+        <source>Recording stopped: %1</source>
+        <translation>Registrazione interrotta: %1</translation>
+    </message>
+    <message>
+        <source>replaying %1 from %2 s</source>
+        <translation>riproduzione di %1 da %2 s</translation>
     </message>
 </context>
 <context>
@@ -668,13 +831,29 @@
         <source>%1 s of %2 s (device time), end of file</source>
         <translation>%1 s di %2 s (tempo del dispositivo), fine del file</translation>
     </message>
+    <message>
+        <source>idle</source>
+        <translation>inattivo</translation>
+    </message>
+    <message>
+        <source>connecting</source>
+        <translation>connessione</translation>
+    </message>
+    <message>
+        <source>streaming</source>
+        <translation>in trasmissione</translation>
+    </message>
+    <message>
+        <source>finished</source>
+        <translation>terminato</translation>
+    </message>
+    <message>
+        <source>failed</source>
+        <translation>fallito</translation>
+    </message>
 </context>
 <context>
     <name>rimu::station::HealthPanel</name>
-    <message>
-        <source>Rate [Hz]</source>
-        <translation>Frequenza [Hz]</translation>
-    </message>
     <message>
         <source>Samples</source>
         <translation>Campioni</translation>
@@ -682,10 +861,6 @@
     <message>
         <source>Errors</source>
         <translation>Errori</translation>
-    </message>
-    <message>
-        <source>Temp [degC]</source>
-        <translation>Temp [°C]</translation>
     </message>
     <message>
         <source>Status</source>
@@ -708,16 +883,80 @@
         <translation>&lt;br&gt;primo problema: %1</translation>
     </message>
     <message>
-        <source>Isolation</source>
-        <translation>Isolamento</translation>
-    </message>
-    <message>
-        <source>%1 axes out: %2 (%3 events)</source>
-        <translation>%1 assi esclusi: %2 (%3 eventi)</translation>
-    </message>
-    <message>
         <source>in (%1 events, last %2)</source>
         <translation>inclusa (%1 eventi, ultimo %2)</translation>
+    </message>
+    <message>
+        <source>Hz</source>
+        <translation>Hz</translation>
+    </message>
+    <message>
+        <source>°C</source>
+        <translation>°C</translation>
+    </message>
+    <message>
+        <source>Frames per second of device time in which the board answered</source>
+        <translation>Frame al secondo (tempo del dispositivo) in cui la scheda ha risposto</translation>
+    </message>
+    <message>
+        <source>Frames in which the board answered</source>
+        <translation>Frame in cui la scheda ha risposto</translation>
+    </message>
+    <message>
+        <source>Frames in which the board reported an error</source>
+        <translation>Frame in cui la scheda ha segnalato un errore</translation>
+    </message>
+    <message>
+        <source>Board temperature [°C]</source>
+        <translation>Temperatura della scheda [°C]</translation>
+    </message>
+    <message>
+        <source>ok, ERROR (the board reports an error), no data (nothing for 2 s), paused (replay), or the axes the fault detector keeps out of the fusion</source>
+        <translation>ok, ERRORE (la scheda segnala un errore), nessun dato (niente per 2 s), in pausa (riproduzione), oppure gli assi che il rilevatore di guasti tiene fuori dalla fusione</translation>
+    </message>
+    <message>
+        <source>%1 s</source>
+        <translation>%1 s</translation>
+    </message>
+    <message>
+        <source>%1 min</source>
+        <translation>%1 min</translation>
+    </message>
+    <message>
+        <source>1 axis out: %1 (%2 events)</source>
+        <translation>1 asse escluso: %1 (%2 eventi)</translation>
+    </message>
+    <message>
+        <source>%3 axes out: %1 (%2 events)</source>
+        <translation>%3 assi esclusi: %1 (%2 eventi)</translation>
+    </message>
+    <message>
+        <source>no data</source>
+        <translation>nessun dato</translation>
+    </message>
+    <message>
+        <source>The last sample of this board arrived at %1, %2 ago.</source>
+        <translation>L&apos;ultimo campione di questa scheda è arrivato alle %1, %2 fa.</translation>
+    </message>
+    <message>
+        <source>paused</source>
+        <translation>in pausa</translation>
+    </message>
+    <message>
+        <source>1 axis out</source>
+        <translation>1 asse escluso</translation>
+    </message>
+    <message>
+        <source>%1 axes out</source>
+        <translation>%1 assi esclusi</translation>
+    </message>
+    <message>
+        <source>Isolation: %1</source>
+        <translation>Isolamento: %1</translation>
+    </message>
+    <message>
+        <source>No data since %1 (%2): %3</source>
+        <translation>Nessun dato dalle %1 (%2): %3</translation>
     </message>
 </context>
 <context>
@@ -962,18 +1201,6 @@
         <translation>Verifica del montaggio e dei segni degli assi</translation>
     </message>
     <message>
-        <source>This check turns the cube about body +X, +Y and +Z in turn (body frame: x forward, y right, z down) and compares every board&apos;s gyro, accelerometer and magnetometer with the mounting the device reports (its faces in DEVICE_INFO).
-
-Hold the cube still for a second before and after each turn. Turn by about 90° (at least 45°). Turns about another axis are ignored and shown.
-
-On the demo device, start it with --profile turntable: it turns about x, y and z by itself.</source>
-        <translation>Questa verifica ruota il cubo attorno agli assi +X, +Y e +Z del corpo, uno alla volta (sistema corpo: x avanti, y a destra, z in basso) e confronta giroscopio, accelerometro e magnetometro di ogni scheda con il montaggio dichiarato dal dispositivo (le sue facce in DEVICE_INFO).
-
-Tieni fermo il cubo per un secondo prima e dopo ogni rotazione. Ruota di circa 90° (almeno 45°). Le rotazioni attorno a un altro asse vengono ignorate e mostrate.
-
-Sul dispositivo demo, avvialo con --profile turntable: ruota da solo attorno a x, y e z.</translation>
-    </message>
-    <message>
         <source>Result</source>
         <translation>Risultato</translation>
     </message>
@@ -1020,6 +1247,18 @@ angolo peggiore %3°</translation>
     <message>
         <source>%1 of %2 boards do not match their mounting. Hover a cell for the expected and measured rotation matrices.</source>
         <translation>%1 schede su %2 non corrispondono al loro montaggio. Passa sopra una cella per le matrici di rotazione attesa e misurata.</translation>
+    </message>
+    <message>
+        <source>This check turns the cube about body +X, +Y and +Z in turn (body frame: x forward, y right, z down) and compares every board&apos;s gyro, accelerometer and magnetometer with the mounting the device reports (its faces in DEVICE_INFO).
+
+Hold the cube still for a second before and after each turn. Turn by about 90° (at least 45°). The check watches the stream from the moment this window opens: every turn it finds counts, in any order, also while you read this page; turns about another axis are ignored and shown.
+
+On the demo device, start it with --profile turntable: it turns about x, y and z by itself.</source>
+        <translation>Questa verifica ruota il cubo attorno agli assi +X, +Y e +Z del corpo, uno alla volta (sistema corpo: x avanti, y a destra, z in basso) e confronta giroscopio, accelerometro e magnetometro di ogni scheda con il montaggio dichiarato dal dispositivo (le sue facce in DEVICE_INFO).
+
+Tieni fermo il cubo per un secondo prima e dopo ogni rotazione. Ruota di circa 90° (almeno 45°). La verifica osserva il flusso dal momento in cui questa finestra si apre: ogni rotazione che trova conta, in qualsiasi ordine, anche mentre leggi questa pagina; le rotazioni attorno a un altro asse vengono ignorate e mostrate.
+
+Sul dispositivo demo, avvialo con --profile turntable: ruota da solo attorno a x, y e z.</translation>
     </message>
 </context>
 <context>
@@ -1391,14 +1630,6 @@ angolo peggiore %3°</translation>
         <translation>calibrazione mag.: %1</translation>
     </message>
     <message>
-        <source>ESKF    heading %1  pitch %2  roll %3
-reference heading %4  pitch %5  roll %6
-gyro bias %7, %8, %9 deg/s</source>
-        <translation>ESKF        prua %1  beccheggio %2  rollio %3
-riferimento prua %4  beccheggio %5  rollio %6
-bias giroscopio %7, %8, %9 deg/s</translation>
-    </message>
-    <message>
         <source>Waiting for data: connect a source in the device panel.</source>
         <translation>In attesa di dati: connetti una sorgente nel pannello dispositivo.</translation>
     </message>
@@ -1509,6 +1740,22 @@ bias giroscopio %7, %8, %9 deg/s</translation>
     <message>
         <source>Reference delay: not estimated yet (%1).</source>
         <translation>Ritardo del riferimento: non ancora stimato (%1).</translation>
+    </message>
+    <message>
+        <source>[deg]</source>
+        <translation>[gradi]</translation>
+    </message>
+    <message>
+        <source>ESKF</source>
+        <translation>ESKF</translation>
+    </message>
+    <message>
+        <source>bias [deg/s]</source>
+        <translation>bias [deg/s]</translation>
+    </message>
+    <message>
+        <source>Fused with equal weights (no weight table yet).</source>
+        <translation>Fusione con pesi uguali (ancora nessuna tabella dei pesi).</translation>
     </message>
 </context>
 <context>

@@ -30,7 +30,7 @@ add_executable(rimu-station main.cpp)
 target_link_libraries(rimu-station PRIVATE rimu_station)
 
 # The Italian translation (translations/rimu_it.ts, refreshed with
-# `lupdate -locations none -I app -I widgets -I core widgets app/station -ts
+# `lupdate -locations none -I app -I widgets -I core widgets app/station app/session app/link -ts
 # translations/rimu_it.ts`), compiled by lrelease and embedded under :/i18n.
 qt_add_lrelease(rimu-station TS_FILES ${CMAKE_SOURCE_DIR}/translations/rimu_it.ts
   QM_FILES_OUTPUT_VARIABLE RIMU_QM_FILES)

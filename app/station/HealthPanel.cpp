@@ -21,11 +21,21 @@ HealthPanel::HealthPanel(QWidget* parent) : QWidget(parent) {
   silence_->setStyleSheet(QStringLiteral("color: #b00000"));
   silence_->hide();
   v->addWidget(silence_);
-  table_ = new QTableWidget(0, 6);
+  // Five short columns that fit the 360 px dock in either language (a sixth
+  // "Isolation" column hid behind a scroll bar): the status column says
+  // "2 axes out" while the fault detector keeps axes of the board out of
+  // the fusion, and the line under the table tells each board's story.
+  table_ = new QTableWidget(0, 5);
   table_->setObjectName("boards");
-  table_->setHorizontalHeaderLabels(
-      {tr("Rate [Hz]"), tr("Samples"), tr("Errors"), tr("Temp [degC]"), tr("Status"),
-       tr("Isolation")});
+  table_->setHorizontalHeaderLabels({tr("Hz"), tr("Samples"), tr("Errors"), tr("°C"), tr("Status")});
+  const QString tips[5] = {tr("Frames per second of device time in which the board answered"),
+                           tr("Frames in which the board answered"),
+                           tr("Frames in which the board reported an error"),
+                           tr("Board temperature [°C]"),
+                           tr("ok, ERROR (the board reports an error), no data (nothing for "
+                              "2 s), paused (replay), or the axes the fault detector keeps "
+                              "out of the fusion")};
+  for (int c = 0; c < 5; ++c) table_->horizontalHeaderItem(c)->setToolTip(tips[c]);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionMode(QAbstractItemView::NoSelection);
@@ -76,7 +86,7 @@ void HealthPanel::showHealth(const session::HealthSnapshot& h, double now_host_s
     QStringList names;
     for (int b = 0; b < n; ++b) {
       names << QStringLiteral("b%1").arg(b + 1);
-      for (int c = 0; c < 6; ++c) table_->setItem(b, c, new QTableWidgetItem);
+      for (int c = 0; c < 5; ++c) table_->setItem(b, c, new QTableWidgetItem);
     }
     table_->setVerticalHeaderLabels(names);
     lastT_s_ = kNaN;
@@ -110,36 +120,36 @@ void HealthPanel::showHealth(const session::HealthSnapshot& h, double now_host_s
     table_->item(b, 2)->setText(QString::number(bh.errors));
     table_->item(b, 3)->setText(std::isnan(bh.temp_degC) ? QStringLiteral("-")
                                                          : QString::number(bh.temp_degC, 'f', 2));
-    QTableWidgetItem* st = table_->item(b, 4);
-    if (stale) {
-      st->setText(tr("no data"));
-      st->setToolTip(tr("The last sample of this board arrived at %1, %2 ago.")
-                         .arg(clockOf(last), agoText(now - last)));
-    } else {
-      st->setText(paused ? tr("paused") : bh.error_now ? tr("ERROR") : tr("ok"));
-      st->setToolTip({});
-    }
-    st->setForeground(bh.error_now || stale ? QColor(200, 0, 0) : palette().text().color());
     // The fault detector (fusion/FaultDetector): axes out of the fusion now,
-    // isolations so far and the latest reason.
-    // In the column a word that fits the dock ("2 out", "in"); the whole
-    // story on the board's line under the table (and in the tooltip).
-    QTableWidgetItem* iso = table_->item(b, 5);
+    // isolations so far and the latest reason, on the board's line under
+    // the table.
     QString detail;
-    if (bh.isolations == 0 && bh.isolated_axes == 0) {
-      iso->setText(QStringLiteral("-"));
-    } else if (bh.isolated_axes > 0) {
-      iso->setText(tr("%1 out").arg(bh.isolated_axes));
-      detail = tr("%1 axes out: %2 (%3 events)")
-                   .arg(bh.isolated_axes)
+    if (bh.isolated_axes > 0)
+      detail = (bh.isolated_axes == 1 ? tr("1 axis out: %1 (%2 events)")
+                                      : tr("%3 axes out: %1 (%2 events)").arg(bh.isolated_axes))
                    .arg(bh.last_isolation)
                    .arg(bh.isolations);
-    } else {
-      iso->setText(tr("in"));
+    else if (bh.isolations > 0)
       detail = tr("in (%1 events, last %2)").arg(bh.isolations).arg(bh.last_isolation);
+    QTableWidgetItem* st = table_->item(b, 4);
+    QString tip;
+    if (stale) {
+      st->setText(tr("no data"));
+      tip = tr("The last sample of this board arrived at %1, %2 ago.")
+                .arg(clockOf(last), agoText(now - last));
+    } else if (paused) {
+      st->setText(tr("paused"));
+    } else if (bh.error_now) {
+      st->setText(tr("ERROR"));
+    } else if (bh.isolated_axes > 0) {
+      st->setText(bh.isolated_axes == 1 ? tr("1 axis out") : tr("%1 axes out").arg(bh.isolated_axes));
+    } else {
+      st->setText(tr("ok"));
     }
-    iso->setToolTip(detail);
-    iso->setForeground(bh.isolated_axes > 0 ? QColor(200, 0, 0) : palette().text().color());
+    if (!detail.isEmpty()) tip += (tip.isEmpty() ? QString() : QStringLiteral("\n")) + detail;
+    st->setToolTip(tip);
+    st->setForeground(bh.error_now || stale || bh.isolated_axes > 0 ? QColor(200, 0, 0)
+                                                                    : palette().text().color());
     if (!detail.isEmpty())
       details << QStringLiteral("<span style='color:%1'>b%2: %3</span>")
                      .arg(bh.isolated_axes > 0 ? QStringLiteral("#c80000")

@@ -26,7 +26,6 @@ namespace rimu::widgets {
 
 namespace {
 constexpr double kNoLatitude = -91;  // the latitude box's "unknown"
-constexpr int kMagCalWidth_px = 240;  // the calibration's name in the bar, at most
 const QChar kDegree(0x00b0);
 
 QString num(double v, int decimals = 3) {
@@ -152,6 +151,9 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   bar->addWidget(magCal);
   magCal_ = new QLabel(tr("no mag. calibration"));
   magCal_->setObjectName("magCal");
+  // As wide as its "none" text; a file name is elided to it (whole in the tooltip).
+  magCal_->setMinimumWidth(magCal_->sizeHint().width() + 40);
+  magCal_->setSizePolicy(QSizePolicy::Fixed, QSizePolicy::Preferred);
   bar->addWidget(magCal_);
   auto* reset = new QPushButton(tr("Reset"));
   reset->setObjectName("reset");
@@ -205,6 +207,11 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   il->addWidget(indicator_, 1);
   il->addWidget(compass_, 1);
   il->addWidget(readout_);
+  // Its width is that of the widest numbers it can show, from the start: the
+  // view must not grow when the first estimate arrives.
+  showReadout({359.99, -179.99, -179.99}, {359.99, -179.99, -179.99}, {-9.9999, -9.9999, -9.9999});
+  readout_->setMinimumWidth(readout_->sizeHint().width());
+  readout_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   split->addWidget(instruments);
 
   auto* right = new QSplitter(Qt::Vertical);
@@ -358,12 +365,20 @@ void AttitudeView::showSnapshot(const AttitudeSnapshot& s) {
   const QString cal = s.mag_cal.empty()
                           ? tr("no mag. calibration")
                           : tr("mag. calibration: %1").arg(QString::fromStdString(s.mag_cal));
-  magCal_->setText(magCal_->fontMetrics().elidedText(cal, Qt::ElideMiddle, kMagCalWidth_px));
+  magCal_->setText(magCal_->fontMetrics().elidedText(cal, Qt::ElideMiddle, magCal_->minimumWidth()));
   magCal_->setToolTip(cal);
   if (!error_) showStatus(s);
   indicator_->setAttitude(s.est_deg[1], s.est_deg[2]);
   indicator_->setReference(s.ref_deg[1], s.ref_deg[2]);
   compass_->setHeading(s.est_deg[0], s.ref_deg[0]);
+  showReadout(s.est_deg, s.ref_deg, s.bias_dps);
+  showPlots(s);
+  showTables(s);
+  showDistribution();
+}
+
+void AttitudeView::showReadout(const std::array<double, 3>& est, const std::array<double, 3>& ref,
+                               const std::array<double, 3>& bias) {
   const auto row = [](const QString& name, const QString& a, const QString& b, const QString& c) {
     return QStringLiteral("<tr><td>%1</td><td align=right>&nbsp;%2</td><td align=right>&nbsp;%3"
                           "</td><td align=right>&nbsp;%4</td></tr>")
@@ -371,18 +386,13 @@ void AttitudeView::showSnapshot(const AttitudeSnapshot& s) {
   };
   readout_->setText(
       QStringLiteral("<table cellspacing=0>") +
-      row({}, tr("heading"), tr("pitch"), tr("roll")) +
-      row(tr("ESKF"), num(std::isfinite(s.est_deg[0]) ? heading360(s.est_deg[0]) : kNoAngle, 2),
-          num(s.est_deg[1], 2), num(s.est_deg[2], 2)) +
-      row(tr("reference"),
-          num(std::isfinite(s.ref_deg[0]) ? heading360(s.ref_deg[0]) : kNoAngle, 2),
-          num(s.ref_deg[1], 2), num(s.ref_deg[2], 2)) +
-      row(tr("gyro bias [deg/s]"), num(s.bias_dps[0], 4), num(s.bias_dps[1], 4),
-          num(s.bias_dps[2], 4)) +
+      row(tr("[deg]"), tr("heading"), tr("pitch"), tr("roll")) +
+      row(tr("ESKF"), num(std::isfinite(est[0]) ? heading360(est[0]) : kNoAngle, 2),
+          num(est[1], 2), num(est[2], 2)) +
+      row(tr("AHRS"), num(std::isfinite(ref[0]) ? heading360(ref[0]) : kNoAngle, 2),
+          num(ref[1], 2), num(ref[2], 2)) +
+      row(tr("bias [deg/s]"), num(bias[0], 4), num(bias[1], 4), num(bias[2], 4)) +
       QStringLiteral("</table>"));
-  showPlots(s);
-  showTables(s);
-  showDistribution();
 }
 
 void AttitudeView::showStatus(const AttitudeSnapshot& s) {

@@ -61,6 +61,8 @@ class AttitudeView : public QWidget {
  private:
   void emitRequest();
   void showStatus(const AttitudeSnapshot& s);
+  void showReadout(const std::array<double, 3>& est, const std::array<double, 3>& ref,
+                   const std::array<double, 3>& bias);
   void showPlots(const AttitudeSnapshot& s);
   void showTables(const AttitudeSnapshot& s);
   void showDistribution();

@@ -116,10 +116,15 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
   follow->setToolTip(tr("Back to the newest window with autoscale (Home, double click)"));
   connect(follow, &QToolButton::clicked, this, &LiveView::followLive);
   ctl->addWidget(follow);
-  bars_ = new QGridLayout;
+  // The groups' box: its minimum is the widest group (arrangeBars), not the
+  // row the groups happen to sit in, so the view can be made narrower and
+  // the groups wrap.
+  barsBox_ = new QWidget;
+  barsBox_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  bars_ = new QGridLayout(barsBox_);
   bars_->setContentsMargins(0, 0, 0, 0);
   bars_->setSpacing(2);
-  top->addLayout(bars_);
+  top->addWidget(barsBox_);
   arrangeBars();
 
   for (const SensorKind& s : sensorKinds()) {
@@ -341,11 +346,11 @@ void LiveView::arrangeBars() {
                    : ws + wf + gap <= w        ? 1
                    : wf + wc + gap <= w        ? 2
                                                : 3;
+  barsBox_->setMinimumWidth(std::max({ws, wf, wc}));
   if (mode == arranged_) return;
   arranged_ = mode;
   for (QWidget* x : {pickers_, filters_, controls_}) bars_->removeWidget(x);
-  const Qt::Alignment left = Qt::AlignLeft | Qt::AlignVCenter,
-                      right = Qt::AlignRight | Qt::AlignVCenter;
+  const Qt::Alignment left = Qt::AlignLeft, right = Qt::AlignRight;
   bars_->setHorizontalSpacing(gap);
   bars_->setColumnStretch(0, 0);
   bars_->setColumnStretch(1, 0);

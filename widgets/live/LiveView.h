@@ -119,6 +119,7 @@ class LiveView : public QWidget {
   QWidget* pickers_ = nullptr;   // the source toggles ("livePickers")
   QWidget* filters_ = nullptr;   // sensor and axis toggles ("liveFilters")
   QWidget* controls_ = nullptr;  // window, pause, autoscale, follow ("liveControls")
+  QWidget* barsBox_ = nullptr;
   QGridLayout* bars_ = nullptr;
   int arranged_ = -1;  // arrangeBars(): 0 one row … 3 three rows, -1 not yet
   std::vector<QToolButton*> sourceButtons_;

@@ -77,7 +77,7 @@ class TestHealthPanel : public QObject {
 
   void oneQuietBoardAmongOthers() {
     HealthPanel p;
-    for (int i = 0; i <= 12; ++i) {
+    for (int i = 0; i <= 16; ++i) {
       session::HealthSnapshot h = streaming(i * 0.25, kHost0 + i * 0.25);
       h.boards[2].samples = std::min<uint64_t>(h.boards[2].samples, 125);  // b3 quiet after 1 s
       h.boards[2].last_sample_host_s = kHost0 + std::min(1.0, i * 0.25);
@@ -120,26 +120,34 @@ class TestHealthPanel : public QObject {
       h.boards[3].last_isolation = "gyr.z spike";
       h.boards[5].error_now = true;
       h.boards[5].errors = 1234567;
-      p.showHealth(h, kHost0);
-      p.showHealth(streaming(100, kHost0 + 30), kHost0 + 30);  // "no data" too
-      p.showHealth(h, kHost0 + 30);
-      QCoreApplication::processEvents();
       QTableWidget* table = p.table();
-      int need = table->verticalHeader()->width() + 2 * table->frameWidth();
-      for (int c = 0; c < table->columnCount(); ++c) need += table->columnWidth(c);
-      QVERIFY2(need <= table->viewport()->width() + table->verticalHeader()->width() +
-                           2 * table->frameWidth(),
-               qPrintable(QString("%1: columns need %2 px, the table has %3")
-                              .arg(italian ? "it" : "en")
-                              .arg(need)
-                              .arg(table->width())));
-      QCOMPARE(table->horizontalScrollBar()->maximum(), 0);
-      QVERIFY(p.isolationText().contains("b2: 1 axes out: acc.x inconsistent (5 events)") ||
-              italian);
+      // Every column visible without scrolling, whatever the board's state.
+      const auto fits = [&](const char* what) {
+        QCoreApplication::processEvents();
+        int need = table->verticalHeader()->width() + 2 * table->frameWidth();
+        for (int c = 0; c < table->columnCount(); ++c) need += table->columnWidth(c);
+        QVERIFY2(need <= table->width() && table->horizontalScrollBar()->maximum() == 0,
+                 qPrintable(QString("%1, %2: the columns need %3 px, the table has %4")
+                                .arg(italian ? "it" : "en", what)
+                                .arg(need)
+                                .arg(table->width())));
+      };
+      p.showHealth(h, kHost0);
+      fits("streaming");
+      QCOMPARE(p.cell(1, 4), italian ? QString("1 asse escluso") : QString("1 axis out"));
+      QCOMPARE(p.cell(5, 4), italian ? QString("ERRORE") : QString("ERROR"));
+      QVERIFY2(italian || p.isolationText().contains("b2: 1 axis out: acc.x inconsistent (5 events)"),
+               qPrintable(p.isolationText()));
+      QVERIFY2(italian || p.isolationText().contains("b4: in (2 events, last gyr.z spike)"),
+               qPrintable(p.isolationText()));
       QVERIFY(!p.isolationText().isEmpty());
       auto* label = p.findChild<QLabel*>("isolation");
-      QVERIFY(label->width() <= p.width());
-      QCOMPARE(p.cell(1, 5).isEmpty(), false);
+      QVERIFY(label->isVisible() && label->geometry().right() <= p.width());
+      p.showHealth(h, kHost0 + 30);  // no data for 30 s
+      fits("no data");
+      QCOMPARE(p.cell(0, 4), italian ? QString("nessun dato") : QString("no data"));
+      QVERIFY(!p.silenceText().isEmpty());
+      QVERIFY(p.findChild<QLabel*>("silence")->geometry().right() <= p.width());
       if (t) QCoreApplication::removeTranslator(t);
     }
   }

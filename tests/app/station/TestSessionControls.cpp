@@ -91,8 +91,10 @@ class TestSessionControls : public QObject {
     QCOMPARE(live->visibleSeries(), all - 9);  // gyr, acc, mag x/y/z
     live->setEnabled("source", "fused", true);
     QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > 3.5, 30000);
-    QTRY_VERIFY_WITH_TIMEOUT(w.healthPanel()->cell(1, 5).contains("events"), 5000);
-    QCOMPARE(w.healthPanel()->cell(0, 5), QString("-"));
+    QTRY_VERIFY_WITH_TIMEOUT(w.healthPanel()->isolationText().contains("b2: "), 5000);
+    QVERIFY2(w.healthPanel()->isolationText().contains("events"),
+             qPrintable(w.healthPanel()->isolationText()));
+    QVERIFY(!w.healthPanel()->isolationText().contains("b1: "));
 
     // Stop (the action, as Ctrl+R does): the manifest has the note.
     c->recordAction()->trigger();
