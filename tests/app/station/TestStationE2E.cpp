@@ -20,9 +20,10 @@ class TestStationE2E : public QObject {
   Q_OBJECT
   QTemporaryDir dir_;
 
-  static bool startSim(QProcess& sim, const QString& link) {
+  static bool startSim(QProcess& sim, const QString& link, const QStringList& extra = {}) {
     sim.start(QStringLiteral(RIMU_CLI),
-              {"simulate", "--pty", "--link", link, "--profile", "static", "--seed", "5"});
+              QStringList{"simulate", "--pty", "--link", link, "--profile", "static", "--seed", "5"} +
+                  extra);
     return sim.waitForStarted(5000) && sim.waitForReadyRead(10000) &&
            QString::fromUtf8(sim.readLine()).startsWith("/dev/pts/");
   }
@@ -68,6 +69,69 @@ class TestStationE2E : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(w.statusText(), "connected to serial " + link, 10000);
     QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > before + 100, 10000);
     QCOMPARE(w.session().health().state, session::HealthSnapshot::Streaming);
+    w.disconnectSource();
+    QTRY_COMPARE(w.session().health().state, session::HealthSnapshot::Idle);
+    sim2.terminate();
+    QVERIFY(sim2.waitForFinished(5000));
+  }
+
+  // Issue 17 items 2 and 3 on a real pty: the simulator is killed while
+  // connected, then started again behind the same link (a new power-on: its
+  // clock from 0, the boards cold again).
+  //  - While it is away every board shows 0 Hz and "no data", and the panel
+  //    says since when (the rates stood at 125 Hz, "ok", for ever).
+  //  - After the automatic reconnect the fault detector learns the new
+  //    stream: no healthy board of the static cube is isolated (with the old
+  //    relative biases, learned on a warm cube, acc axes were taken out).
+  void killedAndRestartedSimulator() {
+    const QString link = dir_.filePath("cube2");
+    QProcess sim;
+    QVERIFY(startSim(sim, link, {"--speed", "50"}));
+    QSettings settings(dir_.filePath("e2e2.ini"), QSettings::IniFormat);
+    station::MainWindow w(settings);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    link::SourceSpec spec;
+    spec.kind = link::SourceSpec::Serial;
+    spec.path = link;
+    w.connectTo(spec);
+    // Five minutes of device time: the boards warm up by several degrees.
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > 300, 60000);
+    station::HealthPanel* hp = w.healthPanel();
+    QTRY_COMPARE_WITH_TIMEOUT(hp->cell(0, 4), QString("ok"), 5000);
+    QCOMPARE(hp->silenceText(), QString());
+    QCOMPARE(w.session().health().isolation_events, uint64_t(0));
+
+    sim.kill();
+    QVERIFY(sim.waitForFinished(5000));
+    QTRY_COMPARE_WITH_TIMEOUT(w.session().health().state, session::HealthSnapshot::Connecting,
+                              10000);
+    QTRY_VERIFY_WITH_TIMEOUT(hp->silenceText().startsWith("No data since "), 10000);
+    QVERIFY2(hp->silenceText().endsWith(": connecting"), qPrintable(hp->silenceText()));
+    for (int b = 0; b < 6; ++b) {
+      QCOMPARE(hp->cell(b, 0), QString("0.0"));
+      QCOMPARE(hp->cell(b, 4), QString("no data"));
+    }
+
+    QProcess sim2;
+    QVERIFY(startSim(sim2, link, {"--speed", "50"}));
+    QTRY_COMPARE_WITH_TIMEOUT(w.session().health().state, session::HealthSnapshot::Streaming,
+                              10000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > 5 &&
+                                 w.session().health().device_t_s < 250,
+                             20000);
+    // A minute of the new stream.
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > 60, 30000);
+    const session::HealthSnapshot h = w.session().health();
+    QCOMPARE(h.state, session::HealthSnapshot::Streaming);
+    for (int b = 0; b < 6; ++b)
+      QVERIFY2(h.boards[size_t(b)].isolations == 0,
+               qPrintable(QString("b%1: %2").arg(b + 1).arg(h.boards[size_t(b)].last_isolation)));
+    QCOMPARE(h.isolation_events, uint64_t(0));
+    QTRY_COMPARE_WITH_TIMEOUT(hp->cell(0, 4), QString("ok"), 5000);
+    QCOMPARE(hp->silenceText(), QString());
+    QCOMPARE(hp->isolationText(), QString());
     w.disconnectSource();
     QTRY_COMPARE(w.session().health().state, session::HealthSnapshot::Idle);
     sim2.terminate();
