@@ -11,6 +11,8 @@
 #include <QMenuBar>
 #include <QProgressDialog>
 #include <QScreen>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
@@ -134,7 +136,19 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   device_ = new DevicePanel;
   auto* deviceDock = new QDockWidget(tr("Device"), this);
   deviceDock->setObjectName("deviceDock");
-  deviceDock->setWidget(device_);
+  // In a scroll area: a short dock scrolls instead of squeezing the labels
+  // (the Boards line was cut after b3).
+  auto* deviceScroll = new QScrollArea;
+  deviceScroll->setObjectName("deviceScroll");
+  deviceScroll->setWidgetResizable(true);
+  deviceScroll->setFrameShape(QFrame::NoFrame);
+  deviceScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  deviceScroll->setWidget(device_);
+  // As wide as the panel needs (a scroll area does not pass its content's
+  // minimum on), with room for the vertical scroll bar.
+  deviceScroll->setMinimumWidth(device_->minimumSizeHint().width() +
+                                deviceScroll->verticalScrollBar()->sizeHint().width());
+  deviceDock->setWidget(deviceScroll);
   addDockWidget(Qt::LeftDockWidgetArea, deviceDock);
   health_ = new HealthPanel;
   auto* healthDock = new QDockWidget(tr("Health"), this);
@@ -210,7 +224,10 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   // pixels can exceed it): the frame stays on screen, the layouts shrink.
   if (QScreen* sc = screen()) resize(size().boundedTo(sc->availableGeometry().size() * 0.95));
   resizeDocks({deviceDock, healthDock}, {360, 360}, Qt::Horizontal);
-  resizeDocks({deviceDock, healthDock}, {330, 470}, Qt::Vertical);
+  // The device panel's labels (boards, fusion) need their lines; the
+  // health table six rows; the notes a few.
+  resizeDocks({deviceDock, healthDock, controls_->annotationsDock()}, {390, 330, 120},
+              Qt::Vertical);
   restoreLayout();
   tick_.setTimerType(Qt::PreciseTimer);
   tick_.setInterval(kTickMs);

@@ -5,6 +5,8 @@
 #include <QApplication>
 #include <QFileInfo>
 #include <QImage>
+#include <QLabel>
+#include <QToolButton>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QWheelEvent>
@@ -254,6 +256,51 @@ class TestLiveView : public QObject {
 
   // Narrow (a translation, 150-200 % scale, a small laptop): the controls go
   // below the channel pickers instead of widening the window past the screen.
+  // Issue 17 item 12: with every source of the cube the source buttons were
+  // squeezed below their text ("used" for fused, "stim", "ahrs" cut). At any
+  // width every toggle shows its whole text (the groups wrap instead) and
+  // nothing sits beyond the right edge.
+  void everyToggleShowsItsWholeText() {
+    FakeData d;
+    d.ch.clear();
+    for (const char* src : {"b1", "b2", "b3", "b4", "b5", "b6", "stim", "ahrs", "fused"})
+      for (const char* sensor : {"gyr", "acc", "mag"})
+        d.ch.push_back({std::string(src) + "." + sensor + ".x", src, sensor, "x"});
+    for (const int width : {1040, 880, 700, 520}) {
+      LiveView v;
+      v.resize(width, 700);
+      v.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&v));
+      v.setData(&d);
+      v.tick();
+      QCoreApplication::processEvents();
+      QTest::qWait(20);  // the layout's deferred pass
+      QCoreApplication::processEvents();
+      int toggles = 0;
+      for (QToolButton* b : v.findChildren<QToolButton*>()) {
+        if (!b->isVisible()) continue;
+        ++toggles;
+        const int text = b->fontMetrics().horizontalAdvance(b->text());
+        QVERIFY2(b->width() >= text + 4,
+                 qPrintable(QString("%1 px wide: \"%2\" %3 px in a %4 px button")
+                                .arg(width)
+                                .arg(b->text())
+                                .arg(text)
+                                .arg(b->width())));
+        const QRect r(b->mapTo(&v, QPoint(0, 0)), b->size());
+        QVERIFY2(r.right() < v.width(), qPrintable(QString("%1 px wide: %2 ends at %3")
+                                                        .arg(width)
+                                                        .arg(b->text())
+                                                        .arg(r.right())));
+      }
+      QVERIFY(toggles >= 9 + 5 + 3 + 3);
+      for (QLabel* l : v.findChildren<QLabel*>())
+        if (l->isVisible() && !l->text().isEmpty() && l->parentWidget() != &v)
+          QVERIFY2(l->width() >= l->fontMetrics().horizontalAdvance(l->text()),
+                   qPrintable(QString("%1 px wide: label \"%2\" cut").arg(width).arg(l->text())));
+    }
+  }
+
   void narrowViewPutsTheControlsOnASecondRow() {
     LiveView v;
     v.resize(2400, 500);

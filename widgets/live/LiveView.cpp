@@ -269,12 +269,16 @@ void LiveView::rebuildSources() {
   }
   for (const QString& s : sources_) {
     QToolButton* b = addToggle(sourceRow_, "source", s);
+    // Shown now, not by the layout's queued show: a hidden button counts for
+    // nothing in the group's width, and the groups are arranged below.
+    b->setVisible(true);
     QPalette pal = b->palette();
     pal.setColor(QPalette::ButtonText, colorOf(ChannelDesc{"", s.toStdString(), "", "y"}));
     b->setPalette(pal);
     sourceButtons_.push_back(b);
   }
   arranged_ = -1;  // the pickers changed width
+  pickers_->layout()->invalidate();
   arrangeBars();
 }
 

@@ -142,6 +142,19 @@ void ChartsCurvePlot::updateLogTicks() {
   const QRectF area = chart_->plotArea();
   for (QAbstractAxis* a : {ax_, ay_}) {
     auto* c = qobject_cast<QCategoryAxis*>(a);
+    if (auto* v = qobject_cast<QValueAxis*>(a); v && !c) {
+      // Linear: ticks at whole multiples of a 1-2-5 step from 0, so that 0
+      // reads "0" and not "-2.776e-17" (the sum of steps from the minimum).
+      const double span = v->max() - v->min();
+      if (span > 0 && std::isfinite(span)) {
+        const double raw = span / 5, p = std::pow(10.0, std::floor(std::log10(raw))), m = raw / p;
+        const double step = (m < 1.5 ? 1 : m < 3 ? 2 : m < 7 ? 5 : 10) * p;
+        v->setTickAnchor(0);
+        v->setTickInterval(step);
+        v->setTickType(QValueAxis::TicksDynamic);
+      }
+      continue;
+    }
     if (!c) continue;
     const bool horizontal = a == ax_;
     const double lo = c->min(), hi = c->max();
