@@ -396,7 +396,8 @@ void AttitudeView::showReadout(const std::array<double, 3>& est, const std::arra
 }
 
 void AttitudeView::showStatus(const AttitudeSnapshot& s) {
-  const QString src = QString::fromStdString(s.source);
+  // The source as the selector names it ("fused" is translated there).
+  const QString src = s.source == "fused" ? tr("fused") : QString::fromStdString(s.source);
   QString text;
   bool bad = false;
   if (!s.have_data) {
