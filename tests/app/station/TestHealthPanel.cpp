@@ -5,7 +5,9 @@
 // data", and a line says since when; a paused replay is "paused", not
 // stale. The isolation column fits the dock with the whole story under the
 // table, in English and in Italian (issue 17 items 2 and 12).
+#include <QComboBox>
 #include <QDateTime>
+#include <QDoubleSpinBox>
 #include <QHeaderView>
 #include <QLabel>
 #include <QScrollBar>
@@ -13,6 +15,7 @@
 #include <QTest>
 #include <QTranslator>
 
+#include "station/DevicePanel.h"
 #include "station/HealthPanel.h"
 #include "station/Translations.h"
 
@@ -150,6 +153,36 @@ class TestHealthPanel : public QObject {
       QVERIFY(p.findChild<QLabel*>("silence")->geometry().right() <= p.width());
       if (t) QCoreApplication::removeTranslator(t);
     }
+  }
+
+  // Issue 17 item 12: a replay showed two speed controls that disagreed (the
+  // panel's Speed box and the replay controls' speed). While a replay plays
+  // only the replay's shows, and a choice there is kept for the next connect.
+  void oneSpeedControlDuringAReplay() {
+    station::DevicePanel d;
+    d.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&d));
+    auto* speed = d.findChild<QDoubleSpinBox*>("speed");
+    auto* replaySpeed = d.findChild<QComboBox*>("replaySpeed");
+    QVERIFY(speed && replaySpeed);
+    QVERIFY(speed->isVisible() && !replaySpeed->isVisible());
+    session::HealthSnapshot h = streaming(10, kHost0);
+    h.replay = true;
+    h.replay_speed = 1;
+    h.replay_start_s = 0;
+    h.replay_end_s = 100;
+    d.showHealth(h);
+    QVERIFY(replaySpeed->isVisible());
+    QVERIFY(!speed->isVisible());
+    const int i = replaySpeed->findData(10.0);
+    QVERIFY(i >= 0);
+    replaySpeed->setCurrentIndex(i);
+    emit replaySpeed->activated(i);
+    QCOMPARE(d.spec().speed, 10.0);
+    h.state = session::HealthSnapshot::Idle;  // disconnected
+    d.showHealth(h);
+    QVERIFY(speed->isVisible());
+    QCOMPARE(speed->value(), 10.0);
   }
 };
 

@@ -3,6 +3,7 @@
 // data, the panels show the device and its health, the shortcuts work, and
 // the layout comes back from QSettings.
 #include <QCheckBox>
+#include <QFile>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QMenuBar>
@@ -19,6 +20,8 @@
 #include "catalog/Catalog.h"
 #include "fusion/EqualWeights.h"
 #include "fusion/Mounting.h"
+#include "fusion/WeightFiles.h"
+#include "attitude/AttitudeView.h"
 #include "live/LiveView.h"
 #include "session/Session.h"
 #include "allan/CharacterizationView.h"
@@ -140,6 +143,42 @@ class TestMainWindow : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > t0 + 150, 60000);
     QVERIFY(w.characterizationView()->progressText().startsWith("Warming up"));
     QVERIFY(w.isVisible());
+    w.disconnectSource();
+  }
+
+  // Issue 17 item 4: the attitude view said "Fused with equal weights" while
+  // the device panel said the weights view's table was in use. Open a weight
+  // file in the weights view (as --weights or Open… do): both name the same
+  // table.
+  void attitudeAndDevicePanelNameTheSameWeights() {
+    QSettings settings(dir_.filePath("att.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.connectTo(demo());
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().have_info, 30000);
+    QVERIFY(w.showView("attitude"));
+    QTRY_VERIFY_WITH_TIMEOUT(w.attitudeView()->statusText().contains("Fused with equal weights"),
+                             20000);
+    fusion::WeightTable t =
+        fusion::equalWeightTable(fusion::Mounting::defaultCube(6), "test");
+    t.method = fusion::Method::InverseVariance;
+    for (size_t b = 0; b < 6; ++b)  // not equal: a table of its own (each axis sums to 1)
+      t.weights[0][b] = b == 0 ? std::array<double, 3>{0.5, 0.5, 0.5}
+                               : std::array<double, 3>{0.1, 0.1, 0.1};
+    QFile f(dir_.filePath("w.json"));
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray::fromStdString(fusion::toJson(t)));
+    f.close();
+    QString why;
+    QVERIFY2(w.weightsView()->openTable(f.fileName(), &why), qPrintable(why));
+    auto* fusionRow = w.devicePanel()->findChild<QLabel*>("fusion");
+    QTRY_VERIFY_WITH_TIMEOUT(fusionRow->text().startsWith("weights view table"), 10000);
+    const QString name = fusionRow->text();
+    QTRY_VERIFY_WITH_TIMEOUT(w.attitudeView()->statusText().contains("Fused with " + name + "."),
+                             20000);
+    QVERIFY(!w.attitudeView()->statusText().contains("equal weights"));
     w.disconnectSource();
   }
 

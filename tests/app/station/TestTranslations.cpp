@@ -6,11 +6,15 @@
 #include <QFile>
 #include <QRegularExpression>
 #include <QSettings>
+#include <QLabel>
 #include <QTabWidget>
+#include <QToolButton>
 #include <QTest>
 #include <QTranslator>
 
+#include "attitude/AttitudeView.h"
 #include "live/LiveView.h"
+#include "station/DevicePanel.h"
 #include "station/MainWindow.h"
 #include "station/Translations.h"
 #include "weights/WeightsView.h"
@@ -45,6 +49,57 @@ class TestTranslations : public QObject {
     rimu::widgets::WeightsView w;
     QCOMPARE(w.findChild<QWidget*>("upload")->property("text").toString(),
              QString("Carica sul dispositivo"));
+    QCoreApplication::removeTranslator(t);
+  }
+
+  // Issue 17 item 12: in Italian the device panel said "streaming: demo
+  // device" (the state and the link's description were not translated), the
+  // attitude view "Fusione con equal weights"; and the live view's source
+  // toggles were cut ("se", "tin", "hr"). On the demo device, in Italian,
+  // every toggle shows its whole text and the panels speak Italian.
+  void italianPanelsAndTogglesOnTheDemo() {
+    QTranslator* t = rimu::station::installTranslators(*QCoreApplication::instance(),
+                                                       QLocale(QLocale::Italian), RIMU_QM_DIR);
+    QVERIFY(t);
+    QSettings settings(QDir::temp().filePath("rimu-test-translations-demo.ini"),
+                       QSettings::IniFormat);
+    settings.clear();
+    rimu::station::MainWindow w(settings);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    rimu::link::SourceSpec spec;
+    spec.kind = rimu::link::SourceSpec::Demo;
+    spec.speed = 20;
+    w.connectTo(spec);
+    auto* state = w.devicePanel()->findChild<QLabel*>("state");
+    QTRY_VERIFY_WITH_TIMEOUT(state->text().startsWith("in trasmissione: dispositivo demo"), 30000);
+    QVERIFY2(!w.statusText().contains("demo device"), qPrintable(w.statusText()));
+    QTRY_VERIFY_WITH_TIMEOUT(w.liveView()->findChild<QToolButton*>("source_fused") != nullptr,
+                             10000);
+    QTest::qWait(100);  // the layout's deferred pass
+    for (const int width : {1400, 1100}) {
+      w.resize(width, 900);
+      QCoreApplication::processEvents();
+      QTest::qWait(50);
+      int n = 0;
+      for (QToolButton* b : w.liveView()->findChildren<QToolButton*>()) {
+        if (!b->isVisible()) continue;
+        ++n;
+        const int text = b->fontMetrics().horizontalAdvance(b->text());
+        QVERIFY2(b->width() >= text + 4, qPrintable(QString("%1 px: \"%2\" needs %3 px, has %4")
+                                                        .arg(width)
+                                                        .arg(b->text())
+                                                        .arg(text)
+                                                        .arg(b->width())));
+      }
+      QVERIFY(n >= 9 + 5 + 3 + 3);
+    }
+    QVERIFY(w.showView("attitude"));
+    QTRY_VERIFY_WITH_TIMEOUT(w.attitudeView()->statusText().contains("Fusione con pesi uguali"),
+                             20000);
+    QVERIFY(!w.attitudeView()->statusText().contains("equal weights"));
+    w.disconnectSource();
     QCoreApplication::removeTranslator(t);
   }
 
