@@ -296,7 +296,13 @@ void MainWindow::computeWeights() {
                                 0, 0, this);
   d->setObjectName("weightsProgress");
   d->setWindowTitle(tr("Compute weights"));
-  d->setWindowModality(Qt::WindowModal);
+  // Not modal: a modal QProgressDialog runs the event loop inside setValue(),
+  // so the answer (onAllanJson, which closes and deletes the dialog) could
+  // arrive in the middle of a progress report and delete the dialog under
+  // its own setValue() (SIGSEGV in QProgressBar::maximum(), 2 of 2 tries
+  // with a running session). The work is on the runner's thread: the window
+  // stays responsive, and a second "Compute weights" raises this dialog.
+  d->setWindowModality(Qt::NonModal);
   d->setAutoClose(false);
   d->setAutoReset(false);
   d->setMinimumDuration(0);

@@ -121,6 +121,39 @@ class TestChartsCurvePlot : public QObject {
     for (double v : {y0, y1}) QVERIFY2(std::fmod(std::abs(v), 1.0) < 1e-9, qPrintable(QString::number(v)));
   }
 
+  // Found driving the station (issue 17): the attitude view's pitch axis
+  // read "-2.776e-17" where it crosses 0 (ticks summed from the minimum).
+  void aZeroTickReadsZero() {
+    ChartsCurvePlot plot;
+    plot.resize(400, 230);
+    plot.setAxes("t [s]", CurvePlot::Scale::Linear, "angle [deg]", CurvePlot::Scale::Linear);
+    plot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    int zeros = 0, ranges = 0;
+    for (double lo : {-0.14, -0.2, -0.3, -0.06, -0.11})
+      for (double hi : {0.81, 1.0, 0.6, 0.4, 0.9}) {
+        CurvePlot::Curve a, b;
+        a.name = "ESKF";
+        a.color = Qt::blue;
+        a.x = {1900, 2200};
+        a.y = {hi, hi};
+        b.name = "AHRS";
+        b.color = Qt::red;
+        b.dashed = true;
+        b.x = {1900, 2200};
+        b.y = {lo, lo + 0.05};
+        plot.setCurves({a, b});
+        QCoreApplication::processEvents();
+        const QStringList texts = sceneTexts(plot);
+        ++ranges;
+        for (const QString& t : texts) {
+          QVERIFY2(!t.contains("e-"), qPrintable(QString("%1..%2: %3").arg(lo).arg(hi).arg(texts.join(" | "))));
+          zeros += t == "0";
+        }
+      }
+    QCOMPARE(zeros, ranges);  // every range crosses 0, and the tick there reads 0
+  }
+
   void aZoomSurvivesNewCurvesAndTitlesUntilFit() {
     ChartsCurvePlot plot;
     plot.resize(600, 400);

@@ -146,6 +146,40 @@ class TestMainWindow : public QObject {
     w.disconnectSource();
   }
 
+  // Found driving the station (issue 17): "Compute weights →" crashed the
+  // station now and then (SIGSEGV in QProgressBar::maximum() from
+  // QProgressDialog::setValue() in onAllanJsonProgress). A window-modal
+  // progress dialog runs the event loop inside setValue(); when the answer
+  // arrived just then, onAllanJson() closed the dialog (delete on close) and
+  // it was deleted under setValue(). Here the answer is queued and a
+  // progress report delivered: exactly that order.
+  void weightsAnswerDuringAProgressReport() {
+    QSettings settings(dir_.filePath("prog.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    station::CharacterizationRunner& r = w.characterization();
+    for (int round = 0; round < 2; ++round) {
+      w.computeWeights();
+      QTRY_VERIFY(!w.computingWeights());  // no session: the answer comes at once
+      // Now a request whose answer is waiting in the queue while progress comes.
+      w.computeWeights();
+      QVERIFY(w.computingWeights() || round > 0);
+      // As the worker sends them: a report per channel, then the answer, all
+      // queued; each setValue() of the modal dialog runs the event loop,
+      // which delivers the next report, … and the answer deep inside.
+      for (int i = 1; i <= 36; ++i)
+        QMetaObject::invokeMethod(
+            &r, [&r, i] { emit r.allanJsonProgress(i, 36); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          &r, [&r] { emit r.allanJsonReady(false, QStringLiteral("a test answer")); },
+          Qt::QueuedConnection);
+      QTRY_VERIFY(!w.computingWeights());
+      QTRY_VERIFY(!w.findChild<QProgressDialog*>("weightsProgress"));
+      QVERIFY(w.isVisible());
+    }
+  }
+
   // Issue 17 item 4: the attitude view said "Fused with equal weights" while
   // the device panel said the weights view's table was in use. Open a weight
   // file in the weights view (as --weights or Open… do): both name the same
