@@ -851,13 +851,29 @@
         <source>%1 s of %2 s (device time), end of file</source>
         <translation>%1 s di %2 s (tempo del dispositivo), fine del file</translation>
     </message>
+    <message>
+        <source>idle</source>
+        <translation>inattivo</translation>
+    </message>
+    <message>
+        <source>connecting</source>
+        <translation>connessione</translation>
+    </message>
+    <message>
+        <source>streaming</source>
+        <translation>in trasmissione</translation>
+    </message>
+    <message>
+        <source>finished</source>
+        <translation>terminato</translation>
+    </message>
+    <message>
+        <source>failed</source>
+        <translation>fallito</translation>
+    </message>
 </context>
 <context>
     <name>rimu::station::HealthPanel</name>
-    <message>
-        <source>Rate [Hz]</source>
-        <translation>Frequenza [Hz]</translation>
-    </message>
     <message>
         <source>Samples</source>
         <translation>Campioni</translation>
@@ -865,10 +881,6 @@
     <message>
         <source>Errors</source>
         <translation>Errori</translation>
-    </message>
-    <message>
-        <source>Temp [degC]</source>
-        <translation>Temp [°C]</translation>
     </message>
     <message>
         <source>Status</source>
@@ -891,16 +903,80 @@
         <translation>&lt;br&gt;primo problema: %1</translation>
     </message>
     <message>
-        <source>Isolation</source>
-        <translation>Isolamento</translation>
-    </message>
-    <message>
-        <source>%1 axes out: %2 (%3 events)</source>
-        <translation>%1 assi esclusi: %2 (%3 eventi)</translation>
-    </message>
-    <message>
         <source>in (%1 events, last %2)</source>
         <translation>inclusa (%1 eventi, ultimo %2)</translation>
+    </message>
+    <message>
+        <source>Hz</source>
+        <translation>Hz</translation>
+    </message>
+    <message>
+        <source>°C</source>
+        <translation>°C</translation>
+    </message>
+    <message>
+        <source>Frames per second of device time in which the board answered</source>
+        <translation>Frame al secondo (tempo del dispositivo) in cui la scheda ha risposto</translation>
+    </message>
+    <message>
+        <source>Frames in which the board answered</source>
+        <translation>Frame in cui la scheda ha risposto</translation>
+    </message>
+    <message>
+        <source>Frames in which the board reported an error</source>
+        <translation>Frame in cui la scheda ha segnalato un errore</translation>
+    </message>
+    <message>
+        <source>Board temperature [°C]</source>
+        <translation>Temperatura della scheda [°C]</translation>
+    </message>
+    <message>
+        <source>ok, ERROR (the board reports an error), no data (nothing for 2 s), paused (replay), or the axes the fault detector keeps out of the fusion</source>
+        <translation>ok, ERRORE (la scheda segnala un errore), nessun dato (niente per 2 s), in pausa (riproduzione), oppure gli assi che il rilevatore di guasti tiene fuori dalla fusione</translation>
+    </message>
+    <message>
+        <source>%1 s</source>
+        <translation>%1 s</translation>
+    </message>
+    <message>
+        <source>%1 min</source>
+        <translation>%1 min</translation>
+    </message>
+    <message>
+        <source>1 axis out: %1 (%2 events)</source>
+        <translation>1 asse escluso: %1 (%2 eventi)</translation>
+    </message>
+    <message>
+        <source>%3 axes out: %1 (%2 events)</source>
+        <translation>%3 assi esclusi: %1 (%2 eventi)</translation>
+    </message>
+    <message>
+        <source>no data</source>
+        <translation>nessun dato</translation>
+    </message>
+    <message>
+        <source>The last sample of this board arrived at %1, %2 ago.</source>
+        <translation>L&apos;ultimo campione di questa scheda è arrivato alle %1, %2 fa.</translation>
+    </message>
+    <message>
+        <source>paused</source>
+        <translation>in pausa</translation>
+    </message>
+    <message>
+        <source>1 axis out</source>
+        <translation>1 asse escluso</translation>
+    </message>
+    <message>
+        <source>%1 axes out</source>
+        <translation>%1 assi esclusi</translation>
+    </message>
+    <message>
+        <source>Isolation: %1</source>
+        <translation>Isolamento: %1</translation>
+    </message>
+    <message>
+        <source>No data since %1 (%2): %3</source>
+        <translation>Nessun dato dalle %1 (%2): %3</translation>
     </message>
 </context>
 <context>
@@ -1145,18 +1221,6 @@
         <translation>Verifica del montaggio e dei segni degli assi</translation>
     </message>
     <message>
-        <source>This check turns the cube about body +X, +Y and +Z in turn (body frame: x forward, y right, z down) and compares every board&apos;s gyro, accelerometer and magnetometer with the mounting the device reports (its faces in DEVICE_INFO).
-
-Hold the cube still for a second before and after each turn. Turn by about 90° (at least 45°). Turns about another axis are ignored and shown.
-
-On the demo device, start it with --profile turntable: it turns about x, y and z by itself.</source>
-        <translation>Questa verifica ruota il cubo attorno agli assi +X, +Y e +Z del corpo, uno alla volta (sistema corpo: x avanti, y a destra, z in basso) e confronta giroscopio, accelerometro e magnetometro di ogni scheda con il montaggio dichiarato dal dispositivo (le sue facce in DEVICE_INFO).
-
-Tieni fermo il cubo per un secondo prima e dopo ogni rotazione. Ruota di circa 90° (almeno 45°). Le rotazioni attorno a un altro asse vengono ignorate e mostrate.
-
-Sul dispositivo demo, avvialo con --profile turntable: ruota da solo attorno a x, y e z.</translation>
-    </message>
-    <message>
         <source>Result</source>
         <translation>Risultato</translation>
     </message>
@@ -1203,6 +1267,14 @@ angolo peggiore %3°</translation>
     <message>
         <source>%1 of %2 boards do not match their mounting. Hover a cell for the expected and measured rotation matrices.</source>
         <translation>%1 schede su %2 non corrispondono al loro montaggio. Passa sopra una cella per le matrici di rotazione attesa e misurata.</translation>
+    </message>
+    <message>
+        <source>This check turns the cube about body +X, +Y and +Z in turn (body frame: x forward, y right, z down) and compares every board&apos;s gyro, accelerometer and magnetometer with the mounting the device reports (its faces in DEVICE_INFO).
+
+Hold the cube still for a second before and after each turn. Turn by about 90° (at least 45°). The check watches the stream from the moment this window opens: every turn it finds counts, in any order, also while you read this page; turns about another axis are ignored and shown.
+
+On the demo device, start it with --profile turntable: it turns about x, y and z by itself.</source>
+        <translation type="unfinished"></translation>
     </message>
 </context>
 <context>
@@ -1574,14 +1646,6 @@ angolo peggiore %3°</translation>
         <translation>calibrazione mag.: %1</translation>
     </message>
     <message>
-        <source>ESKF    heading %1  pitch %2  roll %3
-reference heading %4  pitch %5  roll %6
-gyro bias %7, %8, %9 deg/s</source>
-        <translation>ESKF        prua %1  beccheggio %2  rollio %3
-riferimento prua %4  beccheggio %5  rollio %6
-bias giroscopio %7, %8, %9 deg/s</translation>
-    </message>
-    <message>
         <source>Waiting for data: connect a source in the device panel.</source>
         <translation>In attesa di dati: connetti una sorgente nel pannello dispositivo.</translation>
     </message>
@@ -1692,6 +1756,22 @@ bias giroscopio %7, %8, %9 deg/s</translation>
     <message>
         <source>Reference delay: not estimated yet (%1).</source>
         <translation>Ritardo del riferimento: non ancora stimato (%1).</translation>
+    </message>
+    <message>
+        <source>[deg]</source>
+        <translation>[gradi]</translation>
+    </message>
+    <message>
+        <source>ESKF</source>
+        <translation>ESKF</translation>
+    </message>
+    <message>
+        <source>bias [deg/s]</source>
+        <translation>bias [deg/s]</translation>
+    </message>
+    <message>
+        <source>Fused with equal weights (no weight table yet).</source>
+        <translation>Fusione con pesi uguali (ancora nessuna tabella dei pesi).</translation>
     </message>
 </context>
 <context>

@@ -11,6 +11,8 @@
 #include <QMenuBar>
 #include <QProgressDialog>
 #include <QScreen>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
@@ -88,7 +90,7 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   connect(magView_, &widgets::MagCalView::fitRequested, magcal_.get(), &MagCalCollector::requestFit);
   connect(magView_, &widgets::MagCalView::clearRequested, magcal_.get(), &MagCalCollector::clear);
   // New views: one addView() line here (before the View menu is built).
-  attitude_->attach(attitudeView_, weightsView_);
+  attitude_->attach(attitudeView_);
   catalogView_->setCharacterization(runner_.get());
   catalogView_->setDeviceInfoSource([this]() -> std::optional<DeviceInfo> {
     const session::HealthSnapshot h = session_->health();
@@ -141,7 +143,19 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   device_ = new DevicePanel;
   auto* deviceDock = new QDockWidget(tr("Device"), this);
   deviceDock->setObjectName("deviceDock");
-  deviceDock->setWidget(device_);
+  // In a scroll area: a short dock scrolls instead of squeezing the labels
+  // (the Boards line was cut after b3).
+  auto* deviceScroll = new QScrollArea;
+  deviceScroll->setObjectName("deviceScroll");
+  deviceScroll->setWidgetResizable(true);
+  deviceScroll->setFrameShape(QFrame::NoFrame);
+  deviceScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  deviceScroll->setWidget(device_);
+  // As wide as the panel needs (a scroll area does not pass its content's
+  // minimum on), with room for the vertical scroll bar.
+  deviceScroll->setMinimumWidth(device_->minimumSizeHint().width() +
+                                deviceScroll->verticalScrollBar()->sizeHint().width());
+  deviceDock->setWidget(deviceScroll);
   addDockWidget(Qt::LeftDockWidgetArea, deviceDock);
   health_ = new HealthPanel;
   auto* healthDock = new QDockWidget(tr("Health"), this);
@@ -168,6 +182,9 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   controls_ = new SessionControls(*this, *session_, settings_, live_, weightsView_, device_);
   file->addActions(controls_->fileActions());
   connect(controls_, &SessionControls::status, this, &MainWindow::showStatus);
+  // One weight table for the live fusion and the attitude view's fused ESKF.
+  connect(controls_, &SessionControls::weightTableHanded, attitude_.get(),
+          &AttitudeRunner::setWeightTable);
   QAction* openLog = file->addAction(tr("Open &log"));
   openLog->setObjectName("actionOpenLog");
   openLog->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
@@ -196,6 +213,10 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   view->addSeparator();
   view->addAction(deviceDock->toggleViewAction());
   view->addAction(healthDock->toggleViewAction());
+  // A closed Annotations dock comes back from here too.
+  QAction* notes = controls_->annotationsDock()->toggleViewAction();
+  notes->setObjectName("actionAnnotationsDock");
+  view->addAction(notes);
   QMenu* tools = menuBar()->addMenu(tr("&Tools"));
   QAction* mounting = tools->addAction(tr("Check &mounting and axis signs…"));
   mounting->setObjectName("actionCheckMounting");
@@ -210,7 +231,10 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   // pixels can exceed it): the frame stays on screen, the layouts shrink.
   if (QScreen* sc = screen()) resize(size().boundedTo(sc->availableGeometry().size() * 0.95));
   resizeDocks({deviceDock, healthDock}, {360, 360}, Qt::Horizontal);
-  resizeDocks({deviceDock, healthDock}, {330, 470}, Qt::Vertical);
+  // The device panel's labels (boards, fusion) need their lines; the
+  // health table six rows; the notes a few.
+  resizeDocks({deviceDock, healthDock, controls_->annotationsDock()}, {390, 330, 120},
+              Qt::Vertical);
   restoreLayout();
   tick_.setTimerType(Qt::PreciseTimer);
   tick_.setInterval(kTickMs);
@@ -279,7 +303,13 @@ void MainWindow::computeWeights() {
                                 0, 0, this);
   d->setObjectName("weightsProgress");
   d->setWindowTitle(tr("Compute weights"));
-  d->setWindowModality(Qt::WindowModal);
+  // Not modal: a modal QProgressDialog runs the event loop inside setValue(),
+  // so the answer (onAllanJson, which closes and deletes the dialog) could
+  // arrive in the middle of a progress report and delete the dialog under
+  // its own setValue() (SIGSEGV in QProgressBar::maximum(), 2 of 2 tries
+  // with a running session). The work is on the runner's thread: the window
+  // stays responsive, and a second "Compute weights" raises this dialog.
+  d->setWindowModality(Qt::NonModal);
   d->setAutoClose(false);
   d->setAutoReset(false);
   d->setMinimumDuration(0);
@@ -341,6 +371,7 @@ void MainWindow::startCharacterization(const widgets::CharacterizationRequest& r
         true);
     return;
   }
+  charView_->showRequest(r);  // --characterize: the Duration box says what runs
   showStatus(tr("Characterization started: %1 h of Allan data after warm-up.")
                  .arg(r.duration_s / 3600.0, 0, 'g', 3),
              false);

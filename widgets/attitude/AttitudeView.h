@@ -48,6 +48,8 @@ class AttitudeView : public QWidget {
   QTableWidget* distributionTable() const { return distTable_; }
   QString offsetText() const;
   QString bestBoardText() const;
+  // The heading plot's window starts here: both traces wrapped into [lo, lo + 360).
+  double headingWindowStart() const { return headingLo_; }
 
  signals:
   void requestChanged(const rimu::widgets::AttitudeRequest& r);
@@ -59,6 +61,8 @@ class AttitudeView : public QWidget {
  private:
   void emitRequest();
   void showStatus(const AttitudeSnapshot& s);
+  void showReadout(const std::array<double, 3>& est, const std::array<double, 3>& ref,
+                   const std::array<double, 3>& bias);
   void showPlots(const AttitudeSnapshot& s);
   void showTables(const AttitudeSnapshot& s);
   void showDistribution();
@@ -86,6 +90,7 @@ class AttitudeView : public QWidget {
   QTableWidget* windows_;
   QTableWidget* distTable_;
   AttitudeSnapshot last_;
+  double headingLo_ = 0;  // the heading plot shows [headingLo_, headingLo_ + 360)
   bool error_ = false;
 };
 

@@ -2,7 +2,12 @@
 // The main window on the demo device: it connects, the live view draws
 // data, the panels show the device and its health, the shortcuts work, and
 // the layout comes back from QSettings.
+#include <QCheckBox>
+#include <QFile>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QMenuBar>
+#include <QTabWidget>
 #include <QLabel>
 #include <QProgressDialog>
 #include <QPushButton>
@@ -15,8 +20,11 @@
 #include "catalog/Catalog.h"
 #include "fusion/EqualWeights.h"
 #include "fusion/Mounting.h"
+#include "fusion/WeightFiles.h"
+#include "attitude/AttitudeView.h"
 #include "live/LiveView.h"
 #include "session/Session.h"
+#include "allan/CharacterizationView.h"
 #include "station/CharacterizationRunner.h"
 #include "station/DevicePanel.h"
 #include "station/HealthPanel.h"
@@ -98,6 +106,150 @@ class TestMainWindow : public QObject {
     for (const QString& v : w.viewNames()) QVERIFY(w.showView(v));
     QVERIFY(!w.showView("nonsense"));
     QTRY_VERIFY2(w.statusText().startsWith("Catalog "), qPrintable(w.statusText()));
+  }
+
+  // Issue 17 item 1, as the user guide (section 4) does it: static demo at
+  // 50x, Ctrl+2, Duration 0.05 h, "Skip warm-up" left off, Start session.
+  // During the warm-up the runner's snapshot names the channels but has no
+  // curve yet: the view indexed the empty curves (SIGSEGV in refreshCurves()
+  // from MainWindow::tick within seconds). The session runs into the
+  // warm-up and the window survives its ticks.
+  void characterizationWithWarmUpDoesNotCrash() {
+    QSettings settings(dir_.filePath("warm.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    link::SourceSpec s = demo();
+    s.profile = "static";
+    s.speed = 50;
+    w.devicePanel()->setSpec(s);
+    QTest::keyClick(&w, Qt::Key_2, Qt::ControlModifier);
+    QCOMPARE(w.tabs()->currentWidget(), static_cast<QWidget*>(w.characterizationView()));
+    auto* hours = w.characterizationView()->findChild<QDoubleSpinBox*>("hours");
+    auto* skip = w.characterizationView()->findChild<QCheckBox*>("skipWarmup");
+    QVERIFY(hours && skip && !skip->isChecked());
+    hours->selectAll();
+    QTest::keyClicks(hours, "0.05");
+    QTest::keyClick(hours, Qt::Key_Tab);
+    QCOMPARE(hours->value(), 0.05);
+    QTest::mouseClick(w.characterizationView()->findChild<QPushButton*>("start"), Qt::LeftButton);
+    // The warm-up: channels known, no curves; many ticks redraw the view.
+    QTRY_VERIFY_WITH_TIMEOUT(!w.characterization().snapshot().channels.empty(), 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.characterizationView()->progressText().startsWith("Warming up"),
+                             30000);
+    const double t0 = w.session().health().device_t_s;
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > t0 + 150, 60000);
+    QVERIFY(w.characterizationView()->progressText().startsWith("Warming up"));
+    QVERIFY(w.isVisible());
+    w.disconnectSource();
+  }
+
+  // Found driving the station (issue 17): "Compute weights →" crashed the
+  // station now and then (SIGSEGV in QProgressBar::maximum() from
+  // QProgressDialog::setValue() in onAllanJsonProgress). A window-modal
+  // progress dialog runs the event loop inside setValue(); when the answer
+  // arrived just then, onAllanJson() closed the dialog (delete on close) and
+  // it was deleted under setValue(). Here the answer is queued and a
+  // progress report delivered: exactly that order.
+  void weightsAnswerDuringAProgressReport() {
+    QSettings settings(dir_.filePath("prog.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    station::CharacterizationRunner& r = w.characterization();
+    for (int round = 0; round < 2; ++round) {
+      w.computeWeights();
+      QTRY_VERIFY(!w.computingWeights());  // no session: the answer comes at once
+      // Now a request whose answer is waiting in the queue while progress comes.
+      w.computeWeights();
+      QVERIFY(w.computingWeights() || round > 0);
+      // As the worker sends them: a report per channel, then the answer, all
+      // queued; each setValue() of the modal dialog runs the event loop,
+      // which delivers the next report, … and the answer deep inside.
+      for (int i = 1; i <= 36; ++i)
+        QMetaObject::invokeMethod(
+            &r, [&r, i] { emit r.allanJsonProgress(i, 36); }, Qt::QueuedConnection);
+      QMetaObject::invokeMethod(
+          &r, [&r] { emit r.allanJsonReady(false, QStringLiteral("a test answer")); },
+          Qt::QueuedConnection);
+      QTRY_VERIFY(!w.computingWeights());
+      QTRY_VERIFY(!w.findChild<QProgressDialog*>("weightsProgress"));
+      QVERIFY(w.isVisible());
+    }
+  }
+
+  // Issue 17 item 4: the attitude view said "Fused with equal weights" while
+  // the device panel said the weights view's table was in use. Open a weight
+  // file in the weights view (as --weights or Open… do): both name the same
+  // table.
+  void attitudeAndDevicePanelNameTheSameWeights() {
+    QSettings settings(dir_.filePath("att.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.connectTo(demo());
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().have_info, 30000);
+    QVERIFY(w.showView("attitude"));
+    QTRY_VERIFY_WITH_TIMEOUT(w.attitudeView()->statusText().contains("Fused with equal weights"),
+                             20000);
+    fusion::WeightTable t =
+        fusion::equalWeightTable(fusion::Mounting::defaultCube(6), "test");
+    t.method = fusion::Method::InverseVariance;
+    for (size_t b = 0; b < 6; ++b)  // not equal: a table of its own (each axis sums to 1)
+      t.weights[0][b] = b == 0 ? std::array<double, 3>{0.5, 0.5, 0.5}
+                               : std::array<double, 3>{0.1, 0.1, 0.1};
+    QFile f(dir_.filePath("w.json"));
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray::fromStdString(fusion::toJson(t)));
+    f.close();
+    QString why;
+    QVERIFY2(w.weightsView()->openTable(f.fileName(), &why), qPrintable(why));
+    auto* fusionRow = w.devicePanel()->findChild<QLabel*>("fusion");
+    QTRY_VERIFY_WITH_TIMEOUT(fusionRow->text().startsWith("weights view table"), 10000);
+    const QString name = fusionRow->text();
+    QTRY_VERIFY_WITH_TIMEOUT(w.attitudeView()->statusText().contains("Fused with " + name + "."),
+                             20000);
+    QVERIFY(!w.attitudeView()->statusText().contains("equal weights"));
+    w.disconnectSource();
+  }
+
+  // Issue 17 item 12: rimu-station --characterize H starts the session
+  // without the Start button; the Duration box said 48.00 h meanwhile.
+  void characterizeOptionShowsItsDuration() {
+    QSettings settings(dir_.filePath("char.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    widgets::CharacterizationRequest r;
+    r.duration_s = 0.05 * 3600;
+    r.skip_warmup = true;
+    w.startCharacterization(r);
+    auto* hours = w.characterizationView()->findChild<QDoubleSpinBox*>("hours");
+    QCOMPARE(hours->value(), 0.05);
+    QVERIFY(w.characterizationView()->findChild<QCheckBox*>("skipWarmup")->isChecked());
+    w.characterization().stop();
+    w.disconnectSource();
+  }
+
+  // Issue 17 item 12: a closed Annotations dock comes back from the View menu.
+  void annotationsDockReopensFromTheViewMenu() {
+    QSettings settings(dir_.filePath("dock.ini"), QSettings::IniFormat);
+    MainWindow w(settings);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    auto* dock = w.findChild<QDockWidget*>("annotationsDock");
+    QVERIFY(dock && dock->isVisible());
+    dock->close();  // its title bar's close button
+    QVERIFY(!dock->isVisible());
+    QAction* a = w.findChild<QAction*>("actionAnnotationsDock");
+    QVERIFY(a);
+    bool inViewMenu = false;
+    for (QAction* m : w.menuBar()->actions())
+      if (m->menu() && m->text().remove('&') == "View")
+        inViewMenu = m->menu()->actions().contains(a);
+    QVERIFY(inViewMenu);
+    a->trigger();
+    QTRY_VERIFY(dock->isVisible());
   }
 
   void layoutComesBackFromSettings() {
