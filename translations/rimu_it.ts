@@ -1274,7 +1274,11 @@ angolo peggiore %3°</translation>
 Hold the cube still for a second before and after each turn. Turn by about 90° (at least 45°). The check watches the stream from the moment this window opens: every turn it finds counts, in any order, also while you read this page; turns about another axis are ignored and shown.
 
 On the demo device, start it with --profile turntable: it turns about x, y and z by itself.</source>
-        <translation type="unfinished"></translation>
+        <translation>Questa verifica ruota il cubo attorno agli assi +X, +Y e +Z del corpo, uno alla volta (sistema corpo: x avanti, y a destra, z in basso) e confronta giroscopio, accelerometro e magnetometro di ogni scheda con il montaggio dichiarato dal dispositivo (le sue facce in DEVICE_INFO).
+
+Tieni fermo il cubo per un secondo prima e dopo ogni rotazione. Ruota di circa 90° (almeno 45°). La verifica osserva il flusso dal momento in cui questa finestra si apre: ogni rotazione che trova conta, in qualsiasi ordine, anche mentre leggi questa pagina; le rotazioni attorno a un altro asse vengono ignorate e mostrate.
+
+Sul dispositivo demo, avvialo con --profile turntable: ruota da solo attorno a x, y e z.</translation>
     </message>
 </context>
 <context>
