@@ -29,8 +29,8 @@ inline catalog::AllanResult syntheticAllan(int n, double base, int points = 5, i
         double nDisp = (c.kind == allan::SensorKind::Gyro ? base : base / 10) * (1 + 0.02 * b);
         if (b - 1 == odd) nDisp *= factor;
         const double N = allan::fromDisplay(c.kind, allan::Term::N, nDisp);
-        c.params[1] = {true, N, 0.97 * N, 1.03 * N, ""};
-        c.params[2] = {true, 0.5 * N, 0.45 * N, 0.55 * N, ""};
+        c.params[1] = {true, N, 0.97 * N, 1.03 * N, "", false, false, ""};
+        c.params[2] = {true, 0.5 * N, 0.45 * N, 0.55 * N, "", false, false, ""};
         c.params[3].reason = "its +1/2 slope region is not reached";
         c.readout[1] = {true, N, 1.0};
         for (int i = 0; i < points; ++i) {
