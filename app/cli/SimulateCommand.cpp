@@ -94,19 +94,26 @@ int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
   PacketFifo fifo(size_t(double(kFifoBytesAt1x) * std::max(1.0, speed)));
   std::vector<uint8_t> out, in(4096);
   uint64_t reported = 0;
+  auto lastReport = start;
   bool more = true;
   while (more && !gStop) {
     const double t = std::chrono::duration<double>(clock::now() - start).count() * speed;
     more = dev.produce(t, out);
     fifo.push(out.data(), out.size());
     out.clear();
-    if (fifo.droppedPackets() > reported) {
+    // Said once when it starts, then at most once a second while it goes on.
+    if (fifo.droppedPackets() > reported &&
+        (reported == 0 || clock::now() - lastReport >= std::chrono::seconds(1))) {
       if (reported == 0)
         std::fprintf(stderr,
                      "rimu simulate: the reader is too slow: output FIFO (%zu bytes) full, "
                      "dropping whole packets\n",
                      fifo.capacity());
+      else
+        std::fprintf(stderr, "rimu simulate: %llu packets dropped whole so far\n",
+                     static_cast<unsigned long long>(fifo.droppedPackets()));
       reported = fifo.droppedPackets();
+      lastReport = clock::now();
     }
     while (!fifo.empty()) {
       const ssize_t w = ::write(pty->fd(), fifo.data(), fifo.size());

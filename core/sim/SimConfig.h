@@ -100,9 +100,12 @@ struct SensorSettings {
   double temp_rate_hz = 52;  // LSM6DSM temperature refresh (~52 Hz)
   int filter_code = 0;       // reported in DEVICE_INFO
   // The LSM6DSM's digital filter chain (datasheet DocID028165 Rev 7 section
-  // 5.4, Figures 6, 8 and 9; docs/simulator.md "Output filters"). Off gives
-  // the unfiltered noise of RIMU before issue 18.
-  bool filters = true;
+  // 5.4, Figures 6, 8 and 9; docs/simulator.md "Output filters"). Off by
+  // default for now: with it on, the fault detector's chi-squared window
+  // (which assumes uncorrelated residuals) isolates healthy boards now and
+  // then (twice in 20 min of a static cube): docs/fusion.md "Known limit".
+  // The Allan tests of issue 18 switch it on.
+  bool filters = false;
   double odr_hz = 104;   // LSM6DSM ODR: 12.5, 26, 52, 104, 208, 416, 833, 1666, 3332, 6664 Hz
   int acc_lpf2_div = 0;  // accelerometer composite LPF2 at ODR/div: 0 off, 9, 50, 100, 400
   bool operator==(const SensorSettings&) const = default;

@@ -5,6 +5,7 @@
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QProcess>
+#include <QRegularExpression>
 #include <QSerialPort>
 #include <QTemporaryDir>
 #include <QTest>
@@ -240,9 +241,19 @@ class TestPtyDevice : public QObject {
     QVERIFY(QString::fromUtf8(sim.readLine()).startsWith("/dev/pts/"));
     // Nobody reads (the pty keeps its slave open, so the kernel's buffer
     // fills first) until the device says its FIFO overflowed...
+    // (the simulator says so when it starts dropping, then counts once a
+    // second: wait until it has dropped at least 200 packets).
     QByteArray err;
-    QTRY_VERIFY_WITH_TIMEOUT((err += sim.readAllStandardError()).contains("dropping whole packets"),
-                             60000);
+    auto droppedSoFar = [&] {
+      err += sim.readAllStandardError();
+      const QRegularExpression count("(\\d+) packets dropped whole so far");
+      qulonglong n = 0;
+      for (auto it = count.globalMatch(QString::fromUtf8(err)); it.hasNext();)
+        n = it.next().captured(1).toULongLong();
+      return n;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(droppedSoFar() >= 200, 90000);
+    QVERIFY(err.contains("dropping whole packets"));
     // ...then a reader takes everything, until the stream has gone on well
     // past the drop.
     Client c(link);
@@ -251,7 +262,7 @@ class TestPtyDevice : public QObject {
     const DecodeStats& s = c.dec_.stats();
     QCOMPARE(s.crc_errors, uint64_t(0));
     QCOMPARE(s.skipped_bytes, uint64_t(0));
-    QVERIFY(s.lost_packets > 100);
+    QVERIFY2(s.lost_packets >= 200, qPrintable(QString::number(s.lost_packets)));
     sim.terminate();
     QVERIFY(sim.waitForFinished(5000));
     err += sim.readAllStandardError();

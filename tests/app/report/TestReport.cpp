@@ -251,7 +251,8 @@ class TestReport : public QObject {
     QCOMPARE(checked, 36);  // 6 boards x (3 gyro + 3 accelerometer axes)
     // The weight table of the session's equal weights: six rows of nine 1/6.
     const QRegularExpression weights(
-        QStringLiteral("\\nb[1-6]\\s+(?:\\S+\\s+)?((?:0\\.1667\\s+){8}0\\.1667)\\s*\\n"));
+        QStringLiteral("^b[1-6] +(?:\\S+ +)?((?:0\\.1667 +){8}0\\.1667) *$"),
+        QRegularExpression::MultilineOption);
     int rows = 0;
     for (auto it = weights.globalMatch(text); it.hasNext(); it.next()) ++rows;
     QCOMPARE(rows, 6);

@@ -14,7 +14,7 @@ target_compile_definitions(test_translations PRIVATE
   RIMU_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RIMU_LUPDATE="$<TARGET_FILE:Qt6::lupdate>"
   RIMU_LUPDATE_ARGS="${RIMU_LUPDATE_ARGS_JOINED}")
 add_dependencies(test_translations rimu-station)
-rimu_test(test_e2e_station_workflow SOURCES TestStationWorkflow.cpp LIBS rimu_station LABELS e2e slow)
+rimu_test(test_e2e_station_workflow SOURCES TestStationWorkflow.cpp LIBS rimu_station LABELS e2e slow TIMEOUT 600)
 add_dependencies(test_e2e_station_workflow rimu)
 rimu_test(test_session_controls SOURCES TestSessionControls.cpp LIBS rimu_station LABELS widget)
 rimu_test(test_catalog_view SOURCES TestCatalogView.cpp LIBS rimu_station Qt6::Sql LABELS widget)

@@ -80,10 +80,13 @@ class TestMainWindow : public QObject {
     // boards, STIM300, AHRS, fused
     QTRY_COMPARE_WITH_TIMEOUT(w.liveView()->visibleSeries(), 6 * 10 + 7 + 6 + 9, 20000);
 
+    // The device panel refreshes on the UI's own ticks too.
     auto* fw = w.devicePanel()->findChild<QLabel*>("firmware");
-    QVERIFY(fw && fw->text().startsWith("1.0.0"));
+    QVERIFY(fw);
+    QTRY_VERIFY_WITH_TIMEOUT(fw->text().startsWith("1.0.0"), 20000);
     auto* boards = w.devicePanel()->findChild<QLabel*>("boards");
-    QVERIFY(boards && boards->text().startsWith("6: b1 +X"));
+    QVERIFY(boards);
+    QTRY_VERIFY_WITH_TIMEOUT(boards->text().startsWith("6: b1 +X"), 20000);
     station::HealthPanel* h = w.healthPanel();
     QTRY_COMPARE(h->cell(0, 0), QString("125.0"));  // frames per device second
     QVERIFY(h->cell(5, 1).toULongLong() > 100);

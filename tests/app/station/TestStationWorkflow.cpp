@@ -148,7 +148,10 @@ class TestStationWorkflow : public QObject {
     QVERIFY(w.characterization().running());
     QVERIFY2(w.statusText().startsWith("Characterization started"), qPrintable(w.statusText()));
     QTRY_VERIFY_WITH_TIMEOUT(!start->isEnabled(), 2000);  // the view shows it running
-    QTRY_VERIFY_WITH_TIMEOUT(cv->progressText().startsWith("Done"), 40000);
+    // 180 s of device time at 50x; under sanitizers on a loaded machine the
+    // station falls behind the device and the session ends when the data
+    // it has taken cover 180 s: a safety net, not a timing.
+    QTRY_VERIFY_WITH_TIMEOUT(cv->progressText().startsWith("Done"), 240000);
     QVERIFY(start->isEnabled());
     // The curves (six boards of gyr x, plus the marker lines) and the table.
     QTRY_VERIFY_WITH_TIMEOUT(cv->allanPlot()->curveCount() >= 6, 5000);

@@ -67,9 +67,11 @@ class TestSimConfig : public QObject {
     QCOMPARE(c.earth.inclination_deg, 56.0);
     QCOMPARE(c.earth.declination_deg, 0.0);
     QVERIFY(validateConfig(c).ok());
-    // Filters on by default (issue 18): LSM6DSM at ODR 104 Hz, gyro chain
-    // 33 Hz, accelerometer LPF1 ODR/2, LPF2 off; STIM300 262 Hz.
-    QVERIFY(c.sensors.filters);
+    // The filter chain (issue 18), off by default until the fault detector
+    // handles correlated residuals (SimConfig.h); when on: LSM6DSM at ODR
+    // 104 Hz, gyro chain 33 Hz, accelerometer LPF1 ODR/2, LPF2 off; STIM300 262 Hz.
+    QVERIFY(!c.sensors.filters);
+    c.sensors.filters = true;
     QCOMPARE(c.sensors.odr_hz, 104.0);
     QCOMPARE(c.sensors.acc_lpf2_div, 0);
     QCOMPARE(c.stim300.lpf_hz, 262);
