@@ -37,14 +37,18 @@ void PacketFifo::enqueue(const uint8_t* p, size_t n) {
     dropped_bytes_ += n;
     return;
   }
-  // Make room: drop the oldest packets that have not started leaving.
-  // The front packet, once started, occupies [head_, head_ + its rest).
+  // Make room: drop the oldest packets that have not started leaving. The
+  // front packet, once started, occupies [head_, head_ + its rest). When it
+  // must drop, it frees half the FIFO at once, so a reader that has gone
+  // away costs one move of the buffer per half-capacity of new packets, not
+  // one per packet.
   const size_t keep_front = sent_of_front_ > 0 ? 1 : 0;
   const size_t drop_from = head_ + (keep_front ? lengths_.front() - sent_of_front_ : 0);
   size_t drop_len = 0, drop_count = 0;
   size_t queued = ready_ - head_;
+  const size_t target = queued + n > capacity_ ? capacity_ / 2 : capacity_;
   auto it = lengths_.begin() + std::ptrdiff_t(keep_front);
-  while (queued + n > capacity_ && it != lengths_.end()) {
+  while (queued + n > target && it != lengths_.end()) {
     drop_len += *it;
     queued -= *it;
     ++drop_count;

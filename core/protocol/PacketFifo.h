@@ -8,8 +8,9 @@
 // counter (DecodeStats::gaps / lost_packets), never as a CRC error.
 //
 // Rule: when a push would exceed the capacity, the oldest packets that have
-// not started leaving are dropped until the new ones fit (a live view wants
-// the newest data); the packet being sent is always finished. A packet
+// not started leaving are dropped, down to half the capacity (a live view
+// wants the newest data; dropping in bulk keeps the cost per packet
+// constant); the packet being sent is always finished. A packet
 // larger than the whole capacity is dropped on arrival. Packets are the
 // 0x00-terminated COBS chunks of RIMU protocol v1; bytes after the last
 // delimiter of a push wait for the rest of their packet.

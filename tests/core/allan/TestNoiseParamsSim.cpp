@@ -122,6 +122,7 @@ class TestNoiseParamsSim : public QObject {
 
   void strongAccelerometerLowPassIsFoundAndLeftOut() {
     auto cfg = rimu::sim::defaultConfig();
+    cfg.sensors.filters = true;
     cfg.sensors.acc_lpf2_div = 50;  // 104 Hz / 50 = 2.08 Hz
     Worst w;
     for (int axis = 0; axis < 3; ++axis) {
