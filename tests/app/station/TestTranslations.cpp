@@ -112,11 +112,17 @@ class TestTranslations : public QObject {
     QVERIFY2(!w.statusText().contains("demo device"), qPrintable(w.statusText()));
     QTRY_VERIFY_WITH_TIMEOUT(w.liveView()->findChild<QToolButton*>("source_fused") != nullptr,
                              10000);
-    QTest::qWait(100);  // the layout's deferred pass
+    // The layout settles in deferred passes: wait until every shown toggle
+    // has its whole text, then check each one (with its numbers on failure).
+    auto allFit = [&] {
+      for (QToolButton* b : w.liveView()->findChildren<QToolButton*>())
+        if (b->isVisible() && b->width() < b->fontMetrics().horizontalAdvance(b->text()) + 4)
+          return false;
+      return true;
+    };
     for (const int width : {1400, 1100}) {
       w.resize(width, 900);
-      QCoreApplication::processEvents();
-      QTest::qWait(50);
+      QTRY_VERIFY_WITH_TIMEOUT(allFit(), 10000);
       int n = 0;
       for (QToolButton* b : w.liveView()->findChildren<QToolButton*>()) {
         if (!b->isVisible()) continue;
