@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "fusion/WeightFiles.h"
+#include "record/AtomicFile.h"
 #include "record/Manifest.h"
 
 namespace rimu::catalog {
@@ -26,16 +27,6 @@ Result<std::string> readWholeFile(const std::string& path) {
 }
 
 namespace {
-
-// Unix seconds -> "2026-12-14T09:30:00Z".
-std::string isoUtc(double unix_s) {
-  const auto t = static_cast<std::time_t>(std::floor(unix_s));
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // The recorder's manifest of a session directory (docs/recording.md): the
 // start time (host clock) as UTC, the kind from the command that recorded it.
@@ -56,7 +47,8 @@ Status readManifest(SessionFiles& s, const std::filesystem::path& dir) {
     s.duration_s = j["duration_s"].get<double>();
   // The recorder's own manifest: start_s (Unix s), configuration.command.
   if (auto rec = record::parseManifest(*m, mpath.string())) {
-    if (s.start_utc.empty() && rec->start_s > 0) s.start_utc = isoUtc(rec->start_s);
+    if (s.start_utc.empty() && rec->start_s > 0)
+      s.start_utc = record::isoTime(rec->start_s, false);
     if (s.kind.empty() && rec->configuration.is_object() &&
         rec->configuration.contains("command") && rec->configuration["command"] == "characterize")
       s.kind = "characterization";

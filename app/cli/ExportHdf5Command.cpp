@@ -139,14 +139,6 @@ std::optional<record::Manifest> sessionManifest(const std::string& arg) {
   return *parsed;
 }
 
-std::string isoUtc(double unix_s) {
-  const auto t = static_cast<std::time_t>(std::floor(unix_s));
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 }  // namespace
 
@@ -210,7 +202,7 @@ int runExportHdf5(int argc, char** argv, int first) {
       return fail(what + " (device attributes)");
   }
   if (const auto m = sessionManifest(args->positional()[0]); m && m->start_s > 0) {
-    if (!stringAttr(file.id, "start_utc", isoUtc(m->start_s)) ||
+    if (!stringAttr(file.id, "start_utc", record::isoTime(m->start_s, false)) ||
         !doubleAttr(file.id, "start_unix_s", m->start_s))
       return fail(what + " (start attributes)");
   }

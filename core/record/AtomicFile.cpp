@@ -78,7 +78,7 @@ double hostNow_s() {
   return duration<double>(system_clock::now().time_since_epoch()).count();
 }
 
-std::string isoTime(double unix_s) {
+std::string isoTime(double unix_s, bool milliseconds) {
   // Years 0001..9999 only (ISO 8601 without extension); anything else,
   // e.g. a corrupt manifest's start_s, has no ISO form (and would overflow
   // time_t's conversion).
@@ -86,10 +86,14 @@ std::string isoTime(double unix_s) {
   const std::time_t t = std::time_t(std::floor(unix_s));
   std::tm tm{};
   if (!gmtime_r(&t, &tm)) return "";
-  char buf[40];
+  char buf[96];  // room for any int fields (gcc -Wformat-truncation)
   const int ms = std::min(999, int((unix_s - std::floor(unix_s)) * 1000));
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
+  if (milliseconds)
+    std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                  tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
+  else
+    std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02dZ", tm.tm_year + 1900,
+                  tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec);
   return buf;
 }
 

@@ -15,7 +15,8 @@ Status writeFileAtomically(const std::string& path, const std::string& content);
 Result<std::string> readWholeFile(const std::string& path, size_t max_bytes = 64u << 20);
 // Host wall-clock time, Unix seconds.
 double hostNow_s();
-// "2026-12-14T19:26:02.123Z"
-std::string isoTime(double unix_s);
+// "2026-12-14T19:26:02.123Z", or without the milliseconds
+// "2026-12-14T19:26:02Z"; "" outside the years 0001..9999.
+std::string isoTime(double unix_s, bool milliseconds = true);
 
 }  // namespace rimu::record

@@ -362,18 +362,7 @@ void Characterization::judgeWindow(MotionChannel& m, double mean, double sd, dou
     }
   }
   m.prev_mean = mean;
-  const double frac = r.windows > 0 ? double(r.moving) / r.windows : 0;
-  r.is_static = !(frac > kMaxMovingFraction || r.worst_ratio > kMotionBump);
-  r.text.clear();
-  if (!r.is_static) {
-    char buf[300];
-    std::snprintf(buf, sizeof buf,
-                  "not static: %d of %d 1 s windows move (%.1f %%), from t = %.0f s, up to %.0f x "
-                  "the noise floor at t = %.0f s: the Allan curve holds the motion, its parameters "
-                  "are not the sensor's noise",
-                  r.moving, r.windows, 100.0 * frac, r.first_t_s, r.worst_ratio, r.worst_t_s);
-    r.text = buf;
-  }
+  judgeMotion(r);
 }
 
 void Characterization::motionWindowDone(double t_s) {

@@ -59,8 +59,14 @@ MotionReport checkMotion(const std::vector<double>& y, double rate_hz, double t0
       }
     }
   }
-  const double frac = static_cast<double>(r.moving) / r.windows;
+  judgeMotion(r);
+  return r;
+}
+
+void judgeMotion(MotionReport& r) {
+  const double frac = r.windows > 0 ? static_cast<double>(r.moving) / r.windows : 0;
   r.is_static = !(frac > kMaxMovingFraction || r.worst_ratio > kMotionBump);
+  r.text.clear();
   if (!r.is_static) {
     char buf[300];
     std::snprintf(buf, sizeof buf,
@@ -70,7 +76,6 @@ MotionReport checkMotion(const std::vector<double>& y, double rate_hz, double t0
                   r.moving, r.windows, 100.0 * frac, r.first_t_s, r.worst_ratio, r.worst_t_s);
     r.text = buf;
   }
-  return r;
 }
 
 }  // namespace rimu::record

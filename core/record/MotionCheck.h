@@ -37,5 +37,9 @@ inline constexpr double kMaxMovingFraction = 0.01;
 // `y` sampled at rate_hz from t0_s (NaN = missing). Fewer than 10 windows:
 // not judged (static, windows = what there is).
 MotionReport checkMotion(const std::vector<double>& y, double rate_hz, double t0_s);
+// The rule on counted windows: sets is_static and text from windows, moving,
+// first_t_s and the worst ratio (checkMotion and the streaming
+// characterization both judge by it).
+void judgeMotion(MotionReport& r);
 
 }  // namespace rimu::record
