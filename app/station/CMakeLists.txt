@@ -19,6 +19,13 @@ add_library(rimu_station STATIC
   AttitudeRunner.cpp
   CatalogService.cpp
   CatalogView.cpp
+  CatalogViewBatch.cpp
+  CatalogViewCalibrations.cpp
+  CatalogViewCompare.cpp
+  CatalogViewHistory.cpp
+  CatalogViewImport.cpp
+  CatalogViewParts.cpp
+  CatalogViewReport.cpp
 )
 target_include_directories(rimu_station PUBLIC ${CMAKE_SOURCE_DIR}/app)
 target_link_libraries(rimu_station PUBLIC rimu_session rimu_link rimu_widgets rimu_core

@@ -14,6 +14,7 @@
 // view only shows results. It lives in app/station, not widgets/, because it
 // drives a database.
 #include <QMetaType>
+#include <QStringList>
 #include <QWidget>
 #include <functional>
 #include <memory>
@@ -135,7 +136,15 @@ class CatalogView : public QWidget {
   void showEvent(QShowEvent* e) override;
 
  private:
+  // The pages, each with its own file (CatalogViewBatch.cpp, ...History,
+  // ...Compare, ...Calibrations); the constructor assembles them.
+  QWidget* makeBoardsPage();
+  QWidget* makeHistoryPage();
+  QWidget* makeComparePage();
+  QWidget* makeCalibrationsPage();
   void refresh();  // batches + calibrations
+  void setCompareBatches(const QStringList& names);  // the Compare page's batch lists
+  void showCalibrations(const std::vector<catalog::CalibrationRow>& cals);
   void loadBatch();
   void loadHistory();
   void showHistory();
