@@ -26,6 +26,7 @@ add_library(rimu_station STATIC
   CatalogViewImport.cpp
   CatalogViewParts.cpp
   CatalogViewReport.cpp
+  Views.cpp
 )
 target_include_directories(rimu_station PUBLIC ${CMAKE_SOURCE_DIR}/app)
 target_link_libraries(rimu_station PUBLIC rimu_session rimu_link rimu_widgets rimu_core

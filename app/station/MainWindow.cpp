@@ -39,6 +39,7 @@
 #include "station/MountingWizard.h"
 #include "station/SampleRing.h"
 #include "station/SessionControls.h"
+#include "station/Views.h"
 #include "weights/WeightsView.h"
 
 namespace rimu::station {
@@ -62,34 +63,21 @@ MainWindow::MainWindow(QSettings& settings, QWidget* parent)
   tabs_ = new QTabWidget;
   tabs_->setObjectName("views");
   tabs_->setDocumentMode(true);
-  live_ = new widgets::LiveView;
-  live_->setObjectName("liveView");
+  // The views, in tab order (station/Views.cpp); a new view is one line there.
+  for (const StationView& v : stationViews()) addView(v.name, v.create(&settings_), tr(v.title));
+  live_ = viewAs<widgets::LiveView>("live");
+  charView_ = viewAs<widgets::CharacterizationView>("characterization");
+  weightsView_ = viewAs<widgets::WeightsView>("weights");
+  psdView_ = viewAs<widgets::PsdView>("psd");
+  attitudeView_ = viewAs<widgets::AttitudeView>("attitude");
+  catalogView_ = viewAs<CatalogView>("catalog");
+  magView_ = viewAs<widgets::MagCalView>("magcal");
   live_->setData(&session_->store());
-  addView("live", live_, tr("&Live"));
-  charView_ = new widgets::CharacterizationView;
-  charView_->setObjectName("characterizationView");
-  addView("characterization", charView_, tr("&Characterization"));
-  weightsView_ = new widgets::WeightsView;
-  weightsView_->setObjectName("weightsView");
-  addView("weights", weightsView_, tr("&Weights"));
-  psdView_ = new widgets::PsdView;
-  psdView_->setObjectName("psdView");
   psdView_->setSource(samples_.get());
-  addView("psd", psdView_, tr("&PSD"));
-  attitudeView_ = new widgets::AttitudeView;
-  attitudeView_->setObjectName("attitudeView");
-  addView("attitude", attitudeView_, tr("&Attitude"));
-  catalogView_ = new CatalogView(&settings_);
-  catalogView_->setObjectName("catalogView");
-  addView("catalog", catalogView_, tr("Ca&talog"));
   magcal_ = std::make_unique<MagCalCollector>();
   session_->addTap(magcal_.get());
-  magView_ = new widgets::MagCalView;
-  magView_->setObjectName("magCalView");
-  addView("magcal", magView_, tr("&Magnetometer"));
   connect(magView_, &widgets::MagCalView::fitRequested, magcal_.get(), &MagCalCollector::requestFit);
   connect(magView_, &widgets::MagCalView::clearRequested, magcal_.get(), &MagCalCollector::clear);
-  // New views: one addView() line here (before the View menu is built).
   attitude_->attach(attitudeView_);
   catalogView_->setCharacterization(runner_.get());
   catalogView_->setDeviceInfoSource([this]() -> std::optional<DeviceInfo> {
@@ -275,6 +263,14 @@ void MainWindow::disconnectSource() { session_->disconnect(); }
 void MainWindow::addView(const char* name, QWidget* view, const QString& title) {
   views_.push_back({QString::fromLatin1(name), view});
   tabs_->addTab(view, title);
+}
+
+template <class View>
+View* MainWindow::viewAs(const char* name) const {
+  for (const auto& v : views_)
+    if (v.first == QLatin1String(name))
+      if (auto* w = qobject_cast<View*>(v.second)) return w;
+  qFatal("MainWindow: stationViews() has no view '%s' of the type MainWindow wires", name);
 }
 
 QStringList MainWindow::viewNames() const {

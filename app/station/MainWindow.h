@@ -107,6 +107,9 @@ class MainWindow : public QMainWindow {
   void onDeviceWeights(bool ok, const QByteArray& blob, const QString& message);
   // Adds a tab and registers it under `name` for showView() and --view.
   void addView(const char* name, QWidget* view, const QString& title);
+  // The view added as `name` (stationViews()), of the type the window wires.
+  template <class View>
+  View* viewAs(const char* name) const;
   void onState(int state, const QString& message);
   void showStatus(const QString& text, bool error);
   void onAllanJson(bool ok, const QString& text);

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "station/Views.h"
+
 namespace rimu::station {
 
 namespace {
@@ -21,8 +23,11 @@ Error err(const QString& what) {
 }  // namespace
 
 const QStringList& stationViewNames() {
-  static const QStringList names{"live", "characterization", "weights", "psd", "attitude", "catalog",
-                                       "magcal"};
+  static const QStringList names = [] {
+    QStringList n;
+    for (const StationView& v : stationViews()) n << QString::fromLatin1(v.name);
+    return n;
+  }();
   return names;
 }
 

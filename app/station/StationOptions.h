@@ -35,8 +35,8 @@ struct StationOptions {
 // `args` without the program name.
 Result<StationOptions> parseStationOptions(const QStringList& args);
 QString stationUsage();
-// The views --view accepts, in tab order; MainWindow::viewNames() must
-// match it (test_main_window checks). A new view adds its name here.
+// The views --view accepts, in tab order: the names of stationViews()
+// (station/Views.h), the table MainWindow makes its tabs from.
 const QStringList& stationViewNames();
 
 }  // namespace rimu::station

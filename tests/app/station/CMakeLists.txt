@@ -3,6 +3,7 @@ rimu_test(test_station_options SOURCES TestStationOptions.cpp LIBS rimu_station 
 target_compile_definitions(test_station_options PRIVATE RIMU_STATION="$<TARGET_FILE:rimu-station>")
 add_dependencies(test_station_options rimu-station)
 rimu_test(test_main_window SOURCES TestMainWindow.cpp LIBS rimu_station LABELS widget)
+rimu_test(test_station_views SOURCES TestStationViews.cpp LIBS rimu_station LABELS widget)
 rimu_test(test_e2e_station SOURCES TestStationE2E.cpp LIBS rimu_station LABELS e2e)
 add_dependencies(test_e2e_station rimu)
 rimu_test(test_characterization_runner SOURCES TestCharacterizationRunner.cpp LIBS rimu_station LABELS e2e slow)

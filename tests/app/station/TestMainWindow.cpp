@@ -29,7 +29,6 @@
 #include "station/DevicePanel.h"
 #include "station/HealthPanel.h"
 #include "station/MainWindow.h"
-#include "station/StationOptions.h"
 #include "weights/WeightsView.h"
 
 using namespace rimu;
@@ -103,9 +102,8 @@ class TestMainWindow : public QObject {
     QTRY_VERIFY(w.statusText().startsWith("disconnected from demo device"));
     QTRY_VERIFY(!w.devicePanel()->connected());
 
-    // Every tab is reachable by --view, under the name the options accept
-    // (last: opening the catalog view says so in the status line).
-    QCOMPARE(w.viewNames(), station::stationViewNames());
+    // Every tab opens by its name (test_station_views checks the names are
+    // the view table's; last: opening the catalog view says so in the status line).
     for (const QString& v : w.viewNames()) QVERIFY(w.showView(v));
     QVERIFY(!w.showView("nonsense"));
     QTRY_VERIFY2(w.statusText().startsWith("Catalog "), qPrintable(w.statusText()));
