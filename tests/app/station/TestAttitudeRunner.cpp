@@ -131,6 +131,13 @@ class TestAttitudeRunner : public QObject {
     QVERIFY(runner.configure(r));
     link::SourceSpec spec = flight();
     spec.sim_config_json = R"({"ahrs": {"latency_ms": 80}})";
+    // The flight's motion lasts 136 s of device time, then the cube rests, and
+    // the delay is estimated on the newest 120 s: every step below must run
+    // before device time passes ~250 s. At x20 that was 7.5 s of wall time
+    // after the prefill, which a loaded machine missed (the re-enabled
+    // estimate then saw only rest). At x1 the margin is 150 s of wall time,
+    // more than every timeout below.
+    spec.speed = 1;
     session.connectTo(spec);
     QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().stats[0].n > 4500 &&
                                  std::isfinite(runner.snapshot().ref_delay_s),
@@ -153,7 +160,8 @@ class TestAttitudeRunner : public QObject {
     QVERIFY(off.stats[2].rmse > on.stats[2].rmse);
     // On again: found again.
     runner.setAlignTime(true);
-    QTRY_VERIFY_WITH_TIMEOUT(std::abs(runner.snapshot().ref_delay_s - 0.080) < 0.010, 30000);
+    QTRY_VERIFY2_WITH_TIMEOUT(std::abs(runner.snapshot().ref_delay_s - 0.080) < 0.010,
+                              runner.snapshot().align_note.c_str(), 30000);
     session.disconnect();
   }
 

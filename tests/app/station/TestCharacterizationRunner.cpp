@@ -55,6 +55,9 @@ class TestCharacterizationRunner : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(v->progressText().startsWith("Measuring"), 5000);
     // The speed (device s per wall s, for the ETA) is measured over >= 0.5 s of wall time.
     QTRY_VERIFY_WITH_TIMEOUT(w.characterization().snapshot().speed > 5, 10000);
+    // The curves' first points need well under a second of data; 10 s of it
+    // may take longer on a loaded machine: wait for it, do not assume it.
+    QTRY_VERIFY_WITH_TIMEOUT(w.characterization().snapshot().measured_s > 10, 60000);
     const widgets::CharacterizationSnapshot s = w.characterization().snapshot();
     QCOMPARE(s.channels.front(), std::string("b1.gyr.x"));
     QVERIFY(s.speed > 5);  // device seconds per wall second, for the ETA
