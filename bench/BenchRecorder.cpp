@@ -15,7 +15,7 @@
 #include <fstream>
 #include <string>
 
-#include "session/Recorder.h"
+#include "record/Recorder.h"
 #include "sim/Simulator.h"
 
 using namespace rimu;
@@ -53,11 +53,11 @@ void BM_Recorder48h(benchmark::State& state) {
   uint64_t bytes = 0;
   for (auto _ : state) {
     fs::remove_all(dir);
-    session::RecorderOptions o;
+    record::RecorderOptions o;
     o.dir = dir.string();
     o.sync = false;
     double now = 1.8e9;
-    auto rec = session::Recorder::create(o, now);
+    auto rec = record::Recorder::create(o, now);
     if (!rec) {
       state.SkipWithError(rec.error().message.c_str());
       return;

@@ -19,7 +19,7 @@ rimu_bench(bench_catalog bench_catalog.cpp)
 target_link_libraries(bench_catalog PRIVATE rimu_catalog)
 target_include_directories(bench_catalog PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 rimu_bench(bench_recorder BenchRecorder.cpp)
-target_link_libraries(bench_recorder PRIVATE rimu_recorder)
+target_link_libraries(bench_recorder PRIVATE rimu_core)
 # Whole commands on generated recordings (issue 19); skipped unless RIMU_BENCH_DATA is set.
 rimu_bench(bench_commands BenchCommands.cpp)
 target_compile_definitions(bench_commands PRIVATE RIMU_CLI="$<TARGET_FILE:rimu>")

@@ -22,6 +22,8 @@ function(rimu_test name)
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endfunction()
 
+add_subdirectory(core/common)
+add_subdirectory(core/model)
 add_subdirectory(core/protocol)
 add_subdirectory(core/formats)
 add_subdirectory(core/sim)

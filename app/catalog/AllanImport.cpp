@@ -12,6 +12,7 @@
 
 #include "formats/FormatDetect.h"
 #include "protocol/rimu_protocol.h"
+#include "record/RecordingReader.h"
 
 namespace rimu::catalog {
 
@@ -34,25 +35,6 @@ bool sensorKindOf(const std::string& s, allan::SensorKind* kind) {
     return true;
   }
   return false;
-}
-
-std::string faceName(int face) {
-  switch (face) {
-    case RIMU_FACE_PX:
-      return "+X";
-    case RIMU_FACE_NX:
-      return "-X";
-    case RIMU_FACE_PY:
-      return "+Y";
-    case RIMU_FACE_NY:
-      return "-Y";
-    case RIMU_FACE_PZ:
-      return "+Z";
-    case RIMU_FACE_NZ:
-      return "-Z";
-    default:
-      return "";
-  }
 }
 
 namespace {
@@ -349,30 +331,15 @@ class ScanSink : public FrameSink {
 }  // namespace
 
 Result<RecordingScan> scanRecording(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), std::fclose);
-  if (!f) return Error{path + ": cannot open: " + std::strerror(errno)};
-  std::vector<uint8_t> buf(1 << 20);
-  size_t n = std::fread(buf.data(), 1, buf.size(), f.get());
-  const size_t head = std::min<size_t>(n, 65536);
-  const formats::Format fmt = formats::detectFormat(buf.data(), head);
-  if (fmt == formats::Format::Auto)
-    return Error{path + ": unknown format (expected a RIMU recording, STIM300 stream or CSV)"};
-  auto dec = formats::makeDecoder(fmt, formats::DecoderOptions{});
-  if (!dec) return Error{path + ": no decoder for format " + formats::formatName(fmt)};
+  auto in = record::RecordingReader::open(path, formats::Format::Auto, formats::DecoderOptions{});
+  if (!in) return in.error();
   RecordingScan scan;
   scan.path = path;
-  scan.format = formats::formatName(fmt);
+  scan.format = formats::formatName(in->format());
   ScanSink sink(&scan);
-  while (n > 0) {
-    dec->feed(buf.data(), n, sink);
-    if (!dec->error().empty()) return Error{path + ": " + dec->error()};
-    n = std::fread(buf.data(), 1, buf.size(), f.get());
-  }
-  if (std::ferror(f.get())) return Error{path + ": read error: " + std::strerror(errno)};
-  dec->finish(sink);
-  if (!dec->error().empty()) return Error{path + ": " + dec->error()};
+  if (auto st = in->decodeInto(sink); !st) return st.error();
   sink.finish();
-  scan.stats = dec->stats();
+  scan.stats = in->decoder().stats();
   if (scan.frames == 0 && !(scan.t_last_s > scan.t_first_s))
     return Error{path + ": no data frames decoded"};
   return scan;

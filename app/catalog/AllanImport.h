@@ -63,8 +63,6 @@ Result<AllanResult> parseAllanResult(const std::string& text, const std::string&
 
 // "gyr"/"dang" -> Gyro, "acc"/"dvel"/"incl" -> Accel; false for others.
 bool sensorKindOf(const std::string& sensor, allan::SensorKind* kind);
-// "+X" ... "-Z" for RIMU_FACE_*, "" when unknown.
-std::string faceName(int face);
 
 // --- Recordings ---------------------------------------------------------------
 struct TempStats {

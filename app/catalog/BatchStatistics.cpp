@@ -8,20 +8,9 @@
 
 #include "catalog/Catalog.h"
 #include "catalog/Sql.h"
+#include "common/Statistics.h"
 
 namespace rimu::catalog {
-
-std::pair<double, double> medianAndRobustSigma(std::vector<double> v) {
-  if (v.empty()) return {0, 0};
-  auto med = [](std::vector<double>& x) {
-    std::sort(x.begin(), x.end());
-    const size_t n = x.size();
-    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-  };
-  const double m = med(v);
-  for (double& x : v) x = std::fabs(x - m);
-  return {m, kMadToSigma * med(v)};
-}
 
 int BatchView::outliers() const {
   int n = 0;

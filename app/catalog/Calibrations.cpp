@@ -7,6 +7,7 @@
 #include "calib/Calibration.h"
 #include "catalog/Catalog.h"
 #include "catalog/Sql.h"
+#include "common/Time.h"
 #include "fusion/WeightFiles.h"
 
 namespace rimu::catalog {
@@ -51,7 +52,7 @@ Result<CalibrationRow> Catalog::importCalibration(const std::string& bytes,
     return Error{what + "the file is not plain UTF-8 text (it would not come back byte-exact)"};
   std::string when = in.calibrated_utc;
   if (when.empty()) {
-    when = fusion::nowUtcIso8601();
+    when = nowIso8601();
   } else if (!QDateTime::fromString(QString::fromStdString(when), Qt::ISODate).isValid()) {
     return Error{"catalog import-calibration: date '" + when +
                  "': expected ISO 8601 UTC, e.g. 2026-12-14T10:00:00Z"};
@@ -77,7 +78,7 @@ Result<CalibrationRow> Catalog::importCalibration(const std::string& bytes,
   row.version = int(*last + 1);
   row.session_id = in.session_id;
   row.calibrated_utc = when;
-  row.imported_utc = fusion::nowUtcIso8601();
+  row.imported_utc = nowIso8601();
   row.reference = cal->reference;
   row.source = cal->source;
   row.file = in.file;

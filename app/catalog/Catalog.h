@@ -75,10 +75,9 @@ struct BoardHistory {
 
 // A batch with outliers: for every sensor, axis and term the boards' values
 // (each board's newest session), their median and a robust sigma
-// = 1.4826 * MAD (median absolute deviation; the factor makes it the
-// standard deviation for normal data); a value more than `k_sigma` robust
-// sigmas from the median is an outlier. Needs 3 or more boards with the term.
-inline constexpr double kMadToSigma = 1.4826;
+// (common/Statistics.h: medianAndRobustSigma, 1.4826 MAD); a value more than
+// `k_sigma` robust sigmas from the median is an outlier. Needs 3 or more
+// boards with the term.
 struct TermSpread {
   std::string sensor, axis;
   allan::Term term = allan::Term::N;
@@ -208,8 +207,5 @@ struct Migration {
   std::vector<const char*> sql;
 };
 const std::vector<Migration>& migrations();
-
-// Median and robust sigma (1.4826 MAD) of values (empty: 0, 0).
-std::pair<double, double> medianAndRobustSigma(std::vector<double> v);
 
 }  // namespace rimu::catalog

@@ -6,7 +6,9 @@
 
 #include "catalog/Catalog.h"
 #include "catalog/Sql.h"
+#include "common/Time.h"
 #include "fusion/WeightFiles.h"
+#include "model/Cube.h"
 
 namespace rimu::catalog {
 
@@ -27,7 +29,7 @@ Result<int64_t> ensureBatch(Sql& s, const std::string& name) {
   auto last = s.scalar(QStringLiteral("SELECT MAX(id) FROM batches"));
   if (!last) return last.error();
   if (auto q = s.run(QStringLiteral("INSERT INTO batches (id, name, created_utc) VALUES (?, ?, ?)"),
-                     {qlonglong(*last + 1), qs(name), qs(fusion::nowUtcIso8601())});
+                     {qlonglong(*last + 1), qs(name), qs(nowIso8601())});
       !q)
     return q.error();
   return *last + 1;
@@ -52,7 +54,7 @@ Result<ImportSummary> Catalog::importAllan(const AllanResult& r, const ImportOpt
 
   Txn txn(s);
   if (!txn.started()) return Error{s.where() + ": cannot start a transaction: " + s.lastError()};
-  const std::string now = fusion::nowUtcIso8601();
+  const std::string now = nowIso8601();
   auto batchId = ensureBatch(s, opt.batch);
   if (!batchId) return batchId.error();
   auto sid = s.scalar(QStringLiteral("SELECT MAX(id) FROM sessions"));
@@ -94,7 +96,7 @@ Result<ImportSummary> Catalog::importAllan(const AllanResult& r, const ImportOpt
     if (opt.scan && opt.scan->have_info && idx >= 0 && size_t(idx) < opt.scan->info.boards.size()) {
       const BoardInfo& bi = opt.scan->info.boards[size_t(idx)];
       if (serial.empty()) serial = bi.serial;
-      if (face.empty()) face = faceName(bi.face);
+      if (face.empty()) face = model::faceName(bi.face);
     }
     if (serial.empty()) serial = opt.batch + "-" + slot;
     if (!seenSerials.insert(serial).second)
@@ -211,7 +213,7 @@ Result<int> Catalog::importWeights(const fusion::WeightTable& t, const std::stri
                       session_id ? QVariant(qlonglong(session_id))
                                  : QVariant(QMetaType::fromType<qlonglong>()),
                       QString::fromLatin1(fusion::methodName(t.method)),
-                      qs(t.created_utc.empty() ? fusion::nowUtcIso8601() : t.created_utc), qs(file),
+                      qs(t.created_utc.empty() ? nowIso8601() : t.created_utc), qs(file),
                       qs(fusion::toJson(t))});
       !q)
     return q.error();

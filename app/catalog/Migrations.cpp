@@ -5,6 +5,7 @@
 
 #include "catalog/Catalog.h"
 #include "catalog/Sql.h"
+#include "common/Time.h"
 #include "fusion/WeightFiles.h"
 
 namespace rimu::catalog {
@@ -114,7 +115,7 @@ Status Catalog::migrate() {
                      " failed (nothing of it applied): " + r.error().message};
     if (auto r = s.run(QStringLiteral("INSERT INTO schema_version (version, applied_utc) VALUES "
                                       "(?, ?)"),
-                       {m.version, qs(fusion::nowUtcIso8601())});
+                       {m.version, qs(nowIso8601())});
         !r)
       return r.error();
     if (auto c = t.commit(); !c) return c.error();

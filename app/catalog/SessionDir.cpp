@@ -11,20 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/Files.h"
+#include "common/Time.h"
 #include "fusion/WeightFiles.h"
-#include "record/AtomicFile.h"
 #include "record/Manifest.h"
 
 namespace rimu::catalog {
-
-Result<std::string> readWholeFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Error{path + ": cannot open: " + std::strerror(errno)};
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) return Error{path + ": read error"};
-  return ss.str();
-}
 
 namespace {
 
@@ -48,7 +40,7 @@ Status readManifest(SessionFiles& s, const std::filesystem::path& dir) {
   // The recorder's own manifest: start_s (Unix s), configuration.command.
   if (auto rec = record::parseManifest(*m, mpath.string())) {
     if (s.start_utc.empty() && rec->start_s > 0)
-      s.start_utc = record::isoTime(rec->start_s, false);
+      s.start_utc = isoTime(rec->start_s, false);
     if (s.kind.empty() && rec->configuration.is_object() &&
         rec->configuration.contains("command") && rec->configuration["command"] == "characterize")
       s.kind = "characterization";

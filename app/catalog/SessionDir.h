@@ -39,6 +39,4 @@ struct SessionFiles {
 // JSON that does not parse, no Allan result at all.
 Result<SessionFiles> loadSession(const std::string& path);
 
-Result<std::string> readWholeFile(const std::string& path);
-
 }  // namespace rimu::catalog

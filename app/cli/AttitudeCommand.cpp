@@ -14,8 +14,9 @@
 #include "CalibrationOption.h"
 #include "Commands.h"
 #include "InputFile.h"
-#include "ReadText.h"
+#include "NumberList.h"
 #include "attitude/AttitudeFeeder.h"
+#include "common/Files.h"
 #include "formats/FormatDetect.h"
 #include "fusion/Fuser.h"
 #include "fusion/WeightFiles.h"
@@ -141,7 +142,7 @@ int runAttitude(int argc, char** argv, int first) {
 
   fusion::Mounting mounting = fusion::Mounting::defaultCube(6);
   if (const auto mPath = args->get("--mounting")) {
-    auto mText = readTextFile(*mPath);
+    auto mText = readWholeFile(*mPath);
     if (!mText) return fail("rimu attitude: " + mText.error().message);
     auto m = fusion::Mounting::parse(*mText);
     if (!m) return fail("rimu attitude: " + *mPath + ": " + m.error().message);
@@ -151,7 +152,7 @@ int runAttitude(int argc, char** argv, int first) {
   std::unique_ptr<fusion::Fuser> fuser;
   std::optional<fusion::WeightTable> table;
   if (wPath) {
-    auto wText = readTextFile(*wPath);
+    auto wText = readWholeFile(*wPath);
     if (!wText) return fail("rimu attitude: " + wText.error().message);
     auto t = fusion::readWeightTable(*wText);
     if (!t) return fail("rimu attitude: " + *wPath + ": " + t.error().message);
@@ -164,7 +165,7 @@ int runAttitude(int argc, char** argv, int first) {
   if (!noiseGiven) {
     std::optional<attitude::GyroNoise> gn;
     if (const auto aPath = args->get("--allan")) {
-      auto aText = readTextFile(*aPath);
+      auto aText = readWholeFile(*aPath);
       if (!aText) return fail("rimu attitude: " + aText.error().message);
       auto set = fusion::parseAllanJson(*aText, *aPath);
       if (!set) return fail("rimu attitude: " + set.error().message);
@@ -198,7 +199,7 @@ int runAttitude(int argc, char** argv, int first) {
     fuser = std::move(*f);
   }
   if (const auto cPath = args->get("--mag-cal")) {
-    auto cText = readTextFile(*cPath);
+    auto cText = readWholeFile(*cPath);
     if (!cText) return fail("rimu attitude: " + cText.error().message);
     auto cal = attitude::MagCalibration::fromJson(*cText);
     if (!cal) return fail("rimu attitude: " + *cPath + ": " + cal.error().message);

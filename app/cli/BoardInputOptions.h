@@ -9,7 +9,7 @@
 #include <string>
 
 #include "Args.h"
-#include "ReadText.h"
+#include "common/Files.h"
 #include "formats/FormatDetect.h"
 #include "fusion/Mounting.h"
 
@@ -25,7 +25,7 @@ inline Result<std::optional<fusion::Mounting>> loadMounting(const std::string& c
                                                             const Args& args) {
   const auto path = args.get("--mounting");
   if (!path) return std::optional<fusion::Mounting>{};
-  auto text = readTextFile(*path);
+  auto text = readWholeFile(*path);
   if (!text) return Error{"rimu " + command + ": " + text.error().message};
   auto m = fusion::Mounting::parse(*text);
   if (!m) return Error{"rimu " + command + ": " + *path + ": " + m.error().message};

@@ -26,6 +26,6 @@ add_executable(rimu
 )
 target_link_libraries(rimu PRIVATE rimu_core)
 # record, characterize --port: Qt Core + SerialPort (a QCoreApplication only in those).
-target_link_libraries(rimu PRIVATE rimu_recorder rimu_link)
+target_link_libraries(rimu PRIVATE rimu_link)
 target_link_libraries(rimu PRIVATE rimu_catalog rimu_report hdf5::hdf5)
 install(TARGETS rimu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,6 +17,7 @@
 #include "calib/Fits.h"
 #include "calib/KnownRates.h"
 #include "calib/Recording.h"
+#include "common/Files.h"
 #include "formats/FormatDetect.h"
 
 namespace rimu::cli {
@@ -154,7 +155,7 @@ int runCalibrate(int argc, char** argv, int first) {
                 2);
   std::vector<calib::KnownRate> knownRates = calib::turntableRates();
   if (const auto ratesPath = args->get("--rates")) {
-    auto text = readTextFile(*ratesPath);
+    auto text = readWholeFile(*ratesPath);
     if (!text) return fail("rimu calibrate: " + text.error().message);
     auto rates = calib::parseKnownRates(*text);
     if (!rates) return fail("rimu calibrate: " + *ratesPath + ": " + rates.error().message);
@@ -162,7 +163,7 @@ int runCalibrate(int argc, char** argv, int first) {
   }
   calib::Calibration cal;
   if (const auto inPath = args->get("--in")) {
-    auto text = readTextFile(*inPath);
+    auto text = readWholeFile(*inPath);
     if (!text) return fail("rimu calibrate: " + text.error().message);
     auto c = calib::parseCalibration(*text);
     if (!c) return fail("rimu calibrate: " + *inPath + ": " + c.error().message);

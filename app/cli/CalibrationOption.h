@@ -17,6 +17,7 @@
 
 #include "Args.h"
 #include "calib/Calibration.h"
+#include "common/Files.h"
 #include "fusion/Mounting.h"
 
 namespace rimu::cli {
@@ -33,11 +34,9 @@ inline Result<std::optional<calib::Calibration>> loadCalibration(const std::stri
                                                                  const Args& args) {
   const auto path = args.get("--calibration");
   if (!path) return std::optional<calib::Calibration>{};
-  std::ifstream in(*path, std::ios::binary);
-  if (!in) return Error{"rimu " + command + ": cannot open " + *path + ": " + std::strerror(errno)};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  auto c = calib::parseCalibration(ss.str());
+  auto text = readWholeFile(*path);
+  if (!text) return Error{"rimu " + command + ": " + text.error().message};
+  auto c = calib::parseCalibration(*text);
   if (!c) return Error{"rimu " + command + ": " + *path + ": " + c.error().message};
   return std::optional<calib::Calibration>(std::move(*c));
 }

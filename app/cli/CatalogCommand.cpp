@@ -24,6 +24,7 @@
 #include "Commands.h"
 #include "catalog/Catalog.h"
 #include "catalog/SessionDir.h"
+#include "common/Files.h"
 #include "fusion/WeightFiles.h"
 
 namespace rimu::cli {

@@ -11,7 +11,8 @@
 #include "Commands.h"
 #include "InputFile.h"
 #include "LiveRecording.h"
-#include "record/AtomicFile.h"
+#include "common/Files.h"
+#include "common/Time.h"
 #include "record/Characterization.h"
 
 namespace rimu::cli {
@@ -74,11 +75,11 @@ class Saver final : public FrameSink {
     namespace fs = std::filesystem;
     nlohmann::json summary = c_.summaryJson();
     summary["input"] = input_;
-    summary["saved_utc"] = record::isoTime(record::hostNow_s());
-    auto s = record::writeFileAtomically((fs::path(dir_) / "allan.json").string(),
+    summary["saved_utc"] = isoTime(hostNow_s());
+    auto s = writeFileAtomically((fs::path(dir_) / "allan.json").string(),
                                          c_.allanJson(input_).dump(1) + "\n");
     if (s)
-      s = record::writeFileAtomically((fs::path(dir_) / "characterization.json").string(),
+      s = writeFileAtomically((fs::path(dir_) / "characterization.json").string(),
                                       summary.dump(1) + "\n");
     if (!s && error_.empty()) error_ = s.error().message;
     return s;
@@ -204,7 +205,7 @@ int runCharacterize(int argc, char** argv, int first) {
     lo.frames = saver.get();
     lo.configuration = {{"command", "characterize"}, {"duration_s", co.duration_s}};
     lo.tickStopReason = "characterization complete";
-    double lastPrint = record::hostNow_s();
+    double lastPrint = hostNow_s();
     lo.tick = [&](double now) {
       if (!quiet && now - lastPrint >= 10) {
         lastPrint = now;

@@ -12,6 +12,7 @@
 
 #include "Args.h"
 #include "Commands.h"
+#include "common/Files.h"
 #include "fusion/WeightFiles.h"
 
 namespace rimu::cli {
@@ -35,11 +36,9 @@ int runCheck(int argc, char** argv, int first) {
   if (args->positional().size() != 1)
     return fail("rimu check: expected exactly one FILE (see 'rimu check --help')", 2);
   const std::string path = args->positional()[0];
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return fail("rimu check: " + path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  auto c = fusion::checkWeightFile(ss.str());
+  auto text = readWholeFile(path);
+  if (!text) return fail("rimu check: " + text.error().message);
+  auto c = fusion::checkWeightFile(*text);
   if (!c) return fail("rimu check: " + path + ": " + c.error().message);
   std::printf("%s: %s (%s)\n", path.c_str(), c->summary.c_str(), fusion::formatName(c->format));
   return 0;

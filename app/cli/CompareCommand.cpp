@@ -15,9 +15,10 @@
 #include "Args.h"
 #include "Commands.h"
 #include "InputFile.h"
-#include "ReadText.h"
+#include "NumberList.h"
 #include "attitude/Alignment.h"
 #include "attitude/AttitudeCompare.h"
+#include "common/Files.h"
 #include "formats/FormatDetect.h"
 
 namespace rimu::cli {
@@ -145,7 +146,7 @@ int runCompare(int argc, char** argv, int first) {
   ColumnTable T[2];
   for (int k = 0; k < 2; ++k) {
     const std::string& path = args->positional()[size_t(k)];
-    auto text = readTextFile(path);
+    auto text = readWholeFile(path);
     if (!text) return fail("rimu compare: " + text.error().message);
     auto t = attitude::parseColumnTable(*text, path);
     if (!t) return fail("rimu compare: " + t.error().message);

@@ -12,6 +12,7 @@
 
 #include "Args.h"
 #include "Commands.h"
+#include "common/Files.h"
 #include "fusion/WeightFiles.h"
 
 namespace rimu::cli {
@@ -51,45 +52,24 @@ int runExport(int argc, char** argv, int first) {
   if (!format) return fail("rimu export: --" + format.error().message, 2);
   const auto outPath = args->get("--out");
   if (!outPath) return fail("rimu export: --out FILE is required", 2);
-  if (*outPath == "-" && *format == WeightFormat::Blob)
+  if (*outPath == "-" && weightCodec(*format).binary)
     return fail("rimu export: a blob is binary: give a file for --out", 2);
   auto rate = args->number("--rate", 0, 1e-3, 1e6);
   if (!rate) return fail(rate.error().message, 2);
 
   const std::string in = args->positional()[0];
-  std::ifstream f(in, std::ios::binary);
-  if (!f) return fail("rimu export: " + in + ": cannot open: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  auto table = readWeightTable(ss.str());
+  auto text = readWholeFile(in);
+  if (!text) return fail("rimu export: " + text.error().message);
+  auto table = readWeightTable(*text);
   if (!table) return fail("rimu export: " + in + ": " + table.error().message);
 
-  std::string bytes;
-  switch (*format) {
-    case WeightFormat::Json:
-      bytes = toJson(*table);
-      break;
-    case WeightFormat::CHeader: {
-      auto h = toCHeader(*table);
-      if (!h) return fail("rimu export: " + h.error().message);
-      bytes = *h;
-      break;
-    }
-    case WeightFormat::Blob: {
-      auto b = toBlob(*table);
-      if (!b) return fail("rimu export: " + b.error().message);
-      bytes.assign(b->begin(), b->end());
-      break;
-    }
-    case WeightFormat::Kalibr: {
-      auto k = kalibrFor(*table, *rate);
-      if (!k) return fail("rimu export: " + k.error().message);
-      bytes = toKalibrYaml(*k, "from " + std::filesystem::path(in).filename().string() +
-                                   ", method " + methodName(table->method) +
-                                   (table->batch.empty() ? "" : ", batch " + table->batch));
-      break;
-    }
-  }
+  WeightEncodeOptions opt;
+  opt.rate_hz = *rate;
+  opt.comment = "from " + std::filesystem::path(in).filename().string() + ", method " +
+                methodName(table->method) + (table->batch.empty() ? "" : ", batch " + table->batch);
+  auto encoded = encodeWeights(*table, *format, opt);
+  if (!encoded) return fail("rimu export: " + encoded.error().message);
+  const std::string& bytes = *encoded;
   if (*outPath == "-") {
     std::fwrite(bytes.data(), 1, bytes.size(), stdout);
     return 0;

@@ -25,10 +25,11 @@
 #include "Args.h"
 #include "Commands.h"
 #include "InputFile.h"
+#include "common/Files.h"
+#include "common/Time.h"
 #include "formats/ChannelCollector.h"
-#include "catalog/AllanImport.h"
 #include "formats/CsvDecoder.h"
-#include "record/AtomicFile.h"
+#include "model/Cube.h"
 #include "record/Manifest.h"
 
 namespace rimu::cli {
@@ -130,7 +131,7 @@ std::optional<record::Manifest> sessionManifest(const std::string& arg) {
   if (dir.empty()) dir = ".";
   const fs::path m = dir / record::kManifestName;
   if (!fs::exists(m, ec)) return std::nullopt;
-  auto text = record::readWholeFile(m.string(), 16u << 20);
+  auto text = readWholeFile(m.string(), 16u << 20);
   if (!text) return std::nullopt;
   auto parsed = record::parseManifest(*text, m.string());
   if (!parsed) return std::nullopt;
@@ -202,7 +203,7 @@ int runExportHdf5(int argc, char** argv, int first) {
       return fail(what + " (device attributes)");
   }
   if (const auto m = sessionManifest(args->positional()[0]); m && m->start_s > 0) {
-    if (!stringAttr(file.id, "start_utc", record::isoTime(m->start_s, false)) ||
+    if (!stringAttr(file.id, "start_utc", isoTime(m->start_s, false)) ||
         !doubleAttr(file.id, "start_unix_s", m->start_s))
       return fail(what + " (start attributes)");
   }
@@ -225,7 +226,7 @@ int runExportHdf5(int argc, char** argv, int first) {
       if (b >= 1 && size_t(b) <= tee.info->boards.size()) {
         const BoardInfo& bi = tee.info->boards[size_t(b - 1)];
         if (!stringAttr(h.id, "serial", bi.serial) ||
-            !stringAttr(h.id, "face", catalog::faceName(bi.face)))
+            !stringAttr(h.id, "face", model::faceName(bi.face)))
           return false;
       }
     }

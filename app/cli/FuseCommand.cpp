@@ -14,6 +14,7 @@
 #include "CalibrationOption.h"
 #include "Commands.h"
 #include "InputFile.h"
+#include "common/Files.h"
 #include "formats/FormatDetect.h"
 #include "formats/FrameTable.h"
 #include "fusion/Comparison.h"
@@ -104,7 +105,7 @@ int runFuse(int argc, char** argv, int first) {
   auto inOpt = inputOptions("fuse", *args);
   if (!inOpt) return fail(inOpt.error().message, 2);
 
-  auto wText = readTextFile(*wPath);
+  auto wText = readWholeFile(*wPath);
   if (!wText) return fail("rimu fuse: " + wText.error().message);
   auto table = fusion::readWeightTable(*wText);
   if (!table) return fail("rimu fuse: " + *wPath + ": " + table.error().message);

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The INPUT of every command that reads data (decode, allan, fuse,
-// characterize): a file, a session directory (its manifest.json is checked and
-// names the stream, docs/recording.md) or a directory holding one .rimu
-// recording, its format named or
-// detected from the first 64 KiB, streamed through its decoder in 1 MiB
-// reads. Errors are one line, prefixed "rimu <command>: ".
+// characterize, ...): record::RecordingReader (a file, a session directory or
+// a directory holding one .rimu recording, its format named or detected),
+// with the command's input options. Errors are one line, prefixed
+// "rimu <command>: ".
 
 #include <cstdio>
 #include <memory>
@@ -17,6 +16,7 @@
 #include "common/Result.h"
 #include "formats/FormatDetect.h"
 #include "record/Manifest.h"
+#include "record/RecordingReader.h"
 
 namespace rimu::cli {
 
@@ -47,23 +47,16 @@ class InputFile {
   }
   // Feeds the whole input to the decoder and finishes it.
   Status decodeInto(FrameSink& sink);
-  const std::string& path() const { return path_; }
-  formats::Format format() const { return format_; }
-  Decoder& decoder() { return *decoder_; }
-  // A session directory's flight annotations (manifest events of kind
-  // "annotation", rimu-station), in their order, as they stand (later
-  // annotation-edit / annotation-delete events applied); empty for plain files.
-  const std::vector<record::SessionEvent>& annotations() const { return annotations_; }
+  const std::string& path() const { return reader_->path(); }
+  formats::Format format() const { return reader_->format(); }
+  Decoder& decoder() { return reader_->decoder(); }
+  // A session directory's flight annotations (record/RecordingReader.h).
+  const std::vector<record::SessionEvent>& annotations() const { return reader_->annotations(); }
 
  private:
   InputFile() = default;
-  std::string command_, path_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_{nullptr, std::fclose};
-  std::vector<uint8_t> buf_;
-  size_t n_ = 0;
-  formats::Format format_ = formats::Format::Auto;
-  std::unique_ptr<Decoder> decoder_;
-  std::vector<record::SessionEvent> annotations_;
+  std::string command_;
+  std::unique_ptr<record::RecordingReader> reader_;
 };
 
 // An output named on the command line: a file, or "-" for stdout; buffered

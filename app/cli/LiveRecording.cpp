@@ -9,11 +9,11 @@
 #include <filesystem>
 #include <memory>
 
+#include "common/Time.h"
 #include "link/Commander.h"
 #include "link/SerialSource.h"
-#include "record/AtomicFile.h"
 #include "record/Manifest.h"
-#include "session/Recorder.h"
+#include "record/Recorder.h"
 
 namespace rimu::cli {
 
@@ -23,12 +23,12 @@ void onSignal(int s) { gSignal = s; }
 
 class RecorderSink final : public link::ByteSink {
  public:
-  explicit RecorderSink(session::Recorder& r) : r_(r) {}
-  void onBytes(const uint8_t* p, size_t n) override { (void)r_.append(p, n, record::hostNow_s()); }
+  explicit RecorderSink(record::Recorder& r) : r_(r) {}
+  void onBytes(const uint8_t* p, size_t n) override { (void)r_.append(p, n, hostNow_s()); }
   double deviceTime_s() const override { return kNaN; }
 
  private:
-  session::Recorder& r_;
+  record::Recorder& r_;
 };
 }  // namespace
 
@@ -43,19 +43,19 @@ int runLive(const LiveOptions& opt) {
   const bool network = spec->kind == link::SourceSpec::Network;
   std::error_code ec;
   const bool dirExisted = fs::exists(opt.dir, ec);
-  session::RecorderOptions ro;
+  record::RecorderOptions ro;
   ro.dir = opt.dir;
   ro.resume = opt.resume;
   ro.source = {{"kind", network ? "network" : "serial"}, {"path", opt.port}};
   if (!network) ro.source["baud"] = opt.baud;
   ro.configuration = opt.configuration;
   ro.frames = opt.frames;
-  auto rec = session::Recorder::create(ro, record::hostNow_s());
+  auto rec = record::Recorder::create(ro, hostNow_s());
   if (!rec) {
     std::fprintf(stderr, "%s%s\n", who.c_str(), rec.error().message.c_str());
     return 1;
   }
-  session::Recorder& recorder = **rec;
+  record::Recorder& recorder = **rec;
 
   static int argc = 1;
   static char arg0[] = "rimu";
@@ -79,7 +79,7 @@ int runLive(const LiveOptions& opt) {
   });
   recorder.setAckHandler([&](const Ack& a) { commander.onAck(a); });
   const auto report = [&](const link::CommandResult& r) {
-    recorder.event(record::hostNow_s(), "command", r.message);
+    recorder.event(hostNow_s(), "command", r.message);
     if (!r.ok)
       std::fprintf(stderr, "%swarning: %s\n", who.c_str(), r.message.c_str());
     else if (!opt.quiet && r.type == RIMU_CMD_READ_WEIGHTS)
@@ -98,7 +98,7 @@ int runLive(const LiveOptions& opt) {
 
   QObject::connect(&source, &link::Source::opened, [&] {
     everOpened = true;
-    const double now = record::hostNow_s();
+    const double now = hostNow_s();
     recorder.linkBack(now, status().toStdString());
     if (!opt.quiet) std::fprintf(stderr, "%s%s\n", who.c_str(), qPrintable(status()));
     // On every connection: ask who it is, configure, start.
@@ -108,7 +108,7 @@ int runLive(const LiveOptions& opt) {
     if (opt.weights) commander.uploadWeights(*opt.weights, now, report);
   });
   QObject::connect(&source, &link::Source::reconnecting, [&](const QString& msg) {
-    const double now = record::hostNow_s();
+    const double now = hostNow_s();
     recorder.linkLost(now, msg.toStdString());
     commander.cancelAll("the link went away before the answer");
     std::fprintf(stderr, "%s%s\n", who.c_str(), qPrintable(msg));
@@ -118,11 +118,11 @@ int runLive(const LiveOptions& opt) {
     finish(msg.toStdString(), 1);
   });
 
-  const double t0 = record::hostNow_s();
+  const double t0 = hostNow_s();
   QTimer poll;
   poll.setInterval(100);
   QObject::connect(&poll, &QTimer::timeout, [&] {
-    const double now = record::hostNow_s();
+    const double now = hostNow_s();
     if (auto s = recorder.poll(now); !s) {
       std::fprintf(stderr, "%s%s\n", who.c_str(), s.error().message.c_str());
       return finish(s.error().message, 1);
@@ -144,7 +144,7 @@ int runLive(const LiveOptions& opt) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 
-  if (auto s = recorder.close(record::hostNow_s(), stopReason); !s) {
+  if (auto s = recorder.close(hostNow_s(), stopReason); !s) {
     if (rc == 0) std::fprintf(stderr, "%s%s\n", who.c_str(), s.error().message.c_str());
     rc = 1;
   }

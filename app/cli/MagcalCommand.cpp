@@ -11,8 +11,8 @@
 #include "CalibrationOption.h"
 #include "Commands.h"
 #include "InputFile.h"
-#include "ReadText.h"
 #include "attitude/AttitudeFeeder.h"
+#include "common/Files.h"
 #include "formats/FormatDetect.h"
 #include "fusion/Fuser.h"
 #include "fusion/WeightFiles.h"
@@ -78,7 +78,7 @@ int runMagcal(int argc, char** argv, int first) {
     return fail("rimu magcal: --source fused needs --weights W (the fusion weights)", 2);
   fusion::Mounting mounting = fusion::Mounting::defaultCube(6);
   if (const auto mPath = args->get("--mounting")) {
-    auto mText = readTextFile(*mPath);
+    auto mText = readWholeFile(*mPath);
     if (!mText) return fail("rimu magcal: " + mText.error().message);
     auto m = fusion::Mounting::parse(*mText);
     if (!m) return fail("rimu magcal: " + *mPath + ": " + m.error().message);
@@ -87,7 +87,7 @@ int runMagcal(int argc, char** argv, int first) {
   attitude::AttitudeFeeder feeder({}, source, mounting);
   std::unique_ptr<fusion::Fuser> fuser;
   if (wPath && source == "fused") {
-    auto wText = readTextFile(*wPath);
+    auto wText = readWholeFile(*wPath);
     if (!wText) return fail("rimu magcal: " + wText.error().message);
     auto table = fusion::readWeightTable(*wText);
     if (!table) return fail("rimu magcal: " + *wPath + ": " + table.error().message);

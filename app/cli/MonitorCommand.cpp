@@ -21,11 +21,11 @@
 
 #include "Args.h"
 #include "Commands.h"
+#include "common/Time.h"
 #include "link/Commander.h"
 #include "link/SerialSource.h"
 #include "link/Source.h"
 #include "protocol/RimuDecoder.h"
-#include "record/AtomicFile.h"
 #include "sim/VirtualDevice.h"
 
 namespace rimu::cli {
@@ -306,7 +306,7 @@ int runPort(const Args& args, const std::string& port) {
     everOpened = true;
     linkState.clear();
     table.note("link: " + status());
-    const double now = record::hostNow_s();
+    const double now = hostNow_s();
     if (start) {
       commander.getInfo(now, reportCommand);
       commander.start(now, reportCommand);
@@ -335,7 +335,7 @@ int runPort(const Args& args, const std::string& port) {
   QTimer poll;
   poll.setInterval(100);
   QObject::connect(&poll, &QTimer::timeout, [&] {
-    commander.poll(record::hostNow_s());
+    commander.poll(hostNow_s());
     if (gSignal.load()) return quit(0);
     if (*duration > 0 && elapsed() >= *duration) return quit(0);
   });

@@ -6,8 +6,8 @@
 #include "Args.h"
 #include "Commands.h"
 #include "LiveRecording.h"
+#include "common/Files.h"
 #include "link/Source.h"
-#include "record/AtomicFile.h"
 
 namespace rimu::cli {
 namespace {
@@ -77,7 +77,7 @@ int runRecord(int argc, char** argv, int first) {
   lo.start = !args->has("--no-start");
   lo.quiet = args->has("--quiet");
   if (auto w = args->get("--weights")) {
-    auto blob = record::readWholeFile(*w, 1 << 20);
+    auto blob = readWholeFile(*w, 1 << 20);
     if (!blob) return fail("rimu record: --weights: " + blob.error().message, 2);
     if (blob->empty() || blob->size() > RIMU_MAX_PAYLOAD)
       return fail("rimu record: --weights: " + *w + " has " + std::to_string(blob->size()) +

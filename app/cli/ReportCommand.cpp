@@ -13,7 +13,9 @@
 #include "Commands.h"
 #include "catalog/Catalog.h"
 #include "catalog/SessionDir.h"
+#include "common/Files.h"
 #include "fusion/WeightFiles.h"
+#include "model/Cube.h"
 #include "report/CatalogReport.h"
 #include "report/Report.h"
 
@@ -76,7 +78,7 @@ Result<report::ReportInput> fromSession(const std::string& path) {
       const int i = std::stoi(b.slot.substr(1)) - 1;
       if (sc.have_info && i >= 0 && size_t(i) < sc.info.boards.size()) {
         b.serial = sc.info.boards[size_t(i)].serial;
-        b.face = faceName(sc.info.boards[size_t(i)].face);
+        b.face = model::faceName(sc.info.boards[size_t(i)].face);
       }
       if (i >= 0 && size_t(i) < sc.board.size()) b.temp = sc.board[size_t(i)];
       if (i >= 0 && size_t(i) < sc.history.size()) b.temperature = sc.history[size_t(i)];

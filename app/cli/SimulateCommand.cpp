@@ -19,6 +19,7 @@
 #include "Args.h"
 #include "Commands.h"
 #include "Pty.h"
+#include "common/Files.h"
 #include "protocol/PacketFifo.h"
 #include "sim/Simulator.h"
 #include "sim/Truth.h"
@@ -51,14 +52,6 @@ const std::vector<OptionSpec> kSpecs = {
 
 std::atomic<bool> gStop{false};
 void onSignal(int) { gStop = true; }
-
-Result<std::string> readFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Error{"cannot open " + path + ": " + std::strerror(errno)};
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 int runToFile(sim::VirtualDevice& dev, const std::string& path) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::fopen(path.c_str(), "wb"), std::fclose);
@@ -160,7 +153,7 @@ int runSimulate(int argc, char** argv, int first) {
 
   sim::SimConfig cfg = sim::defaultConfig();
   if (auto path = args->get("--config")) {
-    auto text = readFile(*path);
+    auto text = readWholeFile(*path);
     if (!text) return fail("rimu simulate: " + text.error().message);
     auto parsed = sim::parseConfig(*text);
     if (!parsed) return fail("rimu simulate: " + *path + ": " + parsed.error().message);

@@ -17,6 +17,8 @@
 #include "Args.h"
 #include "Commands.h"
 #include "allan/NoiseParams.h"
+#include "common/Files.h"
+#include "common/Time.h"
 #include "fusion/Mounting.h"
 #include "fusion/WeightFiles.h"
 #include "fusion/WeightTable.h"
@@ -92,14 +94,6 @@ bool methodNeeds(Method m, int term) {
   return false;
 }
 
-Result<std::string> readText(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Error{path + ": cannot open: " + std::strerror(errno)};
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 std::string cell(const std::optional<double>& v, double scale) {
   if (!v) return "-";
   char buf[32];
@@ -141,14 +135,14 @@ int runWeights(int argc, char** argv, int first) {
   if (!method) return fail("rimu weights: --" + method.error().message, 2);
 
   const std::string allanPath = args->positional()[0];
-  auto text = readText(allanPath);
+  auto text = readWholeFile(allanPath);
   if (!text) return fail("rimu weights: " + text.error().message);
   auto noise = parseAllanJson(*text, std::filesystem::path(allanPath).filename().string());
   if (!noise) return fail("rimu weights: " + noise.error().message);
 
   Mounting mounting = Mounting::defaultCube(static_cast<int>(noise->boards.size()));
   if (auto mp = args->get("--mounting")) {
-    auto mt = readText(*mp);
+    auto mt = readWholeFile(*mp);
     if (!mt) return fail("rimu weights: " + mt.error().message);
     auto m = Mounting::parse(*mt);
     if (!m) return fail("rimu weights: " + *mp + ": " + m.error().message);
@@ -267,7 +261,7 @@ int runWeights(int argc, char** argv, int first) {
   if (!tables[chosen]) return fail("rimu weights: " + refused[chosen]);
   if (auto outPath = args->get("--out")) {
     WeightTable t = *tables[chosen];
-    t.created_utc = nowUtcIso8601();
+    t.created_utc = nowIso8601();
     std::ofstream f(*outPath, std::ios::binary);
     if (!f) return fail("rimu weights: cannot create " + *outPath + ": " + std::strerror(errno));
     f << toJson(t);

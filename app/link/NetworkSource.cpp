@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "link/NetworkSource.h"
 
+#include <QLoggingCategory>
 #include <QNetworkDatagram>
 #include <QUrl>
 
 namespace rimu::link {
 
 namespace {
+Q_LOGGING_CATEGORY(lcNetwork, "rimu.link.network")
+
 // Reconnect attempts after a TCP server went away: issue #7 asks for about
 // every 0.5 s, as for the serial link.
 constexpr int kRetryMs = 500;
@@ -45,6 +48,7 @@ NetworkSource::NetworkSource(const SourceSpec& spec, QObject* parent)
   connect(&tcp_, &QTcpSocket::connected, this, [this] {
     retry_.stop();
     announced_ = false;
+    qCInfo(lcNetwork, "%s: connected", qPrintable(describe()));
     emit opened();
   });
   connect(&tcp_, &QTcpSocket::errorOccurred, this, &NetworkSource::onTcpError);
@@ -119,6 +123,7 @@ void NetworkSource::write(const QByteArray& bytes) {
 void NetworkSource::onTcpError(QAbstractSocket::SocketError) {
   if (closing_) return;
   const QString why = tcp_.errorString();
+  qCInfo(lcNetwork, "%s: %s", qPrintable(describe()), qPrintable(why));
   if (!spec_.reconnect) {
     emit failed(tr("%1: %2").arg(describe(), why));
     return;

@@ -3,13 +3,17 @@
 
 #include <QDir>
 #include <QFileInfo>
+#include <QLoggingCategory>
 #include <algorithm>
 
 #include "formats/FormatDetect.h"
+#include "record/RecordingReader.h"
 
 namespace rimu::link {
 
 namespace {
+Q_LOGGING_CATEGORY(lcReplay, "rimu.link.replay")
+
 constexpr qint64 kChunk = 4 * 1024;
 constexpr qint64 kMaxPerTick = 4 * 1024 * 1024;  // bytes per 10 ms tick at most
 constexpr qint64 kProbe = 256 * 1024;
@@ -31,8 +35,12 @@ class TimeSink final : public FrameSink {
 };
 
 QString resolve(const QString& path) {
-  // A session directory holds stream.rimu.
-  if (QFileInfo(path).isDir()) return QDir(path).filePath(QStringLiteral("stream.rimu"));
+  // A session directory's manifest names the stream; a directory may hold one
+  // recording (record/RecordingReader.h, as every reader resolves it).
+  if (auto r = record::resolveRecording(path.toStdString()))
+    return QString::fromStdString(r->stream);
+  // A session directory with a damaged manifest: its stream is still there.
+  if (QFileInfo(path).isDir()) return QDir(path).filePath(QString::fromLatin1(record::kStreamName));
   return path;
 }
 }  // namespace
@@ -107,6 +115,8 @@ void ReplaySource::open() {
   t_s_ = anchor_s_ = std::numeric_limits<double>::quiet_NaN();
   clock_.start();
   if (!paused_) timer_.start();
+  qCInfo(lcReplay, "%s: %s, %.3f .. %.3f s", qPrintable(path_),
+         formats::formatName(format_).c_str(), start_s_, end_s_);
   emit opened();
   if (!paused_) tick();
 }

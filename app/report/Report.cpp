@@ -16,6 +16,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "allan/SlopeFit.h"
+
 namespace rimu::report {
 
 using allan::Term;
@@ -110,42 +112,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const QColor kInk(0x22, 0x22, 0x22), kGrid(0xdd, 0xdd, 0xdd), kMinor(0xf0, 0xf0, 0xf0);
 const QColor kPass(0x1b, 0x7f, 0x3b), kFail(0xc6, 0x28, 0x28), kHead(0x0b, 0x3d, 0x5c);
 
-// Slopes of the terms and where the term's value is read on its line
-// (IEEE Std 952-1997 annex C): Q at sqrt(3) s, N at 1 s, B = flat / 0.664,
-// K at 3 s, R at sqrt(2) s.
-constexpr double kSlope[5] = {-1.0, -0.5, 0.0, 0.5, 1.0};
 const char* kSlopeText[5] = {"\u22121", "\u2212\u00bd", "0", "+\u00bd", "+1"};
-// Line coefficient C (sigma = C tau^p) from the term's value.
-double lineCoeff(Term t, double v) {
-  switch (t) {
-    case Term::Q:
-      return v * std::sqrt(3.0);
-    case Term::N:
-      return v;
-    case Term::B:
-      return v * allan::kFlickerFloor;
-    case Term::K:
-      return v / std::sqrt(3.0);
-    case Term::R:
-      return v / std::sqrt(2.0);
-  }
-  return v;
-}
-double readTau(Term t) {
-  switch (t) {
-    case Term::Q:
-      return std::sqrt(3.0);
-    case Term::N:
-      return 1.0;
-    case Term::K:
-      return 3.0;
-    case Term::R:
-      return std::sqrt(2.0);
-    case Term::B:
-      return 0;
-  }
-  return 0;
-}
 
 // Deviations are shown as deg/h (gyroscope) and mg (accelerometer), the units of B.
 double devScale(allan::SensorKind k) {
@@ -398,8 +365,8 @@ void allanPlot(Doc& d, const QRectF& box, const QString& title,
     for (Term t : allan::kAllTerms) {
       const auto& ro = c.readout[size_t(t)];
       if (!ro.determined || !(ro.value_si > 0)) continue;
-      const double C = lineCoeff(t, ro.value_si) * sc;
-      const double s = kSlope[int(t)];
+      const double C = ro.value_si * allan::lineCoeffPerValue(t) * sc;
+      const double s = allan::termSlope(t);
       QColor lc = col;
       lc.setAlpha(170);
       QPen pen(lc, d.mm(0.25), Qt::DashLine);
@@ -412,7 +379,7 @@ void allanPlot(Doc& d, const QRectF& box, const QString& title,
       const QPointF touch = a.map(ro.tau_s, C * std::pow(ro.tau_s, s));
       p.drawEllipse(touch, d.mm(0.8), d.mm(0.8));
       // Where the value is read (IEEE 952): open marker with the term letter.
-      const double rt = readTau(t);
+      const double rt = allan::readoutTau(t);
       const QPointF rp = rt > 0 ? a.map(rt, C * std::pow(rt, s)) : touch;
       p.setBrush(Qt::white);
       p.drawRect(QRectF(rp.x() - d.mm(0.9), rp.y() - d.mm(0.9), d.mm(1.8), d.mm(1.8)));

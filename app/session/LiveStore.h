@@ -12,7 +12,7 @@
 #include <memory>
 #include <mutex>
 
-#include "live/LiveData.h"
+#include "data/LiveData.h"
 #include "protocol/Frames.h"
 #include "session/MinMaxPyramid.h"
 

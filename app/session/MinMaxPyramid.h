@@ -22,7 +22,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "plot/Envelope.h"
+#include "data/Envelope.h"
 
 namespace rimu::session {
 

@@ -11,7 +11,7 @@
 #include "fusion/EqualWeights.h"
 #include "link/ReplaySource.h"
 #include "record/Manifest.h"
-#include "session/Recorder.h"
+#include "record/Recorder.h"
 
 namespace rimu::session {
 
@@ -390,12 +390,12 @@ void Pipeline::startRecording(const QString& dir) {
     emit recordingChanged(true, tr("already recording to %1").arg(live_.record_dir), true);
     return;
   }
-  RecorderOptions opt;
+  record::RecorderOptions opt;
   opt.dir = QDir::cleanPath(dir).toStdString();
   opt.source = {{"kind", "rimu-station"}, {"describe", live_.source.toStdString()}};
   opt.configuration = {{"tool", "rimu-station"}, {"tool_version", RIMU_VERSION}};
   const double now = hostNow_s();
-  auto r = Recorder::create(opt, now);
+  auto r = record::Recorder::create(opt, now);
   if (!r) {
     const QString why = QString::fromStdString(r.error().message);
     live_.record_error = why;

@@ -29,9 +29,11 @@
 #include "session/Health.h"
 #include "session/LiveStore.h"
 
-namespace rimu::session {
-
+namespace rimu::record {
 class Recorder;
+}
+
+namespace rimu::session {
 
 class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   Q_OBJECT
@@ -146,7 +148,7 @@ class Pipeline final : public QObject, public link::ByteSink, public FrameSink {
   double seekFloor_s_ = -std::numeric_limits<double>::infinity();  // after a seek: frames before it are not shown
 
   // Recording (pipeline thread).
-  std::unique_ptr<Recorder> recorder_;
+  std::unique_ptr<record::Recorder> recorder_;
   QTimer recPoll_;
 
   // Annotations (any thread, under annMu_).

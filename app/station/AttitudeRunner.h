@@ -22,7 +22,7 @@
 #include <mutex>
 #include <optional>
 
-#include "attitude/AttitudeData.h"
+#include "data/AttitudeData.h"
 #include "attitude/MagCalibration.h"
 #include "common/Result.h"
 #include "station/PollingWorker.h"

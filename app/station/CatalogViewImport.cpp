@@ -15,6 +15,7 @@
 #include <cstdlib>
 
 #include "catalog/AllanImport.h"
+#include "model/Cube.h"
 #include "station/CatalogService.h"
 #include "station/CatalogView.h"
 #include "station/CatalogViewParts.h"
@@ -120,7 +121,7 @@ void CatalogView::askAndImport(std::shared_ptr<SessionFiles> files, const QStrin
     QString serial, face;
     if (info && idx >= 0 && size_t(idx) < info->boards.size()) {
       serial = q(info->boards[size_t(idx)].serial);
-      face = q(faceName(info->boards[size_t(idx)].face));
+      face = q(model::faceName(info->boards[size_t(idx)].face));
     }
     table->setItem(i, 1, new QTableWidgetItem(serial));
     table->setItem(i, 2, new QTableWidgetItem(face));

@@ -14,7 +14,7 @@
 #include <variant>
 #include <vector>
 
-#include "allan/CharacterizationData.h"
+#include "data/CharacterizationData.h"
 #include "common/Result.h"
 #include "station/PollingWorker.h"
 #include "protocol/Frames.h"

@@ -18,15 +18,9 @@
 #include <cmath>
 
 #include "link/SerialSource.h"
+#include "model/Cube.h"
 
 namespace rimu::station {
-
-namespace {
-const char* faceName(int face) {
-  static const char* names[] = {"?", "+X", "-X", "+Y", "-Y", "+Z", "-Z"};
-  return face >= 0 && face <= 6 ? names[face] : "?";
-}
-}  // namespace
 
 DevicePanel::DevicePanel(QWidget* parent) : QWidget(parent) {
   auto* v = new QVBoxLayout(this);
@@ -279,11 +273,13 @@ void DevicePanel::showHealth(const session::HealthSnapshot& h) {
                          .arg(QString::fromStdString(i.fw_build)));
   serial_->setText(QString::fromStdString(i.device_serial));
   QStringList b;
-  for (size_t k = 0; k < i.boards.size(); ++k)
+  for (size_t k = 0; k < i.boards.size(); ++k) {
+    const std::string face = model::faceName(i.boards[k].face);
     b << QStringLiteral("b%1 %2 %3")
              .arg(k + 1)
-             .arg(faceName(i.boards[k].face))
+             .arg(face.empty() ? QStringLiteral("?") : QString::fromStdString(face))
              .arg(QString::fromStdString(i.boards[k].serial));
+  }
   boards_->setText(QStringLiteral("%1: ").arg(i.boards.size()) + b.join(QStringLiteral(", ")));
   rate_->setText(tr("%1 Hz%2").arg(i.rate_hz).arg(
       (i.flags & RIMU_INFO_STREAMING) ? QString() : tr(", stopped")));

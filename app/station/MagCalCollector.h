@@ -20,7 +20,7 @@
 
 #include "attitude/MagCalibration.h"
 #include "fusion/Mounting.h"
-#include "magcal/MagCalData.h"
+#include "data/MagCalData.h"
 #include "protocol/Frames.h"
 
 namespace rimu::station {

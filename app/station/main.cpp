@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "allan/CharacterizationData.h"
+#include "data/CharacterizationData.h"
 #include "link/Source.h"
 #include "sim/SimConfig.h"
 #include "station/Benchmark.h"

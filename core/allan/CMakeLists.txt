@@ -4,5 +4,7 @@ rimu_core_library(rimu_allan
   Confidence.cpp
   NoiseParams.cpp
   Streaming.cpp
+  SlopeFit.cpp
+  Welch.cpp
 )
 target_link_libraries(rimu_allan PUBLIC Eigen3::Eigen)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Confidence intervals of the Allan characterization engine: chi-squared
-// quantiles for non-integer degrees of freedom, the Greenhall & Riley
+// bounds for non-integer degrees of freedom (quantiles: common/Chi2), the Greenhall & Riley
 // equivalent degrees of freedom (edf), power-law noise identification per tau
 // by the lag-1 autocorrelation, and chi-squared bounds on every DevPoint.
 //
@@ -28,22 +28,6 @@
 
 namespace rimu::allan {
 
-// Regularized lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a),
-// a > 0, x >= 0: power series for x < a + 1, Lentz continued fraction for
-// Q = 1 - P otherwise (the classic split, e.g. Press et al., "Numerical
-// Recipes", section 6.2; own implementation). NaN for invalid arguments.
-double regularizedGammaP(double a, double x);
-
-// Chi-squared cumulative distribution F(q; dof) = P(dof / 2, q / 2).
-double chi2Cdf(double q, double dof);
-
-// Quantile q with F(q; dof) = p of the chi-squared distribution for any real
-// dof > 0 (edf are not integers) and 0 < p < 1. Start: Wilson-Hilferty cube
-// approximation (Wilson & Hilferty 1931); refined by
-// safeguarded Newton steps on chi2Cdf inside a bracket (bisection when a step
-// leaves it) to about 1e-13 relative. NaN for p outside (0, 1) or dof <= 0.
-// E.g. chi2Quantile(0.99, 5) = 15.0863, chi2Quantile(0.999, 1) = 10.8276.
-double chi2Quantile(double p, double dof);
 
 // Equivalent degrees of freedom of a stability variance estimated from N phase
 // points, after [GR2003] sec. 4 ("EDF algorithm"): d = 2 for the Allan family

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "allan/Confidence.h"
+#include "common/Chi2.h"
 
 namespace rimu::allan {
 namespace {

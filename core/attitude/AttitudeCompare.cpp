@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include "common/Statistics.h"
+
 namespace rimu::attitude {
 
 namespace {
@@ -168,12 +170,8 @@ Result<double> estimateTimeOffset(const std::vector<double>& ta, const std::vect
                                   double max_lag_s, double dt_s) {
   if (ta.size() < 4 || tb.size() < 4) return Error{"time offset: too few samples"};
   if (!(dt_s > 0)) {
-    std::vector<double> steps;
-    for (size_t i = 1; i < ta.size(); ++i)
-      if (ta[i] > ta[i - 1]) steps.push_back(ta[i] - ta[i - 1]);
-    if (steps.empty()) return Error{"time offset: A's time does not increase"};
-    std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
-    dt_s = steps[steps.size() / 2];
+    dt_s = medianPositiveStep(ta);
+    if (std::isnan(dt_s)) return Error{"time offset: A's time does not increase"};
   }
   const double t0 = std::max(ta.front(), tb.front()), t1 = std::min(ta.back(), tb.back());
   if (!(t1 - t0 > 4 * dt_s)) return Error{"time offset: the two recordings do not overlap"};

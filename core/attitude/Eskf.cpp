@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "sim/Earth.h"
+#include "model/Earth.h"
 
 namespace rimu::attitude {
 
@@ -107,14 +107,14 @@ Status EskfParams::validate() const {
 }
 
 Eskf::Eskf(const EskfParams& p) : p_(p) {
-  sim::EarthModel earth;
+  model::EarthModel earth;
   earth.latitude_deg = p.latitude_rad * 180 / kPi;
   earth.height_m = p.height_m;
-  // WGS-84 Somigliana normal gravity (core/sim/Earth, NIMA TR8350.2 eq. 4-1).
+  // WGS-84 Somigliana normal gravity (core/model/Earth, NIMA TR8350.2 eq. 4-1).
   // Without a latitude (earth_rate off): standard gravity 9.80665 (CGPM 1901).
   g_ = p.gravity_mps2 > 0 ? p.gravity_mps2
        : p.earth_rate     ? earth.gravity_mps2()
-                          : sim::kStandardGravity_mps2;
+                          : model::kStandardGravity_mps2;
   if (p.earth_rate) wie_n_ = earth.earthRate_n();
   qTheta_ = p.gyr_arw_radps_rthz * p.gyr_arw_radps_rthz;
   // Bias instability as a first-order Gauss-Markov of std BI over the

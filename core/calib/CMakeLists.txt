@@ -8,5 +8,5 @@ rimu_core_library(rimu_calib
   MountingCheck.cpp
   KnownRates.cpp
 )
-target_link_libraries(rimu_calib PUBLIC rimu_fusion rimu_sim rimu_attitude rimu_protocol Eigen3::Eigen
+target_link_libraries(rimu_calib PUBLIC rimu_fusion rimu_model rimu_attitude rimu_protocol Eigen3::Eigen
   nlohmann_json::nlohmann_json)

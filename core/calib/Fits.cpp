@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "attitude/Alignment.h"
-#include "sim/Earth.h"
-#include "sim/Motion.h"
+#include "model/Earth.h"
+#include "model/Turntable.h"
 
 namespace rimu::calib {
 
@@ -133,7 +133,7 @@ double meanPoseTemp(const std::vector<Pose>& poses, int b) {
 }  // namespace
 
 double localGravity(double latitude_deg, double height_m) {
-  sim::EarthModel e;
+  model::EarthModel e;
   e.latitude_deg = latitude_deg;
   e.height_m = height_m;
   return e.gravity_mps2();
@@ -399,7 +399,7 @@ Result<std::string> fitGyro(const Recording& r, const std::vector<Pose>& poses, 
   if (!ref) return ref.error();
   if (poses.empty())
     return Error{"gyro: no static pose found (the bias needs the cube at rest for >= 4 s)"};
-  const double we = sim::kEarthRate_radps;
+  const double we = model::kEarthRate_radps;
   const double sl = std::sin(o.latitude_deg * kDeg);
   std::string rep;
   char buf[400];
@@ -526,10 +526,10 @@ Result<std::string> fitGyro(const Recording& r, const std::vector<Pose>& poses, 
 
 std::vector<KnownRate> turntableRates() {
   std::vector<KnownRate> out;
-  for (const auto& p : sim::turntablePlateaus()) {
+  for (const auto& p : model::turntablePlateaus()) {
     KnownRate k;
     k.w_dps[size_t(p.axis)] = p.rate_dps;
-    k.duration_s = sim::kTurntablePlateau_s;
+    k.duration_s = model::kTurntablePlateau_s;
     out.push_back(k);
   }
   return out;

@@ -77,7 +77,7 @@ Result<std::string> fitMagAlign(const Recording& r, const std::vector<Pose>& pos
                                 const FitOptions& o, Calibration& cal);
 
 // The turntable procedure of the simulator's `turntable` profile
-// (sim::turntablePlateaus: x, y, z at +-10, +-50, +-150 deg/s, 10 s each), in
+// (model::turntablePlateaus: x, y, z at +-10, +-50, +-150 deg/s, 10 s each), in
 // order. A rates file gives others (KnownRates.h, rimu calibrate --rates).
 std::vector<KnownRate> turntableRates();
 

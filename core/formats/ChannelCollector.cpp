@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "common/Statistics.h"
 #include "formats/FrameTable.h"
 #include "protocol/RimuDecoder.h"
 
@@ -147,12 +148,9 @@ void ChannelCollector::add(Source& s, double t, const double* v) {
 
 void ChannelCollector::settle(Source& s) {
   if (s.period <= 0) {
-    std::vector<double> d;
-    for (size_t i = 1; i < s.pendingT.size(); ++i)
-      if (s.pendingT[i] > s.pendingT[i - 1]) d.push_back(s.pendingT[i] - s.pendingT[i - 1]);
-    if (d.empty()) return;
-    std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-    s.period = d[d.size() / 2];
+    const double period = medianPositiveStep(s.pendingT);
+    if (std::isnan(period)) return;
+    s.period = period;
   }
   // Re-place what was held; the rows were stored as selected values.
   const size_t w = s.selected.size();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "common/Text.h"
 #include "formats/StDatalogDecoder.h"
 #include "formats/TableDecoder.h"
 #include "protocol/RimuDecoder.h"
@@ -27,40 +28,67 @@ uint64_t validPackets(Decoder& d, const uint8_t* p, size_t n) {
 }
 }  // namespace
 
-Result<Format> parseFormat(const std::string& name) {
-  if (name == "auto") return Format::Auto;
-  if (name == "rimu") return Format::Rimu;
-  if (name == "stim300") return Format::Stim300;
-  if (name == "st-datalog") return Format::StDatalog;
-  if (name == "csv") return Format::Csv;
-  if (name == "rimu-csv") return Format::Table;
-  return Error{"unknown format '" + name +
-               "' (expected auto, rimu, stim300, st-datalog, csv or rimu-csv)"};
+namespace {
+
+std::unique_ptr<Decoder> makeRimu(const DecoderOptions&) { return std::make_unique<RimuDecoder>(); }
+std::unique_ptr<Decoder> makeStim300(const DecoderOptions& o) {
+  return std::make_unique<stim300::Stim300Decoder>(o.stim300);
+}
+std::unique_ptr<Decoder> makeStDatalog(const DecoderOptions&) {
+  return std::make_unique<StDatalogDecoder>();
+}
+std::unique_ptr<Decoder> makeCsv(const DecoderOptions& o) {
+  return std::make_unique<CsvDecoder>(o.csv);
+}
+std::unique_ptr<Decoder> makeTable(const DecoderOptions&) {
+  return std::make_unique<TableDecoder>();
 }
 
+const InputFormat kFormats[] = {
+    {Format::Auto, "auto", "(default)", false, nullptr},
+    {Format::Rimu, "rimu", "", false, makeRimu},
+    {Format::Stim300, "stim300", "", false, makeStim300},
+    {Format::StDatalog, "st-datalog", "", true, makeStDatalog},
+    {Format::Csv, "csv", "", true, makeCsv},
+    {Format::Table, "rimu-csv", "(RIMU's own CSV)", true, makeTable},
+};
+
+const InputFormat& row(Format f) {
+  for (const InputFormat& r : kFormats)
+    if (r.format == f) return r;
+  return kFormats[0];  // unreachable: every enumerator has its row
+}
+
+}  // namespace
+
+std::span<const InputFormat> inputFormats() { return kFormats; }
+
 const std::vector<std::string>& formatChoices() {
-  static const std::vector<std::string> v = {"auto",       "rimu", "stim300",
-                                             "st-datalog", "csv",  "rimu-csv"};
+  static const std::vector<std::string> v = [] {
+    std::vector<std::string> names;
+    for (const InputFormat& r : kFormats) names.emplace_back(r.name);
+    return names;
+  }();
   return v;
 }
 
-std::string formatName(Format f) {
-  switch (f) {
-    case Format::Rimu:
-      return "rimu";
-    case Format::Stim300:
-      return "stim300";
-    case Format::StDatalog:
-      return "st-datalog";
-    case Format::Csv:
-      return "csv";
-    case Format::Table:
-      return "rimu-csv";
-    case Format::Auto:
-      break;
-  }
-  return "auto";
+Result<Format> parseFormat(const std::string& name) {
+  for (const InputFormat& r : kFormats)
+    if (name == r.name) return r.format;
+  return Error{"unknown format '" + name + "' (expected " + listWithOr(formatChoices()) + ")"};
 }
+
+std::string formatHelp() {
+  std::string h = "input format:";
+  for (const InputFormat& r : kFormats) {
+    h += &r == &kFormats[0] ? " " : ", ";
+    h += r.name;
+    if (*r.note) h += std::string(" ") + r.note;
+  }
+  return h;
+}
+
+std::string formatName(Format f) { return row(f).name; }
 
 Format detectFormat(const uint8_t* p, size_t n) {
   if (n == 0) return Format::Auto;
@@ -102,9 +130,7 @@ Result<Format> identifyFormat(const uint8_t* head, size_t n, Format requested) {
                "with --format"};
 }
 
-bool isTextFormat(Format f) {
-  return f == Format::Csv || f == Format::StDatalog || f == Format::Table;
-}
+bool isTextFormat(Format f) { return row(f).text; }
 
 size_t textHeaderLength(Format f, const uint8_t* head, size_t n) {
   if (!isTextFormat(f)) return 0;
@@ -113,21 +139,8 @@ size_t textHeaderLength(Format f, const uint8_t* head, size_t n) {
 }
 
 std::unique_ptr<Decoder> makeDecoder(Format f, const DecoderOptions& opt) {
-  switch (f) {
-    case Format::Rimu:
-      return std::make_unique<RimuDecoder>();
-    case Format::Stim300:
-      return std::make_unique<stim300::Stim300Decoder>(opt.stim300);
-    case Format::StDatalog:
-      return std::make_unique<StDatalogDecoder>();
-    case Format::Csv:
-      return std::make_unique<CsvDecoder>(opt.csv);
-    case Format::Table:
-      return std::make_unique<TableDecoder>();
-    case Format::Auto:
-      break;
-  }
-  return nullptr;
+  const InputFormat& r = row(f);
+  return r.make ? r.make(opt) : nullptr;
 }
 
 }  // namespace rimu::formats

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Which decoder reads a file: by name (--format) or by looking at its first
-// bytes (auto).
+// bytes (auto). One table of the input formats: a new format is one row in
+// FormatDetect.cpp (and its detection in detectFormat), nothing else.
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,10 +18,22 @@ namespace rimu::formats {
 
 enum class Format { Auto, Rimu, Stim300, StDatalog, Csv, Table };
 
+struct DecoderOptions;
+struct InputFormat {
+  Format format;
+  const char* name;  // --format value: auto, rimu, stim300, st-datalog, csv, rimu-csv
+  const char* note;  // shown after the name in the --format help, or ""
+  bool text;         // a text format: a header line, then data lines
+  std::unique_ptr<Decoder> (*make)(const DecoderOptions& opt);  // nullptr for auto
+};
+std::span<const InputFormat> inputFormats();  // in Format order
+
 // auto|rimu|stim300|st-datalog|csv|rimu-csv (rimu-csv: RIMU's own CSV table,
 // formats/TableDecoder.h)
 Result<Format> parseFormat(const std::string& name);
 const std::vector<std::string>& formatChoices();  // for --format
+// "input format: auto (default), rimu, ..." for every command's --format help.
+std::string formatHelp();
 std::string formatName(Format f);
 
 // Looks at the first bytes of a file (64 KiB is plenty). Text files are

@@ -5,9 +5,13 @@ rimu_core_library(rimu_fusion
   Mounting.cpp
   WeightTable.cpp
   WeightFiles.cpp
+  WeightsBlob.cpp
+  WeightsCHeader.cpp
+  WeightsJson.cpp
+  WeightsKalibr.cpp
   Fuser.cpp
   FaultDetector.cpp
   Comparison.cpp
 )
-target_link_libraries(rimu_fusion PUBLIC rimu_allan rimu_formats rimu_protocol Eigen3::Eigen
+target_link_libraries(rimu_fusion PUBLIC rimu_model rimu_allan rimu_formats rimu_protocol Eigen3::Eigen
   nlohmann_json::nlohmann_json)

@@ -5,6 +5,8 @@
 #include <bit>
 #include <cmath>
 
+#include "common/Chi2.h"
+
 namespace rimu::fusion {
 
 const char* faultReasonName(FaultReason r) {
@@ -29,62 +31,6 @@ const char* faultReasonName(FaultReason r) {
   return "none";
 }
 
-namespace {
-
-// Regularised lower incomplete gamma P(a, x) by its power series (x < a + 1)
-// and the upper one Q(a, x) by its continued fraction (Legendre's, evaluated
-// with the modified Lentz method), the textbook pair (Abramowitz & Stegun
-// 6.5.29 and 6.5.31). Both are accurate to a few ulp times the iteration
-// count for the degrees of freedom used here.
-double lowerSeries(double a, double x) {
-  double term = 1.0 / a, sum = term;
-  for (int n = 1; n < 10000; ++n) {
-    term *= x / (a + n);
-    sum += term;
-    if (std::abs(term) < std::abs(sum) * 1e-16) break;
-  }
-  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
-}
-
-double upperFraction(double a, double x) {
-  constexpr double tiny = 1e-300;
-  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
-  for (int i = 1; i < 10000; ++i) {
-    const double an = -i * (i - a);
-    b += 2;
-    d = an * d + b;
-    if (std::abs(d) < tiny) d = tiny;
-    c = b + an / c;
-    if (std::abs(c) < tiny) c = tiny;
-    d = 1 / d;
-    const double del = d * c;
-    h *= del;
-    if (std::abs(del - 1) < 1e-16) break;
-  }
-  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
-}
-
-double gammaQ(double a, double x) {
-  if (x <= 0) return 1;
-  if (x < a + 1) return 1 - lowerSeries(a, x);
-  return upperFraction(a, x);
-}
-
-}  // namespace
-
-double chiSquaredSurvival(double x, double dof) { return gammaQ(dof / 2, x / 2); }
-
-double chiSquaredUpperQuantile(double p, double dof) {
-  if (!(p > 0 && p < 1) || !(dof > 0)) return kNaN;
-  double lo = 0, hi = dof + 10 * std::sqrt(2 * dof) + 10;
-  while (chiSquaredSurvival(hi, dof) > p) hi *= 2;
-  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (chiSquaredSurvival(mid, dof) > p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 FaultDetector::FaultDetector(const std::array<std::vector<std::array<double, 3>>, kSensors>& w,
                              double rate_hz, const FdiConfig& cfg)
     : rate_hz_(rate_hz > 0 ? rate_hz : 125), cfg_(cfg) {
@@ -98,7 +44,7 @@ FaultDetector::FaultDetector(const std::array<std::vector<std::array<double, 3>>
   ring_.assign(cold_.size() * size_t(M_), 0.0);
   thr_.assign(size_t(M_) + 1, 0.0);
   const double pfa = std::clamp(cfg_.false_alarm, 1e-300, 0.5);
-  for (int m = 1; m <= M_; ++m) thr_[size_t(m)] = chiSquaredUpperQuantile(pfa, m);
+  for (int m = 1; m <= M_; ++m) thr_[size_t(m)] = chi2UpperQuantile(pfa, m);
   for (int s = 0; s < kSensors; ++s)
     for (int k = 0; k < 3; ++k) {
       Lane& L = lane(Sensor(s), k);

@@ -118,13 +118,6 @@ struct FdiConfig {
   std::array<double, 3> var_floor{1e-12, 1e-10, 1e-6};
 };
 
-// Upper quantile of the chi-squared distribution: x with P(X > x) = p for
-// X ~ chi^2(dof). 0 < p < 1, dof >= 1. hardware.md 4.2 lists reference values
-// (dof 5: 1e-3 -> 20.52).
-double chiSquaredUpperQuantile(double p, double dof);
-// P(X > x) for X ~ chi^2(dof).
-double chiSquaredSurvival(double x, double dof);
-
 // Counts consecutive fresh samples with identical values, per sensor axis.
 struct StuckCounter {
   Vec3 last = kNaN3;

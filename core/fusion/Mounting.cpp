@@ -9,32 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "model/Cube.h"
+
 namespace rimu::fusion {
 namespace {
 
 using nlohmann::json;
 
-struct Face {
-  const char* name;
-  int code;  // RIMU_FACE_*
-  double r[3][3];
-  double normal[3];
-};
-
-// hardware.md 3.1 (= docs/sim-config.md "Default faces"): R_bs rows; each
-// board has its sensor z axis outward.
-const Face kFaces[] = {
-    {"+X", RIMU_FACE_PX, {{0, 0, 1}, {0, 1, 0}, {-1, 0, 0}}, {1, 0, 0}},
-    {"-X", RIMU_FACE_NX, {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}, {-1, 0, 0}},
-    {"+Y", RIMU_FACE_PY, {{1, 0, 0}, {0, 0, 1}, {0, -1, 0}}, {0, 1, 0}},
-    {"-Y", RIMU_FACE_NY, {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {0, -1, 0}},
-    {"+Z", RIMU_FACE_PZ, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {0, 0, 1}},
-    {"-Z", RIMU_FACE_NZ, {{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}, {0, 0, -1}},
-};
-
-// Board centre distance from the cube centre: half the 5 cm edge plus PCB and
-// die height (hardware.md 3.1: 25-28 mm; the simulator's 0.027 m).
-constexpr double kBoardOffset_m = 0.027;
 // Largest plausible lever arm: the cube is 5 cm; a metre means a unit mix-up.
 constexpr double kMaxPosition_m = 1.0;
 
@@ -104,7 +85,8 @@ Result<std::pair<int, int>> axisFor(const std::vector<BoardMounting>& boards, si
 
 Eigen::Matrix3d sensorTileMagSwap() {
   Eigen::Matrix3d P;
-  P << 0, 1, 0, 1, 0, 0, 0, 0, 1;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) P(r, c) = model::kSensorTileMagSwap[r][c];
   return P;
 }
 
@@ -114,13 +96,12 @@ Result<BoardMounting> faceMounting(const std::string& face) {
     b.R_bm = sensorTileMagSwap();
     return b;
   }
-  for (const Face& f : kFaces) {
-    if (face != f.name) continue;
-    b.face = f.name;
+  if (const model::CubeFace* f = model::cubeFace(face)) {
+    b.face = f->name;
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) b.R_bs(r, c) = f.r[r][c];
+      for (int c = 0; c < 3; ++c) b.R_bs(r, c) = f->R_bs[r][c];
     b.R_bm = b.R_bs * sensorTileMagSwap();
-    b.r_m = kBoardOffset_m * Eigen::Vector3d(f.normal[0], f.normal[1], f.normal[2]);
+    b.r_m = model::kBoardOffset_m * Eigen::Vector3d(f->normal[0], f->normal[1], f->normal[2]);
     return b;
   }
   return Error{"expected a face +X, -X, +Y, -Y, +Z, -Z or none, got \"" + face + "\""};
@@ -157,14 +138,13 @@ Result<std::pair<int, int>> signedPermutationAxis(const Eigen::Matrix3d& R, int 
 }
 
 Mounting Mounting::defaultCube(int n_boards) {
-  static const char* const kOrder[6] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
   if (n_boards < 1) n_boards = 1;
   if (n_boards > kMaxBoards) n_boards = kMaxBoards;
   Mounting m;
   for (int i = 0; i < n_boards; ++i) {
     // Boards beyond the six faces sit at the centre, unrotated, as in the
     // simulator's "none" face.
-    BoardMounting b = *faceMounting(i < 6 ? kOrder[i] : "none");
+    BoardMounting b = *faceMounting(i < 6 ? model::kCubeFaces[i].name : "none");
     b.id = numbered("b", static_cast<size_t>(i) + 1);
     m.boards.push_back(std::move(b));
   }
@@ -178,9 +158,7 @@ Result<Mounting> Mounting::fromDeviceInfo(const DeviceInfo& info) {
   Mounting m;
   for (size_t i = 0; i < info.boards.size(); ++i) {
     const BoardInfo& bi = info.boards[i];
-    const Face* face = nullptr;
-    for (const Face& f : kFaces)
-      if (f.code == bi.face) face = &f;
+    const model::CubeFace* face = model::cubeFace(int(bi.face));
     const std::string id = numbered("b", i + 1);
     if (!face)
       return Error{"DEVICE_INFO: board " + id + " (serial \"" + bi.serial + "\"): face code " +

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ namespace rimu::fusion {
 enum class WeightFormat { Json, CHeader, Blob, Kalibr };
 const char* formatName(WeightFormat f);  // "json", "c-header", "blob", "kalibr"
 Result<WeightFormat> parseWeightFormat(const std::string& name);
+struct CheckedFile;
 
 inline constexpr int kWeightsSchemaVersion = 1;
 inline constexpr uint16_t kBlobVersion = 1;
@@ -82,7 +84,26 @@ Result<CheckedFile> checkWeightFile(const std::string& bytes);
 // reads); a Kalibr file is refused (it holds no weights).
 Result<WeightTable> readWeightTable(const std::string& bytes);
 
-// Current time as ISO 8601 UTC, "2025-01-31T12:34:56Z".
-std::string nowUtcIso8601();
+// --- The codec table: one row per format, what every writer and reader uses --
+// A new format is one row here and one file beside WeightFiles.cpp.
+struct WeightEncodeOptions {
+  double rate_hz = 0;   // kalibr update_rate [Hz]; <= 0: the table's rate
+  std::string comment;  // kalibr: a comment line (provenance)
+};
+struct WeightCodec {
+  WeightFormat format;
+  const char* name;    // --format value: "json", "c-header", "blob", "kalibr"
+  const char* suffix;  // file name suffix: ".json", ".h", ".bin", ".yaml"
+  const char* title;   // "weights JSON", "C header", "RIMW blob", "Kalibr imu.yaml"
+  bool binary;         // not for a terminal (stdout)
+  bool (*detect)(const std::string& bytes);  // exclusive: at most one row says yes
+  Result<std::string> (*encode)(const WeightTable& t, const WeightEncodeOptions& o);
+  Result<CheckedFile> (*check)(const std::string& bytes);  // parse and validate
+};
+std::span<const WeightCodec> weightCodecs();  // in WeightFormat order
+const WeightCodec& weightCodec(WeightFormat f);
+// The table in format f; validated first, the Error prefixed with the format.
+Result<std::string> encodeWeights(const WeightTable& t, WeightFormat f,
+                                  const WeightEncodeOptions& o = {});
 
 }  // namespace rimu::fusion

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/Statistics.h"
+
 namespace rimu::record {
 
 using nlohmann::json;
@@ -128,10 +130,10 @@ void Characterization::probe(const SensorFrame& f) {
   if (!probe_.empty() && f.t_s <= probe_.back().t_s) return;
   probe_.push_back(f);
   if (probe_.size() < kProbeFrames) return;
-  std::vector<double> steps;
-  for (size_t i = 1; i < probe_.size(); ++i) steps.push_back(probe_[i].t_s - probe_[i - 1].t_s);
-  std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
-  const double dt = steps[steps.size() / 2];
+  std::vector<double> t;
+  t.reserve(probe_.size());
+  for (const auto& p : probe_) t.push_back(p.t_s);
+  const double dt = medianPositiveStep(t);  // every step is positive: see above
   if (!(dt > 0) || !std::isfinite(dt)) {
     error_ = "the recording has no DEVICE_INFO and its time stamps give no rate";
     return;

@@ -2,10 +2,10 @@
 #include "record/Manifest.h"
 
 #include "common/JsonDescribe.h"
+#include "common/Time.h"
 
 #include <cmath>
 
-#include "record/AtomicFile.h"
 
 namespace rimu::record {
 

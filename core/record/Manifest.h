@@ -3,7 +3,7 @@
 // manifest.json of a session directory (docs/recording.md): what was
 // recorded, from where, when, with which device, and every loss of the link
 // as a gap {start_s, end_s, reason} in host time (Unix seconds). The recorder
-// rewrites it atomically (record/AtomicFile.h); parseManifest() reads it back
+// rewrites it atomically (common/Files.h); parseManifest() reads it back
 // and refuses anything malformed with one line naming the field.
 #include <cstdint>
 #include <optional>

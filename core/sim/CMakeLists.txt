@@ -6,9 +6,8 @@ rimu_core_library(rimu_sim
   SensorModels.cpp
   Faults.cpp
   Simulator.cpp
-  Earth.cpp
   Motion.cpp
   Truth.cpp
 )
-target_link_libraries(rimu_sim PUBLIC rimu_protocol Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(rimu_sim PUBLIC rimu_model rimu_protocol Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_sources(rimu_sim PRIVATE VirtualDevice.cpp)

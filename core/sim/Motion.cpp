@@ -7,7 +7,8 @@
 #include <numbers>
 #include <utility>
 
-#include "sim/Earth.h"
+#include "model/Earth.h"
+#include "model/Turntable.h"
 
 namespace rimu::sim {
 
@@ -295,7 +296,7 @@ class ScriptedProfile final : public MotionProfile {
       if (t > p.t0 && t < p.t0 + p.tr.duration_s()) av += p.tr.eval(t - p.t0).value;
     }
     const V3 c = rotate(qScript, unit(2));
-    const double thrust = (kStandardGravity_mps2 - av) / std::max(c.z, 0.1);
+    const double thrust = (model::kStandardGravity_mps2 - av) / std::max(c.z, 0.1);
     return {-thrust * c.x, -thrust * c.y, av};
   }
 
@@ -309,11 +310,11 @@ class ScriptedProfile final : public MotionProfile {
 
 AttitudeScript turntableScript() {
   AttitudeScript s;
-  s.rest(kTurntableLead_s);
-  for (const TurntablePlateau& p : turntablePlateaus()) {
+  s.rest(model::kTurntableLead_s);
+  for (const model::TurntablePlateau& p : model::turntablePlateaus()) {
     s.add(Eigen::Vector3d::Unit(p.axis),
-          Trapezoid{kTurntableRamp_s, kTurntablePlateau_s, p.rate_dps * kDeg});
-    s.rest(kTurntableRest_s);
+          Trapezoid{model::kTurntableRamp_s, model::kTurntablePlateau_s, p.rate_dps * kDeg});
+    s.rest(model::kTurntableRest_s);
   }
   return s;
 }
@@ -416,14 +417,6 @@ std::unique_ptr<MotionProfile> flightProfile(double heading_deg) {
 }
 
 }  // namespace
-
-std::vector<TurntablePlateau> turntablePlateaus() {
-  std::vector<TurntablePlateau> out;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (double r : {10.0, -10.0, 50.0, -50.0, 150.0, -150.0}) out.push_back({axis, r});
-  }
-  return out;
-}
 
 std::vector<Eigen::Vector3d> tumblePoses_hpr_deg() {
   // Body (1,1,1)/sqrt(3) down: roll 45, pitch -atan(1/sqrt(2)).

@@ -52,7 +52,7 @@ class MotionProfile {
 // static: level at the initial heading, all rates and accelerations zero.
 //
 // turntable (311 s): 5 s rest, then for body axis x, then y, then z, the six
-// plateaus of turntablePlateaus() in order (+10, -10, +50, -50, +150,
+// plateaus of model::turntablePlateaus() in order (+10, -10, +50, -50, +150,
 // -150 deg/s), each: 1 s ramp up, 10 s plateau, 1 s ramp down, 5 s rest.
 // Each +/- pair cancels, so the cube is back at its start pose after every
 // pair. The peak angular acceleration is 150 deg/s * 1.875 / 1 s.
@@ -73,24 +73,13 @@ class MotionProfile {
 // rest. The horizontal acceleration is the drone's: the thrust is along body
 // -z (of the scripted attitude, wobble excluded) and balances gravity plus the
 // scripted vertical acceleration, so a tilt accelerates the drone the way it
-// leans (a = g0 tan(tilt) in level flight, g0 = kStandardGravity_mps2).
+// leans (a = g0 tan(tilt) in level flight, g0 = model::kStandardGravity_mps2).
 // Every manoeuvre is mirrored, so the velocity ends at zero and the drone
 // lands where it took off. 136 s in all; peak rate ~185 deg/s (with wobble),
 // peak angular acceleration ~34 rad/s^2, peak specific force ~1.2 g.
 Result<std::unique_ptr<MotionProfile>> makeMotionProfile(const std::string& name,
                                                          double initial_heading_deg = 0.0);
 std::vector<std::string> motionProfileNames();
-
-// The documented turntable plateaus, in script order for each axis.
-struct TurntablePlateau {
-  int axis = 0;  // 0 = body x, 1 = y, 2 = z
-  double rate_dps = 0;
-};
-std::vector<TurntablePlateau> turntablePlateaus();  // 18 entries: x, y, z times 6 rates
-inline constexpr double kTurntableLead_s = 5.0;     // rest before the first ramp
-inline constexpr double kTurntableRamp_s = 1.0;
-inline constexpr double kTurntablePlateau_s = 10.0;
-inline constexpr double kTurntableRest_s = 5.0;
 
 // The documented tumble poses as (heading, pitch, roll) in degrees, ZYX Euler,
 // before the initial heading is applied (21 poses, 293 s in all):

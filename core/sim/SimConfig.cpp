@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 
+#include "model/Cube.h"
 #include "protocol/Stim300.h"
 
 namespace rimu::sim {
@@ -56,27 +57,6 @@ double accMgPerLsb(int fs) {
 
 namespace {
 
-struct FaceMount {
-  const char* name;
-  Mat3 r;
-  Vec3 normal;
-};
-
-// hardware.md 3.1: R_bs rows; each board has its sensor z axis outward.
-const FaceMount kFaces[] = {
-    {"+X", {{{0, 0, 1}, {0, 1, 0}, {-1, 0, 0}}}, {1, 0, 0}},
-    {"-X", {{{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}}, {-1, 0, 0}},
-    {"+Y", {{{1, 0, 0}, {0, 0, 1}, {0, -1, 0}}}, {0, 1, 0}},
-    {"-Y", {{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}}, {0, -1, 0}},
-    {"+Z", {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, {0, 0, 1}},
-    {"-Z", {{{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}}, {0, 0, -1}},
-    {"none", kIdentity3, {0, 0, 0}},
-};
-
-// Board centre distance from the cube centre: 5 cm cube, half edge + PCB/die
-// height (hardware.md 3.1: 25-28 mm).
-constexpr double kBoardOffset_m = 0.027;
-
 // prefix + n (built by appending: gcc 12 warns falsely on "literal" + string).
 std::string numbered(const char* prefix, size_t n) {
   std::string s(prefix);
@@ -91,11 +71,6 @@ Mat3 mul(const Mat3& a, const Mat3& b) {
       for (int k = 0; k < 3; ++k) c[i][j] += a[i][k] * b[k][j];
   return c;
 }
-
-// LSM303AGR magnetometer axes relative to the LSM6DSM axes on the SensorTile
-// (hardware.md 2.4: mag_x = acc_y, mag_y = acc_x, z same): a signed
-// permutation with det -1.
-constexpr Mat3 kMagSwap{{{0, 1, 0}, {1, 0, 0}, {0, 0, 1}}};
 
 struct Levels {
   Vec3 arw, bi, rrw, vrw, abi, arrw;
@@ -210,13 +185,20 @@ const Levels kBoardLevels[6] = {
 }  // namespace
 
 Result<BoardConfig> typicalBoard(const std::string& face) {
-  for (const auto& f : kFaces) {
-    if (face != f.name) continue;
+  const model::CubeFace* f = model::cubeFace(face);
+  if (f || face == "none") {
     BoardConfig b;
-    b.face = f.name;
-    b.rotation = f.r;
-    b.mag_rotation = mul(f.r, kMagSwap);
-    for (int k = 0; k < 3; ++k) b.position_m[k] = kBoardOffset_m * f.normal[k];
+    b.face = f ? f->name : "none";
+    b.rotation = kIdentity3;
+    if (f)
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) b.rotation[size_t(r)][size_t(c)] = f->R_bs[r][c];
+    Mat3 swap{};  // the SensorTile's magnetometer axes (det -1)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) swap[size_t(r)][size_t(c)] = model::kSensorTileMagSwap[r][c];
+    b.mag_rotation = mul(b.rotation, swap);
+    for (int k = 0; k < 3; ++k)
+      b.position_m[size_t(k)] = f ? model::kBoardOffset_m * f->normal[k] : 0.0;
     b.gyr.arw = {0.2, 0.2, 0.2};
     b.gyr.bi = {5, 5, 5};
     b.gyr.rrw = {1.5, 1.5, 1.5};
@@ -233,9 +215,8 @@ Result<BoardConfig> typicalBoard(const std::string& face) {
 
 SimConfig defaultConfig() {
   SimConfig c;
-  const char* faces[6] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
   for (int i = 0; i < 6; ++i) {
-    BoardConfig b = typicalBoard(faces[i]).value();
+    BoardConfig b = typicalBoard(model::kCubeFaces[i].name).value();
     const Levels& l = kBoardLevels[i];
     b.id = numbered("b", static_cast<size_t>(i) + 1);
     b.serial = numbered("SIM-B", static_cast<size_t>(i) + 1);

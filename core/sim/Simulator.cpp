@@ -8,8 +8,9 @@
 #include <cstdio>
 #include <optional>
 
+#include "model/Cube.h"
 #include "protocol/rimu_protocol.h"
-#include "sim/Earth.h"
+#include "model/Earth.h"
 #include "sim/Faults.h"
 #include "sim/SensorModels.h"
 
@@ -23,16 +24,6 @@ namespace {
 // must fit the link: 10..1000 Hz.
 constexpr double kMinRate_hz = 10, kMaxRate_hz = 1000;
 constexpr double kStaticDefaultDuration_s = 120;
-
-uint8_t faceCode(const std::string& f) {
-  if (f == "+X") return RIMU_FACE_PX;
-  if (f == "-X") return RIMU_FACE_NX;
-  if (f == "+Y") return RIMU_FACE_PY;
-  if (f == "-Y") return RIMU_FACE_NY;
-  if (f == "+Z") return RIMU_FACE_PZ;
-  if (f == "-Z") return RIMU_FACE_NZ;
-  return RIMU_FACE_UNKNOWN;
-}
 
 void copyText(char* dst, size_t n, const std::string& s) {
   for (size_t i = 0; i < n; ++i) dst[i] = i < s.size() ? s[i] : '\0';
@@ -97,7 +88,7 @@ class SimulatorImpl final : public Simulator {
     for (size_t i = 0; i < cfg.boards.size(); ++i) {
       rimu_board_info& b = binfo_[i];
       copyText(b.serial, sizeof b.serial, cfg.boards[i].serial);
-      b.face = faceCode(cfg.boards[i].face);
+      b.face = model::faceCode(cfg.boards[i].face);
       b.acc_fs_g = static_cast<uint8_t>(cfg.sensors.acc_fs_g);
       b.gyr_fs_dps = static_cast<uint16_t>(cfg.sensors.gyr_fs_dps);
       b.mag_fs_gauss = static_cast<uint8_t>(kMagFsGauss);
@@ -238,7 +229,7 @@ class SimulatorImpl final : public Simulator {
   SimConfig cfg_;
   SimOptions opt_;
   std::unique_ptr<MotionProfile> motion_;
-  EarthModel earth_;
+  model::EarthModel earth_;
   Eigen::Vector3d g_n_, we_n_, m_n_;
   std::vector<BoardModel> boards_;
   std::optional<Stim300Model> stim_;

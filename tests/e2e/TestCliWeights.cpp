@@ -100,7 +100,8 @@ class TestCliWeights : public QObject {
                             "got \"median\"\n"));
     r = runCli({"weights", path("missing.json"), "--method", "equal"});
     QCOMPARE(r.exitCode, 1);
-    QVERIFY(r.err.startsWith("rimu weights: " + path("missing.json") + ": cannot open: "));
+    QVERIFY2(r.err.startsWith("rimu weights: cannot open " + path("missing.json") + ": "),
+             qPrintable(r.err));
   }
 
   void notDeterminedIsRefusedWithTheReason() {

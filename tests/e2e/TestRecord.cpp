@@ -18,8 +18,8 @@
 
 #include "CliRunner.h"
 #include "CollectingSink.h"
+#include "common/Time.h"
 #include "protocol/RimuDecoder.h"
-#include "record/AtomicFile.h"
 #include "record/Manifest.h"
 
 using namespace rimu;
@@ -209,13 +209,13 @@ class TestRecord : public QObject {
     QVERIFY(rec.waitForStarted(5000));
     uint64_t fromA = 0;
     QVERIFY(waitForRecorded(out, [&](const Decoded& d) { return (fromA = d.frames) > 200; }));
-    const double killed_s = record::hostNow_s();
+    const double killed_s = hostNow_s();
     ::kill(pid_t(a.processId()), SIGKILL);  // the device vanishes, the link dangles
     QVERIFY(a.waitForFinished(5000));
     // The recorder notices (the manifest says so at once), then a new pty
     // comes up behind the same name.
     QTRY_VERIFY_WITH_TIMEOUT(manifestHasEvent(out, "link-lost"), 30000);
-    const double restarted_s = record::hostNow_s();
+    const double restarted_s = hostNow_s();
     QVERIFY(startSim(b, link, 1));
     QTRY_VERIFY_WITH_TIMEOUT(manifestHasEvent(out, "reconnected"), 30000);
     QVERIFY(waitForRecorded(out, [&](const Decoded& d) { return d.frames > fromA + 200; }));

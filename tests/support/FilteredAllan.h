@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "allan/Confidence.h"
+#include "common/Chi2.h"
 #include "allan/NoiseParams.h"
 
 namespace rimu::test {
@@ -71,8 +72,8 @@ inline allan::DevResult filteredKneeCurve(const FilteredCurveSpec& c) {
     p.edf = std::max(1.0, (3.0 * (Np - 1.0) / (2.0 * M) - 2.0 * (Np - 2.0) / Np) * 4.0 * M * M /
                               (4.0 * M * M + 5.0));
     p.n = c.samples + 1 - 2 * static_cast<uint64_t>(m);
-    p.lo = p.dev * std::sqrt(p.edf / allan::chi2Quantile(0.5 + 0.683 / 2, p.edf));
-    p.hi = p.dev * std::sqrt(p.edf / allan::chi2Quantile(0.5 - 0.683 / 2, p.edf));
+    p.lo = p.dev * std::sqrt(p.edf / rimu::chi2Quantile(0.5 + 0.683 / 2, p.edf));
+    p.hi = p.dev * std::sqrt(p.edf / rimu::chi2Quantile(0.5 - 0.683 / 2, p.edf));
     out.points.push_back(p);
   }
   return out;

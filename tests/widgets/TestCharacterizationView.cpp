@@ -72,15 +72,15 @@ class TestCharacterizationView : public QObject {
  private slots:
   void slopeFitReadsTheModelTerms() {
     const allan::DevResult c = modelCurve(2e-4, 0, 0);  // pure white noise
-    const SlopeFitResult n = fitSlope(c, regionAround(allan::Term::N, 1.0));
+    const allan::SlopeFitResult n = allan::fitSlope(c, allan::regionAround(allan::Term::N, 1.0));
     QVERIFY(n.ok);
     QVERIFY2(std::abs(n.value_si / 2e-4 - 1) < 1e-9, qPrintable(QString::number(n.value_si)));
     QCOMPARE(n.points, 2);  // 0.512 and 1.024 s in [0.5, 2]
     QVERIFY(n.lo_si < n.value_si && n.hi_si > n.value_si);
     const allan::DevResult flat = modelCurve(0, 3e-5, 0);  // flicker floor only
-    const SlopeFitResult b = fitSlope(flat, regionAround(allan::Term::B, 100));
+    const allan::SlopeFitResult b = allan::fitSlope(flat, allan::regionAround(allan::Term::B, 100));
     QVERIFY(std::abs(b.value_si / 3e-5 - 1) < 1e-9);
-    QVERIFY(!fitSlope(c, {allan::Term::K, 1e6, 2e6}).ok);
+    QVERIFY(!allan::fitSlope(c, {allan::Term::K, 1e6, 2e6}).ok);
   }
 
   void showsCurvesMarkersAndTables() {
@@ -93,7 +93,7 @@ class TestCharacterizationView : public QObject {
     QCOMPARE(v.markerChannel(), QString("b1.gyr.x"));
     // The N read-out at its default region is close to the model's N (1e-4
     // rad/s/sqrt(Hz) = 0.344 deg/sqrt(h)), in display units.
-    const SlopeFitResult n = v.markerFit(allan::Term::N);
+    const allan::SlopeFitResult n = v.markerFit(allan::Term::N);
     QVERIFY(n.ok);
     const QString shown = v.markerTable()->item(1, 3)->text();
     QCOMPARE(v.markerTable()->item(1, 5)->text(), QString("deg/sqrt(h)"));
@@ -167,9 +167,9 @@ class TestCharacterizationView : public QObject {
     s.curves[0] = modelCurve(1e-4, 1e-5, 0);
     v.showSnapshot(s);
     CurvePlot* plot = v.allanPlot();
-    v.setMarkerRegion(regionAround(allan::Term::N, 20.0));  // where the floor biases N
-    const SlopeRegion r0 = v.markerRegion(allan::Term::N);
-    const SlopeFitResult f0 = v.markerFit(allan::Term::N);
+    v.setMarkerRegion(allan::regionAround(allan::Term::N, 20.0));  // where the floor biases N
+    const allan::SlopeRegion r0 = v.markerRegion(allan::Term::N);
+    const allan::SlopeFitResult f0 = v.markerFit(allan::Term::N);
     const QString before = v.markerTable()->item(1, 3)->text();
     // Drag the N read-out point from its place to tau = 0.05 s.
     // The chart lays itself out in posted events: deliver them all.
@@ -177,19 +177,19 @@ class TestCharacterizationView : public QObject {
       QCoreApplication::sendPostedEvents();
       QCoreApplication::processEvents();
     }
-    const QPointF from = plot->toWidget(r0.center_s(), lineAt(f0, r0.center_s()));
-    const QPointF to = plot->toWidget(0.05, lineAt(f0, 0.05));
+    const QPointF from = plot->toWidget(r0.center_s(), allan::lineAt(f0, r0.center_s()));
+    const QPointF to = plot->toWidget(0.05, allan::lineAt(f0, 0.05));
     QWidget* vp = plot->childAt(from.toPoint());
     QVERIFY2(vp, qPrintable(QStringLiteral("%1,%2").arg(from.x()).arg(from.y())));
     const QPoint a = vp->mapFrom(plot, from.toPoint()), b = vp->mapFrom(plot, to.toPoint());
     QTest::mousePress(vp, Qt::LeftButton, {}, a);
     QTest::mouseMove(vp, b);
     QTest::mouseRelease(vp, Qt::LeftButton, {}, b);
-    const SlopeRegion r1 = v.markerRegion(allan::Term::N);
+    const allan::SlopeRegion r1 = v.markerRegion(allan::Term::N);
     QVERIFY2(std::abs(std::log(r1.center_s() / 0.05)) < 0.2,
              qPrintable(QString::number(r1.center_s())));
     // Far from the flicker floor the N read-out is closer to the model's N.
-    const SlopeFitResult f1 = v.markerFit(allan::Term::N);
+    const allan::SlopeFitResult f1 = v.markerFit(allan::Term::N);
     QVERIFY(std::abs(f1.value_si - 1e-4) < std::abs(f0.value_si - 1e-4));
     QVERIFY(v.markerTable()->item(1, 3)->text() != before);
     QVERIFY2(v.markerTable()->item(1, 2)->text().startsWith("0.02"),

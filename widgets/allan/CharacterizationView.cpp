@@ -216,7 +216,7 @@ CharacterizationView::CharacterizationView(QWidget* parent) : QWidget(parent) {
 
   connect(allan_, &CurvePlot::handleMoved, this, [this](int id, double x, double) {
     if (id >= 0 && id < int(kMarkerTerms.size()) && x > 0)
-      setMarkerRegion(regionAround(kMarkerTerms[size_t(id)], x));
+      setMarkerRegion(allan::regionAround(kMarkerTerms[size_t(id)], x));
   });
   refresh();
 }
@@ -254,23 +254,23 @@ void CharacterizationView::setMarkerChannel(const QString& name) {
 }
 QString CharacterizationView::markerChannel() const { return markerCh_->currentText(); }
 
-SlopeRegion CharacterizationView::markerRegion(Term t) const {
+allan::SlopeRegion CharacterizationView::markerRegion(Term t) const {
   const std::string ch = markerChannel().toStdString();
   const auto it = regions_.find({ch, int(t)});
   if (it != regions_.end()) return it->second;
   const int i = channelIndex(markerChannel());
-  if (i < 0) return regionAround(t, 1.0);
+  if (i < 0) return allan::regionAround(t, 1.0);
   const auto& p = paramsOf(size_t(i));
-  return defaultRegion(snap_.curves[size_t(i)], p ? &*p : nullptr, t);
+  return allan::defaultRegion(snap_.curves[size_t(i)], p ? &*p : nullptr, t);
 }
 
-SlopeFitResult CharacterizationView::markerFit(Term t) const {
+allan::SlopeFitResult CharacterizationView::markerFit(Term t) const {
   const int i = channelIndex(markerChannel());
   if (i < 0) return {};
-  return fitSlope(snap_.curves[size_t(i)], markerRegion(t));
+  return allan::fitSlope(snap_.curves[size_t(i)], markerRegion(t));
 }
 
-void CharacterizationView::setMarkerRegion(const SlopeRegion& r) {
+void CharacterizationView::setMarkerRegion(const allan::SlopeRegion& r) {
   regions_[{markerChannel().toStdString(), int(r.term)}] = r;
   refreshCurves();
   refreshMarkers();
@@ -375,7 +375,7 @@ void CharacterizationView::refreshCurves() {
     const double t0 = pts.front().tau_s, t1 = pts.back().tau_s;
     for (size_t k = 0; k < kMarkerTerms.size(); ++k) {
       const Term t = kMarkerTerms[k];
-      const SlopeFitResult f = fitSlope(snap_.curves[size_t(mi)], markerRegion(t));
+      const allan::SlopeFitResult f = allan::fitSlope(snap_.curves[size_t(mi)], markerRegion(t));
       if (!f.ok) continue;
       CurvePlot::Curve line;
       line.name = tr("%1 line (slope %2)").arg(allan::termName(t), slopeText(t));
@@ -384,12 +384,12 @@ void CharacterizationView::refreshCurves() {
       line.legend = false;
       for (double tau = t0; tau <= t1 * 1.0001; tau *= std::sqrt(2.0)) {
         line.x.push_back(tau);
-        line.y.push_back(lineAt(f, tau));
+        line.y.push_back(allan::lineAt(f, tau));
       }
       curves.push_back(std::move(line));
       const double c = markerRegion(t).center_s();
       handles.push_back(
-          {int(k), QString::fromLatin1(allan::termName(t)), termColor(t), c, lineAt(f, c)});
+          {int(k), QString::fromLatin1(allan::termName(t)), termColor(t), c, allan::lineAt(f, c)});
     }
   }
   allan_->setCurves(std::move(curves));
@@ -406,8 +406,8 @@ void CharacterizationView::refreshMarkers() {
   const allan::SensorKind kind = kindOf(ch);
   for (size_t k = 0; k < kMarkerTerms.size(); ++k) {
     const Term t = kMarkerTerms[k];
-    const SlopeRegion r = markerRegion(t);
-    const SlopeFitResult f = markerFit(t);
+    const allan::SlopeRegion r = markerRegion(t);
+    const allan::SlopeFitResult f = markerFit(t);
     const allan::TermUnit& u = allan::termUnit(kind, t);
     const QStringList cells = {
         QString::fromLatin1(allan::termName(t)),

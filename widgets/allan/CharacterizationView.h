@@ -13,7 +13,7 @@
 #include <map>
 #include <optional>
 
-#include "allan/CharacterizationData.h"
+#include "data/CharacterizationData.h"
 #include "allan/SlopeFit.h"
 
 class QComboBox;
@@ -47,9 +47,9 @@ class CharacterizationView : public QWidget {
   void setMarkerChannel(const QString& name);
   QString markerChannel() const;
   // Moves a marker's region (as a drag does) and refits it.
-  void setMarkerRegion(const SlopeRegion& r);
-  SlopeRegion markerRegion(allan::Term t) const;
-  SlopeFitResult markerFit(allan::Term t) const;
+  void setMarkerRegion(const allan::SlopeRegion& r);
+  allan::SlopeRegion markerRegion(allan::Term t) const;
+  allan::SlopeFitResult markerFit(allan::Term t) const;
 
   CurvePlot* allanPlot() const { return allan_; }
   CurvePlot* temperaturePlot() const { return temp_; }
@@ -98,8 +98,10 @@ class CharacterizationView : public QWidget {
   QTableWidget* markers_;
   QLabel* warnings_;
   // Regions the user set, per channel and term (else the default).
-  std::map<std::pair<std::string, int>, SlopeRegion> regions_;
+  std::map<std::pair<std::string, int>, allan::SlopeRegion> regions_;
   uint64_t shownVersion_ = ~uint64_t(0);
 };
 
 }  // namespace rimu::widgets
+
+Q_DECLARE_METATYPE(rimu::widgets::CharacterizationRequest)

@@ -10,7 +10,7 @@
 // calibration file); it runs nothing (app/station/AttitudeRunner does).
 #include <QWidget>
 
-#include "attitude/AttitudeData.h"
+#include "data/AttitudeData.h"
 
 class QCheckBox;
 class QComboBox;

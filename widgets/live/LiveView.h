@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "live/LiveData.h"
+#include "data/LiveData.h"
 #include "plot/PlotView.h"
 
 class QAction;

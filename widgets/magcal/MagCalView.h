@@ -11,7 +11,7 @@
 // attitude --mag-cal` reads it. The view takes snapshots and runs nothing.
 #include <QWidget>
 
-#include "magcal/MagCalData.h"
+#include "data/MagCalData.h"
 
 class QLabel;
 class QPushButton;

@@ -20,7 +20,7 @@
 #include <limits>
 #include <vector>
 
-#include "plot/Envelope.h"
+#include "data/Envelope.h"
 
 namespace rimu::widgets {
 

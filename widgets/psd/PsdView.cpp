@@ -123,7 +123,7 @@ bool PsdView::refresh() {
     plot_->setMessage(tr("No data"));
     return false;
   }
-  psd_ = welch(buf_, rate, size_t(segment_->currentData().toInt()));
+  psd_ = allan::welch(buf_, rate, size_t(segment_->currentData().toInt()));
   if (!psd_.error.empty()) {
     status_->setText(QString::fromStdString(psd_.error));
     plot_->setMessage(QString::fromStdString(psd_.error));

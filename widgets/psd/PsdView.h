@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "psd/Welch.h"
+#include "allan/Welch.h"
 
 class QComboBox;
 class QLabel;
@@ -39,7 +39,7 @@ class PsdView : public QWidget {
   void setSegment(int n);
   // Recomputes now; false (with the reason shown) when it cannot.
   bool refresh();
-  const Psd& psd() const { return psd_; }
+  const allan::Psd& psd() const { return psd_; }
   CurvePlot* plot() const { return plot_; }
   QString statusText() const;
   void setAutoRefresh(bool on);
@@ -52,7 +52,7 @@ class PsdView : public QWidget {
   QLabel* status_;
   CurvePlot* plot_;
   QTimer timer_;
-  Psd psd_;
+  allan::Psd psd_;
   std::vector<double> buf_;
 };
 

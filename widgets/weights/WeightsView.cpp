@@ -136,9 +136,8 @@ WeightsView::WeightsView(QWidget* parent) : QWidget(parent), undo_(new QUndoStac
   bar->addStretch(1);
   format_ = new QComboBox;
   format_->setObjectName("format");
-  for (auto f : {fusion::WeightFormat::Json, fusion::WeightFormat::CHeader,
-                 fusion::WeightFormat::Blob, fusion::WeightFormat::Kalibr})
-    format_->addItem(QString::fromLatin1(fusion::formatName(f)), int(f));
+  for (const fusion::WeightCodec& c : fusion::weightCodecs())
+    format_->addItem(QString::fromLatin1(c.name), int(c.format));
   auto* open = new QPushButton(tr("Open…"));
   open->setObjectName("open");
   open->setToolTip(tr("Open a weight file (json, C header or blob) as the table, to inspect, "
@@ -591,33 +590,11 @@ bool WeightsView::saveTo(const QString& path, fusion::WeightFormat f, QString* e
     return false;
   };
   if (!table_) return fail("no weight table");
-  std::string bytes;
-  switch (f) {
-    case fusion::WeightFormat::Json: {
-      const Status st = fusion::validate(*table_);
-      if (!st) return fail(st.error().message);
-      bytes = fusion::toJson(*table_);
-      break;
-    }
-    case fusion::WeightFormat::CHeader: {
-      auto h = fusion::toCHeader(*table_);
-      if (!h) return fail(h.error().message);
-      bytes = *h;
-      break;
-    }
-    case fusion::WeightFormat::Blob: {
-      auto b = fusion::toBlob(*table_);
-      if (!b) return fail(b.error().message);
-      bytes.assign(b->begin(), b->end());
-      break;
-    }
-    case fusion::WeightFormat::Kalibr: {
-      auto k = fusion::kalibrFor(*table_);
-      if (!k) return fail(k.error().message);
-      bytes = fusion::toKalibrYaml(*k, "RIMU Station, fused IMU");
-      break;
-    }
-  }
+  fusion::WeightEncodeOptions opt;
+  opt.comment = "RIMU Station, fused IMU";
+  auto encoded = fusion::encodeWeights(*table_, f, opt);
+  if (!encoded) return fail(encoded.error().message);
+  const std::string& bytes = *encoded;
   QFile out(path);
   if (!out.open(QIODevice::WriteOnly | QIODevice::Truncate))
     return fail(out.errorString().toStdString());
@@ -628,9 +605,9 @@ bool WeightsView::saveTo(const QString& path, fusion::WeightFormat f, QString* e
 
 void WeightsView::saveInteractively() {
   const auto f = fusion::WeightFormat(format_->currentData().toInt());
-  static const char* const suffix[] = {".json", ".h", ".bin", ".yaml"};
-  const QString path = QFileDialog::getSaveFileName(this, tr("Save weights"),
-                                                    QStringLiteral("weights") + suffix[int(f)]);
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Save weights"),
+      QStringLiteral("weights") + QString::fromLatin1(fusion::weightCodec(f).suffix));
   if (path.isEmpty()) return;
   QString error;
   if (!saveTo(path, f, &error)) QMessageBox::warning(this, tr("Save weights"), error);

@@ -14,6 +14,7 @@
 #include "SyntheticAllan.h"
 #include "catalog/Catalog.h"
 #include "calib/Calibration.h"
+#include "common/Statistics.h"
 #include "fusion/WeightFiles.h"
 
 using namespace rimu;
@@ -181,7 +182,7 @@ class TestCatalog : public QObject {
     // The median and the robust sigma of gyr.x N by hand.
     std::vector<double> xs;
     for (int b = 1; b <= 8; ++b) xs.push_back(0.2 * (1 + 0.02 * b) * (b == 4 ? 3.0 : 1.0));
-    auto [med, sig] = medianAndRobustSigma(xs);
+    auto [med, sig] = rimu::medianAndRobustSigma(xs);
     const auto& gx = v->terms.front();
     QCOMPARE(gx.sensor, std::string("gyr"));
     QCOMPARE(gx.term, allan::Term::N);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "allan/Confidence.h"
+#include "common/Chi2.h"
 #include "allan/Deviation.h"
 #include "allan/NoiseParams.h"
 #include "sim/Noise.h"
@@ -72,10 +73,10 @@ void checkChannel(const rimu::sim::SensorSettings& s, const rimu::sim::BoardConf
     const double e = std::min(pt.edf, 2000.0);
     // The check's "far" level: 95 % Bonferroni-corrected for the points.
     const double a = 0.05 / static_cast<double>(p->fit_points);
-    const double lo95 = pt.dev * std::sqrt(e / chi2Quantile(1 - a / 2, e));
-    const double hi95 = pt.dev * std::sqrt(e / chi2Quantile(a / 2, e));
-    const double lo68 = std::min(pt.lo, pt.dev * std::sqrt(e / chi2Quantile(0.8415, e)));
-    const double hi68 = std::max(pt.hi, pt.dev * std::sqrt(e / chi2Quantile(0.1585, e)));
+    const double lo95 = pt.dev * std::sqrt(e / rimu::chi2Quantile(1 - a / 2, e));
+    const double hi95 = pt.dev * std::sqrt(e / rimu::chi2Quantile(a / 2, e));
+    const double lo68 = std::min(pt.lo, pt.dev * std::sqrt(e / rimu::chi2Quantile(0.8415, e)));
+    const double hi68 = std::max(pt.hi, pt.dev * std::sqrt(e / rimu::chi2Quantile(0.1585, e)));
     inside68 += m >= lo68 && m <= hi68;
     all95 = all95 && m >= lo95 && m <= hi95;
   }

@@ -10,6 +10,7 @@
 #include "CalibSim.h"
 #include "calib/Fits.h"
 #include "calib/KnownRates.h"
+#include "model/Turntable.h"
 
 using namespace rimu;
 
@@ -358,7 +359,7 @@ class TestCalibFits : public QObject {
   void gyroAgainstStimRefusesAMissingAxis() {
     const calib::Recording full = test::record(settledCube(), "turntable", 0, 5);
     // 5 s lead + 12 plateaus of 17 s, less 2 s: x and y done, z not started.
-    const size_t n = size_t((sim::kTurntableLead_s + 12 * 17.0 - 2) * full.rate_hz);
+    const size_t n = size_t((rimu::model::kTurntableLead_s + 12 * 17.0 - 2) * full.rate_hz);
     QVERIFY(n < full.frames());
     const calib::Recording xy = firstFrames(full, n);
     auto poses = calib::detectPoses(xy, calib::StaticOptions{});

@@ -12,7 +12,7 @@
 #include "fusion/Comparison.h"
 #include "fusion/Fuser.h"
 #include "protocol/RimuDecoder.h"
-#include "sim/Earth.h"
+#include "model/Earth.h"
 #include "sim/SimConfig.h"
 #include "sim/Simulator.h"
 
@@ -177,7 +177,7 @@ inline Result<RunResult> runFusion(const RunSpec& spec) {
   auto fuser = fusion::Fuser::create(m, *table, spec.fuser, &col);
   if (!fuser) return fuser.error();
   if (spec.truth) {
-    const sim::EarthModel earth{spec.cfg.earth.latitude_deg, spec.cfg.earth.height_m,
+    const model::EarthModel earth{spec.cfg.earth.latitude_deg, spec.cfg.earth.height_m,
                                 spec.cfg.earth.field_uT, spec.cfg.earth.inclination_deg,
                                 spec.cfg.earth.declination_deg};
     const Eigen::Vector3d gn = earth.gravity_n();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 
+#include "common/Chi2.h"
 #include "fusion/FaultDetector.h"
 
 using namespace rimu;
@@ -42,23 +43,10 @@ class TestFaultDetector : public QObject {
   Q_OBJECT
 
  private slots:
-  void chiSquaredThresholdsMatchTheTable() {
-    // hardware.md 4.2 (exact quantiles, two decimals).
-    const struct {
-      double dof, p, x;
-    } ref[] = {{5, 1e-2, 15.09},  {5, 1e-3, 20.52}, {5, 1e-6, 35.89}, {15, 1e-3, 37.70},
-               {15, 1e-6, 56.49}, {1, 1e-2, 6.63},  {1, 1e-5, 19.51}, {3, 1e-4, 21.11}};
-    for (const auto& r : ref) {
-      const double x = chiSquaredUpperQuantile(r.p, r.dof);
-      QVERIFY2(std::abs(x - r.x) < 0.006,
-               qPrintable(QString("dof %1 p %2: %3").arg(r.dof).arg(r.p).arg(x)));
-      QVERIFY(std::abs(chiSquaredSurvival(x, r.dof) / r.p - 1) < 1e-6);
-    }
-    QCOMPARE(chiSquaredSurvival(0, 4), 1.0);
-    QVERIFY(std::isnan(chiSquaredUpperQuantile(0, 3)));
+  void thresholdsAreTheChiSquaredUpperQuantiles() {
     FaultDetector d(equalWeights(6), 125, FdiConfig{});
     QCOMPARE(d.window(), 31);  // 0.25 s at 125 Hz
-    QVERIFY(std::abs(d.threshold(31) - chiSquaredUpperQuantile(1e-9, 31)) < 1e-9);
+    QVERIFY(std::abs(d.threshold(31) - rimu::chi2UpperQuantile(1e-9, 31)) < 1e-9);
   }
 
   // Turn-on biases of 0.5-3 deg/s on a static cube: learned, never tripped;

@@ -686,7 +686,23 @@ class TestWeightFiles : public QObject {
     QCOMPARE(err(checkWeightFile("")), err(checkWeightFile("hello")));
     QVERIFY(!checkWeightFile("RIMW"));
     QVERIFY(!checkWeightFile("{}"));
-    QVERIFY(nowUtcIso8601().size() == 20 && nowUtcIso8601().back() == 'Z');
+    // The codec table: one row per format in enum order, names and suffixes
+    // unique, every row's detect accepting its own encoding and no other's.
+    const auto codecTable = table();
+    QCOMPARE(int(weightCodecs().size()), 4);
+    for (const WeightCodec& c : weightCodecs()) {
+      QCOMPARE(&weightCodec(c.format), &c);
+      QCOMPARE(*parseWeightFormat(c.name), c.format);
+      auto bytes = encodeWeights(codecTable, c.format, {125, "test"});
+      QVERIFY2(bytes, c.name);
+      for (const WeightCodec& d : weightCodecs())
+        QVERIFY2(d.detect(*bytes) == (&d == &c), qPrintable(QString(c.name) + " by " + d.name));
+      auto back = checkWeightFile(*bytes);
+      QVERIFY2(back, c.name);
+      QCOMPARE(back->format, c.format);
+    }
+    QCOMPARE(QString(weightCodec(WeightFormat::Blob).suffix), QString(".bin"));
+    QVERIFY(weightCodec(WeightFormat::Blob).binary && !weightCodec(WeightFormat::Json).binary);
   }
 };
 

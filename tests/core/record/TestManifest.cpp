@@ -2,10 +2,8 @@
 // manifest.json: written and read back field for field; every malformed
 // manifest is refused with one line naming the field; the atomic replace
 // leaves no temporary file.
-#include <QTemporaryDir>
 #include <QTest>
 
-#include "record/AtomicFile.h"
 #include "record/Manifest.h"
 
 using namespace rimu;
@@ -224,21 +222,6 @@ class TestManifest : public QObject {
     auto r = parseManifest("[1, 2]", "m.json");
     QVERIFY(!r);
     QVERIFY(QString::fromStdString(r.error().message).contains("expected a JSON object"));
-  }
-
-  void atomicReplace() {
-    QTemporaryDir d;
-    const std::string p = d.filePath("manifest.json").toStdString();
-    QVERIFY(writeFileAtomically(p, "one"));
-    QVERIFY(writeFileAtomically(p, "two"));
-    auto text = readWholeFile(p);
-    QVERIFY(text);
-    QCOMPARE(*text, std::string("two"));
-    QVERIFY(!QFile::exists(d.filePath("manifest.json.tmp")));
-    auto bad = writeFileAtomically(d.filePath("no/such/dir/m.json").toStdString(), "x");
-    QVERIFY(!bad);
-    QVERIFY(QString::fromStdString(bad.error().message).contains("cannot create"));
-    QCOMPARE(isoTime(0.5), std::string("1970-01-01T00:00:00.500Z"));
   }
 };
 

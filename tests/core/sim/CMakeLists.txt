@@ -1,5 +1,4 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-rimu_test(test_sim_earth SOURCES TestEarth.cpp LABELS unit)
 rimu_test(test_sim_motion SOURCES TestMotion.cpp LABELS unit)
 rimu_test(test_sim_noise SOURCES TestNoise.cpp LABELS unit)
 rimu_test(test_sim_noise_allan SOURCES TestNoiseAllan.cpp LABELS "unit;slow")

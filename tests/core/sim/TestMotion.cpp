@@ -12,7 +12,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "sim/Earth.h"
+#include "model/Earth.h"
+#include "model/Turntable.h"
 #include "sim/Motion.h"
 #include "sim/Truth.h"
 
@@ -137,7 +138,7 @@ Sweep sweep(const MotionProfile& p, double duration_s) {
       // Linear motion: Simpson for velocity, exact-for-quadratic for position.
       pos[c] += kDt_s * v[c] + kDt_s * kDt_s / 6.0 * (k0.a[c] + 2.0 * km.a[c]);
       v[c] += kDt_s / 6.0 * (k0.a[c] + 4.0 * km.a[c] + k1.a[c]);
-      f_n[c] = k0.a[c] - (c == 2 ? kStandardGravity_mps2 : 0.0);
+      f_n[c] = k0.a[c] - (c == 2 ? rimu::model::kStandardGravity_mps2 : 0.0);
     }
     s.maxStepRate_radps2 = std::max(s.maxStepRate_radps2, norm3(step) / kDt_s);
     s.maxDw_radps2 = std::max({s.maxDw_radps2, norm3(k0.dw), norm3(km.dw)});
@@ -147,7 +148,7 @@ Sweep sweep(const MotionProfile& p, double duration_s) {
     if (rate >= 5 * kDeg && rate <= 15 * kDeg) s.lowRateTime_s += kDt_s;
     s.maxSpeed_mps = std::max(s.maxSpeed_mps, norm3(v));
     s.minZ_m = std::min(s.minZ_m, pos[2]);
-    s.maxSpecificForce_g = std::max(s.maxSpecificForce_g, norm3(f_n) / kStandardGravity_mps2);
+    s.maxSpecificForce_g = std::max(s.maxSpecificForce_g, norm3(f_n) / rimu::model::kStandardGravity_mps2);
     if (i % 10 == 0) {
       const A3 f_b = toBody(k0.q, f_n);
       const double tilt = std::acos(std::clamp(-f_b[2] / norm3(f_b), -1.0, 1.0)) / kDeg;
@@ -309,7 +310,7 @@ class TestMotion : public QObject {
   }
 
   void turntablePlateausAreExact() {
-    const std::vector<TurntablePlateau> doc = turntablePlateaus();
+    const std::vector<rimu::model::TurntablePlateau> doc = rimu::model::turntablePlateaus();
     QCOMPARE(doc.size(), size_t{18});
     auto p = make("turntable", 20.0);
     // Runs of a constant non-zero rate.
@@ -341,10 +342,10 @@ class TestMotion : public QObject {
                                                 .arg(rates[i].y())
                                                 .arg(rates[i].z())));
       // 10 s long, starting after the lead, ramps and rests of the script.
-      const double t0 = kTurntableLead_s + static_cast<double>(i) * 17.0 + kTurntableRamp_s;
+      const double t0 = rimu::model::kTurntableLead_s + static_cast<double>(i) * 17.0 + rimu::model::kTurntableRamp_s;
       QVERIFY2(std::abs(plateaus[i].first - t0) <= 1.5 * kDt_s,
                qPrintable(QString::number(plateaus[i].first)));
-      QVERIFY(std::abs(plateaus[i].second - plateaus[i].first - kTurntablePlateau_s) <= 2 * kDt_s);
+      QVERIFY(std::abs(plateaus[i].second - plateaus[i].first - rimu::model::kTurntablePlateau_s) <= 2 * kDt_s);
       maxRate = std::max(maxRate, std::abs(doc[i].rate_dps));
     }
     QCOMPARE(maxRate, 150.0);
@@ -356,7 +357,7 @@ class TestMotion : public QObject {
     QVERIFY(sweeps_.at("turntable").maxRate_radps < 250 * kDeg);
     // Every +/- pair brings the table back: at each rest between pairs the pose is the start.
     for (size_t i = 1; i < doc.size(); i += 2) {
-      const double tRest = kTurntableLead_s + static_cast<double>(i + 1) * 17.0 - 2.5;
+      const double tRest = rimu::model::kTurntableLead_s + static_cast<double>(i + 1) * 17.0 - 2.5;
       QVERIFY(angleBetween(p->at(tRest).q_nb, p->at(0).q_nb) < 1e-9);
     }
   }

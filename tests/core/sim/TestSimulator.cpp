@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "protocol/RimuDecoder.h"
-#include "sim/Earth.h"
+#include "model/Earth.h"
 #include "sim/SensorModels.h"
 #include "sim/Simulator.h"
 
@@ -276,7 +276,7 @@ class TestSimulator : public QObject {
     // Static, level, heading north: f_b = (0, 0, -g), w = C_bn w_ie.
     SimConfig cfg = defaultConfig();
     const Decoded d = decode(simulate(shortRun(20), cfg));
-    EarthModel e;
+    rimu::model::EarthModel e;
     const double g = e.gravity_mps2();
     const Eigen::Vector3d f_b(0, 0, -g), w_b = e.earthRate_n(), m_b = e.magneticField_n_uT();
     for (int b = 0; b < 6; ++b) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "plot/Envelope.h"
+#include "data/Envelope.h"
 
 #include <limits>
 

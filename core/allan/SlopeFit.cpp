@@ -4,9 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace rimu::widgets {
-
-using allan::Term;
+namespace rimu::allan {
 
 double SlopeRegion::center_s() const { return std::sqrt(tau_lo_s * tau_hi_s); }
 
@@ -26,20 +24,52 @@ double termSlope(Term t) {
   return 0;
 }
 
+double lineCoeffPerValue(Term t) {
+  switch (t) {
+    case Term::Q:
+      return std::sqrt(3.0);  // sigma(sqrt 3) = Q
+    case Term::N:
+      return 1.0;  // sigma(1 s) = N
+    case Term::B:
+      return kFlickerFloor;  // floor = sqrt(2 ln2 / pi) B
+    case Term::K:
+      return 1.0 / std::sqrt(3.0);  // sigma(3 s) = K
+    case Term::R:
+      return 1.0 / std::sqrt(2.0);  // sigma(sqrt 2) = R
+  }
+  return 1.0;
+}
+
+double readoutTau(Term t) {
+  switch (t) {
+    case Term::Q:
+      return std::sqrt(3.0);
+    case Term::N:
+      return 1.0;
+    case Term::K:
+      return 3.0;
+    case Term::R:
+      return std::sqrt(2.0);
+    case Term::B:
+      return 0;
+  }
+  return 0;
+}
+
 namespace {
 // IEEE 952 annex C: the term from the line sigma = C tau^p.
 double termFromCoeff(Term t, double c) {
   switch (t) {
     case Term::Q:
-      return c / std::sqrt(3.0);  // sigma(sqrt 3) = Q
+      return c / std::sqrt(3.0);
     case Term::N:
-      return c;  // sigma(1 s) = N
+      return c;
     case Term::B:
-      return c / allan::kFlickerFloor;  // floor = sqrt(2 ln2 / pi) B
+      return c / kFlickerFloor;
     case Term::K:
-      return c * std::sqrt(3.0);  // sigma(3 s) = K
+      return c * std::sqrt(3.0);
     case Term::R:
-      return c * std::sqrt(2.0);  // sigma(sqrt 2) = R
+      return c * std::sqrt(2.0);
   }
   return c;
 }
@@ -47,12 +77,12 @@ double termFromCoeff(Term t, double c) {
 
 double lineAt(const SlopeFitResult& f, double tau_s) { return f.coeff * std::pow(tau_s, f.slope); }
 
-SlopeFitResult fitSlope(const allan::DevResult& curve, const SlopeRegion& region) {
+SlopeFitResult fitSlope(const DevResult& curve, const SlopeRegion& region) {
   SlopeFitResult r;
   r.slope = termSlope(region.term);
   double sum = 0, sumLo = 0, sumHi = 0;
   int nb = 0;
-  for (const allan::DevPoint& p : curve.points) {
+  for (const DevPoint& p : curve.points) {
     if (p.tau_s < region.tau_lo_s * (1 - 1e-9) || p.tau_s > region.tau_hi_s * (1 + 1e-9)) continue;
     if (!(p.dev > 0) || !std::isfinite(p.dev)) continue;
     const double lt = r.slope * std::log(p.tau_s);
@@ -82,7 +112,7 @@ SlopeFitResult fitSlope(const allan::DevResult& curve, const SlopeRegion& region
 
 SlopeRegion regionAround(Term t, double center_s) { return {t, center_s / 2, center_s * 2}; }
 
-SlopeRegion defaultRegion(const allan::DevResult& curve, const allan::NoiseParams* params, Term t) {
+SlopeRegion defaultRegion(const DevResult& curve, const NoiseParams* params, Term t) {
   if (curve.points.empty()) return regionAround(t, 1.0);
   const double first = curve.points.front().tau_s, last = curve.points.back().tau_s;
   double c = 1.0;
@@ -101,4 +131,4 @@ SlopeRegion defaultRegion(const allan::DevResult& curve, const allan::NoiseParam
   return regionAround(t, c);
 }
 
-}  // namespace rimu::widgets
+}  // namespace rimu::allan

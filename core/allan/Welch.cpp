@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "psd/Welch.h"
+#include "allan/Welch.h"
 
 #include <cmath>
 #include <numbers>
 
-namespace rimu::widgets {
+namespace rimu::allan {
 
 void fft(std::vector<double>& re, std::vector<double>& im) {
   const size_t n = re.size();
@@ -94,4 +94,4 @@ Psd welch(const std::vector<double>& x, double rate_hz, size_t segment) {
   return out;
 }
 
-}  // namespace rimu::widgets
+}  // namespace rimu::allan

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "sim/Earth.h"
+#include "model/Earth.h"
 
-using namespace rimu::sim;
+using namespace rimu::model;
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;

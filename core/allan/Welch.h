@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace rimu::widgets {
+namespace rimu::allan {
 
 struct Psd {
   std::vector<double> f_hz;  // bin frequencies, 0 .. rate/2
@@ -24,4 +24,4 @@ Psd welch(const std::vector<double>& x, double rate_hz, size_t segment);
 // In-place complex FFT of size n = 2^k (re, im interleaved arrays).
 void fft(std::vector<double>& re, std::vector<double>& im);
 
-}  // namespace rimu::widgets
+}  // namespace rimu::allan

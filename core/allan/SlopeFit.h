@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The slope-fit markers of the characterization view (IEEE Std 952-1997
+// The slope lines of the IEEE 952 terms, for the characterization view's
+// markers and the PDF report's lines (IEEE Std 952-1997
 // annex C; core/allan/NoiseParams.h): a line of the term's log-log slope
 // (Q -1, N -1/2, B 0, K +1/2, R +1) fitted to the Allan deviation points in a
 // region of tau the user chooses (by dragging the marker), and the term read
@@ -13,10 +14,10 @@
 #include "allan/NoiseParams.h"
 #include "allan/Types.h"
 
-namespace rimu::widgets {
+namespace rimu::allan {
 
 struct SlopeRegion {
-  allan::Term term = allan::Term::N;
+  Term term = Term::N;
   double tau_lo_s = 0, tau_hi_s = 0;
   double center_s() const;  // geometric centre
 };
@@ -31,16 +32,22 @@ struct SlopeFitResult {
   int points = 0;  // curve points inside the region
 };
 
-double termSlope(allan::Term t);
+double termSlope(Term t);
+// The line of a term's value v: sigma_line(tau) = v * lineCoeffPerValue(t) *
+// tau^termSlope(t) (Q sqrt 3, N 1, B kFlickerFloor, K 1/sqrt 3, R 1/sqrt 2).
+double lineCoeffPerValue(Term t);
+// Where IEEE 952 reads the term on its line (Q sqrt 3 s, N 1 s, K 3 s, R
+// sqrt 2 s); 0 for B, read on the flat floor.
+double readoutTau(Term t);
 // The line's value at tau (C tau^p).
 double lineAt(const SlopeFitResult& f, double tau_s);
-SlopeFitResult fitSlope(const allan::DevResult& curve, const SlopeRegion& region);
+SlopeFitResult fitSlope(const DevResult& curve, const SlopeRegion& region);
 // A region one octave either side of `center_s`.
-SlopeRegion regionAround(allan::Term t, double center_s);
+SlopeRegion regionAround(Term t, double center_s);
 // Where a marker starts: at the Allan engine's read-out tau when it has one,
 // else N at 1 s, Q at the first point, B at the curve's minimum, K and R at
 // the last point (clamped into the curve).
-SlopeRegion defaultRegion(const allan::DevResult& curve, const allan::NoiseParams* params,
-                          allan::Term t);
+SlopeRegion defaultRegion(const DevResult& curve, const NoiseParams* params,
+                          Term t);
 
-}  // namespace rimu::widgets
+}  // namespace rimu::allan

@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The physical surroundings of the simulated cube: WGS-84 normal gravity
-// (Somigliana), Earth rotation and a local geomagnetic field, all expressed in
-// the local NED frame (x north, y east, z down).
+// The Earth the cube sits on, for every engine (the simulator's physics, the
+// attitude filter's gravity and Earth-rate compensation, the calibration
+// fits): WGS-84 normal gravity (Somigliana), Earth rotation and a local
+// geomagnetic field, all expressed in the local NED frame (x north, y east,
+// z down).
 
 #include <Eigen/Core>
 
-namespace rimu::sim {
+namespace rimu::model {
 
 struct EarthModel {
   double latitude_deg = 40.85;  // Naples, where the paper's cube was tested
@@ -30,4 +32,4 @@ struct EarthModel {
 inline constexpr double kEarthRate_radps = 7.292115e-5;
 inline constexpr double kStandardGravity_mps2 = 9.80665;  // exact (CGPM 1901)
 
-}  // namespace rimu::sim
+}  // namespace rimu::model

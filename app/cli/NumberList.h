@@ -1,28 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// A whole (small) text file as a string: JSON parameters, weight tables,
-// CSV tables for `rimu compare`. The Error says which file and why.
-#include <cerrno>
+// Option values that are lists of numbers ("--noise 0.2,9.9,24.7").
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/Result.h"
 
 namespace rimu::cli {
-
-inline Result<std::string> readTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{"cannot open " + path + ": " + std::strerror(errno)};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return Error{"cannot read " + path + ": " + std::strerror(errno)};
-  return ss.str();
-}
 
 // "a,b,c" -> exactly n finite numbers; the Error names the option and what
 // was expected ("<what>").

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "plot/Envelope.h"
+#include "data/Envelope.h"
 
 namespace rimu::widgets {
 

@@ -34,7 +34,7 @@
 #include "protocol/RimuDecoder.h"
 #include "record/Manifest.h"
 
-namespace rimu::session {
+namespace rimu::record {
 
 struct RecorderOptions {
   std::string dir;
@@ -130,4 +130,4 @@ class Recorder final : private FrameSink {
   FrameSink* tee_ = nullptr;
 };
 
-}  // namespace rimu::session
+}  // namespace rimu::record

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "session/Recorder.h"
+#include "record/Recorder.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -10,9 +10,10 @@
 #include <cstring>
 #include <filesystem>
 
-#include "record/AtomicFile.h"
+#include "common/Files.h"
 
-namespace rimu::session {
+
+namespace rimu::record {
 
 namespace fs = std::filesystem;
 
@@ -73,7 +74,7 @@ Status Recorder::open(double now_s) {
   m_.start_s = now_s;
   now_s_ = now_s;
   if (opt_.resume && fs::exists(manifest, ec)) {
-    auto text = record::readWholeFile(manifest);
+    auto text = readWholeFile(manifest);
     if (!text) return text.error();
     auto old = record::parseManifest(*text, manifest);
     if (!old) return old.error();
@@ -249,7 +250,7 @@ Status Recorder::writeManifest(double now_s) {
   m_.updated_s = now_s;
   last_manifest_s_ = now_s;
   dirty_manifest_ = false;
-  if (auto s = record::writeFileAtomically(path(record::kManifestName), record::toJson(m_)); !s)
+  if (auto s = writeFileAtomically(path(record::kManifestName), record::toJson(m_)); !s)
     return fail(s.error().message);
   return okStatus();
 }
@@ -403,4 +404,4 @@ void Recorder::onEvent(const DeviceEvent& e) {
   if (tee_) tee_->onEvent(e);
 }
 
-}  // namespace rimu::session
+}  // namespace rimu::record

@@ -51,6 +51,3 @@ struct CharacterizationRequest {
 };
 
 }  // namespace rimu::widgets
-
-#include <QMetaType>
-Q_DECLARE_METATYPE(rimu::widgets::CharacterizationRequest)

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "sim/Earth.h"
+#include "model/Earth.h"
 
 #include <cmath>
 #include <numbers>
 
-namespace rimu::sim {
+namespace rimu::model {
 
 namespace {
 
@@ -51,4 +51,4 @@ Eigen::Vector3d EarthModel::magneticField_n_uT() const {
           field_uT * std::sin(inc)};
 }
 
-}  // namespace rimu::sim
+}  // namespace rimu::model

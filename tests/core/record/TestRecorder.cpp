@@ -13,10 +13,10 @@
 #include <random>
 
 #include "CollectingSink.h"
+#include "common/Files.h"
 #include "protocol/RimuDecoder.h"
-#include "record/AtomicFile.h"
 #include "record/Manifest.h"
-#include "session/Recorder.h"
+#include "record/Recorder.h"
 #include "sim/Simulator.h"
 
 using namespace rimu;
@@ -53,10 +53,10 @@ class TestRecorder : public QObject {
     QTemporaryDir tmp;
     const std::string dir = tmp.filePath("s").toStdString();
     const auto bytes = cubeBytes(6);
-    session::RecorderOptions o;
+    record::RecorderOptions o;
     o.dir = dir;
     double now = 1000;
-    auto r = session::Recorder::create(o, now);
+    auto r = record::Recorder::create(o, now);
     QVERIFY(r);
     (*r)->linkBack(now, "connected");
     std::mt19937 rng(3);
@@ -89,9 +89,9 @@ class TestRecorder : public QObject {
     QVERIFY(QFile(tmp.filePath("s/stream.rimu")).size() < qint64(bytes.size()));
 
     // A second recorder refuses the directory; --resume appends with a gap.
-    QVERIFY(!session::Recorder::create(o, now + 5));
+    QVERIFY(!record::Recorder::create(o, now + 5));
     o.resume = true;
-    auto r2 = session::Recorder::create(o, now + 5);
+    auto r2 = record::Recorder::create(o, now + 5);
     QVERIFY2(r2, r2 ? "" : r2.error().message.c_str());
     QCOMPARE((*r2)->manifest().gaps.size(), size_t(2));
     QCOMPARE((*r2)->stats().frames, m.frames);  // the old stream was decoded again
@@ -105,9 +105,9 @@ class TestRecorder : public QObject {
   // as typed stays; only a note of this recording can be corrected.
   void annotationCorrectionsAreAppended() {
     QTemporaryDir tmp;
-    session::RecorderOptions o;
+    record::RecorderOptions o;
     o.dir = tmp.filePath("n").toStdString();
-    auto r = session::Recorder::create(o, 1000);
+    auto r = record::Recorder::create(o, 1000);
     QVERIFY(r);
     (*r)->linkBack(1000, "connected");
     const auto a = (*r)->annotate(1001, 12.5, "gear dwon");
@@ -141,9 +141,9 @@ class TestRecorder : public QObject {
     // The file-size limit makes write(2) fail (EFBIG) as a full disk does
     // (ENOSPC): the same path in the recorder.
     QTemporaryDir tmp;
-    session::RecorderOptions o;
+    record::RecorderOptions o;
     o.dir = tmp.filePath("full").toStdString();
-    auto r = session::Recorder::create(o, 0);
+    auto r = record::Recorder::create(o, 0);
     QVERIFY(r);
     const auto bytes = cubeBytes(12);  // ~370 KB, beyond the 200 KiB limit
     rlimit old{};
@@ -172,7 +172,7 @@ class TestRecorder : public QObject {
     QVERIFY(st.frames > 100);
     QCOMPARE(st.crc_errors + st.truncated, uint64_t(0));
     QVERIFY(QFile(tmp.filePath("full/stream.rimu")).size() <= 200 * 1024);
-    auto text = record::readWholeFile(tmp.filePath("full/manifest.json").toStdString());
+    auto text = readWholeFile(tmp.filePath("full/manifest.json").toStdString());
     QVERIFY(text);
     auto m = record::parseManifest(*text);
     QVERIFY(m);

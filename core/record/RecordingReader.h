@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Opening a recording, for every reader of one (the CLI's INPUT, the
+// catalog's import scan, the station's replay): the path resolved (a file; a
+// session directory, whose manifest.json is checked and names the stream,
+// docs/recording.md; or a directory holding exactly one .rimu recording), its
+// format named or detected from the first 64 KiB (formats/FormatDetect.h),
+// its decoder made, and the bytes streamed through it in 1 MiB reads.
+// Errors are one line naming the file.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/Result.h"
+#include "formats/FormatDetect.h"
+#include "protocol/Frames.h"
+#include "record/Manifest.h"
+
+namespace rimu::record {
+
+struct RecordingPath {
+  std::string stream;  // the file that holds the bytes
+  bool session = false;  // came from a session directory's manifest
+  // The session's flight annotations (manifest events of kind "annotation"),
+  // in their order, as they stand (later annotation-edit / annotation-delete
+  // events applied); empty for plain files.
+  std::vector<SessionEvent> annotations;
+};
+Result<RecordingPath> resolveRecording(const std::string& path);
+
+class RecordingReader {
+ public:
+  static Result<RecordingReader> open(const std::string& path, formats::Format requested,
+                                      const formats::DecoderOptions& opt);
+  // Feeds the whole input to the decoder and finishes it.
+  Status decodeInto(FrameSink& sink);
+  const std::string& path() const { return path_; }  // the stream's file
+  formats::Format format() const { return format_; }
+  Decoder& decoder() { return *decoder_; }
+  const std::vector<SessionEvent>& annotations() const { return annotations_; }
+
+ private:
+  RecordingReader() = default;
+  std::string path_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_{nullptr, std::fclose};
+  std::vector<uint8_t> buf_;
+  size_t n_ = 0;
+  formats::Format format_ = formats::Format::Auto;
+  std::unique_ptr<Decoder> decoder_;
+  std::vector<SessionEvent> annotations_;
+};
+
+}  // namespace rimu::record

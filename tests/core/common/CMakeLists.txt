@@ -1,0 +1,2 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+rimu_test(test_common SOURCES TestCommon.cpp LABELS unit)
