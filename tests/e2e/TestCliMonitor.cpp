@@ -62,7 +62,12 @@ class TestCliMonitor : public QObject {
     // The simulator dies midway: the link's alarm, then the data alarm.
     ::kill(pid_t(sim.processId()), SIGKILL);
     QVERIFY(sim.waitForFinished(5000));
-    QTRY_VERIFY2_WITH_TIMEOUT(out.contains("ALARM: no data since t = "), qPrintable(out), 30000);
+    // As an unplugged USB device's node goes, the dead simulator's link goes:
+    // left dangling, it names a /dev/pts number that a test running beside
+    // this one may get next, and the monitor would reconnect to that device.
+    QFile::remove(link);
+    QTRY_VERIFY2_WITH_TIMEOUT(out.contains("ALARM: no data since t = "),
+                              qPrintable(out.right(600)), 30000);
     QVERIFY2(out.contains("ALARM: serial " + link + ": "), qPrintable(out));
     QVERIFY2(out.contains(" no data\n"), qPrintable(out));
 

@@ -235,8 +235,11 @@ class TestPtyDevice : public QObject {
   void aSlowReaderLosesWholePackets() {
     const QString link = dir_.filePath("cube4");
     QProcess sim;
+    // At x1: the FIFO holds 2.5 s of stream scaled by the speed, so the
+    // drops start after ~700 packets (kernel buffer and FIFO) instead of
+    // ~3100 at x8, which a loaded machine took more than 90 s to produce.
     sim.start(QStringLiteral(RIMU_CLI), {"simulate", "--pty", "--link", link, "--profile",
-                                         "static", "--seed", "4", "--speed", "8"});
+                                         "static", "--seed", "4"});
     QVERIFY(sim.waitForStarted(5000) && sim.waitForReadyRead(10000));
     QVERIFY(QString::fromUtf8(sim.readLine()).startsWith("/dev/pts/"));
     // Nobody reads (the pty keeps its slave open, so the kernel's buffer
@@ -258,7 +261,7 @@ class TestPtyDevice : public QObject {
     // past the drop.
     Client c(link);
     QVERIFY2(c.ok(), qPrintable(c.error()));
-    QVERIFY(c.pumpUntil([&] { return c.dec_.stats().gaps > 0 && c.sink_.frames.size() > 3000; }));
+    QVERIFY(c.pumpUntil([&] { return c.dec_.stats().gaps > 0 && c.sink_.frames.size() > 1000; }));
     const DecodeStats& s = c.dec_.stats();
     QCOMPARE(s.crc_errors, uint64_t(0));
     QCOMPARE(s.skipped_bytes, uint64_t(0));

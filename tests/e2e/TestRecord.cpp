@@ -212,6 +212,10 @@ class TestRecord : public QObject {
     const double killed_s = hostNow_s();
     ::kill(pid_t(a.processId()), SIGKILL);  // the device vanishes, the link dangles
     QVERIFY(a.waitForFinished(5000));
+    // Dangling for sure: the dead pty's number may be handed to a test
+    // running beside this one, and the recorder would record that device.
+    QFile::remove(link);
+    QVERIFY(QFile::link(QStringLiteral("/dev/pts/rimu-gone"), link));
     // The recorder notices (the manifest says so at once), then a new pty
     // comes up behind the same name.
     QTRY_VERIFY_WITH_TIMEOUT(manifestHasEvent(out, "link-lost"), 30000);

@@ -4,6 +4,7 @@
 // does not list ptys), frames arrive and are drawn; when the simulator goes
 // away the station says so in one status line and, when a new simulator
 // takes the same link, reconnects by itself.
+#include <QFile>
 #include <QProcess>
 #include <QSettings>
 #include <QTemporaryDir>
@@ -104,6 +105,9 @@ class TestStationE2E : public QObject {
 
     sim.kill();
     QVERIFY(sim.waitForFinished(5000));
+    // The device's node goes, as on an unplug: the dead pty's number may be
+    // handed to a test running beside this one (the link would follow it).
+    QFile::remove(link);
     QTRY_COMPARE_WITH_TIMEOUT(w.session().health().state, session::HealthSnapshot::Connecting,
                               10000);
     QTRY_VERIFY_WITH_TIMEOUT(hp->silenceText().startsWith("No data since "), 10000);
