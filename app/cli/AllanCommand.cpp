@@ -11,10 +11,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "record/AllanJson.h"
 #include <span>
 #include <string>
 #include <vector>
+#include "record/AllanJson.h"
 
 #include "Args.h"
 #include "CalibrationOption.h"
@@ -32,26 +32,25 @@ using namespace rimu::allan;
 
 const std::vector<OptionSpec> kSpecs = withInputOptions(
     {
-    {"--channels", "GLOB",
-     "channels to analyse, comma-separated globs (default *.gyr.*,*.acc.*,*.dang.*,*.dvel.*), "
-     "e.g. b*.gyr.*,stim.gyr.z"},
-    {"--skip", "S", "drop the first S seconds (warm-up; default 0)"},
-    {"--input-kind", "K",
-     "rate, integrated (angle / velocity) or increments (dtheta, dv per sample); default: "
-     "increments for stim.dang / stim.dvel, rate otherwise"},
-    {"--taus", "SET",
-     "octave (default), decade, log:N (N per decade), all, or a list of tau in seconds "
-     "t1,t2,..."},
-    {"--dev", "D", "oadev (default), adev, mdev or hdev (overlapping Hadamard)"},
-    {"--confidence", "P", "confidence level of the intervals, 0 < P < 1 (default 0.683)"},
-    {"--csv", "OUT", "write channel,tau,dev,dev_lo,dev_hi,edf,n to OUT ('-' = stdout)"},
-    {"--json", "OUT", "write curves and noise parameters as JSON to OUT ('-' = stdout)"},
-    {"--params", "", "print the noise parameter table (IEEE 952 fit, with units)"},
-    calibrationOptionSpec(),
+        {"--channels", "GLOB",
+         "channels to analyse, comma-separated globs (default *.gyr.*,*.acc.*,*.dang.*,*.dvel.*), "
+         "e.g. b*.gyr.*,stim.gyr.z"},
+        {"--skip", "S", "drop the first S seconds (warm-up; default 0)"},
+        {"--input-kind", "K",
+         "rate, integrated (angle / velocity) or increments (dtheta, dv per sample); default: "
+         "increments for stim.dang / stim.dvel, rate otherwise"},
+        {"--taus", "SET",
+         "octave (default), decade, log:N (N per decade), all, or a list of tau in seconds "
+         "t1,t2,..."},
+        {"--dev", "D", "oadev (default), adev, mdev or hdev (overlapping Hadamard)"},
+        {"--confidence", "P", "confidence level of the intervals, 0 < P < 1 (default 0.683)"},
+        {"--csv", "OUT", "write channel,tau,dev,dev_lo,dev_hi,edf,n to OUT ('-' = stdout)"},
+        {"--json", "OUT", "write curves and noise parameters as JSON to OUT ('-' = stdout)"},
+        {"--params", "", "print the noise parameter table (IEEE 952 fit, with units)"},
+        calibrationOptionSpec(),
     },
     "sample rate in Hz (default: the stream's DEVICE_INFO, else the time stamps; needed for a "
     "CSV without a time column)");
-
 
 Result<TauSpec> parseTaus(const std::string& s) {
   TauSpec t;
@@ -148,48 +147,33 @@ class Output {
 
 }  // namespace
 
-int runAllan(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu allan INPUT [OPTIONS]",
-                     "Allan deviation (overlapping by default) of every selected channel "
-                     "of a recording (RIMU, STIM300, ST DataLog, CSV), with chi-squared "
-                     "confidence intervals (Greenhall edf) and the IEEE 952 noise "
-                     "parameters Q, N, B, K, R (fit, with slope-line read-outs). "
-                     "Deviations are in the rate's SI unit (rad/s, m/s^2), tau in s. "
-                     "Without --csv, --json or --params the CSV goes to stdout.",
-                     kSpecs, "rimu allan run.rimu --skip 1800 --channels 'b*.gyr.*' --params")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("allan", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 1)
+namespace {
+
+int runAllan(const Args& args) {
+  if (args.positional().size() != 1)
     return fail("rimu allan: expected exactly one INPUT (see 'rimu allan --help')", 2);
-  auto skip = args->number("--skip", 0, 0, 1e9);
+  auto skip = args.number("--skip", 0, 0, 1e9);
   if (!skip) return fail(skip.error().message, 2);
-  auto inOpt = inputOptions("allan", *args);
+  auto inOpt = inputOptions("allan", args);
   if (!inOpt) return fail(inOpt.error().message, 2);
   const double* rate = &inOpt->rate_hz;
-  auto kindArg = args->choice("--input-kind", "auto", {"auto", "rate", "integrated", "increments"});
+  auto kindArg = args.choice("--input-kind", "auto", {"auto", "rate", "integrated", "increments"});
   if (!kindArg) return fail(kindArg.error().message, 2);
-  auto taus = parseTaus(args->get("--taus").value_or("octave"));
+  auto taus = parseTaus(args.get("--taus").value_or("octave"));
   if (!taus) return fail(taus.error().message, 2);
-  auto devArg = args->choice("--dev", "oadev", {"oadev", "adev", "mdev", "hdev"});
+  auto devArg = args.choice("--dev", "oadev", {"oadev", "adev", "mdev", "hdev"});
   if (!devArg) return fail(devArg.error().message, 2);
-  auto conf = args->number("--confidence", 0.683, 0, 1);
+  auto conf = args.number("--confidence", 0.683, 0, 1);
   if (!conf) return fail(conf.error().message, 2);
   if (!(*conf > 0 && *conf < 1))
-    return fail("rimu allan: --confidence " + *args->get("--confidence") +
+    return fail("rimu allan: --confidence " + *args.get("--confidence") +
                     " is out of range (expected a probability strictly between 0 and 1, e.g. "
                     "0.683 or 0.95)",
                 2);
-  const auto csvPath = args->get("--csv"), jsonPath = args->get("--json");
+  const auto csvPath = args.get("--csv"), jsonPath = args.get("--json");
   if (csvPath && jsonPath && *csvPath == "-" && *jsonPath == "-")
     return fail("rimu allan: --csv and --json cannot both write to stdout ('-')", 2);
-  auto globs = formats::parseGlobs(args->get("--channels").value_or(formats::kDefaultRateChannels));
+  auto globs = formats::parseGlobs(args.get("--channels").value_or(formats::kDefaultRateChannels));
   if (!globs) return fail("rimu allan: --channels: " + globs.error().message, 2);
 
   Options opt;
@@ -200,16 +184,16 @@ int runAllan(int argc, char** argv, int first) {
   opt.taus = *taus;
   opt.confidence = *conf;
 
-  auto calibration = loadCalibration("allan", *args);
+  auto calibration = loadCalibration("allan", args);
   if (!calibration) return fail(calibration.error().message);
 
   // Decode.
-  auto input = InputFile::open("allan", args->positional()[0], *inOpt);
+  auto input = InputFile::open("allan", args.positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   const formats::Format fmt = input->format();
   formats::CollectorOptions copt;
-  copt.channels = args->get("--channels").value_or(formats::kDefaultRateChannels);
+  copt.channels = args.get("--channels").value_or(formats::kDefaultRateChannels);
   copt.skip_s = *skip;
   copt.rate_hz = *rate;
   formats::ChannelCollector collector(copt);
@@ -263,8 +247,8 @@ int runAllan(int argc, char** argv, int first) {
     // buffer: the channels never exist as doubles all at once.
     std::vector<ChannelSource> data;
     for (size_t i : idx)
-      data.push_back({cols[i].values.size(),
-                      [&v = cols[i].values](double* out) { v.copyTo(out); }});
+      data.push_back(
+          {cols[i].values.size(), [&v = cols[i].values](double* out) { v.copyTo(out); }});
     auto devs = computeMany(data, static_cast<InputKind>(key.second), tau0, opt);
     for (size_t j = 0; j < idx.size(); ++j) results[idx[j]].dev = std::move(devs[j]);
   }
@@ -296,7 +280,7 @@ int runAllan(int argc, char** argv, int first) {
     return fail("rimu allan: " + name + ": no channel is long enough for any tau (after --skip)");
 
   // Outputs.
-  const bool toStdout = !csvPath && !jsonPath && !args->has("--params");
+  const bool toStdout = !csvPath && !jsonPath && !args.has("--params");
   if (csvPath || toStdout) {
     Output out;
     if (auto s = out.open(csvPath.value_or("-")); !s) return fail(s.error().message);
@@ -308,14 +292,14 @@ int runAllan(int argc, char** argv, int first) {
     if (auto s = out.close(); !s) return fail(s.error().message);
   }
   if (jsonPath) {
-    const auto doc = record::allanDocument(name, formats::formatName(fmt), opt.type,
-                                           opt.confidence, *skip, results);
+    const auto doc = record::allanDocument(name, formats::formatName(fmt), opt.type, opt.confidence,
+                                           *skip, results);
     Output out;
     if (auto s = out.open(*jsonPath); !s) return fail(s.error().message);
     out.write(doc.dump(1) + "\n");
     if (auto s = out.close(); !s) return fail(s.error().message);
   }
-  if (args->has("--params")) {
+  if (args.has("--params")) {
     const bool stdoutTaken = (csvPath && *csvPath == "-") || (jsonPath && *jsonPath == "-");
     std::FILE* f = stdoutTaken ? stderr : stdout;
     // First what the user must not miss: where the model does not fit (the
@@ -327,8 +311,8 @@ int runAllan(int argc, char** argv, int first) {
     for (const ChannelResult& r : results)
       if (!r.dev.points.empty() && r.haveParams && !r.params.filter_note.empty())
         std::fprintf(f, "note: %s: %s\n", r.name.c_str(), r.params.filter_note.c_str());
-    std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-8s %-12s %-10s %s\n", "channel",
-                 "term", "value", "lo", "hi", "unit", "from", "readout", "tau_s", "note");
+    std::fprintf(f, "%-14s %-4s %-12s %-12s %-12s %-15s %-8s %-12s %-10s %s\n", "channel", "term",
+                 "value", "lo", "hi", "unit", "from", "readout", "tau_s", "note");
     for (const ChannelResult& r : results) {
       if (r.dev.points.empty()) continue;
       for (Term t : kAllTerms) {
@@ -359,5 +343,21 @@ int runAllan(int argc, char** argv, int first) {
   }
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kAllanCommand{
+    "allan",
+    "Allan deviations with confidence intervals and IEEE 952 noise parameters",
+    "rimu allan INPUT [OPTIONS]",
+    "Allan deviation (overlapping by default) of every selected channel "
+    "of a recording (RIMU, STIM300, ST DataLog, CSV), with chi-squared "
+    "confidence intervals (Greenhall edf) and the IEEE 952 noise "
+    "parameters Q, N, B, K, R (fit, with slope-line read-outs). "
+    "Deviations are in the rate's SI unit (rad/s, m/s^2), tau in s. "
+    "Without --csv, --json or --params the CSV goes to stdout.",
+    kSpecs,
+    "rimu allan run.rimu --skip 1800 --channels 'b*.gyr.*' --params",
+    runAllan};
 
 }  // namespace rimu::cli

@@ -46,6 +46,19 @@ class Args {
 std::string formatHelp(const std::string& usage, const std::string& summary,
                        const std::vector<OptionSpec>& specs, const std::string& example);
 
+// A `rimu` subcommand, declared once: what `rimu --help` lists, what
+// `rimu NAME --help` prints, the options the dispatcher parses (main.cpp),
+// and the body, which gets the parsed arguments and returns the exit code.
+struct CommandSpec {
+  const char* name;         // "decode"
+  const char* summary;      // one line for `rimu --help`
+  std::string usage;        // "rimu decode FILE|SESSION_DIR [OPTIONS]"
+  std::string description;  // the help's paragraph
+  const std::vector<OptionSpec>& options;
+  std::string example;
+  int (*run)(const Args& args);
+};
+
 // Prints "rimu: <message>" on stderr and returns the exit code for errors (2
 // for usage, 1 for failures).
 int fail(const std::string& message, int code = 1);

@@ -67,46 +67,31 @@ const std::vector<OptionSpec> kSpecs = withInputOptions({
 
 }  // namespace
 
-int runAttitude(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu attitude --input FILE --output EST.csv [OPTIONS]",
-                     "Estimates the attitude (body->NED quaternion, heading/pitch/roll, gyro bias) "
-                     "with the error-state Kalman filter of docs/attitude.md: one row per input "
-                     "sample. Heading in [0, 360) deg, ZYX Euler angles of the body->NED "
-                     "quaternion whatever --frame says.",
-                     kSpecs,
-                     "rimu attitude --input run.rimu --weights w.json --allan allan.json "
-                     "--latitude 40.85 --output est.csv")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("attitude", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (!args->positional().empty())
-    return fail("rimu attitude: unexpected argument \"" + args->positional()[0] +
+namespace {
+
+int runAttitude(const Args& args) {
+  if (!args.positional().empty())
+    return fail("rimu attitude: unexpected argument \"" + args.positional()[0] +
                     "\" (the input is --input FILE; see 'rimu attitude --help')",
                 2);
-  const auto inPath = args->get("--input");
+  const auto inPath = args.get("--input");
   if (!inPath) return fail("rimu attitude: --input FILE is required", 2);
-  const auto outPath = args->get("--output");
+  const auto outPath = args.get("--output");
   if (!outPath) return fail("rimu attitude: --output OUT is required ('-' = stdout)", 2);
-  auto frame = args->choice("--frame", "ned", {"ned", "enu"});
+  auto frame = args.choice("--frame", "ned", {"ned", "enu"});
   if (!frame) return fail(frame.error().message, 2);
-  auto inOpt = inputOptions("attitude", *args);
+  auto inOpt = inputOptions("attitude", args);
   if (!inOpt) return fail(inOpt.error().message, 2);
-  auto lat = args->number("--latitude", std::nan(""), -90, 90);
+  auto lat = args.number("--latitude", std::nan(""), -90, 90);
   if (!lat) return fail(lat.error().message, 2);
-  auto height = args->number("--height", 0, -1e4, 1e5);
+  auto height = args.number("--height", 0, -1e4, 1e5);
   if (!height) return fail(height.error().message, 2);
-  auto decl = args->number("--declination", 0, -180, 180);
+  auto decl = args.number("--declination", 0, -180, 180);
   if (!decl) return fail(decl.error().message, 2);
 
   attitude::EskfParams p;
-  const bool noiseGiven = args->has("--noise");
-  if (const auto n = args->get("--noise")) {
+  const bool noiseGiven = args.has("--noise");
+  if (const auto n = args.get("--noise")) {
     auto v = parseNumberList("--noise", *n, 3, "ARW,BI,RRW");
     if (!v) return fail("rimu attitude: " + v.error().message, 2);
     if (!((*v)[0] > 0) || (*v)[1] < 0 || (*v)[2] < 0)
@@ -115,11 +100,11 @@ int runAttitude(int argc, char** argv, int first) {
     p = attitude::EskfParams::fromNoise((*v)[0] / 60 * kDeg, (*v)[1] / 3600 * kDeg,
                                         (*v)[2] / 3600 / 60 * kDeg);
   }
-  auto accN = args->number("--acc-noise", p.acc_noise_mps2_rthz, 1e-6, 1e3);
+  auto accN = args.number("--acc-noise", p.acc_noise_mps2_rthz, 1e-6, 1e3);
   if (!accN) return fail(accN.error().message, 2);
-  auto magN = args->number("--mag-noise", p.mag_noise_rad_rthz, 1e-6, 1e3);
+  auto magN = args.number("--mag-noise", p.mag_noise_rad_rthz, 1e-6, 1e3);
   if (!magN) return fail(magN.error().message, 2);
-  auto scN = args->number("--scale-noise", p.gyr_motion_noise_rthz, 0, 10);
+  auto scN = args.number("--scale-noise", p.gyr_motion_noise_rthz, 0, 10);
   if (!scN) return fail(scN.error().message, 2);
   p.acc_noise_mps2_rthz = *accN;
   p.mag_noise_rad_rthz = *magN;
@@ -132,16 +117,16 @@ int runAttitude(int argc, char** argv, int first) {
   }
   if (auto st = p.validate(); !st) return fail("rimu attitude: " + st.error().message, 2);
 
-  const auto wPath = args->get("--weights");
+  const auto wPath = args.get("--weights");
   std::string source = wPath ? "fused" : "auto";
-  if (const auto s = args->get("--source")) source = *s;
+  if (const auto s = args.get("--source")) source = *s;
   if (auto s = attitude::AttitudeFeeder::checkSource(source); !s)
     return fail("rimu attitude: --source: " + s.error().message, 2);
   if (source == "fused" && !wPath)
     return fail("rimu attitude: --source fused needs --weights W (the fusion weights)", 2);
 
   fusion::Mounting mounting = fusion::Mounting::defaultCube(6);
-  if (const auto mPath = args->get("--mounting")) {
+  if (const auto mPath = args.get("--mounting")) {
     auto mText = readWholeFile(*mPath);
     if (!mText) return fail("rimu attitude: " + mText.error().message);
     auto m = fusion::Mounting::parse(*mText);
@@ -157,14 +142,14 @@ int runAttitude(int argc, char** argv, int first) {
     auto t = fusion::readWeightTable(*wText);
     if (!t) return fail("rimu attitude: " + *wPath + ": " + t.error().message);
     table = std::move(*t);
-    if (!args->get("--mounting")) mounting = fusion::Mounting::defaultCube(int(table->boards()));
+    if (!args.get("--mounting")) mounting = fusion::Mounting::defaultCube(int(table->boards()));
   }
   // The gyro process noise: --noise, else the Allan parameters of the source
   // (--allan, or the noise the weight table carries), else the defaults.
   std::string noiseFrom = noiseGiven ? "--noise" : "the defaults (a consumer MEMS gyro)";
   if (!noiseGiven) {
     std::optional<attitude::GyroNoise> gn;
-    if (const auto aPath = args->get("--allan")) {
+    if (const auto aPath = args.get("--allan")) {
       auto aText = readWholeFile(*aPath);
       if (!aText) return fail("rimu attitude: " + aText.error().message);
       auto set = fusion::parseAllanJson(*aText, *aPath);
@@ -189,7 +174,7 @@ int runAttitude(int argc, char** argv, int first) {
       noiseFrom = "the defaults (" + gn->from + " has no gyro ARW)";
     }
     if (auto st = p.validate(); !st) return fail("rimu attitude: " + st.error().message, 2);
-  } else if (args->has("--allan")) {
+  } else if (args.has("--allan")) {
     return fail("rimu attitude: give either --noise or --allan, not both", 2);
   }
   feeder = std::make_unique<attitude::AttitudeFeeder>(p, source, mounting);
@@ -198,7 +183,7 @@ int runAttitude(int argc, char** argv, int first) {
     if (!f) return fail("rimu attitude: " + f.error().message);
     fuser = std::move(*f);
   }
-  if (const auto cPath = args->get("--mag-cal")) {
+  if (const auto cPath = args.get("--mag-cal")) {
     auto cText = readWholeFile(*cPath);
     if (!cText) return fail("rimu attitude: " + cText.error().message);
     auto cal = attitude::MagCalibration::fromJson(*cText);
@@ -208,7 +193,7 @@ int runAttitude(int argc, char** argv, int first) {
   // --calibration (core/calib) acts on the boards' frames before fusion; a
   // correction of the samples themselves would go into feeder->setCorrection().
 
-  auto boardCal = loadCalibration("attitude", *args);
+  auto boardCal = loadCalibration("attitude", args);
   if (!boardCal) return fail(boardCal.error().message);
   auto input = InputFile::open("attitude", *inPath, *inOpt);
   if (!input) return fail(input.error().message);
@@ -218,10 +203,10 @@ int runAttitude(int argc, char** argv, int first) {
   {
     std::FILE* so = out->isStdout() ? stderr : stdout;
     // rad/sqrt(s) -> deg/sqrt(h); rad/s -> deg/h; rad/s/sqrt(s) -> deg/h/sqrt(h).
-    std::fprintf(so,
-                 "gyro noise: ARW %.4g deg/sqrt(h), BI %.4g deg/h, RRW %.4g deg/h/sqrt(h) from %s\n",
-                 p.gyr_arw_radps_rthz / kDeg * 60, p.gyr_bi_radps / kDeg * 3600,
-                 p.gyr_rrw_radps2_rthz / kDeg * 3600 * 60, noiseFrom.c_str());
+    std::fprintf(
+        so, "gyro noise: ARW %.4g deg/sqrt(h), BI %.4g deg/h, RRW %.4g deg/h/sqrt(h) from %s\n",
+        p.gyr_arw_radps_rthz / kDeg * 60, p.gyr_bi_radps / kDeg * 3600,
+        p.gyr_rrw_radps2_rthz / kDeg * 3600 * 60, noiseFrom.c_str());
   }
   std::fputs("t_s,qw,qx,qy,qz,heading,pitch,roll,bgx,bgy,bgz\n", f);
   const bool enu = *frame == "enu";
@@ -272,5 +257,20 @@ int runAttitude(int argc, char** argv, int first) {
                (unsigned long long)c.rest_updates, b[0], b[1], b[2]);
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kAttitudeCommand{
+    "attitude",
+    "attitude (ESKF) of the fused cube or one IMU: quaternion, heading/pitch/roll, gyro bias",
+    "rimu attitude --input FILE --output EST.csv [OPTIONS]",
+    "Estimates the attitude (body->NED quaternion, heading/pitch/roll, gyro bias) "
+    "with the error-state Kalman filter of docs/attitude.md: one row per input "
+    "sample. Heading in [0, 360) deg, ZYX Euler angles of the body->NED "
+    "quaternion whatever --frame says.",
+    kSpecs,
+    "rimu attitude --input run.rimu --weights w.json --allan allan.json "
+    "--latitude 40.85 --output est.csv",
+    runAttitude};
 
 }  // namespace rimu::cli

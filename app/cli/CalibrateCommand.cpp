@@ -68,45 +68,17 @@ Status writeAll(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-int runCalibrate(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp(
-              "rimu calibrate KIND[,KIND...] INPUT --out CAL.json [OPTIONS]",
-              "Calibrates every board of a recording. KIND: accel (bias mg, scale ppm, "
-              "non-orthogonality mrad from >= 9 static poses, e.g. a tumble), gyro (bias deg/s "
-              "from rest; scale ppm, non-orthogonality and the gyro's own alignment mrad against "
-              "the reference during rotations about all three axes, or with --turntable or "
-              "--rates FILE the same from known rates without a reference), "
-              "align (board-to-body rotation in mrad by Wahba/SVD; needs accel), mag "
-              "(magnetometer-to-body rotation in mrad against the AHRS field, or a master "
-              "board's with --reference bN, at the static poses), latency (ms, "
-              "cross-correlation of rates against the reference; consumers shift each board by "
-              "it; with a STIM300 also its own latency ms against the device clock from its "
-              "datagrams' latency field, stored as references.stim300) and thermal (bias per degC from a warm-up or a temperature sweep, with its "
-              "sigma). Several kinds run in that order on the same recording and go "
-              "into one file. Prints the static poses found and each fit with its residuals; "
-              "a recording without enough poses, motion or temperature change is refused with "
-              "what is missing (docs/calibration.md).",
-              kSpecs,
-              "rimu calibrate accel,align tumble.rimu --out cal.json\n"
-              "  rimu calibrate gyro turntable.rimu --turntable --in cal.json --out cal.json\n"
-              "  rimu calibrate gyro bench.rimu --rates bench-rates.csv --out cal.json")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("calibrate", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 2)
+namespace {
+
+int runCalibrate(const Args& args) {
+  if (args.positional().size() != 2)
     return fail(
         "rimu calibrate: expected KIND[,KIND...] and INPUT, e.g. 'rimu calibrate accel "
         "tumble.rimu --out cal.json' (see 'rimu calibrate --help')",
         2);
   std::set<std::string> kinds;
   {
-    const std::string& ks = args->positional()[0];
+    const std::string& ks = args.positional()[0];
     size_t start = 0;
     while (start <= ks.size()) {
       const size_t comma = std::min(ks.find(',', start), ks.size());
@@ -121,40 +93,42 @@ int runCalibrate(int argc, char** argv, int first) {
       start = comma + 1;
     }
   }
-  const auto outPath = args->get("--out");
+  const auto outPath = args.get("--out");
   if (!outPath) return fail("rimu calibrate: --out CAL.json is required", 2);
-  auto lat = args->number("--latitude", 40.85, -90, 90);
+  auto lat = args.number("--latitude", 40.85, -90, 90);
   if (!lat) return fail(lat.error().message, 2);
-  auto height = args->number("--height", 0, -1000, 20000);
+  auto height = args.number("--height", 0, -1000, 20000);
   if (!height) return fail(height.error().message, 2);
-  auto order = args->integer("--order", 1, 1, 3);
+  auto order = args.integer("--order", 1, 1, 3);
   if (!order) return fail(order.error().message, 2);
-  auto restG = args->number("--rest-gyr", 0.3, 1e-6, 100);
+  auto restG = args.number("--rest-gyr", 0.3, 1e-6, 100);
   if (!restG) return fail(restG.error().message, 2);
-  auto restA = args->number("--rest-acc", 6, 1e-6, 1000);
+  auto restA = args.number("--rest-acc", 6, 1e-6, 1000);
   if (!restA) return fail(restA.error().message, 2);
-  auto minPose = args->number("--min-pose", 3, 0.1, 1e6);
+  auto minPose = args.number("--min-pose", 3, 0.1, 1e6);
   if (!minPose) return fail(minPose.error().message, 2);
-  auto inOpt = inputOptions("calibrate", *args);
+  auto inOpt = inputOptions("calibrate", args);
   if (!inOpt) return fail(inOpt.error().message, 2);
-  const std::string refName = args->get("--reference").value_or("stim");
+  const std::string refName = args.get("--reference").value_or("stim");
   if (!(refName == "stim" || refName == "none" ||
         (refName.size() >= 2 && refName[0] == 'b' &&
          refName.find_first_not_of("0123456789", 1) == std::string::npos)))
     return fail(
         "rimu calibrate: --reference '" + refName + "' is not stim, none or a board id like b1", 2);
 
-  const bool turntable = args->has("--turntable") || args->has("--rates");
-  if (args->has("--turntable") && args->has("--rates"))
-    return fail("rimu calibrate: --turntable and --rates FILE exclude each other (--turntable is "
-                "the built-in rate list, --rates your own)",
-                2);
+  const bool turntable = args.has("--turntable") || args.has("--rates");
+  if (args.has("--turntable") && args.has("--rates"))
+    return fail(
+        "rimu calibrate: --turntable and --rates FILE exclude each other (--turntable is "
+        "the built-in rate list, --rates your own)",
+        2);
   if (turntable && !kinds.count("gyro"))
-    return fail("rimu calibrate: --turntable and --rates are for the gyro kind (rimu calibrate "
-                "gyro INPUT --turntable, or --rates FILE)",
-                2);
+    return fail(
+        "rimu calibrate: --turntable and --rates are for the gyro kind (rimu calibrate "
+        "gyro INPUT --turntable, or --rates FILE)",
+        2);
   std::vector<calib::KnownRate> knownRates = calib::turntableRates();
-  if (const auto ratesPath = args->get("--rates")) {
+  if (const auto ratesPath = args.get("--rates")) {
     auto text = readWholeFile(*ratesPath);
     if (!text) return fail("rimu calibrate: " + text.error().message);
     auto rates = calib::parseKnownRates(*text);
@@ -162,7 +136,7 @@ int runCalibrate(int argc, char** argv, int first) {
     knownRates = std::move(*rates);
   }
   calib::Calibration cal;
-  if (const auto inPath = args->get("--in")) {
+  if (const auto inPath = args.get("--in")) {
     auto text = readWholeFile(*inPath);
     if (!text) return fail("rimu calibrate: " + text.error().message);
     auto c = calib::parseCalibration(*text);
@@ -170,7 +144,7 @@ int runCalibrate(int argc, char** argv, int first) {
     cal = *c;
   }
   // accel (gravity), gyro (Earth rate) and thermal (both) depend on the site.
-  if (!args->has("--latitude") &&
+  if (!args.has("--latitude") &&
       (kinds.count("accel") || kinds.count("gyro") || kinds.count("thermal")))
     std::fprintf(stderr,
                  "rimu calibrate: note: --latitude not given: using 40.85 deg (Naples) for "
@@ -180,12 +154,12 @@ int runCalibrate(int argc, char** argv, int first) {
   fo.height_m = *height;
   fo.reference = refName;
   fo.thermal_order = int(*order);
-  auto mFile = loadMounting("calibrate", *args);
+  auto mFile = loadMounting("calibrate", args);
   if (!mFile) return fail(mFile.error().message);
   const bool haveMounting = mFile->has_value();
   if (haveMounting) fo.mounting = **mFile;
 
-  auto input = InputFile::open("calibrate", args->positional()[1], *inOpt);
+  auto input = InputFile::open("calibrate", args.positional()[1], *inOpt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   calib::Recorder rec;
@@ -240,12 +214,40 @@ int runCalibrate(int argc, char** argv, int first) {
   fresh.source = fresh.source.empty() ? name : fresh.source + "; " + name;
   if (auto st = writeAll(*outPath, calib::toJson(fresh)); !st)
     return fail("rimu calibrate: " + st.error().message);
-  if (const auto h = args->get("--header"))
+  if (const auto h = args.get("--header"))
     if (auto st = writeAll(*h, calib::toCHeader(fresh)); !st)
       return fail("rimu calibrate: " + st.error().message);
   if (*outPath != "-")
     std::printf("wrote %s (%zu boards)\n", outPath->c_str(), fresh.boards.size());
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kCalibrateCommand{
+    "calibrate",
+    "per-board accel / gyro / alignment / latency / thermal calibration (CAL.json)",
+    "rimu calibrate KIND[,KIND...] INPUT --out CAL.json [OPTIONS]",
+    "Calibrates every board of a recording. KIND: accel (bias mg, scale ppm, "
+    "non-orthogonality mrad from >= 9 static poses, e.g. a tumble), gyro (bias deg/s "
+    "from rest; scale ppm, non-orthogonality and the gyro's own alignment mrad against "
+    "the reference during rotations about all three axes, or with --turntable or "
+    "--rates FILE the same from known rates without a reference), "
+    "align (board-to-body rotation in mrad by Wahba/SVD; needs accel), mag "
+    "(magnetometer-to-body rotation in mrad against the AHRS field, or a master "
+    "board's with --reference bN, at the static poses), latency (ms, "
+    "cross-correlation of rates against the reference; consumers shift each board by "
+    "it; with a STIM300 also its own latency ms against the device clock from its "
+    "datagrams' latency field, stored as references.stim300) and thermal (bias per degC from a "
+    "warm-up or a temperature sweep, with its "
+    "sigma). Several kinds run in that order on the same recording and go "
+    "into one file. Prints the static poses found and each fit with its residuals; "
+    "a recording without enough poses, motion or temperature change is refused with "
+    "what is missing (docs/calibration.md).",
+    kSpecs,
+    "rimu calibrate accel,align tumble.rimu --out cal.json\n"
+    "  rimu calibrate gyro turntable.rimu --turntable --in cal.json --out cal.json\n"
+    "  rimu calibrate gyro bench.rimu --rates bench-rates.csv --out cal.json",
+    runCalibrate};
 
 }  // namespace rimu::cli

@@ -50,7 +50,8 @@ const std::vector<OptionSpec> kSpecs = {
      "this cube"},
     {"--date", "UTC",
      "import-calibration: when the calibration was made, ISO 8601 (default: the time of import)"},
-    {"--out", "FILE", "show-calibration: write the calibration's exact bytes here (default: stdout)"},
+    {"--out", "FILE",
+     "show-calibration: write the calibration's exact bytes here (default: stdout)"},
 };
 
 const char* kHelpText =
@@ -269,12 +270,13 @@ int doShow(Catalog& cat, const Args& a) {
       const BoardSession& last = h->sessions.back();
       std::string allan = last.session.file;
       std::error_code ec;
-      if (std::filesystem::is_directory(allan, ec)) allan = (std::filesystem::path(allan) /
-                                                              "allan.json").string();
-      std::printf("  %s (%s in session %lld): rimu weights %s --method inverse-variance "
-                  "--exclude %s --out weights.json\n",
-                  serial.c_str(), last.slot.c_str(), static_cast<long long>(last.session.id),
-                  allan.empty() ? "ALLAN.json" : allan.c_str(), last.slot.c_str());
+      if (std::filesystem::is_directory(allan, ec))
+        allan = (std::filesystem::path(allan) / "allan.json").string();
+      std::printf(
+          "  %s (%s in session %lld): rimu weights %s --method inverse-variance "
+          "--exclude %s --out weights.json\n",
+          serial.c_str(), last.slot.c_str(), static_cast<long long>(last.session.id),
+          allan.empty() ? "ALLAN.json" : allan.c_str(), last.slot.c_str());
     }
     return 0;
   }
@@ -303,8 +305,8 @@ int doCompare(Catalog& cat, const Args& a) {
 
 int doImportCalibration(Catalog& cat, const Args& a) {
   if (a.positional().size() != 2)
-    return fail("rimu catalog import-calibration: expected one CAL.json (see 'rimu catalog --help')",
-                2);
+    return fail(
+        "rimu catalog import-calibration: expected one CAL.json (see 'rimu catalog --help')", 2);
   const auto cube = a.get("--cube");
   if (!cube) return fail("rimu catalog import-calibration: --cube ID is required", 2);
   auto session = a.integer("--session", 0, 0, 1LL << 40);
@@ -352,9 +354,10 @@ int doCalibrations(Catalog& cat, const Args& a) {
 
 int doShowCalibration(Catalog& cat, const Args& a) {
   if (a.positional().size() != 2)
-    return fail("rimu catalog show-calibration: expected one calibration ID (see 'rimu catalog "
-                "calibrations')",
-                2);
+    return fail(
+        "rimu catalog show-calibration: expected one calibration ID (see 'rimu catalog "
+        "calibrations')",
+        2);
   const std::string idText = a.positional()[1];
   char* end = nullptr;
   errno = 0;
@@ -366,8 +369,9 @@ int doShowCalibration(Catalog& cat, const Args& a) {
   if (!bytes) return fail("rimu " + bytes.error().message);
   if (auto out = a.get("--out")) {
     std::ofstream f(*out, std::ios::binary | std::ios::trunc);
-    if (!f) return fail("rimu catalog show-calibration: cannot write " + *out + ": " +
-                        std::strerror(errno));
+    if (!f)
+      return fail("rimu catalog show-calibration: cannot write " + *out + ": " +
+                  std::strerror(errno));
     f.write(bytes->data(), std::streamsize(bytes->size()));
     f.close();
     if (!f) return fail("rimu catalog show-calibration: writing " + *out + " failed");
@@ -381,27 +385,15 @@ int doShowCalibration(Catalog& cat, const Args& a) {
 
 }  // namespace
 
-int runCatalog(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu catalog import|list|show|compare|import-calibration|calibrations|"
-                     "show-calibration ... [--db PATH]",
-                     kHelpText, kSpecs,
-                     "rimu catalog import allan.json --batch B2025-03 --serial "
-                     "b1=ST0001,b2=ST0002")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("catalog", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().empty())
+namespace {
+
+int runCatalog(const Args& args) {
+  if (args.positional().empty())
     return fail(
         "rimu catalog: expected import, list, show, compare, import-calibration, calibrations or "
         "show-calibration (see 'rimu catalog --help')",
         2);
-  const std::string sub = args->positional()[0];
+  const std::string sub = args.positional()[0];
   if (sub != "import" && sub != "list" && sub != "show" && sub != "compare" &&
       sub != "import-calibration" && sub != "calibrations" && sub != "show-calibration")
     return fail("rimu catalog: unknown action '" + sub +
@@ -409,18 +401,31 @@ int runCatalog(int argc, char** argv, int first) {
                     "show-calibration",
                 2);
   int qargc = 1;
-  char* qargv[] = {argv[0], nullptr};
+  char* qargv[] = {const_cast<char*>("rimu"), nullptr};
   QCoreApplication app(qargc, qargv);
   QCoreApplication::setApplicationName(QStringLiteral("rimu"));
-  auto cat = Catalog::open(resolveLocation(QString::fromStdString(args->get("--db").value_or(""))));
+  auto cat = Catalog::open(resolveLocation(QString::fromStdString(args.get("--db").value_or(""))));
   if (!cat) return fail("rimu " + cat.error().message);
-  if (sub == "import") return doImport(*cat, *args);
-  if (sub == "list") return doList(*cat, *args);
-  if (sub == "show") return doShow(*cat, *args);
-  if (sub == "import-calibration") return doImportCalibration(*cat, *args);
-  if (sub == "calibrations") return doCalibrations(*cat, *args);
-  if (sub == "show-calibration") return doShowCalibration(*cat, *args);
-  return doCompare(*cat, *args);
+  if (sub == "import") return doImport(*cat, args);
+  if (sub == "list") return doList(*cat, args);
+  if (sub == "show") return doShow(*cat, args);
+  if (sub == "import-calibration") return doImportCalibration(*cat, args);
+  if (sub == "calibrations") return doCalibrations(*cat, args);
+  if (sub == "show-calibration") return doShowCalibration(*cat, args);
+  return doCompare(*cat, args);
 }
+
+}  // namespace
+
+const CommandSpec kCatalogCommand{
+    "catalog",
+    "the catalog of boards and batches: import, list, show (outliers), compare",
+    "rimu catalog import|list|show|compare|import-calibration|calibrations|"
+    "show-calibration ... [--db PATH]",
+    kHelpText,
+    kSpecs,
+    "rimu catalog import allan.json --batch B2025-03 --serial "
+    "b1=ST0001,b2=ST0002",
+    runCatalog};
 
 }  // namespace rimu::cli

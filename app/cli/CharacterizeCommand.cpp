@@ -77,10 +77,10 @@ class Saver final : public FrameSink {
     summary["input"] = input_;
     summary["saved_utc"] = isoTime(hostNow_s());
     auto s = writeFileAtomically((fs::path(dir_) / "allan.json").string(),
-                                         c_.allanJson(input_).dump(1) + "\n");
+                                 c_.allanJson(input_).dump(1) + "\n");
     if (s)
       s = writeFileAtomically((fs::path(dir_) / "characterization.json").string(),
-                                      summary.dump(1) + "\n");
+                              summary.dump(1) + "\n");
     if (!s && error_.empty()) error_ = s.error().message;
     return s;
   }
@@ -114,57 +114,40 @@ std::string progressLine(const record::Characterization& c) {
 
 }  // namespace
 
-int runCharacterize(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp(
-              "rimu characterize (--port PATH | --input FILE) --duration S --out DIR [OPTIONS]",
-              "An Allan characterization session: waits for warm-up (every board's temperature "
-              "drift below the threshold), checks the temperature against +-band around the "
-              "settled value (warnings), runs the streaming Allan deviation of every gyroscope and "
-              "accelerometer axis, shows progress and the time to go, autosaves, and stores the "
-              "final IEEE 952 noise parameters as 'rimu allan --json' does (docs/allan-json.md). "
-              "Exit 0 when the duration was measured (or SIGINT/SIGTERM with --port); 1 when the "
-              "recording ends first (the results so far are saved).",
-              kSpecs, "rimu characterize --port /dev/ttyACM0 --duration 172800 --out batch7-cube3")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("characterize", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (!args->positional().empty())
-    return fail("rimu characterize: unexpected argument '" + args->positional()[0] + "'", 2);
-  const auto port = args->get("--port"), input = args->get("--input"), out = args->get("--out");
+namespace {
+
+int runCharacterize(const Args& args) {
+  if (!args.positional().empty())
+    return fail("rimu characterize: unexpected argument '" + args.positional()[0] + "'", 2);
+  const auto port = args.get("--port"), input = args.get("--input"), out = args.get("--out");
   if (bool(port) == bool(input))
     return fail("rimu characterize: give exactly one of --port PATH or --input FILE", 2);
   if (!out) return fail("rimu characterize: --out DIR is required", 2);
-  if (!args->has("--duration"))
+  if (!args.has("--duration"))
     return fail("rimu characterize: --duration S (data seconds) is required", 2);
-  if (args->has("--resume") && !port) return fail("rimu characterize: --resume needs --port", 2);
+  if (args.has("--resume") && !port) return fail("rimu characterize: --resume needs --port", 2);
 
   record::CharacterizationOptions co;
-  auto duration = args->number("--duration", 0, 1e-3, 1e8);
+  auto duration = args.number("--duration", 0, 1e-3, 1e8);
   if (!duration) return fail(duration.error().message, 2);
   co.duration_s = *duration;
-  auto win = args->number("--warmup-window", 60, 1, 3600);
+  auto win = args.number("--warmup-window", 60, 1, 3600);
   if (!win) return fail(win.error().message, 2);
   co.warmup_window_s = *win;
-  auto thr = args->number("--warmup-threshold", 0.05, 1e-6, 100);
+  auto thr = args.number("--warmup-threshold", 0.05, 1e-6, 100);
   if (!thr) return fail(thr.error().message, 2);
   co.warmup_threshold_degC_per_min = *thr;
-  auto maxw = args->number("--max-warmup", 3600, 0, 1e7);
+  auto maxw = args.number("--max-warmup", 3600, 0, 1e7);
   if (!maxw) return fail(maxw.error().message, 2);
   co.max_warmup_s = *maxw;
-  co.skip_warmup = args->has("--no-warmup");
-  auto band = args->number("--band", 1, 1e-3, 100);
+  co.skip_warmup = args.has("--no-warmup");
+  auto band = args.number("--band", 1, 1e-3, 100);
   if (!band) return fail(band.error().message, 2);
   co.stability_band_degC = *band;
-  auto autosave = args->number("--autosave", 600, 1, 1e7);
+  auto autosave = args.number("--autosave", 600, 1, 1e7);
   if (!autosave) return fail(autosave.error().message, 2);
   co.autosave_interval_s = *autosave;
-  if (auto b = args->get("--boards")) {
+  if (auto b = args.get("--boards")) {
     auto boards = parseBoards(*b);
     if (!boards) return fail(boards.error().message, 2);
     co.boards = *boards;
@@ -172,7 +155,7 @@ int runCharacterize(int argc, char** argv, int first) {
   auto engine = record::Characterization::create(co);
   if (!engine) return fail("rimu characterize: " + engine.error().message, 2);
   record::Characterization& c = **engine;
-  const bool quiet = args->has("--quiet");
+  const bool quiet = args.has("--quiet");
 
   std::error_code ec;
   std::filesystem::create_directories(*out, ec);
@@ -184,14 +167,14 @@ int runCharacterize(int argc, char** argv, int first) {
   if (input) {
     // Any format `rimu decode` reads: a RIMU recording, or an SI CSV (`rimu
     // decode --csv`, a generic IMU CSV) without DEVICE_INFO or temperatures.
-    auto inOpt = inputOptions("characterize", *args);
+    auto inOpt = inputOptions("characterize", args);
     if (!inOpt) return fail(inOpt.error().message, 2);
     auto in = InputFile::open("characterize", *input, *inOpt);
     if (!in) return fail(in.error().message);
     saver = std::make_unique<Saver>(c, *out, in->path());
     if (auto s = in->decodeInto(*saver); !s) return fail(s.error().message);
   } else {
-    auto baud = args->integer("--baud", 115200, 50, 20000000);
+    auto baud = args.integer("--baud", 115200, 50, 20000000);
     if (!baud) return fail(baud.error().message, 2);
     saver =
         std::make_unique<Saver>(c, *out, (std::filesystem::path(*out) / "stream.rimu").string());
@@ -200,7 +183,7 @@ int runCharacterize(int argc, char** argv, int first) {
     lo.port = *port;
     lo.baud = int(*baud);
     lo.dir = *out;
-    lo.resume = args->has("--resume");
+    lo.resume = args.has("--resume");
     lo.quiet = quiet;
     lo.frames = saver.get();
     lo.configuration = {{"command", "characterize"}, {"duration_s", co.duration_s}};
@@ -258,5 +241,22 @@ int runCharacterize(int argc, char** argv, int first) {
   }
   return rc;
 }
+
+}  // namespace
+
+const CommandSpec kCharacterizeCommand{
+    "characterize",
+    "Allan characterization session: warm-up, temperature check, noise parameters",
+    "rimu characterize (--port PATH | --input FILE) --duration S --out DIR [OPTIONS]",
+    "An Allan characterization session: waits for warm-up (every board's temperature "
+    "drift below the threshold), checks the temperature against +-band around the "
+    "settled value (warnings), runs the streaming Allan deviation of every gyroscope and "
+    "accelerometer axis, shows progress and the time to go, autosaves, and stores the "
+    "final IEEE 952 noise parameters as 'rimu allan --json' does (docs/allan-json.md). "
+    "Exit 0 when the duration was measured (or SIGINT/SIGTERM with --port); 1 when the "
+    "recording ends first (the results so far are saved).",
+    kSpecs,
+    "rimu characterize --port /dev/ttyACM0 --duration 172800 --out batch7-cube3",
+    runCharacterize};
 
 }  // namespace rimu::cli

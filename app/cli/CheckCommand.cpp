@@ -17,25 +17,14 @@
 
 namespace rimu::cli {
 
-int runCheck(int argc, char** argv, int first) {
-  const std::vector<OptionSpec> specs;
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(formatHelp("rimu check FILE",
-                            "Validates a weight file of any format (weights JSON, C header, RIMW "
-                            "blob, Kalibr imu.yaml; detected from the content): structure, board "
-                            "count, finite positive weights summing to 1 per axis, CRC. Exit 0 "
-                            "when valid, otherwise 1 and the first problem.",
-                            specs, "rimu check rimu_weights.bin")
-                     .c_str(),
-                 stdout);
-      return 0;
-    }
-  auto args = Args::parse("check", specs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 1)
+namespace {
+
+const std::vector<OptionSpec> kNoOptions;
+
+int runCheck(const Args& args) {
+  if (args.positional().size() != 1)
     return fail("rimu check: expected exactly one FILE (see 'rimu check --help')", 2);
-  const std::string path = args->positional()[0];
+  const std::string path = args.positional()[0];
   auto text = readWholeFile(path);
   if (!text) return fail("rimu check: " + text.error().message);
   auto c = fusion::checkWeightFile(*text);
@@ -43,5 +32,19 @@ int runCheck(int argc, char** argv, int first) {
   std::printf("%s: %s (%s)\n", path.c_str(), c->summary.c_str(), fusion::formatName(c->format));
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kCheckCommand{
+    "check",
+    "validate a weight file of any format",
+    "rimu check FILE",
+    "Validates a weight file of any format (weights JSON, C header, RIMW "
+    "blob, Kalibr imu.yaml; detected from the content): structure, board "
+    "count, finite positive weights summing to 1 per axis, CRC. Exit 0 "
+    "when valid, otherwise 1 and the first problem.",
+    kNoOptions,
+    "rimu check rimu_weights.bin",
+    runCheck};
 
 }  // namespace rimu::cli

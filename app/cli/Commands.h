@@ -1,23 +1,26 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The `rimu` subcommands. Each takes the full argv and the index of its first
-// own argument and returns the process exit code.
+// The `rimu` subcommands, one CommandSpec each (Args.h), defined in its
+// XCommand.cpp; main.cpp lists them in this order, prints their help and
+// parses their options.
+#include "Args.h"
+
 namespace rimu::cli {
-int runDecode(int argc, char** argv, int first);
-int runSimulate(int argc, char** argv, int first);
-int runMonitor(int argc, char** argv, int first);
-int runAllan(int argc, char** argv, int first);
-int runWeights(int argc, char** argv, int first);
-int runExport(int argc, char** argv, int first);
-int runCheck(int argc, char** argv, int first);
-int runFuse(int argc, char** argv, int first);
-int runCalibrate(int argc, char** argv, int first);
-int runRecord(int argc, char** argv, int first);
-int runCharacterize(int argc, char** argv, int first);
-int runCatalog(int argc, char** argv, int first);
-int runReport(int argc, char** argv, int first);
-int runExportHdf5(int argc, char** argv, int first);
-int runAttitude(int argc, char** argv, int first);
-int runCompare(int argc, char** argv, int first);
-int runMagcal(int argc, char** argv, int first);
+extern const CommandSpec kDecodeCommand;
+extern const CommandSpec kSimulateCommand;
+extern const CommandSpec kMonitorCommand;
+extern const CommandSpec kAllanCommand;
+extern const CommandSpec kWeightsCommand;
+extern const CommandSpec kExportCommand;
+extern const CommandSpec kCheckCommand;
+extern const CommandSpec kFuseCommand;
+extern const CommandSpec kCalibrateCommand;
+extern const CommandSpec kRecordCommand;
+extern const CommandSpec kCharacterizeCommand;
+extern const CommandSpec kCatalogCommand;
+extern const CommandSpec kReportCommand;
+extern const CommandSpec kExportHdf5Command;
+extern const CommandSpec kAttitudeCommand;
+extern const CommandSpec kCompareCommand;
+extern const CommandSpec kMagcalCommand;
 }  // namespace rimu::cli

@@ -50,7 +50,8 @@ const std::vector<OptionSpec> kSpecs = withInputOptions({
     {"--stim", "REC",
      "the recording B's time stamps come from: print the STIM300 timing from its datagrams "
      "(latency field [ms], sample counter against the device clock: drift [ppm], jitter [ms])"},
-    {"--stim-align", "", "shift B's time by -latency of the --stim recording (its sampling instants)"},
+    {"--stim-align", "",
+     "shift B's time by -latency of the --stim recording (its sampling instants)"},
     {"--skip", "S", "leave out the first S seconds of A (default 0)"},
 });
 
@@ -93,49 +94,27 @@ struct StimCollector : FrameSink {
 
 }  // namespace
 
-int runCompare(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu compare A.csv B.csv [OPTIONS]",
-                     "Compares A against B (differences are A - B) at A's time stamps (B "
-                     "interpolated; angles unwrapped, quaternions normalised-lerped). Prints the "
-                     "time offset found by cross-correlation, the constant heading offset, "
-                     "BROAD's total / heading / inclination errors when both tables have "
-                     "qw,qx,qy,qz, and per channel RMSE, mean, STD, max |diff| of the "
-                     "differences (angles in deg, heading wrapped to +-180) and each table's "
-                     "linear trend (units/s; mdeg/s for angles). With quaternions it also "
-                     "prints the constant mounting rotation (body side) and the heading offset "
-                     "of the two earth frames, estimated jointly (deg; separable only when B's "
-                     "vertical moves in B's body axes, i.e. with roll or pitch); with --stim "
-                     "the STIM300's own timing (ms). Tables: CSV with a header row and a time "
-                     "column t_s.",
-                     kSpecs,
-                     "rimu compare est.csv trial.truth.csv --remove-heading-offset --window 60")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("compare", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 2)
+namespace {
+
+int runCompare(const Args& args) {
+  if (args.positional().size() != 2)
     return fail("rimu compare: expected two tables A.csv B.csv (see 'rimu compare --help')", 2);
-  auto window = args->number("--window", 0, 0, 1e9);
+  auto window = args.number("--window", 0, 0, 1e9);
   if (!window) return fail(window.error().message, 2);
-  auto maxLag = args->number("--max-lag", 2, 0, 1e5);
+  auto maxLag = args.number("--max-lag", 2, 0, 1e5);
   if (!maxLag) return fail(maxLag.error().message, 2);
-  auto fixedOffset = args->number("--time-offset", 0, -1e9, 1e9);
+  auto fixedOffset = args.number("--time-offset", 0, -1e9, 1e9);
   if (!fixedOffset) return fail(fixedOffset.error().message, 2);
-  auto skip = args->number("--skip", 0, 0, 1e12);
+  auto skip = args.number("--skip", 0, 0, 1e12);
   if (!skip) return fail(skip.error().message, 2);
-  if (int(args->has("--align")) + int(args->has("--time-offset")) + int(args->has("--stim-align")) > 1)
+  if (int(args.has("--align")) + int(args.has("--time-offset")) + int(args.has("--stim-align")) > 1)
     return fail("rimu compare: give one of --align, --time-offset and --stim-align", 2);
-  if (args->has("--stim-align") && !args->has("--stim"))
+  if (args.has("--stim-align") && !args.has("--stim"))
     return fail("rimu compare: --stim-align needs --stim REC (the recording with the STIM300)", 2);
-  if (args->has("--mounting") && args->has("--remove-mounting"))
+  if (args.has("--mounting") && args.has("--remove-mounting"))
     return fail("rimu compare: give either --mounting or --remove-mounting, not both", 2);
   Eigen::Quaterniond qm = Eigen::Quaterniond::Identity();
-  if (const auto m = args->get("--mounting")) {
+  if (const auto m = args.get("--mounting")) {
     auto v = parseNumberList("--mounting", *m, 4, "qw,qx,qy,qz");
     if (!v) return fail("rimu compare: " + v.error().message, 2);
     if (Eigen::Vector4d((*v)[0], (*v)[1], (*v)[2], (*v)[3]).norm() < 1e-9)
@@ -145,7 +124,7 @@ int runCompare(int argc, char** argv, int first) {
 
   ColumnTable T[2];
   for (int k = 0; k < 2; ++k) {
-    const std::string& path = args->positional()[size_t(k)];
+    const std::string& path = args.positional()[size_t(k)];
     auto text = readWholeFile(path);
     if (!text) return fail("rimu compare: " + text.error().message);
     auto t = attitude::parseColumnTable(*text, path);
@@ -154,14 +133,14 @@ int runCompare(int argc, char** argv, int first) {
     if (!timeOf(T[k]))
       return fail("rimu compare: " + path + ": no time column (expected t_s, t or time)");
   }
-  const std::string& nameA = args->positional()[0];
-  const std::string& nameB = args->positional()[1];
+  const std::string& nameA = args.positional()[0];
+  const std::string& nameB = args.positional()[1];
   const std::vector<double>& ta = *timeOf(T[0]);
   std::vector<double> tb = *timeOf(T[1]);
 
   // Channel pairs.
   std::vector<Pair> pairs;
-  if (const auto cols = args->get("--columns")) {
+  if (const auto cols = args.get("--columns")) {
     size_t i = 0;
     while (i <= cols->size()) {
       const size_t j = std::min(cols->find(',', i), cols->size());
@@ -205,17 +184,17 @@ int runCompare(int argc, char** argv, int first) {
     }
     auto est = attitude::estimateTimeOffset(ta, sa, tb, sb, *maxLag);
     if (est) {
-      if (args->has("--align")) offset = *est;
+      if (args.has("--align")) offset = *est;
       std::printf("time offset (cross-correlation of %s, |lag| <= %g s): %+.4f s%s\n", what.c_str(),
-                  *maxLag, *est, args->has("--align") ? " (applied)" : "");
+                  *maxLag, *est, args.has("--align") ? " (applied)" : "");
     } else {
-      if (args->has("--align")) return fail("rimu compare: --align: " + est.error().message);
+      if (args.has("--align")) return fail("rimu compare: --align: " + est.error().message);
       std::printf("time offset: not estimated (%s)\n", est.error().message.c_str());
     }
-    if (args->has("--time-offset")) std::printf("time offset applied: %+.4f s\n", offset);
+    if (args.has("--time-offset")) std::printf("time offset applied: %+.4f s\n", offset);
   }
-  if (const auto rec = args->get("--stim")) {
-    auto inOpt = inputOptions("compare", *args);
+  if (const auto rec = args.get("--stim")) {
+    auto inOpt = inputOptions("compare", args);
     if (!inOpt) return fail(inOpt.error().message, 2);
     auto input = InputFile::open("compare", *rec, *inOpt);
     if (!input) return fail(input.error().message);
@@ -227,11 +206,12 @@ int runCompare(int argc, char** argv, int first) {
         "time offset (STIM300 latency field and sample counter of %s, %zu datagrams): %+.3f ms%s\n"
         "  latency %.3f ms mean (STD %.3f, %.3f..%.3f ms); counter step %d (%.1f Hz), %llu gaps; "
         "device clock against the counter: drift %+.1f ppm, jitter %.3f ms RMS (max %.3f ms)\n",
-        rec->c_str(), tm->n, tm->offset_s * 1e3, args->has("--stim-align") ? " (applied)" : "",
+        rec->c_str(), tm->n, tm->offset_s * 1e3, args.has("--stim-align") ? " (applied)" : "",
         tm->latency_mean_s * 1e3, tm->latency_std_s * 1e3, tm->latency_min_s * 1e3,
         tm->latency_max_s * 1e3, tm->counter_step, 2000.0 / tm->counter_step,
-        (unsigned long long)tm->gaps, tm->drift_ppm, tm->jitter_rms_s * 1e3, tm->jitter_max_s * 1e3);
-    if (args->has("--stim-align")) offset = tm->offset_s;
+        (unsigned long long)tm->gaps, tm->drift_ppm, tm->jitter_rms_s * 1e3,
+        tm->jitter_max_s * 1e3);
+    if (args.has("--stim-align")) offset = tm->offset_s;
   }
   for (double& t : tb) t += offset;
 
@@ -239,7 +219,7 @@ int runCompare(int argc, char** argv, int first) {
   const std::vector<double>* mask = nullptr;
   std::string maskName;
   int maskFrom = -1;
-  if (const auto m = args->get("--mask")) {
+  if (const auto m = args.get("--mask")) {
     maskName = *m;
     if (T[1].find(*m) >= 0)
       maskFrom = 1;
@@ -274,7 +254,7 @@ int runCompare(int argc, char** argv, int first) {
 
   // Quaternions: BROAD errors and the heading offset.
   double headingOffset = std::nan("");
-  const bool removeH = args->has("--remove-heading-offset");
+  const bool removeH = args.has("--remove-heading-offset");
   if (quats) {
     auto qbi = attitude::interpolateQuat(tb, *qb, ta);
     Eigen::Quaterniond qh = Eigen::Quaterniond::Identity();
@@ -298,9 +278,9 @@ int runCompare(int argc, char** argv, int first) {
             me->residual_rms_deg, me->vertical_spread_deg,
             me->separable ? ""
                           : " (< 1 deg: heading offset and mounting not separable, all in q_m)",
-            args->has("--remove-mounting") ? " (removed)" : "");
-        if (args->has("--remove-mounting")) qm = me->q_m, qh = me->q_h;
-      } else if (args->has("--remove-mounting")) {
+            args.has("--remove-mounting") ? " (removed)" : "");
+        if (args.has("--remove-mounting")) qm = me->q_m, qh = me->q_h;
+      } else if (args.has("--remove-mounting")) {
         return fail("rimu compare: --remove-mounting: " + me.error().message);
       }
     }
@@ -379,5 +359,27 @@ int runCompare(int argc, char** argv, int first) {
   }
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kCompareCommand{
+    "compare",
+    "two tables channel against channel: RMSE/mean/STD, trends, windows, BROAD errors",
+    "rimu compare A.csv B.csv [OPTIONS]",
+    "Compares A against B (differences are A - B) at A's time stamps (B "
+    "interpolated; angles unwrapped, quaternions normalised-lerped). Prints the "
+    "time offset found by cross-correlation, the constant heading offset, "
+    "BROAD's total / heading / inclination errors when both tables have "
+    "qw,qx,qy,qz, and per channel RMSE, mean, STD, max |diff| of the "
+    "differences (angles in deg, heading wrapped to +-180) and each table's "
+    "linear trend (units/s; mdeg/s for angles). With quaternions it also "
+    "prints the constant mounting rotation (body side) and the heading offset "
+    "of the two earth frames, estimated jointly (deg; separable only when B's "
+    "vertical moves in B's body axes, i.e. with roll or pitch); with --stim "
+    "the STIM300's own timing (ms). Tables: CSV with a header row and a time "
+    "column t_s.",
+    kSpecs,
+    "rimu compare est.csv trial.truth.csv --remove-heading-offset --window 60",
+    runCompare};
 
 }  // namespace rimu::cli

@@ -24,30 +24,19 @@ const std::vector<OptionSpec> kSpecs = withInputOptions({
 
 }  // namespace
 
-int runDecode(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(formatHelp("rimu decode FILE|SESSION_DIR [OPTIONS]",
-                            "Decodes a RIMU recording, a raw STIM300 stream, an ST SensorTile "
-                            "DataLog CSV or a generic IMU CSV into time-stamped frames in SI "
-                            "units (rad/s, m/s^2, uT, degC; AHRS angles in deg).",
-                            kSpecs, "rimu decode run.rimu --csv run.csv --stats")
-                     .c_str(),
-                 stdout);
-      return 0;
-    }
-  auto args = Args::parse("decode", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 1)
+namespace {
+
+int runDecode(const Args& args) {
+  if (args.positional().size() != 1)
     return fail("rimu decode: expected exactly one FILE (see 'rimu decode --help')", 2);
-  auto inOpt = inputOptions("decode", *args);
+  auto inOpt = inputOptions("decode", args);
   if (!inOpt) return fail(inOpt.error().message, 2);
-  auto input = InputFile::open("decode", args->positional()[0], *inOpt);
+  auto input = InputFile::open("decode", args.positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   const formats::Format fmt = input->format();
 
-  const auto csvPath = args->get("--csv");
+  const auto csvPath = args.get("--csv");
   auto csvOut = OutputFile::open("decode", csvPath);
   if (!csvOut) return fail(csvOut.error().message);
   std::FILE* out = csvOut->get();
@@ -69,7 +58,7 @@ int runDecode(int argc, char** argv, int first) {
     std::fprintf(stderr, "rimu decode: warning: %s: columns not used: %s\n", name.c_str(),
                  cols.c_str());
   }
-  if (args->has("--stats") || !csvPath) {
+  if (args.has("--stats") || !csvPath) {
     std::FILE* so = out == stdout ? stderr : stdout;
     // A session directory's flight notes (rimu-station), text JSON-quoted.
     for (const auto& a : input->annotations())
@@ -94,5 +83,17 @@ int runDecode(int argc, char** argv, int first) {
                 formats::formatName(fmt) + "? see the counters above)");
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kDecodeCommand{"decode",
+                                 "decode a recording (RIMU, STIM300, ST DataLog, CSV) to CSV",
+                                 "rimu decode FILE|SESSION_DIR [OPTIONS]",
+                                 "Decodes a RIMU recording, a raw STIM300 stream, an ST SensorTile "
+                                 "DataLog CSV or a generic IMU CSV into time-stamped frames in SI "
+                                 "units (rad/s, m/s^2, uT, degC; AHRS angles in deg).",
+                                 kSpecs,
+                                 "rimu decode run.rimu --csv run.csv --stats",
+                                 runDecode};
 
 }  // namespace rimu::cli

@@ -28,36 +28,23 @@ const std::vector<OptionSpec> kSpecs = {
 
 }  // namespace
 
-int runExport(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(formatHelp("rimu export W.json --format F --out FILE [--rate HZ]",
-                            "Writes a weight table (from `rimu weights`) as canonical JSON, a C99 "
-                            "header for firmware (static const arrays and RIMU_WEIGHTS_CRC32), "
-                            "the compact RIMW blob, or a Kalibr imu.yaml with the fused noise "
-                            "predicted from the weights (refused when a K is not determined). "
-                            "The input is validated first.",
-                            kSpecs, "rimu export w.json --format c-header --out rimu_weights.h")
-                     .c_str(),
-                 stdout);
-      return 0;
-    }
-  auto args = Args::parse("export", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 1)
+namespace {
+
+int runExport(const Args& args) {
+  if (args.positional().size() != 1)
     return fail("rimu export: expected exactly one weight file (see 'rimu export --help')", 2);
-  if (!args->has("--format"))
+  if (!args.has("--format"))
     return fail("rimu export: --format is required: json, c-header, blob or kalibr", 2);
-  auto format = parseWeightFormat(*args->get("--format"));
+  auto format = parseWeightFormat(*args.get("--format"));
   if (!format) return fail("rimu export: --" + format.error().message, 2);
-  const auto outPath = args->get("--out");
+  const auto outPath = args.get("--out");
   if (!outPath) return fail("rimu export: --out FILE is required", 2);
   if (*outPath == "-" && weightCodec(*format).binary)
     return fail("rimu export: a blob is binary: give a file for --out", 2);
-  auto rate = args->number("--rate", 0, 1e-3, 1e6);
+  auto rate = args.number("--rate", 0, 1e-3, 1e6);
   if (!rate) return fail(rate.error().message, 2);
 
-  const std::string in = args->positional()[0];
+  const std::string in = args.positional()[0];
   auto text = readWholeFile(in);
   if (!text) return fail("rimu export: " + text.error().message);
   auto table = readWeightTable(*text);
@@ -82,5 +69,20 @@ int runExport(int argc, char** argv, int first) {
   std::printf("wrote %s (%s, %zu bytes)\n", outPath->c_str(), formatName(*format), bytes.size());
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kExportCommand{
+    "export",
+    "a weight table as JSON, C header, RIMW blob or Kalibr imu.yaml",
+    "rimu export W.json --format F --out FILE [--rate HZ]",
+    "Writes a weight table (from `rimu weights`) as canonical JSON, a C99 "
+    "header for firmware (static const arrays and RIMU_WEIGHTS_CRC32), "
+    "the compact RIMW blob, or a Kalibr imu.yaml with the fused noise "
+    "predicted from the weights (refused when a K is not determined). "
+    "The input is validated first.",
+    kSpecs,
+    "rimu export w.json --format c-header --out rimu_weights.h",
+    runExport};
 
 }  // namespace rimu::cli

@@ -37,9 +37,9 @@ namespace {
 
 const std::vector<OptionSpec> kSpecs = withInputOptions(
     {
-    {"--out", "FILE.h5", "the HDF5 file to write (replaced if it exists)"},
-    {"--channels", "GLOBS", "channels to export, comma-separated globs (default: all, '*')"},
-    {"--skip", "S", "drop the first S seconds of the recording (seconds, default 0)"},
+        {"--out", "FILE.h5", "the HDF5 file to write (replaced if it exists)"},
+        {"--channels", "GLOBS", "channels to export, comma-separated globs (default: all, '*')"},
+        {"--skip", "S", "drop the first S seconds of the recording (seconds, default 0)"},
     },
     "nominal sample rate in Hz of CSV inputs without DEVICE_INFO (default: from the data)");
 
@@ -140,39 +140,24 @@ std::optional<record::Manifest> sessionManifest(const std::string& arg) {
   return *parsed;
 }
 
-
 }  // namespace
 
-int runExportHdf5(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu export-hdf5 INPUT --out FILE.h5 [--channels GLOBS] [--skip S]",
-                     "Writes a recording (anything `rimu decode` reads, or a session directory) "
-                     "as HDF5: one group per source (/boards/b1 ..., /stim, /ahrs, /imu, /fused), "
-                     "one float64 dataset per channel in SI units with a \"units\" attribute, a "
-                     "time_s vector per source group [s, device time]; missing samples are NaN. "
-                     "Datasets are chunked and deflate-compressed.",
-                     kSpecs, "rimu export-hdf5 session/ --out run.h5")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("export-hdf5", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 1)
+namespace {
+
+int runExportHdf5(const Args& args) {
+  if (args.positional().size() != 1)
     return fail("rimu export-hdf5: expected exactly one INPUT (see 'rimu export-hdf5 --help')", 2);
-  const auto out = args->get("--out");
+  const auto out = args.get("--out");
   if (!out || out->empty()) return fail("rimu export-hdf5: --out FILE.h5 is required", 2);
-  auto skip = args->number("--skip", 0, 0, 1e9);
+  auto skip = args.number("--skip", 0, 0, 1e9);
   if (!skip) return fail(skip.error().message, 2);
-  auto inOpt = inputOptions("export-hdf5", *args);
+  auto inOpt = inputOptions("export-hdf5", args);
   if (!inOpt) return fail(inOpt.error().message, 2);
   const double* rate = &inOpt->rate_hz;
-  auto input = InputFile::open("export-hdf5", args->positional()[0], *inOpt);
+  auto input = InputFile::open("export-hdf5", args.positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   formats::CollectorOptions copt;
-  copt.channels = args->get("--channels").value_or("*");
+  copt.channels = args.get("--channels").value_or("*");
   copt.skip_s = *skip;
   copt.rate_hz = *rate;
   formats::ChannelCollector collector(copt);
@@ -202,7 +187,7 @@ int runExportHdf5(int argc, char** argv, int first) {
         !stringAttr(file.id, "firmware", fw) || !doubleAttr(file.id, "device_rate_hz", d.rate_hz))
       return fail(what + " (device attributes)");
   }
-  if (const auto m = sessionManifest(args->positional()[0]); m && m->start_s > 0) {
+  if (const auto m = sessionManifest(args.positional()[0]); m && m->start_s > 0) {
     if (!stringAttr(file.id, "start_utc", isoTime(m->start_s, false)) ||
         !doubleAttr(file.id, "start_unix_s", m->start_s))
       return fail(what + " (start attributes)");
@@ -258,5 +243,20 @@ int runExportHdf5(int argc, char** argv, int first) {
               static_cast<unsigned long long>(samples), groups.size());
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kExportHdf5Command{
+    "export-hdf5",
+    "a recording as HDF5 (SI channels, units, time)",
+    "rimu export-hdf5 INPUT --out FILE.h5 [--channels GLOBS] [--skip S]",
+    "Writes a recording (anything `rimu decode` reads, or a session directory) "
+    "as HDF5: one group per source (/boards/b1 ..., /stim, /ahrs, /imu, /fused), "
+    "one float64 dataset per channel in SI units with a \"units\" attribute, a "
+    "time_s vector per source group [s, device time]; missing samples are NaN. "
+    "Datasets are chunked and deflate-compressed.",
+    kSpecs,
+    "rimu export-hdf5 session/ --out run.h5",
+    runExportHdf5};
 
 }  // namespace rimu::cli

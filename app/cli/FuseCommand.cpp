@@ -76,33 +76,20 @@ struct OutSink : FrameSink {
 
 }  // namespace
 
-int runFuse(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu fuse INPUT --weights W [OPTIONS]",
-                     "Fuses the cube's boards into one body-frame IMU (source 'fused') "
-                     "with the weight table W, lever-arm compensation and fault detection "
-                     "and isolation (docs/fusion.md). Prints fused=N events=N; the "
-                     "events and the fused CSV on request.",
-                     kSpecs, "rimu fuse run.rimu --weights w.json --csv fused.csv --events ev.csv")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("fuse", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 1)
+namespace {
+
+int runFuse(const Args& args) {
+  if (args.positional().size() != 1)
     return fail("rimu fuse: expected exactly one INPUT (see 'rimu fuse --help')", 2);
-  const auto wPath = args->get("--weights");
+  const auto wPath = args.get("--weights");
   if (!wPath) return fail("rimu fuse: --weights W is required (make one with rimu weights)", 2);
-  auto skip = args->number("--skip", 0, 0, 1e9);
+  auto skip = args.number("--skip", 0, 0, 1e9);
   if (!skip) return fail(skip.error().message, 2);
-  auto pfa = args->number("--false-alarm", 1e-9, 1e-300, 0.5);
+  auto pfa = args.number("--false-alarm", 1e-9, 1e-300, 0.5);
   if (!pfa) return fail(pfa.error().message, 2);
-  auto restore = args->number("--restore", 5, 0, 1e6);
+  auto restore = args.number("--restore", 5, 0, 1e6);
   if (!restore) return fail(restore.error().message, 2);
-  auto inOpt = inputOptions("fuse", *args);
+  auto inOpt = inputOptions("fuse", args);
   if (!inOpt) return fail(inOpt.error().message, 2);
 
   auto wText = readWholeFile(*wPath);
@@ -110,30 +97,29 @@ int runFuse(int argc, char** argv, int first) {
   auto table = fusion::readWeightTable(*wText);
   if (!table) return fail("rimu fuse: " + *wPath + ": " + table.error().message);
   fusion::Mounting mounting = fusion::Mounting::defaultCube(int(table->boards()));
-  auto mFile = loadMounting("fuse", *args);
+  auto mFile = loadMounting("fuse", args);
   if (!mFile) return fail(mFile.error().message);
   if (*mFile) mounting = **mFile;
 
-  auto calibration = loadCalibration("fuse", *args);
+  auto calibration = loadCalibration("fuse", args);
   if (!calibration) return fail(calibration.error().message);
 
-  auto input =
-      InputFile::open("fuse", args->positional()[0], *inOpt);
+  auto input = InputFile::open("fuse", args.positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   const std::string name = input->path();
   const formats::Format fmt = input->format();
 
-  const auto csvPath = args->get("--csv");
+  const auto csvPath = args.get("--csv");
   auto csvOut = OutputFile::open("fuse", csvPath);
   if (!csvOut) return fail(csvOut.error().message);
   // Opened before the run, so a bad path is reported before a long decode.
-  const auto evPath = args->get("--events");
+  const auto evPath = args.get("--events");
   auto evOut = OutputFile::open("fuse", evPath);
   if (!evOut) return fail(evOut.error().message);
   std::FILE* out = csvOut->get();
   formats::CsvFrameWriter writer(out);
   std::unique_ptr<fusion::Comparison> cmp;
-  if (args->has("--distribution")) {
+  if (args.has("--distribution")) {
     fusion::ComparisonOptions co;
     co.skip_s = *skip;
     cmp = std::make_unique<fusion::Comparison>(mounting, co);
@@ -142,8 +128,8 @@ int runFuse(int argc, char** argv, int first) {
   os.csv = csvPath ? &writer : nullptr;
   os.cmp = cmp.get();
   fusion::FuserOptions fo;
-  fo.lever_arm = !args->has("--no-lever-arm");
-  fo.fdi.enabled = !args->has("--no-fdi");
+  fo.lever_arm = !args.has("--no-lever-arm");
+  fo.fdi.enabled = !args.has("--no-fdi");
   fo.fdi.false_alarm = *pfa;
   fo.fdi.restore_s = *restore;
   auto fuser = fusion::Fuser::create(mounting, *table, fo, &os);
@@ -196,5 +182,19 @@ int runFuse(int argc, char** argv, int first) {
                (unsigned long long)(*fuser)->samples(), ev.size(), isolations);
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kFuseCommand{
+    "fuse",
+    "fuse the boards into one IMU with fault detection; events, Fig. 8 / Table 5 comparisons",
+    "rimu fuse INPUT --weights W [OPTIONS]",
+    "Fuses the cube's boards into one body-frame IMU (source 'fused') "
+    "with the weight table W, lever-arm compensation and fault detection "
+    "and isolation (docs/fusion.md). Prints fused=N events=N; the "
+    "events and the fused CSV on request.",
+    kSpecs,
+    "rimu fuse run.rimu --weights w.json --csv fused.csv --events ev.csv",
+    runFuse};
 
 }  // namespace rimu::cli

@@ -34,50 +34,36 @@ const std::vector<OptionSpec> kSpecs = withInputOptions({
 
 }  // namespace
 
-int runMagcal(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(formatHelp("rimu magcal INPUT --out CAL.json [OPTIONS]",
-                            "Fits an ellipsoid (Li & Griffiths 2004) to the magnetometer samples "
-                            "of INPUT (rotate the sensor through as many orientations as "
-                            "possible): hard-iron offset [uT], soft-iron matrix, field [uT], fit "
-                            "error [%], sphere coverage [%] and largest gap [deg], and a "
-                            "pass/fail verdict. Exit 0 on a pass, 3 on a fit that fails a "
-                            "threshold (the file is written either way).",
-                            kSpecs, "rimu magcal tumble.rimu --source b1 --out b1-mag.json")
-                     .c_str(),
-                 stdout);
-      return 0;
-    }
-  auto args = Args::parse("magcal", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 1)
+namespace {
+
+int runMagcal(const Args& args) {
+  if (args.positional().size() != 1)
     return fail("rimu magcal: expected exactly one INPUT (see 'rimu magcal --help')", 2);
-  const auto outPath = args->get("--out");
+  const auto outPath = args.get("--out");
   if (!outPath) return fail("rimu magcal: --out CAL.json is required ('-' = stdout)", 2);
   attitude::MagCalThresholds th;
-  auto fe = args->number("--max-fit-error", th.max_fit_error_pct, 0, 100);
+  auto fe = args.number("--max-fit-error", th.max_fit_error_pct, 0, 100);
   if (!fe) return fail(fe.error().message, 2);
-  auto cov = args->number("--min-coverage", th.min_coverage_pct, 0, 100);
+  auto cov = args.number("--min-coverage", th.min_coverage_pct, 0, 100);
   if (!cov) return fail(cov.error().message, 2);
-  auto gap = args->number("--max-gap", th.max_gap_deg, 0, 180);
+  auto gap = args.number("--max-gap", th.max_gap_deg, 0, 180);
   if (!gap) return fail(gap.error().message, 2);
   th.max_fit_error_pct = *fe;
   th.min_coverage_pct = *cov;
   th.max_gap_deg = *gap;
-  auto inOpt = inputOptions("magcal", *args);
+  auto inOpt = inputOptions("magcal", args);
   if (!inOpt) return fail(inOpt.error().message, 2);
 
-  const auto wPath = args->get("--weights");
+  const auto wPath = args.get("--weights");
   std::string source = wPath ? "fused" : "auto";
-  if (const auto s = args->get("--source")) source = *s;
+  if (const auto s = args.get("--source")) source = *s;
   if (auto s = attitude::AttitudeFeeder::checkSource(source); !s)
     return fail("rimu magcal: --source: " + s.error().message, 2);
   if (source == "stim") return fail("rimu magcal: the STIM300 has no magnetometer", 2);
   if (source == "fused" && !wPath)
     return fail("rimu magcal: --source fused needs --weights W (the fusion weights)", 2);
   fusion::Mounting mounting = fusion::Mounting::defaultCube(6);
-  if (const auto mPath = args->get("--mounting")) {
+  if (const auto mPath = args.get("--mounting")) {
     auto mText = readWholeFile(*mPath);
     if (!mText) return fail("rimu magcal: " + mText.error().message);
     auto m = fusion::Mounting::parse(*mText);
@@ -91,7 +77,7 @@ int runMagcal(int argc, char** argv, int first) {
     if (!wText) return fail("rimu magcal: " + wText.error().message);
     auto table = fusion::readWeightTable(*wText);
     if (!table) return fail("rimu magcal: " + *wPath + ": " + table.error().message);
-    if (!args->get("--mounting")) mounting = fusion::Mounting::defaultCube(int(table->boards()));
+    if (!args.get("--mounting")) mounting = fusion::Mounting::defaultCube(int(table->boards()));
     auto f = fusion::Fuser::create(mounting, *table, {}, &feeder);
     if (!f) return fail("rimu magcal: " + f.error().message);
     fuser = std::move(*f);
@@ -100,9 +86,9 @@ int runMagcal(int argc, char** argv, int first) {
   feeder.setSampleCallback([&mag](const attitude::MotionSample& s) {
     if (s.mag_uT.allFinite() && (mag.empty() || s.mag_uT != mag.back())) mag.push_back(s.mag_uT);
   });
-  auto boardCal = loadCalibration("magcal", *args);
+  auto boardCal = loadCalibration("magcal", args);
   if (!boardCal) return fail(boardCal.error().message);
-  auto input = InputFile::open("magcal", args->positional()[0], *inOpt);
+  auto input = InputFile::open("magcal", args.positional()[0], *inOpt);
   if (!input) return fail(input.error().message);
   auto out = OutputFile::open("magcal", outPath);
   if (!out) return fail(out.error().message);
@@ -134,10 +120,26 @@ int runMagcal(int argc, char** argv, int first) {
                "%.1f), coverage %.1f %% (min %.1f), "
                "largest gap %.1f deg (max %.1f)\n",
                c.field_uT, c.fit_error_pct, th.max_fit_error_pct, c.direction_noise_deg,
-               th.max_direction_noise_deg, c.coverage_pct,
-               th.min_coverage_pct, c.max_gap_deg, th.max_gap_deg);
+               th.max_direction_noise_deg, c.coverage_pct, th.min_coverage_pct, c.max_gap_deg,
+               th.max_gap_deg);
   std::fprintf(so, "verdict: %s\n", c.verdict.c_str());
   return c.pass ? 0 : 3;
 }
+
+}  // namespace
+
+const CommandSpec kMagcalCommand{
+    "magcal",
+    "magnetometer hard/soft-iron calibration with its quality",
+    "rimu magcal INPUT --out CAL.json [OPTIONS]",
+    "Fits an ellipsoid (Li & Griffiths 2004) to the magnetometer samples "
+    "of INPUT (rotate the sensor through as many orientations as "
+    "possible): hard-iron offset [uT], soft-iron matrix, field [uT], fit "
+    "error [%], sphere coverage [%] and largest gap [deg], and a "
+    "pass/fail verdict. Exit 0 on a pass, 3 on a fit that fails a "
+    "threshold (the file is written either way).",
+    kSpecs,
+    "rimu magcal tumble.rimu --source b1 --out b1-mag.json",
+    runMagcal};
 
 }  // namespace rimu::cli

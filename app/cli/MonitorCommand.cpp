@@ -34,7 +34,8 @@ namespace {
 const std::vector<OptionSpec> kSpecs = {
     {"--demo", "", "monitor the built-in demo device (the virtual cube, in process)"},
     {"--port", "PATH", link::kPortHelp},
-    {"--baud", "B", "with --port: baud rate in bit/s (default 115200; a USB VCP or pty ignores it)"},
+    {"--baud", "B",
+     "with --port: baud rate in bit/s (default 115200; a USB VCP or pty ignores it)"},
     {"--silence", "S",
      "with --port: seconds without a byte after which the link counts as lost and is reopened "
      "(default 3)"},
@@ -158,8 +159,8 @@ class Table {
       if (!noData_) {
         noData_ = true;
         noDataSince_ = lastData_;
-        std::printf("ALARM: no data since t = %.1f s%s%s\n", noDataSince_,
-                    link.empty() ? "" : ": ", link.c_str());
+        std::printf("ALARM: no data since t = %.1f s%s%s\n", noDataSince_, link.empty() ? "" : ": ",
+                    link.c_str());
       }
       return;  // board alarms need frames
     }
@@ -173,9 +174,10 @@ class Table {
       const bool failed = win_.n[i] == 0 && win_.err[i] > 0;
       if (failed && !boardAlarm_[i]) {
         boardAlarm_[i] = true;
-        std::printf("ALARM: b%d failed at t = %.1f s: no valid sample in %llu frames (board "
-                    "error bit or no data)\n",
-                    b + 1, t, (unsigned long long)win_.err[i]);
+        std::printf(
+            "ALARM: b%d failed at t = %.1f s: no valid sample in %llu frames (board "
+            "error bit or no data)\n",
+            b + 1, t, (unsigned long long)win_.err[i]);
       } else if (!failed && boardAlarm_[i] && win_.n[i] > 0) {
         boardAlarm_[i] = false;
         std::printf("OK: b%d valid again at t = %.1f s\n", b + 1, t);
@@ -352,43 +354,44 @@ int runPort(const Args& args, const std::string& port) {
 
 }  // namespace
 
-int runMonitor(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu monitor (--demo | --port PATH) [OPTIONS]",
-                     "Shows a live stream once per second: frame rate, CRC errors and sequence "
-                     "gaps, per-board mean |angular rate| (deg/s), |specific force| (g) and "
-                     "temperature (degC), the STIM300 and the AHRS. An 'ALARM:' line when the "
-                     "data stop, the link goes away or a board has no valid sample for a "
-                     "second; an 'OK:' line when it is back. With --port it reconnects by "
-                     "itself, sends GET_INFO and START on connecting (unless --no-start) and "
-                     "runs until SIGINT/SIGTERM or --duration. Exit 1 when the port cannot be "
-                     "opened.",
-                     kSpecs, "rimu monitor --port /dev/ttyACM0")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("monitor", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (!args->positional().empty())
-    return fail("rimu monitor: unexpected argument '" + args->positional()[0] + "'", 2);
-  const auto port = args->get("--port");
-  if (args->has("--demo") == bool(port))
+namespace {
+
+int runMonitor(const Args& args) {
+  if (!args.positional().empty())
+    return fail("rimu monitor: unexpected argument '" + args.positional()[0] + "'", 2);
+  const auto port = args.get("--port");
+  if (args.has("--demo") == bool(port))
     return fail("rimu monitor: give exactly one of --demo or --port PATH", 2);
   if (!port)
     for (const char* portOnly : {"--baud", "--silence", "--no-start"})
-      if (args->has(portOnly))
+      if (args.has(portOnly))
         return fail(std::string("rimu monitor: ") + portOnly + " applies to --port only", 2);
   gSignal = 0;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   std::signal(SIGPIPE, SIG_IGN);
-  const int rc = port ? runPort(*args, *port) : runDemo(*args);
+  const int rc = port ? runPort(args, *port) : runDemo(args);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   return rc;
 }
+
+}  // namespace
+
+const CommandSpec kMonitorCommand{
+    "monitor",
+    "live text view of a device (serial, pty, tcp/udp, demo) with alarm lines",
+    "rimu monitor (--demo | --port PATH) [OPTIONS]",
+    "Shows a live stream once per second: frame rate, CRC errors and sequence "
+    "gaps, per-board mean |angular rate| (deg/s), |specific force| (g) and "
+    "temperature (degC), the STIM300 and the AHRS. An 'ALARM:' line when the "
+    "data stop, the link goes away or a board has no valid sample for a "
+    "second; an 'OK:' line when it is back. With --port it reconnects by "
+    "itself, sends GET_INFO and START on connecting (unless --no-start) and "
+    "runs until SIGINT/SIGTERM or --duration. Exit 1 when the port cannot be "
+    "opened.",
+    kSpecs,
+    "rimu monitor --port /dev/ttyACM0",
+    runMonitor};
 
 }  // namespace rimu::cli

@@ -30,28 +30,13 @@ const std::vector<OptionSpec> kSpecs = {
 
 }  // namespace
 
-int runRecord(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu record --port PATH --out DIR [OPTIONS]",
-                     "Records the cube's byte stream exactly as received into a session "
-                     "directory, crash-safe (at most the last second lost after a SIGKILL "
-                     "or power loss), reconnecting every 0.5 s after an unplug with the "
-                     "gap in manifest.json. On connecting it asks for DEVICE_INFO and "
-                     "sends START. SIGINT or SIGTERM end it cleanly.",
-                     kSpecs,
-                     "rimu record --port /dev/ttyACM0 --out run-2026-12-14 --duration 172800")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("record", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (!args->positional().empty())
-    return fail("rimu record: unexpected argument '" + args->positional()[0] + "'", 2);
-  const auto port = args->get("--port");
-  const auto out = args->get("--out");
+namespace {
+
+int runRecord(const Args& args) {
+  if (!args.positional().empty())
+    return fail("rimu record: unexpected argument '" + args.positional()[0] + "'", 2);
+  const auto port = args.get("--port");
+  const auto out = args.get("--out");
   if (!port || !out)
     return fail("rimu record: --port PATH and --out DIR are required (see 'rimu record --help')",
                 2);
@@ -59,24 +44,24 @@ int runRecord(int argc, char** argv, int first) {
   lo.command = "record";
   lo.port = *port;
   lo.dir = *out;
-  auto baud = args->integer("--baud", 115200, 50, 20000000);
+  auto baud = args.integer("--baud", 115200, 50, 20000000);
   if (!baud) return fail(baud.error().message, 2);
   lo.baud = int(*baud);
-  auto duration = args->number("--duration", 0, 1e-3, 1e9);
+  auto duration = args.number("--duration", 0, 1e-3, 1e9);
   if (!duration) return fail(duration.error().message, 2);
   lo.duration_s = *duration;
-  auto silence = args->number("--silence", 3, 0.1, 3600);
+  auto silence = args.number("--silence", 3, 0.1, 3600);
   if (!silence) return fail(silence.error().message, 2);
   lo.silence_s = *silence;
-  if (args->has("--rate")) {
-    auto rate = args->number("--rate", 125, 1e-3, 4294967);
+  if (args.has("--rate")) {
+    auto rate = args.number("--rate", 125, 1e-3, 4294967);
     if (!rate) return fail(rate.error().message, 2);
     lo.rate_hz = *rate;
   }
-  lo.resume = args->has("--resume");
-  lo.start = !args->has("--no-start");
-  lo.quiet = args->has("--quiet");
-  if (auto w = args->get("--weights")) {
+  lo.resume = args.has("--resume");
+  lo.start = !args.has("--no-start");
+  lo.quiet = args.has("--quiet");
+  if (auto w = args.get("--weights")) {
     auto blob = readWholeFile(*w, 1 << 20);
     if (!blob) return fail("rimu record: --weights: " + blob.error().message, 2);
     if (blob->empty() || blob->size() > RIMU_MAX_PAYLOAD)
@@ -90,8 +75,23 @@ int runRecord(int argc, char** argv, int first) {
       {"duration_s", lo.duration_s > 0 ? nlohmann::json(lo.duration_s) : nlohmann::json(nullptr)},
       {"rate_hz", lo.rate_hz ? nlohmann::json(*lo.rate_hz) : nlohmann::json(nullptr)},
       {"start", lo.start},
-      {"weights", args->get("--weights").value_or("")}};
+      {"weights", args.get("--weights").value_or("")}};
   return runLive(lo);
 }
+
+}  // namespace
+
+const CommandSpec kRecordCommand{
+    "record",
+    "record a serial port / pty into a crash-safe session directory, reconnecting",
+    "rimu record --port PATH --out DIR [OPTIONS]",
+    "Records the cube's byte stream exactly as received into a session "
+    "directory, crash-safe (at most the last second lost after a SIGKILL "
+    "or power loss), reconnecting every 0.5 s after an unplug with the "
+    "gap in manifest.json. On connecting it asks for DEVICE_INFO and "
+    "sends START. SIGINT or SIGTERM end it cleanly.",
+    kSpecs,
+    "rimu record --port /dev/ttyACM0 --out run-2026-12-14 --duration 172800",
+    runRecord};
 
 }  // namespace rimu::cli

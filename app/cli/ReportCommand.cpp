@@ -106,35 +106,19 @@ Result<report::ReportInput> fromBatch(const std::string& name, const QString& db
 
 }  // namespace
 
-int runReport(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(formatHelp("rimu report SESSION|--batch NAME --pdf OUT [--thresholds FILE]",
-                            "Writes a PDF characterization report: a summary with pass/fail per "
-                            "board, one page per board (Allan deviation plots of gyroscope "
-                            "[deg/h] and accelerometer [mg] axes with confidence bands, slope "
-                            "lines and read-out points; parameter table with intervals and "
-                            "units), the weight table, the temperature history. SESSION is a "
-                            "session directory (manifest.json, stream.rimu, Allan and weight "
-                            "JSON) or an Allan JSON; --batch takes each board's newest session "
-                            "from the catalog. Runs without a display (offscreen).",
-                            kSpecs, "rimu report runs/cube-0412 --pdf cube-0412.pdf")
-                     .c_str(),
-                 stdout);
-      return 0;
-    }
-  auto args = Args::parse("report", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  const auto pdf = args->get("--pdf");
+namespace {
+
+int runReport(const Args& args) {
+  const auto pdf = args.get("--pdf");
   if (!pdf || pdf->empty()) return fail("rimu report: --pdf OUT is required", 2);
-  const bool batch = args->has("--batch");
-  if (batch == (args->positional().size() == 1) || args->positional().size() > 1)
+  const bool batch = args.has("--batch");
+  if (batch == (args.positional().size() == 1) || args.positional().size() > 1)
     return fail(
         "rimu report: expected either one SESSION or --batch NAME (see 'rimu report "
         "--help')",
         2);
   report::Thresholds th = report::defaultThresholds();
-  if (auto f = args->get("--thresholds")) {
+  if (auto f = args.get("--thresholds")) {
     auto text = readWholeFile(*f);
     if (!text) return fail("rimu report: " + text.error().message);
     auto t = report::parseThresholds(*text, *f);
@@ -153,16 +137,16 @@ int runReport(int argc, char** argv, int first) {
     if (previous) previous(t, c, m);
   });
   int qargc = 1;
-  char* qargv[] = {argv[0], nullptr};
+  char* qargv[] = {const_cast<char*>("rimu"), nullptr};
   QGuiApplication app(qargc, qargv);
   QGuiApplication::setApplicationName(QStringLiteral("rimu"));
-  auto in = batch ? fromBatch(*args->get("--batch"),
-                              QString::fromStdString(args->get("--db").value_or("")))
-                  : fromSession(args->positional()[0]);
+  auto in =
+      batch ? fromBatch(*args.get("--batch"), QString::fromStdString(args.get("--db").value_or("")))
+            : fromSession(args.positional()[0]);
   if (!in) return fail("rimu report: " + in.error().message);
   in->thresholds = th;
-  if (auto t = args->get("--title")) in->title = *t;
-  if (auto wf = args->get("--weights")) {
+  if (auto t = args.get("--title")) in->title = *t;
+  if (auto wf = args.get("--weights")) {
     auto text = readWholeFile(*wf);
     if (!text) return fail("rimu report: " + text.error().message);
     auto t = fusion::readWeightTable(*text);
@@ -185,5 +169,23 @@ int runReport(int argc, char** argv, int first) {
               in->boards.size(), pass, judged);
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kReportCommand{
+    "report",
+    "PDF characterization report of a session or a batch",
+    "rimu report SESSION|--batch NAME --pdf OUT [--thresholds FILE]",
+    "Writes a PDF characterization report: a summary with pass/fail per "
+    "board, one page per board (Allan deviation plots of gyroscope "
+    "[deg/h] and accelerometer [mg] axes with confidence bands, slope "
+    "lines and read-out points; parameter table with intervals and "
+    "units), the weight table, the temperature history. SESSION is a "
+    "session directory (manifest.json, stream.rimu, Allan and weight "
+    "JSON) or an Allan JSON; --batch takes each board's newest session "
+    "from the catalog. Runs without a display (offscreen).",
+    kSpecs,
+    "rimu report runs/cube-0412 --pdf cube-0412.pdf",
+    runReport};
 
 }  // namespace rimu::cli

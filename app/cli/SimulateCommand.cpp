@@ -124,7 +124,8 @@ int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
     }
   }
   if (fifo.droppedPackets() > 0)
-    std::fprintf(stderr, "rimu simulate: %llu packets (%llu bytes) dropped whole by a slow reader\n",
+    std::fprintf(stderr,
+                 "rimu simulate: %llu packets (%llu bytes) dropped whole by a slow reader\n",
                  static_cast<unsigned long long>(fifo.droppedPackets()),
                  static_cast<unsigned long long>(fifo.droppedBytes()));
   return 0;
@@ -132,74 +133,61 @@ int runOnPty(sim::VirtualDevice& dev, const std::string& link, double speed) {
 
 }  // namespace
 
-int runSimulate(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu simulate [OPTIONS] (--out FILE | --pty [--link PATH] [--speed X])",
-                     "Runs the virtual cube (six SensorTile boards, a STIM300 and an AHRS "
-                     "by default) and emits exactly the bytes its firmware would.",
-                     kSpecs,
-                     "rimu simulate --profile tumble --seed 7 --out tumble.rimu --truth "
-                     "tumble-truth.csv")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("simulate", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (!args->positional().empty())
-    return fail("rimu simulate: unexpected argument '" + args->positional()[0] + "'", 2);
+namespace {
+
+int runSimulate(const Args& args) {
+  if (!args.positional().empty())
+    return fail("rimu simulate: unexpected argument '" + args.positional()[0] + "'", 2);
 
   sim::SimConfig cfg = sim::defaultConfig();
-  if (auto path = args->get("--config")) {
+  if (auto path = args.get("--config")) {
     auto text = readWholeFile(*path);
     if (!text) return fail("rimu simulate: " + text.error().message);
     auto parsed = sim::parseConfig(*text);
     if (!parsed) return fail("rimu simulate: " + *path + ": " + parsed.error().message);
     cfg = std::move(*parsed);
   }
-  if (args->has("--print-config")) {
+  if (args.has("--print-config")) {
     std::fputs(sim::toJson(cfg).c_str(), stdout);
     std::fputc('\n', stdout);
     return 0;
   }
 
   sim::SimOptions opt;
-  auto profile = args->choice("--profile", "static", sim::motionProfileNames());
+  auto profile = args.choice("--profile", "static", sim::motionProfileNames());
   if (!profile) return fail(profile.error().message, 2);
   opt.profile = *profile;
-  const bool pty = args->has("--pty");
-  auto duration = args->number("--duration", 0, 1e-3, 1e7);
+  const bool pty = args.has("--pty");
+  auto duration = args.number("--duration", 0, 1e-3, 1e7);
   if (!duration) return fail(duration.error().message, 2);
-  opt.duration_s = args->has("--duration") ? *duration
-                   : pty                   ? 1e9
-                                           : 0.0;  // --pty: until stopped (31 years)
-  auto rate = args->number("--rate", 125, 1, 2000);
+  opt.duration_s = args.has("--duration") ? *duration
+                   : pty                  ? 1e9
+                                          : 0.0;  // --pty: until stopped (31 years)
+  auto rate = args.number("--rate", 125, 1, 2000);
   if (!rate) return fail(rate.error().message, 2);
   opt.rate_hz = *rate;
-  auto lat = args->number("--latitude", 0, -90, 90);
+  auto lat = args.number("--latitude", 0, -90, 90);
   if (!lat) return fail(lat.error().message, 2);
-  if (args->has("--latitude")) opt.latitude_deg = *lat;
-  auto seed = args->integer("--seed", 1, 0, std::numeric_limits<long long>::max());
+  if (args.has("--latitude")) opt.latitude_deg = *lat;
+  auto seed = args.integer("--seed", 1, 0, std::numeric_limits<long long>::max());
   if (!seed) return fail(seed.error().message, 2);
   opt.seed = uint64_t(*seed);
-  opt.faults = args->all("--fault");
-  auto speed = args->number("--speed", 1, 1e-3, 1e4);
+  opt.faults = args.all("--fault");
+  auto speed = args.number("--speed", 1, 1e-3, 1e4);
   if (!speed) return fail(speed.error().message, 2);
 
-  const auto out = args->get("--out");
+  const auto out = args.get("--out");
   if (bool(out) == pty)
     return fail(
         "rimu simulate: give exactly one of --out FILE or --pty (see 'rimu simulate --help')", 2);
-  if (args->has("--link") && !pty) return fail("rimu simulate: --link needs --pty", 2);
-  if (args->has("--speed") && !pty) return fail("rimu simulate: --speed needs --pty", 2);
+  if (args.has("--link") && !pty) return fail("rimu simulate: --link needs --pty", 2);
+  if (args.has("--speed") && !pty) return fail("rimu simulate: --speed needs --pty", 2);
 
   auto simulator = sim::Simulator::create(cfg, opt);
   if (!simulator) return fail("rimu simulate: " + simulator.error().message, 2);
 
   std::unique_ptr<sim::TruthWriter> truth;
-  if (auto tpath = args->get("--truth")) {
+  if (auto tpath = args.get("--truth")) {
     auto w = sim::TruthWriter::open(*tpath);
     if (!w) return fail("rimu simulate: " + w.error().message);
     truth = std::move(*w);
@@ -213,11 +201,24 @@ int runSimulate(int argc, char** argv, int first) {
   std::signal(SIGTERM, onSignal);
   std::signal(SIGPIPE, SIG_IGN);
   const int rc =
-      pty ? runOnPty(dev, args->get("--link").value_or(""), *speed) : runToFile(dev, *out);
+      pty ? runOnPty(dev, args.get("--link").value_or(""), *speed) : runToFile(dev, *out);
   if (truth) {
     if (auto st = truth->close(); !st) return fail("rimu simulate: " + st.error().message);
   }
   return rc;
 }
+
+}  // namespace
+
+const CommandSpec kSimulateCommand{
+    "simulate",
+    "run the virtual cube: write a recording or serve a pseudo-terminal",
+    "rimu simulate [OPTIONS] (--out FILE | --pty [--link PATH] [--speed X])",
+    "Runs the virtual cube (six SensorTile boards, a STIM300 and an AHRS "
+    "by default) and emits exactly the bytes its firmware would.",
+    kSpecs,
+    "rimu simulate --profile tumble --seed 7 --out tumble.rimu --truth "
+    "tumble-truth.csv",
+    runSimulate};
 
 }  // namespace rimu::cli

@@ -67,8 +67,8 @@ std::vector<Provenance> provenance(const std::string& text) {
       continue;
     Provenance p;
     p.channel = name;
-    const auto params = c.contains("params") && c["params"].is_object() ? c["params"]
-                                                                       : nlohmann::json::object();
+    const auto params =
+        c.contains("params") && c["params"].is_object() ? c["params"] : nlohmann::json::object();
     for (int t = 0; t < 3; ++t) {
       const auto it = params.find(kProvTerms[t]);
       if (it == params.end() || !it->is_object()) {
@@ -108,40 +108,24 @@ std::string pad(std::string s, size_t w) {
 
 }  // namespace
 
-int runWeights(int argc, char** argv, int first) {
-  for (int i = first; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0) {
-      std::fputs(
-          formatHelp("rimu weights ALLAN.json --method M [OPTIONS]",
-                     "Fusion weights per board, sensor and body axis from the noise parameters "
-                     "of `rimu allan --json` (board sensor axes mapped to body axes through the "
-                     "mounting). Prints the predicted fused white noise N and bias instability "
-                     "B of every method per body axis, the best single board and the sqrt(n) "
-                     "bound, in deg/sqrt(h), m/s/sqrt(h), deg/h and mg. A method whose inputs "
-                     "are not determined is refused with the reason.",
-                     kSpecs,
-                     "rimu weights allan.json --method inverse-variance --batch B7 --out w.json")
-              .c_str(),
-          stdout);
-      return 0;
-    }
-  auto args = Args::parse("weights", kSpecs, argc, argv, first);
-  if (!args) return fail(args.error().message, 2);
-  if (args->positional().size() != 1)
+namespace {
+
+int runWeights(const Args& args) {
+  if (args.positional().size() != 1)
     return fail("rimu weights: expected exactly one ALLAN.json (see 'rimu weights --help')", 2);
-  if (!args->has("--method"))
+  if (!args.has("--method"))
     return fail("rimu weights: --method is required: paper, inverse-variance or equal", 2);
-  auto method = parseMethod(*args->get("--method"));
+  auto method = parseMethod(*args.get("--method"));
   if (!method) return fail("rimu weights: --" + method.error().message, 2);
 
-  const std::string allanPath = args->positional()[0];
+  const std::string allanPath = args.positional()[0];
   auto text = readWholeFile(allanPath);
   if (!text) return fail("rimu weights: " + text.error().message);
   auto noise = parseAllanJson(*text, std::filesystem::path(allanPath).filename().string());
   if (!noise) return fail("rimu weights: " + noise.error().message);
 
   Mounting mounting = Mounting::defaultCube(static_cast<int>(noise->boards.size()));
-  if (auto mp = args->get("--mounting")) {
+  if (auto mp = args.get("--mounting")) {
     auto mt = readWholeFile(*mp);
     if (!mt) return fail("rimu weights: " + mt.error().message);
     auto m = Mounting::parse(*mt);
@@ -152,7 +136,7 @@ int runWeights(int argc, char** argv, int first) {
                 " boards but the default cube has 6 faces: give --mounting");
   }
 
-  auto excluded = parseBoardList(args->all("--exclude"));
+  auto excluded = parseBoardList(args.all("--exclude"));
   if (!excluded) return fail("rimu weights: --exclude: " + excluded.error().message, 2);
   for (const auto& id : *excluded) {
     bool known = false;
@@ -172,8 +156,8 @@ int runWeights(int argc, char** argv, int first) {
   std::optional<WeightTable> tables[3];
   std::string refused[3];
   for (int i = 0; i < 3; ++i) {
-    auto t = computeWeights(*noise, mounting, methods[i], args->get("--batch").value_or(""),
-                            *excluded);
+    auto t =
+        computeWeights(*noise, mounting, methods[i], args.get("--batch").value_or(""), *excluded);
     if (t)
       tables[i] = std::move(*t);
     else
@@ -229,9 +213,10 @@ int runWeights(int argc, char** argv, int first) {
   // What the weights rest on, per board and axis, and the rule for
   // inconsistent parameters: refused unless --accept-readout (then a warning).
   const auto prov = provenance(*text);
-  std::string pt = "parameters per board and axis (fit, readout, - not determined; ! inconsistent: "
-                   "the fitted model leaves the data's band)\n" +
-                   pad("channel", 12) + pad("N", 9) + pad("B", 9) + "K\n";
+  std::string pt =
+      "parameters per board and axis (fit, readout, - not determined; ! inconsistent: "
+      "the fitted model leaves the data's band)\n" +
+      pad("channel", 12) + pad("N", 9) + pad("B", 9) + "K\n";
   std::vector<std::string> blocking;
   for (const auto& p : prov) {
     pt += pad(p.channel, 12);
@@ -251,7 +236,7 @@ int runWeights(int argc, char** argv, int first) {
     const std::string what = std::string("the ") + methodName(*method) + " weights rest on " +
                              std::to_string(blocking.size()) +
                              " parameter(s) marked inconsistent:" + list;
-    if (!args->has("--accept-readout"))
+    if (!args.has("--accept-readout"))
       return fail("rimu weights: refused: " + what +
                   " (look at the curves; --accept-readout uses these values anyway)");
     std::fprintf(stderr, "rimu weights: warning: %s\n", what.c_str());
@@ -259,7 +244,7 @@ int runWeights(int argc, char** argv, int first) {
 
   const int chosen = *method == Method::Paper ? 0 : *method == Method::InverseVariance ? 1 : 2;
   if (!tables[chosen]) return fail("rimu weights: " + refused[chosen]);
-  if (auto outPath = args->get("--out")) {
+  if (auto outPath = args.get("--out")) {
     WeightTable t = *tables[chosen];
     t.created_utc = nowIso8601();
     std::ofstream f(*outPath, std::ios::binary);
@@ -267,13 +252,27 @@ int runWeights(int argc, char** argv, int first) {
     f << toJson(t);
     f.close();
     if (!f) return fail("rimu weights: cannot write " + *outPath);
-    std::printf("wrote %s: %s weights, %zu boards%s\n", outPath->c_str(), methodName(t.method),
-                t.boards(),
-                t.excluded.empty() ? ""
-                                   : (", " + std::to_string(t.excluded.size()) + " excluded")
-                                         .c_str());
+    std::printf(
+        "wrote %s: %s weights, %zu boards%s\n", outPath->c_str(), methodName(t.method), t.boards(),
+        t.excluded.empty() ? "" : (", " + std::to_string(t.excluded.size()) + " excluded").c_str());
   }
   return 0;
 }
+
+}  // namespace
+
+const CommandSpec kWeightsCommand{
+    "weights",
+    "fusion weights from Allan noise parameters, with the predicted fused noise",
+    "rimu weights ALLAN.json --method M [OPTIONS]",
+    "Fusion weights per board, sensor and body axis from the noise parameters "
+    "of `rimu allan --json` (board sensor axes mapped to body axes through the "
+    "mounting). Prints the predicted fused white noise N and bias instability "
+    "B of every method per body axis, the best single board and the sqrt(n) "
+    "bound, in deg/sqrt(h), m/s/sqrt(h), deg/h and mg. A method whose inputs "
+    "are not determined is refused with the reason.",
+    kSpecs,
+    "rimu weights allan.json --method inverse-variance --batch B7 --out w.json",
+    runWeights};
 
 }  // namespace rimu::cli

@@ -74,24 +74,16 @@ QList<QPair<QString, bool>> helpOptionsWithValues(const QString& help) {
   return out;
 }
 
-// The file in app/cli that defines the run function main.cpp maps `command` to.
+// The file that declares the command's CommandSpec {"command", ...} (app/cli/Args.h).
 QString commandSource(const QString& command, QString* why) {
   const QString cli = sourceRoot() + "/app/cli";
-  const QString mainCpp = readText(cli + "/main.cpp");
-  const QRegularExpression entry("\\{\\s*\"" + QRegularExpression::escape(command) +
-                                 "\"\\s*,\\s*(?:rimu::cli::)?(\\w+)");
-  const auto m = entry.match(mainCpp);
-  if (!m.hasMatch()) {
-    *why = "app/cli/main.cpp has no kCommands entry {\"" + command + "\", runX, ...}";
-    return {};
-  }
-  const QRegularExpression def("\\bint\\s+" + m.captured(1) + "\\s*\\(\\s*int\\b");
+  const QRegularExpression def("\\bconst\\s+CommandSpec\\s+\\w+\\s*\\{\\s*\"" +
+                               QRegularExpression::escape(command) + "\"");
   for (const QString& f : QDir(cli).entryList({"*.cpp"}, QDir::Files, QDir::Name)) {
-    if (f == QLatin1String("main.cpp")) continue;
     const QString text = readText(cli + "/" + f);
     if (def.match(text).hasMatch()) return cli + "/" + f;
   }
-  *why = "no file in app/cli defines int " + m.captured(1) + "(int, ...)";
+  *why = "no file in app/cli declares const CommandSpec kX{\"" + command + "\", ...}";
   return {};
 }
 
