@@ -13,6 +13,8 @@
 
 namespace rimu::catalog {
 
+Q_LOGGING_CATEGORY(lcCatalog, "rimu.catalog", QtWarningMsg)
+
 namespace {
 
 std::atomic<int> gConnections{0};
@@ -112,6 +114,7 @@ Result<Catalog> Catalog::open(const QString& location) {
       return Error{where + ": corrupt: " + ss(q->value(0))};
   }
   if (auto m = c.migrate(); !m) return m.error();
+  qCInfo(lcCatalog, "%s: open, schema version %d", qPrintable(location), c.version_);
   return c;
 }
 

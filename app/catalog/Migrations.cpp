@@ -119,6 +119,8 @@ Status Catalog::migrate() {
         !r)
       return r.error();
     if (auto c = t.commit(); !c) return c.error();
+    qCInfo(lcCatalog, "%s: migrated to schema version %d (%s)", qPrintable(location_), m.version,
+           m.what);
     current = m.version;
   }
   version_ = current;

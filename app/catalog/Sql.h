@@ -5,6 +5,7 @@
 // one Error line naming the catalog; Txn is a transaction that rolls back
 // unless committed; and the column conversions every part of the catalog
 // uses.
+#include <QLoggingCategory>
 #include <QSqlDatabase>
 #include <QSqlQuery>
 #include <QString>
@@ -16,6 +17,9 @@
 #include "common/Result.h"
 
 namespace rimu::catalog {
+
+// The catalog's logging category, "rimu.catalog" (opening, migrations).
+Q_DECLARE_LOGGING_CATEGORY(lcCatalog)
 
 QVariant nullDouble();
 QVariant qs(const std::string& s);

@@ -8,7 +8,7 @@
 namespace rimu::link {
 
 namespace {
-Q_LOGGING_CATEGORY(lcNetwork, "rimu.link.network")
+Q_LOGGING_CATEGORY(lcNetwork, "rimu.link.network", QtWarningMsg)
 
 // Reconnect attempts after a TCP server went away: issue #7 asks for about
 // every 0.5 s, as for the serial link.

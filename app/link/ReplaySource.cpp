@@ -12,7 +12,7 @@
 namespace rimu::link {
 
 namespace {
-Q_LOGGING_CATEGORY(lcReplay, "rimu.link.replay")
+Q_LOGGING_CATEGORY(lcReplay, "rimu.link.replay", QtWarningMsg)
 
 constexpr qint64 kChunk = 4 * 1024;
 constexpr qint64 kMaxPerTick = 4 * 1024 * 1024;  // bytes per 10 ms tick at most

@@ -2,6 +2,7 @@
 #include "report/Report.h"
 
 #include <QFile>
+#include <QLoggingCategory>
 
 #include <QFont>
 #include <QFontMetricsF>
@@ -19,6 +20,8 @@
 #include "allan/SlopeFit.h"
 
 namespace rimu::report {
+
+Q_LOGGING_CATEGORY(lcReport, "rimu.report", QtWarningMsg)
 
 using allan::Term;
 using catalog::ChannelResult;
@@ -763,6 +766,7 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
   }
   if (!p.end()) return Error{pdf_path.toStdString() + ": writing the PDF failed"};
   if (progress) progress(pageNo, pages);
+  qCInfo(lcReport, "%s: %d pages", qPrintable(pdf_path), pageNo);
   return pageNo;
 }
 

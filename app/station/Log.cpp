@@ -4,6 +4,7 @@
 #include <QDateTime>
 #include <QDir>
 #include <QFile>
+#include <QLoggingCategory>
 #include <QFileInfo>
 #include <cstdio>
 #include <mutex>
@@ -86,6 +87,12 @@ bool installLogFile(const QString& p, QString* error) {
   if (!installed) {
     previous = qInstallMessageHandler(handler);
     installed = true;
+    // The libraries' quiet categories (warnings only by default, so the CLI
+    // prints nothing new) say what they do in the station's log;
+    // QT_LOGGING_RULES still overrides.
+    QLoggingCategory::setFilterRules(QStringLiteral(
+        "rimu.catalog.info=true\nrimu.report.info=true\nrimu.link.network.info=true\n"
+        "rimu.link.replay.info=true"));
   }
   return true;
 }

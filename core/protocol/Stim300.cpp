@@ -503,15 +503,12 @@ size_t encodeConfigDatagram(const Config& cfg, uint8_t* out, size_t cap) {
   return total;
 }
 
-bool parseConfigDatagram(const uint8_t* p, size_t n, Config& cfg, std::string* why) {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
+Result<Config> parseConfigDatagram(const uint8_t* p, size_t n, const Config& base) {
+  auto fail = [](const std::string& m) { return Error{m}; };
   if (n != kCfgLength || !isConfigId(p[0]))
     return fail("STIM300 configuration datagram: expected 26 bytes starting with 0xBC/0xBD");
   if (!crcMatches(p, n)) return fail("STIM300 configuration datagram: CRC mismatch");
-  Config c = cfg;
+  Config c = base;
   const int rate = rateFromCode(uint8_t(p[3] >> 5));
   if (rate < 0)
     return fail("STIM300 configuration datagram byte 3: sample-rate code " +
@@ -550,8 +547,7 @@ bool parseConfigDatagram(const uint8_t* p, size_t n, Config& cfg, std::string* w
         std::to_string(rg[0]) + "/" + std::to_string(rg[1]) + "/" + std::to_string(rg[2]) +
         " g); only one range for all axes is supported");
   c.acc_range_g = rg[0];
-  cfg = c;
-  return true;
+  return c;
 }
 
 // ============================================================== decoder ====
@@ -651,16 +647,15 @@ struct Stim300Decoder::Impl {
   void special(const uint8_t* p, size_t len, uint64_t offset, DecodeStats& st) {
     ++specials;
     if (!isConfigId(p[0])) return;  // part number, serial, bias trim, error: skipped
-    Config c = cfg;
-    std::string why;
-    if (!parseConfigDatagram(p, len, c, &why)) {
+    auto c = parseConfigDatagram(p, len, cfg);
+    if (!c) {
       ++st.malformed;
-      note(st, "byte " + std::to_string(offset) + ": " + why);
+      note(st, "byte " + std::to_string(offset) + ": " + c.error().message);
       return;
     }
     saw_cfg = true;
-    if (!(c == cfg)) resetRefs();
-    cfg = c;
+    if (!(*c == cfg)) resetRefs();
+    cfg = *c;
   }
 
   // Scans buf; returns how many leading bytes are done with.

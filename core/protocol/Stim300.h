@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "common/Result.h"
 #include "protocol/Frames.h"
 
 namespace rimu::stim300 {
@@ -189,8 +190,8 @@ size_t encodeDatagram(uint8_t id, const Config& cfg, const DatagramValues& v, ui
 // cannot code.
 size_t encodeConfigDatagram(const Config& cfg, uint8_t* out, size_t cap);
 
-// Reads a configuration datagram (ID .. CRC, no CR LF) into `cfg`; on failure
-// returns false, leaves `cfg` unchanged and says why in `why`.
-bool parseConfigDatagram(const uint8_t* p, size_t n, Config& cfg, std::string* why = nullptr);
+// Reads a configuration datagram (ID .. CRC, no CR LF): `base` with the
+// fields the datagram codes replaced; the Error names the byte and the code.
+Result<Config> parseConfigDatagram(const uint8_t* p, size_t n, const Config& base = {});
 
 }  // namespace rimu::stim300

@@ -104,11 +104,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     RawDatagram r2;
     check(parseRaw(out, n, r2) == ParseResult::Ok && r2 == r);
   }
-  Config c2;
-  std::string why;
-  if (size > 0 && parseConfigDatagram(data, size, c2, &why)) {
-    uint8_t out[32];
-    check(encodeConfigDatagram(c2, out, sizeof out) >= 26);
+  if (size > 0) {
+    if (auto c2 = parseConfigDatagram(data, size)) {
+      uint8_t out[32];
+      check(encodeConfigDatagram(*c2, out, sizeof out) >= 26);
+    }
   }
   return 0;
 }

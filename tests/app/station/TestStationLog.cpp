@@ -10,6 +10,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include "catalog/Catalog.h"
 #include "station/Log.h"
 #include "station/MainWindow.h"
 
@@ -53,6 +54,17 @@ class TestStationLog : public QObject {
     QVERIFY(text.contains(" warning rimu.station.characterization: a warning, 42\n"));
     QVERIFY(text.contains(" info rimu.station.commands: uploading\n"));
     QVERIFY(!text.contains("debug is off"));
+    // The libraries' quiet categories speak in the station: a catalog opened
+    // (and migrated) and a report written leave their lines.
+    {
+      auto c = catalog::Catalog::open(dir_.filePath("log-catalog.sqlite"));
+      QVERIFY2(c, c ? "" : c.error().message.c_str());
+    }
+    const QString withCatalog = readAll(path);
+    QVERIFY2(withCatalog.contains(" info rimu.catalog: ") &&
+                 withCatalog.contains(": migrated to schema version 1 ") &&
+                 withCatalog.contains(": open, schema version "),
+             qPrintable(withCatalog));
     // Each line starts with the UTC time.
     QVERIFY2(QRegularExpression("^\\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\d\\.\\d{3}Z info ")
                  .match(text)

@@ -695,10 +695,9 @@ void TestStim300::configDatagram() {
               uint8_t b[32];
               QCOMPARE(encodeConfigDatagram(c, b, sizeof b), size_t(crlf ? 28 : 26));
               QCOMPARE(b[0], uint8_t(crlf ? 0xBD : 0xBC));
-              Config back;
-              std::string why;
-              QVERIFY2(parseConfigDatagram(b, 26, back, &why), why.c_str());
-              QVERIFY(back == c);
+              auto back = parseConfigDatagram(b, 26);
+              QVERIFY2(back, back ? "" : back.error().message.c_str());
+              QVERIFY(*back == c);
               ++combos;
             }
   QCOMPARE(combos, 4 * 4 * 5 * 24 * 3 * 2);
