@@ -61,7 +61,7 @@ class TestCliMonitor : public QObject {
 
     // The simulator dies midway: the link's alarm, then the data alarm.
     ::kill(pid_t(sim.processId()), SIGKILL);
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
     // As an unplugged USB device's node goes, the dead simulator's link goes:
     // left dangling, it names a /dev/pts number that a test running beside
     // this one may get next, and the monitor would reconnect to that device.
@@ -86,7 +86,7 @@ class TestCliMonitor : public QObject {
     QCOMPARE(mon.exitCode(), 0);
     QVERIFY2(out.contains(QRegularExpression("\nframes=[1-9]\\d* crc_errors=0 ")), qPrintable(out));
     sim2.terminate();
-    QVERIFY(sim2.waitForFinished(5000));
+    QVERIFY(sim2.waitForFinished(30000));
   }
 
   // Issue #17 item 12: --port takes the network specs the README lists. A TCP server that

@@ -295,8 +295,13 @@ int main(int argc, char **argv) {
         0);
     const QByteArray good = readAll(path("w.bin"));
     QCOMPARE(good.size(), 232);
+    // One byte of every field of the blob (magic, version, board count,
+    // sensor count, reserved, weights of each sensor, CRC): the CLI's exit
+    // code and message. Every byte with four flips each is the unit test's
+    // (test_weight_files everySingleByteChangeIsRejected), without a process
+    // per byte, which made this test outlast its timeout under load.
     int rejected = 0;
-    for (int i = 0; i < good.size(); ++i) {
+    for (int i : {0, 3, 4, 6, 8, 10, 12, 79, 85, 157, 227, 228, 231}) {
       QByteArray bad = good;
       bad[i] = char(bad[i] ^ 0x10);
       QVERIFY(writeAll(path("bad.bin"), bad));
@@ -306,7 +311,7 @@ int main(int argc, char **argv) {
       QVERIFY(r.out.isEmpty());
       ++rejected;
     }
-    QCOMPARE(rejected, 232);
+    QCOMPARE(rejected, 13);
     QByteArray bad = good;
     bad[100] = char(bad[100] ^ 1);
     QVERIFY(writeAll(path("bad.bin"), bad));

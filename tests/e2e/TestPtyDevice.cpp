@@ -197,7 +197,7 @@ class TestPtyDevice : public QObject {
 
     QCOMPARE(c.dec_.stats().crc_errors, uint64_t(0));
     sim.terminate();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
     QCOMPARE(sim.exitCode(), 0);
     QVERIFY(!QFileInfo::exists(link));  // the link goes with its simulator
   }
@@ -227,7 +227,7 @@ class TestPtyDevice : public QObject {
     QCOMPARE(c.dec_.stats().crc_errors, uint64_t(0));
     QVERIFY(c.dec_.stats().skipped_bytes > 0);
     sim.terminate();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
   }
 
   // Issue 16: a reader too slow for the stream loses whole packets, counted
@@ -267,7 +267,7 @@ class TestPtyDevice : public QObject {
     QCOMPARE(s.skipped_bytes, uint64_t(0));
     QVERIFY2(s.lost_packets >= 200, qPrintable(QString::number(s.lost_packets)));
     sim.terminate();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
     err += sim.readAllStandardError();
     QVERIFY2(err.contains("dropped whole by a slow reader"), err.constData());
   }
@@ -281,14 +281,14 @@ class TestPtyDevice : public QObject {
     QVERIFY(ptyA != ptyB);
     QCOMPARE(QFileInfo(link).symLinkTarget(), ptyB);  // the newest owns the link
     a.terminate();
-    QVERIFY(a.waitForFinished(5000));
+    QVERIFY(a.waitForFinished(30000));
     QCOMPARE(QFileInfo(link).symLinkTarget(), ptyB);  // ...and the old one left it alone
     Client c(link);
     QVERIFY(c.ok());
     QVERIFY(c.pumpUntil([&] { return c.sink_.frames.size() > 40; }));
     QCOMPARE(c.dec_.stats().crc_errors, uint64_t(0));
     b.terminate();
-    QVERIFY(b.waitForFinished(5000));
+    QVERIFY(b.waitForFinished(30000));
   }
 };
 

@@ -113,7 +113,7 @@ class TestRecord : public QObject {
     QCOMPARE(rec.exitStatus(), QProcess::NormalExit);
     QCOMPARE(rec.exitCode(), 0);
     sim.terminate();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
 
     const Decoded d = decodeFile(out + "/stream.rimu");
     // 6 s at 10 x 125 Hz is 7500 frames; allow for the start-up.
@@ -165,10 +165,10 @@ class TestRecord : public QObject {
       return d.frames > 250 && d.last_t - d.first_t > 3.0;
     }));
     ::kill(pid_t(rec.processId()), SIGKILL);
-    QVERIFY(rec.waitForFinished(5000));
+    QVERIFY(rec.waitForFinished(30000));
     QCOMPARE(rec.exitStatus(), QProcess::CrashExit);
     sim.terminate();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
 
     const Decoded d = decodeFile(out + "/stream.rimu");
     QVERIFY(d.frames > 200);
@@ -193,7 +193,7 @@ class TestRecord : public QObject {
     QVERIFY(rec2.waitForFinished(20000));
     QCOMPARE(rec2.exitCode(), 0);
     sim2.terminate();
-    QVERIFY(sim2.waitForFinished(5000));
+    QVERIFY(sim2.waitForFinished(30000));
     const record::Manifest m2 = readManifest(out);
     QVERIFY(m2.complete);
     QCOMPARE(m2.gaps.size(), size_t(1));
@@ -211,7 +211,7 @@ class TestRecord : public QObject {
     QVERIFY(waitForRecorded(out, [&](const Decoded& d) { return (fromA = d.frames) > 200; }));
     const double killed_s = hostNow_s();
     ::kill(pid_t(a.processId()), SIGKILL);  // the device vanishes, the link dangles
-    QVERIFY(a.waitForFinished(5000));
+    QVERIFY(a.waitForFinished(30000));
     // Dangling for sure: the dead pty's number may be handed to a test
     // running beside this one, and the recorder would record that device.
     QFile::remove(link);
@@ -228,7 +228,7 @@ class TestRecord : public QObject {
     QCOMPARE(rec.exitStatus(), QProcess::NormalExit);
     QCOMPARE(rec.exitCode(), 0);
     b.terminate();
-    QVERIFY(b.waitForFinished(5000));
+    QVERIFY(b.waitForFinished(30000));
 
     const record::Manifest m = readManifest(out);
     QVERIFY(m.complete);

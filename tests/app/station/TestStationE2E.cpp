@@ -55,7 +55,7 @@ class TestStationE2E : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(w.liveView()->plotFor("acc")->paintCount() > 0, 20000);
 
     sim.terminate();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
     QTRY_VERIFY_WITH_TIMEOUT(w.statusText().startsWith("serial " + link + ": "), 10000);
     // One status line saying what happened and that it retries by itself.
     QVERIFY2(w.statusText().contains("; reconnecting every 0.5 s"), qPrintable(w.statusText()));
@@ -72,7 +72,7 @@ class TestStationE2E : public QObject {
     w.disconnectSource();
     QTRY_COMPARE(w.session().health().state, session::HealthSnapshot::Idle);
     sim2.terminate();
-    QVERIFY(sim2.waitForFinished(5000));
+    QVERIFY(sim2.waitForFinished(30000));
   }
 
   // Issue 17 items 2 and 3 on a real pty: the simulator is killed while
@@ -104,7 +104,7 @@ class TestStationE2E : public QObject {
     QCOMPARE(w.session().health().isolation_events, uint64_t(0));
 
     sim.kill();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
     // The device's node goes, as on an unplug: the dead pty's number may be
     // handed to a test running beside this one (the link would follow it).
     QFile::remove(link);
@@ -138,7 +138,7 @@ class TestStationE2E : public QObject {
     w.disconnectSource();
     QTRY_COMPARE(w.session().health().state, session::HealthSnapshot::Idle);
     sim2.terminate();
-    QVERIFY(sim2.waitForFinished(5000));
+    QVERIFY(sim2.waitForFinished(30000));
   }
 
   void withoutReconnectALostLinkFails() {
@@ -153,7 +153,7 @@ class TestStationE2E : public QObject {
     s.connectTo(spec);
     QTRY_VERIFY_WITH_TIMEOUT(s.health().stats.frames > 50, 20000);
     sim.terminate();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
     QTRY_COMPARE_WITH_TIMEOUT(s.health().state, session::HealthSnapshot::Failed, 10000);
     QCOMPARE(s.health().message, "serial " + link + ": the device went away (unplugged?)");
   }

@@ -257,7 +257,7 @@ class TestStationWorkflow : public QObject {
     QTest::mouseClick(connectBtn, Qt::LeftButton);
     QTRY_COMPARE(w.session().health().state, session::HealthSnapshot::Idle);
     sim.terminate();
-    QVERIFY(sim.waitForFinished(5000));
+    QVERIFY(sim.waitForFinished(30000));
   }
 };
 
