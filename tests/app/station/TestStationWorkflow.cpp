@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // End to end, as a user works (issue 8 item 9, "Done means"): from an
 // unplugged board to exported weight files without the command line.
-//   `rimu simulate --pty --profile static --speed 50` on a real pseudo-terminal
+//   `rimu simulate --pty --profile static --speed 10` on a real pseudo-terminal
 //   -> the device panel: "Serial port", the pty's path typed, Connect
 //   -> live data drawn, health counters counting
 //   -> the characterization view's own controls: duration, skip warm-up, Start
@@ -86,11 +86,15 @@ class TestStationWorkflow : public QObject {
 
  private slots:
   void fromAnUnpluggedBoardToExportedWeights() {
-    // The cube on a pseudo-terminal, 50 times real time.
+    // The cube on a pseudo-terminal, 10 times real time. At 50x (6 250
+    // frames/s) a station under sanitizers on a loaded machine can fall
+    // behind, and the device then drops whole packets; once in 18 such runs
+    // one of the 18 N came out undetermined (most likely from such gaps). At
+    // 10x the station keeps up with the device.
     const QString link = dir_.filePath("cube");
     QProcess sim;
     sim.start(QStringLiteral(RIMU_CLI), {"simulate", "--pty", "--link", link, "--profile",
-                                         "static", "--seed", "11", "--speed", "50"});
+                                         "static", "--seed", "11", "--speed", "10"});
     QVERIFY(sim.waitForStarted(5000));
     QVERIFY(sim.waitForReadyRead(10000));
     QVERIFY(QString::fromUtf8(sim.readLine()).startsWith("/dev/pts/"));
@@ -148,7 +152,7 @@ class TestStationWorkflow : public QObject {
     QVERIFY(w.characterization().running());
     QVERIFY2(w.statusText().startsWith("Characterization started"), qPrintable(w.statusText()));
     QTRY_VERIFY_WITH_TIMEOUT(!start->isEnabled(), 2000);  // the view shows it running
-    // 180 s of device time at 50x; under sanitizers on a loaded machine the
+    // 180 s of device time at 10x; under sanitizers on a loaded machine the
     // station falls behind the device and the session ends when the data
     // it has taken cover 180 s: a safety net, not a timing.
     QTRY_VERIFY_WITH_TIMEOUT(cv->progressText().startsWith("Done"), 240000);
