@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The characterization view over synthetic snapshots: curves per board and
-// axis with bands, the slope markers read the terms of a known curve, a drag
+// axis with bands (the slope fit itself: tests/core/allan/TestSlopeFit), a drag
 // of a marker moves its fit region and updates the read-out table, the
 // parameter table is in display units, progress/ETA and the warm-up
 // indicator say what the snapshot says, start/stop are requested.
@@ -54,19 +54,6 @@ CharacterizationSnapshot snapshot() {
 class TestCharacterizationView : public QObject {
   Q_OBJECT
  private slots:
-  void slopeFitReadsTheModelTerms() {
-    const allan::DevResult c = modelCurve(2e-4, 0, 0);  // pure white noise
-    const allan::SlopeFitResult n = allan::fitSlope(c, allan::regionAround(allan::Term::N, 1.0));
-    QVERIFY(n.ok);
-    QVERIFY2(std::abs(n.value_si / 2e-4 - 1) < 1e-9, qPrintable(QString::number(n.value_si)));
-    QCOMPARE(n.points, 2);  // 0.512 and 1.024 s in [0.5, 2]
-    QVERIFY(n.lo_si < n.value_si && n.hi_si > n.value_si);
-    const allan::DevResult flat = modelCurve(0, 3e-5, 0);  // flicker floor only
-    const allan::SlopeFitResult b = allan::fitSlope(flat, allan::regionAround(allan::Term::B, 100));
-    QVERIFY(std::abs(b.value_si / 3e-5 - 1) < 1e-9);
-    QVERIFY(!allan::fitSlope(c, {allan::Term::K, 1e6, 2e6}).ok);
-  }
-
   void showsCurvesMarkersAndTables() {
     CharacterizationView v;
     v.resize(1400, 900);
