@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <limits>
 #include <numbers>
 #include <variant>
 
 #include "attitude/AttitudeFeeder.h"
+#include "attitude/ReferencePairing.h"
 #include "fusion/EqualWeights.h"
 #include "fusion/Fuser.h"
 #include "fusion/Mounting.h"
@@ -28,11 +28,11 @@ constexpr double kDeg = std::numbers::pi / 180;
 int64_t nowMs() { return QDateTime::currentMSecsSinceEpoch(); }
 // AHRS samples waiting for an estimate at or after their time stamp.
 constexpr size_t kMaxPending = 4096;
+// Pairs needed before the delay search runs.
+constexpr size_t kAlignMinPairs = 100;
 // Device seconds without an AHRS sample after which the stream "has none".
 constexpr double kAhrsSilence_s = 3.0;
 constexpr int kBins = 41;
-
-using Hpr = std::array<double, 3>;
 
 }  // namespace
 
@@ -58,129 +58,17 @@ class AttitudeRunner::Tap final : public FrameSink {
   uint64_t dropped = 0;
 };
 
-// One filter and its estimate - reference pairs.
+// One filter and the pairing of its estimates with the reference.
 struct AttitudeRunner::Engine {
-  struct Ref {
-    double t_s;    // the reference's time stamp
-    double key_s;  // the estimate's instant it is compared with (t_s + lag)
-    Hpr hpr;
-  };
-  struct Pair {  // the primary keeps everything, the others only the difference
-    double t_s;
-    Hpr est, ref;
-  };
+  static constexpr attitude::ReferencePairing::Limits kLimits{
+      .max_pairs = kMaxPairs, .max_pending = kMaxPending, .history_s = 5.0};
   std::string label;
   std::unique_ptr<attitude::AttitudeFeeder> feeder;
   std::unique_ptr<fusion::Fuser> fuser;
   std::unique_ptr<attitude::FeederInput> input;
-  bool primary = false;
-  attitude::AttitudeEstimate last;
-  std::deque<Ref> pending;
-  std::deque<Pair> pairs;
-  std::deque<std::array<float, 3>> diffs;  // non-primary: estimate - reference [deg]
-
-  struct Est {
-    double t_s;
-    Hpr hpr;
-  };
-  // The recent estimates: a reference stamped earlier than the newest
-  // estimate (the AHRS's packets arrive after the cube's frames of the same
-  // instant, and the AHRS reports with its own latency) is interpolated
-  // from them instead of being lost.
-  std::deque<Est> history;
-  static constexpr double kHistory_s = 5.0;
-
-  double lag_s = 0;  // compare the reference at t with the estimate at t + lag_s
-  void addRef(double t, const Hpr& hpr) {
-    const Ref r{t, t + lag_s, hpr};
-    if (!history.empty() && r.key_s <= history.back().t_s) {
-      if (r.key_s >= history.front().t_s) compare(r);
-      return;  // older than the history: not compared
-    }
-    if (pending.size() >= kMaxPending) pending.pop_front();
-    pending.push_back(r);
-  }
-  // The estimate at r.key_s, interpolated between the two estimates around it.
-  void compare(const Ref& r) {
-    auto hi = std::lower_bound(history.begin(), history.end(), r.key_s,
-                               [](const Est& e, double t) { return e.t_s < t; });
-    if (hi == history.end()) return;
-    Hpr est = hi->hpr;
-    if (hi != history.begin() && hi->t_s > r.key_s) {
-      const Est& lo = *(hi - 1);
-      const double a = (r.key_s - lo.t_s) / (hi->t_s - lo.t_s);
-      est[0] = attitude::wrap180(lo.hpr[0] + a * attitude::wrap180(hi->hpr[0] - lo.hpr[0]));
-      for (size_t k = 1; k < 3; ++k) est[k] = lo.hpr[k] + a * (hi->hpr[k] - lo.hpr[k]);
-    }
-    if (primary) {
-      if (pairs.size() >= kMaxPairs) pairs.pop_front();
-      pairs.push_back({r.t_s, est, r.hpr});
-    } else {
-      if (diffs.size() >= kMaxPairs) diffs.pop_front();
-      diffs.push_back({float(attitude::wrap180(est[0] - r.hpr[0])), float(est[1] - r.hpr[1]),
-                       float(est[2] - r.hpr[2])});
-    }
-  }
-  // Each estimate joins the history; the references it passes are compared.
-  void onEstimate(const attitude::AttitudeEstimate& e) {
-    last = e;
-    if (!e.valid) {
-      history.clear();  // not compared while the filter (re)initialises
-      return;
-    }
-    const Eigen::Vector3d v = attitude::headingPitchRoll(e.q_nb) / kDeg;
-    if (!history.empty() && e.t_s <= history.back().t_s) history.clear();  // time went back
-    history.push_back({e.t_s, {v[0], v[1], v[2]}});
-    while (history.front().t_s < e.t_s - kHistory_s) history.pop_front();
-    while (!pending.empty() && pending.front().key_s <= e.t_s) {
-      const Ref r = pending.front();
-      pending.pop_front();
-      if (r.key_s >= history.front().t_s) compare(r);
-    }
-  }
-  // The primary's kept estimates moved by d seconds along their own series
-  // (linear, heading across the wrap; held at the ends): what pairing with
-  // the lag changed by d would have given, at the estimate's output rate.
-  void shiftPairs(double d) {
-    if (!primary || pairs.size() < 2 || d == 0) return;
-    std::vector<double> t;
-    std::vector<Hpr> e;
-    t.reserve(pairs.size());
-    e.reserve(pairs.size());
-    for (const Pair& p : pairs) t.push_back(p.t_s), e.push_back(p.est);
-    size_t j = 0;
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      const double x = t[i] + d;
-      while (j + 1 < t.size() && t[j + 1] < x) ++j;
-      Hpr v;
-      if (x <= t.front()) {
-        v = e.front();
-      } else if (j + 1 >= t.size()) {
-        v = e.back();
-      } else {
-        const double a = t[j + 1] > t[j] ? (x - t[j]) / (t[j + 1] - t[j]) : 0.0;
-        v[0] = attitude::wrap180(e[j][0] + a * attitude::wrap180(e[j + 1][0] - e[j][0]));
-        for (size_t k = 1; k < 3; ++k) v[k] = e[j][k] + a * (e[j + 1][k] - e[j][k]);
-      }
-      pairs[i].est = v;
-    }
-  }
-  size_t compared() const { return primary ? pairs.size() : diffs.size(); }
-  std::array<std::vector<double>, 3> differences() const {
-    std::array<std::vector<double>, 3> d;
-    for (auto& v : d) v.reserve(compared());
-    if (primary) {
-      for (const Pair& p : pairs) {
-        d[0].push_back(attitude::wrap180(p.est[0] - p.ref[0]));
-        d[1].push_back(p.est[1] - p.ref[1]);
-        d[2].push_back(p.est[2] - p.ref[2]);
-      }
-    } else {
-      for (const auto& x : diffs)
-        for (size_t k = 0; k < 3; ++k) d[k].push_back(double(x[k]));
-    }
-    return d;
-  }
+  // The primary keeps every pair (plots, trends, the delay search), the
+  // others only the differences.
+  attitude::ReferencePairing pairing{false, kLimits};
 };
 
 AttitudeRunner::AttitudeRunner(session::Session& session, QObject* parent)
@@ -277,76 +165,27 @@ void AttitudeRunner::setAlignTime(bool on) {
 }
 
 void AttitudeRunner::applyLag(double lag_s) {
-  const double d = lag_s - lag_s_;
   lag_s_ = lag_s;
-  for (auto& e : engines_) {
-    e->lag_s = lag_s;
-    e->shiftPairs(d);
-  }
+  for (auto& e : engines_) e->pairing.setLag(lag_s);
 }
-
-namespace {
-// |d(heading, pitch, roll)/dt| [deg/s] by central differences over +-2
-// samples (the AHRS's white noise, 0.05 deg at 50 Hz, would read as 1.8 deg/s
-// over +-1), heading unwrapped: the signal both sides share for the
-// cross-correlation.
-std::vector<double> angleRate(const std::vector<double>& t, const std::vector<double>& h,
-                              const std::vector<double>& p, const std::vector<double>& r) {
-  constexpr size_t w = 2;
-  const std::vector<double> hu = attitude::unwrapDeg(h);
-  std::vector<double> out(t.size(), std::nan(""));
-  for (size_t i = w; i + w < t.size(); ++i) {
-    const double dt = t[i + w] - t[i - w];
-    if (!(dt > 0)) continue;
-    const double a = (hu[i + w] - hu[i - w]) / dt, b = (p[i + w] - p[i - w]) / dt,
-                 c = (r[i + w] - r[i - w]) / dt;
-    out[i] = std::sqrt(a * a + b * b + c * c);
-  }
-  return out;
-}
-}  // namespace
 
 void AttitudeRunner::align() {
   if (!request_.align_time || primary_ < 0) return;
-  const Engine& e = *engines_[size_t(primary_)];
-  if (e.pairs.size() < 100) return;
-  const double t1 = e.pairs.back().t_s;
-  std::vector<double> t, est[3], ref[3];
-  for (auto it = std::lower_bound(e.pairs.begin(), e.pairs.end(), t1 - kAlignSpan_s,
-                                  [](const Engine::Pair& p, double x) { return p.t_s < x; });
-       it != e.pairs.end(); ++it) {
-    t.push_back(it->t_s);
-    for (size_t k = 0; k < 3; ++k) est[k].push_back(it->est[k]), ref[k].push_back(it->ref[k]);
-  }
-  const std::vector<double> re = angleRate(t, est[0], est[1], est[2]);
-  const std::vector<double> rr = angleRate(t, ref[0], ref[1], ref[2]);
-  // Motion seen by the estimate (smooth: the reference's noise does not count).
-  double ss = 0;
-  size_t n = 0;
-  for (double v : re)
-    if (std::isfinite(v)) ss += v * v, ++n;
-  const double rms = n > 0 ? std::sqrt(ss / double(n)) : 0;
-  char buf[200];
-  if (rms < kAlignMinRate_dps) {
-    std::snprintf(buf, sizeof buf,
-                  "needs motion: the estimate turned at %.2f deg/s RMS over the last %.0f s "
-                  "(at least %.0f deg/s)",
-                  rms, t.back() - t.front(), kAlignMinRate_dps);
-    alignNote_ = buf;
-    return;
-  }
-  // B = the reference, already compared at t + lag_s_: the offset that
-  // makes it match the estimate moves the lag by as much.
-  const auto o = attitude::estimateTimeOffset(t, re, t, rr, kMaxDelay_s);
+  const attitude::ReferencePairing& pairing = engines_[size_t(primary_)]->pairing;
+  if (pairing.pairs().size() < kAlignMinPairs) return;
+  const auto o = attitude::searchReferenceDelay(
+      pairing.pairs(),
+      {.max_delay_s = kMaxDelay_s, .span_s = kAlignSpan_s, .min_rate_dps = kAlignMinRate_dps});
   if (!o) {
     alignNote_ = o.error().message;
     return;
   }
-  const double lag = std::clamp(lag_s_ + *o, -kMaxDelay_s, kMaxDelay_s);
+  const double lag = std::clamp(lag_s_ + o->offset_s, -kMaxDelay_s, kMaxDelay_s);
   if (std::abs(lag - lag_s_) > 1e-4 || !lagKnown_) applyLag(lag);
   lagKnown_ = true;
+  char buf[200];
   std::snprintf(buf, sizeof buf, "cross-correlation of the angle rates over the last %.0f s",
-                t.back() - t.front());
+                o->span_s);
   alignNote_ = buf;
 }
 
@@ -439,10 +278,10 @@ void AttitudeRunner::rebuild() {
       e->fuser = std::move(*f);
     }
     Engine* raw = e.get();
-    e->feeder->setEstimateCallback([raw](const attitude::AttitudeEstimate& est) { raw->onEstimate(est); });
+    e->feeder->setEstimateCallback([raw](const attitude::AttitudeEstimate& est) { raw->pairing.addEstimate(est); });
     e->input = std::make_unique<attitude::FeederInput>(e->fuser.get(), e->feeder.get());
     e->input->onDeviceInfo(*info_);
-    e->lag_s = lag_s_;
+    e->pairing.setLag(lag_s_);
     engines_.push_back(std::move(e));
     return int(engines_.size()) - 1;
   };
@@ -463,7 +302,8 @@ void AttitudeRunner::rebuild() {
     primary_ = boards_[size_t(b - 1)];
   if (primary_ >= 0) {
     Engine& e = *engines_[size_t(primary_)];
-    e.primary = true;
+    e.pairing = attitude::ReferencePairing(true, Engine::kLimits);  // keeps every pair
+    e.pairing.setLag(lag_s_);
     // The calibration belongs to the primary source's magnetometer (both
     // fused filters share the fused field).
     if (magCal_) {
@@ -505,30 +345,12 @@ void AttitudeRunner::drain() {
         haveAhrs_ = true;
         lastAhrsT_ = a->t_s;
         lastRef_ = {attitude::wrap180(a->heading_deg), a->pitch_deg, a->roll_deg};
-        for (auto& e : engines_) e->addRef(a->t_s, lastRef_);
+        for (auto& e : engines_) e->pairing.addReference(a->t_s, lastRef_);
       }
     }
   }
   publish(false);
 }
-
-namespace {
-// Share of the values per bin [%] of kBins bins centred on 0 over +-half.
-std::vector<double> histogram(const std::vector<double>& v, double half) {
-  std::vector<double> h(kBins, 0.0);
-  size_t n = 0;
-  const double w = 2 * half / kBins;
-  for (double x : v) {
-    if (!std::isfinite(x)) continue;
-    ++n;
-    const int i = int(std::floor((x + half) / w));
-    if (i >= 0 && i < kBins) h[size_t(i)] += 1;
-  }
-  if (n > 0)
-    for (double& x : h) x *= 100.0 / double(n);
-  return h;
-}
-}  // namespace
 
 void AttitudeRunner::publish(bool force) {
   const int64_t now = nowMs();
@@ -567,31 +389,32 @@ void AttitudeRunner::publish(bool force) {
     if (primary_ >= 0) {
       const Engine& e = *engines_[size_t(primary_)];
       s.initialised = e.feeder->filter().initialised();
-      if (e.last.valid) {
-        const Eigen::Vector3d v = attitude::headingPitchRoll(e.last.q_nb) / kDeg;
+      if (e.pairing.last().valid) {
+        const Eigen::Vector3d v = attitude::headingPitchRoll(e.pairing.last().q_nb) / kDeg;
         s.est_deg = {v[0], v[1], v[2]};
-        const Eigen::Vector3d b = e.last.bias_radps / kDeg;
+        const Eigen::Vector3d b = e.pairing.last().bias_radps / kDeg;
         s.bias_dps = {b[0], b[1], b[2]};
       }
-      const size_t n = e.pairs.size();
+      const auto& pairs = e.pairing.pairs();
+      const size_t n = pairs.size();
       t.reserve(n);
       for (auto& v : est) v.reserve(n);
       for (auto& v : ref) v.reserve(n);
-      for (const Engine::Pair& p : e.pairs) {
+      for (const attitude::PairedAttitude& p : pairs) {
         t.push_back(p.t_s);
         for (size_t k = 0; k < 3; ++k) {
-          est[k].push_back(p.est[k]);
-          ref[k].push_back(p.ref[k]);
+          est[k].push_back(p.est_deg[k]);
+          ref[k].push_back(p.ref_deg[k]);
         }
       }
-      primaryDiff = e.differences();
+      primaryDiff = e.pairing.differences();
     }
     // Distribution comparison.
     auto addDist = [&](int i, AttitudeSnapshot::Distribution::Kind kind) {
       if (i < 0) return;
       AttitudeSnapshot::Distribution d;
       d.kind = kind;
-      const auto diff = engines_[size_t(i)]->differences();
+      const auto diff = engines_[size_t(i)]->pairing.differences();
       for (size_t k = 0; k < 3; ++k) {
         d.stats[k] = attitude::diffStats(diff[k]);
         d.density_pct[k] = diff[k];  // raw for now: binned below
@@ -624,7 +447,7 @@ void AttitudeRunner::publish(bool force) {
       double bestRmse = std::numeric_limits<double>::infinity();
       for (size_t b = 0; b < boards_.size(); ++b) {
         if (boards_[b] < 0) continue;
-        const auto diff = engines_[size_t(boards_[b])]->differences();
+        const auto diff = engines_[size_t(boards_[b])]->pairing.differences();
         const attitude::DiffStats st = attitude::diffStats(diff[0]);
         if (st.n > 0 && st.rmse < bestRmse) {
           bestRmse = st.rmse;
@@ -647,7 +470,7 @@ void AttitudeRunner::publish(bool force) {
     s.bin_center_deg[k].resize(kBins);
     for (int i = 0; i < kBins; ++i)
       s.bin_center_deg[k][size_t(i)] = -half + (i + 0.5) * 2 * half / kBins;
-    for (auto& d : s.distributions) d.density_pct[k] = histogram(d.density_pct[k], half);
+    for (auto& d : s.distributions) d.density_pct[k] = attitude::centredHistogram(d.density_pct[k], half, kBins);
   }
   if (!t.empty()) {
     s.kept_s = t.back() - t.front();
