@@ -17,10 +17,10 @@ using namespace rimu;
 using namespace rimu::catalog;
 
 // 100 boards, 20 Allan points per channel.
-AllanResult boards(int n) { return rimu::test::syntheticAllan(n, 0.2, 20); }
+record::AllanResult boards(int n) { return rimu::test::syntheticAllan(n, 0.2, 20); }
 
 void BM_Import100Boards(benchmark::State& state) {
-  const AllanResult r = boards(100);
+  const record::AllanResult r = boards(100);
   QTemporaryDir dir;
   int i = 0;
   for (auto _ : state) {
@@ -47,7 +47,7 @@ void BM_BatchQuery100Boards(benchmark::State& state) {
   }
   ImportOptions o;
   o.batch = "BENCH";
-  const AllanResult r = boards(100);
+  const record::AllanResult r = boards(100);
   // Two sessions per board: the query must pick each board's newest.
   for (int k = 0; k < 2; ++k)
     if (auto s = c->importAllan(r, o); !s) state.SkipWithError(s.error().message.c_str());
@@ -72,7 +72,7 @@ void BM_BoardHistory50Sessions(benchmark::State& state) {
   }
   ImportOptions o;
   o.batch = "BENCH";
-  const AllanResult r = boards(10);  // the history query scales with sessions
+  const record::AllanResult r = boards(10);  // the history query scales with sessions
   for (int k = 0; k < 50; ++k)
     if (auto s = c->importAllan(r, o); !s) state.SkipWithError(s.error().message.c_str());
   for (auto _ : state) {

@@ -2,7 +2,6 @@
 # The catalog of boards, batches, sessions, noise parameters and weight tables
 # (Qt SQL; SQLite by default). docs/catalog.md.
 add_library(rimu_catalog STATIC
-  AllanImport.cpp
   BatchStatistics.cpp
   Calibrations.cpp
   Catalog.cpp

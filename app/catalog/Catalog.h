@@ -24,7 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "catalog/AllanImport.h"
+#include "record/AllanJsonReader.h"
+#include "record/RecordingScan.h"
 #include "common/Result.h"
 #include "fusion/WeightTable.h"
 
@@ -51,7 +52,7 @@ struct SessionRow {
   int64_t id = 0;
   std::string batch, kind, start_utc, file, imported_utc;
   double duration_s = 0;
-  std::optional<TempStats> temp;  // every board of the session
+  std::optional<record::TempStats> temp;  // every board of the session
   int boards = 0;
 };
 
@@ -59,13 +60,13 @@ struct SessionRow {
 struct NoiseRow {
   std::string sensor, axis;  // "gyr", "x"
   allan::Term term = allan::Term::N;
-  TermValue value;
-  TermReadout readout;
+  record::TermValue value;
+  record::TermReadout readout;
 };
 struct BoardSession {
   SessionRow session;
   std::string slot;  // "b1": the board's place in that session's stream
-  std::optional<TempStats> temp;
+  std::optional<record::TempStats> temp;
   std::vector<NoiseRow> noise;
 };
 struct BoardHistory {
@@ -142,7 +143,7 @@ struct ImportOptions {
   std::string start_utc;                      // empty: unknown
   double duration_s = 0;
   std::string file;                     // what was imported (recorded in the session)
-  const RecordingScan* scan = nullptr;  // temperatures, DEVICE_INFO serials and faces
+  const record::RecordingScan* scan = nullptr;  // temperatures, DEVICE_INFO serials and faces
 };
 struct ImportSummary {
   int64_t session_id = 0;
@@ -163,7 +164,7 @@ class Catalog {
   const QString& location() const { return location_; }
   int schemaVersion() const { return version_; }
 
-  Result<ImportSummary> importAllan(const AllanResult& r, const ImportOptions& opt);
+  Result<ImportSummary> importAllan(const record::AllanResult& r, const ImportOptions& opt);
   // A weight table: version = the batch's last + 1. session_id 0 = none.
   Result<int> importWeights(const fusion::WeightTable& t, const std::string& batch,
                             int64_t session_id, const std::string& file);
@@ -184,8 +185,8 @@ class Catalog {
   Result<BatchView> batch(const std::string& name, double k_sigma = 2);
   Result<std::vector<TermComparison>> compare(const std::string& a, const std::string& b);
   // For reports: the curves of a session's channels (board slot order).
-  Result<std::vector<ChannelResult>> sessionChannels(int64_t session_id);
-  Result<std::vector<std::vector<TempPoint>>> sessionTemperatures(int64_t session_id);
+  Result<std::vector<record::ChannelResult>> sessionChannels(int64_t session_id);
+  Result<std::vector<std::vector<record::TempPoint>>> sessionTemperatures(int64_t session_id);
   // The newest weight table of a batch (nullopt when none), with its version.
   Result<std::optional<std::pair<int, fusion::WeightTable>>> latestWeights(
       const std::string& batch);

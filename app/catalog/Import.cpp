@@ -14,7 +14,7 @@ namespace rimu::catalog {
 
 namespace {
 
-void bindTemp(QVariantList& a, const TempStats* t) {
+void bindTemp(QVariantList& a, const record::TempStats* t) {
   if (!t || t->n == 0) {
     a << qlonglong(0) << nullDouble() << nullDouble() << nullDouble() << nullDouble();
   } else {
@@ -37,12 +37,12 @@ Result<int64_t> ensureBatch(Sql& s, const std::string& name) {
 
 }  // namespace
 
-Result<ImportSummary> Catalog::importAllan(const AllanResult& r, const ImportOptions& opt) {
+Result<ImportSummary> Catalog::importAllan(const record::AllanResult& r, const ImportOptions& opt) {
   Sql s(connection_, QStringLiteral("catalog ") + location_);
   if (opt.batch.empty()) return Error{"catalog import: a batch name is needed (--batch NAME)"};
   // Slots of the boards in the result, in board order.
   std::vector<std::string> boardSlots;
-  for (const ChannelResult& c : r.channels)
+  for (const record::ChannelResult& c : r.channels)
     if (c.isBoard() && c.has_params &&
         std::find(boardSlots.begin(), boardSlots.end(), c.source) == boardSlots.end())
       boardSlots.push_back(c.source);
@@ -129,7 +129,7 @@ Result<ImportSummary> Catalog::importAllan(const AllanResult& r, const ImportOpt
     {
       QVariantList a;
       a << qlonglong(sum.session_id) << qlonglong(boardId) << qs(slot);
-      const TempStats* t = opt.scan && idx >= 0 && size_t(idx) < opt.scan->board.size()
+      const record::TempStats* t = opt.scan && idx >= 0 && size_t(idx) < opt.scan->board.size()
                                ? &opt.scan->board[size_t(idx)]
                                : nullptr;
       bindTemp(a, t);
@@ -140,11 +140,11 @@ Result<ImportSummary> Catalog::importAllan(const AllanResult& r, const ImportOpt
           !q)
         return q.error();
     }
-    for (const ChannelResult& c : r.channels) {
+    for (const record::ChannelResult& c : r.channels) {
       if (c.source != slot || !c.has_params) continue;
       for (allan::Term t : allan::kAllTerms) {
-        const TermValue& v = c.params[size_t(t)];
-        const TermReadout& ro = c.readout[size_t(t)];
+        const record::TermValue& v = c.params[size_t(t)];
+        const record::TermReadout& ro = c.readout[size_t(t)];
         QVariantList a;
         a << qlonglong(sum.session_id) << qlonglong(boardId) << qs(c.sensor) << qs(c.axis)
           << QString::fromLatin1(allan::termName(t)) << (v.determined ? 1 : 0)
@@ -157,7 +157,7 @@ Result<ImportSummary> Catalog::importAllan(const AllanResult& r, const ImportOpt
           return Error{e.error().message + " (board " + serial + " " + c.name + ")"};
         sum.params += v.determined ? 1 : 0;
       }
-      for (const CurvePoint& p : c.points) {
+      for (const record::CurvePoint& p : c.points) {
         if (auto e = s.exec(*insPoint, {qlonglong(sum.session_id), qlonglong(boardId), qs(c.sensor),
                                         qs(c.axis), p.tau_s, p.dev, p.lo, p.hi});
             !e)
@@ -166,7 +166,7 @@ Result<ImportSummary> Catalog::importAllan(const AllanResult& r, const ImportOpt
       }
     }
     if (opt.scan && idx >= 0 && size_t(idx) < opt.scan->history.size())
-      for (const TempPoint& p : opt.scan->history[size_t(idx)])
+      for (const record::TempPoint& p : opt.scan->history[size_t(idx)])
         if (auto e =
                 s.exec(*insTemp, {qlonglong(sum.session_id), qlonglong(boardId), p.t_s, p.degC});
             !e)

@@ -7,15 +7,16 @@
 
 #include "catalog/Catalog.h"
 #include "catalog/Sql.h"
+#include "record/AllanJson.h"
 #include "fusion/WeightFiles.h"
 
 namespace rimu::catalog {
 
 namespace {
 
-std::optional<TempStats> tempOf(const QSqlQuery& q, int first) {
+std::optional<record::TempStats> tempOf(const QSqlQuery& q, int first) {
   if (q.value(first).toLongLong() <= 0) return std::nullopt;
-  TempStats t;
+  record::TempStats t;
   t.n = uint64_t(q.value(first).toLongLong());
   t.min_degC = q.value(first + 1).toDouble();
   t.max_degC = q.value(first + 2).toDouble();
@@ -180,7 +181,7 @@ Result<std::vector<std::pair<BoardRow, int64_t>>> Catalog::newestSessions(
   return out;
 }
 
-Result<std::vector<ChannelResult>> Catalog::sessionChannels(int64_t session_id) {
+Result<std::vector<record::ChannelResult>> Catalog::sessionChannels(int64_t session_id) {
   Sql s(connection_, QStringLiteral("catalog ") + location_);
   auto q = s.run(QStringLiteral("SELECT sb.slot, np.sensor, np.axis, np.term, np.determined, "
                                 "np.value_si, np.lo_si, np.hi_si, np.reason, np.readout_si, "
@@ -189,22 +190,22 @@ Result<std::vector<ChannelResult>> Catalog::sessionChannels(int64_t session_id) 
                                 "WHERE np.session_id = ?"),
                  {qlonglong(session_id)});
   if (!q) return q.error();
-  std::map<std::tuple<int, int, std::string>, ChannelResult> ch;
+  std::map<std::tuple<int, int, std::string>, record::ChannelResult> ch;
   auto get = [&](const std::string& slot, const std::string& sensor,
-                 const std::string& axis) -> ChannelResult& {
-    ChannelResult& c = ch[{slotIndex(slot), sensor == "gyr" ? 0 : 1, axis}];
+                 const std::string& axis) -> record::ChannelResult& {
+    record::ChannelResult& c = ch[{slotIndex(slot), sensor == "gyr" ? 0 : 1, axis}];
     if (c.name.empty()) {
       c.name = slot + "." + sensor + "." + axis;
       c.source = slot;
       c.sensor = sensor;
       c.axis = axis;
-      c.has_params = sensorKindOf(sensor, &c.kind);
+      c.has_params = record::sensorKindOf(sensor, &c.kind);
       c.unit = c.kind == allan::SensorKind::Gyro ? "rad/s" : "m/s^2";
     }
     return c;
   };
   while (q->next()) {
-    ChannelResult& c = get(ss(q->value(0)), ss(q->value(1)), ss(q->value(2)));
+    record::ChannelResult& c = get(ss(q->value(0)), ss(q->value(1)), ss(q->value(2)));
     const auto t = size_t(termOf(q->value(3).toString()));
     c.params[t].determined = q->value(4).toInt() != 0;
     c.params[t].value_si = q->value(5).toDouble();
@@ -225,12 +226,12 @@ Result<std::vector<ChannelResult>> Catalog::sessionChannels(int64_t session_id) 
     get(ss(p->value(0)), ss(p->value(1)), ss(p->value(2)))
         .points.push_back({p->value(3).toDouble(), p->value(4).toDouble(), p->value(5).toDouble(),
                            p->value(6).toDouble()});
-  std::vector<ChannelResult> out;
+  std::vector<record::ChannelResult> out;
   for (auto& [k, c] : ch) out.push_back(std::move(c));
   return out;
 }
 
-Result<std::vector<std::vector<TempPoint>>> Catalog::sessionTemperatures(int64_t session_id) {
+Result<std::vector<std::vector<record::TempPoint>>> Catalog::sessionTemperatures(int64_t session_id) {
   Sql s(connection_, QStringLiteral("catalog ") + location_);
   auto q = s.run(QStringLiteral("SELECT sb.slot, t.t_s, t.degc FROM temperatures t JOIN "
                                 "session_boards sb ON sb.session_id = t.session_id AND "
@@ -238,7 +239,7 @@ Result<std::vector<std::vector<TempPoint>>> Catalog::sessionTemperatures(int64_t
                                 "sb.slot, t.t_s"),
                  {qlonglong(session_id)});
   if (!q) return q.error();
-  std::vector<std::vector<TempPoint>> out;
+  std::vector<std::vector<record::TempPoint>> out;
   while (q->next()) {
     const int i = slotIndex(ss(q->value(0)));
     if (i < 0 || i > 64) continue;

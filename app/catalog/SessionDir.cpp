@@ -78,7 +78,7 @@ Status findInput(SessionFiles& s, const std::string& json_path) {
     stream = found / record::kStreamName;
   }
   if (fs::exists(stream, ec) && !fs::is_directory(stream, ec)) {
-    auto scan = scanRecording(stream.string());
+    auto scan = record::scanRecording(stream.string());
     if (!scan) {
       s.note = "the recording " + stream.string() + " cannot be read (" + scan.error().message +
                "): serials, faces and start time come from the options only";
@@ -105,11 +105,11 @@ JsonKind kindOf(const std::string& text) {
 }
 
 Status addAllan(SessionFiles& s, const std::string& file, const std::string& text) {
-  auto r = parseAllanResult(text, file);
+  auto r = record::parseAllanResult(text, file);
   if (!r) return r.error();
   for (auto& c : r->channels) {
     const bool dup = std::any_of(s.allan.channels.begin(), s.allan.channels.end(),
-                                 [&](const ChannelResult& m) { return m.name == c.name; });
+                                 [&](const record::ChannelResult& m) { return m.name == c.name; });
     if (!dup) s.allan.channels.push_back(std::move(c));
   }
   if (s.allan.input.empty()) {
@@ -141,7 +141,7 @@ Result<SessionFiles> loadSession(const std::string& path) {
   s.is_dir = true;
   const std::filesystem::path dir(path);
   if (std::filesystem::exists(dir / "stream.rimu", ec)) {
-    auto scan = scanRecording((dir / "stream.rimu").string());
+    auto scan = record::scanRecording((dir / "stream.rimu").string());
     if (!scan) return scan.error();
     s.scan = std::move(*scan);
     s.duration_s = s.scan->duration_s();

@@ -16,7 +16,8 @@
 #include <utility>
 #include <vector>
 
-#include "catalog/AllanImport.h"
+#include "record/AllanJsonReader.h"
+#include "record/RecordingScan.h"
 #include "common/Result.h"
 #include "fusion/WeightTable.h"
 
@@ -27,8 +28,8 @@ struct SessionFiles {
   bool is_dir = false;
   std::string start_utc, kind;  // from the manifest (may be empty)
   double duration_s = 0;        // manifest, else the recording's span
-  std::optional<RecordingScan> scan;
-  AllanResult allan;
+  std::optional<record::RecordingScan> scan;
+  record::AllanResult allan;
   std::vector<std::pair<std::string, fusion::WeightTable>> weights;  // file, table
   // Why serials, faces or start are missing (an Allan JSON whose recording is
   // not found), for the user; empty when all is known.

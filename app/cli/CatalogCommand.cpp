@@ -26,6 +26,7 @@
 #include "catalog/SessionDir.h"
 #include "common/Files.h"
 #include "fusion/WeightFiles.h"
+#include "record/AllanJson.h"
 
 namespace rimu::cli {
 namespace {
@@ -96,17 +97,17 @@ Result<std::map<std::string, std::string>> slotMap(const Args& a, const std::str
 
 std::string disp(const std::string& sensor, allan::Term t, double si) {
   allan::SensorKind k;
-  if (!sensorKindOf(sensor, &k)) return std::to_string(si);
+  if (!record::sensorKindOf(sensor, &k)) return std::to_string(si);
   char b[64];
   std::snprintf(b, sizeof b, "%.4g", allan::toDisplay(k, t, si));
   return b;
 }
 std::string unitOf(const std::string& sensor, allan::Term t) {
   allan::SensorKind k;
-  if (!sensorKindOf(sensor, &k)) return "SI";
+  if (!record::sensorKindOf(sensor, &k)) return "SI";
   return allan::termUnit(k, t).display;
 }
-std::string tempText(const std::optional<TempStats>& t) {
+std::string tempText(const std::optional<record::TempStats>& t) {
   if (!t) return "-";
   char b[96];
   std::snprintf(b, sizeof b, "%.2f..%.2f degC (mean %.2f, sd %.3f)", t->min_degC, t->max_degC,

@@ -70,10 +70,10 @@ Result<report::ReportInput> fromSession(const std::string& path) {
     fs::path rec(s->allan.input);
     if (!fs::is_regular_file(rec, ec) && s->is_dir) rec = fs::path(path) / s->allan.input;
     if (fs::is_regular_file(rec, ec))
-      if (auto scan = scanRecording(rec.string())) s->scan = std::move(*scan);
+      if (auto scan = record::scanRecording(rec.string())) s->scan = std::move(*scan);
   }
   if (s->scan) {
-    const RecordingScan& sc = *s->scan;
+    const record::RecordingScan& sc = *s->scan;
     for (auto& b : in.boards) {
       const int i = std::stoi(b.slot.substr(1)) - 1;
       if (sc.have_info && i >= 0 && size_t(i) < sc.info.boards.size()) {

@@ -9,9 +9,9 @@ namespace rimu::report {
 
 using namespace rimu::catalog;
 
-std::vector<ReportBoard> reportBoards(const std::vector<ChannelResult>& channels) {
+std::vector<ReportBoard> reportBoards(const std::vector<record::ChannelResult>& channels) {
   std::vector<ReportBoard> out;
-  for (const ChannelResult& c : channels) {
+  for (const record::ChannelResult& c : channels) {
     if (!c.isBoard() || !c.has_params) continue;
     auto it = std::find_if(out.begin(), out.end(),
                            [&](const ReportBoard& b) { return b.slot == c.source; });
@@ -27,7 +27,7 @@ std::vector<ReportBoard> reportBoards(const std::vector<ChannelResult>& channels
   });
   for (auto& b : out)
     std::stable_sort(b.channels.begin(), b.channels.end(),
-                     [](const ChannelResult& x, const ChannelResult& y) {
+                     [](const record::ChannelResult& x, const record::ChannelResult& y) {
                        if (x.kind != y.kind) return x.kind == allan::SensorKind::Gyro;
                        return x.axis < y.axis;
                      });
@@ -57,13 +57,13 @@ Result<ReportInput> batchReport(Catalog& catalog, const std::string& name, doubl
     auto hist = cat->boardHistory(board.serial);
     if (!hist) return hist.error();
     std::string slot;
-    std::optional<TempStats> temp;
+    std::optional<record::TempStats> temp;
     for (const auto& bs : hist->sessions)
       if (bs.session.id == session) {
         slot = bs.slot;
         temp = bs.temp;
       }
-    std::vector<ChannelResult> mine;
+    std::vector<record::ChannelResult> mine;
     for (auto& c : *chs)
       if (c.source == slot) mine.push_back(c);
     auto bl = reportBoards(mine);

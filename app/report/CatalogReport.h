@@ -13,7 +13,7 @@ namespace rimu::report {
 
 // The board channels (b<N>.gyr.*, b<N>.acc.*) grouped per board, in slot
 // order, gyroscope axes before accelerometer axes.
-std::vector<ReportBoard> reportBoards(const std::vector<catalog::ChannelResult>& channels);
+std::vector<ReportBoard> reportBoards(const std::vector<record::ChannelResult>& channels);
 
 // A batch from the catalog: each board's newest session (curves, parameters,
 // read-outs, temperatures) and the batch's newest weight table. `k_sigma`

@@ -24,7 +24,7 @@ namespace rimu::report {
 Q_LOGGING_CATEGORY(lcReport, "rimu.report", QtWarningMsg)
 
 using allan::Term;
-using catalog::ChannelResult;
+using record::ChannelResult;
 
 std::optional<double> Thresholds::limit(const std::string& sensor, Term t) const {
   auto it = max_display.find({sensor, t});
@@ -74,7 +74,7 @@ Result<Thresholds> parseThresholds(const std::string& text, const std::string& s
 bool passes(const ReportBoard& b, const Thresholds& t, int* judged) {
   bool ok = true;
   int n = 0;
-  for (const ChannelResult& c : b.channels)
+  for (const record::ChannelResult& c : b.channels)
     for (Term term : allan::kAllTerms) {
       const auto lim = t.limit(c.sensor, term);
       const auto& p = c.params[size_t(term)];
@@ -89,7 +89,7 @@ bool passes(const ReportBoard& b, const Thresholds& t, int* judged) {
 // A judged term (one with a limit) whose fit was rejected (issue 18): the
 // verdict cannot rest on it, the board is "CHECK" (docs/reports.md).
 bool judgesInconsistent(const ReportBoard& b, const Thresholds& t) {
-  for (const ChannelResult& c : b.channels)
+  for (const record::ChannelResult& c : b.channels)
     for (Term term : allan::kAllTerms) {
       const auto& p = c.params[size_t(term)];
       if (t.limit(c.sensor, term) && p.determined && p.inconsistent) return true;
@@ -306,7 +306,7 @@ void drawLogFrame(Doc& d, const LogAxes& a, const QString& xlabel, const QString
 
 // The Allan plot of one sensor's three axes.
 void allanPlot(Doc& d, const QRectF& box, const QString& title,
-               const std::vector<const ChannelResult*>& chs) {
+               const std::vector<const record::ChannelResult*>& chs) {
   QPainter& p = d.p();
   d.font(9, true);
   d.text(QRectF(box.left(), box.top(), box.width(), d.mm(5)), title,
@@ -315,7 +315,7 @@ void allanPlot(Doc& d, const QRectF& box, const QString& title,
   const allan::SensorKind kind = chs[0]->kind;
   const double sc = devScale(kind);
   double tmin = kInf, tmax = 0, dmin = kInf, dmax = 0;
-  for (const ChannelResult* c : chs)
+  for (const record::ChannelResult* c : chs)
     for (const auto& pt : c->points) {
       if (!(pt.dev > 0)) continue;
       tmin = std::min(tmin, pt.tau_s);
@@ -347,7 +347,7 @@ void allanPlot(Doc& d, const QRectF& box, const QString& title,
   p.setClipRect(a.r);
   p.setRenderHint(QPainter::Antialiasing);
   for (size_t i = 0; i < chs.size(); ++i) {
-    const ChannelResult& c = *chs[i];
+    const record::ChannelResult& c = *chs[i];
     const QColor col = kAxis[std::min<size_t>(i, 2)];
     QPolygonF band, line;
     for (const auto& pt : c.points)
@@ -405,7 +405,7 @@ void allanPlot(Doc& d, const QRectF& box, const QString& title,
   (void)x;
 }
 
-QString tempText(const std::optional<catalog::TempStats>& t) {
+QString tempText(const std::optional<record::TempStats>& t) {
   if (!t || t->n == 0) return QStringLiteral("\u2013");
   return QStringLiteral("%1 \u2026 %2 \u00b0C")
       .arg(t->min_degC, 0, 'f', 2)
@@ -536,7 +536,7 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
             .arg(title, b.face.empty() ? QStringLiteral("\u2013") : QString::fromStdString(b.face),
                  tempText(b.temp)),
         pageNo, pages, footer);
-    std::vector<const ChannelResult*> gyr, acc;
+    std::vector<const record::ChannelResult*> gyr, acc;
     for (const auto& c : b.channels) (c.kind == allan::SensorKind::Gyro ? gyr : acc).push_back(&c);
     const double ph = d.mm(95);
     allanPlot(d, QRectF(0, y, W / 2 - d.mm(2), ph), QStringLiteral("Gyroscope"), gyr);

@@ -16,7 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "catalog/AllanImport.h"
+#include "record/AllanJsonReader.h"
+#include "record/RecordingScan.h"
 #include "common/Result.h"
 #include "fusion/WeightTable.h"
 
@@ -41,9 +42,9 @@ Result<Thresholds> parseThresholds(const std::string& json_text, const std::stri
 
 struct ReportBoard {
   std::string slot, serial, face;
-  std::vector<catalog::ChannelResult> channels;  // gyr and acc axes of this board
-  std::optional<catalog::TempStats> temp;
-  std::vector<catalog::TempPoint> temperature;  // history, may be empty
+  std::vector<record::ChannelResult> channels;  // gyr and acc axes of this board
+  std::optional<record::TempStats> temp;
+  std::vector<record::TempPoint> temperature;  // history, may be empty
 };
 
 struct ReportInput {

@@ -22,7 +22,7 @@ using namespace rimu::station::catalogui;
 
 namespace {
 
-QString tempText(const std::optional<TempStats>& t) {
+QString tempText(const std::optional<record::TempStats>& t) {
   if (!t) return QStringLiteral("–");
   return QStringLiteral("%1 … %2 °C")
       .arg(t->min_degC, 0, 'f', 2)

@@ -14,7 +14,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "catalog/AllanImport.h"
+#include "record/AllanJsonReader.h"
 #include "model/Cube.h"
 #include "station/CatalogService.h"
 #include "station/CatalogView.h"
@@ -65,7 +65,7 @@ void CatalogView::importCharacterization() {
       [runner]() -> Result<std::shared_ptr<SessionFiles>> {
         auto json = runner->allanJson();  // the engine's full analysis: slow, off the UI thread
         if (!json) return Error{"cannot import the characterization: " + json.error().message};
-        auto a = parseAllanResult(*json, "station characterization");
+        auto a = record::parseAllanResult(*json, "station characterization");
         if (!a) return a.error();
         auto s = std::make_shared<SessionFiles>();
         s->path = "station characterization";
@@ -86,7 +86,7 @@ void CatalogView::importCharacterization() {
 
 void CatalogView::askAndImport(std::shared_ptr<SessionFiles> files, const QString& kind) {
   std::vector<std::string> boardSlots;
-  for (const ChannelResult& c : files->allan.channels)
+  for (const record::ChannelResult& c : files->allan.channels)
     if (c.isBoard() && c.has_params &&
         std::find(boardSlots.begin(), boardSlots.end(), c.source) == boardSlots.end())
       boardSlots.push_back(c.source);

@@ -4,14 +4,14 @@
 #include <QHeaderView>
 #include <QTableWidget>
 
-#include "catalog/AllanImport.h"
+#include "record/AllanJson.h"
 
 namespace rimu::station::catalogui {
 
 namespace {
 
 bool kindOf(const std::string& sensor, allan::SensorKind* k) {
-  return catalog::sensorKindOf(sensor, k);
+  return record::sensorKindOf(sensor, k);
 }
 
 }  // namespace

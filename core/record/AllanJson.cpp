@@ -2,16 +2,35 @@
 #include "record/AllanJson.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace rimu::record {
 
 using nlohmann::json;
 using namespace rimu::allan;
 
+namespace {
+// Sensor part -> kind: rate gyroscope / delta angle; accelerometer / delta
+// velocity / inclinometer.
+constexpr std::pair<const char*, SensorKind> kSensorParts[] = {
+    {"gyr", SensorKind::Gyro},  {"dang", SensorKind::Gyro}, {"acc", SensorKind::Accel},
+    {"dvel", SensorKind::Accel}, {"incl", SensorKind::Accel}};
+}  // namespace
+
+bool sensorKindOf(const std::string& sensor, SensorKind* kind) {
+  for (const auto& [part, k] : kSensorParts)
+    if (sensor == part) {
+      *kind = k;
+      return true;
+    }
+  return false;
+}
+
 ChannelSensor channelSensor(const std::string& name) {
-  auto has = [&](const char* s) { return name.find(s) != std::string::npos; };
-  if (has(".gyr.") || has(".dang.")) return ChannelSensor::Gyro;
-  if (has(".acc.") || has(".dvel.") || has(".incl.")) return ChannelSensor::Accel;
+  for (const auto& [part, k] : kSensorParts)
+    if (name.find("." + std::string(part) + ".") != std::string::npos)
+      return k == SensorKind::Gyro ? ChannelSensor::Gyro : ChannelSensor::Accel;
   return ChannelSensor::Other;
 }
 

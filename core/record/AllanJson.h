@@ -33,7 +33,10 @@ struct AllanChannel {
 // in the parameters' warning and marks every determined term inconsistent.
 void applyMotion(AllanChannel& c, const MotionReport& m);
 
-// gyro / accel from the channel name (".gyr.", ".dang." / ".acc.", ".dvel.", ".incl.").
+// The sensor of a channel's sensor part: "gyr"/"dang" -> Gyro,
+// "acc"/"dvel"/"incl" -> Accel; false for others (mag, temp, ...).
+bool sensorKindOf(const std::string& sensor, allan::SensorKind* kind);
+// The same from a whole channel name (b1.gyr.x, stim.dang.z).
 enum class ChannelSensor { Gyro, Accel, Other };
 ChannelSensor channelSensor(const std::string& name);
 const char* inputKindName(allan::InputKind k);  // rate, integrated, increments

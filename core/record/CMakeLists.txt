@@ -10,5 +10,7 @@ rimu_core_library(rimu_record
   MotionCheck.cpp
   Recorder.cpp
   RecordingReader.cpp
+  AllanJsonReader.cpp
+  RecordingScan.cpp
 )
 target_link_libraries(rimu_record PUBLIC rimu_allan rimu_formats rimu_protocol nlohmann_json::nlohmann_json)

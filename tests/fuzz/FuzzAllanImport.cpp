@@ -1,18 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Fuzzes the catalog's and the reports' Allan JSON reader
-// (app/catalog/AllanImport.h) and the report thresholds: any input gives a
-// value or one Error line, never a crash; accepted values are finite and an
+// Fuzzes the Allan JSON reader of the catalog, the reports and the station
+// (core/record/AllanJsonReader.h): any input gives a value or one Error line, never a crash; accepted values are finite and an
 // accepted parameter's interval is in SI like its value.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 
-#include "catalog/AllanImport.h"
+#include "record/AllanJsonReader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  auto r = rimu::catalog::parseAllanResult(text, "fuzz.json");
+  auto r = rimu::record::parseAllanResult(text, "fuzz.json");
   if (!r) {
     const std::string& m = r.error().message;
     if (m.empty() || m.find('\n') != std::string::npos || m.rfind("fuzz.json", 0) != 0)

@@ -7,23 +7,24 @@
 #include <cmath>
 #include <string>
 
-#include "catalog/AllanImport.h"
+#include "record/AllanJson.h"
+#include "record/AllanJsonReader.h"
 
 namespace rimu::test {
 
-inline catalog::AllanResult syntheticAllan(int n, double base, int points = 5, int odd = -1,
+inline record::AllanResult syntheticAllan(int n, double base, int points = 5, int odd = -1,
                                            double factor = 1) {
-  catalog::AllanResult r;
+  record::AllanResult r;
   r.input = "synthetic";
   for (int b = 1; b <= n; ++b)
     for (const char* sensor : {"gyr", "acc"})
       for (const char* axis : {"x", "y", "z"}) {
-        catalog::ChannelResult c;
+        record::ChannelResult c;
         c.source = "b" + std::to_string(b);
         c.sensor = sensor;
         c.axis = axis;
         c.name = c.source + "." + sensor + "." + axis;
-        c.has_params = catalog::sensorKindOf(sensor, &c.kind);
+        c.has_params = record::sensorKindOf(sensor, &c.kind);
         c.unit = c.kind == allan::SensorKind::Gyro ? "rad/s" : "m/s^2";
         c.rate_hz = 125;
         double nDisp = (c.kind == allan::SensorKind::Gyro ? base : base / 10) * (1 + 0.02 * b);

@@ -21,7 +21,7 @@ using namespace rimu;
 using namespace rimu::catalog;
 
 namespace {
-AllanResult makeResult(int n, double base, int odd = -1, double factor = 1) {
+record::AllanResult makeResult(int n, double base, int odd = -1, double factor = 1) {
   return rimu::test::syntheticAllan(n, base, 5, odd, factor);
 }
 }  // namespace
@@ -315,13 +315,13 @@ class TestCatalog : public QObject {
          "$.channels[0].params.N.value: expected a number"},
     };
     for (const Case& k : cases) {
-      auto r = parseAllanResult(k.text, "f.json");
+      auto r = record::parseAllanResult(k.text, "f.json");
       QVERIFY2(!r.ok(), k.text);
       QVERIFY2(r.error().message.find(k.expect) != std::string::npos, r.error().message.c_str());
       QVERIFY(r.error().message.rfind("f.json", 0) == 0);
     }
     // Display units convert to SI, bounds too.
-    auto ok = parseAllanResult(
+    auto ok = record::parseAllanResult(
         "{\"channels\": [{\"name\": \"b2.acc.y\", \"params\": {\"B\": {\"value\": 0.05, \"lo\": "
         "0.04, \"hi\": 0.06, \"unit\": \"mg\"}}, \"readout\": {\"B\": {\"value\": 0.05, \"unit\": "
         "\"mg\", \"tau\": 40}}}]}",

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// What the catalog and the reports read: the Allan JSON of `rimu allan
-// --json` / `rimu characterize` (docs/allan-json.md) with every term's value
-// and interval in SI, the slope read-outs and the curve points; and a scan of
-// a recording (duration, DEVICE_INFO, temperature statistics and a thinned
-// temperature history). No Qt: plain C++ over core, so the parser is fuzzed
-// like every other (tests/fuzz/FuzzAllanImport.cpp).
+// The reader of the Allan JSON that record/AllanJson.h writes (`rimu allan
+// --json`, `rimu characterize`; docs/allan-json.md), for the catalog, the
+// reports and the station: every term's value and interval in SI, the slope
+// read-outs, the fit warning and the curve points. Fuzzed
+// (tests/fuzz/FuzzAllanImport.cpp).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -13,9 +12,8 @@
 
 #include "allan/NoiseParams.h"
 #include "common/Result.h"
-#include "protocol/Frames.h"
 
-namespace rimu::catalog {
+namespace rimu::record {
 
 struct TermValue {
   bool determined = false;
@@ -61,32 +59,5 @@ struct AllanResult {
 // expected; nothing is thrown.
 Result<AllanResult> parseAllanResult(const std::string& text, const std::string& source);
 
-// "gyr"/"dang" -> Gyro, "acc"/"dvel"/"incl" -> Accel; false for others.
-bool sensorKindOf(const std::string& sensor, allan::SensorKind* kind);
 
-// --- Recordings ---------------------------------------------------------------
-struct TempStats {
-  uint64_t n = 0;
-  double min_degC = 0, max_degC = 0, mean_degC = 0, std_degC = 0;
-};
-struct TempPoint {
-  double t_s = 0, degC = 0;
-};
-struct RecordingScan {
-  std::string path, format;
-  bool have_info = false;
-  DeviceInfo info;
-  uint64_t frames = 0;
-  double t_first_s = 0, t_last_s = 0;
-  TempStats all;                                // every board
-  std::vector<TempStats> board;                 // per board index (b1 = 0)
-  std::vector<std::vector<TempPoint>> history;  // per board, at most ~kHistoryPoints
-  DecodeStats stats;
-  double duration_s() const { return t_last_s - t_first_s; }
-};
-inline constexpr size_t kHistoryPoints = 1000;
-// Decodes a recording (any format `rimu decode` reads) once. Errors: cannot
-// open, unknown format, a decoder that cannot go on, no frames.
-Result<RecordingScan> scanRecording(const std::string& path);
-
-}  // namespace rimu::catalog
+}  // namespace rimu::record
