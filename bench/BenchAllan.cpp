@@ -78,8 +78,8 @@ double processCpuSeconds() {
   return sec(u.ru_utime) + sec(u.ru_stime);
 }
 
-Options octave(DevType t, double confidence) {
-  Options o;
+DeviationOptions octave(DevType t, double confidence) {
+  DeviationOptions o;
   o.type = t;
   o.taus.kind = TauSpec::Octave;
   o.confidence = confidence;

@@ -3,7 +3,7 @@
 """Speed reference for bench_allan: AllanTools' cumulative-sum OADEV algorithm in NumPy.
 
 Written for RIMU (not AllanTools code). It follows the algorithm AllanTools 2024.06
-uses for oadev(data_type="freq") (docs/research/allan-variance.md sec. 1.4):
+uses for oadev(data_type="freq") (the research note allan-variance.md sec. 1.4):
   phase: subtract the mean of the rate data, cumulative sum times tau0, prepend 0;
   per averaging factor m: d = x[2m:] - 2 x[m:-m] + x[:-2m] (NumPy slices, temporaries
   of length N), sigma^2 = sum(d^2) / (2 n (m tau0)^2), n = N + 1 - 2m.

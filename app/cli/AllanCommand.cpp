@@ -176,7 +176,7 @@ int runAllan(const Args& args) {
   auto globs = formats::parseGlobs(args.get("--channels").value_or(formats::kDefaultRateChannels));
   if (!globs) return fail("rimu allan: --channels: " + globs.error().message, 2);
 
-  Options opt;
+  DeviationOptions opt;
   opt.type = *devArg == "oadev"  ? DevType::OADEV
              : *devArg == "adev" ? DevType::ADEV
              : *devArg == "mdev" ? DevType::MDEV

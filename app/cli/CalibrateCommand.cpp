@@ -173,7 +173,7 @@ int runCalibrate(const Args& args) {
     return fail("rimu calibrate: " + name + ": no sensor frames (is it a cube recording?)");
   if (!haveMounting) fo.mounting = fusion::Mounting::defaultCube(r.n_boards);
 
-  calib::StaticOptions so;
+  calib::StaticParams so;
   so.gyr_std_dps = *restG;
   so.acc_std_mg = *restA;
   so.min_s = *minPose;
@@ -196,7 +196,7 @@ int runCalibrate(const Args& args) {
     if (k == "accel") rep = calib::fitAccel(r, *poses, fo, fresh);
     if (k == "gyro" && !turntable) rep = calib::fitGyro(r, *poses, fo, fresh);
     if (k == "gyro" && turntable) {
-      calib::PlateauOptions po;
+      calib::PlateauParams po;
       po.gyr_std_dps = *restG;
       po.min_s = *minPose;
       auto plateaus = calib::detectPlateaus(r, po);

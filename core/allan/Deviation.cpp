@@ -646,7 +646,7 @@ Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phas
   return okStatus();
 }
 
-Result<DevResult> deviation(const Phase& phase, const Options& options) {
+Result<DevResult> deviation(const Phase& phase, const DeviationOptions& options) {
   auto r = compute(phase, estOf(options.type), options.type, options.taus);
   if (!r) return r;
   attachConfidence(*r, phase, options.confidence);
@@ -654,7 +654,7 @@ Result<DevResult> deviation(const Phase& phase, const Options& options) {
 }
 
 Result<DevResult> deviation(std::span<const double> data, InputKind kind, double tau0_s,
-                            const Options& options) {
+                            const DeviationOptions& options) {
   Phase p;
   if (auto st = toPhase(data, kind, tau0_s, p); !st) return st.error();
   return deviation(p, options);
@@ -665,7 +665,7 @@ namespace {
 // channel c's phase in the worker's `p` (`in`: the worker's scratch for
 // integrated input) and returns its sample count on failure through r.
 template <class Prepare>
-std::vector<DevResult> runMany(size_t count, double tau0_s, const Options& options,
+std::vector<DevResult> runMany(size_t count, double tau0_s, const DeviationOptions& options,
                                unsigned threads, const Prepare& prepare) {
   std::vector<DevResult> out(count);
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
@@ -705,7 +705,7 @@ uint64_t samplesOf(InputKind kind, uint64_t n) {
 }  // namespace
 
 std::vector<DevResult> computeMany(const std::vector<std::span<const double>>& channels,
-                                   InputKind kind, double tau0_s, const Options& options,
+                                   InputKind kind, double tau0_s, const DeviationOptions& options,
                                    unsigned threads) {
   return runMany(channels.size(), tau0_s, options, threads,
                  [&](size_t c, Phase& p, std::vector<double>&, DevResult& r) {
@@ -716,7 +716,7 @@ std::vector<DevResult> computeMany(const std::vector<std::span<const double>>& c
 }
 
 std::vector<DevResult> computeMany(const std::vector<ChannelSource>& channels, InputKind kind,
-                                   double tau0_s, const Options& options, unsigned threads) {
+                                   double tau0_s, const DeviationOptions& options, unsigned threads) {
   return runMany(
       channels.size(), tau0_s, options, threads,
       [&](size_t c, Phase& p, std::vector<double>& in, DevResult& r) {

@@ -83,7 +83,7 @@
 // C N 8 bytes (the input) + threads (N + 1) 8 bytes.
 //
 // Confidence. Every result goes through fillConfidence (Confidence.h) with the
-// phase, which sets alpha, edf, lo, hi; `Options::confidence` = 0 skips it
+// phase, which sets alpha, edf, lo, hi; `DeviationOptions::confidence` = 0 skips it
 // (lo = hi = dev, edf = 0).
 
 #include <cstddef>
@@ -156,7 +156,7 @@ struct Phase {
 // out.buffer.size() == n + 1 (computeMany's in-place phase).
 Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phase& out);
 
-struct Options {
+struct DeviationOptions {
   DevType type = DevType::OADEV;
   TauSpec taus;
   // Confidence level for the chi-squared bounds (Confidence.h); 0 = do not
@@ -165,11 +165,11 @@ struct Options {
 };
 
 // One deviation of one prepared phase.
-Result<DevResult> deviation(const Phase& phase, const Options& options);
+Result<DevResult> deviation(const Phase& phase, const DeviationOptions& options);
 
 // One deviation of one channel.
 Result<DevResult> deviation(std::span<const double> data, InputKind kind, double tau0_s,
-                            const Options& options);
+                            const DeviationOptions& options);
 
 // All channels at once: one channel per task on `threads` worker threads
 // (0 = std::thread::hardware_concurrency()), each with its own phase buffer.
@@ -178,7 +178,7 @@ Result<DevResult> deviation(std::span<const double> data, InputKind kind, double
 // arguments (tau0_s, tau set) give results with no points for every channel
 // (check them first with averagingFactors, or use deviation() for the Error).
 std::vector<DevResult> computeMany(const std::vector<std::span<const double>>& channels,
-                                   InputKind kind, double tau0_s, const Options& options,
+                                   InputKind kind, double tau0_s, const DeviationOptions& options,
                                    unsigned threads = 0);
 
 // A channel given by its length and a function that writes its samples, in
@@ -193,7 +193,7 @@ struct ChannelSource {
   std::function<void(double* out)> read;
 };
 std::vector<DevResult> computeMany(const std::vector<ChannelSource>& channels, InputKind kind,
-                                   double tau0_s, const Options& options, unsigned threads = 0);
+                                   double tau0_s, const DeviationOptions& options, unsigned threads = 0);
 
 namespace detail {
 // Non-overlapping Hadamard deviation (Stable32's HDEV, stop ratio 5) of a

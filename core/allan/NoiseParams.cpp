@@ -257,7 +257,7 @@ Fit irls(const std::vector<Pt>& pts, const std::vector<double>& edf_w,
 }  // namespace
 
 Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
-                                        const ParamOptions& opt) {
+                                        const NoiseFitParams& opt) {
   if (curve.type != DevType::OADEV && curve.type != DevType::ADEV)
     return Error{
         "noise parameters need an Allan deviation (oadev or adev): the IEEE 952 model's "

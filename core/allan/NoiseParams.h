@@ -200,7 +200,7 @@ struct NoiseParams {
   Result<double> require(Term t) const;
 };
 
-struct ParamOptions {
+struct NoiseFitParams {
   // A term must carry at least this share of the Allan variance at some
   // measured tau to be reported.
   double dominance = 0.25;
@@ -224,7 +224,7 @@ struct ParamOptions {
 // data: alpha = +1 at tau = N/8 with edf 305 instead of ~20). Errors: wrong deviation type, too few
 // points, non-finite values.
 Result<NoiseParams> estimateNoiseParams(const DevResult& curve, SensorKind kind,
-                                        const ParamOptions& opt = {});
+                                        const NoiseFitParams& opt = {});
 
 // The five-term model: Allan variance at tau for SI coefficients {Q,N,B,K,R}.
 double modelAllanVariance(const std::array<double, kTerms>& coeff, double tau_s);

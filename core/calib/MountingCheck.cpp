@@ -198,7 +198,7 @@ Eigen::Vector3d MountingCheck::Acc3::mean() const {
   return n > 0 ? Eigen::Vector3d(sum / n) : Eigen::Vector3d::Constant(kNaN);
 }
 
-MountingCheck::MountingCheck(MountingCheckOptions o) : o_(o) {}
+MountingCheck::MountingCheck(MountingCheckParams o) : o_(o) {}
 
 void MountingCheck::setMounting(const fusion::Mounting& m) {
   mounting_ = m;

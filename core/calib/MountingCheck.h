@@ -43,7 +43,7 @@
 
 namespace rimu::calib {
 
-struct MountingCheckOptions {
+struct MountingCheckParams {
   double rest_rate_dps = 3.0;       // median board |w| below this: still
   double motion_rate_dps = 6.0;     // above this: a turn has started (the turntable: 10)
   double rest_hold_s = 1.0;         // still this long ends a turn
@@ -87,7 +87,7 @@ class MountingCheck final : public FrameSink {
     Turning,   // a turn is in progress
     Finished,  // a turn about each axis: verdicts()
   };
-  explicit MountingCheck(MountingCheckOptions o = {});
+  explicit MountingCheck(MountingCheckParams o = {});
 
   // The mounting the boards are checked against; without one, the check
   // takes Mounting::fromDeviceInfo (or defaultCube when the faces are unknown).
@@ -137,7 +137,7 @@ class MountingCheck final : public FrameSink {
   void evaluate();
   void resetBoards();
 
-  MountingCheckOptions o_;
+  MountingCheckParams o_;
   fusion::Mounting mounting_;
   bool mountingGiven_ = false, mountingFromInfo_ = false;
   State state_ = State::NoData;

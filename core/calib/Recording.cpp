@@ -211,7 +211,7 @@ std::vector<Pose> intervals(const Recording& r, const std::vector<bool>& flag, d
 
 }  // namespace
 
-std::vector<bool> restFrames(const Recording& r, const StaticOptions& o) {
+std::vector<bool> restFrames(const Recording& r, const StaticParams& o) {
   const size_t n = r.frames();
   std::vector<bool> rest(n, n > 0);
   if (n == 0) return rest;
@@ -231,12 +231,12 @@ std::vector<bool> restFrames(const Recording& r, const StaticOptions& o) {
   return rest;
 }
 
-Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticOptions& o) {
+Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticParams& o) {
   if (r.frames() == 0 || r.n_boards == 0) return Error{"no sensor frames in the recording"};
   return intervals(r, restFrames(r, o), o.min_s, o.trim_s);
 }
 
-Result<std::vector<Pose>> detectPlateaus(const Recording& r, const PlateauOptions& o) {
+Result<std::vector<Pose>> detectPlateaus(const Recording& r, const PlateauParams& o) {
   if (r.frames() == 0 || r.n_boards == 0) return Error{"no sensor frames in the recording"};
   const size_t n = r.frames();
   std::vector<bool> flat(n, true);

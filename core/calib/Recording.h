@@ -65,7 +65,7 @@ class Recorder : public FrameSink {
   Vec3 last_ahrs_mag_ = kNaN3;
 };
 
-struct StaticOptions {
+struct StaticParams {
   double window_s = 1.0;
   double gyr_std_dps = 0.3;
   double acc_std_mg = 6.0;
@@ -89,7 +89,7 @@ struct Pose {
 // Constant-rate plateaus (a turntable): frames where, over a centred window,
 // every board's gyro axes have a standard deviation below gyr_std_dps and the
 // boards' mean rate is above min_rate_dps; runs longer than min_s, trimmed.
-struct PlateauOptions {
+struct PlateauParams {
   double window_s = 1.0;
   double gyr_std_dps = 0.3;
   double min_rate_dps = 5.0;
@@ -98,10 +98,10 @@ struct PlateauOptions {
 };
 
 // Rest flag per frame.
-std::vector<bool> restFrames(const Recording& r, const StaticOptions& o);
+std::vector<bool> restFrames(const Recording& r, const StaticParams& o);
 // The poses; empty when none. Errors: an empty recording.
-Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticOptions& o);
+Result<std::vector<Pose>> detectPoses(const Recording& r, const StaticParams& o);
 // The constant-rate plateaus as Poses (gyr: the mean rate of each board).
-Result<std::vector<Pose>> detectPlateaus(const Recording& r, const PlateauOptions& o);
+Result<std::vector<Pose>> detectPlateaus(const Recording& r, const PlateauParams& o);
 
 }  // namespace rimu::calib

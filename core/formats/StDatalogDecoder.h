@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Decoder for the CSV files ST's SensorTile firmware writes to its microSD
-// card (docs/research/hardware.md section 2.5):
+// card (the research note hardware.md section 2.5):
 //
 // - STSW-STLKT01 V2.0.0 "DataLog" (SDCARD_Datalog build), file
 //   SensorTile_Log_N%03d.csv. Header, exactly:

@@ -32,7 +32,7 @@ const char* faultReasonName(FaultReason r) {
 }
 
 FaultDetector::FaultDetector(const std::array<std::vector<std::array<double, 3>>, kSensors>& w,
-                             double rate_hz, const FdiConfig& cfg)
+                             double rate_hz, const FdiParams& cfg)
     : rate_hz_(rate_hz > 0 ? rate_hz : 125), cfg_(cfg) {
   n_ = int(std::min<size_t>(w[0].size(), kMaxBoards));
   M_ = std::max(1, int(std::lround(cfg_.window_s * rate_hz_)));

@@ -95,7 +95,7 @@ struct FdiEvent {
 
 // Every parameter of the detector; the defaults need no tuning for the
 // reference cube at 50-1000 Hz (docs/fusion.md).
-struct FdiConfig {
+struct FdiParams {
   bool enabled = true;        // false: no consistency test (hard faults still excluded)
   double false_alarm = 1e-9;  // per window test; T = chi^2(M) quantile of 1 - false_alarm
   double window_s = 0.25;     // chi^2 window (M = round(window_s * rate), >= 1)
@@ -146,7 +146,7 @@ class FaultDetector {
   // board order), rate_hz the nominal frame rate (for window and time
   // constants).
   FaultDetector(const std::array<std::vector<std::array<double, 3>>, kSensors>& weights,
-                double rate_hz, const FdiConfig& cfg);
+                double rate_hz, const FdiParams& cfg);
 
   // One sensor of one frame. y[b] body-axis values of board b (NaN: not
   // available); hard[b][k] a hard fault of board b, body axis k (None if
@@ -183,7 +183,7 @@ class FaultDetector {
   }
   const std::vector<FdiEvent>& events() const { return events_; }
   std::vector<FdiEvent> takeEvents();
-  const FdiConfig& config() const { return cfg_; }
+  const FdiParams& config() const { return cfg_; }
   int window() const { return M_; }
   double threshold(int m) const { return thr_[size_t(m)]; }  // T for m samples, 1..M
 
@@ -243,7 +243,7 @@ class FaultDetector {
   int n_ = 0;
   int M_ = 1;
   double rate_hz_ = 0;
-  FdiConfig cfg_;
+  FdiParams cfg_;
   uint64_t learnN_ = 0;          // samples of the learning phase
   double gBias_ = 0, gVar_ = 0;  // steady-state filter gains
   uint64_t biasSwitch_ = 1;      // 1 / gBias_

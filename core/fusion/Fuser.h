@@ -48,7 +48,7 @@ struct M33 {
 
 struct FuserOptions {
   bool lever_arm = true;  // centripetal + tangential compensation of the accelerometers
-  FdiConfig fdi;
+  FdiParams fdi;
   // Nominal frame rate for the detector's windows and time constants; 0: the
   // stream's DEVICE_INFO, else the table's rate_hz, else the first two time
   // stamps.
@@ -72,7 +72,7 @@ class Fuser : public FrameSink {
   // (FaultDetector::restart) and the lever-arm derivative and stuck counters
   // start afresh. Called by onSensorFrame() itself when the device time or
   // the sequence counter goes back (a device restart) or jumps by more than
-  // FdiConfig::restart_gap_s, and by onDeviceInfo() when a DEVICE_INFO is
+  // FdiParams::restart_gap_s, and by onDeviceInfo() when a DEVICE_INFO is
   // older than the last frame.
   void restart();
   uint64_t restarts() const { return restarts_; }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // STIM300 datagrams. Facts from the datasheet TS1524 rev.31 (section numbers
-// below), collected in docs/research/hardware.md section 1. The configuration
+// below), collected in the research note hardware.md section 1. The configuration
 // datagram layout (TS1524 5.5.3, Table 5-16) was cross-read from the public
 // drivers cookednoodle/pystim300 and vortexntnu/stim300-driver; this code is
 // our own.

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Sensonor STIM300 datagrams (datasheet TS1524 rev.31, section 5.5 and 7.5;
-// facts collected in docs/research/hardware.md section 1): identifiers,
+// facts collected in the research note hardware.md section 1): identifiers,
 // layouts, scaling, CRC-32/MPEG-2 with dummy-byte padding, status bits.
 // Decoder for raw byte streams as the unit sends them, and an encoder used by
 // the simulator.

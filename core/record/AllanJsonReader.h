@@ -4,7 +4,7 @@
 // --json`, `rimu characterize`; docs/allan-json.md), for the catalog, the
 // reports and the station: every term's value and interval in SI, the slope
 // read-outs, the fit warning and the curve points. Fuzzed
-// (tests/fuzz/FuzzAllanImport.cpp).
+// (tests/fuzz/FuzzAllanJsonReader.cpp).
 #include <array>
 #include <cstdint>
 #include <string>

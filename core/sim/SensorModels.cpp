@@ -55,7 +55,7 @@ Eigen::Matrix3d toEigen(const Mat3& m) {
   return e;
 }
 
-BoardModel::BoardModel(const BoardConfig& b, const SensorSettings& s, const TemperatureModel& tm,
+BoardModel::BoardModel(const BoardConfig& b, const SensorConfig& s, const TemperatureModel& tm,
                        uint32_t board_index, double rate_hz, uint64_t seed)
     : index_(board_index) {
   const Eigen::Matrix3d mis = rotationFromVector(

@@ -47,7 +47,7 @@ Eigen::Matrix3d toEigen(const Mat3& m);
 
 class BoardModel {
  public:
-  BoardModel(const BoardConfig& b, const SensorSettings& s, const TemperatureModel& tm,
+  BoardModel(const BoardConfig& b, const SensorConfig& s, const TemperatureModel& tm,
              uint32_t board_index, double rate_hz, uint64_t seed);
   void addFault(const FaultSpec& f);
   void setRate(double rate_hz);

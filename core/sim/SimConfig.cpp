@@ -721,7 +721,7 @@ Status validateConfig(const SimConfig& cfg) {
   return okStatus();
 }
 
-FilterChain lsm6dsmFilterChain(const SensorSettings& s) {
+FilterChain lsm6dsmFilterChain(const SensorConfig& s) {
   FilterChain f;
   const auto i = lsm6dsmOdrIndex(s.odr_hz);
   if (!s.filters || !i) return f;

@@ -93,7 +93,7 @@ struct BoardConfig {
 };
 
 // Sensor settings shared by all boards (LSM6DSM + LSM303AGR, hardware.md 2.1/2.2).
-struct SensorSettings {
+struct SensorConfig {
   int gyr_fs_dps = 250;      // 125/250/500/1000/2000 -> 4.375/8.75/17.5/35/70 mdps/LSB
   int acc_fs_g = 4;          // 2/4/8/16 -> 0.061/0.122/0.244/0.488 mg/LSB
   double mag_rate_hz = 100;  // LSM303AGR ODR 10/20/50/100 Hz
@@ -108,7 +108,7 @@ struct SensorSettings {
   bool filters = false;
   double odr_hz = 104;   // LSM6DSM ODR: 12.5, 26, 52, 104, 208, 416, 833, 1666, 3332, 6664 Hz
   int acc_lpf2_div = 0;  // accelerometer composite LPF2 at ODR/div: 0 off, 9, 50, 100, 400
-  bool operator==(const SensorSettings&) const = default;
+  bool operator==(const SensorConfig&) const = default;
 };
 // The chain's corners for the settings (0 = that stage is off):
 // gyro: the fixed digital low-pass after the ADC at ~ODR/3 (4.3, 8.3, 16.7,
@@ -118,7 +118,7 @@ struct SensorSettings {
 struct FilterChain {
   double gyr_hz = 0, acc_lpf1_hz = 0, acc_lpf2_hz = 0;
 };
-FilterChain lsm6dsmFilterChain(const SensorSettings& s);
+FilterChain lsm6dsmFilterChain(const SensorConfig& s);
 double gyrMdpsPerLsb(int gyr_fs_dps);            // 0 when the range is unknown
 double accMgPerLsb(int acc_fs_g);                // 0 when the range is unknown
 inline constexpr double kMagMgaussPerLsb = 1.5;  // LSM303AGR, hardware.md 2.2
@@ -196,7 +196,7 @@ struct DeviceStrings {
 
 struct SimConfig {
   DeviceStrings device;
-  SensorSettings sensors;
+  SensorConfig sensors;
   TemperatureModel temperature;
   std::vector<BoardConfig> boards;
   Stim300Config stim300;

@@ -45,7 +45,7 @@ class TestComputeManySources : public QObject {
                            std::memcpy(out, d.data(), d.size() * sizeof(double));
                          }});
     }
-    Options opt;
+    DeviationOptions opt;
     for (const InputKind kind : {InputKind::Rate, InputKind::Increments, InputKind::Integrated})
       for (const DevType type : {DevType::OADEV, DevType::MDEV})
         for (const unsigned threads : {1u, 2u}) {

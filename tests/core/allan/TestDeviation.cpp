@@ -61,8 +61,8 @@ std::vector<Row> readStable32(const std::string& path) {
 
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
-Options opts(DevType t, TauSpec::Kind k, bool limit = true) {
-  Options o;
+DeviationOptions opts(DevType t, TauSpec::Kind k, bool limit = true) {
+  DeviationOptions o;
   o.type = t;
   o.taus.kind = k;
   o.taus.stable32_limit = limit;
@@ -70,8 +70,8 @@ Options opts(DevType t, TauSpec::Kind k, bool limit = true) {
   return o;
 }
 
-Options listOpts(DevType t, const std::vector<double>& taus, bool limit = true) {
-  Options o = opts(t, TauSpec::List, limit);
+DeviationOptions listOpts(DevType t, const std::vector<double>& taus, bool limit = true) {
+  DeviationOptions o = opts(t, TauSpec::List, limit);
   o.taus.list_s = taus;
   return o;
 }
@@ -577,7 +577,7 @@ class TestDeviation : public QObject {
     Noise rng(3);
     for (auto& v : y) v = rng.normal();
     for (const auto t : {DevType::OADEV, DevType::ADEV, DevType::MDEV, DevType::OHDEV}) {
-      Options o = opts(t, TauSpec::All, false);
+      DeviationOptions o = opts(t, TauSpec::All, false);
       auto r = deviation(y, InputKind::Rate, 1.0, o);
       QVERIFY(r.ok());
       const uint64_t want = t == DevType::MDEV ? 3 : (t == DevType::OHDEV ? 2 : 1);
@@ -601,7 +601,7 @@ class TestDeviation : public QObject {
     data[3][17] = std::nan("");
     std::vector<std::span<const double>> spans(data.begin(), data.end());
     for (const auto t : {DevType::OADEV, DevType::MDEV}) {
-      const Options o = opts(t, TauSpec::Decade);
+      const DeviationOptions o = opts(t, TauSpec::Decade);
       for (const unsigned threads : {0u, 1u, 3u}) {
         auto many = computeMany(spans, InputKind::Rate, 0.01, o, threads);
         QCOMPARE(many.size(), size_t(5));
@@ -621,7 +621,7 @@ class TestDeviation : public QObject {
       }
     }
     // With confidence on, the bounds bracket the deviation (Confidence.h).
-    Options o = opts(DevType::OADEV, TauSpec::Octave);
+    DeviationOptions o = opts(DevType::OADEV, TauSpec::Octave);
     o.confidence = 0.683;
     auto many = computeMany(spans, InputKind::Rate, 0.01, o);
     QVERIFY(!many[0].points.empty());
@@ -656,26 +656,26 @@ class TestDeviation : public QObject {
 
   void badInput() {
     const std::vector<double> none;
-    auto r = deviation(none, InputKind::Rate, 1.0, Options{});
+    auto r = deviation(none, InputKind::Rate, 1.0, DeviationOptions{});
     QVERIFY(!r.ok());
     QCOMPARE(QString::fromStdString(r.error().message),
              QString("allan: 0 samples, expected at least 1"));
     const std::vector<double> one{1.0};
-    r = deviation(one, InputKind::Integrated, 1.0, Options{});
+    r = deviation(one, InputKind::Integrated, 1.0, DeviationOptions{});
     QVERIFY(!r.ok());
     QCOMPARE(QString::fromStdString(r.error().message),
              QString("allan: 1 phase points, expected at least 2"));
     const std::vector<double> nans(10, std::nan(""));
-    r = deviation(nans, InputKind::Rate, 1.0, Options{});
+    r = deviation(nans, InputKind::Rate, 1.0, DeviationOptions{});
     QVERIFY(!r.ok());
     QCOMPARE(QString::fromStdString(r.error().message),
              QString("allan: no finite value in 10 samples"));
-    r = deviation(one, InputKind::Rate, -1.0, Options{});
+    r = deviation(one, InputKind::Rate, -1.0, DeviationOptions{});
     QVERIFY(!r.ok());
     QVERIFY(
         QString::fromStdString(r.error().message).startsWith("allan: sample interval tau0 = -1"));
     // Too short for any tau: a valid, empty result.
-    r = deviation(std::vector<double>{1.0, 2.0}, InputKind::Rate, 1.0, Options{});
+    r = deviation(std::vector<double>{1.0, 2.0}, InputKind::Rate, 1.0, DeviationOptions{});
     QVERIFY(r.ok());
     QVERIFY(r->points.empty());
     QCOMPARE(r->samples, uint64_t(2));
@@ -700,7 +700,7 @@ class TestDeviation : public QObject {
     for (const auto& row : rows) taus.push_back(row.tau);
     Phase p;
     QVERIFY(toPhase(data, input, tau0, p).ok());
-    Options o = listOpts(type == 4 ? DevType::OHDEV : DevType(type), taus);
+    DeviationOptions o = listOpts(type == 4 ? DevType::OHDEV : DevType(type), taus);
     o.taus.kind = kind;
     auto r = type == 4 ? detail::hadamardNonOverlapping(p, o.taus) : deviation(p, o);
     QVERIFY(r.ok());

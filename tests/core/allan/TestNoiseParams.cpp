@@ -278,7 +278,7 @@ class TestNoiseParams : public QObject {
     // than -1/2, points there with edf above 1e5.
     QVERIFY(std::log(r.points[3].dev / r.points[0].dev) / std::log(8.0) > -0.45);
     QVERIFY(r.points[0].edf > 1e5);
-    ParamOptions old;
+    NoiseFitParams old;
     old.detect_filter = false;
     old.max_edf = 0;
     old.points_per_decade = 0;
@@ -328,7 +328,7 @@ class TestNoiseParams : public QObject {
     // B up; the check sees the model leave the band, says so, and takes B
     // from the read-out with the read-out point's interval.
     const DevResult r = rimu::test::filteredKneeCurve(kneeSpec());
-    ParamOptions o;
+    NoiseFitParams o;
     o.detect_filter = false;
     o.max_edf = 0;
     o.points_per_decade = 0;

@@ -32,7 +32,7 @@ struct Worst {
 // own NoiseChannel and OutputFilter with the simulator's stream ids; driven
 // directly because the full simulator with encoding and decoding takes
 // minutes under ASan; it has no warm-up, the e2e test covers that path).
-void checkChannel(const rimu::sim::SensorSettings& s, const rimu::sim::BoardConfig& b,
+void checkChannel(const rimu::sim::SensorConfig& s, const rimu::sim::BoardConfig& b,
                   uint32_t board, int sensor, int axis, double hours, Worst& worst,
                   bool expectFilterRegion) {
   const double rate = 125;
@@ -51,7 +51,7 @@ void checkChannel(const rimu::sim::SensorSettings& s, const rimu::sim::BoardConf
   QVERIFY(f1.active());
   std::vector<double> y(n);
   for (auto& v : y) v = f2.step(f1.step(ch.next().total()));
-  Options o;
+  DeviationOptions o;
   o.type = DevType::OADEV;
   auto dev = deviation(y, InputKind::Rate, 1.0 / rate, o);
   QVERIFY2(dev.ok(), dev.ok() ? "" : dev.error().message.c_str());

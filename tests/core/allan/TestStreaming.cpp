@@ -32,7 +32,7 @@ std::vector<double> signal(size_t n, uint32_t seed, double bias) {
 }
 
 DevResult batch(const std::vector<double>& y, InputKind kind, double tau0) {
-  Options o;
+  DeviationOptions o;
   o.type = DevType::OADEV;
   o.taus.kind = TauSpec::Octave;
   auto r = deviation(y, kind, tau0, o);

@@ -398,7 +398,7 @@ class TestCalibApply : public QObject {
     for (size_t b = 0; b < cfg.boards.size(); ++b)
       cfg.boards[b].acc.nonorth_mrad = {0.5 * double(b % 3) - 0.4, 0.9 - 0.3 * double(b), 0.6};
     const calib::Recording tumble = test::record(cfg, "tumble", 0, 21);
-    auto poses = calib::detectPoses(tumble, calib::StaticOptions{});
+    auto poses = calib::detectPoses(tumble, calib::StaticParams{});
     QVERIFY(poses.ok());
     calib::Calibration cal;
     calib::FitOptions fo;

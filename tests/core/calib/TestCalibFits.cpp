@@ -46,7 +46,7 @@ struct ThermalScore {
 ThermalScore thermalScore(const sim::SimConfig& c, double duration_s) {
   ThermalScore out;
   const calib::Recording r = test::record(c, "static", duration_s, 3);
-  auto poses = calib::detectPoses(r, calib::StaticOptions{});
+  auto poses = calib::detectPoses(r, calib::StaticParams{});
   if (!poses.ok() || poses->size() != 1) return out;
   calib::Calibration cal;
   auto rep = calib::fitThermal(r, *poses, calib::FitOptions{}, cal);
@@ -132,7 +132,7 @@ class TestCalibFits : public QObject {
  private slots:
   void initTestCase() {
     tumble_ = test::record(tumbleCfg_, "tumble", 0, 11);
-    auto p = calib::detectPoses(tumble_, calib::StaticOptions{});
+    auto p = calib::detectPoses(tumble_, calib::StaticParams{});
     QVERIFY2(p.ok(), p.ok() ? "" : p.error().message.c_str());
     poses_ = *p;
   }
@@ -246,7 +246,7 @@ class TestCalibFits : public QObject {
     c.boards[1].latency_ms = 11;
     c.boards[3].latency_ms = 20;
     const calib::Recording r = test::record(c, "turntable", 0, 5);
-    auto poses = calib::detectPoses(r, calib::StaticOptions{});
+    auto poses = calib::detectPoses(r, calib::StaticParams{});
     QVERIFY(poses.ok());
     QVERIFY(poses->size() >= 10);
     calib::Calibration cal;
@@ -309,7 +309,7 @@ class TestCalibFits : public QObject {
   void gyroFullMatrixAgainstStim() {
     const sim::SimConfig c = nonorthGyroCube();
     const calib::Recording r = test::record(c, "tumble", 0, 13);
-    auto poses = calib::detectPoses(r, calib::StaticOptions{});
+    auto poses = calib::detectPoses(r, calib::StaticParams{});
     QVERIFY(poses.ok());
     calib::Calibration cal;
     auto rep = calib::fitGyro(r, *poses, calib::FitOptions{}, cal);
@@ -362,7 +362,7 @@ class TestCalibFits : public QObject {
     const size_t n = size_t((rimu::model::kTurntableLead_s + 12 * 17.0 - 2) * full.rate_hz);
     QVERIFY(n < full.frames());
     const calib::Recording xy = firstFrames(full, n);
-    auto poses = calib::detectPoses(xy, calib::StaticOptions{});
+    auto poses = calib::detectPoses(xy, calib::StaticParams{});
     QVERIFY(poses.ok() && !poses->empty());
     calib::Calibration cal;
     auto rep = calib::fitGyro(xy, *poses, calib::FitOptions{}, cal);
@@ -373,7 +373,7 @@ class TestCalibFits : public QObject {
     QVERIFY(rep.error().message.find("rotations about all three axes") != std::string::npos);
     QVERIFY(cal.boards.empty());  // nothing written on a refusal
     // The same from known rates (the first 12 of the turntable's, x and y only).
-    auto plateaus = calib::detectPlateaus(xy, calib::PlateauOptions{});
+    auto plateaus = calib::detectPlateaus(xy, calib::PlateauParams{});
     QVERIFY(plateaus.ok());
     QCOMPARE(plateaus->size(), size_t(12));
     auto rates = calib::turntableRates();
@@ -396,9 +396,9 @@ class TestCalibFits : public QObject {
     for (size_t b = 0; b < c.boards.size(); ++b)
       for (size_t k = 0; k < 3; ++k) c.boards[b].gyr.nonorth_mrad[k] = no[b][k];
     const calib::Recording r = test::record(c, "turntable", 0, 7);
-    auto poses = calib::detectPoses(r, calib::StaticOptions{});
+    auto poses = calib::detectPoses(r, calib::StaticParams{});
     QVERIFY(poses.ok());
-    auto plateaus = calib::detectPlateaus(r, calib::PlateauOptions{});
+    auto plateaus = calib::detectPlateaus(r, calib::PlateauParams{});
     QVERIFY(plateaus.ok());
     QCOMPARE(plateaus->size(), size_t(18));
     calib::Calibration cal;
@@ -501,7 +501,7 @@ class TestCalibFits : public QObject {
     // A static run: one pose.
     sim::SimConfig c = settledCube();
     const calib::Recording st = test::record(c, "static", 20, 2);
-    auto poses = calib::detectPoses(st, calib::StaticOptions{});
+    auto poses = calib::detectPoses(st, calib::StaticParams{});
     QVERIFY(poses.ok());
     calib::Calibration cal;
     auto a = calib::fitAccel(st, *poses, calib::FitOptions{}, cal);

@@ -44,7 +44,7 @@ class TestFaultDetector : public QObject {
 
  private slots:
   void thresholdsAreTheChiSquaredUpperQuantiles() {
-    FaultDetector d(equalWeights(6), 125, FdiConfig{});
+    FaultDetector d(equalWeights(6), 125, FdiParams{});
     QCOMPARE(d.window(), 31);  // 0.25 s at 125 Hz
     QVERIFY(std::abs(d.threshold(31) - rimu::chi2UpperQuantile(1e-9, 31)) < 1e-9);
   }
@@ -55,7 +55,7 @@ class TestFaultDetector : public QObject {
   void turnOnBiasesNeverTrip() {
     Synth s;
     s.bias = {0.5 * 0.01745, -3 * 0.01745, 1.2 * 0.01745, 2.9 * 0.01745, -0.7 * 0.01745, 0};
-    FaultDetector d(equalWeights(6), 125, FdiConfig{});
+    FaultDetector d(equalWeights(6), 125, FdiParams{});
     Hard hard{};
     Vec3 fused;
     std::array<uint32_t, 3> used{};
@@ -89,7 +89,7 @@ class TestFaultDetector : public QObject {
     for (const bool restart : {false, true}) {
       Synth s;
       s.bias = before;
-      FaultDetector d(equalWeights(6), 125, FdiConfig{});
+      FaultDetector d(equalWeights(6), 125, FdiParams{});
       Hard hard{};
       Vec3 fused;
       std::array<uint32_t, 3> used{};
@@ -137,7 +137,7 @@ class TestFaultDetector : public QObject {
   void spikeIsIsolatedInItsFrame() {
     Synth s;
     s.bias = {0.02, -0.03, 0.01, 0, 0.04, -0.01};
-    FdiConfig cfg;
+    FdiParams cfg;
     cfg.restore_s = 2;
     FaultDetector d(equalWeights(6), 100, cfg);
     Hard hard{};
@@ -172,7 +172,7 @@ class TestFaultDetector : public QObject {
   // restored after learn_s + restore_s.
   void dropoutAndReturnWithANewBias() {
     Synth s;
-    FaultDetector d(equalWeights(6), 100, FdiConfig{});
+    FaultDetector d(equalWeights(6), 100, FdiParams{});
     Hard hard{};
     Vec3 fused;
     std::array<uint32_t, 3> used{};
@@ -203,7 +203,7 @@ class TestFaultDetector : public QObject {
   void hardFaultsAndTooFewBoards() {
     Synth s;
     s.n = 2;
-    FaultDetector d(equalWeights(2), 100, FdiConfig{});
+    FaultDetector d(equalWeights(2), 100, FdiParams{});
     Hard hard{};
     Vec3 fused;
     std::array<uint32_t, 3> used{};

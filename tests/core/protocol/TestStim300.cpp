@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // STIM300 datagrams: CRC, layouts, scaling against TS1524 rev.31 (facts in
-// docs/research/hardware.md section 1), the stream decoder's counting rules
+// the research note hardware.md section 1), the stream decoder's counting rules
 // and the encoder round trip.
 #include <QTest>
 

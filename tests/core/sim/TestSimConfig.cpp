@@ -72,7 +72,7 @@ class TestSimConfig : public QObject {
     // 104 Hz, gyro chain 33 Hz, accelerometer LPF1 ODR/2, LPF2 off; STIM300 262 Hz.
     QVERIFY(!c.sensors.filters);
     QCOMPARE(lsm6dsmFilterChain(c.sensors).gyr_hz, 0.0);  // off: the identity
-    SensorSettings on = c.sensors;
+    SensorConfig on = c.sensors;
     on.filters = true;
     QCOMPARE(on.odr_hz, 104.0);
     QCOMPARE(on.acc_lpf2_div, 0);
@@ -81,7 +81,7 @@ class TestSimConfig : public QObject {
     QCOMPARE(fc.gyr_hz, 33.0);
     QCOMPARE(fc.acc_lpf1_hz, 52.0);
     QCOMPARE(fc.acc_lpf2_hz, 0.0);
-    SensorSettings s = on;
+    SensorConfig s = on;
     s.acc_lpf2_div = 50;
     s.odr_hz = 208;
     QCOMPARE(lsm6dsmFilterChain(s).acc_lpf2_hz, 208.0 / 50);
