@@ -9,6 +9,7 @@ rimu_core_library(rimu_attitude
   AttitudeFeeder.cpp
   Alignment.cpp
   ReferencePairing.cpp
+  TableCompare.cpp
 )
 target_link_libraries(rimu_attitude PUBLIC rimu_fusion rimu_model rimu_formats rimu_protocol
   Eigen3::Eigen nlohmann_json::nlohmann_json)

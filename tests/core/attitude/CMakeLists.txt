@@ -9,3 +9,4 @@ rimu_test(test_cli_attitude SOURCES TestCliAttitude.cpp LIBS Qt6::Core LABELS "e
 add_dependencies(test_cli_attitude rimu)
 rimu_test(test_attitude_alignment SOURCES TestAlignment.cpp LABELS unit)
 rimu_test(test_reference_pairing SOURCES TestReferencePairing.cpp LABELS unit)
+rimu_test(test_table_compare SOURCES TestTableCompare.cpp LABELS unit)
