@@ -97,10 +97,16 @@ bool judgesInconsistent(const ReportBoard& b, const Thresholds& t) {
   return false;
 }
 
+namespace {
+bool hasTemperatures(const ReportInput& in) {
+  for (const auto& b : in.boards)
+    if (!b.temperature.empty()) return true;
+  return false;
+}
+}  // namespace
+
 int pageCount(const ReportInput& in) {
-  bool temps = false;
-  for (const auto& b : in.boards) temps = temps || !b.temperature.empty();
-  return 1 + int(in.boards.size()) + (in.weights ? 1 : 0) + (temps ? 1 : 0);
+  return 1 + int(in.boards.size()) + (in.weights ? 1 : 0) + (hasTemperatures(in) ? 1 : 0);
 }
 
 namespace {
@@ -423,35 +429,17 @@ std::optional<double> worst(const ReportBoard& b, const std::string& sensor, Ter
   return w;
 }
 
-}  // namespace
+// What every page's header and footer show: the report's title, page k of n.
+struct PageHeading {
+  QString title, footer;
+  int page = 0, pages = 0;
+};
 
-Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Progress& progress) {
-  QPdfWriter w(pdf_path);
-  w.setPageSize(QPageSize(QPageSize::A4));
-  w.setResolution(300);
-  w.setPageMargins(QMarginsF(14, 12, 14, 12), QPageLayout::Millimeter);
-  w.setTitle(QString::fromStdString(in.title));
-  w.setCreator(QStringLiteral("RIMU " RIMU_VERSION));
-  QPainter p;
-  if (!p.begin(&w)) return Error{pdf_path.toStdString() + ": cannot write the PDF"};
-  Doc d(w, p);
-  const int pages = pageCount(in);
-  int pageNo = 1;
-  // Before each page: the caller may stop; the half-written file is removed.
-  auto goOn = [&](int page) { return !progress || progress(page - 1, pages); };
-  auto cancelled = [&]() -> Result<int> {
-    p.end();
-    QFile::remove(pdf_path);
-    return Error{pdf_path.toStdString() + ": cancelled"};
-  };
-  if (!goOn(pageNo)) return cancelled();
-  const QString title = QString::fromStdString(in.title);
-  const QString footer = QStringLiteral("RIMU %1 characterization report \u2014 %2")
-                             .arg(QStringLiteral(RIMU_VERSION), title);
+// The first page: the report's items, every board against the thresholds,
+// the thresholds and where they come from.
+void summaryPage(Doc& d, const ReportInput& in, const PageHeading& h) {
   const double W = d.page().width();
-
-  // --- Summary ------------------------------------------------------------------
-  double y = d.header(QStringLiteral("Characterization report"), title, pageNo, pages, footer);
+  double y = d.header(QStringLiteral("Characterization report"), h.title, h.page, h.pages, h.footer);
   y = d.section(y, QStringLiteral("Summary"));
   {
     std::vector<std::vector<Doc::Cell>> rows{{{"item"}, {"value"}}};
@@ -523,251 +511,288 @@ Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Pr
                               "the data."),
            Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, QColor(0x55, 0x55, 0x55));
   }
+}
 
-  // --- One page per board ----------------------------------------------------------
-  for (const auto& b : in.boards) {
-    w.newPage();
-    ++pageNo;
-    if (!goOn(pageNo)) return cancelled();
-    y = d.header(
-        QStringLiteral("Board %1 \u2014 %2")
-            .arg(QString::fromStdString(b.slot), QString::fromStdString(b.serial)),
-        QStringLiteral("%1  \u00b7  face %2  \u00b7  temperature %3")
-            .arg(title, b.face.empty() ? QStringLiteral("\u2013") : QString::fromStdString(b.face),
-                 tempText(b.temp)),
-        pageNo, pages, footer);
-    std::vector<const record::ChannelResult*> gyr, acc;
-    for (const auto& c : b.channels) (c.kind == allan::SensorKind::Gyro ? gyr : acc).push_back(&c);
-    const double ph = d.mm(95);
-    allanPlot(d, QRectF(0, y, W / 2 - d.mm(2), ph), QStringLiteral("Gyroscope"), gyr);
-    allanPlot(d, QRectF(W / 2 + d.mm(2), y, W / 2 - d.mm(2), ph), QStringLiteral("Accelerometer"),
-              acc);
-    y += ph;
-    d.font(7, false, true);
-    d.text(
-        QRectF(0, y - d.mm(1), W, d.mm(8)),
-        QStringLiteral("Band: confidence interval of each point. Dashed: the slope lines "
-                       "\u22121 Q, \u2212\u00bd N, 0 B, +\u00bd K, +1 R touching the curve "
-                       "from below (\u25cf where they touch, \u25a1 where the term is read: "
-                       "Q at \u221a3 s, N at 1 s, K at 3 s, R at \u221a2 s, B on the flat line)."),
-        Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, QColor(0x55, 0x55, 0x55));
-    y += d.mm(8);
-    y = d.section(y, QStringLiteral("Noise parameters (IEEE Std 952 fit; interval at the curve's "
-                                    "confidence level)"));
-    // First: where the fitted model leaves the data's band (issue 18).
-    for (const auto& c : b.channels) {
-      if (c.fit_warning.empty()) continue;
-      d.font(8, true);
-      d.text(QRectF(0, y, W, d.mm(9)),
-             QString::fromStdString(c.name) + QStringLiteral(": ") +
-                 QString::fromStdString(c.fit_warning),
-             Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, kFail);
-      y += d.mm(9);
-    }
-    std::vector<std::vector<Doc::Cell>> rows{{{"channel"},
-                                              {"term"},
-                                              {"value"},
-                                              {"low"},
-                                              {"high"},
-                                              {"unit"},
-                                              {"read-out"},
-                                              {"limit"},
-                                              {"verdict"}}};
-    for (const auto& c : b.channels)
-      for (Term t : allan::kAllTerms) {
-        const auto& pv = c.params[size_t(t)];
-        const auto& ro = c.readout[size_t(t)];
-        if (!pv.determined && t != Term::N && t != Term::B) continue;
-        const QString unit = QString::fromLatin1(allan::termUnit(c.kind, t).display);
-        const auto lim = in.thresholds.limit(c.sensor, t);
-        Doc::Cell verdict{QStringLiteral("\u2013")};
-        if (pv.determined && lim) {
-          const bool ok = allan::toDisplay(c.kind, t, pv.value_si) <= *lim;
-          verdict = {pv.inconsistent ? QStringLiteral("CHECK")
-                     : ok            ? QStringLiteral("PASS")
-                                     : QStringLiteral("FAIL"),
-                     ok && !pv.inconsistent ? kPass : kFail, true};
-        }
-        rows.push_back({{QString::fromStdString(c.name)},
-                        {QString::fromLatin1(allan::termName(t)) + QStringLiteral(" (") +
-                         QString::fromUtf8(kSlopeText[int(t)]) + QStringLiteral(")")},
-                        {pv.determined ? num(allan::toDisplay(c.kind, t, pv.value_si)) +
-                                             (pv.from_readout ? QStringLiteral(" (read-out)")
-                                                              : QString())
-                                       : QStringLiteral("n.d.")},
-                        {pv.determined ? num(allan::toDisplay(c.kind, t, pv.lo_si)) : QString()},
-                        {pv.determined ? num(allan::toDisplay(c.kind, t, pv.hi_si)) : QString()},
-                        {unit},
-                        {ro.determined ? QStringLiteral("%1 @ %2 s")
-                                             .arg(num(allan::toDisplay(c.kind, t, ro.value_si), 3),
-                                                  num(ro.tau_s, 3))
-                                       : QString()},
-                        {lim ? num(*lim, 3) : QStringLiteral("\u2013")},
-                        verdict});
-      }
-    y = d.table(y, {1.1, 0.8, 1.6, 0.9, 0.9, 1.2, 1.4, 0.7, 0.8}, rows, 7, 2);
+// A board's page: its Allan deviation plots, the fit warnings, every term
+// with its interval, read-out, limit and verdict.
+void boardPage(Doc& d, const ReportInput& in, const ReportBoard& b, const PageHeading& h) {
+  const double W = d.page().width();
+  double y = d.header(
+      QStringLiteral("Board %1 \u2014 %2")
+          .arg(QString::fromStdString(b.slot), QString::fromStdString(b.serial)),
+      QStringLiteral("%1  \u00b7  face %2  \u00b7  temperature %3")
+          .arg(h.title, b.face.empty() ? QStringLiteral("\u2013") : QString::fromStdString(b.face),
+               tempText(b.temp)),
+      h.page, h.pages, h.footer);
+  std::vector<const record::ChannelResult*> gyr, acc;
+  for (const auto& c : b.channels) (c.kind == allan::SensorKind::Gyro ? gyr : acc).push_back(&c);
+  const double ph = d.mm(95);
+  allanPlot(d, QRectF(0, y, W / 2 - d.mm(2), ph), QStringLiteral("Gyroscope"), gyr);
+  allanPlot(d, QRectF(W / 2 + d.mm(2), y, W / 2 - d.mm(2), ph), QStringLiteral("Accelerometer"),
+            acc);
+  y += ph;
+  d.font(7, false, true);
+  d.text(
+      QRectF(0, y - d.mm(1), W, d.mm(8)),
+      QStringLiteral("Band: confidence interval of each point. Dashed: the slope lines "
+                     "\u22121 Q, \u2212\u00bd N, 0 B, +\u00bd K, +1 R touching the curve "
+                     "from below (\u25cf where they touch, \u25a1 where the term is read: "
+                     "Q at \u221a3 s, N at 1 s, K at 3 s, R at \u221a2 s, B on the flat line)."),
+      Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, QColor(0x55, 0x55, 0x55));
+  y += d.mm(8);
+  y = d.section(y, QStringLiteral("Noise parameters (IEEE Std 952 fit; interval at the curve's "
+                                  "confidence level)"));
+  // First: where the fitted model leaves the data's band (issue 18).
+  for (const auto& c : b.channels) {
+    if (c.fit_warning.empty()) continue;
+    d.font(8, true);
+    d.text(QRectF(0, y, W, d.mm(9)),
+           QString::fromStdString(c.name) + QStringLiteral(": ") +
+               QString::fromStdString(c.fit_warning),
+           Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap, kFail);
+    y += d.mm(9);
   }
-
-  // --- Weights --------------------------------------------------------------------
-  if (in.weights) {
-    const fusion::WeightTable& t = *in.weights;
-    w.newPage();
-    ++pageNo;
-    if (!goOn(pageNo)) return cancelled();
-    y = d.header(
-        QStringLiteral("Fusion weights"),
-        QStringLiteral("%1  \u00b7  %2").arg(title, QString::fromStdString(in.weights_label)),
-        pageNo, pages, footer);
-    y = d.section(y, QStringLiteral("Weight table (per body axis; each column sums to 1)"));
-    std::vector<std::vector<Doc::Cell>> rows{{{"board"}, {"serial"}}};
-    for (int s = 0; s < fusion::kSensors; ++s)
-      for (const char* ax : {"x", "y", "z"})
-        rows[0].push_back({QStringLiteral("%1 %2").arg(
-            QString::fromLatin1(fusion::sensorName(fusion::Sensor(s))), QString::fromLatin1(ax))});
-    for (size_t bi = 0; bi < t.boards(); ++bi) {
-      std::vector<Doc::Cell> r{
-          {QString::fromStdString(t.board_ids[bi])},
-          {bi < t.serials.size() ? QString::fromStdString(t.serials[bi]) : QString()}};
-      for (int s = 0; s < fusion::kSensors; ++s)
-        for (int ax = 0; ax < 3; ++ax)
-          r.push_back({bi < t.weights[size_t(s)].size()
-                           ? QString::number(t.weights[size_t(s)][bi][size_t(ax)], 'f', 4)
-                           : QString()});
-      rows.push_back(r);
-    }
-    y = d.table(y, {0.8, 1.4, 1, 1, 1, 1, 1, 1, 1, 1, 1}, rows);
-    std::vector<std::vector<Doc::Cell>> meta{{{"property"}, {"value"}}};
-    meta.push_back({{"method"}, {QString::fromLatin1(fusion::methodName(t.method))}});
-    for (int s = 0; s < fusion::kSensors; ++s)
-      meta.push_back({{QStringLiteral("%1 method").arg(fusion::sensorName(fusion::Sensor(s)))},
-                      {QString::fromLatin1(fusion::methodName(t.sensor_method[size_t(s)])) +
-                       (t.note[size_t(s)].empty()
-                            ? QString()
-                            : QStringLiteral(" (") + QString::fromStdString(t.note[size_t(s)]) +
-                                  QStringLiteral(")"))}});
-    meta.push_back({{"batch"}, {QString::fromStdString(t.batch)}});
-    meta.push_back({{"source"}, {QString::fromStdString(t.source)}});
-    meta.push_back({{"created"}, {QString::fromStdString(t.created_utc)}});
-    meta.push_back(
-        {{"rate"}, {t.rate_hz > 0 ? num(t.rate_hz) + QStringLiteral(" Hz") : QString()}});
-    y = d.table(y, {1, 4}, meta, 8, 2);
-  }
-
-  // --- Temperature history ---------------------------------------------------------
-  bool temps = false;
-  for (const auto& b : in.boards) temps = temps || !b.temperature.empty();
-  if (temps) {
-    w.newPage();
-    ++pageNo;
-    if (!goOn(pageNo)) return cancelled();
-    y = d.header(QStringLiteral("Temperature history"), title, pageNo, pages, footer);
-    double t0 = kInf, t1 = -kInf, lo = kInf, hi = -kInf, sum = 0;
-    size_t n = 0;
-    for (const auto& b : in.boards)
-      for (const auto& pt : b.temperature) {
-        t0 = std::min(t0, pt.t_s);
-        t1 = std::max(t1, pt.t_s);
-        lo = std::min(lo, pt.degC);
-        hi = std::max(hi, pt.degC);
-        sum += pt.degC;
-        ++n;
+  std::vector<std::vector<Doc::Cell>> rows{{{"channel"},
+                                            {"term"},
+                                            {"value"},
+                                            {"low"},
+                                            {"high"},
+                                            {"unit"},
+                                            {"read-out"},
+                                            {"limit"},
+                                            {"verdict"}}};
+  for (const auto& c : b.channels)
+    for (Term t : allan::kAllTerms) {
+      const auto& pv = c.params[size_t(t)];
+      const auto& ro = c.readout[size_t(t)];
+      if (!pv.determined && t != Term::N && t != Term::B) continue;
+      const QString unit = QString::fromLatin1(allan::termUnit(c.kind, t).display);
+      const auto lim = in.thresholds.limit(c.sensor, t);
+      Doc::Cell verdict{QStringLiteral("\u2013")};
+      if (pv.determined && lim) {
+        const bool ok = allan::toDisplay(c.kind, t, pv.value_si) <= *lim;
+        verdict = {pv.inconsistent ? QStringLiteral("CHECK")
+                   : ok            ? QStringLiteral("PASS")
+                                   : QStringLiteral("FAIL"),
+                   ok && !pv.inconsistent ? kPass : kFail, true};
       }
-    const double mean = sum / double(std::max<size_t>(n, 1));
-    lo = std::min(lo, mean - 1.5);
-    hi = std::max(hi, mean + 1.5);
-    if (!(t1 > t0)) t1 = t0 + 1;
-    const bool hours = t1 - t0 > 3 * 3600;
-    const double tsc = hours ? 1.0 / 3600 : 1.0 / 60;
-    QRectF r(d.mm(17), y + d.mm(4), W - d.mm(19), d.mm(110));
-    QPainter& pp = d.p();
-    pp.fillRect(r, Qt::white);
-    auto map = [&](double t, double T) {
-      return QPointF(r.left() + (t - t0) / (t1 - t0) * r.width(),
-                     r.bottom() - (T - lo) / (hi - lo) * r.height());
-    };
-    d.font(6.5);
-    const double span = (t1 - t0) * tsc;
-    const double step = std::pow(10.0, std::floor(std::log10(span / 2)));
-    for (double v = 0; v <= span + 1e-9; v += step * (span / step > 8 ? 2 : 1)) {
-      const double x = map(t0 + v / tsc, lo).x();
-      pp.setPen(QPen(kGrid, d.mm(0.2)));
-      pp.drawLine(QPointF(x, r.top()), QPointF(x, r.bottom()));
-      d.text(QRectF(x - d.mm(8), r.bottom() + d.mm(0.5), d.mm(16), d.mm(4)), num(v, 3),
-             Qt::AlignHCenter | Qt::AlignTop);
+      rows.push_back({{QString::fromStdString(c.name)},
+                      {QString::fromLatin1(allan::termName(t)) + QStringLiteral(" (") +
+                       QString::fromUtf8(kSlopeText[int(t)]) + QStringLiteral(")")},
+                      {pv.determined ? num(allan::toDisplay(c.kind, t, pv.value_si)) +
+                                           (pv.from_readout ? QStringLiteral(" (read-out)")
+                                                            : QString())
+                                     : QStringLiteral("n.d.")},
+                      {pv.determined ? num(allan::toDisplay(c.kind, t, pv.lo_si)) : QString()},
+                      {pv.determined ? num(allan::toDisplay(c.kind, t, pv.hi_si)) : QString()},
+                      {unit},
+                      {ro.determined ? QStringLiteral("%1 @ %2 s")
+                                           .arg(num(allan::toDisplay(c.kind, t, ro.value_si), 3),
+                                                num(ro.tau_s, 3))
+                                     : QString()},
+                      {lim ? num(*lim, 3) : QStringLiteral("\u2013")},
+                      verdict});
     }
-    for (double T = std::ceil(lo * 2) / 2; T <= hi; T += (hi - lo) > 10 ? 2 : 0.5) {
-      const double yy = map(t0, T).y();
-      pp.setPen(QPen(kGrid, d.mm(0.2)));
-      pp.drawLine(QPointF(r.left(), yy), QPointF(r.right(), yy));
-      d.text(QRectF(r.left() - d.mm(11), yy - d.mm(2), d.mm(10), d.mm(4)), num(T, 4),
-             Qt::AlignRight | Qt::AlignVCenter);
+  y = d.table(y, {1.1, 0.8, 1.6, 0.9, 0.9, 1.2, 1.4, 0.7, 0.8}, rows, 7, 2);
+}
+
+// The weight table's page: the weights per body axis and how they were made.
+void weightsPage(Doc& d, const ReportInput& in, const fusion::WeightTable& t, const PageHeading& h) {
+  double y = d.header(
+      QStringLiteral("Fusion weights"),
+      QStringLiteral("%1  \u00b7  %2").arg(h.title, QString::fromStdString(in.weights_label)),
+      h.page, h.pages, h.footer);
+  y = d.section(y, QStringLiteral("Weight table (per body axis; each column sums to 1)"));
+  std::vector<std::vector<Doc::Cell>> rows{{{"board"}, {"serial"}}};
+  for (int s = 0; s < fusion::kSensors; ++s)
+    for (const char* ax : {"x", "y", "z"})
+      rows[0].push_back({QStringLiteral("%1 %2").arg(
+          QString::fromLatin1(fusion::sensorName(fusion::Sensor(s))), QString::fromLatin1(ax))});
+  for (size_t bi = 0; bi < t.boards(); ++bi) {
+    std::vector<Doc::Cell> r{
+        {QString::fromStdString(t.board_ids[bi])},
+        {bi < t.serials.size() ? QString::fromStdString(t.serials[bi]) : QString()}};
+    for (int s = 0; s < fusion::kSensors; ++s)
+      for (int ax = 0; ax < 3; ++ax)
+        r.push_back({bi < t.weights[size_t(s)].size()
+                         ? QString::number(t.weights[size_t(s)][bi][size_t(ax)], 'f', 4)
+                         : QString()});
+    rows.push_back(r);
+  }
+  y = d.table(y, {0.8, 1.4, 1, 1, 1, 1, 1, 1, 1, 1, 1}, rows);
+  std::vector<std::vector<Doc::Cell>> meta{{{"property"}, {"value"}}};
+  meta.push_back({{"method"}, {QString::fromLatin1(fusion::methodName(t.method))}});
+  for (int s = 0; s < fusion::kSensors; ++s)
+    meta.push_back({{QStringLiteral("%1 method").arg(fusion::sensorName(fusion::Sensor(s)))},
+                    {QString::fromLatin1(fusion::methodName(t.sensor_method[size_t(s)])) +
+                     (t.note[size_t(s)].empty()
+                          ? QString()
+                          : QStringLiteral(" (") + QString::fromStdString(t.note[size_t(s)]) +
+                                QStringLiteral(")"))}});
+  meta.push_back({{"batch"}, {QString::fromStdString(t.batch)}});
+  meta.push_back({{"source"}, {QString::fromStdString(t.source)}});
+  meta.push_back({{"created"}, {QString::fromStdString(t.created_utc)}});
+  meta.push_back(
+      {{"rate"}, {t.rate_hz > 0 ? num(t.rate_hz) + QStringLiteral(" Hz") : QString()}});
+  y = d.table(y, {1, 4}, meta, 8, 2);
+}
+
+// Every board's temperature over the session against the +-1 degC band, and
+// its statistics.
+void temperaturePage(Doc& d, const ReportInput& in, const PageHeading& h) {
+  const double W = d.page().width();
+  double y = d.header(QStringLiteral("Temperature history"), h.title, h.page, h.pages, h.footer);
+  double t0 = kInf, t1 = -kInf, lo = kInf, hi = -kInf, sum = 0;
+  size_t n = 0;
+  for (const auto& b : in.boards)
+    for (const auto& pt : b.temperature) {
+      t0 = std::min(t0, pt.t_s);
+      t1 = std::max(t1, pt.t_s);
+      lo = std::min(lo, pt.degC);
+      hi = std::max(hi, pt.degC);
+      sum += pt.degC;
+      ++n;
     }
-    // The +-1 degC stability requirement of issue #7 around the mean.
-    pp.setPen(QPen(kFail, d.mm(0.25), Qt::DashLine));
-    for (double T : {mean - 1, mean + 1}) pp.drawLine(map(t0, T), map(t1, T));
-    pp.save();
-    pp.setClipRect(r);
-    pp.setRenderHint(QPainter::Antialiasing);
-    for (size_t bi = 0; bi < in.boards.size(); ++bi) {
-      QPolygonF line;
-      for (const auto& pt : in.boards[bi].temperature) line << map(pt.t_s, pt.degC);
-      pp.setPen(QPen(kBoardColors[bi % 8], d.mm(0.4)));
-      pp.drawPolyline(line);
-    }
-    pp.restore();
-    pp.setPen(QPen(kInk, d.mm(0.3)));
-    pp.setBrush(Qt::NoBrush);
-    pp.drawRect(r);
-    d.font(7);
-    d.text(QRectF(r.left(), r.bottom() + d.mm(4.5), r.width(), d.mm(4)),
-           hours ? QStringLiteral("device time since start [h]")
-                 : QStringLiteral("device time since start [min]"),
+  const double mean = sum / double(std::max<size_t>(n, 1));
+  lo = std::min(lo, mean - 1.5);
+  hi = std::max(hi, mean + 1.5);
+  if (!(t1 > t0)) t1 = t0 + 1;
+  const bool hours = t1 - t0 > 3 * 3600;
+  const double tsc = hours ? 1.0 / 3600 : 1.0 / 60;
+  QRectF r(d.mm(17), y + d.mm(4), W - d.mm(19), d.mm(110));
+  QPainter& pp = d.p();
+  pp.fillRect(r, Qt::white);
+  auto map = [&](double t, double T) {
+    return QPointF(r.left() + (t - t0) / (t1 - t0) * r.width(),
+                   r.bottom() - (T - lo) / (hi - lo) * r.height());
+  };
+  d.font(6.5);
+  const double span = (t1 - t0) * tsc;
+  const double step = std::pow(10.0, std::floor(std::log10(span / 2)));
+  for (double v = 0; v <= span + 1e-9; v += step * (span / step > 8 ? 2 : 1)) {
+    const double x = map(t0 + v / tsc, lo).x();
+    pp.setPen(QPen(kGrid, d.mm(0.2)));
+    pp.drawLine(QPointF(x, r.top()), QPointF(x, r.bottom()));
+    d.text(QRectF(x - d.mm(8), r.bottom() + d.mm(0.5), d.mm(16), d.mm(4)), num(v, 3),
            Qt::AlignHCenter | Qt::AlignTop);
-    pp.save();
-    pp.translate(r.left() - d.mm(14), r.center().y());
-    pp.rotate(-90);
-    d.text(QRectF(-r.height() / 2, -d.mm(2), r.height(), d.mm(4)),
-           QStringLiteral("board temperature [\u00b0C]"), Qt::AlignCenter);
-    pp.restore();
-    double x = r.left();
-    const double ly = r.bottom() + d.mm(10);
-    d.font(7);
-    for (size_t bi = 0; bi < in.boards.size(); ++bi) {
-      pp.setPen(QPen(kBoardColors[bi % 8], d.mm(0.6)));
-      pp.drawLine(QPointF(x, ly + d.mm(2)), QPointF(x + d.mm(5), ly + d.mm(2)));
-      d.text(QRectF(x + d.mm(6), ly, d.mm(22), d.mm(4)),
-             QString::fromStdString(in.boards[bi].slot));
-      x += d.mm(16);
-    }
-    pp.setPen(QPen(kFail, d.mm(0.25), Qt::DashLine));
+  }
+  for (double T = std::ceil(lo * 2) / 2; T <= hi; T += (hi - lo) > 10 ? 2 : 0.5) {
+    const double yy = map(t0, T).y();
+    pp.setPen(QPen(kGrid, d.mm(0.2)));
+    pp.drawLine(QPointF(r.left(), yy), QPointF(r.right(), yy));
+    d.text(QRectF(r.left() - d.mm(11), yy - d.mm(2), d.mm(10), d.mm(4)), num(T, 4),
+           Qt::AlignRight | Qt::AlignVCenter);
+  }
+  // The +-1 degC stability requirement of issue #7 around the mean.
+  pp.setPen(QPen(kFail, d.mm(0.25), Qt::DashLine));
+  for (double T : {mean - 1, mean + 1}) pp.drawLine(map(t0, T), map(t1, T));
+  pp.save();
+  pp.setClipRect(r);
+  pp.setRenderHint(QPainter::Antialiasing);
+  for (size_t bi = 0; bi < in.boards.size(); ++bi) {
+    QPolygonF line;
+    for (const auto& pt : in.boards[bi].temperature) line << map(pt.t_s, pt.degC);
+    pp.setPen(QPen(kBoardColors[bi % 8], d.mm(0.4)));
+    pp.drawPolyline(line);
+  }
+  pp.restore();
+  pp.setPen(QPen(kInk, d.mm(0.3)));
+  pp.setBrush(Qt::NoBrush);
+  pp.drawRect(r);
+  d.font(7);
+  d.text(QRectF(r.left(), r.bottom() + d.mm(4.5), r.width(), d.mm(4)),
+         hours ? QStringLiteral("device time since start [h]")
+               : QStringLiteral("device time since start [min]"),
+         Qt::AlignHCenter | Qt::AlignTop);
+  pp.save();
+  pp.translate(r.left() - d.mm(14), r.center().y());
+  pp.rotate(-90);
+  d.text(QRectF(-r.height() / 2, -d.mm(2), r.height(), d.mm(4)),
+         QStringLiteral("board temperature [\u00b0C]"), Qt::AlignCenter);
+  pp.restore();
+  double x = r.left();
+  const double ly = r.bottom() + d.mm(10);
+  d.font(7);
+  for (size_t bi = 0; bi < in.boards.size(); ++bi) {
+    pp.setPen(QPen(kBoardColors[bi % 8], d.mm(0.6)));
     pp.drawLine(QPointF(x, ly + d.mm(2)), QPointF(x + d.mm(5), ly + d.mm(2)));
-    d.text(QRectF(x + d.mm(6), ly, d.mm(80), d.mm(4)),
-           QStringLiteral("mean \u00b1 1 \u00b0C (stability requirement)"));
-    y = r.bottom() + d.mm(18);
-    std::vector<std::vector<Doc::Cell>> rows{{{"board"},
-                                              {"min [\u00b0C]"},
-                                              {"max [\u00b0C]"},
-                                              {"mean [\u00b0C]"},
-                                              {"sd [\u00b0C]"},
-                                              {"within \u00b11 \u00b0C"}}};
-    for (const auto& b : in.boards) {
-      if (!b.temp || b.temp->n == 0) continue;
-      const bool ok =
-          b.temp->max_degC - b.temp->mean_degC <= 1 && b.temp->mean_degC - b.temp->min_degC <= 1;
-      rows.push_back(
-          {{QString::fromStdString(b.slot)},
-           {QString::number(b.temp->min_degC, 'f', 2)},
-           {QString::number(b.temp->max_degC, 'f', 2)},
-           {QString::number(b.temp->mean_degC, 'f', 2)},
-           {QString::number(b.temp->std_degC, 'f', 3)},
-           {ok ? QStringLiteral("yes") : QStringLiteral("NO"), ok ? kPass : kFail, true}});
-    }
-    d.table(y, {1, 1, 1, 1, 1, 1.3}, rows);
+    d.text(QRectF(x + d.mm(6), ly, d.mm(22), d.mm(4)),
+           QString::fromStdString(in.boards[bi].slot));
+    x += d.mm(16);
+  }
+  pp.setPen(QPen(kFail, d.mm(0.25), Qt::DashLine));
+  pp.drawLine(QPointF(x, ly + d.mm(2)), QPointF(x + d.mm(5), ly + d.mm(2)));
+  d.text(QRectF(x + d.mm(6), ly, d.mm(80), d.mm(4)),
+         QStringLiteral("mean \u00b1 1 \u00b0C (stability requirement)"));
+  y = r.bottom() + d.mm(18);
+  std::vector<std::vector<Doc::Cell>> rows{{{"board"},
+                                            {"min [\u00b0C]"},
+                                            {"max [\u00b0C]"},
+                                            {"mean [\u00b0C]"},
+                                            {"sd [\u00b0C]"},
+                                            {"within \u00b11 \u00b0C"}}};
+  for (const auto& b : in.boards) {
+    if (!b.temp || b.temp->n == 0) continue;
+    const bool ok =
+        b.temp->max_degC - b.temp->mean_degC <= 1 && b.temp->mean_degC - b.temp->min_degC <= 1;
+    rows.push_back(
+        {{QString::fromStdString(b.slot)},
+         {QString::number(b.temp->min_degC, 'f', 2)},
+         {QString::number(b.temp->max_degC, 'f', 2)},
+         {QString::number(b.temp->mean_degC, 'f', 2)},
+         {QString::number(b.temp->std_degC, 'f', 3)},
+         {ok ? QStringLiteral("yes") : QStringLiteral("NO"), ok ? kPass : kFail, true}});
+  }
+  d.table(y, {1, 1, 1, 1, 1, 1.3}, rows);
+}
+
+}  // namespace
+
+Result<int> writeReport(const ReportInput& in, const QString& pdf_path, const Progress& progress) {
+  QPdfWriter w(pdf_path);
+  w.setPageSize(QPageSize(QPageSize::A4));
+  w.setResolution(300);
+  w.setPageMargins(QMarginsF(14, 12, 14, 12), QPageLayout::Millimeter);
+  w.setTitle(QString::fromStdString(in.title));
+  w.setCreator(QStringLiteral("RIMU " RIMU_VERSION));
+  QPainter p;
+  if (!p.begin(&w)) return Error{pdf_path.toStdString() + ": cannot write the PDF"};
+  Doc d(w, p);
+  PageHeading h;
+  h.pages = pageCount(in);
+  h.title = QString::fromStdString(in.title);
+  h.footer = QStringLiteral("RIMU %1 characterization report \u2014 %2")
+                 .arg(QStringLiteral(RIMU_VERSION), h.title);
+  // Before each page: the caller may stop; the half-written file is removed.
+  auto next = [&]() {
+    if (h.page > 0) w.newPage();
+    ++h.page;
+    return !progress || progress(h.page - 1, h.pages);
+  };
+  auto cancelled = [&]() -> Result<int> {
+    p.end();
+    QFile::remove(pdf_path);
+    return Error{pdf_path.toStdString() + ": cancelled"};
+  };
+
+  if (!next()) return cancelled();
+  summaryPage(d, in, h);
+  for (const auto& b : in.boards) {
+    if (!next()) return cancelled();
+    boardPage(d, in, b, h);
+  }
+  if (in.weights) {
+    if (!next()) return cancelled();
+    weightsPage(d, in, *in.weights, h);
+  }
+  if (hasTemperatures(in)) {
+    if (!next()) return cancelled();
+    temperaturePage(d, in, h);
   }
   if (!p.end()) return Error{pdf_path.toStdString() + ": writing the PDF failed"};
-  if (progress) progress(pageNo, pages);
-  qCInfo(lcReport, "%s: %d pages", qPrintable(pdf_path), pageNo);
-  return pageNo;
+  if (progress) progress(h.page, h.pages);
+  qCInfo(lcReport, "%s: %d pages", qPrintable(pdf_path), h.page);
+  return h.page;
 }
 
 }  // namespace rimu::report
