@@ -22,6 +22,9 @@ packages=(
   libbenchmark-dev xvfb xauth
   # the NumPy reference of the Allan benchmark (bench/allantools_numpy.py)
   python3-numpy
+  # the lab catalog (issue 22): Qt's PostgreSQL driver; PostgreSQL 15 for the throwaway test
+  # cluster (tests/support/pg-cluster); GNU parallel for the batch-characterization test
+  libqt6sql6-psql postgresql parallel
   # the package step of ./run.sh test (packaging/ci-package.sh) and test_packaging_files:
   # dpkg-shlibdeps, the validators of the desktop entry and the AppStream metainfo, lintian,
   # groff for the man pages

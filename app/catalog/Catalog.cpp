@@ -7,6 +7,7 @@
 #include <QSqlError>
 #include <QStandardPaths>
 #include <QUrl>
+#include <QUrlQuery>
 #include <atomic>
 
 #include "catalog/Sql.h"
@@ -28,6 +29,52 @@ QString defaultLocation() {
   dir = dir.isEmpty() ? QDir::homePath() + QStringLiteral("/.local/share/rimu")
                       : dir + QStringLiteral("/rimu");
   return QStringLiteral("sqlite:") + dir + QStringLiteral("/catalog.sqlite");
+}
+
+Result<PgConnection> pgConnection(const QString& location) {
+  const QUrl u(location, QUrl::StrictMode);
+  if (!u.isValid()) return Error{"not a valid URL: " + u.errorString().toStdString()};
+  // A password in the URL would stand in the process list, the shell's
+  // history and every log that names the catalog.
+  if (!u.password().isEmpty())
+    return Error{"a password in the URL is refused (it would show in process lists and logs): "
+                 "put it in ~/.pgpass or the file $PGPASSFILE names, or use a service file "
+                 "(?service=NAME, ~/.pg_service.conf)"};
+  PgConnection c;
+  c.host = u.host();
+  c.port = u.port();
+  c.user = u.userName();
+  c.database = u.path().mid(1);
+  if (c.database.contains(u'/')) return Error{"expected postgresql://USER@HOST[:PORT]/DB"};
+  // libpq connection parameters passed through (www.postgresql.org/docs/15/
+  // libpq-connect.html 34.1.2); host may be a Unix socket directory.
+  static const QStringList kPassed = {"sslmode",     "sslrootcert",     "sslcert",
+                                      "sslkey",      "sslcrl",          "service",
+                                      "passfile",    "connect_timeout", "application_name",
+                                      "target_session_attrs"};
+  QStringList opts;
+  for (const auto& [k, v] : QUrlQuery(u).queryItems(QUrl::FullyDecoded)) {
+    if (k == QLatin1String("host")) {
+      c.host = v;
+    } else if (k == QLatin1String("port")) {
+      bool ok = false;
+      c.port = v.toInt(&ok);
+      if (!ok || c.port <= 0 || c.port > 65535) return Error{"port '" + v.toStdString() + "': expected 1..65535"};
+    } else if (k == QLatin1String("password")) {
+      return Error{"a password in the URL is refused: put it in ~/.pgpass or $PGPASSFILE"};
+    } else if (kPassed.contains(k)) {
+      if (v.contains(u';') || v.contains(u' ') || v.contains(u'\''))
+        return Error{"option " + k.toStdString() + ": spaces, quotes and ';' are not accepted"};
+      opts << k + u'=' + v;
+    } else {
+      return Error{"unknown option '" + k.toStdString() + "' (accepted: host, port, " +
+                   kPassed.join(", ").toStdString() + ")"};
+    }
+  }
+  if (c.database.isEmpty() && !opts.join(u';').contains(QLatin1String("service=")))
+    return Error{"no database: expected postgresql://USER@HOST[:PORT]/DB"};
+  c.options = opts.join(u';');
+  return c;
 }
 
 QString resolveLocation(const QString& db_option) {
@@ -57,21 +104,25 @@ Catalog::~Catalog() {
 }
 
 Result<Catalog> Catalog::open(const QString& location) {
-  const std::string where = "catalog " + location.toStdString();
   const QString conn = QStringLiteral("rimu-catalog-%1").arg(gConnections.fetch_add(1));
   const bool pg = location.startsWith(QLatin1String("postgresql://")) ||
                   location.startsWith(QLatin1String("postgres://"));
+  // Messages never repeat a password (one given in the URL is refused below).
+  const std::string where =
+      "catalog " +
+      (pg ? QUrl(location).toString(QUrl::RemovePassword) : location).toStdString();
   if (pg) {
     if (!QSqlDatabase::isDriverAvailable(QStringLiteral("QPSQL")))
       return Error{where +
                    ": the Qt PostgreSQL driver QPSQL is not installed (Debian: libqt6sql6-psql)"};
-    const QUrl u(location);
+    auto c = pgConnection(location);
+    if (!c) return Error{where + ": " + c.error().message};
     QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QPSQL"), conn);
-    db.setHostName(u.host());
-    if (u.port() > 0) db.setPort(u.port());
-    db.setUserName(u.userName());
-    db.setPassword(u.password());
-    db.setDatabaseName(u.path().mid(1));
+    if (!c->host.isEmpty()) db.setHostName(c->host);
+    if (c->port > 0) db.setPort(c->port);
+    db.setUserName(c->user);
+    db.setDatabaseName(c->database);
+    db.setConnectOptions(c->options);
   } else {
     QString path = location;
     if (path.startsWith(QLatin1String("sqlite://")))
@@ -96,6 +147,9 @@ Result<Catalog> Catalog::open(const QString& location) {
     }
     QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), conn);
     db.setDatabaseName(path);
+    // Several writers at once (GNU parallel on one bench): wait for the
+    // file's write lock instead of failing at once.
+    db.setConnectOptions(QStringLiteral("QSQLITE_BUSY_TIMEOUT=60000"));
   }
   Catalog c(location, conn);
   {

@@ -31,7 +31,21 @@
 
 namespace rimu::catalog {
 
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
+
+// A PostgreSQL location, postgresql://[USER@][HOST][:PORT]/DB[?OPTIONS]:
+// OPTIONS are host (a name, an address or a Unix socket directory), port,
+// and the libpq parameters sslmode, sslrootcert, sslcert, sslkey, sslcrl,
+// service, passfile, connect_timeout, application_name,
+// target_session_attrs, passed through. A password (in the URL or as an
+// option) is refused: libpq reads it from ~/.pgpass, $PGPASSFILE or a
+// service file. Errors name what is wrong.
+struct PgConnection {
+  QString host, user, database;
+  int port = -1;
+  QString options;  // "k=v;k=v" (QSqlDatabase::setConnectOptions)
+};
+Result<PgConnection> pgConnection(const QString& location);
 
 // Where the catalog is: the --db PATH if given, else RIMU_CATALOG, else the
 // default file. Returned as a location string ("sqlite:PATH" or a URL).
@@ -144,9 +158,13 @@ struct ImportOptions {
   double duration_s = 0;
   std::string file;                     // what was imported (recorded in the session)
   const record::RecordingScan* scan = nullptr;  // temperatures, DEVICE_INFO serials and faces
+  // The source's SHA-256 (hex; SessionFiles::source_sha256): a session of the
+  // batch with the same one is not imported again. Empty: not checked.
+  std::string source_sha256;
 };
 struct ImportSummary {
   int64_t session_id = 0;
+  bool already = false;  // the source was imported into the batch before, as session_id: nothing written
   int boards = 0, params = 0, points = 0;
   std::vector<std::string> serials;
 };

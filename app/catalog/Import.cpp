@@ -55,6 +55,20 @@ Result<ImportSummary> Catalog::importAllan(const record::AllanResult& r, const I
   Txn txn(s);
   if (!txn.started()) return Error{s.where() + ": cannot start a transaction: " + s.lastError()};
   const std::string now = nowIso8601();
+  if (!opt.source_sha256.empty()) {
+    // Under the write lock: a second bench importing the same recording at
+    // the same moment waits and finds the first's session here.
+    auto had = s.scalar(QStringLiteral("SELECT s.id FROM sessions s JOIN batches b ON b.id = "
+                                       "s.batch_id WHERE s.source_sha256 = ? AND b.name = ?"),
+                        {qs(opt.source_sha256), qs(opt.batch)});
+    if (!had) return had.error();
+    if (*had > 0) {
+      ImportSummary same;
+      same.session_id = *had;
+      same.already = true;
+      return same;
+    }
+  }
   auto batchId = ensureBatch(s, opt.batch);
   if (!batchId) return batchId.error();
   auto sid = s.scalar(QStringLiteral("SELECT MAX(id) FROM sessions"));
@@ -66,10 +80,13 @@ Result<ImportSummary> Catalog::importAllan(const record::AllanResult& r, const I
     a << qlonglong(sum.session_id) << qlonglong(*batchId) << qs(opt.kind) << qs(opt.start_utc)
       << opt.duration_s << qs(opt.file) << qs(now);
     bindTemp(a, opt.scan ? &opt.scan->all : nullptr);
+    a << (opt.source_sha256.empty() ? QVariant(QMetaType::fromType<QString>())
+                                    : qs(opt.source_sha256));
     if (auto q = s.run(QStringLiteral("INSERT INTO sessions (id, batch_id, kind, start_utc, "
                                       "duration_s, file, imported_utc, temp_n, temp_min_degc, "
-                                      "temp_max_degc, temp_mean_degc, temp_std_degc) VALUES (?, ?, "
-                                      "?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+                                      "temp_max_degc, temp_mean_degc, temp_std_degc, "
+                                      "source_sha256) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                                      "?)"),
                        a);
         !q)
       return q.error();

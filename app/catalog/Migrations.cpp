@@ -79,15 +79,30 @@ const std::vector<Migration>& migrations() {
            "calibrations(id), board VARCHAR(16) NOT NULL, kinds VARCHAR(64) NOT NULL, PRIMARY KEY "
            "(calibration_id, board))",
        }},
+      {4,
+       "the source's SHA-256 per session: importing the same recording into its batch again is "
+       "a no-op",
+       {
+           // NULL for sessions imported before (both dialects let NULLs repeat
+           // under a UNIQUE index).
+           "ALTER TABLE sessions ADD COLUMN source_sha256 VARCHAR(64)",
+           "CREATE UNIQUE INDEX sessions_by_source ON sessions (batch_id, source_sha256)",
+       }},
   };
   return m;
 }
 
 Status Catalog::migrate() {
   Sql s(connection_, QStringLiteral("catalog ") + location_);
-  const QStringList tables = s.db().tables();
-  int current = 0;
-  if (!tables.contains(QStringLiteral("schema_version"))) {
+  // The schema's version, read again inside each write transaction: a
+  // client that waited for another's migration sees what it did.
+  auto readVersion = [&]() -> Result<int> {
+    const QStringList tables = s.db().tables();
+    if (tables.contains(QStringLiteral("schema_version"))) {
+      auto v = s.scalar(QStringLiteral("SELECT MAX(version) FROM schema_version"));
+      if (!v) return v.error();
+      return int(*v);
+    }
     QStringList others;
     for (const QString& t : tables)
       if (!t.startsWith(QLatin1String("sqlite_"))) others << t;
@@ -96,34 +111,41 @@ Status Catalog::migrate() {
                    others.join(", ").left(100).toStdString() + " but no schema_version)"};
     if (tables.isEmpty() && s.db().lastError().isValid())
       return Error{s.where() + ": corrupt or unreadable: " + s.lastError()};
-  } else {
-    auto v = s.scalar(QStringLiteral("SELECT MAX(version) FROM schema_version"));
-    if (!v) return v.error();
-    current = int(*v);
-  }
-  if (current > kSchemaVersion)
-    return Error{s.where() + ": schema version " + std::to_string(current) +
+    return 0;
+  };
+  auto newer = [&](int v) {
+    return Error{s.where() + ": schema version " + std::to_string(v) +
                  " is newer than this program's (" + std::to_string(kSchemaVersion) +
                  "): use a newer rimu; the catalog was left unchanged"};
-  for (const Migration& m : migrations()) {
-    if (m.version <= current) continue;
-    Txn t(s);
+  };
+  auto current = readVersion();
+  if (!current) return current.error();
+  if (*current > kSchemaVersion) return newer(*current);
+  while (*current < kSchemaVersion) {
+    Txn t(s);  // one migrating client at a time (Sql.h)
     if (!t.started()) return Error{s.where() + ": cannot start a transaction: " + s.lastError()};
-    for (const char* sql : m.sql)
-      if (auto r = s.run(QString::fromLatin1(sql)); !r)
-        return Error{"migration to schema version " + std::to_string(m.version) +
+    current = readVersion();
+    if (!current) return current.error();
+    if (*current > kSchemaVersion) return newer(*current);
+    const Migration* m = nullptr;
+    for (const Migration& x : migrations())
+      if (x.version == *current + 1) m = &x;
+    if (!m) break;
+    for (const char* sql : m->sql)
+      if (auto r = s.ddl(sql); !r)
+        return Error{"migration to schema version " + std::to_string(m->version) +
                      " failed (nothing of it applied): " + r.error().message};
     if (auto r = s.run(QStringLiteral("INSERT INTO schema_version (version, applied_utc) VALUES "
                                       "(?, ?)"),
-                       {m.version, qs(nowIso8601())});
+                       {m->version, qs(nowIso8601())});
         !r)
       return r.error();
     if (auto c = t.commit(); !c) return c.error();
-    qCInfo(lcCatalog, "%s: migrated to schema version %d (%s)", qPrintable(location_), m.version,
-           m.what);
-    current = m.version;
+    qCInfo(lcCatalog, "%s: migrated to schema version %d (%s)", qPrintable(location_), m->version,
+           m->what);
+    current = m->version;
   }
-  version_ = current;
+  version_ = *current;
   return okStatus();
 }
 

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "catalog/SessionDir.h"
 
+#include <QCryptographicHash>
+#include <QFile>
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -122,6 +125,22 @@ Status addAllan(SessionFiles& s, const std::string& file, const std::string& tex
 }
 }  // namespace
 
+namespace {
+// The source's checksum (SessionFiles::source_sha256).
+Status hashSource(SessionFiles& s, const std::vector<std::string>& allan_texts) {
+  QCryptographicHash h(QCryptographicHash::Sha256);
+  if (s.scan) {
+    QFile f(QString::fromStdString(s.scan->path));
+    if (!f.open(QIODevice::ReadOnly) || !h.addData(&f))
+      return Error{s.scan->path + ": cannot read: " + f.errorString().toStdString()};
+  } else {
+    for (const std::string& t : allan_texts) h.addData(QByteArrayView(t.data(), qsizetype(t.size())));
+  }
+  s.source_sha256 = h.result().toHex().toStdString();
+  return okStatus();
+}
+}  // namespace
+
 Result<SessionFiles> loadSession(const std::string& path) {
   SessionFiles s;
   s.path = path;
@@ -136,6 +155,7 @@ Result<SessionFiles> loadSession(const std::string& path) {
     }
     if (auto st = addAllan(s, path, *text); !st) return st.error();
     if (auto st = findInput(s, path); !st) return st.error();
+    if (auto st = hashSource(s, {*text}); !st) return st.error();
     return s;
   }
   s.is_dir = true;
@@ -153,12 +173,16 @@ Result<SessionFiles> loadSession(const std::string& path) {
       files.push_back(e.path().string());
   if (ec) return Error{path + ": cannot list the directory: " + ec.message()};
   std::sort(files.begin(), files.end());
+  std::vector<std::string> allanTexts;
+  std::string firstAllan;
   for (const std::string& f : files) {
     auto text = readWholeFile(f);
     if (!text) return text.error();
     switch (kindOf(*text)) {
       case JsonKind::Allan:
         if (auto st = addAllan(s, f, *text); !st) return st.error();
+        if (firstAllan.empty()) firstAllan = f;
+        allanTexts.push_back(*text);
         break;
       case JsonKind::Weights: {
         auto t = fusion::parseWeightsJson(*text);
@@ -172,6 +196,11 @@ Result<SessionFiles> loadSession(const std::string& path) {
   }
   if (s.allan.channels.empty())
     return Error{path + ": no Allan result (*.json with \"channels\") in the session directory"};
+  // Results without their stream (`rimu characterize --input`): the
+  // recording the Allan JSON names, as for a single file.
+  if (!s.scan && !s.allan.input.empty())
+    if (auto st = findInput(s, firstAllan); !st) return st.error();
+  if (auto st = hashSource(s, allanTexts); !st) return st.error();
   return s;
 }
 

@@ -8,7 +8,8 @@
 // Allan JSON the recording its "input" names (as given, else beside the JSON)
 // is scanned the same way, with its session's manifest when it is one: so a
 // plain `rimu allan --json` import gets DEVICE_INFO's serials and faces and
-// the recorder's start time too. The start is the manifest's start_s (host
+// the recorder's start time too; so does a session directory without a
+// stream (`rimu characterize --input`'s results). The start is the manifest's start_s (host
 // clock, Unix s) as UTC.
 
 #include <optional>
@@ -31,6 +32,10 @@ struct SessionFiles {
   std::optional<record::RecordingScan> scan;
   record::AllanResult allan;
   std::vector<std::pair<std::string, fusion::WeightTable>> weights;  // file, table
+  // SHA-256 (hex) of the recording the session was measured on (the scanned
+  // stream), else of its Allan JSON files' bytes: what makes importing the
+  // same session twice a no-op (Catalog ImportOptions::source_sha256).
+  std::string source_sha256;
   // Why serials, faces or start are missing (an Allan JSON whose recording is
   // not found), for the user; empty when all is known.
   std::string note;

@@ -2,9 +2,17 @@
 #pragma once
 // The catalog's query wrapper, shared by its files (not a public header):
 // Sql runs prepared statements on one connection and turns a failure into
-// one Error line naming the catalog; Txn is a transaction that rolls back
-// unless committed; and the column conversions every part of the catalog
-// uses.
+// one Error line naming the catalog; Txn is a write transaction that rolls
+// back unless committed; and the column conversions every part of the
+// catalog uses.
+//
+// The two dialects differ only here and in Catalog::open (docs/catalog.md
+// "Dialects"): a write transaction is SQLite's BEGIN IMMEDIATE (the file's
+// write lock at once, so two writers wait for each other instead of one
+// failing on the lock upgrade) and, on PostgreSQL, BEGIN plus the catalog's
+// transaction-scoped advisory lock (pg_advisory_xact_lock), so two benches'
+// writers run one after the other and MAX(id) + 1 ids, duplicate checks and
+// migrations never race. Statements are always prepared with bound values.
 #include <QLoggingCategory>
 #include <QSqlDatabase>
 #include <QSqlQuery>
@@ -29,26 +37,40 @@ allan::Term termOf(const QString& s);
 // "b3" -> 2; -1 when not a board slot.
 int slotIndex(const std::string& slot);
 
+enum class Dialect { SQLite, PostgreSQL };
+// The advisory lock key of the catalog's writers ("RIMU" in ASCII).
+inline constexpr qint64 kWriteLockKey = 0x52494d55;
+
 class Sql {
  public:
-  Sql(const QString& connection, const QString& where)
-      : db_(QSqlDatabase::database(connection, false)), where_(where.toStdString()) {}
+  Sql(const QString& connection, const QString& where);
+  Dialect dialect() const { return dialect_; }
   Result<QSqlQuery> run(const QString& sql, const QVariantList& args = {});
+  // A constant statement of the schema (CREATE, ALTER): not prepared, as
+  // PostgreSQL prepares no DDL. Never with values from outside.
+  Status ddl(const char* sql);
   Result<QSqlQuery> prepare(const QString& sql);
   Status exec(QSqlQuery& q, const QVariantList& args);
   // A single integer (0 when NULL or no row).
   Result<int64_t> scalar(const QString& sql, const QVariantList& args = {});
-  bool begin() { return db_.transaction(); }
-  bool commit() { return db_.commit(); }
-  void rollback() { db_.rollback(); }
+  // A write transaction (see the top of this file); false on failure (lastError()).
+  bool begin();
+  bool commit();
+  void rollback();
   std::string lastError() const;
   QSqlDatabase& db() { return db_; }
   const std::string& where() const { return where_; }
 
  private:
   Error err(const QSqlQuery& q, const QString& sql);
+  bool plain(const QString& sql);  // a statement without results; false on failure
   QSqlDatabase db_;
   std::string where_;
+  Dialect dialect_ = Dialect::SQLite;
+  std::string error_;  // of the last begin/commit/rollback
+  // In a write transaction. On PostgreSQL a failed statement aborts it: it is
+  // rolled back at once, so that the statements still open free cleanly.
+  bool inTxn_ = false;
 };
 
 // A transaction that rolls back unless committed.

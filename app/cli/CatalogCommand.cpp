@@ -158,8 +158,17 @@ int doImport(Catalog& cat, const Args& a) {
   opt.start_utc = a.get("--start").value_or(s->start_utc);
   opt.duration_s = s->duration_s;
   opt.scan = s->scan ? &*s->scan : nullptr;
+  opt.source_sha256 = s->source_sha256;
   auto sum = cat.importAllan(s->allan, opt);
   if (!sum) return fail(sum.error().message);
+  if (sum->already) {
+    // Idempotent: a scheduler's retry, a second bench or a re-run import nothing twice.
+    std::printf("already imported as session %lld of batch %s (same source, SHA-256 %.12s...): "
+                "nothing written\n",
+                static_cast<long long>(sum->session_id), opt.batch.c_str(),
+                s->source_sha256.c_str());
+    return 0;
+  }
   std::printf("imported session %lld: %d boards, %d parameters, %d curve points",
               static_cast<long long>(sum->session_id), sum->boards, sum->params, sum->points);
   if (s->scan) std::printf(", temperature %s", tempText(s->scan->all).c_str());

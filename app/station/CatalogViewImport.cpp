@@ -187,8 +187,12 @@ void CatalogView::doImport(std::shared_ptr<SessionFiles> files, ImportOptions op
   query<std::string>(
       [files, opt](Catalog& c) mutable -> Result<std::string> {
         opt.scan = files->scan ? &*files->scan : nullptr;
+        opt.source_sha256 = files->source_sha256;
         auto sum = c.importAllan(files->allan, opt);
         if (!sum) return sum.error();
+        if (sum->already)
+          return "already imported as session " + std::to_string(sum->session_id) +
+                 " (same source): nothing written";
         std::string text = "imported session " + std::to_string(sum->session_id) + ": " +
                            std::to_string(sum->boards) + " boards, " +
                            std::to_string(sum->params) + " parameters";

@@ -34,6 +34,11 @@ class TestCliCatalog : public QObject {
     QVERIFY(r.out.contains("imported session 1: 6 boards"));
     r = runCli({"catalog", "import", allan_, "--batch", "B", "--db", db_});
     QVERIFY(r.exitCode == 0);
+    // The same source into the same batch again (a retry): nothing written, exit 0.
+    r = runCli({"catalog", "import", allan_, "--batch", "A", "--db", db_});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.out.startsWith("already imported as session 1 of batch A (same source"),
+             qPrintable(r.out));
     auto w = runCli({"weights", allan_, "--method", "inverse-variance", "--batch", "A", "--out",
                      tmp_.filePath("w.json")});
     QVERIFY2(w.exitCode == 0, qPrintable(w.err));

@@ -1,15 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The catalog on real SQLite files: migrations (fresh, from version 1, a
-// newer database refused), corrupt and truncated files, imports, a board's
+// The catalog on real SQLite files and, when RIMU_TEST_PG names a throwaway
+// PostgreSQL cluster (tests/support/pg-cluster, the ctest fixture of
+// tests/app/catalog/CMakeLists.txt), on a real PostgreSQL server: the same
+// tests for both dialects where they apply. Migrations (fresh, from version 1,
+// a newer database refused, two clients at once), corrupt and truncated
+// files, imports (two writers at once, the same source twice), a board's
 // history, outliers by robust sigma, two batches compared, versioned weight
-// tables, and the Allan JSON parser's errors.
+// tables, hostile names, the PostgreSQL roles and URL rules, and the Allan
+// JSON parser's errors.
 #include <QCoreApplication>
 #include <QFile>
 #include <QSqlDatabase>
 #include <QSqlQuery>
 #include <QTemporaryDir>
+#include <QSqlError>
 #include <QTest>
+#include <QUrl>
+#include <QUrlQuery>
+#include <atomic>
 #include <cmath>
+#include <mutex>
+#include <set>
+#include <thread>
 
 #include "SyntheticAllan.h"
 #include "catalog/Catalog.h"
@@ -30,22 +42,74 @@ class TestCatalog : public QObject {
   Q_OBJECT
   QTemporaryDir dir_;
   QString path(const char* name) const { return dir_.filePath(QString::fromLatin1(name)); }
+  // The PostgreSQL variant: RIMU_TEST_PG = the admin URL of the fixture's
+  // cluster (postgresql://rimu_admin@/rimu?host=SOCKETDIR).
+  const QString pg_ = qEnvironmentVariable("RIMU_TEST_PG");
+  bool pg() const { return !pg_.isEmpty(); }
+  QString resetFor_;
+  // A fresh, empty catalog location for this test function: an SQLite file
+  // (its name), or the PostgreSQL database with its schema dropped and made
+  // again as docs/catalog.md sets it up (once per test function).
+  QString location(const char* name) {
+    if (!pg()) return path(name);
+    const QString fn = QString::fromLatin1(QTest::currentTestFunction());
+    if (resetFor_ != fn) {
+      resetFor_ = fn;
+      const bool ok = superuser({"DROP SCHEMA IF EXISTS public CASCADE",
+                                 "CREATE SCHEMA public AUTHORIZATION rimu_admin",
+                                 "GRANT USAGE ON SCHEMA public TO rimu_writer, rimu_reader",
+                                 "ALTER DEFAULT PRIVILEGES FOR ROLE rimu_admin IN SCHEMA public "
+                                 "GRANT SELECT, INSERT, UPDATE, DELETE ON TABLES TO rimu_writer",
+                                 "ALTER DEFAULT PRIVILEGES FOR ROLE rimu_admin IN SCHEMA public "
+                                 "GRANT SELECT ON TABLES TO rimu_reader"});
+      if (!ok) qFatal("cannot reset the test database behind %s", qPrintable(pg_));
+    }
+    return pg_;
+  }
+  // The same database as another role.
+  QString as(const char* role) const {
+    QUrl u(pg_);
+    u.setUserName(QString::fromLatin1(role));
+    return u.toString();
+  }
+  // Statements as the cluster's superuser (raw SQL: the test's own set-up).
+  bool superuser(const QStringList& sql) {
+    const QUrl u(pg_);
+    bool ok = true;
+    {
+      QSqlDatabase db = QSqlDatabase::addDatabase("QPSQL", "pg-superuser");
+      db.setHostName(QUrlQuery(u).queryItemValue("host"));
+      db.setUserName("postgres");
+      db.setDatabaseName(u.path().mid(1));
+      ok = db.open();
+      QSqlQuery q(db);
+      for (const QString& x : sql)
+        if (ok && !q.exec(x)) {
+          qWarning("%s: %s", qPrintable(x), qPrintable(q.lastError().text()));
+          ok = false;
+        }
+      db.close();
+    }
+    QSqlDatabase::removeDatabase("pg-superuser");
+    return ok;
+  }
 
  private slots:
   void freshCatalogIsAtTheCurrentSchema() {
-    auto c = Catalog::open(path("sub/dir/fresh.sqlite"));  // creates the directories
+    auto c = Catalog::open(location("sub/dir/fresh.sqlite"));  // creates the directories
     QVERIFY2(c.ok(), c.ok() ? "" : c.error().message.c_str());
     QCOMPARE(c->schemaVersion(), kSchemaVersion);
     auto b = c->batches();
     QVERIFY(b.ok());
     QVERIFY(b->empty());
     // Reopening applies nothing and keeps the version.
-    auto again = Catalog::open(QStringLiteral("sqlite:") + path("sub/dir/fresh.sqlite"));
+    auto again = Catalog::open(pg() ? pg_ : QStringLiteral("sqlite:") + path("sub/dir/fresh.sqlite"));
     QVERIFY(again.ok());
     QCOMPARE(again->schemaVersion(), kSchemaVersion);
   }
 
   void migratesAVersion1CatalogKeepingItsData() {
+    if (pg()) QSKIP("SQLite files (the PostgreSQL variant: newerCatalogRefusedOnEitherDialect)");
     const QString file = path("v1.sqlite");
     {
       QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v1");
@@ -71,6 +135,7 @@ class TestCatalog : public QObject {
   }
 
   void refusesANewerCatalog() {
+    if (pg()) QSKIP("SQLite files (the PostgreSQL variant: newerCatalogRefusedOnEitherDialect)");
     const QString file = path("newer.sqlite");
     { QVERIFY(Catalog::open(file).ok()); }
     {
@@ -91,6 +156,7 @@ class TestCatalog : public QObject {
   }
 
   void refusesCorruptTruncatedAndForeignFiles() {
+    if (pg()) QSKIP("SQLite files (the PostgreSQL variant: newerCatalogRefusedOnEitherDialect)");
     // Not SQLite at all.
     QFile junk(path("junk.sqlite"));
     QVERIFY(junk.open(QIODevice::WriteOnly));
@@ -156,7 +222,7 @@ class TestCatalog : public QObject {
   }
 
   void importsHistoryAndFlagsOutliers() {
-    auto c = Catalog::open(path("batch.sqlite"));
+    auto c = Catalog::open(location("batch.sqlite"));
     QVERIFY(c.ok());
     ImportOptions o;
     o.batch = "B7";
@@ -238,7 +304,7 @@ class TestCatalog : public QObject {
   }
 
   void comparesBatches() {
-    auto c = Catalog::open(path("compare.sqlite"));
+    auto c = Catalog::open(location("compare.sqlite"));
     QVERIFY(c.ok());
     ImportOptions a, b;
     a.batch = "A";
@@ -262,7 +328,7 @@ class TestCatalog : public QObject {
   }
 
   void versionsWeightTables() {
-    auto c = Catalog::open(path("weights.sqlite"));
+    auto c = Catalog::open(location("weights.sqlite"));
     QVERIFY(c.ok());
     ImportOptions o;
     o.batch = "W";
@@ -339,6 +405,7 @@ class TestCatalog : public QObject {
   // migrations it had) with a session and a weight table upgrades in one
   // step, keeps its data and takes calibrations afterwards.
   void migratesAVersion2CatalogToCalibrations() {
+    if (pg()) QSKIP("SQLite files (the PostgreSQL variant: newerCatalogRefusedOnEitherDialect)");
     const QString file = path("v2.sqlite");
     {
       QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "v2");
@@ -360,7 +427,7 @@ class TestCatalog : public QObject {
     {
       auto c = Catalog::open(file);
       QVERIFY2(c.ok(), c.ok() ? "" : c.error().message.c_str());
-      QCOMPARE(c->schemaVersion(), 3);
+      QCOMPARE(c->schemaVersion(), kSchemaVersion);
       auto boards = c->boards();
       QVERIFY(boards.ok());
       QCOMPARE(boards->size(), size_t(1));
@@ -382,14 +449,14 @@ class TestCatalog : public QObject {
     QVERIFY(q.exec("SELECT version FROM schema_version ORDER BY version"));
     QList<int> versions;
     while (q.next()) versions << q.value(0).toInt();
-    QCOMPARE(versions, (QList<int>{1, 2, 3}));
+    QCOMPARE(versions, (QList<int>{1, 2, 3, 4}));
     db.close();
     db = QSqlDatabase();
     QSqlDatabase::removeDatabase("v2check");
   }
 
   void versionsCalibrationsPerCubeByteExact() {
-    auto c = Catalog::open(path("cal.sqlite"));
+    auto c = Catalog::open(location("cal.sqlite"));
     QVERIFY(c.ok());
     calib::Calibration cal;
     cal.reference = "stim";
@@ -457,6 +524,232 @@ class TestCatalog : public QObject {
       QVERIFY(!pg.ok());
       QVERIFY(pg.error().message.find("QPSQL") != std::string::npos);
     }
+  }
+
+  // Two writers at once (two benches, or GNU parallel on one): every
+  // session of both arrives, none twice, the batch's boards once.
+  void twoWritersAtOnceLoseAndDuplicateNothing() {
+    const QString where = location("concurrent.sqlite");
+    { QVERIFY(Catalog::open(where).ok()); }
+    constexpr int kEach = 6;
+    std::atomic<int> failures{0};
+    std::string firstError;
+    std::mutex mu;
+    auto bench = [&](int who) {
+      auto c = Catalog::open(where);
+      if (!c) {
+        std::lock_guard l(mu);
+        ++failures, firstError = c.error().message;
+        return;
+      }
+      for (int k = 0; k < kEach; ++k) {
+        ImportOptions o;
+        o.batch = "LAB";
+        o.file = "bench" + std::to_string(who) + "-" + std::to_string(k) + ".json";
+        o.source_sha256 = std::string(63, '0') + char('a' + who * kEach + k);
+        auto r = c->importAllan(makeResult(6, 0.2 + 0.01 * k), o);
+        if (!r || r->already) {
+          std::lock_guard l(mu);
+          ++failures;
+          if (!r) firstError = r.error().message;
+        }
+      }
+    };
+    std::thread a(bench, 0), b(bench, 1);
+    a.join();
+    b.join();
+    QVERIFY2(failures == 0, firstError.c_str());
+    auto c = Catalog::open(where);
+    QVERIFY(c.ok());
+    auto sessions = c->sessions("LAB");
+    QVERIFY(sessions.ok());
+    QCOMPARE(sessions->size(), size_t(2 * kEach));
+    std::set<int64_t> ids;
+    for (const auto& x : *sessions) ids.insert(x.id);
+    QCOMPARE(ids.size(), size_t(2 * kEach));
+    auto boards = c->boards("LAB");
+    QVERIFY(boards.ok());
+    QCOMPARE(boards->size(), size_t(6));
+    for (const auto& bd : *boards) QCOMPARE(bd.sessions, 2 * kEach);
+  }
+
+  // The same source (checksum) imported again, or by two writers at the
+  // same moment: one session.
+  void theSameSourceTwiceIsOneSession() {
+    // (Into another batch it is another session: a deliberate second claim.)
+    const QString where = location("idempotent.sqlite");
+    auto c = Catalog::open(where);
+    QVERIFY(c.ok());
+    ImportOptions o;
+    o.batch = "LAB";
+    o.file = "run.json";
+    o.source_sha256 = std::string(64, 'e');
+    auto first = c->importAllan(makeResult(6, 0.2), o);
+    QVERIFY(first.ok() && !first->already);
+    auto again = c->importAllan(makeResult(6, 0.2), o);
+    QVERIFY(again.ok());
+    QVERIFY(again->already);
+    QCOMPARE(again->session_id, first->session_id);
+    o.source_sha256 = std::string(64, 'f');
+    std::atomic<int> imported{0}, already{0}, failed{0};
+    auto bench = [&] {
+      auto cc = Catalog::open(where);
+      if (!cc) return void(++failed);
+      auto r = cc->importAllan(makeResult(6, 0.3), o);
+      if (!r) return void(++failed);
+      ++(r->already ? already : imported);
+    };
+    std::thread a(bench), b(bench);
+    a.join();
+    b.join();
+    QCOMPARE(failed.load(), 0);
+    QCOMPARE(imported.load(), 1);
+    QCOMPARE(already.load(), 1);
+    QCOMPARE(c->sessions("LAB")->size(), size_t(2));
+    o.batch = "OTHER";
+    auto other = c->importAllan(makeResult(6, 0.3), o);
+    QVERIFY(other.ok() && !other->already);
+  }
+
+  // Two clients opening a fresh catalog together: the migrations run once.
+  void migrationsRunOnceWithTwoClients() {
+    const QString where = location("fresh-two.sqlite");
+    std::atomic<int> failed{0};
+    std::string why;
+    std::mutex mu;
+    auto client = [&] {
+      auto c = Catalog::open(where);
+      if (!c || c->schemaVersion() != kSchemaVersion) {
+        std::lock_guard l(mu);
+        ++failed;
+        why = c ? "wrong version" : c.error().message;
+      }
+    };
+    std::thread a(client), b(client), d(client);
+    a.join();
+    b.join();
+    d.join();
+    QVERIFY2(failed == 0, why.c_str());
+    auto c = Catalog::open(where);
+    QVERIFY(c.ok());
+    QCOMPARE(c->schemaVersion(), kSchemaVersion);
+    // A second client running a migration again fails on its CREATE TABLE
+    // ("already exists") or, on SQLite, on the file's lock: none did.
+    QVERIFY(c->batches().ok());
+  }
+
+  // Every statement is prepared: names are data.
+  void hostileNamesAreJustNames() {
+    auto c = Catalog::open(location("hostile.sqlite"));
+    QVERIFY(c.ok());
+    ImportOptions o;
+    o.batch = "x'); DROP TABLE boards; --";
+    o.file = "it's \"quoted\"; DELETE FROM sessions; --.json";
+    o.serial = {{"b1", "SN'1; DROP TABLE batches"}};
+    auto r = c->importAllan(makeResult(2, 0.2), o);
+    QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
+    auto batches = c->batches();
+    QVERIFY(batches.ok());
+    QCOMPARE(batches->size(), size_t(1));
+    QCOMPARE(batches->at(0).name, o.batch);
+    auto h = c->boardHistory("SN'1; DROP TABLE batches");
+    QVERIFY2(h.ok(), h.ok() ? "" : h.error().message.c_str());
+    QCOMPARE(h->sessions.size(), size_t(1));
+    QCOMPARE(h->sessions[0].session.file, o.file);
+    QVERIFY(c->batch(o.batch).ok());
+    QCOMPARE(c->boards()->size(), size_t(2));
+  }
+
+  // A catalog newer than this program is refused with one line, on either
+  // dialect, and left as it is.
+  void newerCatalogRefusedOnEitherDialect() {
+    const QString where = location("newer2.sqlite");
+    { QVERIFY(Catalog::open(where).ok()); }
+    const QString bump = QStringLiteral("INSERT INTO schema_version VALUES (%1, '2099-01-01T00:00:00Z')")
+                             .arg(kSchemaVersion + 1);
+    if (pg()) {
+      QVERIFY(superuser({bump}));
+    } else {
+      {
+        QSqlDatabase db = QSqlDatabase::addDatabase("QSQLITE", "newer2");
+        db.setDatabaseName(where);
+        QVERIFY(db.open());
+        QSqlQuery q(db);
+        QVERIFY(q.exec(bump));
+        db.close();
+      }
+      QSqlDatabase::removeDatabase("newer2");
+    }
+    auto c = Catalog::open(where);
+    QVERIFY(!c.ok());
+    const std::string& m = c.error().message;
+    QVERIFY2(m.find("schema version " + std::to_string(kSchemaVersion + 1) +
+                    " is newer than this program's") != std::string::npos,
+             m.c_str());
+    QVERIFY(m.find('\n') == std::string::npos);
+  }
+
+  // docs/catalog.md's roles: a bench writes, an analyst only reads.
+  void writerWritesReaderOnlyReads() {
+    if (!pg()) QSKIP("PostgreSQL roles");
+    {
+      auto admin = Catalog::open(location("roles"));  // creates the schema (the owner migrates)
+      QVERIFY2(admin.ok(), admin.ok() ? "" : admin.error().message.c_str());
+    }
+    ImportOptions o;
+    o.batch = "LAB";
+    o.file = "bench.json";
+    auto writer = Catalog::open(as("rimu_writer"));
+    QVERIFY2(writer.ok(), writer.ok() ? "" : writer.error().message.c_str());
+    auto w = writer->importAllan(makeResult(3, 0.2), o);
+    QVERIFY2(w.ok(), w.ok() ? "" : w.error().message.c_str());
+    auto reader = Catalog::open(as("rimu_reader"));
+    QVERIFY2(reader.ok(), reader.ok() ? "" : reader.error().message.c_str());
+    auto seen = reader->batches();
+    QVERIFY(seen.ok());
+    QCOMPARE(seen->size(), size_t(1));  // the bench's batch, seen from the analyst's side
+    QVERIFY(reader->boardHistory("LAB-b2").ok());
+    o.file = "analyst.json";
+    auto r = reader->importAllan(makeResult(3, 0.2), o);
+    QVERIFY(!r.ok());
+    QVERIFY2(r.error().message.find("permission denied") != std::string::npos,
+             r.error().message.c_str());
+    QVERIFY(r.error().message.find('\n') == std::string::npos);
+    QCOMPARE(reader->sessions()->size(), size_t(1));
+  }
+
+  // Locations: options passed through, a password refused without echoing it.
+  void postgresqlUrlRules() {
+    auto c = pgConnection("postgresql://bench@lab-server:5433/rimu?sslmode=verify-full&"
+                          "sslrootcert=/etc/rimu/ca.pem&application_name=bench-3");
+    QVERIFY2(c.ok(), c.ok() ? "" : c.error().message.c_str());
+    QCOMPARE(c->host, QString("lab-server"));
+    QCOMPARE(c->port, 5433);
+    QCOMPARE(c->user, QString("bench"));
+    QCOMPARE(c->database, QString("rimu"));
+    QCOMPARE(c->options,
+             QString("sslmode=verify-full;sslrootcert=/etc/rimu/ca.pem;application_name=bench-3"));
+    auto sock = pgConnection("postgresql://bench@/rimu?host=/run/postgresql&port=5444");
+    QVERIFY(sock.ok());
+    QCOMPARE(sock->host, QString("/run/postgresql"));
+    QCOMPARE(sock->port, 5444);
+    QVERIFY(pgConnection("postgresql:///?service=lab").ok());
+    for (const char* bad : {"postgresql://bench:s3cret@lab/rimu",
+                            "postgresql://bench@lab/rimu?password=s3cret"}) {
+      auto r = pgConnection(bad);
+      QVERIFY(!r.ok());
+      QVERIFY2(r.error().message.find("pgpass") != std::string::npos, r.error().message.c_str());
+      QVERIFY(r.error().message.find("s3cret") == std::string::npos);
+    }
+    QVERIFY(pgConnection("postgresql://bench@lab/rimu?sslmode=require;x=1").error().message.find(
+                "';'") != std::string::npos);
+    QVERIFY(pgConnection("postgresql://bench@lab/rimu?frobnicate=1").error().message.find(
+                "unknown option 'frobnicate'") != std::string::npos);
+    QVERIFY(!pgConnection("postgresql://bench@lab").ok());  // no database
+    auto opened = Catalog::open("postgresql://bench:s3cret@lab/rimu");
+    QVERIFY(!opened.ok());
+    QVERIFY(opened.error().message.find("s3cret") == std::string::npos ||
+            !QSqlDatabase::isDriverAvailable("QPSQL"));
   }
 };
 

@@ -164,7 +164,7 @@ class TestReferencePairing : public QObject {
   }
 
   void histogramSharesPerBin() {
-    const auto h = centredHistogram({-1.0, 0.0, 0.5, 2.0, NAN}, 1.0, 4);
+    const auto h = centredHistogram({-1.0, 0.0, 0.5, 2.0, std::nan("")}, 1.0, 4);
     QCOMPARE(h.size(), size_t(4));
     QCOMPARE(h[0], 25.0);
     QCOMPARE(h[1], 0.0);
