@@ -668,6 +668,26 @@
         <source>Exclude: %1</source>
         <translation>Escludi: %1</translation>
     </message>
+    <message>
+        <source>Lab &amp;server…</source>
+        <translation>&amp;Server del laboratorio…</translation>
+    </message>
+    <message>
+        <source>Open a lab&apos;s shared PostgreSQL catalog, postgresql://USER@HOST/DB (kept in the preferences)</source>
+        <translation>Apre il catalogo PostgreSQL condiviso del laboratorio, postgresql://UTENTE@HOST/DB (conservato nelle preferenze)</translation>
+    </message>
+    <message>
+        <source>Lab server</source>
+        <translation>Server del laboratorio</translation>
+    </message>
+    <message>
+        <source>PostgreSQL catalog (the password comes from ~/.pgpass or a service file, never from here):</source>
+        <translation>Catalogo PostgreSQL (la password viene da ~/.pgpass o da un file di servizio, mai da qui):</translation>
+    </message>
+    <message>
+        <source>expected postgresql://USER@HOST[:PORT]/DB</source>
+        <translation>atteso postgresql://UTENTE@HOST[:PORTA]/DB</translation>
+    </message>
 </context>
 <context>
     <name>rimu::station::DevicePanel</name>

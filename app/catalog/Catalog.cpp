@@ -154,7 +154,8 @@ Result<Catalog> Catalog::open(const QString& location) {
   Catalog c(location, conn);
   {
     QSqlDatabase db = QSqlDatabase::database(conn, false);
-    if (!db.open()) return Error{where + ": cannot open: " + db.lastError().text().toStdString()};
+    if (!db.open())
+      return Error{where + ": cannot open: " + flatMessage(db.lastError().text().toStdString())};
   }
   Sql s(conn,
         location.isEmpty() ? QStringLiteral("catalog") : QStringLiteral("catalog ") + location);

@@ -204,4 +204,24 @@ Result<SessionFiles> loadSession(const std::string& path) {
   return s;
 }
 
+Result<SessionImport> importSession(Catalog& cat, const SessionFiles& s, ImportOptions opt) {
+  if (opt.kind.empty()) opt.kind = !s.kind.empty() ? s.kind : (s.is_dir ? "characterization" : "allan");
+  if (opt.start_utc.empty()) opt.start_utc = s.start_utc;
+  if (opt.file.empty()) opt.file = s.path;
+  opt.duration_s = s.duration_s;
+  opt.scan = s.scan ? &*s.scan : nullptr;
+  opt.source_sha256 = s.source_sha256;
+  SessionImport r;
+  auto sum = cat.importAllan(s.allan, opt);
+  if (!sum) return sum.error();
+  r.session = *sum;
+  if (sum->already) return r;  // its weight tables came with it the first time
+  for (const auto& [f, t] : s.weights) {
+    auto v = cat.importWeights(t, opt.batch, sum->session_id, f);
+    if (!v) return Error{"session " + std::to_string(sum->session_id) + " imported, but its weight table " + f + ": " + v.error().message};
+    r.weights.emplace_back(f, *v);
+  }
+  return r;
+}
+
 }  // namespace rimu::catalog

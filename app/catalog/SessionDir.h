@@ -20,6 +20,7 @@
 #include "record/AllanJsonReader.h"
 #include "record/RecordingScan.h"
 #include "common/Result.h"
+#include "catalog/Catalog.h"
 #include "fusion/WeightTable.h"
 
 namespace rimu::catalog {
@@ -44,5 +45,18 @@ struct SessionFiles {
 // A directory or an Allan JSON file. Errors: unreadable files, a manifest or
 // JSON that does not parse, no Allan result at all.
 Result<SessionFiles> loadSession(const std::string& path);
+
+// A loaded session into the catalog, as `rimu catalog import`, `rimu
+// characterize --catalog` and the station's import do it: kind, start and
+// duration from the files unless `opt` names them, the scan's temperatures
+// and DEVICE_INFO, the source's checksum (a second import of the same source
+// into the batch writes nothing: `already`), then every weight table of the
+// session with it. One transaction per table: an error leaves the session
+// (and any table before) in place and names the table.
+struct SessionImport {
+  ImportSummary session;
+  std::vector<std::pair<std::string, int>> weights;  // file, version
+};
+Result<SessionImport> importSession(Catalog& cat, const SessionFiles& s, ImportOptions opt);
 
 }  // namespace rimu::catalog

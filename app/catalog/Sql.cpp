@@ -5,10 +5,9 @@
 
 namespace rimu::catalog {
 
-namespace {
-// A driver's message on one line: PostgreSQL's come on several ("ERROR: ...
-// LINE 1: ... ^"), runs of white space become one space.
-std::string flat(const std::string& m) {
+// PostgreSQL's messages come on several lines ("ERROR: ... LINE 1: ... ^");
+// runs of white space become one space.
+std::string flatMessage(const std::string& m) {
   std::string out;
   bool space = false;
   for (char c : m) {
@@ -22,7 +21,6 @@ std::string flat(const std::string& m) {
   }
   return out;
 }
-}  // namespace
 
 QVariant nullDouble() { return QVariant(QMetaType::fromType<double>()); }
 QVariant qs(const std::string& s) { return QString::fromStdString(s); }
@@ -111,14 +109,14 @@ Result<int64_t> Sql::scalar(const QString& sql, const QVariantList& args) {
 }
 
 std::string Sql::lastError() const {
-  return flat(!error_.empty() ? error_ : db_.lastError().text().toStdString());
+  return flatMessage(!error_.empty() ? error_ : db_.lastError().text().toStdString());
 }
 
 Error Sql::err(const QSqlQuery& q, const QString& sql) {
   std::string what = q.lastError().text().toStdString();
   if (what.empty()) what = db_.lastError().text().toStdString();
   if (dialect_ == Dialect::PostgreSQL) rollback();  // the server aborted it already
-  return Error{flat(where_ + ": " + what + " (in: " + sql.left(60).toStdString() + "...)")};
+  return Error{flatMessage(where_ + ": " + what + " (in: " + sql.left(60).toStdString() + "...)")};
 }
 
 Txn::~Txn() {

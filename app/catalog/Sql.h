@@ -29,6 +29,8 @@ namespace rimu::catalog {
 // The catalog's logging category, "rimu.catalog" (opening, migrations).
 Q_DECLARE_LOGGING_CATEGORY(lcCatalog)
 
+// A driver's message on one line (PostgreSQL's span several).
+std::string flatMessage(const std::string& m);
 QVariant nullDouble();
 QVariant qs(const std::string& s);
 std::string ss(const QVariant& v);

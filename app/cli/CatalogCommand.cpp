@@ -153,32 +153,26 @@ int doImport(Catalog& cat, const Args& a) {
   auto s = loadSession(in);
   if (!s) return fail("rimu catalog import: " + s.error().message);
   if (!s->note.empty()) std::fprintf(stderr, "rimu catalog import: note: %s\n", s->note.c_str());
-  opt.kind = a.get("--kind").value_or(
-      !s->kind.empty() ? s->kind : (s->is_dir ? "characterization" : "allan"));
-  opt.start_utc = a.get("--start").value_or(s->start_utc);
-  opt.duration_s = s->duration_s;
-  opt.scan = s->scan ? &*s->scan : nullptr;
-  opt.source_sha256 = s->source_sha256;
-  auto sum = cat.importAllan(s->allan, opt);
-  if (!sum) return fail(sum.error().message);
-  if (sum->already) {
+  opt.kind = a.get("--kind").value_or("");
+  opt.start_utc = a.get("--start").value_or("");
+  auto r = importSession(cat, *s, opt);
+  if (!r) return fail(r.error().message);
+  const ImportSummary& sum = r->session;
+  if (sum.already) {
     // Idempotent: a scheduler's retry, a second bench or a re-run import nothing twice.
     std::printf("already imported as session %lld of batch %s (same source, SHA-256 %.12s...): "
                 "nothing written\n",
-                static_cast<long long>(sum->session_id), opt.batch.c_str(),
+                static_cast<long long>(sum.session_id), opt.batch.c_str(),
                 s->source_sha256.c_str());
     return 0;
   }
   std::printf("imported session %lld: %d boards, %d parameters, %d curve points",
-              static_cast<long long>(sum->session_id), sum->boards, sum->params, sum->points);
+              static_cast<long long>(sum.session_id), sum.boards, sum.params, sum.points);
   if (s->scan) std::printf(", temperature %s", tempText(s->scan->all).c_str());
   std::printf("\n");
-  for (const auto& [f, t] : s->weights) {
-    auto v = cat.importWeights(t, opt.batch, sum->session_id, f);
-    if (!v) return fail(v.error().message);
-    std::printf("imported weight table version %d of batch %s (%s)\n", *v, opt.batch.c_str(),
+  for (const auto& [f, v] : r->weights)
+    std::printf("imported weight table version %d of batch %s (%s)\n", v, opt.batch.c_str(),
                 f.c_str());
-  }
   return 0;
 }
 

@@ -3,6 +3,11 @@
 // (recorded into the session directory as `rimu record` does) or from a
 // recording. The engine is core's (record/Characterization.h), the one the
 // station's characterization view drives.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <QString>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +16,8 @@
 #include "Commands.h"
 #include "InputFile.h"
 #include "LiveRecording.h"
+#include "catalog/Catalog.h"
+#include "catalog/SessionDir.h"
 #include "common/Files.h"
 #include "common/Time.h"
 #include "record/Characterization.h"
@@ -38,7 +45,59 @@ const std::vector<OptionSpec> kSpecs = withInputOptions({
      "with --port: continue DIR's session after a crash (the recording is replayed)"},
     {"--baud", "B", "with --port: baud rate in bit/s (default 115200)"},
     {"--quiet", "", "no progress lines"},
+    {"--catalog", "DB",
+     "when the session is complete, import DIR into this catalog (as 'rimu catalog import DIR "
+     "--db DB'; an SQLite file or postgresql://USER@HOST/DB)"},
+    {"--batch", "NAME", "with --catalog: the batch the boards belong to (required with it)"},
 });
+
+// Exit codes a scheduler (GNU parallel --retries, Slurm --requeue) can act
+// on: 0 done, 1 failed for good (the input), 2 usage, 75 worth a retry
+// (EX_TEMPFAIL of sysexits.h: the catalog was unreachable, DIR was in use).
+constexpr int kRetry = 75;
+
+// One job per DIR: an exclusive lock on DIR/.rimu-lock for the process's
+// life (the kernel drops it when the process dies, however it dies).
+Result<int> lockDir(const std::string& dir) {
+  const std::string path = (std::filesystem::path(dir) / ".rimu-lock").string();
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return Error{"cannot create " + path + ": " + std::strerror(errno)};
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return Error{dir + " is in use by another rimu characterize (give each job its own --out)"};
+  }
+  return fd;
+}
+
+// DIR's characterization.json says complete for this input and duration:
+// a re-run (a retried or re-submitted job) measures nothing again.
+bool alreadyComplete(const std::string& dir, const std::string& input, double duration_s) {
+  auto text = readWholeFile((std::filesystem::path(dir) / "characterization.json").string());
+  if (!text) return false;
+  const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  return j.is_object() && j.value("complete", false) && j.value("input", std::string()) == input &&
+         j.value("duration_s", -1.0) == duration_s &&
+         std::filesystem::exists(std::filesystem::path(dir) / "allan.json");
+}
+
+// --catalog: DIR into the catalog. 0, or kRetry when the catalog cannot be
+// reached, 1 when it refuses the session.
+int importInto(const std::string& db, const std::string& batch, const std::string& dir, bool quiet) {
+  auto files = catalog::loadSession(dir);
+  if (!files) return fail("rimu characterize: --catalog: " + files.error().message);
+  auto cat = catalog::Catalog::open(QString::fromStdString(db));
+  if (!cat) return fail("rimu characterize: --catalog: " + cat.error().message, kRetry);
+  catalog::ImportOptions opt;
+  opt.batch = batch;
+  opt.kind = "characterization";
+  auto r = catalog::importSession(*cat, *files, opt);
+  if (!r) return fail("rimu characterize: --catalog: " + r.error().message);
+  if (!quiet)
+    std::fprintf(stderr, "rimu characterize: %s session %lld of batch %s in %s\n",
+                 r->session.already ? "already in the catalog as" : "imported as",
+                 static_cast<long long>(r->session.session_id), batch.c_str(), db.c_str());
+  return 0;
+}
 
 Result<std::vector<int>> parseBoards(const std::string& s) {
   std::vector<int> out;
@@ -126,6 +185,9 @@ int runCharacterize(const Args& args) {
   if (!args.has("--duration"))
     return fail("rimu characterize: --duration S (data seconds) is required", 2);
   if (args.has("--resume") && !port) return fail("rimu characterize: --resume needs --port", 2);
+  const auto catalogDb = args.get("--catalog"), batch = args.get("--batch");
+  if (bool(catalogDb) != bool(batch))
+    return fail("rimu characterize: --catalog DB and --batch NAME go together", 2);
 
   record::CharacterizationOptions co;
   auto duration = args.number("--duration", 0, 1e-3, 1e8);
@@ -161,6 +223,11 @@ int runCharacterize(const Args& args) {
   std::filesystem::create_directories(*out, ec);
   if (!std::filesystem::is_directory(*out, ec))
     return fail("rimu characterize: cannot create " + *out + ": " + ec.message());
+  auto lock = lockDir(*out);
+  if (!lock) return fail("rimu characterize: " + lock.error().message, kRetry);
+  auto imported = [&](int rc) {
+    return rc == 0 && catalogDb ? importInto(*catalogDb, *batch, *out, quiet) : rc;
+  };
 
   int rc = 0;
   std::unique_ptr<Saver> saver;
@@ -171,6 +238,14 @@ int runCharacterize(const Args& args) {
     if (!inOpt) return fail(inOpt.error().message, 2);
     auto in = InputFile::open("characterize", *input, *inOpt);
     if (!in) return fail(in.error().message);
+    if (alreadyComplete(*out, in->path(), co.duration_s)) {
+      if (!quiet)
+        std::fprintf(stderr,
+                     "rimu characterize: %s already holds the complete results for %s "
+                     "(nothing measured again; remove it to measure anew)\n",
+                     out->c_str(), in->path().c_str());
+      return imported(0);
+    }
     saver = std::make_unique<Saver>(c, *out, in->path());
     if (auto s = in->decodeInto(*saver); !s) return fail(s.error().message);
   } else {
@@ -239,7 +314,7 @@ int runCharacterize(const Args& args) {
                 std::to_string(int(p.measured_s)) + " s of measurement (wanted " +
                 std::to_string(int(co.duration_s)) + " s); the results so far are in " + *out);
   }
-  return rc;
+  return imported(rc);
 }
 
 }  // namespace
@@ -254,7 +329,12 @@ const CommandSpec kCharacterizeCommand{
     "accelerometer axis, shows progress and the time to go, autosaves, and stores the "
     "final IEEE 952 noise parameters as 'rimu allan --json' does (docs/allan-json.md). "
     "Exit 0 when the duration was measured (or SIGINT/SIGTERM with --port); 1 when the "
-    "recording ends first (the results so far are saved).",
+    "recording ends first (the results so far are saved) or the input is bad; 2 for a usage "
+    "error; 75 when a retry may succeed (the --catalog server unreachable, DIR in use by "
+    "another job). Safe to run many at once, one --out DIR each (docs/catalog.md, batch "
+    "characterization): results are written atomically, a DIR that already holds the complete "
+    "results for the same input and duration is not measured again, and --catalog imports "
+    "each session once.",
     kSpecs,
     "rimu characterize --port /dev/ttyACM0 --duration 172800 --out batch7-cube3",
     runCharacterize};

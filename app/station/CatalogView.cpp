@@ -3,6 +3,8 @@
 
 #include <QComboBox>
 #include <QFileDialog>
+#include <QInputDialog>
+#include <QLineEdit>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -31,6 +33,11 @@ CatalogView::CatalogView(QSettings* settings, QWidget* parent)
   auto* openButton = new QPushButton(tr("&Open catalog…"));
   openButton->setObjectName("openCatalog");
   openButton->setToolTip(tr("Open or create an SQLite catalog file (kept in the preferences)"));
+  auto* serverButton = new QPushButton(tr("Lab &server…"));
+  serverButton->setObjectName("openServer");
+  serverButton->setToolTip(
+      tr("Open a lab's shared PostgreSQL catalog, postgresql://USER@HOST/DB (kept in the "
+         "preferences)"));
   auto* reload = new QPushButton(tr("&Reload"));
   reload->setObjectName("reloadCatalog");
   reload->setToolTip(tr("Read the catalog again (e.g. after a `rimu catalog import`)"));
@@ -48,6 +55,7 @@ CatalogView::CatalogView(QSettings* settings, QWidget* parent)
   auto* top = new QHBoxLayout;
   top->addWidget(where_, 1);
   top->addWidget(openButton);
+  top->addWidget(serverButton);
   top->addWidget(reload);
   top->addSpacing(12);
   top->addWidget(importCharButton_);
@@ -86,6 +94,7 @@ CatalogView::CatalogView(QSettings* settings, QWidget* parent)
   main->addWidget(split, 1);
 
   connect(openButton, &QPushButton::clicked, this, &CatalogView::chooseDatabase);
+  connect(serverButton, &QPushButton::clicked, this, &CatalogView::chooseServer);
   connect(reload, &QPushButton::clicked, this, [this] {
     if (!location_.isEmpty()) openDatabase(location_);
   });
@@ -191,6 +200,28 @@ void CatalogView::chooseDatabase() {
   if (path.isEmpty()) return;
   if (settings_) settings_->setValue(QStringLiteral("catalog/location"), path);
   openDatabase(path);
+}
+
+void CatalogView::chooseServer() {
+  bool ok = false;
+  const QString url =
+      QInputDialog::getText(this, tr("Lab server"),
+                            tr("PostgreSQL catalog (the password comes from ~/.pgpass or a "
+                               "service file, never from here):"),
+                            QLineEdit::Normal,
+                            location_.startsWith(QLatin1String("postgres"))
+                                ? location_
+                                : QStringLiteral("postgresql://rimu_writer@lab-server/rimu?sslmode=verify-full"),
+                            &ok)
+          .trimmed();
+  if (!ok || url.isEmpty()) return;
+  if (auto c = pgConnection(url); !c || !url.startsWith(QLatin1String("postgres"))) {
+    // Refused before anything is kept or sent (a password typed in the URL included).
+    showError(c ? tr("expected postgresql://USER@HOST[:PORT]/DB") : q(c.error().message));
+    return;
+  }
+  if (settings_) settings_->setValue(QStringLiteral("catalog/location"), url);
+  openDatabase(url);
 }
 
 void CatalogView::refresh() {

@@ -153,6 +153,8 @@ class CatalogView : public QWidget {
   void askAndImport(std::shared_ptr<catalog::SessionFiles> files, const QString& kind);
   void doImport(std::shared_ptr<catalog::SessionFiles> files, catalog::ImportOptions opt);
   void chooseDatabase();
+  // A lab's shared catalog: a postgresql:// location, checked before it is kept.
+  void chooseServer();
   void chooseImportFile();
   void chooseReport();
   void chooseCalibrationExport();

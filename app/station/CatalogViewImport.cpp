@@ -181,26 +181,19 @@ void CatalogView::askAndImport(std::shared_ptr<SessionFiles> files, const QStrin
 
 void CatalogView::doImport(std::shared_ptr<SessionFiles> files, ImportOptions opt) {
   opt.file = files->path;
-  opt.start_utc = files->start_utc;
-  opt.duration_s = files->duration_s;
   const QString batch = q(opt.batch);
   query<std::string>(
-      [files, opt](Catalog& c) mutable -> Result<std::string> {
-        opt.scan = files->scan ? &*files->scan : nullptr;
-        opt.source_sha256 = files->source_sha256;
-        auto sum = c.importAllan(files->allan, opt);
-        if (!sum) return sum.error();
-        if (sum->already)
-          return "already imported as session " + std::to_string(sum->session_id) +
+      [files, opt](Catalog& c) -> Result<std::string> {
+        auto r = importSession(c, *files, opt);
+        if (!r) return r.error();
+        const ImportSummary& sum = r->session;
+        if (sum.already)
+          return "already imported as session " + std::to_string(sum.session_id) +
                  " (same source): nothing written";
-        std::string text = "imported session " + std::to_string(sum->session_id) + ": " +
-                           std::to_string(sum->boards) + " boards, " +
-                           std::to_string(sum->params) + " parameters";
-        for (const auto& [f, t] : files->weights) {
-          auto v = c.importWeights(t, opt.batch, sum->session_id, f);
-          if (!v) return Error{text + "; but its weight table " + f + ": " + v.error().message};
-          text += "; weight table version " + std::to_string(*v);
-        }
+        std::string text = "imported session " + std::to_string(sum.session_id) + ": " +
+                           std::to_string(sum.boards) + " boards, " +
+                           std::to_string(sum.params) + " parameters";
+        for (const auto& [f, v] : r->weights) text += "; weight table version " + std::to_string(v);
         return text;
       },
       [this, batch](const std::string& text) {

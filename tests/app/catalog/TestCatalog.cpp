@@ -23,6 +23,7 @@
 #include <set>
 #include <thread>
 
+#include "PgTestDb.h"
 #include "SyntheticAllan.h"
 #include "catalog/Catalog.h"
 #include "calib/Calibration.h"
@@ -55,13 +56,7 @@ class TestCatalog : public QObject {
     const QString fn = QString::fromLatin1(QTest::currentTestFunction());
     if (resetFor_ != fn) {
       resetFor_ = fn;
-      const bool ok = superuser({"DROP SCHEMA IF EXISTS public CASCADE",
-                                 "CREATE SCHEMA public AUTHORIZATION rimu_admin",
-                                 "GRANT USAGE ON SCHEMA public TO rimu_writer, rimu_reader",
-                                 "ALTER DEFAULT PRIVILEGES FOR ROLE rimu_admin IN SCHEMA public "
-                                 "GRANT SELECT, INSERT, UPDATE, DELETE ON TABLES TO rimu_writer",
-                                 "ALTER DEFAULT PRIVILEGES FOR ROLE rimu_admin IN SCHEMA public "
-                                 "GRANT SELECT ON TABLES TO rimu_reader"});
+      const bool ok = rimu::test::pgResetSchema(pg_);
       if (!ok) qFatal("cannot reset the test database behind %s", qPrintable(pg_));
     }
     return pg_;
@@ -73,26 +68,7 @@ class TestCatalog : public QObject {
     return u.toString();
   }
   // Statements as the cluster's superuser (raw SQL: the test's own set-up).
-  bool superuser(const QStringList& sql) {
-    const QUrl u(pg_);
-    bool ok = true;
-    {
-      QSqlDatabase db = QSqlDatabase::addDatabase("QPSQL", "pg-superuser");
-      db.setHostName(QUrlQuery(u).queryItemValue("host"));
-      db.setUserName("postgres");
-      db.setDatabaseName(u.path().mid(1));
-      ok = db.open();
-      QSqlQuery q(db);
-      for (const QString& x : sql)
-        if (ok && !q.exec(x)) {
-          qWarning("%s: %s", qPrintable(x), qPrintable(q.lastError().text()));
-          ok = false;
-        }
-      db.close();
-    }
-    QSqlDatabase::removeDatabase("pg-superuser");
-    return ok;
-  }
+  bool superuser(const QStringList& sql) { return rimu::test::pgSuperuser(pg_, sql); }
 
  private slots:
   void freshCatalogIsAtTheCurrentSchema() {

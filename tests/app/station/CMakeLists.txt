@@ -26,3 +26,10 @@ rimu_test(test_attitude_runner SOURCES TestAttitudeRunner.cpp LIBS rimu_station 
 rimu_test(test_health_panel SOURCES TestHealthPanel.cpp LIBS rimu_station LABELS widget)
 target_compile_definitions(test_health_panel PRIVATE RIMU_QM_DIR="${CMAKE_BINARY_DIR}/app/station")
 add_dependencies(test_health_panel rimu-station)
+# Issue 22: the station's catalog view on the lab's PostgreSQL server (the
+# "postgresql" fixture of tests/CMakeLists.txt).
+add_test(NAME test_catalog_view_postgresql
+         COMMAND test_catalog_view aSecondBenchSeesTheLabServersBatches)
+set_tests_properties(test_catalog_view_postgresql PROPERTIES
+  ENVIRONMENT "RIMU_TEST_PG=${RIMU_PG_URL};QT_QPA_PLATFORM=offscreen"
+  FIXTURES_REQUIRED postgresql RESOURCE_LOCK postgresql LABELS "widget;postgresql" TIMEOUT 300)

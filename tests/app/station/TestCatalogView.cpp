@@ -20,7 +20,9 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QUrl>
 
+#include "PgTestDb.h"
 #include "SyntheticAllan.h"
 #include "calib/Calibration.h"
 #include "catalog/Catalog.h"
@@ -374,6 +376,38 @@ class TestCatalogView : public QObject {
     v.openDatabase(db_);
     QTRY_VERIFY(v.isOpen() && v.pending() == 0);
     QVERIFY(v.errorText().isEmpty());
+  }
+
+  // Issue 22: a second bench points the station at the lab's PostgreSQL
+  // server and sees the first bench's batch (the "postgresql" fixture's
+  // cluster; run as test_catalog_view_postgresql).
+  void aSecondBenchSeesTheLabServersBatches() {
+    const QString pg = qEnvironmentVariable("RIMU_TEST_PG");
+    if (pg.isEmpty()) QSKIP("needs RIMU_TEST_PG (test_catalog_view_postgresql)");
+    QVERIFY(rimu::test::pgResetSchema(pg));
+    { QVERIFY(Catalog::open(pg).ok()); }  // the owner creates the schema
+    QUrl writerUrl(pg), readerUrl(pg);
+    writerUrl.setUserName("rimu_writer");
+    readerUrl.setUserName("rimu_reader");
+    {
+      auto bench1 = Catalog::open(writerUrl.toString());
+      QVERIFY2(bench1.ok(), bench1.ok() ? "" : bench1.error().message.c_str());
+      ImportOptions o;
+      o.batch = "LAB-B7";
+      o.file = "bench1.json";
+      QVERIFY(bench1->importAllan(rimu::test::syntheticAllan(6, 0.2, 5, 2, 3.0), o).ok());
+    }
+    CatalogView v;
+    v.resize(1400, 800);
+    v.openDatabase(readerUrl.toString());
+    v.show();
+    QTRY_VERIFY_WITH_TIMEOUT(v.pending() == 0 && (v.isOpen() || !v.errorText().isEmpty()), 30000);
+    QVERIFY2(v.isOpen(), qPrintable(v.errorText()));
+    QCOMPARE(v.batchesTable()->rowCount(), 1);
+    QCOMPARE(v.batchesTable()->item(0, 0)->text(), QString("LAB-B7"));
+    v.selectBatch("LAB-B7");
+    QTRY_VERIFY(v.pending() == 0 && v.boardsTable()->rowCount() == 6);
+    QVERIFY(rowOf(v.boardsTable(), "LAB-B7-b3") >= 0);
   }
 };
 
