@@ -45,17 +45,12 @@ Result<std::vector<Val>> newestValues(Sql& s, const std::string& batch) {
 
 Result<BatchView> Catalog::batch(const std::string& name, double k_sigma) {
   Sql s(connection_, QStringLiteral("catalog ") + location_);
-  auto all = batches();
-  if (!all) return all.error();
+  auto row = batchRow(name);
+  if (!row) return row.error();
+  if (!*row) return Error{"catalog: no batch named '" + name + "'"};
   BatchView v;
   v.k_sigma = k_sigma;
-  bool found = false;
-  for (const BatchRow& b : *all)
-    if (b.name == name) {
-      v.batch = b;
-      found = true;
-    }
-  if (!found) return Error{"catalog: no batch named '" + name + "'"};
+  v.batch = **row;
   auto bs = boards(name);
   if (!bs) return bs.error();
   v.boards = *bs;
@@ -85,11 +80,11 @@ Result<BatchView> Catalog::batch(const std::string& name, double k_sigma) {
 
 Result<std::vector<TermComparison>> Catalog::compare(const std::string& a, const std::string& b) {
   Sql s(connection_, QStringLiteral("catalog ") + location_);
-  auto all = batches();
-  if (!all) return all.error();
-  for (const std::string& n : {a, b})
-    if (std::none_of(all->begin(), all->end(), [&](const BatchRow& r) { return r.name == n; }))
-      return Error{"catalog: no batch named '" + n + "'"};
+  for (const std::string& n : {a, b}) {
+    auto row = batchRow(n);
+    if (!row) return row.error();
+    if (!*row) return Error{"catalog: no batch named '" + n + "'"};
+  }
   auto va = newestValues(s, a);
   if (!va) return va.error();
   auto vb = newestValues(s, b);

@@ -197,6 +197,8 @@ class Catalog {
   Result<std::string> calibrationBytes(int64_t id);
 
   Result<std::vector<BatchRow>> batches();
+  // One batch by name (nullopt: none).
+  Result<std::optional<BatchRow>> batchRow(const std::string& name);
   Result<std::vector<BoardRow>> boards(const std::string& batch = {});
   Result<std::vector<SessionRow>> sessions(const std::string& batch = {});
   Result<BoardHistory> boardHistory(const std::string& serial);

@@ -81,12 +81,15 @@ const std::vector<Migration>& migrations() {
        }},
       {4,
        "the source's SHA-256 per session: importing the same recording into its batch again is "
-       "a no-op",
+       "a no-op; boards indexed by batch",
        {
            // NULL for sessions imported before (both dialects let NULLs repeat
            // under a UNIQUE index).
            "ALTER TABLE sessions ADD COLUMN source_sha256 VARCHAR(64)",
            "CREATE UNIQUE INDEX sessions_by_source ON sessions (batch_id, source_sha256)",
+           // A lab's catalog of thousands of batches: the batch list's
+           // board counts (bench_catalog BM_LabBatchList).
+           "CREATE INDEX boards_by_batch ON boards (batch_id)",
        }},
   };
   return m;

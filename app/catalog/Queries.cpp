@@ -38,18 +38,36 @@ Result<QSqlQuery> runForBatch(Sql& s, QString select, const std::string& batch, 
 
 }  // namespace
 
-Result<std::vector<BatchRow>> Catalog::batches() {
-  Sql s(connection_, QStringLiteral("catalog ") + location_);
-  auto q = s.run(QStringLiteral(
+namespace {
+// Every batch, or the one named, with its counts (each an index lookup:
+// boards_by_batch, sessions_by_source, the weight tables' unique key).
+Result<std::vector<BatchRow>> batchRows(Sql& s, const std::string* name) {
+  const QString sql = QStringLiteral(
       "SELECT b.name, b.created_utc, (SELECT COUNT(*) FROM boards x WHERE x.batch_id = b.id), "
       "(SELECT COUNT(*) FROM sessions x WHERE x.batch_id = b.id), (SELECT COUNT(*) FROM "
-      "weight_tables x WHERE x.batch_id = b.id) FROM batches b ORDER BY b.name"));
+      "weight_tables x WHERE x.batch_id = b.id) FROM batches b");
+  auto q = name ? s.run(sql + QStringLiteral(" WHERE b.name = ?"), {qs(*name)})
+                : s.run(sql + QStringLiteral(" ORDER BY b.name"));
   if (!q) return q.error();
   std::vector<BatchRow> out;
   while (q->next())
     out.push_back({ss(q->value(0)), ss(q->value(1)), q->value(2).toInt(), q->value(3).toInt(),
                    q->value(4).toInt()});
   return out;
+}
+}  // namespace
+
+Result<std::vector<BatchRow>> Catalog::batches() {
+  Sql s(connection_, QStringLiteral("catalog ") + location_);
+  return batchRows(s, nullptr);
+}
+
+Result<std::optional<BatchRow>> Catalog::batchRow(const std::string& name) {
+  Sql s(connection_, QStringLiteral("catalog ") + location_);
+  auto r = batchRows(s, &name);
+  if (!r) return r.error();
+  if (r->empty()) return std::optional<BatchRow>();
+  return std::optional<BatchRow>(r->front());
 }
 
 Result<std::vector<BoardRow>> Catalog::boards(const std::string& batch) {
