@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "common/JsonDescribe.h"
 #include "model/Cube.h"
 
 namespace rimu::fusion {
@@ -179,7 +180,20 @@ int Mounting::indexOf(const std::string& id) const {
   return -1;
 }
 
+namespace {
+Result<Mounting> parseMounting(const std::string& json_text);
+}  // namespace
+
+// Messages repeat keys and values of the file: one printable line, whatever
+// they hold (a newline in a key, found by fuzz_weight_files).
 Result<Mounting> Mounting::parse(const std::string& json_text) {
+  auto m = parseMounting(json_text);
+  if (!m) return Error{oneLine(m.error().message)};
+  return m;
+}
+
+namespace {
+Result<Mounting> parseMounting(const std::string& json_text) {
   json doc;
   try {
     doc = json::parse(json_text);
@@ -257,6 +271,7 @@ Result<Mounting> Mounting::parse(const std::string& json_text) {
   }
   return m;
 }
+}  // namespace
 
 std::string Mounting::toJson() const {
   json arr = json::array();

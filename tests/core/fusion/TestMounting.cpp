@@ -185,6 +185,9 @@ class TestMounting : public QObject {
                            << "mounting: boards: expected an array of 1..16 board objects";
     QTest::newRow("unknown key") << "{\"boards\": [{\"colour\": 1}]}"
                                  << "mounting: boards[0].colour: unknown key (see docs/fusion.md)";
+    // A key with a newline (found by fuzz_weight_files): still one line.
+    QTest::newRow("newline in key") << "{\"boards\": [{\"col\\nour\": 1}]}"
+                                    << "mounting: boards[0].col\\nour: unknown key (see docs/fusion.md)";
     QTest::newRow("face") << "{\"boards\": [{}, {\"face\": \"+W\"}]}"
                           << "mounting: boards[1].face: expected a face +X, -X, +Y, -Y, +Z, -Z or "
                              "none, got \"+W\"";
