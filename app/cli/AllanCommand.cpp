@@ -52,43 +52,6 @@ const std::vector<OptionSpec> kSpecs = withInputOptions(
     "sample rate in Hz (default: the stream's DEVICE_INFO, else the time stamps; needed for a "
     "CSV without a time column)");
 
-Result<TauSpec> parseTaus(const std::string& s) {
-  TauSpec t;
-  const std::string bad = "rimu allan: --taus '" + s +
-                          "' is not octave, decade, all, log:N (N per decade, 1 to 1000) or a "
-                          "list of tau values in seconds like 1,10,100";
-  if (s == "octave") return t;
-  if (s == "decade") {
-    t.kind = TauSpec::Decade;
-    return t;
-  }
-  if (s == "all") {
-    t.kind = TauSpec::All;
-    return t;
-  }
-  if (s.rfind("log:", 0) == 0) {
-    int n = 0;
-    const char* b = s.data() + 4;
-    auto [p, ec] = std::from_chars(b, s.data() + s.size(), n);
-    if (ec != std::errc() || p != s.data() + s.size() || n < 1 || n > 1000) return Error{bad};
-    t.kind = TauSpec::LogN;
-    t.per_decade = n;
-    return t;
-  }
-  t.kind = TauSpec::List;
-  size_t start = 0;
-  while (start <= s.size()) {
-    const size_t comma = std::min(s.find(',', start), s.size());
-    double v = 0;
-    auto [p, ec] = std::from_chars(s.data() + start, s.data() + comma, v);
-    if (ec != std::errc() || p != s.data() + comma || !(v > 0) || !std::isfinite(v))
-      return Error{bad};
-    t.list_s.push_back(v);
-    start = comma + 1;
-  }
-  return t;
-}
-
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
@@ -159,8 +122,8 @@ int runAllan(const Args& args) {
   const double* rate = &inOpt->rate_hz;
   auto kindArg = args.choice("--input-kind", "auto", {"auto", "rate", "integrated", "increments"});
   if (!kindArg) return fail(kindArg.error().message, 2);
-  auto taus = parseTaus(args.get("--taus").value_or("octave"));
-  if (!taus) return fail(taus.error().message, 2);
+  auto taus = parseTauSpec(args.get("--taus").value_or("octave"));
+  if (!taus) return fail("rimu allan: --taus " + taus.error().message, 2);
   auto devArg = args.choice("--dev", "oadev", {"oadev", "adev", "mdev", "hdev"});
   if (!devArg) return fail(devArg.error().message, 2);
   auto conf = args.number("--confidence", 0.683, 0, 1);

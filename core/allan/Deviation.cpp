@@ -2,6 +2,7 @@
 #include "allan/Deviation.h"
 
 #include <algorithm>
+#include <charconv>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -551,6 +552,43 @@ void PhaseAllocator<T>::deallocateBytes(void* p, size_t bytes) {
 template struct PhaseAllocator<double>;
 
 int stopRatio(DevType type) { return stopRatioOf(estOf(type)); }
+
+Result<TauSpec> parseTauSpec(const std::string& s) {
+  TauSpec t;
+  const std::string bad = "'" + s +
+                          "' is not octave, decade, all, log:N (N per decade, 1 to 1000) or a "
+                          "list of tau values in seconds like 1,10,100";
+  if (s == "octave") return t;
+  if (s == "decade") {
+    t.kind = TauSpec::Decade;
+    return t;
+  }
+  if (s == "all") {
+    t.kind = TauSpec::All;
+    return t;
+  }
+  if (s.rfind("log:", 0) == 0) {
+    int n = 0;
+    const char* b = s.data() + 4;
+    auto [p, ec] = std::from_chars(b, s.data() + s.size(), n);
+    if (ec != std::errc() || p != s.data() + s.size() || n < 1 || n > 1000) return Error{bad};
+    t.kind = TauSpec::LogN;
+    t.per_decade = n;
+    return t;
+  }
+  t.kind = TauSpec::List;
+  size_t start = 0;
+  while (start <= s.size()) {
+    const size_t comma = std::min(s.find(',', start), s.size());
+    double v = 0;
+    auto [p, ec] = std::from_chars(s.data() + start, s.data() + comma, v);
+    if (ec != std::errc() || p != s.data() + comma || !(v > 0) || !std::isfinite(v))
+      return Error{bad};
+    t.list_s.push_back(v);
+    start = comma + 1;
+  }
+  return t;
+}
 
 Result<std::vector<int64_t>> averagingFactors(const TauSpec& spec, uint64_t samples, double tau0_s,
                                               DevType type) {

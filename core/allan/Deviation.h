@@ -114,6 +114,12 @@ int stopRatio(DevType type);
 Result<std::vector<int64_t>> averagingFactors(const TauSpec& spec, uint64_t samples, double tau0_s,
                                               DevType type);
 
+// A tau set as the user writes it (rimu allan --taus, rimu.allan(taus=...)):
+// octave, decade, all, log:N (N per decade, 1 to 1000) or a list of tau in
+// seconds "t1,t2,..." (positive, finite). The Error is the rest of the
+// sentence "--taus <message>": "'x' is not octave, decade, ...".
+Result<TauSpec> parseTauSpec(const std::string& text);
+
 // Allocator of the phase buffers: blocks of >= 4 MiB are 2 MiB aligned and,
 // on Linux, marked for transparent huge pages (madvise), which saves the TLB
 // misses of the fused pass's far streams (x[i + 2^22] and x[i] are 32 MiB

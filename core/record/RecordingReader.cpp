@@ -25,6 +25,7 @@ Result<RecordingPath> resolveRecording(const std::string& arg) {
       return Error{m.error().message + "; to read the recording anyway, name " +
                    (p / kStreamName).string() + " itself"};
     for (const auto& n : currentNotes(*m)) r.annotations.push_back(n.note);  // edits applied
+    r.gaps = m->gaps;
     p /= m->stream;
     if (!fs::exists(p, ec)) return Error{mpath + " names " + m->stream + ", which is not in " + arg};
     r.session = true;
@@ -48,6 +49,7 @@ Result<RecordingReader> RecordingReader::open(const std::string& arg, formats::F
   if (!where) return where.error();
   RecordingReader in;
   in.annotations_ = std::move(where->annotations);
+  in.gaps_ = std::move(where->gaps);
   in.path_ = where->stream;
   in.file_.reset(std::fopen(in.path_.c_str(), "rb"));
   if (!in.file_) return Error{"cannot open " + in.path_ + ": " + std::strerror(errno)};

@@ -26,6 +26,8 @@ struct RecordingPath {
   // in their order, as they stand (later annotation-edit / annotation-delete
   // events applied); empty for plain files.
   std::vector<SessionEvent> annotations;
+  // The session's link gaps (manifest "gaps", docs/recording.md); empty for plain files.
+  std::vector<Gap> gaps;
 };
 Result<RecordingPath> resolveRecording(const std::string& path);
 
@@ -39,6 +41,7 @@ class RecordingReader {
   formats::Format format() const { return format_; }
   Decoder& decoder() { return *decoder_; }
   const std::vector<SessionEvent>& annotations() const { return annotations_; }
+  const std::vector<Gap>& gaps() const { return gaps_; }  // a session's link gaps
 
  private:
   RecordingReader() = default;
@@ -49,6 +52,7 @@ class RecordingReader {
   formats::Format format_ = formats::Format::Auto;
   std::unique_ptr<Decoder> decoder_;
   std::vector<SessionEvent> annotations_;
+  std::vector<Gap> gaps_;
 };
 
 }  // namespace rimu::record
