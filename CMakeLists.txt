@@ -59,6 +59,41 @@ if(RIMU_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# `import rimu` (python/): ON by default when Debian's pybind11 (pybind11-dev,
+# python3-pybind11) and the Python headers are found. Debian's own python3
+# comes first (the package installs into its dist-packages); give
+# -DPython3_EXECUTABLE=... for another interpreter. A sanitizer build leaves
+# the module out by default: an ASan-instrumented extension cannot be loaded
+# into an uninstrumented interpreter.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND AND NOT RIMU_SANITIZE)
+  set(rimu_python_default ON)
+else()
+  set(rimu_python_default OFF)
+endif()
+option(RIMU_PYTHON "Build the Python module rimu (python/, pybind11)" ${rimu_python_default})
+if(RIMU_PYTHON)
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "RIMU_PYTHON is ON but Python 3 headers or pybind11 are missing: "
+                        "apt-get install python3-dev pybind11-dev python3-pybind11")
+  endif()
+  message(STATUS "Python module rimu: built for ${Python3_EXECUTABLE} (${Python3_VERSION}), "
+                 "pybind11 ${pybind11_VERSION}")
+  add_subdirectory(python)
+elseif(RIMU_SANITIZE AND pybind11_FOUND)
+  message(STATUS "Python module rimu: not built in a sanitizer tree (RIMU_SANITIZE); "
+                 "-DRIMU_PYTHON=ON builds it anyway")
+else()
+  message(STATUS "Python module rimu: not built (pybind11 or the Python 3 headers not found: "
+                 "apt-get install python3-dev pybind11-dev python3-pybind11)")
+endif()
 if(RIMU_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)

@@ -1,0 +1,36 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# `import rimu`: the engines of core/ from Python (pybind11 from Debian,
+# python3-pybind11 / pybind11-dev). The module links core libraries only (no
+# Qt). It is built into ${RIMU_PYTHON_DIR} (build/<tree>/python/rimu*.so with
+# rimu.pyi beside it): PYTHONPATH=build/<tree>/python python3 -c "import rimu".
+set(RIMU_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "")
+
+pybind11_add_module(rimu_python MODULE
+  src/Module.cpp
+  src/Convert.cpp
+  src/Read.cpp
+  src/Allan.cpp
+  src/Weights.cpp
+)
+set_target_properties(rimu_python PROPERTIES
+  OUTPUT_NAME rimu
+  LIBRARY_OUTPUT_DIRECTORY ${RIMU_PYTHON_DIR}
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+# The static core libraries end up in a shared object.
+foreach(lib rimu_common rimu_model rimu_protocol rimu_formats rimu_sim rimu_allan rimu_fusion
+            rimu_record)
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endforeach()
+target_link_libraries(rimu_python PRIVATE rimu_record rimu_fusion rimu_sim rimu_allan rimu_formats
+                                          rimu_protocol rimu_common)
+target_include_directories(rimu_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# pybind11 and Python headers are system headers: the project's warnings stay on for our code.
+target_compile_options(rimu_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fvisibility=hidden>)
+add_custom_command(TARGET rimu_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/rimu.pyi
+          ${RIMU_PYTHON_DIR}/rimu.pyi)
+
+if(RIMU_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,99 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Type stub of the rimu module (python/src). Arrays are NumPy arrays; every function raises
+rimu.Error with the one-line message the rimu command line prints for the same mistake."""
+import os
+from typing import Any, Literal, Sequence, TypedDict, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class Error(ValueError): ...
+
+_Path = Union[str, os.PathLike[str]]
+_Taus = Union[str, Sequence[float]]
+_Kind = Literal["oadev", "adev", "mdev", "hdev"]
+_InputKind = Literal["rate", "integrated", "increments", "auto"]
+_F64 = npt.NDArray[np.float64]
+
+class AllanResult(TypedDict):
+    tau_s: _F64
+    dev: _F64
+    lo: _F64
+    hi: _F64
+    edf: _F64
+    n: npt.NDArray[np.uint64]
+    m: npt.NDArray[np.int64]
+    alpha: npt.NDArray[np.int32]
+    alpha_identified: npt.NDArray[np.bool_]
+    noise: list[str]
+    kind: str
+    input_kind: str
+    tau0_s: float
+    samples: int
+    gaps: int
+    confidence: float
+
+class NoiseParamsResult(TypedDict, total=False):
+    params: dict[str, dict[str, Any] | None]
+    readout: dict[str, dict[str, Any] | None]
+    not_determined: dict[str, str]
+    fit: dict[str, Any]
+    motion: dict[str, Any]
+
+class DecodeStats(TypedDict):
+    frames: int
+    crc_errors: int
+    gaps: int
+    skipped_bytes: int
+    unknown_packets: int
+    truncated: int
+    lost_packets: int
+    malformed: int
+    held_dropped: int
+    invalid_samples: int
+    first_problem: str
+
+class Recording(TypedDict, total=False):
+    path: str
+    format: str
+    stats: DecodeStats
+    ignored_columns: list[str]
+    gaps: list[dict[str, Any]]
+    annotations: list[dict[str, Any]]
+    events: list[dict[str, Any]]
+    device_info: dict[str, Any] | None
+    boards: dict[str, Any]
+    stim300: dict[str, Any]
+    ahrs: dict[str, Any]
+    imu: dict[str, Any]
+    fused: dict[str, Any]
+
+def read(
+    path: _Path,
+    format: Literal["auto", "rimu", "stim300", "st-datalog", "csv", "rimu-csv"] = "auto",
+    rate: float = 0.0,
+    csv_columns: str = "",
+    csv_units: str = "",
+    stim300_acc_range_g: int = 10,
+) -> Recording: ...
+def allan(
+    x: npt.ArrayLike,
+    rate: float,
+    kind: _Kind = "oadev",
+    taus: _Taus = "octave",
+    input_kind: _InputKind = "rate",
+    confidence: float = 0.683,
+    stable32_limit: bool = True,
+) -> AllanResult: ...
+def noise_params(
+    x: npt.ArrayLike,
+    rate: float,
+    sensor: Literal["gyro", "accel"] = "gyro",
+    kind: _Kind = "oadev",
+    taus: _Taus = "octave",
+    input_kind: _InputKind = "rate",
+    confidence: float = 0.683,
+    t0_s: float = 0.0,
+) -> NoiseParamsResult: ...

@@ -1,0 +1,10 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// One function per domain registers its part of the module (Module.cpp calls them).
+#include <pybind11/pybind11.h>
+
+namespace rimu::python {
+void bindRead(pybind11::module_& m);     // Read.cpp: rimu.read
+void bindAllan(pybind11::module_& m);    // Allan.cpp: rimu.allan, rimu.noise_params
+void bindWeights(pybind11::module_& m);  // Weights.cpp: rimu.weights
+}  // namespace rimu::python

@@ -1,0 +1,65 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Reference counting and memory: 10 000 calls do not grow the process, the input's
+reference count is unchanged, and errors leak nothing either."""
+import gc
+import resource
+import sys
+
+import numpy as np
+
+import rimu
+from conftest import white_gyro
+
+
+def rss_kib():
+    # Current resident set (ru_maxrss is the peak; /proc gives the current value).
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * resource.getpagesize() // 1024
+
+
+def loop(fn, calls=10_000):
+    for _ in range(200):  # warm-up: allocator pools, caches, first-use imports
+        fn()
+    gc.collect()
+    before = rss_kib()
+    for _ in range(calls):
+        fn()
+    gc.collect()
+    return rss_kib() - before
+
+
+def test_allan_loop_does_not_grow():
+    x = white_gyro(2_000)
+    refs = sys.getrefcount(x)
+    grown = loop(lambda: rimu.allan(x, 100.0))
+    assert sys.getrefcount(x) == refs
+    # a leak of the result arrays alone would be 10 000 x ~1 KiB = ~10 MiB
+    assert grown < 2048, f"RSS grew by {grown} KiB over 10 000 calls"
+
+
+def test_noise_params_loop_does_not_grow():
+    x = white_gyro(2_000)
+    grown = loop(lambda: rimu.noise_params(x, 100.0), calls=10_000)
+    assert grown < 2048, f"RSS grew by {grown} KiB over 10 000 calls"
+
+
+def test_errors_do_not_leak():
+    x = white_gyro(1_000)
+
+    def bad():
+        try:
+            rimu.allan(x, 100.0, taus="weekly")
+        except rimu.Error:
+            pass
+
+    refs = sys.getrefcount(x)
+    grown = loop(bad)
+    assert sys.getrefcount(x) == refs
+    assert grown < 1024, f"RSS grew by {grown} KiB over 10 000 failing calls"
+
+
+def test_read_loop_does_not_grow(tmp_path):
+    path = tmp_path / "imu.csv"
+    path.write_text("gyr_x\n" + "\n".join(str(v) for v in np.arange(500) * 1e-3) + "\n")
+    grown = loop(lambda: rimu.read(path, rate=100))
+    assert grown < 2048, f"RSS grew by {grown} KiB over 10 000 calls"

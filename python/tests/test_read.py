@@ -1,0 +1,102 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""rimu.read: every stream of a recording as NumPy arrays, identical to `rimu decode`'s CSV
+and counters; a session directory's link gaps and notes from its manifest."""
+import csv
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+import rimu
+from conftest import write_column_csv
+
+
+def decode_csv(cli, path, tmp_path):
+    out = tmp_path / "decoded.csv"
+    rc, stdout, err = cli("decode", path, "--csv", out, "--stats")
+    assert rc == 0, err
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+    counters = dict(kv.split("=") for kv in stdout.splitlines()[-1].split())
+    details = dict(kv.split("=") for kv in stdout.splitlines()[-2].split()[1:])
+    return rows, {**counters, **details}
+
+
+def column(rows, name):
+    return np.array([float(r[name]) if r[name] != "" else np.nan for r in rows])
+
+
+def test_boards_identical_to_cli_decode(cli, recording, tmp_path):
+    rec = rimu.read(recording)
+    rows, counters = decode_csv(cli, recording, tmp_path)
+    assert rec["format"] == "rimu"
+    b = rec["boards"]
+    n = len(rows)
+    assert n == 60 * 125 and b["t_s"].shape == (n,)
+    assert b["ids"] == ["b1", "b2", "b3", "b4", "b5", "b6"]
+    assert b["gyr_radps"].shape == (n, 6, 3) and b["temp_degC"].shape == (n, 6)
+    np.testing.assert_array_equal(b["t_s"], column(rows, "t_s"))
+    np.testing.assert_array_equal(b["seq"], column(rows, "seq"))
+    for k, board in enumerate(b["ids"]):
+        for sensor, key in (("gyr", "gyr_radps"), ("acc", "acc_mps2"), ("mag", "mag_uT")):
+            for a, axis in enumerate("xyz"):
+                np.testing.assert_array_equal(b[key][:, k, a], column(rows, f"{board}.{sensor}.{axis}"),
+                                              err_msg=f"{board}.{sensor}.{axis}")
+        np.testing.assert_array_equal(b["temp_degC"][:, k], column(rows, f"{board}.temp"))
+    for name, value in counters.items():
+        assert rec["stats"][name] == int(value), name
+    assert rec["stats"]["frames"] == n
+
+
+def test_references_and_device_info(recording):
+    rec = rimu.read(recording)
+    info = rec["device_info"]
+    assert info["rate_hz"] == 125 and info["has_stim300"] and info["has_ahrs"]
+    assert len(info["boards"]) == 6
+    stim, ahrs = rec["stim300"], rec["ahrs"]
+    assert stim["gyr_radps"].shape == (len(stim["t_s"]), 3) and len(stim["t_s"]) > 1000
+    assert (np.diff(stim["t_s"]) > 0).all() and (np.diff(ahrs["t_s"]) > 0).all()
+    # static: the STIM300 sees gravity, ~9.8 m/s^2
+    assert np.linalg.norm(np.nanmean(stim["acc_mps2"], axis=0)) == pytest.approx(9.8, abs=0.1)
+    assert np.isfinite(ahrs["heading_deg"]).all()
+    assert rec["gaps"] == [] and rec["annotations"] == []
+
+
+def test_generic_csv(tmp_path):
+    path = tmp_path / "imu.csv"
+    write_column_csv(path, [0.5, 0.25, -1.0])
+    rec = rimu.read(path, rate=10)
+    assert rec["format"] == "csv"
+    np.testing.assert_array_equal(rec["imu"]["t_s"], [0, 0.1, 0.2])
+    np.testing.assert_array_equal(rec["imu"]["gyr_radps"][:, 0], [0.5, 0.25, -1.0])
+    assert np.isnan(rec["imu"]["acc_mps2"]).all()
+
+
+def test_session_directory_gaps_and_notes(recording, tmp_path):
+    session = tmp_path / "session"
+    session.mkdir()
+    shutil.copy(recording, session / "stream.rimu")
+    manifest = {
+        "format": "rimu-session", "version": 1, "stream": "stream.rimu", "start_s": 1000.0,
+        "complete": True, "bytes": recording.stat().st_size,
+        "events": [{"t_s": 1010.5, "kind": "annotation", "text": "gear up", "device_t_s": 10.0}],
+        "gaps": [{"start_s": 1020.0, "end_s": 1021.5, "reason": "link lost", "stream_offset": 4096}],
+    }
+    (session / "manifest.json").write_text(json.dumps(manifest))
+    rec = rimu.read(session)
+    assert rec["path"] == str(session / "stream.rimu")
+    assert rec["gaps"] == [{"start_s": 1020.0, "end_s": 1021.5, "reason": "link lost",
+                            "stream_offset": 4096}]
+    assert rec["annotations"] == [{"t_s": 1010.5, "device_t_s": 10.0, "text": "gear up"}]
+    assert rec["stats"]["frames"] == 60 * 125
+
+
+def test_arrays_own_their_memory(recording):
+    """The arrays outlive the call and the dict (their buffers belong to them)."""
+    gyr = rimu.read(recording)["boards"]["gyr_radps"]
+    expect = gyr.copy()
+    for _ in range(3):
+        rimu.read(recording)
+    np.testing.assert_array_equal(gyr, expect)
+    assert gyr.flags["C_CONTIGUOUS"]
