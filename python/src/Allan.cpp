@@ -101,14 +101,21 @@ Request parse(const Samples& x, double rate_hz, const std::string& kind, const p
 }
 
 // The deviation of one request, the GIL released; errors as the CLI words them.
+// Each thread keeps its phase buffer for the next call (toPhase reuses its
+// memory): a fresh buffer per call would pay the page faults of N + 1 doubles
+// again, a third of the time on a 1.8 M-sample channel. The buffer holds the
+// largest channel a thread has seen.
 DevResult compute(const Request& r) {
+  static thread_local Phase phase;
   std::optional<Error> error;
   DevResult out;
   {
     py::gil_scoped_release release;
     if (auto f = averagingFactors(r.opt.taus, r.x.size(), r.tau0_s, r.opt.type); !f) {
       error = Error{"rimu allan: --taus: " + f.error().message};
-    } else if (auto d = deviation(r.x, r.kind, r.tau0_s, r.opt); !d) {
+    } else if (auto st = toPhase(r.x, r.kind, r.tau0_s, phase); !st) {
+      error = Error{"rimu allan: " + st.error().message};
+    } else if (auto d = deviation(phase, r.opt); !d) {
       error = Error{"rimu allan: " + d.error().message};
     } else if (d->points.empty()) {
       error = Error{"rimu allan: no tau could be computed (" + std::to_string(r.x.size()) +

@@ -1,9 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "Convert.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <sstream>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace rimu::python {
 
@@ -23,6 +31,51 @@ void registerError(py::module_& m) {
 void raise(const std::string& message) {
   PyErr_SetString(g_error, message.c_str());
   throw py::error_already_set();
+}
+
+void* growBlock(void* p, size_t old_bytes, size_t new_bytes) {
+#if defined(__linux__)
+  void* q = p ? mremap(p, old_bytes, new_bytes, MREMAP_MAYMOVE)
+              : mmap(nullptr, new_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (q == MAP_FAILED) throw std::bad_alloc();
+#if defined(MADV_POPULATE_WRITE)
+  // Fill in the new part's page tables in one call rather than one fault per
+  // 4 KiB as it is written (half of rimu.read's time on a virtual machine);
+  // an older kernel refuses, and the pages fault in as before.
+  const size_t from = (old_bytes + 4095) & ~size_t{4095};
+  if (new_bytes > from)
+    madvise(static_cast<char*>(q) + from, new_bytes - from, MADV_POPULATE_WRITE);
+#endif
+  return q;
+#else
+  (void)old_bytes;
+  void* q = std::realloc(p, new_bytes);
+  if (!q) throw std::bad_alloc();
+  return q;
+#endif
+}
+
+size_t shrinkBlock(void* p, size_t old_bytes, size_t new_bytes) {
+#if defined(__linux__)
+  const size_t keep = std::max<size_t>((new_bytes + 4095) & ~size_t{4095}, 4096);
+  if (!p || keep >= old_bytes) return old_bytes;
+  if (mremap(p, old_bytes, keep, 0) == MAP_FAILED) return old_bytes;
+  return keep;
+#else
+  (void)p;
+  (void)new_bytes;
+  return old_bytes;
+#endif
+}
+
+void freeBlock(void* p, size_t bytes) {
+  if (!p) return;
+#if defined(__linux__)
+  munmap(p, bytes);
+#else
+  (void)bytes;
+  std::free(p);
+#endif
 }
 
 std::string shortest(double v) {

@@ -7,7 +7,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstdlib>
+#include <new>
 #include <nlohmann/json.hpp>
+#include <type_traits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +47,87 @@ template <class T>
 py::array_t<T> toArray(std::vector<T>&& v) {
   const auto n = static_cast<py::ssize_t>(v.size());
   return toArray(std::move(v), {n});
+}
+
+// Memory for a Column: on Linux anonymous mappings grown by mremap, which
+// moves pages instead of copying them (realloc copies blocks below glibc's
+// mmap threshold, which rises to 32 MiB once large blocks are freed); the
+// pages are filled in as they are written. Elsewhere malloc/realloc.
+void* growBlock(void* p, size_t old_bytes, size_t new_bytes);  // p may be null; throws bad_alloc
+void freeBlock(void* p, size_t bytes);
+// Gives back the pages after `new_bytes` (shrinks in place); returns the size kept.
+size_t shrinkBlock(void* p, size_t old_bytes, size_t new_bytes);
+
+// A growing column of trivially copyable values, written once and handed to
+// NumPy without a copy by toArray.
+template <class T>
+class Column {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  Column() = default;
+  Column(const Column&) = delete;
+  Column& operator=(const Column&) = delete;
+  ~Column() { freeBlock(p_, cap_ * sizeof(T)); }
+  size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  const T& front() const { return p_[0]; }
+  T* data() { return p_; }
+  void push_back(T v) {
+    if (n_ == cap_) grow(n_ + 1);
+    p_[n_++] = v;
+  }
+  template <class It>
+  void append(It first, It last) {
+    const size_t k = static_cast<size_t>(last - first);
+    if (n_ + k > cap_) grow(n_ + k);
+    for (size_t i = 0; i < k; ++i) p_[n_ + i] = static_cast<T>(first[i]);
+    n_ += k;
+  }
+  void resize(size_t n, T fill) {
+    if (n > cap_) grow(n);
+    for (size_t i = n_; i < n; ++i) p_[i] = fill;
+    n_ = n;
+  }
+  // The memory and its size in bytes, given away (to freeBlock); the
+  // capacity beyond size() goes back to the system first.
+  std::pair<T*, size_t> release() {
+    std::pair<T*, size_t> r{p_, shrinkBlock(p_, cap_ * sizeof(T), n_ * sizeof(T))};
+    p_ = nullptr;
+    n_ = cap_ = 0;
+    return r;
+  }
+
+ private:
+  void grow(size_t need) {
+    size_t cap = cap_ ? cap_ : (size_t{64} << 10) / sizeof(T);
+    while (cap < need) cap *= 2;
+    p_ = static_cast<T*>(growBlock(p_, cap_ * sizeof(T), cap * sizeof(T)));
+    cap_ = cap;
+  }
+  T* p_ = nullptr;
+  size_t n_ = 0, cap_ = 0;
+};
+
+template <class T>
+py::array_t<T> toArray(Column<T>&& c, std::vector<py::ssize_t> shape) {
+  if (c.empty()) return py::array_t<T>(std::move(shape));
+  const auto [p, bytes] = c.release();
+  struct Block {
+    void* p;
+    size_t bytes;
+  };
+  py::capsule owner(new Block{p, bytes}, [](void* b) {
+    auto* block = static_cast<Block*>(b);
+    freeBlock(block->p, block->bytes);
+    delete block;
+  });
+  return py::array_t<T>(std::move(shape), p, owner);
+}
+template <class T>
+py::array_t<T> toArray(Column<T>&& c) {
+  const auto n = static_cast<py::ssize_t>(c.size());
+  return toArray(std::move(c), {n});
 }
 
 // A number as the user would have typed it on the command line: the shortest

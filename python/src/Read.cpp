@@ -3,6 +3,7 @@
 // .rimu) through record::RecordingReader, the CLI's reader, into NumPy arrays
 // in SI units: one time vector per stream, the decoder's counters, a
 // session's link gaps and flight annotations. The errors are `rimu decode`'s.
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -18,35 +19,35 @@ namespace rimu::python {
 
 namespace {
 
-void put3(std::vector<double>& v, const Vec3& a) { v.insert(v.end(), a.begin(), a.end()); }
+void put3(Column<double>& v, const Vec3& a) { v.append(a.begin(), a.end()); }
 
 // Every frame kept, column by column (frame-major rows, so each append is contiguous).
 class Collector : public FrameSink {
  public:
   struct Boards {
     size_t width = 0;  // boards per row: the most any frame had
-    std::vector<double> t_s, gyr, acc, mag, temp;
-    std::vector<uint64_t> t_us;
-    std::vector<uint32_t> seq;
-    std::vector<uint8_t> status;
+    Column<double> t_s, gyr, acc, mag, temp;
+    Column<uint64_t> t_us;
+    Column<uint32_t> seq;
+    Column<uint8_t> status;
   } boards;
   struct Stim {
-    std::vector<double> t_s, latency_s, gyr, acc, incl, temp, aux;
-    std::vector<uint32_t> seq;
-    std::vector<uint8_t> id, counter, gyr_status, acc_status, incl_status, gyr_inc, acc_inc;
+    Column<double> t_s, latency_s, gyr, acc, incl, temp, aux;
+    Column<uint32_t> seq;
+    Column<uint8_t> id, counter, gyr_status, acc_status, incl_status, gyr_inc, acc_inc;
   } stim;
   struct Ahrs {
-    std::vector<double> t_s, heading, pitch, roll, mag;
-    std::vector<uint32_t> seq;
-    std::vector<uint8_t> status;
+    Column<double> t_s, heading, pitch, roll, mag;
+    Column<uint32_t> seq;
+    Column<uint8_t> status;
   } ahrs;
   struct Imu {
-    std::vector<double> t_s, gyr, acc, mag, temp;
-    std::vector<uint64_t> index;
+    Column<double> t_s, gyr, acc, mag, temp;
+    Column<uint64_t> index;
   } imu;
   struct Fused {
-    std::vector<double> t_s, gyr, acc, mag;
-    std::vector<uint32_t> seq, used;
+    Column<double> t_s, gyr, acc, mag;
+    Column<uint32_t> seq, used;
   } fused;
   std::optional<DeviceInfo> info;
   std::vector<DeviceEvent> events;
@@ -80,7 +81,7 @@ class Collector : public FrameSink {
     put3(d.gyr, s.gyr);
     put3(d.acc, s.acc);
     put3(d.incl, s.incl);
-    d.temp.insert(d.temp.end(), s.temp_degC.begin(), s.temp_degC.end());
+    d.temp.append(s.temp_degC.begin(), s.temp_degC.end());
     d.aux.push_back(s.aux);
     d.gyr_status.push_back(s.gyr_status);
     d.acc_status.push_back(s.acc_status);
@@ -111,7 +112,7 @@ class Collector : public FrameSink {
     put3(fused.gyr, s.gyr_radps);
     put3(fused.acc, s.acc_mps2);
     put3(fused.mag, s.mag_uT);
-    for (const auto& sensor : s.used) fused.used.insert(fused.used.end(), sensor.begin(), sensor.end());
+    for (const auto& sensor : s.used) fused.used.append(sensor.begin(), sensor.end());
   }
   void onEvent(const DeviceEvent& e) override { events.push_back(e); }
 
@@ -121,11 +122,12 @@ class Collector : public FrameSink {
     Boards& b = boards;
     const size_t rows = b.t_s.size(), old = b.width;
     auto relay = [&](auto& v, size_t per, auto fill) {
-      std::remove_reference_t<decltype(v)> n(rows * w * per, fill);
-      for (size_t r = 0; r < rows; ++r)
-        std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(r * old * per), old * per,
-                    n.begin() + static_cast<std::ptrdiff_t>(r * w * per));
-      v.swap(n);
+      v.resize(rows * w * per, fill);
+      auto* p = v.data();
+      for (size_t r = rows; r-- > 0;) {  // from the last row: nothing is overwritten unread
+        std::copy_backward(p + r * old * per, p + (r + 1) * old * per, p + r * w * per + old * per);
+        std::fill(p + r * w * per + old * per, p + (r + 1) * w * per, fill);
+      }
     };
     relay(b.gyr, 3, kNaN);
     relay(b.acc, 3, kNaN);
