@@ -97,3 +97,23 @@ def noise_params(
     confidence: float = 0.683,
     t0_s: float = 0.0,
 ) -> NoiseParamsResult: ...
+
+class WeightsResult(TypedDict):
+    table: dict[str, Any]
+    method: str
+    boards: list[str]
+    excluded: list[str]
+    source: str
+    predicted: dict[str, dict[str, dict[str, dict[str, float | None]]] | None]
+    refused: dict[str, str]
+    best_board: dict[str, dict[str, dict[str, dict[str, Any]]]]
+    warning: str
+
+def weights(
+    allan: _Path,
+    method: Literal["paper", "inverse-variance", "equal"],
+    mounting: _Path | None = None,
+    batch: str = "",
+    exclude: Sequence[str] = [],
+    accept_readout: bool = False,
+) -> WeightsResult: ...

@@ -8,7 +8,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -42,57 +41,6 @@ const std::vector<OptionSpec> kSpecs = {
      "(repeat it or give a list: --exclude b5,b2)",
      true},
 };
-
-// Where each board channel's N, B and K come from (docs/fusion.md "What the
-// weights rest on"): "fit", "readout" or "-" (not determined), and whether
-// the term is marked inconsistent (the fitted model leaves the data's band
-// where the term matters; Allan JSON "inconsistent", docs/allan-json.md).
-struct Provenance {
-  std::string channel;
-  std::string from[3];
-  bool inconsistent[3] = {false, false, false};
-  std::string note[3];
-};
-const char* const kProvTerms[3] = {"N", "B", "K"};
-
-std::vector<Provenance> provenance(const std::string& text) {
-  std::vector<Provenance> out;
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (!j.is_object() || !j.contains("channels") || !j["channels"].is_array()) return out;
-  for (const auto& c : j["channels"]) {
-    if (!c.is_object() || !c.contains("name") || !c["name"].is_string()) continue;
-    const std::string name = c["name"].get<std::string>();
-    if (name.empty() || name[0] != 'b' ||
-        (name.find(".gyr.") == std::string::npos && name.find(".acc.") == std::string::npos))
-      continue;
-    Provenance p;
-    p.channel = name;
-    const auto params =
-        c.contains("params") && c["params"].is_object() ? c["params"] : nlohmann::json::object();
-    for (int t = 0; t < 3; ++t) {
-      const auto it = params.find(kProvTerms[t]);
-      if (it == params.end() || !it->is_object()) {
-        p.from[t] = "-";
-        continue;
-      }
-      p.from[t] = it->contains("source") && (*it)["source"].is_string()
-                      ? (*it)["source"].get<std::string>()
-                      : "fit";  // files from before issue 18: the fit was the only source
-      p.inconsistent[t] = it->contains("inconsistent") && (*it)["inconsistent"] == true;
-      if (it->contains("note") && (*it)["note"].is_string())
-        p.note[t] = (*it)["note"].get<std::string>();
-    }
-    out.push_back(std::move(p));
-  }
-  return out;
-}
-
-// The terms a method's weights rest on: paper N and B, inverse-variance N.
-bool methodNeeds(Method m, int term) {
-  if (m == Method::Paper) return term == 0 || term == 1;
-  if (m == Method::InverseVariance) return term == 0;
-  return false;
-}
 
 std::string cell(const std::optional<double>& v, double scale) {
   if (!v) return "-";
@@ -212,30 +160,21 @@ int runWeights(const Args& args) {
 
   // What the weights rest on, per board and axis, and the rule for
   // inconsistent parameters: refused unless --accept-readout (then a warning).
-  const auto prov = provenance(*text);
+  const auto prov = parameterProvenance(*text);
   std::string pt =
       "parameters per board and axis (fit, readout, - not determined; ! inconsistent: "
       "the fitted model leaves the data's band)\n" +
       pad("channel", 12) + pad("N", 9) + pad("B", 9) + "K\n";
-  std::vector<std::string> blocking;
   for (const auto& p : prov) {
     pt += pad(p.channel, 12);
     for (int t = 0; t < 3; ++t) {
       const std::string c = p.from[t] + (p.inconsistent[t] ? "!" : "");
       pt += t < 2 ? pad(c, 9) : c;
-      if (p.inconsistent[t] && methodNeeds(*method, t))
-        blocking.push_back(p.channel + " " + kProvTerms[t] + " (" + p.from[t] + ": " + p.note[t] +
-                           ")");
     }
     pt += "\n";
   }
   if (!prov.empty()) std::fputs(pt.c_str(), stdout);
-  if (!blocking.empty()) {
-    std::string list;
-    for (const auto& b : blocking) list += (list.empty() ? " " : "; ") + b;
-    const std::string what = std::string("the ") + methodName(*method) + " weights rest on " +
-                             std::to_string(blocking.size()) +
-                             " parameter(s) marked inconsistent:" + list;
+  if (const std::string what = inconsistentInputs(prov, *method); !what.empty()) {
     if (!args.has("--accept-readout"))
       return fail("rimu weights: refused: " + what +
                   " (look at the curves; --accept-readout uses these values anyway)");

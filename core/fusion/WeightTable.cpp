@@ -510,4 +510,60 @@ WeightTable equalWeightTable(const Mounting& m, std::string source) {
   return t;
 }
 
+namespace {
+const char* const kProvTerms[3] = {"N", "B", "K"};
+}  // namespace
+
+std::vector<ParamProvenance> parameterProvenance(const std::string& text) {
+  std::vector<ParamProvenance> out;
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (!j.is_object() || !j.contains("channels") || !j["channels"].is_array()) return out;
+  for (const auto& c : j["channels"]) {
+    if (!c.is_object() || !c.contains("name") || !c["name"].is_string()) continue;
+    const std::string name = c["name"].get<std::string>();
+    if (name.empty() || name[0] != 'b' ||
+        (name.find(".gyr.") == std::string::npos && name.find(".acc.") == std::string::npos))
+      continue;
+    ParamProvenance p;
+    p.channel = name;
+    const auto params =
+        c.contains("params") && c["params"].is_object() ? c["params"] : nlohmann::json::object();
+    for (int t = 0; t < 3; ++t) {
+      const auto it = params.find(kProvTerms[t]);
+      if (it == params.end() || !it->is_object()) {
+        p.from[t] = "-";
+        continue;
+      }
+      p.from[t] = it->contains("source") && (*it)["source"].is_string()
+                      ? (*it)["source"].get<std::string>()
+                      : "fit";  // files from before issue 18: the fit was the only source
+      p.inconsistent[t] = it->contains("inconsistent") && (*it)["inconsistent"] == true;
+      if (it->contains("note") && (*it)["note"].is_string())
+        p.note[t] = (*it)["note"].get<std::string>();
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+bool methodNeeds(Method m, int term) {
+  if (m == Method::Paper) return term == 0 || term == 1;
+  if (m == Method::InverseVariance) return term == 0;
+  return false;
+}
+
+std::string inconsistentInputs(const std::vector<ParamProvenance>& prov, Method method) {
+  std::vector<std::string> blocking;
+  for (const auto& p : prov)
+    for (int t = 0; t < 3; ++t)
+      if (p.inconsistent[t] && methodNeeds(method, t))
+        blocking.push_back(p.channel + " " + kProvTerms[t] + " (" + p.from[t] + ": " + p.note[t] +
+                           ")");
+  if (blocking.empty()) return {};
+  std::string list;
+  for (const auto& b : blocking) list += (list.empty() ? " " : "; ") + b;
+  return std::string("the ") + methodName(method) + " weights rest on " +
+         std::to_string(blocking.size()) + " parameter(s) marked inconsistent:" + list;
+}
+
 }  // namespace rimu::fusion

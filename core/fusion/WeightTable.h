@@ -162,4 +162,28 @@ SingleBest bestSingleBoard(const WeightTable& t, Sensor s, int axis, int term = 
 // The body-axis noise of every board of one sensor and axis of a table.
 std::vector<AxisNoise> axisNoise(const WeightTable& t, Sensor s, int axis);
 
+// --- What the weights rest on (docs/fusion.md "What the weights rest on") --
+
+// Where a board channel's N, B and K come from: "fit", "readout" or "-" (not
+// determined), and whether the term is marked inconsistent (the fitted model
+// leaves the data's band where the term matters; Allan JSON "inconsistent",
+// docs/allan-json.md), with its note.
+struct ParamProvenance {
+  std::string channel;  // b1.gyr.x
+  std::string from[3];  // N, B, K
+  bool inconsistent[3] = {false, false, false};
+  std::string note[3];
+};
+// Every board gyroscope and accelerometer channel of a `rimu allan --json`
+// document, in its order; nothing for text that is not such a document.
+std::vector<ParamProvenance> parameterProvenance(const std::string& allan_json);
+// The terms a method's weights rest on (0 = N, 1 = B, 2 = K): paper N and B,
+// inverse-variance N, equal none.
+bool methodNeeds(Method m, int term);
+// "" when no term `method` rests on is marked inconsistent; else the sentence
+// "the paper weights rest on 2 parameter(s) marked inconsistent: b1.gyr.x N
+// (readout: ...); ..." that `rimu weights` refuses with (or warns with, given
+// --accept-readout).
+std::string inconsistentInputs(const std::vector<ParamProvenance>& p, Method method);
+
 }  // namespace rimu::fusion
