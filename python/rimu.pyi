@@ -110,7 +110,7 @@ class WeightsResult(TypedDict):
     warning: str
 
 def weights(
-    allan: _Path,
+    allan: Union[_Path, dict[str, Any]],
     method: Literal["paper", "inverse-variance", "equal"],
     mounting: _Path | None = None,
     batch: str = "",

@@ -73,18 +73,24 @@ py::dict bestDict(const WeightTable& t) {
   return out;
 }
 
-py::dict weights(const py::object& allanPath, const std::string& method,
+py::dict weights(const py::object& allan, const std::string& method,
                  const py::object& mountingPath, const std::string& batch,
                  const std::vector<std::string>& exclude, bool accept_readout) {
   auto fspath = [](const py::object& p) {
     return py::module_::import("os").attr("fspath")(p).cast<std::string>();
   };
-  const std::string path = fspath(allanPath);
   // `rimu weights`'s checks, in its order, with its messages.
   const Method chosen = take(parseMethod(method), "rimu weights: --");
-  const std::string text = take(readWholeFile(path), "rimu weights: ");
-  NoiseSet noise =
-      take(parseAllanJson(text, std::filesystem::path(path).filename().string()), "rimu weights: ");
+  // A path of a `rimu allan --json` document, or the document itself (a dict
+  // of channels with their noise_params(), e.g.).
+  const bool isDocument = py::isinstance<py::dict>(allan);
+  const std::string path = isDocument ? "the document" : fspath(allan);
+  const std::string text =
+      isDocument ? py::module_::import("json").attr("dumps")(allan).cast<std::string>()
+                 : take(readWholeFile(path), "rimu weights: ");
+  NoiseSet noise = take(
+      parseAllanJson(text, isDocument ? path : std::filesystem::path(path).filename().string()),
+      "rimu weights: ");
   Mounting mounting = Mounting::defaultCube(static_cast<int>(noise.boards.size()));
   if (!mountingPath.is_none()) {
     const std::string mp = fspath(mountingPath);
@@ -164,7 +170,9 @@ void bindWeights(py::module_& m) {
         py::arg("accept_readout") = false,
         R"doc(Fusion weights from Allan noise parameters (rimu weights).
 
-allan           path of a `rimu allan --json` document (docs/allan-json.md)
+allan           path of a `rimu allan --json` document (docs/allan-json.md), or such a
+                document as a dict: {"channels": [{"name": "b1.gyr.x", "rate_hz": 125,
+                **rimu.noise_params(...)}, ...]}
 method          "paper" (w ~ 1/(B N)), "inverse-variance" (w ~ 1/N^2) or "equal"
 mounting        path of a mounting file (docs/fusion.md); None: the reference cube
 batch           batch name stored in the table
