@@ -39,7 +39,8 @@ install(FILES ${CMAKE_SOURCE_DIR}/packaging/copyright DESTINATION ${CMAKE_INSTAL
 # The guides (user guide, troubleshooting, file formats, firmware, ...) with their images,
 # schemas and the firmware example; the example's header goes beside it so it builds from there.
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}
-        FILES_MATCHING PATTERN "*.md" PATTERN "*.schema.json" PATTERN "*.png" PATTERN "*.c")
+        FILES_MATCHING PATTERN "*.md" PATTERN "*.schema.json" PATTERN "*.png" PATTERN "*.c"
+        PATTERN "*.py")
 install(FILES ${CMAKE_SOURCE_DIR}/core/protocol/rimu_protocol.h
         DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
 
@@ -71,6 +72,12 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Qt loads the SQLite driver of the catalog (app/catalog) as a plugin, which
 # shlibdeps cannot see; the offscreen and xcb platform plugins come with libqt6gui6.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libqt6sql6-sqlite")
+# The Python module (python/, in /usr/lib/python3/dist-packages) is built for one python3
+# version (its ABI tag) and hands NumPy arrays out (Debian Python policy: the versioned range).
+if(RIMU_PYTHON)
+  math(EXPR rimu_python_next "${Python3_VERSION_MINOR} + 1")
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "${CPACK_DEBIAN_PACKAGE_DEPENDS}, python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}~), python3 (<< ${Python3_VERSION_MAJOR}.${rimu_python_next}), python3-numpy")
+endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "udev")
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.org/rimu")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)

@@ -10,7 +10,8 @@
 #      already because they are build dependencies. Set RIMU_CI_DPKG_INSTALL=1 on a throwaway
 #      machine (as root) to install it for real with `apt-get install ./rimu_*.deb` as well;
 #   4. `rimu --version` and `rimu-station --version` (offscreen) run from that prefix, plus a
-#      one-second simulate/decode round trip with the packaged rimu;
+#      one-second simulate/decode round trip with the packaged rimu; `import rimu` from the
+#      package's dist-packages and its example, when the tree builds the Python module;
 #   5. desktop-file-validate, appstreamcli validate --no-net and lintian (errors fail) over the
 #      unpacked files and the .deb, each when installed (packaging/install-deps.sh installs them).
 # Prints one line per step with its wall time in seconds.
@@ -41,7 +42,14 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 fi
 grep -q '^CMAKE_BUILD_TYPE:STRING=Release$' "$build/CMakeCache.txt" ||
   die "$build is not a Release tree: the package is built from release binaries"
-cmake --build "$build" --target rimu rimu-station rimu_packaging_files -j "$jobs"
+targets=(rimu rimu-station rimu_packaging_files)
+# the Python module, when the tree builds it (RIMU_PYTHON)
+python_module=0
+if grep -q '^RIMU_PYTHON:BOOL=ON$' "$build/CMakeCache.txt"; then
+  targets+=(rimu_python)
+  python_module=1
+fi
+cmake --build "$build" --target "${targets[@]}" -j "$jobs"
 step "release build"
 
 rm -f "$build"/rimu_*.deb
@@ -103,6 +111,20 @@ if command -v cc >/dev/null; then
     "$ex/firmware_example.c" -o "$prefix/firmware_example"
   "$prefix/firmware_example" "$prefix/w.bin" | grep '^weights: blob accepted, 6 boards' >/dev/null ||
     die "the packaged firmware example does not accept the packaged rimu's blob"
+fi
+# the Python module from the package's dist-packages (Debian's python3, docs/python.md), and
+# the packaged example with it
+if [ "$python_module" = 1 ]; then
+  site="$prefix/usr/lib/python3/dist-packages"
+  compgen -G "$site/rimu.cpython-*.so" >/dev/null || die "$deb does not contain the Python module"
+  [ -e "$site/rimu.pyi" ] || die "$deb does not contain /usr/lib/python3/dist-packages/rimu.pyi"
+  got=$(cd "$prefix" && PYTHONPATH="$site" /usr/bin/python3 -c \
+    'import rimu; r = rimu.read("one.rimu"); print(rimu.__version__, r["stats"]["frames"])')
+  [ "$got" = "$version 125" ] || die "import rimu from the package printed '$got', expected '$version 125'"
+  "$prefix/usr/bin/rimu" simulate --duration 60 --out "$prefix/sixty.rimu" >/dev/null
+  PYTHONPATH="$site" /usr/bin/python3 "$prefix/usr/share/doc/rimu/examples/allan_weights.py" \
+    "$prefix/sixty.rimu" --png "$prefix/allan.png" >/dev/null ||
+    die "the packaged example docs/examples/allan_weights.py failed"
 fi
 echo "package: $deb installed into $prefix: $out; Depends: $depends"
 step "dpkg -x, run from prefix"

@@ -31,6 +31,15 @@ add_custom_command(TARGET rimu_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/rimu.pyi
           ${RIMU_PYTHON_DIR}/rimu.pyi)
 
+# Debian's Python policy: public modules of Debian's python3 live in
+# /usr/lib/python3/dist-packages, extensions named with their ABI tag
+# (rimu.cpython-311-x86_64-linux-gnu.so, as pybind11 names it). The package
+# (packaging/Packaging.cmake, prefix /usr) depends on that python3 version.
+set(RIMU_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Install directory of the Python module, relative to the prefix")
+install(TARGETS rimu_python LIBRARY DESTINATION ${RIMU_PYTHON_INSTALL_DIR})
+install(FILES rimu.pyi DESTINATION ${RIMU_PYTHON_INSTALL_DIR})
+
 if(RIMU_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

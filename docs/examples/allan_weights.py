@@ -72,7 +72,11 @@ def main():
         print(f"wrote {a.png}")
 
     # Weights from the parameters, and what fusing the boards gains.
-    w = rimu.weights({"channels": channels}, a.method, accept_readout=True)
+    try:
+        w = rimu.weights({"channels": channels}, a.method, accept_readout=True)
+    except rimu.Error as e:  # e.g. a record too short for N: the line `rimu weights` prints
+        print(e, file=sys.stderr)
+        return 1
     if w["warning"]:
         print("warning:", w["warning"][:160], "...")
     per_deg_h = 180 / math.pi * 3600

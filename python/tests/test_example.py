@@ -41,6 +41,16 @@ def test_example_runs(static, tmp_path):
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_example_says_why_when_weights_are_refused(cli, tmp_path):
+    short = tmp_path / "one.rimu"
+    assert cli("simulate", "--duration", 1, "--out", short)[0] == 0
+    p = subprocess.run([sys.executable, str(EXAMPLE), str(short), "--png", str(tmp_path / "a.png")],
+                       capture_output=True, text=True, timeout=300, env=os.environ)
+    assert p.returncode == 1
+    assert p.stderr.startswith("rimu weights: inverse-variance weights need N of every board")
+    assert "Traceback" not in p.stderr
+
+
 def test_example_chain_gives_the_cli_weights(cli, static, tmp_path):
     allan, out = tmp_path / "allan.json", tmp_path / "w.json"
     assert cli("allan", static, "--json", allan)[0] == 0
