@@ -169,3 +169,27 @@ def test_gil_released_during_computation():
     t.join()
     # with the GIL held the whole computation, this loop could not tick while it ran
     assert len(ticks) > 20
+
+
+def stable32_table(path):
+    rows = []
+    for line in path.read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            af, tau, n, alpha, lo, dev, hi = line.split()
+            rows.append((int(af), float(tau), int(n), int(alpha), float(lo), float(dev), float(hi)))
+    return rows
+
+
+def test_stable32_pink_frequency_octave(data_dir):
+    """Stable32 1.60's octave OADEV table with its 68.3 % bounds (tests/data/allan-reference)."""
+    ref = data_dir / "allan-reference/pink_frequency"
+    y = read_column(ref / "pink_frequency.txt")
+    rows = stable32_table(ref / "s32_oadev_octave.txt")
+    r = rimu.allan(y, 1.0)
+    assert list(r["m"]) == [row[0] for row in rows]
+    assert list(r["n"]) == [row[2] for row in rows]
+    np.testing.assert_allclose(r["dev"], [row[5] for row in rows], rtol=1e-4)  # 5 printed digits
+    # Stable32's noise type at every tau, and its bounds (within 4.5e-4, core/allan/Confidence.h)
+    np.testing.assert_array_equal(r["alpha"], [row[3] for row in rows])
+    np.testing.assert_allclose(r["lo"], [row[4] for row in rows], rtol=6e-4)
+    np.testing.assert_allclose(r["hi"], [row[6] for row in rows], rtol=6e-4)
