@@ -11,6 +11,7 @@ pybind11_add_module(rimu_python MODULE
   src/Read.cpp
   src/Allan.cpp
   src/Weights.cpp
+  src/Simulate.cpp
 )
 set_target_properties(rimu_python PROPERTIES
   OUTPUT_NAME rimu

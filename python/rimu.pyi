@@ -117,3 +117,21 @@ def weights(
     exclude: Sequence[str] = [],
     accept_readout: bool = False,
 ) -> WeightsResult: ...
+
+class SimulateResult(TypedDict):
+    path: str
+    bytes: int
+    duration_s: float
+    rate_hz: float
+
+def simulate(
+    out: _Path | None = None,
+    profile: Literal["static", "turntable", "tumble", "flight"] = "static",
+    duration: float | None = None,
+    rate: float = 125.0,
+    latitude: float | None = None,
+    seed: int = 1,
+    faults: Sequence[str] = [],
+    config: _Path | None = None,
+    truth: _Path | None = None,
+) -> SimulateResult | bytes: ...

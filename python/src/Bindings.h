@@ -7,4 +7,5 @@ namespace rimu::python {
 void bindRead(pybind11::module_& m);     // Read.cpp: rimu.read
 void bindAllan(pybind11::module_& m);    // Allan.cpp: rimu.allan, rimu.noise_params
 void bindWeights(pybind11::module_& m);  // Weights.cpp: rimu.weights
+void bindSimulate(pybind11::module_& m);  // Simulate.cpp: rimu.simulate
 }  // namespace rimu::python

@@ -14,4 +14,5 @@ PYBIND11_MODULE(rimu, m) {
   rimu::python::bindRead(m);
   rimu::python::bindAllan(m);
   rimu::python::bindWeights(m);
+  rimu::python::bindSimulate(m);
 }
