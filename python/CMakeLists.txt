@@ -12,6 +12,7 @@ pybind11_add_module(rimu_python MODULE
   src/Allan.cpp
   src/Weights.cpp
   src/Simulate.cpp
+  src/Fuse.cpp
 )
 set_target_properties(rimu_python PROPERTIES
   OUTPUT_NAME rimu

@@ -135,3 +135,26 @@ def simulate(
     config: _Path | None = None,
     truth: _Path | None = None,
 ) -> SimulateResult | bytes: ...
+
+class FuseResult(TypedDict):
+    path: str
+    format: str
+    samples: int
+    fused: dict[str, Any]
+    events: dict[str, Any]
+    stats: dict[str, Any]
+
+def fuse(
+    path: _Path,
+    weights: _Path,
+    mounting: _Path | None = None,
+    lever_arm: bool = True,
+    fdi: bool = True,
+    false_alarm: float = 1e-09,
+    restore: float = 5.0,
+    format: Literal["auto", "rimu", "stim300", "st-datalog", "csv", "rimu-csv"] = "auto",
+    rate: float = 0.0,
+    csv_columns: str = "",
+    csv_units: str = "",
+    stim300_acc_range_g: int = 10,
+) -> FuseResult: ...

@@ -8,4 +8,5 @@ void bindRead(pybind11::module_& m);     // Read.cpp: rimu.read
 void bindAllan(pybind11::module_& m);    // Allan.cpp: rimu.allan, rimu.noise_params
 void bindWeights(pybind11::module_& m);  // Weights.cpp: rimu.weights
 void bindSimulate(pybind11::module_& m);  // Simulate.cpp: rimu.simulate
+void bindFuse(pybind11::module_& m);      // Fuse.cpp: rimu.fuse
 }  // namespace rimu::python

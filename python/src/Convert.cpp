@@ -99,6 +99,10 @@ std::string outOfRange(const std::string& command, const std::string& option, do
   return s.str();
 }
 
+std::string fspath(const py::object& p) {
+  return py::module_::import("os").attr("fspath")(p).cast<std::string>();
+}
+
 py::object toPython(const nlohmann::json& j) {
   switch (j.type()) {
     case nlohmann::json::value_t::null:

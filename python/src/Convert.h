@@ -141,6 +141,9 @@ std::string notOneOf(const std::string& command, const std::string& option,
 std::string outOfRange(const std::string& command, const std::string& option, double value,
                        double min, double max);
 
+// A path argument (str or os.PathLike) as text: os.fspath(p).
+std::string fspath(const py::object& p);
+
 // A JSON document as Python objects (dict, list, float, int, str, None).
 py::object toPython(const nlohmann::json& j);
 

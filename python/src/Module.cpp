@@ -15,4 +15,5 @@ PYBIND11_MODULE(rimu, m) {
   rimu::python::bindAllan(m);
   rimu::python::bindWeights(m);
   rimu::python::bindSimulate(m);
+  rimu::python::bindFuse(m);
 }

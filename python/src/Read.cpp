@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "Bindings.h"
+#include "Collector.h"
 #include "Convert.h"
 #include "formats/CsvDecoder.h"
 #include "formats/FormatDetect.h"
@@ -18,125 +19,6 @@
 namespace rimu::python {
 
 namespace {
-
-void put3(Column<double>& v, const Vec3& a) { v.append(a.begin(), a.end()); }
-
-// Every frame kept, column by column (frame-major rows, so each append is contiguous).
-class Collector : public FrameSink {
- public:
-  struct Boards {
-    size_t width = 0;  // boards per row: the most any frame had
-    Column<double> t_s, gyr, acc, mag, temp;
-    Column<uint64_t> t_us;
-    Column<uint32_t> seq;
-    Column<uint8_t> status;
-  } boards;
-  struct Stim {
-    Column<double> t_s, latency_s, gyr, acc, incl, temp, aux;
-    Column<uint32_t> seq;
-    Column<uint8_t> id, counter, gyr_status, acc_status, incl_status, gyr_inc, acc_inc;
-  } stim;
-  struct Ahrs {
-    Column<double> t_s, heading, pitch, roll, mag;
-    Column<uint32_t> seq;
-    Column<uint8_t> status;
-  } ahrs;
-  struct Imu {
-    Column<double> t_s, gyr, acc, mag, temp;
-    Column<uint64_t> index;
-  } imu;
-  struct Fused {
-    Column<double> t_s, gyr, acc, mag;
-    Column<uint32_t> seq, used;
-  } fused;
-  std::optional<DeviceInfo> info;
-  std::vector<DeviceEvent> events;
-
-  void onDeviceInfo(const DeviceInfo& i) override {
-    if (!info) info = i;
-  }
-  void onSensorFrame(const SensorFrame& f) override {
-    Boards& b = boards;
-    if (static_cast<size_t>(f.n_boards) > b.width) widen(static_cast<size_t>(f.n_boards));
-    b.t_s.push_back(f.t_s);
-    b.t_us.push_back(f.t_us);
-    b.seq.push_back(f.seq);
-    for (size_t k = 0; k < b.width; ++k) {
-      const BoardSample& s = f.boards[k];
-      const bool there = k < static_cast<size_t>(f.n_boards);
-      put3(b.gyr, there ? s.gyr_radps : kNaN3);
-      put3(b.acc, there ? s.acc_mps2 : kNaN3);
-      put3(b.mag, there ? s.mag_uT : kNaN3);
-      b.temp.push_back(there ? s.temp_degC : kNaN);
-      b.status.push_back(there ? s.status : 0);
-    }
-  }
-  void onStimSample(const StimSample& s) override {
-    Stim& d = stim;
-    d.t_s.push_back(s.t_s);
-    d.seq.push_back(s.seq);
-    d.id.push_back(s.id);
-    d.counter.push_back(s.counter);
-    d.latency_s.push_back(s.latency_s);
-    put3(d.gyr, s.gyr);
-    put3(d.acc, s.acc);
-    put3(d.incl, s.incl);
-    d.temp.append(s.temp_degC.begin(), s.temp_degC.end());
-    d.aux.push_back(s.aux);
-    d.gyr_status.push_back(s.gyr_status);
-    d.acc_status.push_back(s.acc_status);
-    d.incl_status.push_back(s.incl_status);
-    d.gyr_inc.push_back(s.gyr_output == StimOutput::Increment ? 1 : 0);
-    d.acc_inc.push_back(s.acc_output == StimOutput::Increment ? 1 : 0);
-  }
-  void onAhrsSample(const AhrsSample& a) override {
-    ahrs.t_s.push_back(a.t_s);
-    ahrs.seq.push_back(a.seq);
-    ahrs.heading.push_back(a.heading_deg);
-    ahrs.pitch.push_back(a.pitch_deg);
-    ahrs.roll.push_back(a.roll_deg);
-    put3(ahrs.mag, a.mag_uT);
-    ahrs.status.push_back(a.status);
-  }
-  void onImuSample(const ImuSample& s) override {
-    imu.t_s.push_back(s.t_s);
-    imu.index.push_back(s.index);
-    put3(imu.gyr, s.gyr_radps);
-    put3(imu.acc, s.acc_mps2);
-    put3(imu.mag, s.mag_uT);
-    imu.temp.push_back(s.temp_degC);
-  }
-  void onFusedSample(const FusedSample& s) override {
-    fused.t_s.push_back(s.t_s);
-    fused.seq.push_back(s.seq);
-    put3(fused.gyr, s.gyr_radps);
-    put3(fused.acc, s.acc_mps2);
-    put3(fused.mag, s.mag_uT);
-    for (const auto& sensor : s.used) fused.used.append(sensor.begin(), sensor.end());
-  }
-  void onEvent(const DeviceEvent& e) override { events.push_back(e); }
-
- private:
-  // A frame with more boards than the rows so far: re-lay the rows at the new width.
-  void widen(size_t w) {
-    Boards& b = boards;
-    const size_t rows = b.t_s.size(), old = b.width;
-    auto relay = [&](auto& v, size_t per, auto fill) {
-      v.resize(rows * w * per, fill);
-      auto* p = v.data();
-      for (size_t r = rows; r-- > 0;) {  // from the last row: nothing is overwritten unread
-        std::copy_backward(p + r * old * per, p + (r + 1) * old * per, p + r * w * per + old * per);
-        std::fill(p + r * w * per + old * per, p + (r + 1) * w * per, fill);
-      }
-    };
-    relay(b.gyr, 3, kNaN);
-    relay(b.acc, 3, kNaN);
-    relay(b.mag, 3, kNaN);
-    relay(b.temp, 1, kNaN);
-    relay(b.status, 1, uint8_t{0});
-    b.width = w;
-  }
-};
 
 py::ssize_t ss(size_t n) { return static_cast<py::ssize_t>(n); }
 
@@ -205,18 +87,6 @@ py::dict imuDict(Collector::Imu&& s) {
   return d;
 }
 
-py::dict fusedDict(Collector::Fused&& f) {
-  const py::ssize_t n = ss(f.t_s.size());
-  py::dict d;
-  d["t_s"] = toArray(std::move(f.t_s));
-  d["seq"] = toArray(std::move(f.seq));
-  d["gyr_radps"] = toArray(std::move(f.gyr), {n, 3});
-  d["acc_mps2"] = toArray(std::move(f.acc), {n, 3});
-  d["mag_uT"] = toArray(std::move(f.mag), {n, 3});
-  d["used"] = toArray(std::move(f.used), {n, 3, 3});
-  return d;
-}
-
 py::dict infoDict(const DeviceInfo& i) {
   py::dict d;
   d["rate_hz"] = i.rate_hz;
@@ -261,27 +131,14 @@ py::dict statsDict(const DecodeStats& s) {
 py::dict read(const py::object& pathLike, const std::string& format, double rate,
               const std::string& csv_columns, const std::string& csv_units,
               int stim300_acc_range_g) {
-  const std::string path = py::module_::import("os").attr("fspath")(pathLike).cast<std::string>();
-  // The input options in `rimu decode`'s order, with its messages (app/cli/InputFile.cpp).
-  auto fmt = formats::parseFormat(format);
-  if (!fmt) raise(notOneOf("decode", "--format", format, formats::formatChoices()));
-  formats::DecoderOptions opt;
-  if (stim300_acc_range_g < 5 || stim300_acc_range_g > 80)
-    raise(outOfRange("decode", "--stim300-acc-range", stim300_acc_range_g, 5, 80));
-  if (stim300_acc_range_g != 5 && stim300_acc_range_g != 10 && stim300_acc_range_g != 30 &&
-      stim300_acc_range_g != 80)
-    raise("rimu decode: --stim300-acc-range must be 5, 10, 30 or 80 (g)");
-  opt.stim300.acc_range_g = stim300_acc_range_g;
-  if (!std::isfinite(rate) || rate < 0 || rate > 1e7)
-    raise(outOfRange("decode", "--rate", rate, 0, 1e7));
-  opt.csv = take(CsvDecoder::makeOptions(csv_columns, csv_units, rate), "rimu decode: ");
-
+  const std::string path = fspath(pathLike);
+  const auto fmt = inputOptions("decode", format, rate, csv_columns, csv_units, stim300_acc_range_g);
   Collector sink;
   std::optional<Error> error;
   std::optional<record::RecordingReader> reader;
   {
     py::gil_scoped_release release;
-    auto r = record::RecordingReader::open(path, *fmt, opt);
+    auto r = record::RecordingReader::open(path, fmt.first, fmt.second);
     if (!r) {
       error = Error{"rimu decode: " + r.error().message};
     } else {
@@ -341,6 +198,41 @@ py::dict read(const py::object& pathLike, const std::string& format, double rate
 }
 
 }  // namespace
+
+std::pair<formats::Format, formats::DecoderOptions> inputOptions(const std::string& command,
+                                                               const std::string& format,
+                                                               double rate,
+                                                               const std::string& csv_columns,
+                                                               const std::string& csv_units,
+                                                               int stim300_acc_range_g) {
+  auto fmt = formats::parseFormat(format);
+  if (!fmt) raise(notOneOf(command, "--format", format, formats::formatChoices()));
+  formats::DecoderOptions opt;
+  if (stim300_acc_range_g < 5 || stim300_acc_range_g > 80)
+    raise(outOfRange(command, "--stim300-acc-range", stim300_acc_range_g, 5, 80));
+  if (stim300_acc_range_g != 5 && stim300_acc_range_g != 10 && stim300_acc_range_g != 30 &&
+      stim300_acc_range_g != 80)
+    raise("rimu " + command + ": --stim300-acc-range must be 5, 10, 30 or 80 (g)");
+  opt.stim300.acc_range_g = stim300_acc_range_g;
+  if (!std::isfinite(rate) || rate < 0 || rate > 1e7)
+    raise(outOfRange(command, "--rate", rate, 0, 1e7));
+  opt.csv = take(CsvDecoder::makeOptions(csv_columns, csv_units, rate), "rimu " + command + ": ");
+
+  return {*fmt, opt};
+}
+
+py::dict fusedDict(Collector::Fused&& f) {
+  auto ss = [](size_t n) { return static_cast<py::ssize_t>(n); };
+  const py::ssize_t n = ss(f.t_s.size());
+  py::dict d;
+  d["t_s"] = toArray(std::move(f.t_s));
+  d["seq"] = toArray(std::move(f.seq));
+  d["gyr_radps"] = toArray(std::move(f.gyr), {n, 3});
+  d["acc_mps2"] = toArray(std::move(f.acc), {n, 3});
+  d["mag_uT"] = toArray(std::move(f.mag), {n, 3});
+  d["used"] = toArray(std::move(f.used), {n, 3, 3});
+  return d;
+}
 
 void bindRead(py::module_& m) {
   m.def("read", &read, py::arg("path"), py::arg("format") = "auto", py::arg("rate") = 0.0,

@@ -27,10 +27,6 @@ namespace rimu::python {
 
 namespace {
 
-std::string fspath(const py::object& p) {
-  return py::module_::import("os").attr("fspath")(p).cast<std::string>();
-}
-
 py::object simulate(const py::object& outPath, const std::string& profile,
                     const std::optional<double>& duration, double rate,
                     const std::optional<double>& latitude, long long seed,

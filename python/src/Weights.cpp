@@ -76,9 +76,6 @@ py::dict bestDict(const WeightTable& t) {
 py::dict weights(const py::object& allan, const std::string& method,
                  const py::object& mountingPath, const std::string& batch,
                  const std::vector<std::string>& exclude, bool accept_readout) {
-  auto fspath = [](const py::object& p) {
-    return py::module_::import("os").attr("fspath")(p).cast<std::string>();
-  };
   // `rimu weights`'s checks, in its order, with its messages.
   const Method chosen = take(parseMethod(method), "rimu weights: --");
   // A path of a `rimu allan --json` document, or the document itself (a dict
