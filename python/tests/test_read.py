@@ -100,3 +100,27 @@ def test_arrays_own_their_memory(recording):
         rimu.read(recording)
     np.testing.assert_array_equal(gyr, expect)
     assert gyr.flags["C_CONTIGUOUS"]
+
+
+def test_more_boards_later_widens_the_rows(cli, tmp_path):
+    """A stream whose later frames carry more boards (two recordings joined): the earlier rows
+    are re-laid at the new width with NaN, nothing of either part is lost."""
+    rc, config, err = cli("simulate", "--print-config")
+    assert rc == 0, err
+    cfg = json.loads(config)
+    cfg["boards"] = cfg["boards"][:3]
+    (tmp_path / "three.json").write_text(json.dumps(cfg))
+    three, six, both = tmp_path / "three.rimu", tmp_path / "six.rimu", tmp_path / "both.rimu"
+    assert cli("simulate", "--config", tmp_path / "three.json", "--duration", 2, "--out", three)[0] == 0
+    assert cli("simulate", "--duration", 2, "--seed", 2, "--out", six)[0] == 0
+    both.write_bytes(three.read_bytes() + six.read_bytes())
+    a, b, c = (rimu.read(p)["boards"] for p in (three, six, both))
+    n = len(a["t_s"])
+    assert a["gyr_radps"].shape == (n, 3, 3) and c["gyr_radps"].shape == (n + len(b["t_s"]), 6, 3)
+    assert c["ids"] == b["ids"]
+    for key in ("gyr_radps", "acc_mps2", "mag_uT", "temp_degC"):
+        np.testing.assert_array_equal(c[key][:n, :3], a[key], err_msg=key)
+        assert np.isnan(c[key][:n, 3:]).all(), key
+        np.testing.assert_array_equal(c[key][n:], b[key], err_msg=key)
+    np.testing.assert_array_equal(c["status"][:n, :3], a["status"])
+    assert (c["status"][:n, 3:] == 0).all()
