@@ -5,8 +5,8 @@
 #                    demo device (without a display: rimu monitor --demo)
 #   ./run.sh test    install what is missing, build the release tree (gcc, as demo does, tests
 #                    included) and the CI tree (clang, ASan+UBSan, fuzzers, -Werror), run every
-#                    test in the CI tree and the unit tests in the release tree, then package the
-#                    release tree, install it (into a temporary prefix), run and lint it
+#                    test in the CI tree and the unit and Python tests in the release tree, then
+#                    package the release tree, install it (into a temporary prefix), run and lint it
 #   ./run.sh package the package step alone (packaging/ci-package.sh)
 #   ./run.sh build   release build only
 #   ./run.sh bench   release build, then every benchmark
@@ -51,9 +51,10 @@ case "$what" in
     cmake --build --preset ci -j "$jobs"
     stamp "ci tests"
     ctest --preset ci -j "$jobs" "$@"
-    # 3. The release tree's unit tests: gcc at -O2 without sanitizers is what users run.
-    stamp "release unit tests"
-    ctest --preset release -L unit -j "$jobs"
+    # 3. The release tree's unit tests: gcc at -O2 without sanitizers is what users run; and the
+    #    Python module's tests (label python; the sanitizer tree does not build the module).
+    stamp "release unit and python tests"
+    ctest --preset release -L 'unit|python' -j "$jobs"
     # 4. The Debian package from that release tree: cpack, unpacked into a temporary prefix, run,
     #    validated and linted (packaging/ci-package.sh; RIMU_SKIP_PACKAGE=1 leaves it out).
     stamp "package"
