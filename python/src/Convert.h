@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// What every binding of the module shares: rimu.Error (raised with the
+// one-line message the CLI prints for the same bad input), NumPy arrays that
+// take over a std::vector's memory (no copy), the CLI's option-error
+// sentences, and JSON documents handed to Python as dicts.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cstdlib>
+#include <new>
+#include <nlohmann/json.hpp>
+#include <type_traits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/Result.h"
+
+namespace rimu::python {
+
+namespace py = pybind11;
+
+// rimu.Error (a ValueError). Registered by the module's init.
+void registerError(py::module_& m);
+[[noreturn]] void raise(const std::string& message);
+template <class T>
+T take(Result<T>&& r) {
+  if (!r) raise(r.error().message);
+  return std::move(*r);
+}
+template <class T>
+T take(Result<T>&& r, const std::string& prefix) {
+  if (!r) raise(prefix + r.error().message);
+  return std::move(*r);
+}
+
+// A NumPy array owning `v`'s memory (moved; freed when the array dies), of
+// `shape` (its product must be v.size()). Needs the GIL.
+template <class T>
+py::array_t<T> toArray(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
+  auto* owned = new std::vector<T>(std::move(v));
+  py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(std::move(shape), owned->data(), owner);
+}
+template <class T>
+py::array_t<T> toArray(std::vector<T>&& v) {
+  const auto n = static_cast<py::ssize_t>(v.size());
+  return toArray(std::move(v), {n});
+}
+
+// Memory for a Column: on Linux anonymous mappings grown by mremap, which
+// moves pages instead of copying them (realloc copies blocks below glibc's
+// mmap threshold, which rises to 32 MiB once large blocks are freed); the
+// pages are filled in as they are written. Elsewhere malloc/realloc.
+void* growBlock(void* p, size_t old_bytes, size_t new_bytes);  // p may be null; throws bad_alloc
+void freeBlock(void* p, size_t bytes);
+// Gives back the pages after `new_bytes` (shrinks in place); returns the size kept.
+size_t shrinkBlock(void* p, size_t old_bytes, size_t new_bytes);
+
+// A growing column of trivially copyable values, written once and handed to
+// NumPy without a copy by toArray.
+template <class T>
+class Column {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  Column() = default;
+  Column(const Column&) = delete;
+  Column& operator=(const Column&) = delete;
+  ~Column() { freeBlock(p_, cap_ * sizeof(T)); }
+  size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  const T& front() const { return p_[0]; }
+  T* data() { return p_; }
+  void push_back(T v) {
+    if (n_ == cap_) grow(n_ + 1);
+    p_[n_++] = v;
+  }
+  template <class It>
+  void append(It first, It last) {
+    const size_t k = static_cast<size_t>(last - first);
+    if (n_ + k > cap_) grow(n_ + k);
+    for (size_t i = 0; i < k; ++i) p_[n_ + i] = static_cast<T>(first[i]);
+    n_ += k;
+  }
+  void resize(size_t n, T fill) {
+    if (n > cap_) grow(n);
+    for (size_t i = n_; i < n; ++i) p_[i] = fill;
+    n_ = n;
+  }
+  // The memory and its size in bytes, given away (to freeBlock); the
+  // capacity beyond size() goes back to the system first.
+  std::pair<T*, size_t> release() {
+    std::pair<T*, size_t> r{p_, shrinkBlock(p_, cap_ * sizeof(T), n_ * sizeof(T))};
+    p_ = nullptr;
+    n_ = cap_ = 0;
+    return r;
+  }
+
+ private:
+  void grow(size_t need) {
+    size_t cap = cap_ ? cap_ : (size_t{64} << 10) / sizeof(T);
+    while (cap < need) cap *= 2;
+    p_ = static_cast<T*>(growBlock(p_, cap_ * sizeof(T), cap * sizeof(T)));
+    cap_ = cap;
+  }
+  T* p_ = nullptr;
+  size_t n_ = 0, cap_ = 0;
+};
+
+template <class T>
+py::array_t<T> toArray(Column<T>&& c, std::vector<py::ssize_t> shape) {
+  if (c.empty()) return py::array_t<T>(std::move(shape));
+  const auto [p, bytes] = c.release();
+  struct Block {
+    void* p;
+    size_t bytes;
+  };
+  py::capsule owner(new Block{p, bytes}, [](void* b) {
+    auto* block = static_cast<Block*>(b);
+    freeBlock(block->p, block->bytes);
+    delete block;
+  });
+  return py::array_t<T>(std::move(shape), p, owner);
+}
+template <class T>
+py::array_t<T> toArray(Column<T>&& c) {
+  const auto n = static_cast<py::ssize_t>(c.size());
+  return toArray(std::move(c), {n});
+}
+
+// A number as the user would have typed it on the command line: the shortest
+// text that reads back to the same double ("1", "0.5", "1e+20").
+std::string shortest(double v);
+
+// The CLI's option errors (app/cli/Args.cpp), word for word, so a Python
+// caller sees the sentence `rimu COMMAND --OPTION VALUE` prints.
+std::string notOneOf(const std::string& command, const std::string& option,
+                     const std::string& value, const std::vector<std::string>& allowed);
+std::string outOfRange(const std::string& command, const std::string& option, double value,
+                       double min, double max);
+
+// A path argument (str or os.PathLike) as text: os.fspath(p).
+std::string fspath(const py::object& p);
+
+// A JSON document as Python objects (dict, list, float, int, str, None).
+py::object toPython(const nlohmann::json& j);
+
+}  // namespace rimu::python
