@@ -78,7 +78,9 @@ if(RIMU_PYTHON)
   math(EXPR rimu_python_next "${Python3_VERSION_MINOR} + 1")
   set(CPACK_DEBIAN_PACKAGE_DEPENDS "${CPACK_DEBIAN_PACKAGE_DEPENDS}, python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}~), python3 (<< ${Python3_VERSION_MAJOR}.${rimu_python_next}), python3-numpy")
 endif()
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "udev")
+# The PostgreSQL driver for a lab's shared catalog (docs/catalog.md); a single bench needs
+# only SQLite, and without the driver a postgresql:// location says so in one line.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "udev, libqt6sql6-psql")
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.org/rimu")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
