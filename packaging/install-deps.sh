@@ -25,6 +25,8 @@ packages=(
   # the lab catalog (issue 22): Qt's PostgreSQL driver; PostgreSQL 15 for the throwaway test
   # cluster (tests/support/pg-cluster); GNU parallel for the batch-characterization test
   libqt6sql6-psql postgresql parallel
+  # and a throwaway single-node Slurm for the job-array test (tests/support/slurm-cluster)
+  slurm-wlm munge
   # the Python module rimu (python/, docs/python.md): pybind11 and the Python headers to build
   # it, pytest for its tests (ctest -L python)
   python3-dev pybind11-dev python3-pybind11 python3-pytest

@@ -3,17 +3,22 @@
 // docs/catalog.md "Batch characterization"): six simulated recordings
 // characterized by docs/examples/characterize-parallel.sh (GNU parallel, two
 // jobs at a time) into the PostgreSQL catalog of the test cluster, and by
-// docs/examples/characterize-array.sbatch run as the six tasks of a Slurm
-// array would run it (SLURM_ARRAY_TASK_ID 0..5; no Slurm daemon here) into
-// SQLite; each catalog must equal a sequential run's, value for value. Run
-// again, both measure and import nothing twice; a bad recording fails its
-// own job only, with exit 1, and an unreachable catalog with 75 (retry).
+// docs/examples/characterize-array.sbatch, both submitted to a real
+// single-node Slurm (tests/support/slurm-cluster: slurmctld, slurmd and munge
+// of Debian's slurm-wlm, started in about a second) as a six-task array, two
+// at a time, into PostgreSQL, and run as its tasks would be run
+// (SLURM_ARRAY_TASK_ID 0..5) into SQLite; each catalog must equal a
+// sequential run's, value for value. Run again, they measure and import
+// nothing twice; a bad recording fails its own job only, with exit 1, and an
+// unreachable catalog with 75 (retry).
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <QScopeGuard>
 #include <QTest>
+#include <QCoreApplication>
 #include <map>
 #include <tuple>
 
@@ -126,6 +131,40 @@ class TestBatchCharacterize : public QObject {
     QCOMPARE(n, kRecordings);
   }
 
+  // A real Slurm: `sbatch --array=0-5%2 --wait` of the example script.
+  void slurmArrayJobIntoPostgresqlEqualsTheSequentialRun() {
+    const QString script = QStringLiteral(RIMU_SOURCE_DIR "/tests/support/slurm-cluster");
+    const QString dir = tmp_.filePath("slurm");
+    // Ports of this run's own (another tree's test may run beside it).
+    const QString port = QString::number(20000 + 2 * (QCoreApplication::applicationPid() % 10000));
+    auto up = rimu::test::runProgram(script, {"start", dir, port});
+    if (up.exitCode == 77) QSKIP(qPrintable("no Slurm here: " + up.err.trimmed()));
+    QVERIFY2(up.exitCode == 0, qPrintable(up.err));
+    const auto down = qScopeGuard([&] { rimu::test::runProgram(script, {"stop", dir}); });
+    QVERIFY(rimu::test::pgResetSchema(pg_));
+    QFile list(tmp_.filePath("slurm-list.txt"));
+    QVERIFY(list.open(QIODevice::WriteOnly));
+    for (int i = 1; i <= kRecordings; ++i) list.write((rec(i) + "\n").toUtf8());
+    list.close();
+    QVERIFY(QDir().mkpath(tmp_.filePath("slurm-logs")));
+    const QMap<QString, QString> env{{"SLURM_CONF", up.out.trimmed()}};
+    for (int pass = 0; pass < 2; ++pass) {  // submitted again: nothing twice
+      auto r = runScript("sbatch",
+                         {"--wait", "--array=0-" + QString::number(kRecordings - 1) + "%2",
+                          "--chdir", tmp_.filePath("slurm-logs"), kExamples + "characterize-array.sbatch",
+                          list.fileName(), tmp_.filePath("slurm-out"), pg_, "LAB"},
+                         env);
+      QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
+      int n = 0;
+      QVERIFY(contents(pg_, &n) == reference_);
+      QCOMPARE(n, kRecordings);
+    }
+    // One log per task and submission, as the script's #SBATCH --output names it.
+    QCOMPARE(QDir(tmp_.filePath("slurm-logs")).entryList({"rimu-characterize-*.log"}).size(),
+             2 * kRecordings);
+  }
+
+  // The array script without Slurm, task by task (what a user can try on a laptop).
   void slurmArrayTasksEqualTheSequentialRun() {
     QFile list(tmp_.filePath("list.txt"));
     QVERIFY(list.open(QIODevice::WriteOnly));
