@@ -86,7 +86,13 @@ int importInto(const std::string& db, const std::string& batch, const std::strin
   auto files = catalog::loadSession(dir);
   if (!files) return fail("rimu characterize: --catalog: " + files.error().message);
   auto cat = catalog::Catalog::open(QString::fromStdString(db));
-  if (!cat) return fail("rimu characterize: --catalog: " + cat.error().message, kRetry);
+  if (!cat) {
+    // Only a connection that failed is worth a retry; a refusal (a newer
+    // schema, a password in the URL, not a catalog) stays one: exit 1, or a
+    // scheduler would requeue the job for ever.
+    const bool unreachable = cat.error().message.find(": cannot open: ") != std::string::npos;
+    return fail("rimu characterize: --catalog: " + cat.error().message, unreachable ? kRetry : 1);
+  }
   catalog::ImportOptions opt;
   opt.batch = batch;
   opt.kind = "characterization";

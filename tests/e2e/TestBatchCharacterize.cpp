@@ -208,6 +208,12 @@ class TestBatchCharacterize : public QObject {
     QVERIFY2(last.startsWith("rimu characterize: --catalog: catalog postgresql://nobody@") &&
                  last.contains("cannot open"),
              qPrintable(r.err));
+    // A refusal is no reason to retry: exit 1 (a password in the URL, say).
+    r = runCli({"characterize", "--input", rec(1), "--duration", "20", "--no-warmup", "--quiet",
+                "--out", tmp_.filePath("retry"), "--catalog", "postgresql://u:s3cret@/rimu?host=/nowhere",
+                "--batch", "LAB"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("pgpass") && !r.err.contains("s3cret"), qPrintable(r.err));
     // The retry, once the catalog is there, imports without measuring again.
     r = runCli({"characterize", "--input", rec(1), "--duration", "20", "--no-warmup", "--out",
                 tmp_.filePath("retry"), "--catalog", tmp_.filePath("retry.sqlite"), "--batch",
