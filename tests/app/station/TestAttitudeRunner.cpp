@@ -69,9 +69,15 @@ class TestAttitudeRunner : public QObject {
     QVERIFY2(s.stats[0].std < 0.5, "heading STD against the AHRS");
     QVERIFY2(s.stats[0].rmse < 3, "heading RMSE against the AHRS");
     QVERIFY2(s.stats[1].rmse < 1.0 && s.stats[2].rmse < 1.0, "pitch/roll RMSE against the AHRS");
-    // Converged: the newest estimate is near the reference.
-    QVERIFY(std::abs(attitude::wrap180(s.est_deg[0] - s.ref_deg[0])) < 3);
-    QVERIFY(std::abs(s.est_deg[1] - s.ref_deg[1]) < 3);
+    // Converged: the newest differences (estimate at the reference's time
+    // stamp: the last plot bucket's extremes) are small. Not est_deg against
+    // ref_deg: those are the newest of each, at instants that differ by as
+    // much as the pipeline's queues on a loaded machine (seen once in 15 runs
+    // under load, in the middle of a turn).
+    QVERIFY(s.plot_diff_deg[0].size() >= 2);
+    for (size_t k : {size_t(0), size_t(1)})
+      for (size_t i = s.plot_diff_deg[k].size() - 2; i < s.plot_diff_deg[k].size(); ++i)
+        QVERIFY2(std::abs(s.plot_diff_deg[k][i]) < 3, qPrintable(QString::number(s.plot_diff_deg[k][i])));
     // Plots and distributions: mean fused and the best board (a posteriori).
     QVERIFY(!s.plot_t_s.empty() && s.plot_t_s.size() <= AttitudeRunner::kMaxPlotPoints);
     QCOMPARE(s.plot_est_deg[0].size(), s.plot_t_s.size());
