@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "attitude/Eskf.h"
+#include "attitude/Smoother.h"
 
 namespace {
 
@@ -71,8 +72,29 @@ void BM_EskfPredict(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations()));
 }
 
+// The offline smoother (rimu attitude --smooth): the forward filter with its
+// trace recorded, then the backward pass, over the 10 000 moving samples;
+// items = samples, so the figure is the whole cost per sample.
+void BM_SmootherMoving(benchmark::State& state) {
+  const Seq& s = sequence(true);
+  for (auto _ : state) {
+    rimu::attitude::Eskf f;
+    f.setTrace(true);
+    rimu::attitude::RtsSmoother sm;
+    for (size_t i = 0; i < s.gyr.size(); ++i) {
+      f.step(0.005, s.gyr[i], s.acc[i], s.mag[i]);
+      sm.record(double(i) * 0.005, f);
+    }
+    sm.smooth();
+    benchmark::DoNotOptimize(sm.q_nb(0));
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(s.gyr.size()));
+  state.counters["bytes_per_sample"] = double(rimu::attitude::RtsSmoother::bytesPerSample());
+}
+
 }  // namespace
 
+BENCHMARK(BM_SmootherMoving)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EskfStepMoving);
 BENCHMARK(BM_EskfStepStatic);
 BENCHMARK(BM_EskfStepNoMag);

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // rimu attitude: one IMU of a recording (or the fused cube, fused on the fly)
 // through the ESKF (core/attitude/Eskf.h); one estimate per input sample.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <numbers>
@@ -62,12 +64,38 @@ const std::vector<OptionSpec> kSpecs = withInputOptions({
      "fused cube predicted with --weights) sets the filter's process noise"},
     {"--acc-noise", "D", "gravity-update noise density [m/s^2/sqrt(Hz)] (default 0.5)"},
     {"--mag-noise", "D", "heading-update noise density [rad/sqrt(Hz)] (default 0.5)"},
+    {"--smooth", "",
+     "offline: Rauch-Tung-Striebel smoother (forward filter, then a backward pass), so every "
+     "sample's attitude uses the samples after it too; runs longer than --smooth-window + 600 s "
+     "are smoothed in overlapping blocks"},
+    {"--smooth-window", "S",
+     "with --smooth: block length [s] (default 1800; each block also sees the next 600 s or a "
+     "third of S, whichever is less; memory about 1 KB per sample held)"},
+    {"--set", "NAME=VALUE",
+     "set any filter parameter of docs/attitude.md (SI; repeatable), e.g. --set "
+     "mag_noise_rad_rthz=0.3",
+     true},
     {"--scale-noise", "K", "rate-proportional gyro noise [1/sqrt(Hz)] (default 0.005)"},
 });
 
 }  // namespace
 
 namespace {
+
+// --set NAME=VALUE, repeatable: any numeric EskfParams field, after every other option.
+Status applySets(const Args& args, attitude::EskfParams& p) {
+  for (const auto& kv : args.all("--set")) {
+    const auto eq = kv.find('=');
+    const std::string value = eq == std::string::npos ? std::string() : kv.substr(eq + 1);
+    char* end = nullptr;
+    const double v = value.empty() ? 0 : std::strtod(value.c_str(), &end);
+    if (value.empty() || end == nullptr || *end != '\0')
+      return Error{"rimu attitude: --set \"" + kv + "\": expected NAME=NUMBER"};
+    if (auto st = p.set(kv.substr(0, eq), v); !st)
+      return Error{"rimu attitude: --set: " + st.error().message};
+  }
+  return okStatus();
+}
 
 int runAttitude(const Args& args) {
   if (!args.positional().empty())
@@ -115,6 +143,7 @@ int runAttitude(const Args& args) {
     p.latitude_rad = *lat * kDeg;
     p.earth_rate = true;
   }
+  if (auto st = applySets(args, p); !st) return fail(st.error().message, 2);
   if (auto st = p.validate(); !st) return fail("rimu attitude: " + st.error().message, 2);
 
   const auto wPath = args.get("--weights");
@@ -173,11 +202,17 @@ int runAttitude(const Args& args) {
     } else if (gn) {
       noiseFrom = "the defaults (" + gn->from + " has no gyro ARW)";
     }
+    if (auto st = applySets(args, p); !st) return fail(st.error().message, 2);
     if (auto st = p.validate(); !st) return fail("rimu attitude: " + st.error().message, 2);
   } else if (args.has("--allan")) {
     return fail("rimu attitude: give either --noise or --allan, not both", 2);
   }
   feeder = std::make_unique<attitude::AttitudeFeeder>(p, source, mounting);
+  if (args.has("--smooth-window") && !args.has("--smooth"))
+    return fail("rimu attitude: --smooth-window needs --smooth", 2);
+  auto smoothWin = args.number("--smooth-window", 1800, 1, 1e7);
+  if (!smoothWin) return fail(smoothWin.error().message, 2);
+  feeder->setSmoothing(args.has("--smooth"), *smoothWin, std::min(600.0, *smoothWin / 3));
   if (table && source == "fused") {
     auto f = fusion::Fuser::create(mounting, *table, {}, feeder.get());
     if (!f) return fail("rimu attitude: " + f.error().message);
@@ -229,6 +264,7 @@ int runAttitude(const Args& args) {
   FrameSink* sink = withCalibration(*boardCal, mounting, &is, calHolder);
   if (auto st = input->decodeInto(*sink); !st) return fail(st.error().message);
   if (fuser) fuser->finish();
+  feeder->finish();
   if (std::fflush(f) != 0 || std::ferror(f))
     return fail("rimu attitude: cannot write " + *outPath + ": " + std::strerror(errno));
   const std::string name = input->path();

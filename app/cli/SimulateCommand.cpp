@@ -43,6 +43,11 @@ const std::vector<OptionSpec> kSpecs = {
      "inject a fault: BOARD[.SENSOR[.AXIS]]:KIND@T_S[+DUR_S][:VALUE], KIND stuck, spike, dropout, "
      "bias-step, noise; e.g. b3.gyr.z:stuck@600",
      true},
+    {"--disturb", "SPEC",
+     "disturb the environment (every sensor; the truth stays): KIND@T_S[+DUR_S][:VALUE[,VALUE2]], "
+     "KIND tap (peak g[,taps/s]), vibration (g[,Hz]), magnet (uT, fixed, magnetic east), "
+     "attached-magnet (uT, body x), field-drift (deg); e.g. magnet@50+20:30 (docs/simulator.md)",
+     true},
     {"--truth", "FILE", "write the true attitude: t_s,qw,qx,qy,qz,heading,pitch,roll (deg)"},
     {"--out", "FILE", "write the byte stream to FILE as fast as possible"},
     {"--pty", "", "serve the stream on a new pseudo-terminal in real time; prints its path"},
@@ -173,6 +178,7 @@ int runSimulate(const Args& args) {
   if (!seed) return fail(seed.error().message, 2);
   opt.seed = uint64_t(*seed);
   opt.faults = args.all("--fault");
+  opt.disturbances = args.all("--disturb");
   auto speed = args.number("--speed", 1, 1e-3, 1e4);
   if (!speed) return fail(speed.error().message, 2);
 

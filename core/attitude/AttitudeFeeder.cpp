@@ -109,6 +109,31 @@ void AttitudeFeeder::onFusedSample(const FusedSample& f) {
   process({f.t_s, v3(f.gyr_radps), v3(f.acc_mps2), v3(f.mag_uT)});
 }
 
+void AttitudeFeeder::setSmoothing(bool on, double window_s, double overlap_s) {
+  smoother_ = on ? std::make_unique<RtsSmoother>() : nullptr;
+  smoothWindow_s_ = window_s;
+  smoothOverlap_s_ = overlap_s;
+  eskf_.setTrace(on);
+}
+
+void AttitudeFeeder::emitSmoothed(size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    AttitudeEstimate e;
+    e.t_s = smoother_->t_s(i);
+    e.q_nb = smoother_->q_nb(i);
+    e.bias_radps = smoother_->gyroBias(i);
+    e.valid = smoother_->valid(i);
+    onEstimate_(e);
+  }
+  smoother_->dropFront(n);
+}
+
+void AttitudeFeeder::finish() {
+  if (!smoother_ || !onEstimate_) return;
+  smoother_->smooth();
+  emitSmoothed(smoother_->size());
+}
+
 void AttitudeFeeder::prepare(MotionSample& s) const {
   if (magCal_ && s.mag_uT.allFinite()) s.mag_uT = magCal_->apply(s.mag_uT);
   if (correction_) correction_(s);  // core/calib's --calibration goes here
@@ -133,6 +158,17 @@ void AttitudeFeeder::process(MotionSample s) {
   } else if (dt > 0) {
     eskf_.step(dt, s.gyr_radps, s.acc_mps2, s.mag_uT);
   }
+  if (smoother_) {
+    smoother_->record(s.t_s, eskf_);
+    const double t0 = smoother_->t_s(0);
+    if (s.t_s - t0 >= smoothWindow_s_ + smoothOverlap_s_) {
+      smoother_->smooth();
+      size_t n = 0;
+      while (n < smoother_->size() && smoother_->t_s(n) < t0 + smoothWindow_s_) ++n;
+      emitSmoothed(n);
+    }
+    return;
+  }
   AttitudeEstimate e;
   e.t_s = s.t_s;
   e.q_nb = eskf_.q_nb();
@@ -143,7 +179,8 @@ void AttitudeFeeder::process(MotionSample s) {
 
 namespace {
 // RMS of one term over three axes; 0 when an axis lacks it.
-double rmsTerm(const std::array<fusion::AxisNoise, 3>& ax, std::optional<double> fusion::AxisNoise::*term) {
+double rmsTerm(const std::array<fusion::AxisNoise, 3>& ax,
+               std::optional<double> fusion::AxisNoise::*term) {
   double s2 = 0;
   for (const auto& a : ax) {
     const auto& v = a.*term;
@@ -191,8 +228,10 @@ Result<GyroNoise> gyroNoiseOfAllan(const fusion::NoiseSet& set, const std::strin
     return gyroNoiseOf(*ax, "board " + source + " of " + set.source);
   }
   if (source != "fused")
-    return Error{"an Allan result holds board channels: it gives the noise of sources b1..bN "
-                 "and fused, not " + source};
+    return Error{
+        "an Allan result holds board channels: it gives the noise of sources b1..bN "
+        "and fused, not " +
+        source};
   if (!w) return Error{"source fused: the Allan result needs the weight table (--weights)"};
   std::array<fusion::AxisNoise, 3> fused;
   for (int k = 0; k < 3; ++k) {

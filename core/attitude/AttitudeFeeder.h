@@ -14,11 +14,13 @@
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "attitude/Eskf.h"
 #include "attitude/MagCalibration.h"
+#include "attitude/Smoother.h"
 #include "fusion/Fuser.h"
 #include "fusion/Mounting.h"
 #include "fusion/WeightTable.h"
@@ -60,6 +62,20 @@ class AttitudeFeeder : public FrameSink {
   void onImuSample(const ImuSample& s) override;
   void onFusedSample(const FusedSample& s) override;
 
+  // Smoothing (rimu attitude --smooth): the estimates are held back and
+  // replaced by the RTS smoother's (Smoother.h) before they reach the estimate
+  // callback, in order. A run longer than window_s + overlap_s is smoothed in
+  // blocks: when window_s + overlap_s are held, the backward pass runs over
+  // them and the first window_s are emitted; the overlap_s after them only
+  // start the next pass, so every emitted sample saw at least overlap_s of
+  // the future. Memory: RtsSmoother::bytesPerSample() per held sample. Call
+  // before the first sample.
+  void setSmoothing(bool on, double window_s = 1800, double overlap_s = 600);
+  bool smoothing() const { return smoother_ != nullptr; }
+  // End of the input: with smoothing, runs the backward pass and emits every
+  // estimate; without, nothing.
+  void finish();
+
   // The one place input samples pass before the filter.
   void prepare(MotionSample& s) const;
   void process(MotionSample s);
@@ -74,6 +90,9 @@ class AttitudeFeeder : public FrameSink {
   bool accept(const std::string& kind, int n_boards, bool stim);
   EskfParams p_;
   Eskf eskf_;
+  std::unique_ptr<RtsSmoother> smoother_;
+  double smoothWindow_s_ = 0, smoothOverlap_s_ = 0;
+  void emitSmoothed(size_t n);
   std::string source_;
   fusion::Mounting m_;
   std::optional<MagCalibration> magCal_;

@@ -3,6 +3,7 @@
 # comparison against a reference (docs/attitude.md).
 rimu_core_library(rimu_attitude
   Eskf.cpp
+  Smoother.cpp
   MagCalibration.cpp
   ColumnTable.cpp
   AttitudeCompare.cpp

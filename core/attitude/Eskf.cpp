@@ -58,52 +58,84 @@ EskfParams EskfParams::fromNoise(double arw, double bi, double rrw) {
   return p;
 }
 
+namespace {
+
+// Every numeric field with its accepted range: validate() and set() read it.
+struct ParamField {
+  const char* name;
+  double EskfParams::*field;
+  double lo, hi;
+};
+
+const std::vector<ParamField>& paramFields() {
+  static const std::vector<ParamField> fields = {
+      {"gyr_arw_radps_rthz", &EskfParams::gyr_arw_radps_rthz, 1e-9, 1},
+      {"gyr_bi_radps", &EskfParams::gyr_bi_radps, 0, 1},
+      {"gyr_rrw_radps2_rthz", &EskfParams::gyr_rrw_radps2_rthz, 0, 1},
+      {"gyr_motion_noise_rthz", &EskfParams::gyr_motion_noise_rthz, 0, 10},
+      {"bias_correlation_s", &EskfParams::bias_correlation_s, 1e-3, 1e9},
+      {"bias_init_sigma_radps", &EskfParams::bias_init_sigma_radps, 0, 10},
+      {"bias_clip_radps", &EskfParams::bias_clip_radps, 0, 10},
+      {"bias_motion_sigma_radps", &EskfParams::bias_motion_sigma_radps, 0, 10},
+      {"bias_motion_time_s", &EskfParams::bias_motion_time_s, 1e-3, 1e9},
+      {"acc_noise_mps2_rthz", &EskfParams::acc_noise_mps2_rthz, 1e-9, 1e3},
+      {"acc_lp_tau_s", &EskfParams::acc_lp_tau_s, 0, 1e3},
+      {"acc_norm_gain", &EskfParams::acc_norm_gain, 0, 1e6},
+      {"acc_gate_chi2", &EskfParams::acc_gate_chi2, 0, 1e12},
+      {"acc_reject_max_s", &EskfParams::acc_reject_max_s, 0, 1e9},
+      {"mag_noise_rad_rthz", &EskfParams::mag_noise_rad_rthz, 1e-9, 1e3},
+      {"mag_norm_tol", &EskfParams::mag_norm_tol, 0, 10},
+      {"mag_dip_tol_rad", &EskfParams::mag_dip_tol_rad, 0, kPi},
+      {"mag_ref_tau_s", &EskfParams::mag_ref_tau_s, 1e-3, 1e9},
+      {"mag_new_field_s", &EskfParams::mag_new_field_s, 0, 1e9},
+      {"mag_init_s", &EskfParams::mag_init_s, 0, 1e6},
+      {"mag_gate_chi2", &EskfParams::mag_gate_chi2, 0, 1e12},
+      {"mag_gate_floor_rad", &EskfParams::mag_gate_floor_rad, 0, kPi},
+      {"mag_reject_max_s", &EskfParams::mag_reject_max_s, 0, 1e9},
+      {"mag_bias_gain", &EskfParams::mag_bias_gain, 0, 1},
+      {"mag_min_horizontal", &EskfParams::mag_min_horizontal, 0, 1},
+      {"declination_rad", &EskfParams::declination_rad, -kPi, kPi},
+      {"rest_gyr_radps", &EskfParams::rest_gyr_radps, 0, 100},
+      {"rest_acc_mps2", &EskfParams::rest_acc_mps2, 0, 1e3},
+      {"rest_time_s", &EskfParams::rest_time_s, 0, 1e9},
+      {"rest_lp_tau_s", &EskfParams::rest_lp_tau_s, 0, 1e3},
+      {"rest_noise_floor_radps_rthz", &EskfParams::rest_noise_floor_radps_rthz, 0, 1},
+      {"latitude_rad", &EskfParams::latitude_rad, -kPi / 2, kPi / 2},
+      {"gravity_mps2", &EskfParams::gravity_mps2, 0, 100},
+      {"height_m", &EskfParams::height_m, -1e4, 1e5},
+      {"init_tilt_sigma_rad", &EskfParams::init_tilt_sigma_rad, 1e-6, kPi},
+      {"init_heading_sigma_rad", &EskfParams::init_heading_sigma_rad, 1e-6, 2 * kPi},
+  };
+  return fields;
+}
+
+Error rangeError(const ParamField& f, double v) {
+  return Error{std::string("ESKF parameter ") + f.name + " = " + std::to_string(v) + ": expected " +
+               std::to_string(f.lo) + " .. " + std::to_string(f.hi)};
+}
+
+}  // namespace
+
 Status EskfParams::validate() const {
-  struct R {
-    const char* name;
-    double v, lo, hi;
-  };
-  const R rs[] = {
-      {"gyr_arw_radps_rthz", gyr_arw_radps_rthz, 1e-9, 1},
-      {"gyr_bi_radps", gyr_bi_radps, 0, 1},
-      {"gyr_rrw_radps2_rthz", gyr_rrw_radps2_rthz, 0, 1},
-      {"gyr_motion_noise_rthz", gyr_motion_noise_rthz, 0, 10},
-      {"bias_correlation_s", bias_correlation_s, 1e-3, 1e9},
-      {"bias_init_sigma_radps", bias_init_sigma_radps, 0, 10},
-      {"bias_clip_radps", bias_clip_radps, 0, 10},
-      {"acc_noise_mps2_rthz", acc_noise_mps2_rthz, 1e-9, 1e3},
-      {"acc_lp_tau_s", acc_lp_tau_s, 0, 1e3},
-      {"acc_norm_gain", acc_norm_gain, 0, 1e6},
-      {"acc_gate_chi2", acc_gate_chi2, 0, 1e12},
-      {"acc_reject_max_s", acc_reject_max_s, 0, 1e9},
-      {"mag_noise_rad_rthz", mag_noise_rad_rthz, 1e-9, 1e3},
-      {"mag_norm_tol", mag_norm_tol, 0, 10},
-      {"mag_dip_tol_rad", mag_dip_tol_rad, 0, kPi},
-      {"mag_ref_tau_s", mag_ref_tau_s, 1e-3, 1e9},
-      {"mag_new_field_s", mag_new_field_s, 0, 1e9},
-      {"mag_init_s", mag_init_s, 0, 1e6},
-      {"mag_gate_chi2", mag_gate_chi2, 0, 1e12},
-      {"mag_gate_floor_rad", mag_gate_floor_rad, 0, kPi},
-      {"mag_reject_max_s", mag_reject_max_s, 0, 1e9},
-      {"mag_bias_gain", mag_bias_gain, 0, 1},
-      {"mag_min_horizontal", mag_min_horizontal, 0, 1},
-      {"declination_rad", declination_rad, -kPi, kPi},
-      {"rest_gyr_radps", rest_gyr_radps, 0, 100},
-      {"rest_acc_mps2", rest_acc_mps2, 0, 1e3},
-      {"rest_time_s", rest_time_s, 0, 1e9},
-      {"rest_lp_tau_s", rest_lp_tau_s, 0, 1e3},
-      {"rest_noise_floor_radps_rthz", rest_noise_floor_radps_rthz, 0, 1},
-      {"latitude_rad", latitude_rad, -kPi / 2, kPi / 2},
-      {"gravity_mps2", gravity_mps2, 0, 100},
-      {"height_m", height_m, -1e4, 1e5},
-      {"init_tilt_sigma_rad", init_tilt_sigma_rad, 1e-6, kPi},
-      {"init_heading_sigma_rad", init_heading_sigma_rad, 1e-6, 2 * kPi},
-  };
-  for (const auto& r : rs)
-    if (!(r.v >= r.lo && r.v <= r.hi))
-      return Error{std::string("ESKF parameter ") + r.name + " = " + std::to_string(r.v) +
-                   ": expected " + std::to_string(r.lo) + " .. " + std::to_string(r.hi)};
+  for (const auto& f : paramFields())
+    if (!(this->*f.field >= f.lo && this->*f.field <= f.hi)) return rangeError(f, this->*f.field);
   return okStatus();
+}
+
+Status EskfParams::set(const std::string& name, double v) {
+  for (const auto& f : paramFields()) {
+    if (name != f.name) continue;
+    if (!(v >= f.lo && v <= f.hi)) return rangeError(f, v);
+    this->*f.field = v;
+    return okStatus();
+  }
+  return Error{"ESKF parameter \"" + name + "\": unknown (rimu attitude --help lists the names)"};
+}
+
+std::vector<std::string> EskfParams::names() {
+  std::vector<std::string> out;
+  for (const auto& f : paramFields()) out.emplace_back(f.name);
+  return out;
 }
 
 Eskf::Eskf(const EskfParams& p) : p_(p) {
@@ -121,6 +153,7 @@ Eskf::Eskf(const EskfParams& p) : p_(p) {
   // correlation time T: driving density^2 = 2 BI^2 / T; plus the RRW.
   qBias_ = p.gyr_rrw_radps2_rthz * p.gyr_rrw_radps2_rthz +
            2 * p.gyr_bi_radps * p.gyr_bi_radps / p.bias_correlation_s;
+  qBiasMotion_ = p.bias_motion_sigma_radps * p.bias_motion_sigma_radps / p.bias_motion_time_s;
   sinDecl_ = std::sin(p.declination_rad);
   cosDecl_ = std::cos(p.declination_rad);
 }
@@ -180,6 +213,7 @@ bool Eskf::init(const Vec3& acc, const Vec3& mag) {
 }
 
 void Eskf::step(double dt, const Vec3& gyr, const Vec3& acc, const Vec3& mag) {
+  if (traceOn_) trace_.propagated = false;
   if (!init_) {
     if (!init(acc, mag)) ++c_.nan_samples;
     return;
@@ -189,6 +223,13 @@ void Eskf::step(double dt, const Vec3& gyr, const Vec3& acc, const Vec3& mag) {
     return;
   }
   propagate(gyr, dt);
+  if (traceOn_) {
+    trace_.propagated = true;
+    trace_.dt_s = dt;
+    trace_.P_pred = P_;  // upper triangle valid
+    for (int j = 1; j < 6; ++j)
+      for (int i = 0; i < j; ++i) trace_.P_pred(j, i) = trace_.P_pred(i, j);
+  }
   // Slower sensors: the noise of an update scales with the time since the last one.
   accDt_ = std::min(accDt_ + dt, 1.0);
   magDt_ = std::min(magDt_ + dt, 1.0);
@@ -238,6 +279,7 @@ void Eskf::propagate(const Vec3& gyr, double dt) {
   if (p_.earth_rate) w -= q_.conjugate() * wie_n_;  // R^T w_ie
   const Vec3 th = w * dt;
   const Eigen::Quaterniond dq = expq(th);
+  if (traceOn_) trace_.dq = dq;
   q_ = (q_ * dq).normalized();
   qg_ = (qg_ * dq).normalized();
   // F = [[A, -I dt], [0, I]] with A = R{th}^T = R{-th} (Sola eq. 269).
@@ -258,6 +300,12 @@ void Eskf::propagate(const Vec3& gyr, double dt) {
   P_.topLeftCorner<3, 3>() = nTT;
   P_.topRightCorner<3, 3>() = Y;
   P_.bottomRightCorner<3, 3>().diagonal().array() += qBias_ * dt;
+  if (!rest_ && qBiasMotion_ > 0) {
+    // The bias in motion, about the vertical only: the component the field
+    // alone observes (the gravity update keeps the horizontal ones).
+    const Vec3 u = q_.conjugate() * Vec3::UnitZ();
+    P_.bottomRightCorner<3, 3>().noalias() += (qBiasMotion_ * dt) * (u * u.transpose());
+  }
 }
 
 void Eskf::mirrorP() {

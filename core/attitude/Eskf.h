@@ -41,6 +41,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "common/Result.h"
 
@@ -55,6 +57,13 @@ struct EskfParams {
   double bias_correlation_s = 100;     // the time over which BI acts as a random walk
   double bias_init_sigma_radps = 8.7e-3;  // 0.5 deg/s: unknown turn-on bias
   double bias_clip_radps = 0.035;         // |b_g| never exceeds 2 deg/s per axis
+  // In motion the bias is not the bias at rest (g-sensitivity, vibration
+  // rectification, self-heating): outside rest the bias may also wander by
+  // bias_motion_sigma_radps over bias_motion_time_s (a random walk of density
+  // sigma / sqrt(T); VQF's biasSigmaMotion 0.1 deg/s and biasForgettingTime
+  // 100 s, Laidig & Seel 2023). 0 = the same model in motion as at rest.
+  double bias_motion_sigma_radps = 0.0017;
+  double bias_motion_time_s = 100;
   // Process noise that grows with the rate: scale-factor and misalignment
   // errors (~1 % for consumer MEMS) act like noise of density k |w|.
   double gyr_motion_noise_rthz = 0.005;  // k [1/sqrt(Hz)]
@@ -104,6 +113,22 @@ struct EskfParams {
   static EskfParams fromNoise(double arw_rad_rts, double bi_radps, double rrw_radps_rts);
   // Range check of every field; Error names the field and the accepted range.
   Status validate() const;
+  // Sets the numeric field called name (as spelled above, SI) to v within its
+  // range (rimu attitude --set NAME=VALUE); Error for an unknown name or a value
+  // out of range.
+  Status set(const std::string& name, double v);
+  // The names set() accepts, in declaration order.
+  static std::vector<std::string> names();
+};
+
+// What one step() did, for a smoother (Eskf::setTrace): the prediction from
+// the previous posterior to this sample, x_pred = x_prev (+) (dq, 0) and
+// P_pred = F P_prev F^T + Q with F = [[R{dq}^T, -I dt], [0, I]].
+struct EskfStepTrace {
+  bool propagated = false;  // false: no prediction (first sample, bad dt or gyro)
+  double dt_s = 0;
+  Eigen::Quaterniond dq = Eigen::Quaterniond::Identity();  // Exp(w dt)
+  Eigen::Matrix<double, 6, 6> P_pred = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 struct EskfCounters {
@@ -144,6 +169,9 @@ class Eskf {
   double gravity() const { return g_; }
 
   void setState(const Eigen::Quaterniond& q_nb, const Vec3& bias);
+  // Keep lastStep() up to date (off by default: it copies P once per sample).
+  void setTrace(bool on) { traceOn_ = on; }
+  const EskfStepTrace& lastStep() const { return trace_; }
 
  private:
   void propagate(const Vec3& gyr, double dt);  // predict without mirrorP()
@@ -162,6 +190,8 @@ class Eskf {
 
   EskfParams p_;
   bool init_ = false;
+  bool traceOn_ = false;
+  EskfStepTrace trace_;
   double g_ = 9.80665;
   Vec3 wie_n_ = Vec3::Zero();
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
@@ -170,7 +200,7 @@ class Eskf {
   Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();  // R(q) during the updates of a sample
   Eigen::Matrix<double, 6, 1> dx_ = Eigen::Matrix<double, 6, 1>::Zero();  // error state
   double sinDecl_ = 0, cosDecl_ = 1;
-  double qTheta_ = 0, qBias_ = 0;
+  double qTheta_ = 0, qBias_ = 0, qBiasMotion_ = 0;
   double accDt_ = 0,
          magDt_ = 0;  // time since the last acc / mag sample  // process noise densities^2
   // Gravity low-pass in the gyro-propagated frame.

@@ -5,6 +5,7 @@ rimu_core_library(rimu_sim
   Noise.cpp
   SensorModels.cpp
   Faults.cpp
+  Disturbances.cpp
   Simulator.cpp
   Motion.cpp
   Truth.cpp

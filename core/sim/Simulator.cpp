@@ -9,8 +9,9 @@
 #include <optional>
 
 #include "model/Cube.h"
-#include "protocol/rimu_protocol.h"
 #include "model/Earth.h"
+#include "protocol/rimu_protocol.h"
+#include "sim/Disturbances.h"
 #include "sim/Faults.h"
 #include "sim/SensorModels.h"
 
@@ -42,8 +43,8 @@ Status checkRate(double hz) {
 class SimulatorImpl final : public Simulator {
  public:
   SimulatorImpl(const SimConfig& cfg, const SimOptions& opt, std::unique_ptr<MotionProfile> motion,
-                std::vector<FaultSpec> faults)
-      : cfg_(cfg), opt_(opt), motion_(std::move(motion)) {
+                std::vector<FaultSpec> faults, std::vector<DisturbanceSpec> disturbances)
+      : cfg_(cfg), opt_(opt), motion_(std::move(motion)), dist_(std::move(disturbances)) {
     earth_.latitude_deg = std::isnan(opt.latitude_deg) ? cfg.earth.latitude_deg : opt.latitude_deg;
     cfg_.earth.latitude_deg = earth_.latitude_deg;
     earth_.height_m = cfg.earth.height_m;
@@ -155,14 +156,21 @@ class SimulatorImpl final : public Simulator {
     out.resize(old + w);
   }
 
-  SensorInputs inputsOf(const Kinematics& kin) const {
+  // The inputs of the frame at t_s: the motion, then the environment's
+  // disturbances over the frame (they move nothing: the truth stays kin).
+  SensorInputs inputsOf(const Kinematics& kin, double t_s) const {
     const Eigen::Matrix3d C_bn = kin.q_nb.toRotationMatrix().transpose();
     SensorInputs in;
     in.w_b = kin.w_b_radps;
     in.w_meas_b = kin.w_b_radps + C_bn * we_n_;
     in.dw_b = kin.dw_b_radps2;
     in.f_b = C_bn * (kin.a_n_mps2 - g_n_);
-    in.m_b_uT = C_bn * m_n_;
+    if (dist_.empty()) {
+      in.m_b_uT = C_bn * m_n_;
+    } else {
+      in.m_b_uT = C_bn * dist_.driftedField(t_s, m_n_);
+      dist_.apply(t_s, C_bn, in.f_b, in.m_b_uT);
+    }
     return in;
   }
 
@@ -186,7 +194,7 @@ class SimulatorImpl final : public Simulator {
     }
 
     const Kinematics kin = motion_->at(t_s);
-    const SensorInputs in = inputsOf(kin);
+    const SensorInputs in = inputsOf(kin, t_s);
 
     const bool mag_due = due(n_mag_, cfg_.sensors.mag_rate_hz, t_us);
     const bool temp_due = due(n_temp_, cfg_.sensors.temp_rate_hz, t_us);
@@ -195,7 +203,8 @@ class SimulatorImpl final : public Simulator {
       // A board with a latency samples the inputs of an earlier instant.
       const double lat_s = cfg_.boards[i].latency_ms * 1e-3;
       if (lat_s > 0) {
-        const SensorInputs late = inputsOf(motion_->at(std::max(0.0, t_s - lat_s)));
+        const double t_late = std::max(0.0, t_s - lat_s);
+        const SensorInputs late = inputsOf(motion_->at(t_late), t_late);
         boards_[i].sample(t_s, warm, mag_due, temp_due, late, dt, raw_[i]);
       } else {
         boards_[i].sample(t_s, warm, mag_due, temp_due, in, dt, raw_[i]);
@@ -213,8 +222,9 @@ class SimulatorImpl final : public Simulator {
     if (ahrs_ && due(n_ahrs_, cfg_.ahrs.rate_hz, t_us)) {
       const double lat_s = cfg_.ahrs.latency_ms * 1e-3;
       const Kinematics seen = lat_s > 0 ? motion_->at(std::max(0.0, t_s - lat_s)) : kin;
-      const AhrsModel::Out a = ahrs_->sample(headingPitchRoll_deg(seen.q_nb),
-                                             lat_s > 0 ? inputsOf(seen).m_b_uT : in.m_b_uT);
+      const AhrsModel::Out a =
+          ahrs_->sample(headingPitchRoll_deg(seen.q_nb),
+                        lat_s > 0 ? inputsOf(seen, std::max(0.0, t_s - lat_s)).m_b_uT : in.m_b_uT);
       if (streaming_)
         emit(rimu_build_ahrs(pkt_.data(), pkt_.size(), seq_++, t_us, a.hpr_deg[0], a.hpr_deg[1],
                              a.hpr_deg[2], a.mag_uT, 3),
@@ -229,6 +239,7 @@ class SimulatorImpl final : public Simulator {
   SimConfig cfg_;
   SimOptions opt_;
   std::unique_ptr<MotionProfile> motion_;
+  Disturbances dist_;
   model::EarthModel earth_;
   Eigen::Vector3d g_n_, we_n_, m_n_;
   std::vector<BoardModel> boards_;
@@ -264,10 +275,12 @@ Result<std::unique_ptr<Simulator>> Simulator::create(const SimConfig& cfg, const
   for (const auto& b : cfg.boards) ids.push_back(b.id);
   auto faults = parseFaults(opt.faults, ids);
   if (!faults) return faults.error();
+  auto dist = parseDisturbances(opt.disturbances);
+  if (!dist) return dist.error();
   auto motion = makeMotionProfile(opt.profile);
   if (!motion) return motion.error();
-  return std::unique_ptr<Simulator>(
-      new SimulatorImpl(cfg, opt, std::move(motion.value()), std::move(faults.value())));
+  return std::unique_ptr<Simulator>(new SimulatorImpl(
+      cfg, opt, std::move(motion.value()), std::move(faults.value()), std::move(dist.value())));
 }
 
 }  // namespace rimu::sim

@@ -24,6 +24,7 @@ struct SimOptions {
   double latitude_deg = kNaN;  // NaN: from the configuration
   uint64_t seed = 1;
   std::vector<std::string> faults;  // e.g. "b3.gyr.z:stuck@600"
+  std::vector<std::string> disturbances;  // e.g. "magnet@50+20:30" (sim/Disturbances.h)
 };
 
 class Simulator {

@@ -39,7 +39,8 @@ inline attitude::GyroNoise fusedAllanNoise(const sim::SimConfig& cfg = sim::defa
 // drift, scale factors and misalignments stay.
 inline Result<AttitudeRun> runAttitude(const std::string& profile, double duration_s,
                                        const attitude::EskfParams& p, uint64_t seed = 3,
-                                       bool calibrated = true) {
+                                       bool calibrated = true,
+                                       const std::vector<std::string>& disturbances = {}) {
   AttitudeRun run;
   sim::SimConfig cfg = sim::defaultConfig();
   if (calibrated)
@@ -48,6 +49,7 @@ inline Result<AttitudeRun> runAttitude(const std::string& profile, double durati
   opt.profile = profile;
   opt.duration_s = duration_s;
   opt.seed = seed;
+  opt.disturbances = disturbances;
   auto sim = sim::Simulator::create(cfg, opt);
   if (!sim) return sim.error();
   const fusion::Mounting m = mountingOf(cfg);

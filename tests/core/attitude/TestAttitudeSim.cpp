@@ -67,6 +67,58 @@ class TestAttitudeSim : public QObject {
     QVERIFY2(e.heading_rmse < 0.5, qPrintable(QString::number(e.heading_rmse)));
     QVERIFY2(e.incl_rmse < 0.3, qPrintable(QString::number(e.incl_rmse)));
   }
+  // The disturbed cases of BROAD, simulated (sim/Disturbances.h) on the
+  // fused flight with the default parameters: each mechanism of the filter
+  // against the disturbance it is there for, and the same run with the
+  // mechanism switched off, which must be clearly worse.
+  void disturbancesAreRejected() {
+    EskfParams p;
+    applyGyroNoise(p, test::fusedAllanNoise());
+    struct Case {
+      const char* name;
+      const char* spec;
+      bool heading;  // which error the mechanism protects
+      void (*off)(EskfParams&);
+      double ratio;  // on / off must stay below this (0: not compared)
+    } cases[] = {
+        {"stationary magnet 30 uT, 20 s", "magnet@40+20:30", true,
+         [](EskfParams& q) {
+           q.mag_norm_tol = 10;
+           q.mag_dip_tol_rad = 3.14;
+         },
+         0.5},
+        {"attached magnet 15 uT, 80 s", "attached-magnet@30+80:15", true,
+         [](EskfParams& q) {
+           q.mag_norm_tol = 10;
+           q.mag_dip_tol_rad = 3.14;
+         },
+         0.5},
+        {"taps 10 g, 1/s for 100 s", "tap@20+100:10,1", false,
+         // A knock leaves no net velocity: the ring averages out even in a
+         // plain gravity update (measured 0.16 deg against 0.14 deg); only
+         // the bound below applies.
+         [](EskfParams& q) {
+           q.acc_lp_tau_s = 0;
+           q.acc_gate_chi2 = 0;
+         },
+         0},
+    };
+    for (const auto& c : cases) {
+      EskfParams off = p;
+      c.off(off);
+      auto on = test::runAttitude("flight", 0, p, 3, true, {c.spec});
+      auto no = test::runAttitude("flight", 0, off, 3, true, {c.spec});
+      QVERIFY2(on.ok() && no.ok(), c.name);
+      const Errs a = errors(*on, 1.0), b = errors(*no, 1.0);
+      const double ea = c.heading ? a.heading_rmse : a.incl_rmse;
+      const double eb = c.heading ? b.heading_rmse : b.incl_rmse;
+      qInfo("%s: %s RMSE %.3f deg (total %.3f), without the mechanism %.3f deg", c.name,
+            c.heading ? "heading" : "inclination", ea, a.total_rmse, eb);
+      if (c.ratio > 0) QVERIFY2(ea < c.ratio * eb, c.name);
+      QVERIFY2(a.total_rmse < 1.0, c.name);
+    }
+  }
+
   // Issue #6 with the DEFAULT parameters: only the gyro process noise comes
   // from the fused source's Allan parameters (as `rimu attitude --weights`
   // takes them); heading noise, scale noise and every other field keep their
@@ -81,8 +133,9 @@ class TestAttitudeSim : public QObject {
       QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
       const Errs e = errors(*r, 20.0);
       const double trend_mdps = linearTrend(e.t, unwrapDeg(e.heading_deg)) * 1000;
-      qInfo("static, defaults from Allan, seed %d: heading trend %.4f mdeg/s, heading RMSE %.3f deg",
-            int(seed), trend_mdps, e.heading_rmse);
+      qInfo(
+          "static, defaults from Allan, seed %d: heading trend %.4f mdeg/s, heading RMSE %.3f deg",
+          int(seed), trend_mdps, e.heading_rmse);
       QVERIFY2(std::abs(trend_mdps) < 0.1, qPrintable(QString::number(trend_mdps)));
       QVERIFY(e.heading_rmse < 0.5);
     }

@@ -55,6 +55,55 @@ class TestCliAttitude : public QObject {
     QVERIFY(numberAfter(r3.out, "\nheading") == 53240.0);
   }
 
+  // --smooth: one row per input sample, a lower error than online; --set and
+  // --smooth-window: one clear line and exit 2 for each mistake.
+  void smoothAndSet() {
+    QTemporaryDir dir;
+    const QString on = dir.filePath("on.csv"), sm = dir.filePath("sm.csv");
+    auto r = runCli({"attitude", "--input", kImu, "--frame", "enu", "--output", on});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"attitude", "--input", kImu, "--frame", "enu", "--smooth", "--output", sm});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    auto rows = [](const QString& path) {
+      QFile f(path);
+      if (!f.open(QIODevice::ReadOnly)) return -1;
+      int n = -1;  // the header
+      while (!f.atEnd()) n += f.readLine().size() > 1 ? 1 : 0;
+      return n;
+    };
+    QCOMPARE(rows(sm), 53240);
+    const double eOn = numberAfter(runCli({"compare", on, kTruth}).out, "total RMSE");
+    const double eSm = numberAfter(runCli({"compare", sm, kTruth}).out, "total RMSE");
+    qInfo("trial 02: online %.3f deg, smoothed %.3f deg", eOn, eSm);
+    QVERIFY2(eSm > 0 && eSm < 0.8 * eOn, qPrintable(QString::number(eSm)));
+    // --set changes the filter: a much weaker heading update changes the result.
+    const QString weak = dir.filePath("weak.csv");
+    r = runCli({"attitude", "--input", kImu, "--frame", "enu", "--set", "mag_noise_rad_rthz=50",
+                "--set", "bias_motion_sigma_radps=0", "--output", weak});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(std::abs(numberAfter(runCli({"compare", weak, kTruth}).out, "total RMSE") - eOn) >
+            0.05);
+    const struct {
+      QStringList args;
+      const char* says;
+    } bad[] = {
+        {{"--set", "nope=1"}, "ESKF parameter \"nope\": unknown"},
+        {{"--set", "mag_noise_rad_rthz=abc"}, "expected NAME=NUMBER"},
+        {{"--set", "mag_noise_rad_rthz"}, "expected NAME=NUMBER"},
+        {{"--set", "mag_norm_tol=-1"}, "mag_norm_tol = -1"},
+        {{"--smooth-window", "60"}, "--smooth-window needs --smooth"},
+        {{"--smooth", "--smooth-window", "0"}, "--smooth-window"},
+    };
+    for (const auto& b : bad) {
+      QStringList a{"attitude", "--input", kImu, "--output", dir.filePath("x.csv")};
+      a << b.args;
+      r = runCli(a);
+      QVERIFY2(r.exitCode == 2, qPrintable(b.args.join(' ') + ": " + r.err));
+      QVERIFY2(r.err.contains(QString::fromUtf8(b.says)), qPrintable(r.err));
+      QCOMPARE(r.err.trimmed().count('\n'), 0);
+    }
+  }
+
   void magcal() {
     QTemporaryDir dir;
     const QString cal = dir.filePath("cal.json");
@@ -102,8 +151,8 @@ class TestCliAttitude : public QObject {
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     double incl[2] = {0, 0};
     for (int k = 0; k < 2; ++k) {
-      QStringList a{"attitude", "--input", p("static.rimu"), "--source", "b1", "--latitude",
-                    "40.85", "--output", p("est.csv")};
+      QStringList a{"attitude",   "--input", p("static.rimu"), "--source",  "b1",
+                    "--latitude", "40.85",   "--output",       p("est.csv")};
       if (k == 1) a << "--calibration" << p("cal.json");
       r = runCli(a);
       QVERIFY2(r.exitCode == 0, qPrintable(r.err));
@@ -141,7 +190,8 @@ class TestCliAttitude : public QObject {
     const QString defaults = r.out.section("gyro noise: ", 1).section(" from ", 0, 0);
     const auto help = runCli({"attitude", "--help"});
     const QString helpText = help.out.simplified();
-    const QString given = helpText.section("else from --weights' noise, else ", 1).section(':', 0, 0);
+    const QString given =
+        helpText.section("else from --weights' noise, else ", 1).section(':', 0, 0);
     QVERIFY2(given.count(',') == 2, qPrintable(helpText));
     r = runCli({"attitude", "--input", p("s.rimu"), "--source", "b2", "--noise", given, "--output",
                 p("e.csv")});

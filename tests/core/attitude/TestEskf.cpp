@@ -270,12 +270,68 @@ class TestEskf : public QObject {
     QVERIFY(tiltDeg(f.q_nb(), q) < 2 && std::abs(headingErrDeg(f.q_nb(), q)) < 3);
   }
 
+  void biasInMotionFollowsTheField() {
+    // A gyro whose bias about the vertical shifts when it moves (BROAD's myon
+    // IMU: -0.03 to -0.08 deg/s between rest and motion): 20 s at rest, then
+    // 120 s turning back and forth about the vertical with the vertical bias
+    // 0.05 deg/s off. With the bias noise in motion the field corrects the
+    // bias and the heading stays closer than with the rest model throughout
+    // (measured: 1.28 deg against 1.83 deg, bias error 0.012 against 0.037 deg/s).
+    auto run = [](double motionSigma, double& biasErrDps) {
+      EskfParams p = quiet();
+      p.bias_motion_sigma_radps = motionSigma;
+      Eskf f(p);
+      Synth s;
+      s.gyrNoise = 1e-3;
+      s.accNoise = 0.02;
+      s.magNoise = 0.5;
+      s.bias = Vector3d(0.004, -0.003, 0.002);
+      Quaterniond q = hpr(40, 3, -2);
+      const double dt = 0.005;
+      double se = 0;
+      int n = 0;
+      for (int i = 0; i < 28000; ++i) {
+        const double t = i * dt;
+        Vector3d w = Vector3d::Zero();
+        if (t >= 20) {
+          w = q.conjugate() * Vector3d(0, 0, 0.6 * std::sin(0.5 * (t - 20)));
+          s.bias.z() = 0.002 + 0.05 * kDeg;
+          q = (q * Quaterniond(Eigen::AngleAxisd(w.norm() * dt, w.normalized()))).normalized();
+        }
+        Vector3d g, a, m;
+        s.sample(q, w, Vector3d::Zero(), kMagN, g, a, m);
+        f.step(dt, g, a, m);
+        if (t > 60) {
+          const double e = headingErrDeg(f.q_nb(), q);
+          se += e * e;
+          ++n;
+        }
+      }
+      biasErrDps = std::abs(f.gyroBias().z() - s.bias.z()) / kDeg;
+      return std::sqrt(se / n);
+    };
+    double bMotion = 0, bRest = 0;
+    const double withMotion = run(EskfParams{}.bias_motion_sigma_radps, bMotion);
+    const double restOnly = run(0, bRest);
+    qInfo(
+        "heading RMSE after 40 s of motion: bias noise in motion %.3f deg (bias error %.4f "
+        "deg/s), rest model %.3f deg (%.4f deg/s)",
+        withMotion, bMotion, restOnly, bRest);
+    QVERIFY(EskfParams{}.bias_motion_sigma_radps > 0);
+    QVERIFY2(withMotion < 0.8 * restOnly, qPrintable(QString::number(withMotion)));
+    QVERIFY(bMotion < 0.5 * bRest);
+  }
+
   void oneResetPerSampleEqualsAResetPerUpdate() {
     // step() processes a sample's updates on one error state and resets once;
     // the public update*() calls reset after each update (the textbook
     // sequence). Both linearise at states that differ by a second-order
-    // amount, so they must agree closely: a tumble, then rest.
-    Eskf one(quiet()), each(quiet());
+    // amount, so they must agree closely: a tumble, then rest. The bias noise
+    // in motion is off: it follows the rest detection of step(), which the
+    // separate calls do not run.
+    EskfParams p = quiet();
+    p.bias_motion_sigma_radps = 0;
+    Eskf one(p), each(p);
     Synth s;
     s.bias = Vector3d(0.01, -0.02, 0.005);
     s.gyrNoise = 2e-3;
