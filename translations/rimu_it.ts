@@ -1797,6 +1797,30 @@ Sul dispositivo demo, avvialo con --profile turntable: ruota da solo attorno a x
         <source>Fused with equal weights (no weight table yet).</source>
         <translation>Fusione con pesi uguali (ancora nessuna tabella dei pesi).</translation>
     </message>
+    <message>
+        <source>Smooth the recording</source>
+        <translation>Smussa la registrazione</translation>
+    </message>
+    <message>
+        <source>Replayed sessions: run the source&apos;s filter over the whole recording and then the smoother backwards (rimu attitude --smooth), and compare both with the AHRS</source>
+        <translation>Sessioni riprodotte: esegue il filtro della sorgente su tutta la registrazione e poi lo smoother all&apos;indietro (rimu attitude --smooth), e confronta entrambi con l&apos;AHRS</translation>
+    </message>
+    <message>
+        <source>Smoothing %1…</source>
+        <translation>Smoothing di %1…</translation>
+    </message>
+    <message>
+        <source>Smoothing %1 failed: %2</source>
+        <translation>Smoothing di %1 non riuscito: %2</translation>
+    </message>
+    <message>
+        <source>heading %1°, pitch %2°, roll %3°</source>
+        <translation>prua %1°, beccheggio %2°, rollio %3°</translation>
+    </message>
+    <message>
+        <source>%1 against its AHRS (%2 samples), RMSE: smoothed %3; online %4.</source>
+        <translation>%1 rispetto al suo AHRS (%2 campioni), RMSE: smussato %3; in linea %4.</translation>
+    </message>
 </context>
 <context>
     <name>rimu::widgets::CharacterizationView</name>

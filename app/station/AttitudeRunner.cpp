@@ -12,11 +12,13 @@
 #include <variant>
 
 #include "attitude/AttitudeFeeder.h"
+#include "attitude/AttitudeView.h"
 #include "attitude/ReferencePairing.h"
+#include "formats/FormatDetect.h"
 #include "fusion/EqualWeights.h"
 #include "fusion/Fuser.h"
 #include "fusion/Mounting.h"
-#include "attitude/AttitudeView.h"
+#include "record/RecordingReader.h"
 #include "session/Session.h"
 
 namespace rimu::station {
@@ -80,8 +82,10 @@ AttitudeRunner::AttitudeRunner(session::Session& session, QObject* parent)
 }
 
 AttitudeRunner::~AttitudeRunner() {
+  smoothCancel_ = true;
+  if (smoothThread_.joinable()) smoothThread_.join();
   session_.removeTap(tap_.get());  // blocks until the pipeline lets go
-  work_->stop();                    // before the members its jobs use go
+  work_->stop();                   // before the members its jobs use go
 }
 
 Status AttitudeRunner::configure(const widgets::AttitudeRequest& r,
@@ -235,6 +239,10 @@ void AttitudeRunner::attach(widgets::AttitudeView* view) {
           [this](double s) { setPlotSpan(s); });
   connect(view, &widgets::AttitudeView::alignTimeChanged, this,
           [this](bool on) { setAlignTime(on); });
+  connect(view, &widgets::AttitudeView::smoothRequested, this, [this, view] {
+    if (const Status st = smoothReplay(); !st)
+      view->showError(QString::fromStdString(st.error().message));
+  });
   connect(view, &widgets::AttitudeView::magCalibrationChosen, this,
           [this, view](const QString& path) {
             if (const Status st = loadMagCalibration(path); !st)
@@ -244,8 +252,196 @@ void AttitudeRunner::attach(widgets::AttitudeView* view) {
 }
 
 AttitudeSnapshot AttitudeRunner::snapshot() const {
-  std::lock_guard lock(snapMu_);
-  return snap_;
+  AttitudeSnapshot s;
+  {
+    std::lock_guard lock(snapMu_);
+    s = snap_;
+  }
+  std::lock_guard lock(smoothMu_);
+  s.replay = !replayFile_.empty();
+  s.smoothed = smoothed_;
+  return s;
+}
+
+void AttitudeRunner::setReplayFile(const QString& path) {
+  std::lock_guard lock(smoothMu_);
+  replayFile_ = path.toStdString();
+}
+
+Status AttitudeRunner::smoothReplay() {
+  std::string file;
+  {
+    std::lock_guard lock(smoothMu_);
+    file = replayFile_;
+  }
+  if (file.empty())
+    return Error{"attitude: smoothing needs a replayed recording (Device: Replay a file)"};
+  smoothCancel_ = true;
+  if (smoothThread_.joinable()) smoothThread_.join();
+  smoothCancel_ = false;
+  widgets::AttitudeRequest r;
+  std::optional<fusion::WeightTable> table;
+  std::optional<attitude::MagCalibration> cal;
+  double lag = 0;
+  {
+    std::lock_guard lock(mu_);
+    r = request_;
+    table = table_;
+    cal = magCal_;
+    lag = lag_s_;
+  }
+  {
+    std::lock_guard lock(smoothMu_);
+    smoothed_ = {};
+    smoothed_.state = widgets::SmoothedReplay::Running;
+    smoothed_.file = file;
+  }
+  smoothThread_ =
+      std::thread([this, file, r, table, cal, lag] { smoothJob(file, r, table, cal, lag); });
+  return okStatus();
+}
+
+namespace {
+
+// The decoded recording into two filters of the same source (one online,
+// one smoothing), built at the first DEVICE_INFO as the live view builds
+// its primary filter; the AHRS samples kept as the reference.
+class SmoothSink final : public FrameSink {
+ public:
+  SmoothSink(const widgets::AttitudeRequest& r, std::optional<fusion::WeightTable> table,
+             std::optional<attitude::MagCalibration> cal, const std::atomic<bool>& cancel)
+      : r_(r), table_(std::move(table)), cal_(std::move(cal)), cancel_(cancel) {}
+
+  struct Run {
+    std::unique_ptr<attitude::AttitudeFeeder> feeder;
+    std::unique_ptr<fusion::Fuser> fuser;
+    std::unique_ptr<attitude::FeederInput> input;
+    std::vector<attitude::AttitudeEstimate> est;
+  };
+  Run online, smoothed;
+  std::vector<std::pair<double, attitude::HprDeg>> refs;
+  std::string error;
+
+  void onDeviceInfo(const DeviceInfo& info) override {
+    if (cancel_) return;
+    if (!online.feeder && error.empty()) build(info);
+    for (Run* run : {&online, &smoothed})
+      if (run->input) run->input->onDeviceInfo(info);
+  }
+  void onSensorFrame(const SensorFrame& f) override {
+    if (cancel_) return;
+    for (Run* run : {&online, &smoothed})
+      if (run->input) run->input->onSensorFrame(f);
+  }
+  void onStimSample(const StimSample& s) override {
+    if (cancel_) return;
+    for (Run* run : {&online, &smoothed})
+      if (run->input) run->input->onStimSample(s);
+  }
+  void onAhrsSample(const AhrsSample& a) override {
+    if (!cancel_) refs.push_back({a.t_s, {a.heading_deg, a.pitch_deg, a.roll_deg}});
+  }
+  void finish() {
+    for (Run* run : {&online, &smoothed}) {
+      if (run->fuser) run->fuser->finish();
+      if (run->feeder) run->feeder->finish();
+    }
+  }
+
+ private:
+  void build(const DeviceInfo& info) {
+    const int n = int(info.boards.size());
+    fusion::Mounting m = fusion::Mounting::defaultCube(std::max(1, n));
+    if (auto fromDevice = fusion::Mounting::fromDeviceInfo(info)) m = *fromDevice;
+    attitude::EskfParams p;
+    p.declination_rad = r_.declination_deg * std::numbers::pi / 180;
+    if (std::isfinite(r_.latitude_deg)) {
+      p.latitude_rad = r_.latitude_deg * std::numbers::pi / 180;
+      p.earth_rate = true;
+    }
+    const bool fused = r_.source == "fused";
+    const fusion::WeightTable w =
+        table_ ? *table_ : fusion::equalWeightTable(m, "equal weights (station)");
+    for (Run* run : {&online, &smoothed}) {
+      run->feeder = std::make_unique<attitude::AttitudeFeeder>(p, r_.source, m);
+      if (cal_) run->feeder->setMagCalibration(*cal_);
+      run->feeder->setSmoothing(run == &smoothed);
+      if (fused) {
+        auto f = fusion::Fuser::create(m, w, {}, run->feeder.get());
+        if (!f) {
+          error = "the weight table does not fit the recording: " + f.error().message;
+          online = {};
+          smoothed = {};
+          return;
+        }
+        run->fuser = std::move(*f);
+      }
+      std::vector<attitude::AttitudeEstimate>* out = &run->est;
+      run->feeder->setEstimateCallback(
+          [out](const attitude::AttitudeEstimate& e) { out->push_back(e); });
+      run->input = std::make_unique<attitude::FeederInput>(run->fuser.get(), run->feeder.get());
+    }
+  }
+  widgets::AttitudeRequest r_;
+  std::optional<fusion::WeightTable> table_;
+  std::optional<attitude::MagCalibration> cal_;
+  const std::atomic<bool>& cancel_;
+};
+
+// The estimates and the references in time order through the live pairing
+// (the reference compared with the estimate interpolated at its time + lag).
+std::array<attitude::DiffStats, 3> compareWithReference(
+    const std::vector<attitude::AttitudeEstimate>& est,
+    const std::vector<std::pair<double, attitude::HprDeg>>& refs, double lag_s, size_t& pairs) {
+  attitude::ReferencePairing::Limits lim;
+  lim.max_pairs = std::max<size_t>(refs.size(), 1);
+  attitude::ReferencePairing pairing(false, lim);
+  pairing.setLag(lag_s);
+  size_t i = 0;
+  for (const auto& [t, hpr] : refs) {
+    while (i < est.size() && est[i].t_s <= t + lag_s + 1.0) pairing.addEstimate(est[i++]);
+    pairing.addReference(t, hpr);
+  }
+  while (i < est.size()) pairing.addEstimate(est[i++]);
+  pairs = pairing.compared();
+  const auto d = pairing.differences();
+  return {attitude::diffStats(d[0]), attitude::diffStats(d[1]), attitude::diffStats(d[2])};
+}
+
+}  // namespace
+
+void AttitudeRunner::smoothJob(std::string file, widgets::AttitudeRequest r,
+                               std::optional<fusion::WeightTable> table,
+                               std::optional<attitude::MagCalibration> magCal, double lag_s) {
+  widgets::SmoothedReplay out;
+  out.file = file;
+  out.state = widgets::SmoothedReplay::Failed;
+  auto reader = record::RecordingReader::open(file, formats::Format::Auto, {});
+  if (!reader) {
+    out.message = reader.error().message;
+  } else {
+    SmoothSink sink(r, std::move(table), std::move(magCal), smoothCancel_);
+    const Status st = reader->decodeInto(sink);
+    sink.finish();
+    if (smoothCancel_) return;  // a newer job or the destructor: say nothing
+    if (!st) {
+      out.message = st.error().message;
+    } else if (!sink.error.empty()) {
+      out.message = sink.error;
+    } else if (sink.online.est.empty()) {
+      out.message = "no samples of source " + r.source + " in the recording";
+    } else if (sink.refs.empty()) {
+      out.message = "the recording has no AHRS reference to compare with";
+    } else {
+      size_t pOnline = 0, pSmoothed = 0;
+      out.online = compareWithReference(sink.online.est, sink.refs, lag_s, pOnline);
+      out.smoothed = compareWithReference(sink.smoothed.est, sink.refs, lag_s, pSmoothed);
+      out.pairs = std::min(pOnline, pSmoothed);
+      out.state = widgets::SmoothedReplay::Done;
+    }
+  }
+  std::lock_guard lock(smoothMu_);
+  smoothed_ = out;
 }
 
 void AttitudeRunner::rebuild() {
@@ -278,7 +474,8 @@ void AttitudeRunner::rebuild() {
       e->fuser = std::move(*f);
     }
     Engine* raw = e.get();
-    e->feeder->setEstimateCallback([raw](const attitude::AttitudeEstimate& est) { raw->pairing.addEstimate(est); });
+    e->feeder->setEstimateCallback(
+        [raw](const attitude::AttitudeEstimate& est) { raw->pairing.addEstimate(est); });
     e->input = std::make_unique<attitude::FeederInput>(e->fuser.get(), e->feeder.get());
     e->input->onDeviceInfo(*info_);
     e->pairing.setLag(lag_s_);
@@ -289,7 +486,8 @@ void AttitudeRunner::rebuild() {
     if (table_) weighted_ = add("weighted fused", "fused", &*table_);
     const fusion::WeightTable eq = fusion::equalWeightTable(m, "equal weights (station)");
     mean_ = add("mean fused", "fused", &eq);
-    for (int b = 0; b < n; ++b) boards_.push_back(add("b" + std::to_string(b + 1), "b" + std::to_string(b + 1), nullptr));
+    for (int b = 0; b < n; ++b)
+      boards_.push_back(add("b" + std::to_string(b + 1), "b" + std::to_string(b + 1), nullptr));
   }
   int stim = -1;
   if (info_->hasStim()) stim = add("stim", "stim", nullptr);
@@ -381,10 +579,9 @@ void AttitudeRunner::publish(bool force) {
     if (info_ && info_->hasStim()) s.sources.push_back("stim");
     s.fused = request_.source == "fused";
     s.weights = !s.fused || weighted_ < 0 ? std::string()
-                : !tableName_.empty()
-                    ? tableName_
-                    : "weights view table (" + std::string(fusion::methodName(table_->method)) +
-                          ")";
+                : !tableName_.empty()     ? tableName_
+                                          : "weights view table (" +
+                                            std::string(fusion::methodName(table_->method)) + ")";
     s.source_missing = info_ && primary_ < 0;
     if (primary_ >= 0) {
       const Engine& e = *engines_[size_t(primary_)];
@@ -470,7 +667,8 @@ void AttitudeRunner::publish(bool force) {
     s.bin_center_deg[k].resize(kBins);
     for (int i = 0; i < kBins; ++i)
       s.bin_center_deg[k][size_t(i)] = -half + (i + 0.5) * 2 * half / kBins;
-    for (auto& d : s.distributions) d.density_pct[k] = attitude::centredHistogram(d.density_pct[k], half, kBins);
+    for (auto& d : s.distributions)
+      d.density_pct[k] = attitude::centredHistogram(d.density_pct[k], half, kBins);
   }
   if (!t.empty()) {
     s.kept_s = t.back() - t.front();
@@ -494,13 +692,13 @@ void AttitudeRunner::publish(bool force) {
       span = request_.plot_span_s;
     }
     size_t first = 0;
-    if (span > 0)
-      first = size_t(std::lower_bound(t.begin(), t.end(), t.back() - span) - t.begin());
+    if (span > 0) first = size_t(std::lower_bound(t.begin(), t.end(), t.back() - span) - t.begin());
     const size_t count = t.size() - first;
-    const std::vector<double>* cols[9] = {&est[0], &est[1], &est[2], &ref[0], &ref[1], &ref[2],
+    const std::vector<double>* cols[9] = {&est[0],         &est[1],         &est[2],
+                                          &ref[0],         &ref[1],         &ref[2],
                                           &primaryDiff[0], &primaryDiff[1], &primaryDiff[2]};
-    std::vector<double>* outs[9] = {&s.plot_est_deg[0], &s.plot_est_deg[1], &s.plot_est_deg[2],
-                                    &s.plot_ref_deg[0], &s.plot_ref_deg[1], &s.plot_ref_deg[2],
+    std::vector<double>* outs[9] = {&s.plot_est_deg[0],  &s.plot_est_deg[1],  &s.plot_est_deg[2],
+                                    &s.plot_ref_deg[0],  &s.plot_ref_deg[1],  &s.plot_ref_deg[2],
                                     &s.plot_diff_deg[0], &s.plot_diff_deg[1], &s.plot_diff_deg[2]};
     if (count <= kMaxPlotPoints) {
       s.plot_t_s.assign(t.begin() + long(first), t.end());

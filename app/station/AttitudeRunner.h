@@ -21,12 +21,13 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <thread>
 
-#include "data/AttitudeData.h"
 #include "attitude/MagCalibration.h"
 #include "common/Result.h"
-#include "station/PollingWorker.h"
+#include "data/AttitudeData.h"
 #include "fusion/WeightTable.h"
+#include "station/PollingWorker.h"
 
 namespace rimu::session {
 class Session;
@@ -64,6 +65,15 @@ class AttitudeRunner final : public QObject {
   // Reads a magnetometer calibration (`rimu magcal --out` JSON) and restarts
   // the filters with it; empty path clears it. Error names the file.
   Status loadMagCalibration(const QString& path);
+  // The file the session replays (empty: a live source). Offers smoothReplay().
+  void setReplayFile(const QString& path);
+  // Smooths the replayed file offline on a thread of its own: the primary
+  // source as configured now (weights, magnetometer calibration, latitude,
+  // declination), online and with the RTS smoother (core/attitude/Smoother,
+  // rimu attitude --smooth), both against the file's AHRS at the current
+  // lag; the result is the snapshot's `smoothed`. A running job is cancelled
+  // by a new one and by the destructor. Error when no file is replayed.
+  Status smoothReplay();
   widgets::AttitudeSnapshot snapshot() const;  // any thread
   // Wires the view's requests to this runner (the weight table comes from
   // setWeightTable()). The view must outlive the runner's use of it.
@@ -88,16 +98,16 @@ class AttitudeRunner final : public QObject {
   struct Engine;
   Status configureWith(const widgets::AttitudeRequest& r, bool setTable,
                        std::optional<fusion::WeightTable> table);
-  void drain();              // worker thread
-  void rebuild();            // worker thread, under mu_
-  void publish(bool force);  // worker thread
-  void align();              // worker thread, under mu_: re-estimates the delay
+  void drain();                 // worker thread
+  void rebuild();               // worker thread, under mu_
+  void publish(bool force);     // worker thread
+  void align();                 // worker thread, under mu_: re-estimates the delay
   void applyLag(double lag_s);  // worker thread, under mu_
 
   session::Session& session_;
   std::unique_ptr<Tap> tap_;
   std::unique_ptr<PollingWorker> work_;  // drain() every 50 ms on its thread
-  QObject* worker_ = nullptr;             // work_->object(): the jobs go there
+  QObject* worker_ = nullptr;            // work_->object(): the jobs go there
 
   mutable std::mutex mu_;  // everything below but the snapshot
   widgets::AttitudeRequest request_;
@@ -119,6 +129,16 @@ class AttitudeRunner final : public QObject {
   bool lagKnown_ = false;
   std::string alignNote_;
   int64_t lastAlign_ms_ = 0;
+
+  // The offline smoothing job (its own thread; smoothMu_ guards these).
+  void smoothJob(std::string file, widgets::AttitudeRequest r,
+                 std::optional<fusion::WeightTable> table,
+                 std::optional<attitude::MagCalibration> magCal, double lag_s);
+  mutable std::mutex smoothMu_;
+  std::string replayFile_;
+  widgets::SmoothedReplay smoothed_;
+  std::thread smoothThread_;
+  std::atomic<bool> smoothCancel_{false};
 
   mutable std::mutex snapMu_;
   widgets::AttitudeSnapshot snap_;

@@ -255,6 +255,7 @@ void MainWindow::connectTo(const link::SourceSpec& spec) {
   qCInfo(lcStation, "connect: kind %d, path '%s', speed %g", int(spec.kind), qPrintable(spec.path),
          spec.speed);
   device_->setSpec(spec);
+  attitude_->setReplayFile(spec.kind == link::SourceSpec::Replay ? spec.path : QString());
   session_->connectTo(spec);
 }
 

@@ -5,6 +5,8 @@
 // says when the stream has no AHRS, the distribution names the best board.
 #include <QComboBox>
 #include <QImage>
+#include <QLabel>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -14,8 +16,8 @@
 
 #include "attitude/AttitudeIndicator.h"
 #include "attitude/AttitudeView.h"
-#include "plot/ChartsCurvePlot.h"
 #include "attitude/Compass.h"
+#include "plot/ChartsCurvePlot.h"
 #include "plot/CurvePlot.h"
 
 using namespace rimu::widgets;
@@ -253,7 +255,8 @@ class TestAttitudeView : public QObject {
     const auto lines = plot->drawnLines();
     QCOMPARE(lines.size(), size_t(2));  // no wrap: one run per trace
     for (const auto& run : lines)
-      for (const QPointF& p : run) QVERIFY2(std::abs(p.y()) < 1, qPrintable(QString::number(p.y())));
+      for (const QPointF& p : run)
+        QVERIFY2(std::abs(p.y()) < 1, qPrintable(QString::number(p.y())));
     double x0, x1, y0, y1;
     plot->range(x0, x1, y0, y1);
     QCOMPARE(y0, -180.0);
@@ -278,10 +281,10 @@ class TestAttitudeView : public QObject {
     for (int k : {1, 2}) {
       double x0, x1, y0, y1;
       v.anglePlot(k)->range(x0, x1, y0, y1);
-      const auto [lo, hi] = std::minmax_element(s.plot_ref_deg[size_t(k)].begin(),
-                                                s.plot_ref_deg[size_t(k)].end());
-      const auto [elo, ehi] = std::minmax_element(s.plot_est_deg[size_t(k)].begin(),
-                                                  s.plot_est_deg[size_t(k)].end());
+      const auto [lo, hi] =
+          std::minmax_element(s.plot_ref_deg[size_t(k)].begin(), s.plot_ref_deg[size_t(k)].end());
+      const auto [elo, ehi] =
+          std::minmax_element(s.plot_est_deg[size_t(k)].begin(), s.plot_est_deg[size_t(k)].end());
       QVERIFY2(y0 <= std::min(*lo, *elo) && y1 >= std::max(*hi, *ehi),
                qPrintable(QString("plot %1: %2..%3").arg(k).arg(y0).arg(y1)));
     }
@@ -350,6 +353,51 @@ class TestAttitudeView : public QObject {
     v.showSnapshot(s);
     pitch->range(x0, x1, y0, y1);
     QVERIFY2(x0 >= 90 && x1 >= 109, qPrintable(QString("%1 %2").arg(x0).arg(x1)));
+  }
+
+  void smoothingIsOfferedForAReplay() {
+    AttitudeView v;
+    v.resize(1200, 800);
+    auto* button = v.findChild<QPushButton*>("smooth");
+    QVERIFY(button);
+    QSignalSpy spy(&v, &AttitudeView::smoothRequested);
+    AttitudeSnapshot s;
+    s.version = 1;
+    v.showSnapshot(s);  // a live source: nothing to smooth
+    QVERIFY(!button->isEnabled());
+    QVERIFY(v.smoothedText().isEmpty());
+    s.version = 2;
+    s.replay = true;
+    v.showSnapshot(s);
+    QVERIFY(button->isEnabled());
+    QTest::mouseClick(button, Qt::LeftButton);
+    QCOMPARE(spy.count(), 1);
+    s.version = 3;
+    s.smoothed.state = SmoothedReplay::Running;
+    s.smoothed.file = "/data/run 3/flight.rimu";
+    v.showSnapshot(s);
+    QVERIFY(!button->isEnabled());  // one job at a time
+    QCOMPARE(v.smoothedText(), QStringLiteral("Smoothing flight.rimu…"));
+    s.version = 4;
+    s.smoothed.state = SmoothedReplay::Done;
+    s.smoothed.pairs = 6789;
+    s.smoothed.smoothed = {
+        {{.n = 6789, .rmse = 1.593}, {.n = 6789, .rmse = 0.548}, {.n = 6789, .rmse = 0.786}}};
+    s.smoothed.online = {
+        {{.n = 6789, .rmse = 1.687}, {.n = 6789, .rmse = 0.585}, {.n = 6789, .rmse = 0.789}}};
+    v.showSnapshot(s);
+    QVERIFY(button->isEnabled());
+    const QString done = v.smoothedText();
+    QVERIFY2(done.contains("flight.rimu") && done.contains("6789") &&
+                 done.contains("smoothed heading 1.593°, pitch 0.548°, roll 0.786°") &&
+                 done.contains("online heading 1.687°, pitch 0.585°, roll 0.789°"),
+             qPrintable(done));
+    s.version = 5;
+    s.smoothed.state = SmoothedReplay::Failed;
+    s.smoothed.message = "the recording has no AHRS reference to compare with";
+    v.showSnapshot(s);
+    QVERIFY(v.smoothedText().contains("failed: the recording has no AHRS"));
+    QVERIFY(v.findChild<QLabel*>("smoothed")->styleSheet().contains("#b00000"));
   }
 
   void statusSaysWhenThereIsNoAhrs() {

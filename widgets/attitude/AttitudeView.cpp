@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -122,8 +123,9 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   source_ = new QComboBox;
   source_->setObjectName("source");
   source_->addItem(tr("fused"), QStringLiteral("fused"));
-  source_->setToolTip(tr("fused: the weights view's table, else equal weights; bN: one board; "
-                         "stim: the STIM300 (no magnetometer: heading from the gyro only)"));
+  source_->setToolTip(
+      tr("fused: the weights view's table, else equal weights; bN: one board; "
+         "stim: the STIM300 (no magnetometer: heading from the gyro only)"));
   bar->addWidget(source_);
   bar->addWidget(new QLabel(tr("Latitude")));
   latitude_ = new QDoubleSpinBox;
@@ -133,8 +135,9 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   latitude_->setSuffix(QStringLiteral(" %1").arg(kDegree));
   latitude_->setSpecialValueText(tr("unknown"));
   latitude_->setValue(kNoLatitude);
-  latitude_->setToolTip(tr("Latitude [deg, north positive]: Earth-rate compensation and WGS-84 "
-                           "gravity; unknown: neither"));
+  latitude_->setToolTip(
+      tr("Latitude [deg, north positive]: Earth-rate compensation and WGS-84 "
+         "gravity; unknown: neither"));
   bar->addWidget(latitude_);
   bar->addWidget(new QLabel(tr("Declination")));
   declination_ = new QDoubleSpinBox;
@@ -146,8 +149,9 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   bar->addWidget(declination_);
   auto* magCal = new QPushButton(tr("Mag. calibration…"));
   magCal->setObjectName("loadMagCal");
-  magCal->setToolTip(tr("Load a magnetometer calibration (the JSON of rimu magcal --out); "
-                        "cancel to clear it"));
+  magCal->setToolTip(
+      tr("Load a magnetometer calibration (the JSON of rimu magcal --out); "
+         "cancel to clear it"));
   bar->addWidget(magCal);
   magCal_ = new QLabel(tr("no mag. calibration"));
   magCal_->setObjectName("magCal");
@@ -157,8 +161,9 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   bar->addWidget(magCal_);
   auto* reset = new QPushButton(tr("Reset"));
   reset->setObjectName("reset");
-  reset->setToolTip(tr("Restart the filters and the statistics (takes the weights view's table "
-                       "now)"));
+  reset->setToolTip(
+      tr("Restart the filters and the statistics (takes the weights view's table "
+         "now)"));
   bar->addWidget(reset);
   bar->addStretch(1);
   top->addLayout(bar);
@@ -167,8 +172,10 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   view->addWidget(new QLabel(tr("Plot")));
   span_ = new QComboBox;
   span_->setObjectName("span");
-  for (auto [label, s] : {std::pair{tr("1 min"), 60.0}, {tr("5 min"), 300.0},
-                          {tr("30 min"), 1800.0}, {tr("all kept"), 0.0}})
+  for (auto [label, s] : {std::pair{tr("1 min"), 60.0},
+                          {tr("5 min"), 300.0},
+                          {tr("30 min"), 1800.0},
+                          {tr("all kept"), 0.0}})
     span_->addItem(label, s);
   span_->setCurrentIndex(1);
   view->addWidget(span_);
@@ -186,8 +193,19 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   for (double w : {10.0, 30.0, 60.0, 300.0}) window_->addItem(tr("%1 s").arg(w), w);
   window_->setCurrentIndex(2);
   view->addWidget(window_);
+  smooth_ = new QPushButton(tr("Smooth the recording"));
+  smooth_->setObjectName("smooth");
+  smooth_->setToolTip(
+      tr("Replayed sessions: run the source's filter over the whole recording and then the "
+         "smoother backwards (rimu attitude --smooth), and compare both with the AHRS"));
+  view->addWidget(smooth_);
   view->addStretch(1);
   top->addLayout(view);
+  smoothed_ = new QLabel;
+  smoothed_->setObjectName("smoothed");
+  smoothed_->setWordWrap(true);
+  smoothed_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  top->addWidget(smoothed_);
   status_ = new QLabel;
   status_->setObjectName("status");
   status_->setWordWrap(true);
@@ -226,7 +244,8 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
     p->setTitle(names[k]);
     p->setAxes(tr("device time [s]"), CurvePlot::Scale::Linear, tr("angle [deg]"),
                CurvePlot::Scale::Linear);
-    if (k == 0) p->setFitLimitsY(0, 360);  // the whole compass rose (moved with the data: showPlots)
+    if (k == 0)
+      p->setFitLimitsY(0, 360);  // the whole compass rose (moved with the data: showPlots)
     angle_[k] = p;
     grid->addWidget(p, k / 2, k % 2);
   }
@@ -243,10 +262,10 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   tabs->setObjectName("attitudeTabs");
   auto* statsPage = new QWidget;
   auto* sl = new QVBoxLayout(statsPage);
-  stats_ = makeTable({tr("n"), tr("RMSE [deg]"), tr("mean [deg]"), tr("STD [deg]"),
-                      tr("max |d| [deg]"), tr("trend ESKF [mdeg/s]"),
-                      tr("trend reference [mdeg/s]")},
-                     "statsTable");
+  stats_ =
+      makeTable({tr("n"), tr("RMSE [deg]"), tr("mean [deg]"), tr("STD [deg]"), tr("max |d| [deg]"),
+                 tr("trend ESKF [mdeg/s]"), tr("trend reference [mdeg/s]")},
+                "statsTable");
   stats_->setRowCount(3);
   stats_->setVerticalHeaderLabels({names[0], names[1], names[2]});
   sl->addWidget(stats_);
@@ -255,10 +274,10 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   offset_->setWordWrap(true);  // the delay note is long: it wraps, the window keeps its width
   sl->addWidget(offset_);
   tabs->addTab(statsPage, tr("Statistics"));
-  windows_ = makeTable({tr("window [s]"), tr("heading mean [deg]"), tr("heading STD [deg]"),
-                        tr("pitch mean [deg]"), tr("pitch STD [deg]"), tr("roll mean [deg]"),
-                        tr("roll STD [deg]")},
-                       "windowsTable");
+  windows_ = makeTable(
+      {tr("window [s]"), tr("heading mean [deg]"), tr("heading STD [deg]"), tr("pitch mean [deg]"),
+       tr("pitch STD [deg]"), tr("roll mean [deg]"), tr("roll STD [deg]")},
+      "windowsTable");
   tabs->addTab(windows_, tr("Windows"));
   auto* distPage = new QWidget;
   auto* dl = new QHBoxLayout(distPage);
@@ -274,9 +293,9 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   distAxis_->setObjectName("distributionAxis");
   for (int k = 0; k < 3; ++k) distAxis_->addItem(names[k], k);
   dr->addWidget(distAxis_);
-  distTable_ = makeTable({tr("n"), tr("heading RMSE [deg]"), tr("pitch RMSE [deg]"),
-                          tr("roll RMSE [deg]")},
-                         "distributionTable");
+  distTable_ =
+      makeTable({tr("n"), tr("heading RMSE [deg]"), tr("pitch RMSE [deg]"), tr("roll RMSE [deg]")},
+                "distributionTable");
   dr->addWidget(distTable_, 1);
   best_ = new QLabel;
   best_->setObjectName("bestBoard");
@@ -303,6 +322,7 @@ AttitudeView::AttitudeView(QWidget* parent) : QWidget(parent) {
   connect(alignTime_, &QCheckBox::toggled, this, &AttitudeView::alignTimeChanged);
   connect(distAxis_, &QComboBox::activated, this, [this] { showDistribution(); });
   connect(reset, &QPushButton::clicked, this, &AttitudeView::resetRequested);
+  connect(smooth_, &QPushButton::clicked, this, &AttitudeView::smoothRequested);
   connect(magCal, &QPushButton::clicked, this, [this] {
     const QString path = QFileDialog::getOpenFileName(
         this, tr("Magnetometer calibration"), QString(), tr("Calibration (*.json);;All files (*)"));
@@ -345,6 +365,42 @@ void AttitudeView::showError(const QString& message) {
 QString AttitudeView::statusText() const { return status_->text(); }
 QString AttitudeView::offsetText() const { return offset_->text(); }
 QString AttitudeView::bestBoardText() const { return best_->text(); }
+QString AttitudeView::smoothedText() const { return smoothed_->text(); }
+
+void AttitudeView::showSmoothed(const AttitudeSnapshot& s) {
+  const SmoothedReplay& m = s.smoothed;
+  smooth_->setEnabled(s.replay && m.state != SmoothedReplay::Running);
+  const QString file = QFileInfo(QString::fromStdString(m.file)).fileName();
+  QString text;
+  QString style;
+  switch (m.state) {
+    case SmoothedReplay::None:
+      break;  // the button's tooltip says what it needs
+    case SmoothedReplay::Running:
+      text = tr("Smoothing %1…").arg(file);
+      break;
+    case SmoothedReplay::Failed:
+      text = tr("Smoothing %1 failed: %2").arg(file, QString::fromStdString(m.message));
+      style = QStringLiteral("color: #b00000");
+      break;
+    case SmoothedReplay::Done: {
+      const auto rmse = [](const std::array<attitude::DiffStats, 3>& d) {
+        return tr("heading %1°, pitch %2°, roll %3°")
+            .arg(d[0].rmse, 0, 'f', 3)
+            .arg(d[1].rmse, 0, 'f', 3)
+            .arg(d[2].rmse, 0, 'f', 3);
+      };
+      text = tr("%1 against its AHRS (%2 samples), RMSE: smoothed %3; online %4.")
+                 .arg(file)
+                 .arg(m.pairs)
+                 .arg(rmse(m.smoothed), rmse(m.online));
+      break;
+    }
+  }
+  smoothed_->setText(text);
+  smoothed_->setStyleSheet(style);
+  smoothed_->setVisible(!text.isEmpty());
+}
 
 void AttitudeView::showSnapshot(const AttitudeSnapshot& s) {
   if (s.version != 0 && s.version == last_.version) return;
@@ -365,7 +421,8 @@ void AttitudeView::showSnapshot(const AttitudeSnapshot& s) {
   const QString cal = s.mag_cal.empty()
                           ? tr("no mag. calibration")
                           : tr("mag. calibration: %1").arg(QString::fromStdString(s.mag_cal));
-  magCal_->setText(magCal_->fontMetrics().elidedText(cal, Qt::ElideMiddle, magCal_->minimumWidth()));
+  magCal_->setText(
+      magCal_->fontMetrics().elidedText(cal, Qt::ElideMiddle, magCal_->minimumWidth()));
   magCal_->setToolTip(cal);
   if (!error_) showStatus(s);
   indicator_->setAttitude(s.est_deg[1], s.est_deg[2]);
@@ -375,24 +432,25 @@ void AttitudeView::showSnapshot(const AttitudeSnapshot& s) {
   showPlots(s);
   showTables(s);
   showDistribution();
+  showSmoothed(s);
 }
 
 void AttitudeView::showReadout(const std::array<double, 3>& est, const std::array<double, 3>& ref,
                                const std::array<double, 3>& bias) {
   const auto row = [](const QString& name, const QString& a, const QString& b, const QString& c) {
-    return QStringLiteral("<tr><td>%1</td><td align=right>&nbsp;%2</td><td align=right>&nbsp;%3"
-                          "</td><td align=right>&nbsp;%4</td></tr>")
+    return QStringLiteral(
+               "<tr><td>%1</td><td align=right>&nbsp;%2</td><td align=right>&nbsp;%3"
+               "</td><td align=right>&nbsp;%4</td></tr>")
         .arg(name.toHtmlEscaped(), a, b, c);
   };
-  readout_->setText(
-      QStringLiteral("<table cellspacing=0>") +
-      row(tr("[deg]"), tr("heading"), tr("pitch"), tr("roll")) +
-      row(tr("ESKF"), num(std::isfinite(est[0]) ? heading360(est[0]) : kNoAngle, 2),
-          num(est[1], 2), num(est[2], 2)) +
-      row(tr("AHRS"), num(std::isfinite(ref[0]) ? heading360(ref[0]) : kNoAngle, 2),
-          num(ref[1], 2), num(ref[2], 2)) +
-      row(tr("bias [deg/s]"), num(bias[0], 4), num(bias[1], 4), num(bias[2], 4)) +
-      QStringLiteral("</table>"));
+  readout_->setText(QStringLiteral("<table cellspacing=0>") +
+                    row(tr("[deg]"), tr("heading"), tr("pitch"), tr("roll")) +
+                    row(tr("ESKF"), num(std::isfinite(est[0]) ? heading360(est[0]) : kNoAngle, 2),
+                        num(est[1], 2), num(est[2], 2)) +
+                    row(tr("AHRS"), num(std::isfinite(ref[0]) ? heading360(ref[0]) : kNoAngle, 2),
+                        num(ref[1], 2), num(ref[2], 2)) +
+                    row(tr("bias [deg/s]"), num(bias[0], 4), num(bias[1], 4), num(bias[2], 4)) +
+                    QStringLiteral("</table>"));
 }
 
 void AttitudeView::showStatus(const AttitudeSnapshot& s) {
@@ -419,9 +477,9 @@ void AttitudeView::showStatus(const AttitudeSnapshot& s) {
                .arg(s.kept_s, 0, 'f', 0);
   }
   if (s.fused)
-    text += QLatin1Char(' ') +
-            (s.weights.empty() ? tr("Fused with equal weights (no weight table yet).")
-                               : tr("Fused with %1.").arg(QString::fromStdString(s.weights)));
+    text += QLatin1Char(' ') + (s.weights.empty()
+                                    ? tr("Fused with equal weights (no weight table yet).")
+                                    : tr("Fused with %1.").arg(QString::fromStdString(s.weights)));
   if (!s.error.empty()) {
     text += QLatin1Char(' ') + tr("Not run: %1").arg(QString::fromStdString(s.error));
     bad = true;
@@ -494,9 +552,9 @@ void AttitudeView::showTables(const AttitudeSnapshot& s) {
                  .arg(s.ref_delay_s * 1000, 0, 'f', 1)
                  .arg(QString::fromStdString(s.align_note));
   else
-    timing = s.align_note.empty()
-                 ? tr("Reference delay: not estimated yet.")
-                 : tr("Reference delay: not estimated yet (%1).").arg(QString::fromStdString(s.align_note));
+    timing = s.align_note.empty() ? tr("Reference delay: not estimated yet.")
+                                  : tr("Reference delay: not estimated yet (%1).")
+                                        .arg(QString::fromStdString(s.align_note));
   offset_->setText(offset_->text() + QLatin1Char('\n') + timing);
   const auto& w0 = s.windows[0];
   windows_->setRowCount(int(w0.size()));
@@ -525,7 +583,8 @@ void AttitudeView::showTables(const AttitudeSnapshot& s) {
   best_->setText(
       s.best_board.empty() ? tr("Best board: not known yet.")
       : s.best_by_noise
-          ? tr("Best board: %1, the lowest gyro white noise N in the weights table (%2 deg/sqrt(h)).")
+          ? tr("Best board: %1, the lowest gyro white noise N in the weights table (%2 "
+               "deg/sqrt(h)).")
                 .arg(board, num(s.best_arw_deg_rth))
           : tr("Best board: %1, the lowest heading RMSE against the reference so far (no weights "
                "table: chosen after the fact, so its figure is optimistic).")
@@ -549,7 +608,8 @@ void AttitudeView::showDistribution() {
   const int k = distAxis_->currentData().toInt();
   const AttitudeSnapshot& s = last_;
   std::vector<CurvePlot::Curve> c;
-  const QColor colors[3] = {sourceColor("fused"), QColor(0x60, 0x60, 0x60), QColor(0xd0, 0x80, 0x00)};
+  const QColor colors[3] = {sourceColor("fused"), QColor(0x60, 0x60, 0x60),
+                            QColor(0xd0, 0x80, 0x00)};
   for (size_t i = 0; i < s.distributions.size(); ++i) {
     const auto& d = s.distributions[i];
     if (d.stats[size_t(k)].n == 0) continue;

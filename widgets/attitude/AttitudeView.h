@@ -16,6 +16,7 @@ class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QPushButton;
 class QTableWidget;
 
 namespace rimu::widgets {
@@ -48,6 +49,7 @@ class AttitudeView : public QWidget {
   QTableWidget* distributionTable() const { return distTable_; }
   QString offsetText() const;
   QString bestBoardText() const;
+  QString smoothedText() const;  // the offline smoothing's result line
   // The heading plot's window starts here: both traces wrapped into [lo, lo + 360).
   double headingWindowStart() const { return headingLo_; }
 
@@ -57,6 +59,7 @@ class AttitudeView : public QWidget {
   void plotSpanChanged(double span_s);
   void alignTimeChanged(bool on);
   void magCalibrationChosen(const QString& path);  // empty: clear it
+  void smoothRequested();                          // smooth the replayed recording offline
 
  private:
   void emitRequest();
@@ -66,6 +69,7 @@ class AttitudeView : public QWidget {
   void showPlots(const AttitudeSnapshot& s);
   void showTables(const AttitudeSnapshot& s);
   void showDistribution();
+  void showSmoothed(const AttitudeSnapshot& s);
   QString distributionLabel(const AttitudeSnapshot::Distribution& d,
                             const AttitudeSnapshot& s) const;
 
@@ -78,6 +82,8 @@ class AttitudeView : public QWidget {
   QComboBox* distAxis_;
   QLabel* magCal_;
   QLabel* status_;
+  QPushButton* smooth_;
+  QLabel* smoothed_;
   QLabel* readout_;
   QLabel* offset_;
   QLabel* best_;

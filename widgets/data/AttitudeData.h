@@ -23,30 +23,44 @@ struct AttitudeRequest {
   // "fused" (the weights view's table, else equal weights), "bN", "stim".
   std::string source = "fused";
   double latitude_deg = kNoAngle;  // NaN: unknown (no Earth rate)
-  double declination_deg = 0;                                      // east positive
-  double window_s = 60;      // the windowed statistics (Table 6 of the paper)
-  double plot_span_s = 300;  // time the plots show (newest), 0 = all kept
+  double declination_deg = 0;      // east positive
+  double window_s = 60;            // the windowed statistics (Table 6 of the paper)
+  double plot_span_s = 300;        // time the plots show (newest), 0 = all kept
   // Align the reference's time to the estimate's before comparing: its
   // delay estimated by cross-correlation of the angle rates (as
   // `rimu compare --align`), re-estimated every few seconds while moving.
   bool align_time = true;
 };
 
+// The replayed recording smoothed offline (AttitudeRunner::smoothReplay): the
+// primary source's filter online and the RTS smoother (rimu attitude
+// --smooth) over the whole file, each against the file's AHRS at the same lag.
+struct SmoothedReplay {
+  enum State { None, Running, Done, Failed } state = None;
+  std::string file;                                         // the recording
+  std::string message;                                      // Failed: why
+  size_t pairs = 0;                                         // AHRS samples compared
+  std::array<attitude::DiffStats, 3> online{}, smoothed{};  // heading, pitch, roll
+};
+
 struct AttitudeSnapshot {
   uint64_t version = 0;
+  bool replay = false;  // the session replays a file: smoothing it is offered
+  SmoothedReplay smoothed;
   std::string source;                // the primary estimate's source
   std::vector<std::string> sources;  // what the source selector offers
-  bool fused = false;  // the primary source is the fused cube
+  bool fused = false;                // the primary source is the fused cube
   // fused: the weight table's name as the device panel shows it (e.g.
   // "weights view table (inverse-variance)"); empty: equal weights.
   std::string weights;
-  std::string mag_cal;               // the loaded magnetometer calibration, empty = none
-  std::string error;                 // filters that could not be made, empty = none
+  std::string mag_cal;  // the loaded magnetometer calibration, empty = none
+  std::string error;    // filters that could not be made, empty = none
   bool have_data = false, have_ahrs = false, initialised = false;
   bool source_missing = false;  // the chosen source is not in the stream
-  double t_s = kNoAngle;  // newest device time
+  double t_s = kNoAngle;        // newest device time
   // The newest estimate and reference: heading, pitch, roll [deg]; NaN = none.
-  std::array<double, 3> est_deg{kNoAngle, kNoAngle, kNoAngle}, ref_deg{kNoAngle, kNoAngle, kNoAngle};
+  std::array<double, 3> est_deg{kNoAngle, kNoAngle, kNoAngle},
+      ref_deg{kNoAngle, kNoAngle, kNoAngle};
   std::array<double, 3> bias_dps{kNoAngle, kNoAngle, kNoAngle};
   // Time series over the plot span (decimated): the estimate and the
   // reference at the reference's time stamps, and their difference (heading
@@ -56,8 +70,10 @@ struct AttitudeSnapshot {
   // Statistics of estimate - reference over everything kept.
   double kept_s = 0;  // the time span the statistics cover
   std::array<attitude::DiffStats, 3> stats{};
-  std::array<double, 3> trend_est_mdegps{kNoAngle, kNoAngle, kNoAngle}, trend_ref_mdegps{kNoAngle, kNoAngle, kNoAngle};
-  double heading_offset_deg = kNoAngle;  // constant heading offset (circular mean of the difference)
+  std::array<double, 3> trend_est_mdegps{kNoAngle, kNoAngle, kNoAngle},
+      trend_ref_mdegps{kNoAngle, kNoAngle, kNoAngle};
+  double heading_offset_deg =
+      kNoAngle;  // constant heading offset (circular mean of the difference)
   // Time alignment: the reference's delay behind the estimate [s] applied
   // to the comparison (NaN: none), and how it was found or why not.
   bool align_time = true;

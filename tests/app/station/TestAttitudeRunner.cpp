@@ -7,7 +7,11 @@
 #include <QTest>
 #include <cmath>
 
+#include <QTemporaryDir>
+#include <fstream>
+
 #include "session/Session.h"
+#include "sim/Simulator.h"
 #include "station/AttitudeRunner.h"
 
 using namespace rimu;
@@ -43,6 +47,67 @@ class TestAttitudeRunner : public QObject {
   Q_OBJECT
 
  private slots:
+  // A replayed recording smoothed offline (the view's "Smooth the
+  // recording"): the flight of the simulator written to a file, its primary
+  // source online and smoothed against the file's AHRS; no file, a missing
+  // file: one clear message.
+  void smoothsTheReplayedRecording() {
+    QTemporaryDir dir;
+    const std::string path = dir.filePath("flight.rimu").toStdString();
+    {
+      sim::SimOptions opt;
+      opt.profile = "flight";
+      opt.seed = 4;
+      auto simr = sim::Simulator::create(sim::defaultConfig(), opt);
+      QVERIFY(simr.ok());
+      std::vector<uint8_t> bytes;
+      while ((*simr)->run((*simr)->time_s() + 10, bytes)) {
+      }
+      std::ofstream(path, std::ios::binary)
+          .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    }
+    session::Session session;
+    AttitudeRunner runner(session);
+    widgets::AttitudeRequest r;
+    r.latitude_deg = 40.85;
+    QVERIFY(runner.configure(r));
+    QVERIFY(!runner.snapshot().replay);
+    const Status none = runner.smoothReplay();
+    QVERIFY(!none.ok() && none.error().message.find("replayed recording") != std::string::npos);
+
+    runner.setReplayFile(QString::fromStdString(path));
+    QVERIFY(runner.snapshot().replay);
+    QVERIFY(runner.smoothReplay().ok());
+    QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().smoothed.state != widgets::SmoothedReplay::Running,
+                             120000);
+    const widgets::SmoothedReplay m = runner.snapshot().smoothed;
+    QVERIFY2(m.state == widgets::SmoothedReplay::Done, m.message.c_str());
+    QCOMPARE(m.file, path);
+    qInfo(
+        "flight, fused (equal weights), %zu AHRS samples: RMSE smoothed heading %.3f pitch %.3f "
+        "roll %.3f deg; online %.3f / %.3f / %.3f deg",
+        m.pairs, m.smoothed[0].rmse, m.smoothed[1].rmse, m.smoothed[2].rmse, m.online[0].rmse,
+        m.online[1].rmse, m.online[2].rmse);
+    QVERIFY(m.pairs > 5000);  // 136 s at the AHRS's 50 Hz
+    for (int k = 0; k < 3; ++k) {
+      QVERIFY(std::isfinite(m.smoothed[size_t(k)].rmse) && std::isfinite(m.online[size_t(k)].rmse));
+      QVERIFY(m.smoothed[size_t(k)].n == m.online[size_t(k)].n);
+    }
+    // Tilt: the smoother is at least as close to the AHRS as the filter.
+    QVERIFY2(m.smoothed[1].rmse < m.online[1].rmse + 0.02 &&
+                 m.smoothed[2].rmse < m.online[2].rmse + 0.02,
+             "pitch/roll smoothed");
+    QVERIFY(m.smoothed[1].rmse < 1.0 && m.smoothed[2].rmse < 1.0);
+
+    runner.setReplayFile(dir.filePath("gone.rimu"));
+    QVERIFY(runner.smoothReplay().ok());
+    QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().smoothed.state != widgets::SmoothedReplay::Running,
+                             60000);
+    const widgets::SmoothedReplay g = runner.snapshot().smoothed;
+    QCOMPARE(g.state, widgets::SmoothedReplay::Failed);
+    QVERIFY2(g.message.find("gone.rimu") != std::string::npos, g.message.c_str());
+  }
+
   void convergesOnTheFlightAndFollowsTheControls() {
     session::Session session;
     AttitudeRunner runner(session);
@@ -57,10 +122,11 @@ class TestAttitudeRunner : public QObject {
     QVERIFY(s.have_data && s.have_ahrs && s.initialised);
     QCOMPARE(s.source, std::string("fused"));
     QVERIFY(s.fused && s.weights.empty());  // equal weights: the view says so in its language
-    qInfo("fused, equal weights: %zu pairs over %.0f s; RMSE heading %.3f pitch %.3f roll %.3f deg; "
-          "heading offset %.3f deg; best board %s",
-          s.stats[0].n, s.kept_s, s.stats[0].rmse, s.stats[1].rmse, s.stats[2].rmse,
-          s.heading_offset_deg, s.best_board.c_str());
+    qInfo(
+        "fused, equal weights: %zu pairs over %.0f s; RMSE heading %.3f pitch %.3f roll %.3f deg; "
+        "heading offset %.3f deg; best board %s",
+        s.stats[0].n, s.kept_s, s.stats[0].rmse, s.stats[1].rmse, s.stats[2].rmse,
+        s.heading_offset_deg, s.best_board.c_str());
     qInfo("heading STD %.3f deg", s.stats[0].std);
     // The heading error is mostly the constant offset between the demo
     // AHRS's heading and the ESKF's (reported, as in the paper's Table 6);
@@ -77,7 +143,8 @@ class TestAttitudeRunner : public QObject {
     QVERIFY(s.plot_diff_deg[0].size() >= 2);
     for (size_t k : {size_t(0), size_t(1)})
       for (size_t i = s.plot_diff_deg[k].size() - 2; i < s.plot_diff_deg[k].size(); ++i)
-        QVERIFY2(std::abs(s.plot_diff_deg[k][i]) < 3, qPrintable(QString::number(s.plot_diff_deg[k][i])));
+        QVERIFY2(std::abs(s.plot_diff_deg[k][i]) < 3,
+                 qPrintable(QString::number(s.plot_diff_deg[k][i])));
     // Plots and distributions: mean fused and the best board (a posteriori).
     QVERIFY(!s.plot_t_s.empty() && s.plot_t_s.size() <= AttitudeRunner::kMaxPlotPoints);
     QCOMPARE(s.plot_est_deg[0].size(), s.plot_t_s.size());
@@ -108,9 +175,8 @@ class TestAttitudeRunner : public QObject {
     // A weight table: the weighted filter and the best board by its noise.
     r.source = "fused";
     QVERIFY(runner.configure(r, tableWithBest(4)));
-    QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().distributions.size() == 3 &&
-                                 runner.snapshot().stats[0].n > 200,
-                             60000);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        runner.snapshot().distributions.size() == 3 && runner.snapshot().stats[0].n > 200, 60000);
     s = runner.snapshot();
     QCOMPARE(s.distributions[0].kind, AttitudeSnapshot::Distribution::Weighted);
     QCOMPARE(s.best_board, std::string("b4"));
@@ -145,9 +211,9 @@ class TestAttitudeRunner : public QObject {
     // more than every timeout below.
     spec.speed = 1;
     session.connectTo(spec);
-    QTRY_VERIFY_WITH_TIMEOUT(runner.snapshot().stats[0].n > 4500 &&
-                                 std::isfinite(runner.snapshot().ref_delay_s),
-                             120000);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        runner.snapshot().stats[0].n > 4500 && std::isfinite(runner.snapshot().ref_delay_s),
+        120000);
     // Within half the AHRS sample period (20 ms at 50 Hz); the estimate
     // settles on later passes (every 5 s on the newest 120 s).
     QTRY_VERIFY_WITH_TIMEOUT(std::abs(runner.snapshot().ref_delay_s - 0.080) < 0.010, 30000);
@@ -158,10 +224,11 @@ class TestAttitudeRunner : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!runner.snapshot().align_time, 5000);
     const AttitudeSnapshot off = runner.snapshot();
     QVERIFY(!std::isfinite(off.ref_delay_s));
-    qInfo("reference delay %.1f ms; heading STD aligned %.3f deg, not aligned %.3f deg; pitch RMSE "
-          "%.3f / %.3f deg; roll RMSE %.3f / %.3f deg",
-          on.ref_delay_s * 1e3, on.stats[0].std, off.stats[0].std, on.stats[1].rmse,
-          off.stats[1].rmse, on.stats[2].rmse, off.stats[2].rmse);
+    qInfo(
+        "reference delay %.1f ms; heading STD aligned %.3f deg, not aligned %.3f deg; pitch RMSE "
+        "%.3f / %.3f deg; roll RMSE %.3f / %.3f deg",
+        on.ref_delay_s * 1e3, on.stats[0].std, off.stats[0].std, on.stats[1].rmse,
+        off.stats[1].rmse, on.stats[2].rmse, off.stats[2].rmse);
     QVERIFY(off.stats[0].std > 1.2 * on.stats[0].std);
     QVERIFY(off.stats[2].rmse > on.stats[2].rmse);
     // On again: found again.
