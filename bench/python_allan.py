@@ -5,7 +5,8 @@
 rimu.allan (OADEV, octave taus, with its confidence intervals and per-tau noise
 identification) against bench/allantools_numpy.py's oadev (deviations only) on the same
 synthetic channel (bias + white noise + random walk at 125 Hz, 1.8 M samples by default: a
-4-hour run), best of --runs; the two agree to 1e-9 (checked). With --recording FILE it also
+4-hour run), median (and best) of --runs; the same tau set (checked) and the two agree to
+1e-9 (checked). --threads N gives rimu.allan N threads over the taus (default 1). With --recording FILE it also
 times rimu.read of that recording (frames per second into arrays).
 
   PYTHONPATH=build/release/python /usr/bin/python3 bench/python_allan.py
@@ -33,18 +34,20 @@ def numpy_reference():
 
 
 def best(fn, runs):
+    """(median, all times, last result) of `runs` timed calls."""
     times, out = [], None
     for _ in range(runs):
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
-    return min(times), times, out
+    return float(np.median(times)), times, out
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--samples", type=int, default=1_800_000, help="samples (default 1.8 M)")
     ap.add_argument("--runs", type=int, default=5, help="timed runs of each (default 5)")
+    ap.add_argument("--threads", type=int, default=1, help="rimu.allan threads (default 1)")
     ap.add_argument("--recording", help="also time rimu.read of this recording")
     a = ap.parse_args()
     ref = numpy_reference()
@@ -54,20 +57,20 @@ def main():
     ms = ref.octave_factors(a.samples)
 
     t_np, runs_np, devs_np = best(lambda: ref.oadev(y, tau0, ms), a.runs)
-    t_r, runs_r, r = best(lambda: rimu.allan(y, 125.0), a.runs)
+    t_r, runs_r, r = best(lambda: rimu.allan(y, 125.0, threads=a.threads), a.runs)
     if list(r["m"]) != ms:
         print("tau sets differ:", list(r["m"]), ms)
         return 1
     worst = float(np.max(np.abs(r["dev"] / np.array(devs_np) - 1)))
     print("numpy %s, rimu %s, %d samples, %d taus (m = 1 .. %d), max relative difference %.1e"
           % (np.__version__, rimu.__version__, a.samples, len(ms), ms[-1], worst))
-    print("numpy oadev:  best %.4f s, runs %s" % (t_np, " ".join("%.4f" % t for t in runs_np)))
-    print("rimu.allan:   best %.4f s, runs %s (with confidence intervals)" % (t_r, " ".join("%.4f" % t for t in runs_r)))
-    print("speed-up: %.1f x" % (t_np / t_r))
+    print("numpy oadev:  median %.4f s, runs %s" % (t_np, " ".join("%.4f" % t for t in runs_np)))
+    print("rimu.allan:   median %.4f s, runs %s (with confidence intervals, %d thread(s))" % (t_r, " ".join("%.4f" % t for t in runs_r), a.threads))
+    print("speed-up (medians): %.1f x" % (t_np / t_r))
     if a.recording:
         t_read, runs_read, rec = best(lambda: rimu.read(a.recording), a.runs)
         frames = rec["stats"]["frames"]
-        print("rimu.read %s: %d frames, best %.3f s = %.2f M frames/s, runs %s"
+        print("rimu.read %s: %d frames, median %.3f s = %.2f M frames/s, runs %s"
               % (a.recording, frames, t_read, frames / t_read / 1e6, " ".join("%.3f" % t for t in runs_read)))
     return 0 if worst < 1e-9 else 1
 

@@ -4,8 +4,12 @@
 #include "allan/Confidence.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <thread>
+#include <utility>
 
 #include "common/Chi2.h"
 
@@ -346,6 +350,204 @@ int identifyNoiseImpl(const double* x_phase, int64_t n_phase, int64_t m, int d, 
   }
 }
 
+// The lag-1 method's common case, for up to kBatch taus at once: the
+// decimated records of gap-free phase, whose first one or two lag-1
+// autocorrelations (dd = 0, 1) decide the noise type. identifyNoiseImpl walks
+// each record three times per difference order, one long chain of dependent
+// additions at a time (the sum, then the two products), which leaves the
+// processor waiting on each addition's latency; here the records of four taus
+// and both difference orders advance together, eight independent chains per
+// loop. Every chain adds the same terms in the same order as
+// lag1Autocorrelation, so r1 and hence alpha are bit for bit the same; a tau
+// whose record is not all finite or that needs dd >= 2 goes through
+// identifyNoiseImpl (done = false).
+struct IdJob {
+  int64_t m = 0, take = 0;  // the decimation of identifyNoiseImpl step 1:
+  const double* src = nullptr;  // z_k = src[k stride], k < take
+  int64_t stride = 0;
+  bool done = false;
+  int alpha = 0;
+  bool identified = false;
+};
+
+constexpr int kBatch = 4;
+constexpr int64_t kChunk = 256;  // rows of the interleaved block (8 KiB, in L1)
+
+// Rows k0 .. k1 - 1 of the four decimated records, interleaved: z[(k - k0) kBatch + q].
+inline void gatherRows(const double* const* src, const int64_t* m, int64_t k0, int64_t k1,
+                       double* z) {
+  for (int64_t k = k0; k < k1; ++k)
+    for (int q = 0; q < kBatch; ++q) z[(k - k0) * kBatch + q] = src[q][k * m[q]];
+}
+
+// identifyNoiseImpl's steps 2./3. for dd = 0, 1 from the lag-1 sums.
+void decide(IdJob& job, double den0, double num0, double den1, double num1, int d) {
+  const int alpha_min = 2 - 2 * d;
+  const double den[2] = {den0, den1}, num[2] = {num0, num1};
+  for (int dd = 0; dd < 2; ++dd) {
+    const double r1 = den[dd] > 0 ? num[dd] / den[dd] : kNaN;
+    if (!std::isfinite(r1)) {  // constant data: nothing to identify
+      job.done = true;
+      job.alpha = 0;
+      job.identified = false;
+      return;
+    }
+    const double delta = r1 / (1 + r1);
+    if (delta < 0.25 || dd >= d) {
+      job.done = true;
+      job.identified = true;
+      const int p = -static_cast<int>(std::lround(2 * delta)) - 2 * dd;
+      job.alpha = std::clamp(p + 2, alpha_min, 2);
+      return;
+    }
+  }
+}
+
+// The hot loops of lag1Batch over `rows` interleaved rows (one more, two
+// more rows are read), the accumulators in locals so that they stay in
+// registers: eight (sums) and sixteen (products) independent chains.
+void sumRows(const double* z, int64_t rows, double* s0, double* s1) {
+  double a0 = s0[0], a1 = s0[1], a2 = s0[2], a3 = s0[3];
+  double b0 = s1[0], b1 = s1[1], b2 = s1[2], b3 = s1[3];
+  for (int64_t k = 0; k < rows; ++k) {
+    const double* r = z + k * kBatch;
+    a0 += r[0];
+    a1 += r[1];
+    a2 += r[2];
+    a3 += r[3];
+    b0 += r[4] - r[0];
+    b1 += r[5] - r[1];
+    b2 += r[6] - r[2];
+    b3 += r[7] - r[3];
+  }
+  s0[0] = a0, s0[1] = a1, s0[2] = a2, s0[3] = a3;
+  s1[0] = b0, s1[1] = b1, s1[2] = b2, s1[3] = b3;
+}
+
+void productRows(const double* z, int64_t rows, const double* m0, const double* m1, double* den0,
+                 double* num0, double* den1, double* num1) {
+  double d0[kBatch], n0[kBatch], d1[kBatch], n1[kBatch], mu0[kBatch], mu1[kBatch];
+  for (int q = 0; q < kBatch; ++q) {
+    d0[q] = den0[q], n0[q] = num0[q], d1[q] = den1[q], n1[q] = num1[q];
+    mu0[q] = m0[q], mu1[q] = m1[q];
+  }
+  for (int64_t k = 0; k < rows; ++k) {
+    const double* r = z + k * kBatch;
+#pragma GCC unroll 4
+    for (int q = 0; q < kBatch; ++q) {
+      const double a0 = r[q] - mu0[q];
+      d0[q] += a0 * a0;
+      n0[q] += a0 * (r[q + kBatch] - mu0[q]);
+      const double a1 = (r[q + kBatch] - r[q]) - mu1[q];
+      d1[q] += a1 * a1;
+      n1[q] += a1 * ((r[q + 2 * kBatch] - r[q + kBatch]) - mu1[q]);
+    }
+  }
+  for (int q = 0; q < kBatch; ++q) den0[q] = d0[q], num0[q] = n0[q], den1[q] = d1[q], num1[q] = n1[q];
+}
+
+void lag1Batch(IdJob* jobs, int count, int d) {
+  int64_t L[kBatch] = {}, m[kBatch] = {}, lmin = std::numeric_limits<int64_t>::max();
+  const double* src[kBatch] = {};
+  for (int q = 0; q < kBatch; ++q) {
+    const IdJob& j = jobs[q < count ? q : 0];  // unused lanes repeat the first
+    L[q] = j.take;
+    m[q] = j.stride;
+    src[q] = j.src;
+    lmin = std::min(lmin, L[q]);
+  }
+  auto v = [src, m](int q, int64_t k) { return src[q][k * m[q]]; };
+  // Several taus: their interleaved rows are gathered once, in the first
+  // loop, and read again by the second from this thread's buffer (at most
+  // kBatch 2^18 doubles, kept for the next call): reading x twice costs more
+  // than the arithmetic. One tau (from a compact copy): gathered twice in small blocks.
+  static thread_local std::vector<double> rowsBuffer;
+  double small[(kChunk + 2) * kBatch];
+  const bool keep = count > 1;
+  if (keep && rowsBuffer.size() < static_cast<size_t>(lmin * kBatch))
+    rowsBuffer.resize(static_cast<size_t>(lmin * kBatch));
+  auto block = [&](int64_t k0) { return keep ? rowsBuffer.data() + k0 * kBatch : small; };
+  // Sums of z (dd 0) and of its differences (dd 1), as lag1Autocorrelation's first loop.
+  double s0[kBatch] = {}, s1[kBatch] = {};
+  const int64_t ka = lmin - 1;
+  for (int64_t k0 = 0; k0 < ka; k0 += kChunk) {
+    const int64_t k1 = std::min(ka, k0 + kChunk);
+    double* z = block(k0);
+    gatherRows(src, m, k0, k1 + 1, z);
+    sumRows(z, k1 - k0, s0, s1);
+  }
+  double m0[kBatch] = {}, m1[kBatch] = {};
+  bool finite[kBatch] = {};
+  for (int q = 0; q < count; ++q) {
+    for (int64_t k = ka; k < L[q]; ++k) s0[q] += v(q, k);
+    for (int64_t k = ka; k + 1 < L[q]; ++k) s1[q] += v(q, k + 1) - v(q, k);
+    // A sum is finite exactly when every term is (overflow aside: then the slow path).
+    finite[q] = std::isfinite(s0[q]) && std::isfinite(s1[q]);
+    m0[q] = s0[q] / static_cast<double>(L[q]);
+    m1[q] = s1[q] / static_cast<double>(L[q] - 1);
+  }
+  // The lag-1 products, as lag1Autocorrelation's second loop.
+  double den0[kBatch] = {}, num0[kBatch] = {}, den1[kBatch] = {}, num1[kBatch] = {};
+  const int64_t kb = lmin - 2;
+  for (int64_t k0 = 0; k0 < kb; k0 += kChunk) {
+    const int64_t k1 = std::min(kb, k0 + kChunk);
+    double* z = block(k0);
+    if (!keep) gatherRows(src, m, k0, k1 + 2, z);
+    productRows(z, k1 - k0, m0, m1, den0, num0, den1, num1);
+  }
+  for (int q = 0; q < count; ++q) {
+    IdJob& job = jobs[q];
+    if (!finite[q]) continue;
+    const int64_t n = L[q];
+    for (int64_t k = std::max<int64_t>(kb, 0); k < n; ++k) {
+      const double a = v(q, k) - m0[q];
+      den0[q] += a * a;
+      if (k + 1 < n) num0[q] += a * (v(q, k + 1) - m0[q]);
+    }
+    for (int64_t k = std::max<int64_t>(kb, 0); k + 1 < n; ++k) {
+      const double a = (v(q, k + 1) - v(q, k)) - m1[q];
+      den1[q] += a * a;
+      if (k + 2 < n) num1[q] += a * ((v(q, k + 2) - v(q, k + 1)) - m1[q]);
+    }
+    decide(job, den0[q], num0[q], den1[q], num1[q], d);
+  }
+}
+
+// One tau: both difference orders in one walk of its record (six chains).
+void lag1Single(IdJob& job, int d) {
+  const double* v = job.src;
+  const int64_t st = job.stride, n = job.take;
+  double s0 = 0, s1 = 0;
+  for (int64_t k = 0; k + 1 < n; ++k) {
+    s0 += v[k * st];
+    s1 += v[(k + 1) * st] - v[k * st];
+  }
+  s0 += v[(n - 1) * st];
+  if (!std::isfinite(s0) || !std::isfinite(s1)) return;  // the slow path
+  const double m0 = s0 / static_cast<double>(n), m1 = s1 / static_cast<double>(n - 1);
+  double den0 = 0, num0 = 0, den1 = 0, num1 = 0;
+  for (int64_t k = 0; k + 2 < n; ++k) {
+    const double z0 = v[k * st], z1 = v[(k + 1) * st], z2 = v[(k + 2) * st];
+    const double a0 = z0 - m0;
+    den0 += a0 * a0;
+    num0 += a0 * (z1 - m0);
+    const double a1 = (z1 - z0) - m1;
+    den1 += a1 * a1;
+    num1 += a1 * ((z2 - z1) - m1);
+  }
+  {  // k = n - 2: the last term of num0, the last of den1
+    const double z0 = v[(n - 2) * st], z1 = v[(n - 1) * st];
+    const double a0 = z0 - m0;
+    den0 += a0 * a0;
+    num0 += a0 * (z1 - m0);
+    const double a1 = (z1 - z0) - m1;
+    den1 += a1 * a1;
+  }
+  const double a = v[(n - 1) * st] - m0;  // k = n - 1
+  den0 += a * a;
+  decide(job, den0, num0, den1, num1, d);
+}
+
 }  // namespace
 
 int identifyNoise(const double* x_phase, int64_t n_phase, int64_t m, int d, bool* identified) {
@@ -402,12 +604,86 @@ void boundPoint(DevPoint& p, const EstimatorShape& e, int64_t n_fallback, double
 
 }  // namespace
 
-void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double confidence) {
+void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double confidence,
+                    unsigned threads) {
   const EstimatorShape e = shapeOf(r.type);
   r.confidence = confidence;
+  // Only a point without terms needs the count of finite phase points.
   int64_t finite = 0;
-  for (int64_t i = 0; x_phase && i < n_phase; ++i)
-    if (std::isfinite(x_phase[i])) ++finite;
+  if (std::any_of(r.points.begin(), r.points.end(), [](const DevPoint& p) { return p.n == 0; }))
+    for (int64_t i = 0; x_phase && i < n_phase; ++i)
+      if (std::isfinite(x_phase[i])) ++finite;
+  // The lag-1 method's common case (lag1Batch), taus of equal record lengths
+  // four at a time; the rest below.
+  const int d = std::clamp(e.d, 1, 3);
+  std::vector<IdJob> jobs(r.points.size());
+  std::vector<double> base;  // x[k mb], k <= (n_phase - 1) / mb: the records that start at 0
+  if (x_phase != nullptr && n_phase >= 2) {
+    std::vector<size_t> todo;
+    int64_t mb = 0;
+    for (size_t i = 0; i < r.points.size(); ++i) {
+      const int64_t m = r.points[i].m;
+      if (m < 1) continue;
+      const int64_t total = (n_phase - 1) / m + 1;
+      const int64_t take = std::min(total, kMaxIdPoints);
+      if (take < 30) continue;  // the B1 fallback's region (identifyNoiseImpl)
+      IdJob& j = jobs[i];
+      j.m = m;
+      j.take = take;
+      j.src = x_phase + ((total - take) / 2) * m;
+      j.stride = m;
+      // A whole record (take == total) decimated at a multiple of an earlier
+      // whole record's m: read from that one's copy, which is far smaller than
+      // x (one cache line of x per point for m >= 8 otherwise).
+      if (take == total && (mb == 0 || m % mb == 0) && m >= 8) {
+        if (mb == 0) {
+          mb = m;
+          base.resize(static_cast<size_t>(total));
+          for (int64_t k = 0; k < total; ++k) base[static_cast<size_t>(k)] = x_phase[k * m];
+        }
+        j.src = base.data();
+        j.stride = m / mb;
+      }
+      todo.push_back(i);
+    }
+    // Tasks: runs of up to kBatch jobs of the same record length.
+    std::stable_sort(todo.begin(), todo.end(),
+                     [&](size_t u, size_t v) { return jobs[u].take > jobs[v].take; });
+    std::vector<std::pair<size_t, int>> tasks;  // (first index in todo, count)
+    for (size_t t = 0; t < todo.size();) {
+      int c = 1;
+      while (c < kBatch && t + static_cast<size_t>(c) < todo.size() &&
+             jobs[todo[t + static_cast<size_t>(c)]].take == jobs[todo[t]].take)
+        ++c;
+      tasks.emplace_back(t, c);
+      t += static_cast<size_t>(c);
+    }
+    auto run = [&](size_t t) {
+      IdJob group[kBatch];
+      const auto [t0, count] = tasks[t];
+      for (int q = 0; q < count; ++q) group[q] = jobs[todo[t0 + static_cast<size_t>(q)]];
+      if (count == 1)
+        lag1Single(group[0], d);
+      else
+        lag1Batch(group, count, d);
+      for (int q = 0; q < count; ++q) jobs[todo[t0 + static_cast<size_t>(q)]] = group[q];
+    };
+    // The calling thread takes the tasks of several taus (their row buffer
+    // is this thread's, kept from call to call); every thread takes the single
+    // taus from a shared counter.
+    std::atomic<size_t> next{0};
+    auto singles = [&]() {
+      for (size_t t = next++; t < tasks.size(); t = next++)
+        if (tasks[t].second == 1) run(t);
+    };
+    threads = static_cast<unsigned>(std::min<size_t>(std::max(threads, 1u), tasks.size()));
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(singles);
+    for (size_t t = 0; t < tasks.size(); ++t)
+      if (tasks[t].second > 1) run(t);
+    singles();
+    for (auto& t : pool) t.join();
+  }
   // The B1 fallback needs the Allan variance at the point's m in phase units
   // (tau0 = 1); for ADEV/OADEV it is the point's own deviation, already known.
   const bool allan = r.type == DevType::OADEV || r.type == DevType::ADEV;
@@ -418,10 +694,15 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
   // 10-cluster point of IMU data could be read as flicker PM and get an edf
   // of 300 instead of 20.
   int last_identified = 2;
-  for (DevPoint& p : r.points) {
-    bool ok = false;
-    const double hint = allan ? p.dev * p.dev * r.tau0_s * r.tau0_s : kNaN;
-    p.alpha = identifyNoiseImpl(x_phase, n_phase, p.m, e.d, e.overlapping, &ok, hint);
+  for (size_t i = 0; i < r.points.size(); ++i) {
+    DevPoint& p = r.points[i];
+    bool ok = jobs[i].identified;
+    if (jobs[i].done) {
+      p.alpha = jobs[i].alpha;
+    } else {
+      const double hint = allan ? p.dev * p.dev * r.tau0_s * r.tau0_s : kNaN;
+      p.alpha = identifyNoiseImpl(x_phase, n_phase, p.m, e.d, e.overlapping, &ok, hint);
+    }
     if (ok) last_identified = p.alpha;
     else p.alpha = std::min(p.alpha, last_identified);
     p.alpha_identified = ok;

@@ -120,8 +120,10 @@ void chi2Bounds(double dev, double edf, double confidence, double* lo, double* h
 // count of a gap-free record and, with gaps, is the record length that gives
 // the same number of valid terms (N for the edf = valid terms' equivalent).
 // Points with n == 0 use the number of finite phase points.
+// `threads` > 1 identifies the noise of several taus at once on that many
+// threads (the same results: every tau's computation is the same).
 void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase,
-                    double confidence = 0.683);
+                    double confidence = 0.683, unsigned threads = 1);
 
 // As fillConfidence with a given alpha per point (e.g. Stable32's own); the N
 // comes from point.n as above, or from r.samples + 1 - r.gaps when n == 0.

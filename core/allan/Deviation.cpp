@@ -314,7 +314,10 @@ constexpr size_t kGroup = 32;     // factors per pass over memory
 
 // Fused OADEV / OHDEV sums: every lane of a group sums one block before the
 // next block is touched (see "Speed" in Deviation.h).
-void fusedSums(const double* x, std::vector<Lane>& lanes, int order) {
+// `part` of `parts`: only the lanes l with l % parts == part are summed (the
+// blocks are those of all lanes, so a lane's sum does not depend on parts).
+void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part = 0,
+               size_t parts = 1) {
   for (size_t g0 = 0; g0 < lanes.size(); g0 += kGroup) {
     const size_t g1 = std::min(lanes.size(), g0 + kGroup);
     int64_t begin = std::numeric_limits<int64_t>::max(), end = 0;
@@ -325,7 +328,7 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order) {
     }
     for (int64_t i0 = begin; i0 < end; i0 += kBlock) {
       const int64_t i1 = std::min(end, i0 + kBlock);
-      for (size_t l = g0; l < g1; ++l) {
+      for (size_t l = g0 + (part + parts - g0 % parts) % parts; l < g1; l += parts) {
         Lane& ln = lanes[l];
         while (ln.cur < ln.segs.size()) {
           const Seg& sg = ln.segs[ln.cur];
@@ -408,7 +411,17 @@ double mdevSum(const double* x, int64_t m, const std::vector<Seg>& segs) {
   return total;
 }
 
-Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& taus) {
+// fn(part, parts) on `threads` threads (this one included), parts = threads.
+template <class Fn>
+void onThreads(unsigned threads, const Fn& fn) {
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back([&fn, t, threads] { fn(t, threads); });
+  fn(0, threads);
+  for (auto& t : pool) t.join();
+}
+
+Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& taus,
+                          unsigned threads = 1) {
   auto factors = factorsFor(taus, p.samples, p.tau0_s, est);
   if (!factors) return factors.error();
   DevResult r;
@@ -426,20 +439,27 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
     lanes[k].n = countTerms(lanes[k].segs, est, ms[k]);
   }
   const double* x = p.x.data();
-  switch (est) {
-    case Est::OADEV:
-      fusedSums(x, lanes, 2);
-      break;
-    case Est::OHDEV:
-      fusedSums(x, lanes, 3);
-      break;
-    case Est::ADEV:
-    case Est::HDEV:
-      for (auto& ln : lanes) ln.sum = stridedSum(x, ln.m, ln.segs, est == Est::ADEV ? 2 : 3);
-      break;
-    case Est::MDEV:
-      for (auto& ln : lanes) ln.sum = mdevSum(x, ln.m, ln.segs);
-      break;
+  threads = static_cast<unsigned>(std::clamp<size_t>(threads, 1, std::max<size_t>(lanes.size(), 1)));
+  if (est == Est::OADEV || est == Est::OHDEV) {
+    const int order = est == Est::OADEV ? 2 : 3;
+    if (threads == 1) {
+      fusedSums(x, lanes, order);
+    } else {
+      // Each thread on its own copy of the lanes (no shared cache lines), its sums copied back.
+      std::vector<std::vector<Lane>> copies(threads, lanes);
+      onThreads(threads, [&](size_t part, size_t parts) {
+        fusedSums(x, copies[part], order, part, parts);
+      });
+      for (size_t l = 0; l < lanes.size(); ++l) lanes[l].sum = copies[l % threads][l].sum;
+    }
+  } else {
+    onThreads(threads, [&](size_t part, size_t parts) {
+      for (size_t l = part; l < lanes.size(); l += parts) {
+        Lane& ln = lanes[l];
+        ln.sum = est == Est::MDEV ? mdevSum(x, ln.m, ln.segs)
+                                  : stridedSum(x, ln.m, ln.segs, est == Est::ADEV ? 2 : 3);
+      }
+    });
   }
   for (const auto& ln : lanes) {
     if (ln.n < 1) continue;  // no valid term (gaps)
@@ -471,10 +491,14 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
   return r;
 }
 
-void attachConfidence(DevResult& r, const Phase& p, double confidence) {
+void attachConfidence(DevResult& r, const Phase& p, double confidence, unsigned threads) {
   if (confidence > 0) {
-    fillConfidence(r, p.x.data(), static_cast<int64_t>(p.x.size()), confidence);
+    fillConfidence(r, p.x.data(), static_cast<int64_t>(p.x.size()), confidence, threads);
   }
+}
+
+unsigned threadsOf(unsigned requested) {
+  return requested ? requested : std::max(1u, std::thread::hardware_concurrency());
 }
 
 RIMU_ALLAN_CLONES
@@ -685,9 +709,10 @@ Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phas
 }
 
 Result<DevResult> deviation(const Phase& phase, const DeviationOptions& options) {
-  auto r = compute(phase, estOf(options.type), options.type, options.taus);
+  const unsigned threads = threadsOf(options.threads);
+  auto r = compute(phase, estOf(options.type), options.type, options.taus, threads);
   if (!r) return r;
-  attachConfidence(*r, phase, options.confidence);
+  attachConfidence(*r, phase, options.confidence, threads);
   return r;
 }
 
@@ -709,6 +734,8 @@ std::vector<DevResult> runMany(size_t count, double tau0_s, const DeviationOptio
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<size_t>(threads, count));
   std::atomic<size_t> next{0};
+  DeviationOptions one = options;  // one thread per channel
+  one.threads = 1;
   auto work = [&]() {
     Phase p;
     std::vector<double> in;
@@ -718,7 +745,7 @@ std::vector<DevResult> runMany(size_t count, double tau0_s, const DeviationOptio
       r.tau0_s = tau0_s;
       r.confidence = options.confidence;
       if (!prepare(c, p, in, r)) continue;
-      if (auto res = deviation(p, options)) {
+      if (auto res = deviation(p, one)) {
         r = std::move(*res);
       } else {
         r.samples = p.samples;

@@ -168,6 +168,12 @@ struct DeviationOptions {
   // Confidence level for the chi-squared bounds (Confidence.h); 0 = do not
   // compute them (lo = hi = dev, edf = 0).
   double confidence = 0.683;
+  // Threads over the taus of this one deviation (0 = all cores): the lanes of
+  // the fused pass, the per-tau sums of the other estimators and the noise
+  // identification are shared out; every tau's arithmetic is the same, so the
+  // results are bit for bit those of one thread. computeMany runs one channel
+  // per thread and leaves this at 1.
+  unsigned threads = 1;
 };
 
 // One deviation of one prepared phase.

@@ -54,7 +54,8 @@ using Samples = py::array_t<double, py::array::c_style | py::array::forcecast>;
 // The arguments as `rimu allan` checks its options, in the same order, with
 // its messages.
 Request parse(const Samples& x, double rate_hz, const std::string& kind, const py::object& taus,
-              const std::string& input_kind, double confidence, bool stable32_limit) {
+              const std::string& input_kind, double confidence, bool stable32_limit,
+              int threads = 1) {
   Request r;
   if (x.ndim() != 1) raise("rimu allan: x must be a one-dimensional array of samples");
   if (!std::isfinite(rate_hz) || rate_hz < 0 || rate_hz > 1e7)
@@ -95,6 +96,10 @@ Request parse(const Samples& x, double rate_hz, const std::string& kind, const p
           " is out of range (expected a probability strictly between 0 and 1, e.g. 0.683 or "
           "0.95)");
   r.opt.confidence = confidence;
+  if (threads < 0 || threads > 1024)
+    raise("rimu allan: threads " + std::to_string(threads) +
+          " is out of range (expected 0 = every core, or 1 to 1024)");
+  r.opt.threads = static_cast<unsigned>(threads);
   r.tau0_s = 1.0 / rate_hz;
   r.x = std::span<const double>(x.data(), static_cast<size_t>(x.size()));
   return r;
@@ -175,13 +180,14 @@ void bindAllan(py::module_& m) {
   m.def(
       "allan",
       [](const Samples& x, double rate, const std::string& kind, const py::object& taus,
-         const std::string& input_kind, double confidence, bool stable32_limit) {
-        const Request r = parse(x, rate, kind, taus, input_kind, confidence, stable32_limit);
+         const std::string& input_kind, double confidence, bool stable32_limit, int threads) {
+        const Request r =
+            parse(x, rate, kind, taus, input_kind, confidence, stable32_limit, threads);
         return allanDict(compute(r), r);
       },
       py::arg("x"), py::arg("rate"), py::arg("kind") = "oadev", py::arg("taus") = "octave",
       py::arg("input_kind") = "rate", py::arg("confidence") = 0.683,
-      py::arg("stable32_limit") = true,
+      py::arg("stable32_limit") = true, py::arg("threads") = 1,
       R"doc(Allan-family deviation of one channel, with confidence intervals (rimu allan).
 
 x           samples (float64 NumPy array; no copy when already contiguous float64); NaN = a
@@ -194,6 +200,8 @@ input_kind  "rate" (rad/s, m/s^2; default), "integrated" (angle, velocity) or "i
             (dtheta, dv per sample)
 confidence  level of the chi-squared intervals, 0 < confidence < 1 (default 0.683)
 stable32_limit  largest averaging factor = samples / Stable32's stop ratio (default True)
+threads     threads over the taus of this channel (default 1; 0 = every core): the same
+            results bit for bit, sooner on an idle machine
 
 Returns a dict: tau_s, dev, lo, hi (the bounds), edf, n (terms summed), m (averaging factor),
 alpha (noise exponent per tau: 2 white PM, 1 flicker PM, 0 white FM = angle/velocity random

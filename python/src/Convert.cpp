@@ -6,11 +6,15 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <sstream>
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#endif
+#if defined(__SSE2__)
+#include <emmintrin.h>
 #endif
 
 namespace rimu::python {
@@ -38,6 +42,12 @@ void* growBlock(void* p, size_t old_bytes, size_t new_bytes) {
   void* q = p ? mremap(p, old_bytes, new_bytes, MREMAP_MAYMOVE)
               : mmap(nullptr, new_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (q == MAP_FAILED) throw std::bad_alloc();
+#if defined(MADV_HUGEPAGE)
+  // Large blocks in 2 MiB pages where the kernel offers them ("madvise"
+  // mode): 512 times fewer pages to map, which on a virtual machine cost more
+  // than writing them. A hint: a refusal changes nothing.
+  if (new_bytes >= (size_t{4} << 20)) madvise(q, new_bytes, MADV_HUGEPAGE);
+#endif
 #if defined(MADV_POPULATE_WRITE)
   // Fill in the new part's page tables in one call rather than one fault per
   // 4 KiB as it is written (half of rimu.read's time on a virtual machine);
@@ -66,6 +76,20 @@ size_t shrinkBlock(void* p, size_t old_bytes, size_t new_bytes) {
   (void)new_bytes;
   return old_bytes;
 #endif
+}
+
+void streamCopy(void* dst, const void* src, size_t bytes) {
+#if defined(__SSE2__)
+  if ((reinterpret_cast<uintptr_t>(dst) & 15) == 0 && (reinterpret_cast<uintptr_t>(src) & 15) == 0 &&
+      (bytes & 15) == 0) {
+    auto* d = static_cast<__m128i*>(dst);
+    const auto* s = static_cast<const __m128i*>(src);
+    for (size_t i = 0; i < bytes / 16; ++i) _mm_stream_si128(d + i, _mm_load_si128(s + i));
+    _mm_sfence();  // the stores are visible before anything else reads the block
+    return;
+  }
+#endif
+  std::memcpy(dst, src, bytes);
 }
 
 void freeBlock(void* p, size_t bytes) {

@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <nlohmann/json.hpp>
 #include <type_traits>
@@ -58,33 +59,44 @@ void freeBlock(void* p, size_t bytes);
 // Gives back the pages after `new_bytes` (shrinks in place); returns the size kept.
 size_t shrinkBlock(void* p, size_t old_bytes, size_t new_bytes);
 
+// memcpy for the columns' bursts: with non-temporal stores where the
+// destination and the size allow it (x86-64), so that the fresh memory is
+// written without being read into the cache first (half of the traffic).
+void streamCopy(void* dst, const void* src, size_t bytes);
+
 // A growing column of trivially copyable values, written once and handed to
-// NumPy without a copy by toArray.
+// NumPy without a copy by toArray. Values are staged in a 4 KiB buffer inside
+// the column and go to the big block 4 KiB at a time (streamCopy): a frame
+// touches some thirty columns, and thirty interleaved streams of single
+// stores into fresh memory, each store waiting for its cache line to be read
+// first, were most of rimu.read's time.
 template <class T>
 class Column {
   static_assert(std::is_trivially_copyable_v<T>);
+  static constexpr size_t kStage = 4096 / sizeof(T);
 
  public:
   Column() = default;
   Column(const Column&) = delete;
   Column& operator=(const Column&) = delete;
   ~Column() { freeBlock(p_, cap_ * sizeof(T)); }
-  size_t size() const { return n_; }
-  bool empty() const { return n_ == 0; }
-  const T& front() const { return p_[0]; }
-  T* data() { return p_; }
+  size_t size() const { return n_ + staged_; }
+  bool empty() const { return size() == 0; }
+  const T& front() const { return n_ ? p_[0] : stage_[0]; }
+  T* data() {
+    flush();
+    return p_;
+  }
   void push_back(T v) {
-    if (n_ == cap_) grow(n_ + 1);
-    p_[n_++] = v;
+    stage_[staged_++] = v;
+    if (staged_ == kStage) flush();
   }
   template <class It>
   void append(It first, It last) {
-    const size_t k = static_cast<size_t>(last - first);
-    if (n_ + k > cap_) grow(n_ + k);
-    for (size_t i = 0; i < k; ++i) p_[n_ + i] = static_cast<T>(first[i]);
-    n_ += k;
+    for (; first != last; ++first) push_back(static_cast<T>(*first));
   }
   void resize(size_t n, T fill) {
+    flush();
     if (n > cap_) grow(n);
     for (size_t i = n_; i < n; ++i) p_[i] = fill;
     n_ = n;
@@ -92,6 +104,7 @@ class Column {
   // The memory and its size in bytes, given away (to freeBlock); the
   // capacity beyond size() goes back to the system first.
   std::pair<T*, size_t> release() {
+    flush();
     std::pair<T*, size_t> r{p_, shrinkBlock(p_, cap_ * sizeof(T), n_ * sizeof(T))};
     p_ = nullptr;
     n_ = cap_ = 0;
@@ -99,6 +112,13 @@ class Column {
   }
 
  private:
+  void flush() {
+    if (staged_ == 0) return;
+    if (n_ + staged_ > cap_) grow(n_ + staged_);
+    streamCopy(p_ + n_, stage_, staged_ * sizeof(T));
+    n_ += staged_;
+    staged_ = 0;
+  }
   void grow(size_t need) {
     size_t cap = cap_ ? cap_ : (size_t{64} << 10) / sizeof(T);
     while (cap < need) cap *= 2;
@@ -106,7 +126,8 @@ class Column {
     cap_ = cap;
   }
   T* p_ = nullptr;
-  size_t n_ = 0, cap_ = 0;
+  size_t n_ = 0, cap_ = 0, staged_ = 0;
+  alignas(64) T stage_[kStage];
 };
 
 template <class T>

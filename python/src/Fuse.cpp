@@ -2,6 +2,7 @@
 // rimu.fuse: a cube recording through the redundant-IMU fusion with fault
 // detection and isolation (core/fusion/Fuser.h), as `rimu fuse` runs it: the
 // fused samples as NumPy arrays and the isolation / restoration events.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,8 @@ py::dict fuse(const py::object& inputPath, const py::object& weightsPath,
     mounting = take(fusion::Mounting::parse(mt), "rimu fuse: " + mp + ": ");
   }
   const std::string path = fspath(inputPath);
-  Collector out;  // the fused samples
+  auto holder = std::make_unique<Collector>();  // the fused samples (columns stage 4 KiB each)
+  Collector& out = *holder;
   fusion::FuserOptions fo;
   fo.lever_arm = lever_arm;
   fo.fdi.enabled = fdi;

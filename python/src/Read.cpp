@@ -5,6 +5,7 @@
 // session's link gaps and flight annotations. The errors are `rimu decode`'s.
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -133,7 +134,8 @@ py::dict read(const py::object& pathLike, const std::string& format, double rate
               int stim300_acc_range_g) {
   const std::string path = fspath(pathLike);
   const auto fmt = inputOptions("decode", format, rate, csv_columns, csv_units, stim300_acc_range_g);
-  Collector sink;
+  auto holder = std::make_unique<Collector>();  // its columns stage 4 KiB each: not on the stack
+  Collector& sink = *holder;
   std::optional<Error> error;
   std::optional<record::RecordingReader> reader;
   {

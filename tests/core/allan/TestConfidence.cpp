@@ -20,6 +20,7 @@
 #endif
 
 #include "allan/Confidence.h"
+#include "allan/Deviation.h"
 
 using namespace rimu::allan;
 
@@ -552,6 +553,80 @@ class TestConfidence : public QObject {
     QVERIFY(std::isnan(r.points[0].edf) && std::isnan(r.points[0].lo) &&
             std::isnan(r.points[0].hi));
     QVERIFY(r.points[1].edf > 0);
+  }
+
+  // fillConfidence identifies the noise of several taus at once (lag1Batch,
+  // lag1Single) and of the rest through identifyNoise's own path: every
+  // point the lag-1 method identifies must get identifyNoise's alpha, for
+  // each estimator, record lengths above and below the 2^18-point window,
+  // white PM / white FM / random walk / constant data and a gap, and one or
+  // three threads must give the same results bit for bit.
+  void batchedNoiseIdEqualsIdentifyNoise() {
+    std::mt19937_64 g(7);
+    std::normal_distribution<double> nd;
+    struct Case {
+      const char* name;
+      size_t n;
+      int kind;  // 0 white FM + random walk, 1 white PM (rate = differences), 2 constant, 3 flicker-ish
+    };
+    const Case cases[] = {{"white FM + RW, 1.5 M", 1500000, 0},
+                          {"white PM, 300 k", 300000, 1},
+                          {"constant, 70 k", 70000, 2},
+                          {"random walk heavy, 600 k", 600000, 3}};
+    int compared = 0;
+    for (const Case& c : cases) {
+      std::vector<double> y(c.n);
+      double rw = 0, prev = nd(g);
+      for (auto& v : y) {
+        const double w = nd(g);
+        switch (c.kind) {
+          case 0: rw += 1e-4 * nd(g); v = 1.0 + w + rw; break;
+          case 1: v = w - prev; prev = w; break;
+          case 2: v = 0.25; break;
+          default: rw += 0.05 * nd(g); v = 0.1 * w + rw; break;
+        }
+      }
+      for (bool gap : {false, true}) {
+        std::vector<double> yy = y;
+        if (gap) for (size_t i = c.n / 3; i < c.n / 3 + 500; ++i) yy[i] = std::nan("");
+        Phase ph;
+        QVERIFY(toPhase(yy, InputKind::Rate, 0.01, ph));
+        for (DevType type : {DevType::OADEV, DevType::ADEV, DevType::MDEV, DevType::OHDEV}) {
+          for (const char* taus : {"octave", "log:7"}) {
+            DeviationOptions o;
+            o.type = type;
+            o.taus = *parseTauSpec(taus);
+            auto one = deviation(ph, o);
+            QVERIFY(one);
+            o.threads = 3;
+            auto three = deviation(ph, o);
+            QVERIFY(three);
+            QCOMPARE(three->points.size(), one->points.size());
+            const int d = type == DevType::OHDEV ? 3 : 2;
+            for (size_t i = 0; i < one->points.size(); ++i) {
+              const DevPoint& p = one->points[i];
+              const DevPoint& q = three->points[i];
+              if (std::memcmp(&p.dev, &q.dev, sizeof p.dev) != 0) qWarning("%s gap %d type %d taus %s m %lld: dev %.17g vs %.17g", c.name, int(gap), int(type), taus, (long long)p.m, p.dev, q.dev);
+              QVERIFY(std::memcmp(&p.dev, &q.dev, sizeof p.dev) == 0);
+              QVERIFY(std::memcmp(&p.edf, &q.edf, sizeof p.edf) == 0 || (std::isnan(p.edf) && std::isnan(q.edf)));
+              QCOMPARE(q.alpha, p.alpha);
+              bool ok = false;
+              const int ref = identifyNoise(ph.x.data(), static_cast<int64_t>(ph.x.size()), p.m, d,
+                                            type != DevType::ADEV, &ok);
+              if (!ok) continue;  // the B1 fallback (its Allan variance comes from the point)
+              if (p.alpha != ref || !p.alpha_identified)
+                qWarning("%s gap %d type %d taus %s m %lld: alpha %d, identifyNoise %d", c.name,
+                         int(gap), int(type), taus, (long long)p.m, p.alpha, ref);
+              QCOMPARE(p.alpha, ref);
+              QVERIFY(p.alpha_identified);
+              ++compared;
+            }
+          }
+        }
+      }
+    }
+    qInfo("%d identified points compared", compared);
+    QVERIFY(compared > 300);
   }
 };
 
