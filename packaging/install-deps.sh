@@ -28,8 +28,8 @@ packages=(
   # and a throwaway single-node Slurm for the job-array test (tests/support/slurm-cluster)
   slurm-wlm munge
   # the Python module rimu (python/, docs/python.md): pybind11 and the Python headers to build
-  # it, pytest for its tests (ctest -L python)
-  python3-dev pybind11-dev python3-pybind11 python3-pytest
+  # it, pytest for its tests (ctest -L python); matplotlib (optional) for the example's plot
+  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-matplotlib
   # the package step of ./run.sh test (packaging/ci-package.sh) and test_packaging_files:
   # dpkg-shlibdeps, the validators of the desktop entry and the AppStream metainfo, lintian,
   # groff for the man pages

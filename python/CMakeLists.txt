@@ -13,6 +13,7 @@ pybind11_add_module(rimu_python MODULE
   src/Weights.cpp
   src/Simulate.cpp
   src/Fuse.cpp
+  src/Attitude.cpp
 )
 set_target_properties(rimu_python PROPERTIES
   OUTPUT_NAME rimu
@@ -21,12 +22,14 @@ set_target_properties(rimu_python PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 # The static core libraries end up in a shared object.
 foreach(lib rimu_common rimu_model rimu_protocol rimu_formats rimu_sim rimu_allan rimu_fusion
-            rimu_record)
+            rimu_record rimu_attitude rimu_calib)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
-target_link_libraries(rimu_python PRIVATE rimu_record rimu_fusion rimu_sim rimu_allan rimu_formats
-                                          rimu_protocol rimu_common)
-target_include_directories(rimu_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(rimu_python PRIVATE rimu_calib rimu_attitude rimu_record rimu_fusion rimu_sim
+                                          rimu_allan rimu_formats rimu_protocol rimu_common)
+# app/cli for its header-only option parsers (NumberList.h), so the module parses as the CLI does.
+target_include_directories(rimu_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                                               ${CMAKE_SOURCE_DIR}/app/cli)
 # pybind11 and Python headers are system headers: the project's warnings stay on for our code.
 target_compile_options(rimu_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fvisibility=hidden>)
 add_custom_command(TARGET rimu_python POST_BUILD

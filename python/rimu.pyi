@@ -159,3 +159,49 @@ def fuse(
     csv_units: str = "",
     stim300_acc_range_g: int = 10,
 ) -> FuseResult: ...
+
+class AttitudeResult(TypedDict):
+    path: str
+    format: str
+    source: str
+    frame: Literal["ned", "enu"]
+    t_s: _F64
+    q: _F64
+    heading_deg: _F64
+    pitch_deg: _F64
+    roll_deg: _F64
+    bias_radps: _F64
+    valid: npt.NDArray[np.bool_]
+    gyro_noise: dict[str, Any]
+    samples: int
+    gravity_updates: int
+    gravity_rejected: int
+    mag_updates: int
+    mag_rejected: int
+    rest_updates: int
+    bias_dps: tuple[float, float, float]
+    time_errors: int
+    warnings: list[str]
+
+def attitude(
+    path: _Path,
+    weights: _Path | None = None,
+    source: str | None = None,
+    mounting: _Path | None = None,
+    latitude: float | None = None,
+    height: float = 0.0,
+    declination: float = 0.0,
+    mag_cal: _Path | None = None,
+    frame: Literal["ned", "enu"] = "ned",
+    noise: str | Sequence[float] | None = None,
+    allan: _Path | None = None,
+    acc_noise: float | None = None,
+    mag_noise: float | None = None,
+    scale_noise: float | None = None,
+    calibration: _Path | None = None,
+    format: str = "auto",
+    rate: float = 0.0,
+    csv_columns: str = "",
+    csv_units: str = "",
+    stim300_acc_range_g: int = 10,
+) -> AttitudeResult: ...

@@ -9,4 +9,5 @@ void bindAllan(pybind11::module_& m);    // Allan.cpp: rimu.allan, rimu.noise_pa
 void bindWeights(pybind11::module_& m);  // Weights.cpp: rimu.weights
 void bindSimulate(pybind11::module_& m);  // Simulate.cpp: rimu.simulate
 void bindFuse(pybind11::module_& m);      // Fuse.cpp: rimu.fuse
+void bindAttitude(pybind11::module_& m);  // Attitude.cpp: rimu.attitude
 }  // namespace rimu::python

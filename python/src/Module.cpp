@@ -16,4 +16,5 @@ PYBIND11_MODULE(rimu, m) {
   rimu::python::bindWeights(m);
   rimu::python::bindSimulate(m);
   rimu::python::bindFuse(m);
+  rimu::python::bindAttitude(m);
 }

@@ -38,7 +38,12 @@ def test_example_runs(static, tmp_path):
     except ImportError:
         assert "matplotlib is not installed" in p.stdout
     else:
-        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        data = png.read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n"
+        # the IHDR chunk: 8 x 5 inches at 100 dpi, and a picture, not an empty canvas
+        assert int.from_bytes(data[16:20], "big") == 800 and int.from_bytes(data[20:24], "big") == 500
+        assert len(data) > 20000
+        assert f"wrote {png}" in p.stdout
 
 
 def test_example_says_why_when_weights_are_refused(cli, tmp_path):
