@@ -54,6 +54,7 @@ include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(widgets)
 add_subdirectory(app)
+add_subdirectory(firmware)
 
 if(RIMU_BUILD_TESTS)
   enable_testing()

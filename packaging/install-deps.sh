@@ -34,6 +34,9 @@ packages=(
   # dpkg-shlibdeps, the validators of the desktop entry and the AppStream metainfo, lintian,
   # groff for the man pages
   dpkg-dev desktop-file-utils appstream lintian groff-base
+  # the firmware (issue 24, firmware/): the Cortex-M4F cross compiler and its C library for the
+  # QEMU and NUCLEO-F446RE images, QEMU's netduinoplus2 machine for the emulated-device test
+  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 )
 
 missing=()

@@ -152,6 +152,21 @@ struct FusedSample {
   std::array<std::array<uint32_t, 3>, 3> used{};
 };
 
+// The device's own fused IMU (FUSED packet, docs/protocol.md section 5a): the
+// body-frame fusion the firmware computed from the sensor frame `frame_seq`,
+// float32 on the wire; `fused` as FusedSample (its seq = frame_seq).
+struct DeviceFused {
+  uint32_t seq = 0;          // the FUSED packet's own seq
+  uint32_t weights_crc = 0;  // CRC-32 of the weight table used; 0: equal weights
+  FusedSample fused;
+};
+// The device's output FIFO counters (LINK_STATS packet, docs/protocol.md section 5b).
+struct LinkStats {
+  double t_s = 0;
+  uint32_t seq = 0;
+  uint32_t dropped_packets = 0, dropped_bytes = 0, sent_packets = 0;
+  uint32_t fifo_bytes = 0, fifo_high_water = 0;
+};
 struct DeviceEvent {
   double t_s = 0;
   uint32_t seq = 0;
@@ -172,6 +187,8 @@ class FrameSink {
   virtual void onAck(const Ack&) {}
   virtual void onEvent(const DeviceEvent&) {}
   virtual void onFusedSample(const FusedSample&) {}
+  virtual void onDeviceFused(const DeviceFused&) {}
+  virtual void onLinkStats(const LinkStats&) {}
 };
 
 // What a decoder counted. The CLI prints the first six as

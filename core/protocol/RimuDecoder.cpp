@@ -212,6 +212,12 @@ void RimuDecoder::dispatch(const uint8_t* p, size_t n, FrameSink& sink) {
     case RIMU_PKT_EVENT:
       decodeEvent(p, n, sink);
       return;
+    case RIMU_PKT_FUSED:
+      decodeFused(p, n, sink);
+      return;
+    case RIMU_PKT_LINK_STATS:
+      decodeLinkStats(p, n, sink);
+      return;
     case RIMU_PKT_DEVICE_INFO: {
       DeviceInfo info;
       if (!decodeDeviceInfo(p, n, info)) return;
@@ -417,6 +423,55 @@ void RimuDecoder::decodeEvent(const uint8_t* p, size_t n, FrameSink& sink) {
   e.severity = p[RIMU_HEADER_SIZE];
   e.text.assign(reinterpret_cast<const char*>(p + RIMU_HEADER_SIZE + 1), n - RIMU_HEADER_SIZE - 1);
   sink.onEvent(e);
+}
+
+namespace {
+double f32At(const uint8_t* p) {
+  const uint32_t u = uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 |
+                     uint32_t(p[3]) << 24;
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return double(f);
+}
+}  // namespace
+
+void RimuDecoder::decodeFused(const uint8_t* p, size_t n, FrameSink& sink) {
+  const uint32_t seq = u32(p + 4);
+  if (n - RIMU_HEADER_SIZE < RIMU_FUSED_PAYLOAD_SIZE) {
+    malformed("FUSED shorter than 50 bytes", seq);
+    return;
+  }
+  const uint8_t* q = p + RIMU_HEADER_SIZE;
+  DeviceFused d;
+  d.seq = seq;
+  d.weights_crc = u32(q + 4);
+  d.fused.seq = u32(q);
+  d.fused.t_s = double(u64(p + 8)) * 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    d.fused.gyr_radps[k] = f32At(q + 8 + 4 * k);
+    d.fused.acc_mps2[k] = f32At(q + 20 + 4 * k);
+    d.fused.mag_uT[k] = f32At(q + 32 + 4 * k);
+  }
+  for (int s = 0; s < 3; ++s) d.fused.used[s].fill(u16(q + 44 + 2 * s));
+  sink.onDeviceFused(d);
+}
+
+void RimuDecoder::decodeLinkStats(const uint8_t* p, size_t n, FrameSink& sink) {
+  const uint32_t seq = u32(p + 4);
+  if (n - RIMU_HEADER_SIZE < RIMU_LINK_STATS_PAYLOAD_SIZE) {
+    malformed("LINK_STATS shorter than 20 bytes", seq);
+    return;
+  }
+  const uint8_t* q = p + RIMU_HEADER_SIZE;
+  LinkStats l;
+  l.t_s = double(u64(p + 8)) * 1e-6;
+  l.seq = seq;
+  l.dropped_packets = u32(q);
+  l.dropped_bytes = u32(q + 4);
+  l.sent_packets = u32(q + 8);
+  l.fifo_bytes = u32(q + 12);
+  l.fifo_high_water = u32(q + 16);
+  sink.onLinkStats(l);
 }
 
 void RimuDecoder::finish(FrameSink&) {

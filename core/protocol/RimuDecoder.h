@@ -87,6 +87,8 @@ class RimuDecoder : public Decoder {
   void decodeAhrs(const uint8_t* p, size_t n, FrameSink& sink);
   void decodeAck(const uint8_t* p, size_t n, FrameSink& sink);
   void decodeEvent(const uint8_t* p, size_t n, FrameSink& sink);
+  void decodeFused(const uint8_t* p, size_t n, FrameSink& sink);
+  void decodeLinkStats(const uint8_t* p, size_t n, FrameSink& sink);
   void malformed(const char* what, uint32_t seq);
 
   Options opt_;

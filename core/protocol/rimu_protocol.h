@@ -58,6 +58,8 @@ extern "C" {
 #define RIMU_PKT_STIM300 0x03u      /* one STIM300 datagram, verbatim         */
 #define RIMU_PKT_AHRS 0x04u         /* one AHRS reference sample              */
 #define RIMU_PKT_EVENT 0x05u        /* u8 severity, UTF-8 text                */
+#define RIMU_PKT_FUSED 0x06u        /* the device's own fused IMU, per frame  */
+#define RIMU_PKT_LINK_STATS 0x07u   /* output FIFO counters, once a second    */
 #define RIMU_PKT_ACK 0x10u          /* answer to every command                */
 /* ---- packet types: host -> device (commands) -------------------------- */
 #define RIMU_CMD_GET_INFO 0x40u       /* -> ACK, then a DEVICE_INFO packet     */
@@ -109,6 +111,8 @@ extern "C" {
 #define RIMU_AHRS_PAYLOAD_SIZE 25u
 #define RIMU_ACK_FIXED_SIZE 6u
 #define RIMU_LOG_ENTRY_SIZE 34u
+#define RIMU_FUSED_PAYLOAD_SIZE 50u
+#define RIMU_LINK_STATS_PAYLOAD_SIZE 20u
 
 /* One board's raw sample, exactly as read from the sensor registers. */
 typedef struct rimu_board_raw {
@@ -361,6 +365,49 @@ static inline size_t rimu_build_ack(uint8_t *out, size_t cap, uint32_t seq, uint
   for (i = 0; i < data_len; ++i) p[RIMU_ACK_FIXED_SIZE + i] = data[i];
   return rimu_build_packet(out, cap, (uint8_t)RIMU_PKT_ACK, seq, t_us, p,
                            RIMU_ACK_FIXED_SIZE + data_len);
+}
+
+/* FUSED (0x06), an extension of v1 (docs/protocol.md section 5a): the fused
+ * body-frame IMU the device computed from the SENSOR_FRAME with seq
+ * `frame_seq` (same t_us), with the weight table of CRC `weights_crc` (0: no
+ * table, equal weights). gyr rad/s, acc m/s^2, mag uT, float32; NaN for an
+ * axis no board could serve. used[s]: bit b set when board b took part in
+ * sensor s (0 gyr, 1 acc, 2 mag). */
+static inline size_t rimu_build_fused(uint8_t *out, size_t cap, uint32_t seq, uint64_t t_us,
+                                      uint32_t frame_seq, uint32_t weights_crc,
+                                      const float gyr[3], const float acc[3], const float mag[3],
+                                      const uint16_t used[3]) {
+  unsigned k;
+  uint8_t *p = out + RIMU_HEADER_SIZE;
+  if (cap < RIMU_HEADER_SIZE + RIMU_FUSED_PAYLOAD_SIZE + RIMU_CRC_SIZE) return 0;
+  rimu_put_u32(p, frame_seq);
+  rimu_put_u32(p + 4, weights_crc);
+  for (k = 0; k < 3u; ++k) {
+    rimu_put_f32(p + 8 + 4 * k, gyr[k]);
+    rimu_put_f32(p + 20 + 4 * k, acc[k]);
+    rimu_put_f32(p + 32 + 4 * k, mag[k]);
+    rimu_put_u16(p + 44 + 2 * k, used[k]);
+  }
+  return rimu_build_packet(out, cap, (uint8_t)RIMU_PKT_FUSED, seq, t_us, p,
+                           RIMU_FUSED_PAYLOAD_SIZE);
+}
+
+/* LINK_STATS (0x07), an extension of v1: the device's output FIFO since power-on —
+ * packets and bytes it dropped whole because the link was slower than the
+ * stream, packets sent, and the FIFO's capacity and high-water mark in bytes. */
+static inline size_t rimu_build_link_stats(uint8_t *out, size_t cap, uint32_t seq, uint64_t t_us,
+                                           uint32_t dropped_packets, uint32_t dropped_bytes,
+                                           uint32_t sent_packets, uint32_t fifo_bytes,
+                                           uint32_t fifo_high_water) {
+  uint8_t *p = out + RIMU_HEADER_SIZE;
+  if (cap < RIMU_HEADER_SIZE + RIMU_LINK_STATS_PAYLOAD_SIZE + RIMU_CRC_SIZE) return 0;
+  rimu_put_u32(p, dropped_packets);
+  rimu_put_u32(p + 4, dropped_bytes);
+  rimu_put_u32(p + 8, sent_packets);
+  rimu_put_u32(p + 12, fifo_bytes);
+  rimu_put_u32(p + 16, fifo_high_water);
+  return rimu_build_packet(out, cap, (uint8_t)RIMU_PKT_LINK_STATS, seq, t_us, p,
+                           RIMU_LINK_STATS_PAYLOAD_SIZE);
 }
 
 /* A command from the host; `args` as listed with RIMU_CMD_*. */

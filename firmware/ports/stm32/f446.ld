@@ -1,0 +1,39 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Linker script for the RIMU firmware on the STM32F446RE (NUCLEO-F446RE): 512 KB flash, 128 KB SRAM (RM0390 section 2.2). Written for RIMU. */
+MEMORY
+{
+  FLASH (rx) : ORIGIN = 0x08000000, LENGTH = 512K
+  RAM (rwx)  : ORIGIN = 0x20000000, LENGTH = 128K
+}
+ENTRY(rimu_reset)
+SECTIONS
+{
+  .text : {
+    KEEP(*(.vectors))
+    *(.text*)
+    *(.rodata*)
+    . = ALIGN(4);
+  } > FLASH
+  .ARM.exidx : { *(.ARM.exidx*) } > FLASH
+  __data_load = LOADADDR(.data);
+  .data : {
+    . = ALIGN(4);
+    __data_start = .;
+    *(.data*)
+    . = ALIGN(4);
+    __data_end = .;
+  } > RAM AT > FLASH
+  .bss (NOLOAD) : {
+    . = ALIGN(4);
+    __bss_start = .;
+    *(.bss*)
+    *(COMMON)
+    . = ALIGN(4);
+    __bss_end = .;
+  } > RAM
+  .stack (NOLOAD) : {
+    . = ALIGN(8);
+    . = . + 8K;
+    __stack_top = .;
+  } > RAM
+}

@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The firmware core (firmware/core, C99) on the host.
+rimu_test(test_firmware_core SOURCES TestFirmwareCore.cpp LIBS rimu_fw_core LABELS unit)
+# The NUCLEO-F446RE drivers against register-level fakes of the chips.
+rimu_test(test_firmware_drivers SOURCES TestFirmwareDrivers.cpp LIBS rimu_fw_core LABELS unit)
+
+# The firmware image on QEMU's netduinoplus2 against the command line
+# (firmware/qemu/run; about 40 s).
+if(RIMU_FIRMWARE AND RIMU_QEMU_ARM)
+  rimu_test(test_e2e_firmware_qemu SOURCES TestFirmwareQemu.cpp LIBS rimu_fw_core Qt6::SerialPort
+    LABELS "e2e;firmware" TIMEOUT 300)
+  add_dependencies(test_e2e_firmware_qemu rimu rimu_firmware_images)
+  target_compile_definitions(test_e2e_firmware_qemu PRIVATE
+    RIMU_QEMU_RUN="${CMAKE_SOURCE_DIR}/firmware/qemu/run" RIMU_BUILD_DIR="${CMAKE_BINARY_DIR}")
+endif()

@@ -1,0 +1,310 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The firmware on an emulated Cortex-M4 (QEMU netduinoplus2, firmware/qemu/run)
+// against the command line and the station's serial code: `rimu record` gets
+// every frame at the rate with zero CRC errors, SET_RATE changes it, a weight
+// table uploaded by `rimu record --weights` reads back identical, the
+// device's fused stream equals the host's fusion of the same raw frames to
+// float32 rounding, and a deliberately slow reader makes the device drop
+// whole packets and count them, never a CRC error.
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QTest>
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "CliRunner.h"
+#include "FirmwareHarness.h"
+#include "PtyClient.h"
+#include "fusion/Fuser.h"
+#include "fusion/WeightFiles.h"
+
+using namespace rimu;
+using rimu::test::FirmwareSink;
+using rimu::test::le32;
+
+namespace {
+
+struct Decoded {
+  FirmwareSink sink;
+  RimuDecoder dec;
+};
+
+// Decodes a recording (a session's stream.rimu) into `d`.
+bool decodeFile(const QString& path, Decoded& d) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return false;
+  const QByteArray b = f.readAll();
+  d.sink.dec = &d.dec;
+  d.dec.feed(reinterpret_cast<const uint8_t*>(b.constData()), size_t(b.size()), d.sink);
+  d.dec.finish(d.sink);
+  return true;
+}
+
+}  // namespace
+
+class TestFirmwareQemu : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  QProcess device_;
+  QString link_;
+  QByteArray blob_;
+  QString weightsJson_;
+
+  // `rimu record` on the device for `seconds`, with more options; the session's stream.
+  QString record(const QString& name, double seconds, const QStringList& more = {}) {
+    const QString out = dir_.filePath(name);
+    const auto r = test::runCli(QStringList{"record", "--port", link_, "--out", out, "--duration",
+                                            QString::number(seconds), "--quiet"} +
+                                more);
+    if (r.exitCode != 0) {
+      qWarning("rimu record: exit %d: %s", r.exitCode, qPrintable(r.err));
+      return {};
+    }
+    return out + "/stream.rimu";
+  }
+
+ private slots:
+  void initTestCase() {
+    QVERIFY(dir_.isValid());
+    link_ = dir_.filePath("rimu-fw");
+    device_.setProcessChannelMode(QProcess::SeparateChannels);
+    device_.start(QStringLiteral(RIMU_QEMU_RUN),
+                  {link_, "--build", QStringLiteral(RIMU_BUILD_DIR), "--", "--seed", "3"});
+    QVERIFY(device_.waitForStarted(5000));
+    QVERIFY2(device_.waitForReadyRead(60000), qPrintable(device_.readAllStandardError()));
+    const QString pty = QString::fromUtf8(device_.readLine()).trimmed();
+    QVERIFY2(pty.startsWith("/dev/pts/"), qPrintable(pty + device_.readAllStandardError()));
+    QCOMPARE(QFileInfo(link_).symLinkTarget(), pty);
+
+    // the weight table of docs/firmware.md's example
+    weightsJson_ = dir_.filePath("w.json");
+    const QString bin = dir_.filePath("w.bin");
+    auto r = test::runCli({"weights", QStringLiteral(RIMU_TEST_DATA) + "/fusion/allan-cube.json",
+                           "--method", "inverse-variance", "--out", weightsJson_});
+    QCOMPARE(r.exitCode, 0);
+    r = test::runCli({"export", weightsJson_, "--format", "blob", "--out", bin});
+    QCOMPARE(r.exitCode, 0);
+    QFile f(bin);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    blob_ = f.readAll();
+    QCOMPARE(blob_.size(), 232);
+  }
+
+  void cleanupTestCase() {
+    if (device_.state() != QProcess::NotRunning) {
+      device_.terminate();  // the script stops QEMU and the feed and removes the link
+      QVERIFY(device_.waitForFinished(20000));
+    }
+    QVERIFY(!QFileInfo::exists(link_));
+  }
+
+  // Upload from the command line (rimu record --weights verifies the read-back
+  // itself), then read it back again here, through Qt SerialPort.
+  void weightTableReadsBackIdentical() {
+    QVERIFY(!record("upload", 2, {"--weights", dir_.filePath("w.bin")}).isEmpty());
+    test::PtyClient<> c(link_, true);
+    QVERIFY2(c.ok(), qPrintable(c.error()));
+    const Ack* a = c.command(RIMU_CMD_READ_WEIGHTS);
+    QVERIFY(a);
+    QCOMPARE(int(a->status), int(RIMU_ACK_OK));
+    QCOMPARE(QByteArray(reinterpret_cast<const char*>(a->data.data()), qsizetype(a->data.size())),
+             blob_);
+    // and a damaged table is refused, the stored one kept
+    QByteArray damaged = blob_;
+    damaged[40] = char(damaged[40] ^ 0x04);
+    const std::vector<uint8_t> bad(damaged.begin(), damaged.end());
+    a = c.command(RIMU_CMD_UPLOAD_WEIGHTS, bad);
+    QVERIFY(a);
+    QCOMPARE(int(a->status), int(RIMU_ACK_BAD_ARGUMENT));
+    a = c.command(RIMU_CMD_READ_WEIGHTS);
+    QCOMPARE(a->data.size(), size_t(blob_.size()));
+    QCOMPARE(c.dec_.stats().crc_errors, uint64_t(0));
+  }
+
+  // Ten seconds: every frame at 125 Hz, no CRC error, no gap; the fused
+  // stream against the host's fusion of the same raw frames with the same
+  // table: |device - host| <= 2^-20 max_b |v_b| per axis (float32 rounding).
+  void recordsEveryFrameAndFusesLikeTheHost() {
+    const QString stream = record("ten", 10, {"--rate", "125"});
+    QVERIFY(!stream.isEmpty());
+    Decoded d;
+    QVERIFY(decodeFile(stream, d));
+    const DecodeStats& st = d.dec.stats();
+    QCOMPARE(st.crc_errors, uint64_t(0));
+    QCOMPARE(st.gaps, uint64_t(0));
+    QCOMPARE(st.malformed, uint64_t(0));
+    QCOMPARE(st.unknown_packets, uint64_t(0));
+    const auto& fr = d.sink.frames;
+    QVERIFY2(fr.size() >= 1150, qPrintable(QString::number(fr.size())));  // 10 s less connecting
+    for (size_t i = 1; i < fr.size(); ++i)
+      QVERIFY2(fr[i].t_us - fr[i - 1].t_us == 8000,
+               qPrintable(QString("frame %1: %2 us after the one before").arg(i).arg(
+                   fr[i].t_us - fr[i - 1].t_us)));
+    QVERIFY(!d.sink.infos.empty());
+    QCOMPARE(d.sink.infos.back().rate_hz, 125.0);
+    // The samples are the simulator's: every board answers and its values
+    // move. QEMU's USART model takes about 3.5 kB/s of the feed (one byte per
+    // round trip through QEMU's main loop, docs/firmware.md section 7), so
+    // the device gets a few of the simulator's frames a second and holds
+    // the registers in between, "new" bits clear.
+    int fresh = 0;
+    std::set<long long> values;
+    for (const SensorFrame& f : fr) {
+      for (int b = 0; b < f.n_boards; ++b) QVERIFY(!(f.boards[b].status & RIMU_ST_ERROR));
+      if (f.boards[0].status & RIMU_ST_GYR_FRESH) {
+        ++fresh;
+        double sig = 0;  // all raw values of the frame, as one number
+        for (int b = 0; b < f.n_boards; ++b)
+          for (int k = 0; k < 3; ++k)
+            sig = sig * 1.000001 + f.boards[b].gyr_radps[size_t(k)] + f.boards[b].acc_mps2[size_t(k)];
+        values.insert(std::llround(sig * 1e6));
+      }
+    }
+    QVERIFY2(fresh >= 10 && values.size() >= 10,
+             qPrintable(QString("%1 of %2 frames with a new sample, %3 distinct values")
+                            .arg(fresh).arg(fr.size()).arg(values.size())));
+    QVERIFY(!d.sink.stims.empty());  // the STIM300 passes through
+
+    // the device's fusion, with the uploaded table
+    uint32_t crc;
+    std::memcpy(&crc, blob_.constData() + blob_.size() - 4, 4);
+    test::HostFusedSink host;
+    auto fuser = test::hostFuserLikeTheDevice(reinterpret_cast<const uint8_t*>(blob_.constData()),
+                                              size_t(blob_.size()), &host);
+    QVERIFY(fuser);
+    for (const SensorFrame& f : fr) fuser->onSensorFrame(f);
+    fuser->finish();
+    std::map<uint32_t, const FusedSample*> bySeq;
+    for (const DeviceFused& x : d.sink.fused) {
+      QCOMPARE(x.weights_crc, crc);
+      bySeq[x.fused.seq] = &x.fused;
+    }
+    QCOMPARE(host.out.size(), fr.size());
+    // The host shows a board's value only after its first "new" sample in the
+    // recording (docs/protocol.md section 3); the device holds the registers
+    // it has. Compared from the first frame on which every board and sensor
+    // has had one.
+    double worst = 0;
+    size_t compared = 0, first = fr.size();
+    {
+      uint32_t seen = 0;
+      for (size_t i = 0; i < fr.size() && first == fr.size(); ++i) {
+        for (int b = 0; b < fr[i].n_boards; ++b)
+          seen |= uint32_t(fr[i].boards[b].status & 0x07) << (3 * b);
+        if (seen == (1u << (3 * fr[i].n_boards)) - 1) first = i;
+      }
+    }
+    QVERIFY2(first < fr.size() / 2, qPrintable(QString("first complete frame %1").arg(first)));
+    for (size_t i = first; i < host.out.size(); ++i) {
+      const auto it = bySeq.find(host.out[i].seq);
+      if (it == bySeq.end()) continue;  // the last frame's FUSED after the end of the recording
+      ++compared;
+      const QString why = test::fusedWithinFloatRounding(*it->second, host.out[i], fr[i], worst);
+      QVERIFY2(why.isEmpty(), qPrintable(why));
+    }
+    QVERIFY(compared + 2 >= host.out.size() - first);
+    qInfo("%zu fused frames compared; worst |device - host| / max|v_b| = %.3g", compared, worst);
+  }
+
+  void setRateChangesTheFrameRate() {
+    const QString stream = record("rate250", 4, {"--rate", "250"});
+    QVERIFY(!stream.isEmpty());
+    Decoded d;
+    QVERIFY(decodeFile(stream, d));
+    QCOMPARE(d.dec.stats().crc_errors, uint64_t(0));
+    QCOMPARE(d.sink.infos.back().rate_hz, 250.0);
+    // the frames after the DEVICE_INFO that announced the rate: 4 ms apart
+    uint32_t from = 0;
+    for (const DeviceInfo& i : d.sink.infos)
+      if (i.rate_hz == 250.0) {
+        from = i.seq;
+        break;
+      }
+    size_t n = 0;
+    const SensorFrame* prev = nullptr;
+    for (const SensorFrame& f : d.sink.frames) {
+      if (f.seq < from) continue;
+      if (prev)
+        QVERIFY2(f.t_us - prev->t_us == 4000,
+                 qPrintable(QString("frame seq %1 at %2 us, %3 us after seq %4 (rate 250 from seq %5)")
+                                .arg(f.seq).arg(f.t_us).arg(f.t_us - prev->t_us).arg(prev->seq)
+                                .arg(from)));
+      prev = &f;
+      ++n;
+    }
+    QVERIFY2(n >= 500, qPrintable(QString::number(n)));  // > 2 s at 250 Hz
+    QVERIFY(!record("rate125", 1, {"--rate", "125"}).isEmpty());
+  }
+
+  // A reader that takes 3 kB/s of a ~30 kB/s stream for 8 s: QEMU's USART
+  // write blocks the emulated device while the pty is full, the device
+  // finds its frame ticks late and drops their packets whole, counting them
+  // in LINK_STATS. The host sees gaps, never a CRC error, and counts as many
+  // lost packets as the device says it dropped.
+  void slowReaderGetsWholePacketsAndTheDropCount() {
+    const int fd = ::open(QFile::encodeName(link_).constData(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    QVERIFY(fd >= 0);
+    // What the pty still holds from before this reader (QEMU writes into it
+    // until it notices the last reader has gone) is not this stream: dropped.
+    QCOMPARE(::tcflush(fd, TCIFLUSH), 0);
+    FirmwareSink sink;
+    RimuDecoder dec;
+    sink.dec = &dec;
+    std::vector<uint8_t> buf(65536);
+    auto readSome = [&](size_t max) {
+      const ssize_t r = ::read(fd, buf.data(), max);
+      if (r > 0) dec.feed(buf.data(), size_t(r), sink);
+    };
+    // START: the device may have been stopped by nothing, but say it anyway
+    uint8_t pkt[64], wire[80];
+    const size_t n = rimu_build_command(pkt, sizeof pkt, 1, 0, RIMU_CMD_START, nullptr, 0);
+    const size_t w = rimu_frame_packet(pkt, n, wire, sizeof wire);
+    QCOMPARE(::write(fd, wire, w), ssize_t(w));
+    QElapsedTimer clock;
+    clock.start();
+    while (clock.elapsed() < 8000) {  // the slow phase: 300 bytes every 100 ms
+      pollfd p{fd, POLLIN, 0};
+      ::poll(&p, 1, 100);
+      readSome(300);
+    }
+    // then fast, until a LINK_STATS reports what was dropped
+    QElapsedTimer t;
+    t.start();
+    const size_t linksBefore = sink.links.size();
+    while (t.elapsed() < 20000 &&
+           (sink.links.size() < linksBefore + 2 || sink.links.back().dropped_packets == 0)) {
+      pollfd p{fd, POLLIN, 0};
+      ::poll(&p, 1, 50);
+      readSome(buf.size());
+    }
+    ::close(fd);
+    const DecodeStats& st = dec.stats();
+    QCOMPARE(st.crc_errors, uint64_t(0));
+    QCOMPARE(st.malformed, uint64_t(0));
+    QVERIFY2(st.gaps > 0 && sink.links.size() >= 2,
+             qPrintable(QString("%1 frames, %2 gaps, %3 LINK_STATS, %4 ACKs")
+                            .arg(sink.frames.size()).arg(st.gaps).arg(sink.links.size())
+                            .arg(sink.acks.size())));
+    const size_t last = sink.links.size() - 1;
+    QVERIFY(sink.links[last].dropped_packets > sink.links[0].dropped_packets);
+    QCOMPARE(uint64_t(sink.links[last].dropped_packets - sink.links[0].dropped_packets),
+             sink.lostAtLink[last] - sink.lostAtLink[0]);
+    qInfo("slow reader: %llu packets lost, device counted %u; %llu bytes skipped at the start",
+          static_cast<unsigned long long>(st.lost_packets),
+          sink.links[last].dropped_packets - sink.links[0].dropped_packets,
+          static_cast<unsigned long long>(st.skipped_bytes));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestFirmwareQemu)
+#include "TestFirmwareQemu.moc"
