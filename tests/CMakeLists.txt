@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Tests mirror the sources. Labels: unit, widget, e2e, fuzz, slow.
+# Tests mirror the sources. Labels: unit, widget, e2e, fuzz, slow; firmware (the emulated device, tests/firmware).
 #   rimu_test(NAME SOURCES a.cpp ... [LIBS ...] [LABELS unit ...])
 # Every test links the libraries; none compiles production sources itself.
 set(RIMU_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -272,9 +272,11 @@ class TestFirmwareQemu : public QObject {
     QCOMPARE(::write(fd, wire, w), ssize_t(w));
     QElapsedTimer clock;
     clock.start();
-    while (clock.elapsed() < 8000) {  // the slow phase: 300 bytes every 100 ms
-      pollfd p{fd, POLLIN, 0};
-      ::poll(&p, 1, 100);
+    // The slow phase: 300 bytes every 100 ms for 8 s, paced by the clock (the
+    // reader is slow on purpose; nothing is waited for).
+    for (qint64 slot = 1; slot <= 80; ++slot) {
+      const qint64 wait = slot * 100 - clock.elapsed();
+      if (wait > 0) ::poll(nullptr, 0, int(wait));
       readSome(300);
     }
     // then fast, until a LINK_STATS reports what was dropped
