@@ -414,15 +414,22 @@ static void tick(rimu_dev *dev, uint64_t t_us) {
   ++dev->ticks;
 }
 
-/* Ticks up to half a second late are made up at once (a port that was held
- * up briefly); beyond that they are skipped and counted. */
-#define CATCH_UP_NS 500000000ull
+/* Late ticks (the port was held up, or the link is slower than the stream)
+ * are made up a few per poll, each only when the FIFO has room for its two
+ * packets, so that the port can send in between; they carry the registers
+ * the port last set. A tick more than two seconds late is skipped instead and
+ * its packets counted as dropped. */
+#define CATCH_UP_NS 2000000000ull
+#define TICKS_PER_POLL 4u
 
 void rimu_dev_poll(rimu_dev *dev, uint64_t now_us) {
   const uint64_t now_ns = now_us * 1000u;
   const uint64_t period_ns = 1000000000000ull / dev->cfg.rate_mHz;
-  uint64_t burst = 0;
-  const uint64_t max_burst = CATCH_UP_NS / period_ns > 16u ? CATCH_UP_NS / period_ns : 16u;
+  /* a SENSOR_FRAME and a FUSED packet on the wire, with room for COBS */
+  const size_t tick_bytes = RIMU_HEADER_SIZE * 2u + 1u +
+                            dev->cfg.n_boards * RIMU_SENSOR_FRAME_BOARD_SIZE +
+                            RIMU_FUSED_PAYLOAD_SIZE + 2u * RIMU_CRC_SIZE + 8u;
+  unsigned burst = 0;
   dev->now_us = now_us;
   if (dev->info_due || now_us - dev->last_info_us >= 1000000u) send_info(dev, now_us);
   if (!dev->streaming) return;
@@ -430,22 +437,22 @@ void rimu_dev_poll(rimu_dev *dev, uint64_t now_us) {
     dev->next_tick_ns = now_ns;
     dev->clock_started = 1;
   }
-  while (dev->next_tick_ns <= now_ns) {
-    if (++burst > max_burst) {
-      /* The device was held up (a blocking write, a long interrupt): the
-       * frames of the late ticks could not have left in time. They are
-       * dropped whole like a full FIFO's - their seq numbers are used up, so
-       * the host sees the gap, and LINK_STATS counts them. */
-      const uint64_t late = (now_ns - dev->next_tick_ns) / period_ns + 1u;
-      dev->ticks_skipped += (uint32_t)late;
-      dev->seq += (uint32_t)(2u * late); /* SENSOR_FRAME + FUSED per tick */
-      dev->txq.dropped_packets += (uint32_t)(2u * late);
-      dev->next_tick_ns += late * period_ns;
-      break;
-    }
+  if (dev->next_tick_ns + CATCH_UP_NS < now_ns) {
+    /* Too late to be worth sending: the frames of these ticks are dropped
+     * whole like a full FIFO's - their seq numbers are used up, so the host
+     * sees the gap, and LINK_STATS counts them. */
+    const uint64_t late = (now_ns - CATCH_UP_NS - dev->next_tick_ns) / period_ns + 1u;
+    dev->ticks_skipped += (uint32_t)late;
+    dev->seq += (uint32_t)(2u * late); /* SENSOR_FRAME + FUSED per tick */
+    dev->txq.dropped_packets += (uint32_t)(2u * late);
+    dev->next_tick_ns += late * period_ns;
+  }
+  while (dev->next_tick_ns <= now_ns && burst < TICKS_PER_POLL &&
+         RIMU_TXQ_BYTES - rimu_txq_used(&dev->txq) >= tick_bytes) {
     tick(dev, dev->next_tick_ns / 1000u);
     dev->last_tick_ns = dev->next_tick_ns;
     dev->next_tick_ns += period_ns;
+    ++burst;
   }
 }
 

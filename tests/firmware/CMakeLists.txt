@@ -13,3 +13,12 @@ if(RIMU_FIRMWARE AND RIMU_QEMU_ARM)
   target_compile_definitions(test_e2e_firmware_qemu PRIVATE
     RIMU_QEMU_RUN="${CMAKE_SOURCE_DIR}/firmware/qemu/run" RIMU_BUILD_DIR="${CMAKE_BINARY_DIR}")
 endif()
+
+# The station's Weights view uploading to the emulated firmware.
+if(RIMU_FIRMWARE AND RIMU_QEMU_ARM)
+  rimu_test(test_e2e_firmware_station SOURCES TestFirmwareStation.cpp LIBS rimu_station
+    LABELS "e2e;firmware;widget" TIMEOUT 300)
+  add_dependencies(test_e2e_firmware_station rimu rimu_firmware_images)
+  target_compile_definitions(test_e2e_firmware_station PRIVATE
+    RIMU_QEMU_RUN="${CMAKE_SOURCE_DIR}/firmware/qemu/run" RIMU_BUILD_DIR="${CMAKE_BINARY_DIR}")
+endif()

@@ -303,7 +303,7 @@ class TestFirmwareCore : public QObject {
     FirmwareHarness h(config(115200));  // 11.5 kB/s for a ~28 kB/s stream
     std::mt19937 rng(4);
     uint64_t t = 0;
-    for (; t <= 3000000; t += 500) {
+    for (; t <= 8000000; t += 2000) {  // 8 s: the FIFO and the 2 s of catching up fill first
       if (t % 8000 == 0) {
         const auto s = randomSample(rng, 6);
         rimu_dev_set_sample(h.dev(), s.data(), 6);
@@ -322,15 +322,16 @@ class TestFirmwareCore : public QObject {
     QCOMPARE(st.skipped_bytes, uint64_t(0));
     QCOMPARE(st.malformed, uint64_t(0));
     QVERIFY(st.gaps > 0);
-    QVERIFY(h.dev()->txq.dropped_packets > 100);
+    QVERIFY2(h.dev()->txq.dropped_packets > 20,
+             qPrintable(QString("%1 packets dropped, %2 ticks skipped").arg(h.dev()->txq.dropped_packets).arg(h.dev()->ticks_skipped)));
     QVERIFY(h.sink.links.size() >= 2);
     const size_t last = h.sink.links.size() - 1;
     QCOMPARE(uint64_t(h.sink.links[last].dropped_packets - h.sink.links[0].dropped_packets),
              h.sink.lostAtLink[last] - h.sink.lostAtLink[0]);
     QCOMPARE(uint64_t(h.dev()->txq.dropped_packets), st.lost_packets);
     QCOMPARE(uint64_t(h.sink.links[last].dropped_packets), h.sink.lostAtLink[last]);
-    // the budget: what left in 3 s is what 115200 bit/s carries (plus one burst)
-    QVERIFY(h.bytes.size() <= size_t(6.0 * 11520) + RIMU_TXQ_BYTES);
+    // the budget: what left in 11 s is what 115200 bit/s carries (plus one burst)
+    QVERIFY(h.bytes.size() <= size_t(11.0 * 11520) + RIMU_TXQ_BYTES);
   }
 
   // The device held up (a write blocked on a host that does not read): the
@@ -339,16 +340,16 @@ class TestFirmwareCore : public QObject {
     FirmwareHarness h(config());
     rimu_dev_poll(h.dev(), 0);
     h.drain(0);
-    rimu_dev_poll(h.dev(), 1000000);  // one second later: 125 ticks due, 62 made up
-    h.drain(1000000);
-    rimu_dev_poll(h.dev(), 2000000);
-    h.drain(2000000);
-    rimu_dev_poll(h.dev(), 2008000);  // one more frame: the host sees the last gap
-    h.drain(2008000);
+    rimu_dev_poll(h.dev(), 3000000);  // three seconds later: 375 ticks due, 125 too late
+    h.drain(3000000);
+    rimu_dev_poll(h.dev(), 6000000);
+    h.drain(6000000);
+    rimu_dev_poll(h.dev(), 6008000);  // more frames: the host sees the last gap
+    h.drain(6008000);
     QCOMPARE(h.dec.stats().crc_errors, uint64_t(0));
     QVERIFY(h.sink.frames.size() < 2 * 64 + 2);
     QCOMPARE(h.dec.stats().lost_packets, uint64_t(h.dev()->txq.dropped_packets));
-    QVERIFY(h.dev()->txq.dropped_packets > 200);
+    QVERIFY(h.dev()->txq.dropped_packets > 400);
     QCOMPARE(h.dec.stats().crc_errors, uint64_t(0));
   }
 

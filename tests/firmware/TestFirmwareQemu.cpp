@@ -85,6 +85,14 @@ class TestFirmwareQemu : public QObject {
     const QString pty = QString::fromUtf8(device_.readLine()).trimmed();
     QVERIFY2(pty.startsWith("/dev/pts/"), qPrintable(pty + device_.readAllStandardError()));
     QCOMPARE(QFileInfo(link_).symLinkTarget(), pty);
+    // the device is up when its frames carry the feed's first sample
+    {
+      test::PtyClient<> c(link_, true);
+      QVERIFY2(c.ok(), qPrintable(c.error()));
+      QVERIFY(c.pumpUntil([&] {
+        return !c.sink_.frames.empty() && !(c.sink_.frames.back().boards[0].status & RIMU_ST_ERROR);
+      }));
+    }
 
     // the weight table of docs/firmware.md's example
     weightsJson_ = dir_.filePath("w.json");
@@ -135,7 +143,7 @@ class TestFirmwareQemu : public QObject {
   // stream against the host's fusion of the same raw frames with the same
   // table: |device - host| <= 2^-20 max_b |v_b| per axis (float32 rounding).
   void recordsEveryFrameAndFusesLikeTheHost() {
-    const QString stream = record("ten", 10, {"--rate", "125"});
+    const QString stream = record("ten", 10, {"--rate", "125", "--weights", dir_.filePath("w.bin")});
     QVERIFY(!stream.isEmpty());
     Decoded d;
     QVERIFY(decodeFile(stream, d));
@@ -185,10 +193,18 @@ class TestFirmwareQemu : public QObject {
     for (const SensorFrame& f : fr) fuser->onSensorFrame(f);
     fuser->finish();
     std::map<uint32_t, const FusedSample*> bySeq;
+    // from the upload on (record --weights, at connecting), every FUSED used the table
+    bool uploaded = false;
     for (const DeviceFused& x : d.sink.fused) {
+      uploaded = uploaded || x.weights_crc == crc;
+      if (!uploaded) continue;
       QCOMPARE(x.weights_crc, crc);
       bySeq[x.fused.seq] = &x.fused;
     }
+    // (the upload takes its time: the device reads the host's bytes one by one,
+    // docs/firmware.md section 7)
+    QVERIFY2(bySeq.size() >= 500,
+             qPrintable(QString("%1 of %2 FUSED with the table").arg(bySeq.size()).arg(d.sink.fused.size())));
     QCOMPARE(host.out.size(), fr.size());
     // The host shows a board's value only after its first "new" sample in the
     // recording (docs/protocol.md section 3); the device holds the registers
@@ -207,17 +223,17 @@ class TestFirmwareQemu : public QObject {
     QVERIFY2(first < fr.size() / 2, qPrintable(QString("first complete frame %1").arg(first)));
     for (size_t i = first; i < host.out.size(); ++i) {
       const auto it = bySeq.find(host.out[i].seq);
-      if (it == bySeq.end()) continue;  // the last frame's FUSED after the end of the recording
+      if (it == bySeq.end()) continue;  // before the upload, or after the end of the recording
       ++compared;
       const QString why = test::fusedWithinFloatRounding(*it->second, host.out[i], fr[i], worst);
       QVERIFY2(why.isEmpty(), qPrintable(why));
     }
-    QVERIFY(compared + 2 >= host.out.size() - first);
+    QVERIFY(compared >= bySeq.size() - first - 2);
     qInfo("%zu fused frames compared; worst |device - host| / max|v_b| = %.3g", compared, worst);
   }
 
   void setRateChangesTheFrameRate() {
-    const QString stream = record("rate250", 4, {"--rate", "250"});
+    const QString stream = record("rate250", 6, {"--rate", "250"});
     QVERIFY(!stream.isEmpty());
     Decoded d;
     QVERIFY(decodeFile(stream, d));
@@ -230,19 +246,27 @@ class TestFirmwareQemu : public QObject {
         from = i.seq;
         break;
       }
-    size_t n = 0;
+    // Every frame on the 4 ms grid. At 250 Hz the emulated device writes 60 kB/s
+    // byte by byte through QEMU, which a loaded host does not always keep up
+    // with: a frame that is missing was dropped whole and counted (seq gap),
+    // never sent at another rate.
+    size_t n = 0, apart = 0;
     const SensorFrame* prev = nullptr;
     for (const SensorFrame& f : d.sink.frames) {
       if (f.seq < from) continue;
-      if (prev)
-        QVERIFY2(f.t_us - prev->t_us == 4000,
+      if (prev) {
+        const uint64_t dt = f.t_us - prev->t_us;
+        QVERIFY2(dt % 4000 == 0,
                  qPrintable(QString("frame seq %1 at %2 us, %3 us after seq %4 (rate 250 from seq %5)")
-                                .arg(f.seq).arg(f.t_us).arg(f.t_us - prev->t_us).arg(prev->seq)
-                                .arg(from)));
+                                .arg(f.seq).arg(f.t_us).arg(dt).arg(prev->seq).arg(from)));
+        apart += dt == 4000 ? 1 : 0;
+      }
       prev = &f;
       ++n;
     }
     QVERIFY2(n >= 500, qPrintable(QString::number(n)));  // > 2 s at 250 Hz
+    QVERIFY2(apart * 10 >= n * 9, qPrintable(QString("%1 of %2 frames 4 ms apart").arg(apart).arg(n)));
+    QCOMPARE(d.dec.stats().lost_packets == 0, apart + 1 == n);
     QVERIFY(!record("rate125", 1, {"--rate", "125"}).isEmpty());
   }
 
@@ -270,6 +294,18 @@ class TestFirmwareQemu : public QObject {
     const size_t n = rimu_build_command(pkt, sizeof pkt, 1, 0, RIMU_CMD_START, nullptr, 0);
     const size_t w = rimu_frame_packet(pkt, n, wire, sizeof wire);
     QCOMPARE(::write(fd, wire, w), ssize_t(w));
+    // First read at full speed for two seconds of device time: QEMU treats
+    // the pty as unconnected until its next check (about a second after the
+    // last reader left) and meanwhile drops what does not fit; a reader that
+    // is slow from the first byte would see that as damaged packets.
+    QElapsedTimer fast;
+    fast.start();
+    while (fast.elapsed() < 20000 &&
+           (sink.frames.size() < 2 || sink.frames.back().t_us - sink.frames.front().t_us < 2000000)) {
+      pollfd p{fd, POLLIN, 0};
+      ::poll(&p, 1, 50);
+      readSome(buf.size());
+    }
     QElapsedTimer clock;
     clock.start();
     // The slow phase: 300 bytes every 100 ms for 8 s, paced by the clock (the

@@ -10,7 +10,9 @@
  * read; one received byte at a time, RXNE), TIM2..TIM5 counting a 1 GHz
  * clock, SPI, ADC, EXTI, SYSCFG; RCC, GPIO and flash interface are
  * "unimplemented" (writes ignored, reads 0), so this port does not set up
- * clocks or pins. It polls; no interrupts.
+ * clocks or pins. The USARTs' received bytes go into rings from their
+ * interrupts; SysTick wakes the core every millisecond; in between it sleeps
+ * (WFI), which leaves the host's CPU to QEMU's I/O thread and the simulator.
  */
 #include "feed.h"
 #include "rimu_device.h"
@@ -18,12 +20,47 @@
 
 #define HOST_UART USART1_BASE
 #define FEED_UART USART2_BASE
-/* The link budget: what the NUCLEO's ST-LINK virtual COM port carries
- * (921600 bit/s, 8N1 = 92160 bytes/s). QEMU's USART itself has no rate. */
-#define LINK_BAUD 921600u
+/* The link budget, 2 Mbit/s 8N1 = 200 kB/s (a USB CDC port or a fast
+ * virtual COM port; the NUCLEO port uses 921600 bit/s). QEMU's USART itself
+ * has no rate: the firmware keeps to this one. */
+#define LINK_BAUD 2000000u
 #define BENCH_RUNS 1000u
 
+#define SYSTICK_HZ 1000u
+#define QEMU_SYSCLK_HZ 168000000u /* netduinoplus2's SYSCLK in QEMU */
+
 static rimu_dev dev;
+
+/* Bytes received by the interrupts, read by the main loop. */
+typedef struct ring {
+  volatile uint8_t b[4096];
+  volatile uint32_t head, tail;
+} ring;
+static ring rx_host, rx_feed;
+
+static void ring_irq(ring *r, uint32_t uart) {
+  while (USART_SR(uart) & USART_SR_RXNE) {
+    const uint8_t c = (uint8_t)USART_DR(uart);
+    const uint32_t next = (r->head + 1u) % sizeof r->b;
+    if (next != r->tail) { /* full: the byte is lost (never seen at these rates) */
+      r->b[r->head] = c;
+      r->head = next;
+    }
+  }
+}
+
+static size_t ring_take(ring *r, uint8_t *out, size_t max) {
+  size_t n = 0;
+  while (n < max && r->tail != r->head) {
+    out[n++] = r->b[r->tail];
+    r->tail = (r->tail + 1u) % sizeof r->b;
+  }
+  return n;
+}
+
+void rimu_usart1_handler(void) { ring_irq(&rx_host, HOST_UART); }
+void rimu_usart2_handler(void) { ring_irq(&rx_feed, FEED_UART); }
+void rimu_systick_handler(void) {}
 static rimu_feed feed;
 static uint32_t clock_last;
 static uint64_t clock_us;
@@ -51,7 +88,7 @@ static uint64_t now_us(void) {
 
 static void uart_init(uint32_t base) {
   USART_BRR(base) = 0x2Du; /* 921600 bit/s from 42 MHz on silicon; QEMU ignores it */
-  USART_CR1(base) = USART_CR1_UE | USART_CR1_TE | USART_CR1_RE;
+  USART_CR1(base) = USART_CR1_UE | USART_CR1_TE | USART_CR1_RE | USART_CR1_RXNEIE;
 }
 
 static char *put_dec(char *p, uint32_t v) {
@@ -129,25 +166,29 @@ int main(void) {
   rimu_dev_init(&dev, &cfg);
   rimu_dev_event(&dev, 0, bench_text, now_us());
   rimu_feed_init(&feed, &dev);
+  SYST_RVR = QEMU_SYSCLK_HZ / SYSTICK_HZ - 1u;
+  SYST_CVR = 0;
+  SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+  NVIC_ISER(IRQ_USART1 / 32u) = 1u << (IRQ_USART1 % 32u);
+  NVIC_ISER(IRQ_USART2 / 32u) = 1u << (IRQ_USART2 % 32u);
   for (;;) {
+    uint8_t in[256];
     const uint64_t t = now_us();
     size_t n, i;
-    uint32_t sr = USART_SR(FEED_UART);
-    if (sr & USART_SR_RXNE) {
-      const uint8_t b = (uint8_t)USART_DR(FEED_UART);
-      rimu_feed_bytes(&feed, &b, 1, t);
-    }
-    sr = USART_SR(HOST_UART);
-    if (sr & USART_SR_RXNE) {
-      const uint8_t b = (uint8_t)USART_DR(HOST_UART);
-      rimu_dev_rx(&dev, &b, 1, t);
-    }
+    while ((n = ring_take(&rx_feed, in, sizeof in)) > 0) rimu_feed_bytes(&feed, in, n, t);
+    while ((n = ring_take(&rx_host, in, sizeof in)) > 0) rimu_dev_rx(&dev, in, n, t);
     rimu_dev_poll(&dev, t);
-    n = rimu_dev_tx(&dev, out, sizeof out, t);
-    for (i = 0; i < n; ++i) {
-      while (!(USART_SR(HOST_UART) & USART_SR_TXE)) {
+    while ((n = rimu_dev_tx(&dev, out, sizeof out, t)) > 0) {
+      for (i = 0; i < n; ++i) {
+        while (!(USART_SR(HOST_UART) & USART_SR_TXE)) {
+        }
+        USART_DR(HOST_UART) = out[i];
       }
-      USART_DR(HOST_UART) = out[i];
     }
+    /* Nothing received and nothing more may leave now: sleep until the next
+     * interrupt (a received byte, or SysTick within a millisecond). */
+    if (rx_feed.tail == rx_feed.head && rx_host.tail == rx_host.head &&
+        !rimu_dev_tick_due(&dev, now_us()))
+      __asm volatile("wfi");
   }
 }

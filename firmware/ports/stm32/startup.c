@@ -4,8 +4,9 @@
  * and NUCLEO-F446RE), written for RIMU. The Cortex-M4 takes the initial stack
  * pointer and the reset handler from the first two words of the vector table
  * at address 0, which both parts alias to flash at 0x08000000 (PM0214 section
- * 2.3.4, RM0090 section 2.4 "Boot configuration"). The ports poll and use no
- * interrupts, so every other exception goes to one handler that stops.
+ * 2.3.4, RM0090 section 2.4 "Boot configuration"). A port may define
+ * rimu_systick_handler, rimu_usart1_handler and rimu_usart2_handler (weak
+ * here); every other exception goes to one handler that stops.
  */
 #include <stdint.h>
 
@@ -19,7 +20,13 @@ static void fault_handler(void);
 
 typedef void (*vector)(void);
 
-__attribute__((section(".vectors"), used)) static const vector vectors[16] = {
+void rimu_systick_handler(void) __attribute__((weak, alias("rimu_unused_handler")));
+void rimu_usart1_handler(void) __attribute__((weak, alias("rimu_unused_handler")));
+void rimu_usart2_handler(void) __attribute__((weak, alias("rimu_unused_handler")));
+void rimu_unused_handler(void);
+
+/* 16 system exceptions, then the interrupts up to USART2 (position 38). */
+__attribute__((section(".vectors"), used)) static const vector vectors[16 + IRQ_USART2 + 1] = {
     (vector)(uintptr_t)&__stack_top, /* initial SP */
     rimu_reset,                      /* reset      */
     fault_handler,                   /* NMI        */
@@ -32,13 +39,17 @@ __attribute__((section(".vectors"), used)) static const vector vectors[16] = {
     fault_handler,                   /* DebugMon   */
     0,                               /* reserved   */
     fault_handler,                   /* PendSV     */
-    fault_handler,                   /* SysTick    */
+    rimu_systick_handler,            /* SysTick    */
+    [16 + IRQ_USART1] = rimu_usart1_handler,
+    [16 + IRQ_USART2] = rimu_usart2_handler,
 };
 
 static void fault_handler(void) {
   for (;;) {
   }
 }
+
+void rimu_unused_handler(void) { fault_handler(); }
 
 void rimu_reset(void) {
   uint32_t *src = &__data_load, *dst = &__data_start;

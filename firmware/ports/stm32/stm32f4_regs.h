@@ -75,6 +75,7 @@
 #define USART_SR_TC (1u << 6)
 #define USART_SR_TXE (1u << 7)
 #define USART_CR1_RE (1u << 2)
+#define USART_CR1_RXNEIE (1u << 5)
 #define USART_CR1_TE (1u << 3)
 #define USART_CR1_UE (1u << 13)
 
@@ -103,7 +104,18 @@
 #define SPI_SR_TXE (1u << 1)
 #define SPI_SR_BSY (1u << 7)
 
-/* Cortex-M4 core: PM0214 section 4.6.1 (CPACR), 4.4 (SCB). */
+/* Cortex-M4 core: PM0214 section 4.6.1 (CPACR), 4.4 (SCB), 4.5 (SysTick), 4.3 (NVIC). */
 #define SCB_CPACR RIMU_REG(0xE000ED88u)
+#define SYST_CSR RIMU_REG(0xE000E010u)
+#define SYST_RVR RIMU_REG(0xE000E014u)
+#define SYST_CVR RIMU_REG(0xE000E018u)
+#define SYST_CSR_ENABLE (1u << 0)
+#define SYST_CSR_TICKINT (1u << 1)
+#define SYST_CSR_CLKSOURCE (1u << 2) /* the processor clock */
+#define NVIC_ISER(n) RIMU_REG(0xE000E100u + 4u * (n))
+/* Interrupt positions in the vector table: RM0090 section 12.2 table 61 /
+ * RM0390 section 10.2 table 38. */
+#define IRQ_USART1 37u
+#define IRQ_USART2 38u
 
 #endif /* RIMU_STM32F4_REGS_H */

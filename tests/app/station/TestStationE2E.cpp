@@ -13,6 +13,7 @@
 #include "live/LiveView.h"
 #include "session/Session.h"
 #include "station/HealthPanel.h"
+#include "StationOnPort.h"
 #include "station/MainWindow.h"
 
 using namespace rimu;
@@ -37,13 +38,7 @@ class TestStationE2E : public QObject {
 
     QSettings settings(dir_.filePath("e2e.ini"), QSettings::IniFormat);
     station::MainWindow w(settings);
-    w.resize(1200, 800);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    link::SourceSpec spec;
-    spec.kind = link::SourceSpec::Serial;
-    spec.path = link;
-    w.connectTo(spec);
+    QVERIFY(test::showAndConnect(w, link));
     QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > 150, 20000);
     QCOMPARE(w.statusText(), "connected to serial " + link);
     const session::HealthSnapshot h = w.session().health();
@@ -89,13 +84,7 @@ class TestStationE2E : public QObject {
     QVERIFY(startSim(sim, link, {"--speed", "50"}));
     QSettings settings(dir_.filePath("e2e2.ini"), QSettings::IniFormat);
     station::MainWindow w(settings);
-    w.resize(1400, 900);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    link::SourceSpec spec;
-    spec.kind = link::SourceSpec::Serial;
-    spec.path = link;
-    w.connectTo(spec);
+    QVERIFY(test::showAndConnect(w, link, {1400, 900}));
     // Five minutes of device time: the boards warm up by several degrees.
     QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s > 300, 60000);
     station::HealthPanel* hp = w.healthPanel();
