@@ -204,4 +204,7 @@ def attitude(
     csv_columns: str = "",
     csv_units: str = "",
     stim300_acc_range_g: int = 10,
+    smooth: bool = False,
+    smooth_window: float | None = None,
+    set: dict[str, float] | None = None,
 ) -> AttitudeResult: ...

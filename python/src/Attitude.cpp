@@ -3,6 +3,7 @@
 // through the ESKF, as `rimu attitude` runs it (core/attitude/AttitudeFeeder.h):
 // the options, their order of checks and messages are the command's
 // (app/cli/AttitudeCommand.cpp); the estimates come back as NumPy arrays.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -62,7 +63,8 @@ py::dict attitude(const py::object& inputPath, const py::object& weightsPath,
                   const py::object& magNoise, const py::object& scaleNoise,
                   const py::object& calibrationPath, const std::string& format, double rate,
                   const std::string& csv_columns, const std::string& csv_units,
-                  int stim300_acc_range_g) {
+                  int stim300_acc_range_g, bool smooth, const py::object& smoothWindow,
+                  const py::object& sets) {
   // The command's checks, in its order.
   if (frame != "ned" && frame != "enu") raise(notOneOf("attitude", "--frame", frame, {"ned", "enu"}));
   const auto [fmt, decoderOptions] =
@@ -91,6 +93,15 @@ py::dict attitude(const py::object& inputPath, const py::object& weightsPath,
     p.latitude_rad = lat * kDeg;
     p.earth_rate = true;
   }
+  // --set NAME=VALUE: any filter parameter, after every other option (as the command).
+  auto applySets = [&sets](attitude::EskfParams& q) {
+    if (sets.is_none()) return;
+    for (const auto& [k, v] : sets.cast<py::dict>()) {
+      const std::string name = py::str(k);
+      if (auto st = q.set(name, v.cast<double>()); !st) raise("rimu attitude: --set: " + st.error().message);
+    }
+  };
+  applySets(p);
   if (auto st = p.validate(); !st) raise("rimu attitude: " + st.error().message);
 
   const bool haveWeights = !weightsPath.is_none();
@@ -136,11 +147,16 @@ py::dict attitude(const py::object& inputPath, const py::object& weightsPath,
     } else if (gn) {
       noiseFrom = "the defaults (" + gn->from + " has no gyro ARW)";
     }
+    applySets(p);
     if (auto st = p.validate(); !st) raise("rimu attitude: " + st.error().message);
   } else if (!allanPath.is_none()) {
     raise("rimu attitude: give either --noise or --allan, not both");
   }
   attitude::AttitudeFeeder feeder(p, source, mounting);
+  if (!smoothWindow.is_none() && !smooth) raise("rimu attitude: --smooth-window needs --smooth");
+  const double window =
+      inRange("--smooth-window", smoothWindow.is_none() ? 1800.0 : smoothWindow.cast<double>(), 1, 1e7);
+  feeder.setSmoothing(smooth, window, std::min(600.0, window / 3));
   std::unique_ptr<fusion::Fuser> fuser;
   if (table && source == "fused")
     fuser = take(fusion::Fuser::create(mounting, *table, {}, &feeder), "rimu attitude: ");
@@ -196,6 +212,7 @@ py::dict attitude(const py::object& inputPath, const py::object& weightsPath,
       reader.emplace(std::move(*r));
       if (auto st = reader->decodeInto(*sink); !st) error = "rimu attitude: " + st.error().message;
       if (fuser) fuser->finish();
+      feeder.finish();
     }
   }
   if (!error.empty()) raise(error);
@@ -257,7 +274,8 @@ void bindAttitude(py::module_& m) {
         py::arg("mag_noise") = py::none(), py::arg("scale_noise") = py::none(),
         py::arg("calibration") = py::none(), py::arg("format") = "auto", py::arg("rate") = 0.0,
         py::arg("csv_columns") = "", py::arg("csv_units") = "",
-        py::arg("stim300_acc_range_g") = 10,
+        py::arg("stim300_acc_range_g") = 10, py::arg("smooth") = false,
+        py::arg("smooth_window") = py::none(), py::arg("set") = py::none(),
         R"doc(Attitude of the fused cube or one IMU with the error-state Kalman filter (rimu attitude).
 
 path         the recording or CSV (the CLI's --input; any format rimu.read reads)
@@ -278,6 +296,11 @@ mag_noise    heading-update noise density, rad/sqrt(Hz) (default 0.5)
 scale_noise  rate-proportional gyro noise, 1/sqrt(Hz) (default 0.005)
 calibration  board calibration JSON from rimu calibrate, applied before anything else
 format, rate, csv_columns, csv_units, stim300_acc_range_g   as rimu.read
+smooth       offline: the Rauch-Tung-Striebel smoother over the run (rimu attitude --smooth)
+smooth_window  with smooth: block length in s (default 1800; each block sees the next
+             min(600 s, a third of it))
+set          {name: value}: any filter parameter of docs/attitude.md in SI (--set NAME=VALUE),
+             e.g. {"mag_noise_rad_rthz": 0.3}
 
 Returns a dict, one row per input sample as the CLI's CSV: t_s, q (N, 4: qw, qx, qy, qz, qw >= 0),
 heading_deg ([0, 360)), pitch_deg, roll_deg (ZYX angles of body->NED whatever the frame),

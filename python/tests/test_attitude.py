@@ -55,6 +55,11 @@ CASES = [
                 dict(source="b2", noise=(0.3, 10, 30), frame="enu", latitude=-33.9, height=2500, declination=3.5,
                      acc_noise=0.4, mag_noise=0.6, scale_noise=0.01))),
     ("STIM300", lambda i: (["--source", "stim"], dict(source="stim"))),
+    ("smoothed, in 20 s blocks, --set",
+     lambda i: (["--source", "b1", "--smooth", "--smooth-window", 20, "--set", "mag_noise_rad_rthz=0.3",
+                 "--set", "bias_motion_sigma_radps=0"],
+                dict(source="b1", smooth=True, smooth_window=20,
+                     set={"mag_noise_rad_rthz": 0.3, "bias_motion_sigma_radps": 0}))),
 ]
 
 
@@ -93,6 +98,10 @@ BAD = [
     (["--height", -20000], dict(height=-20000)),
     (["--weights", "/nonexistent/w.json"], dict(weights="/nonexistent/w.json")),
     (["--format", "wav"], dict(format="wav")),
+    (["--set", "nope=1"], dict(set={"nope": 1})),
+    (["--set", "mag_norm_tol=-1"], dict(set={"mag_norm_tol": -1})),
+    (["--smooth-window", 60], dict(smooth_window=60)),
+    (["--smooth", "--smooth-window", 0], dict(smooth=True, smooth_window=0)),
 ]
 
 
