@@ -36,6 +36,23 @@ constexpr size_t kAlignMinPairs = 100;
 constexpr double kAhrsSilence_s = 3.0;
 constexpr int kBins = 41;
 
+// The filters' mounting: DEVICE_INFO's, else the reference cube of its board count.
+fusion::Mounting mountingOf(const DeviceInfo& info) {
+  if (auto fromDevice = fusion::Mounting::fromDeviceInfo(info)) return *fromDevice;
+  return fusion::Mounting::defaultCube(std::max(1, int(info.boards.size())));
+}
+
+// The filters' parameters: the defaults with the request's declination and latitude.
+attitude::EskfParams paramsOf(const widgets::AttitudeRequest& r) {
+  attitude::EskfParams p;
+  p.declination_rad = r.declination_deg * kDeg;
+  if (std::isfinite(r.latitude_deg)) {
+    p.latitude_rad = r.latitude_deg * kDeg;
+    p.earth_rate = true;
+  }
+  return p;
+}
+
 }  // namespace
 
 // On the pipeline thread: copies the frames the filters need, nothing more.
@@ -350,15 +367,8 @@ class SmoothSink final : public FrameSink {
 
  private:
   void build(const DeviceInfo& info) {
-    const int n = int(info.boards.size());
-    fusion::Mounting m = fusion::Mounting::defaultCube(std::max(1, n));
-    if (auto fromDevice = fusion::Mounting::fromDeviceInfo(info)) m = *fromDevice;
-    attitude::EskfParams p;
-    p.declination_rad = r_.declination_deg * std::numbers::pi / 180;
-    if (std::isfinite(r_.latitude_deg)) {
-      p.latitude_rad = r_.latitude_deg * std::numbers::pi / 180;
-      p.earth_rate = true;
-    }
+    const fusion::Mounting m = mountingOf(info);
+    const attitude::EskfParams p = paramsOf(r_);
     const bool fused = r_.source == "fused";
     const fusion::WeightTable w =
         table_ ? *table_ : fusion::equalWeightTable(m, "equal weights (station)");
@@ -451,14 +461,8 @@ void AttitudeRunner::rebuild() {
   lastRef_ = {widgets::kNoAngle, widgets::kNoAngle, widgets::kNoAngle};
   if (!info_) return;
   const int n = int(info_->boards.size());
-  fusion::Mounting m = fusion::Mounting::defaultCube(std::max(1, n));
-  if (auto fromDevice = fusion::Mounting::fromDeviceInfo(*info_)) m = *fromDevice;
-  attitude::EskfParams p;
-  p.declination_rad = request_.declination_deg * kDeg;
-  if (std::isfinite(request_.latitude_deg)) {
-    p.latitude_rad = request_.latitude_deg * kDeg;
-    p.earth_rate = true;
-  }
+  const fusion::Mounting m = mountingOf(*info_);
+  const attitude::EskfParams p = paramsOf(request_);
   errors_.clear();
   auto add = [&](const std::string& label, const std::string& source,
                  const fusion::WeightTable* table) -> int {
