@@ -186,22 +186,10 @@ int runAttitude(const Args& args) {
       auto n = attitude::gyroNoiseOfAllan(*set, source, mounting, table ? &*table : nullptr);
       if (!n) return fail("rimu attitude: --allan: " + n.error().message, 2);
       gn = *n;
-    } else if (table && source == "fused") {
-      gn = attitude::gyroNoiseOfTable(*table, *wPath);
     } else if (table) {
-      for (size_t b = 0; b < table->boards(); ++b)
-        if (table->board_ids[b] == source)
-          gn = attitude::gyroNoiseOf(table->noise[size_t(fusion::Sensor::Gyr)][b],
-                                     "board " + source + " of " + *wPath);
+      gn = attitude::gyroNoiseOfSource(*table, source, *wPath);
     }
-    if (gn && gn->arw_rad_rts > 0) {
-      attitude::applyGyroNoise(p, *gn);
-      noiseFrom = gn->from;
-      if (!(gn->bi_radps > 0) || !(gn->rrw_radps_rts > 0))
-        noiseFrom += " (a term it does not determine keeps its default)";
-    } else if (gn) {
-      noiseFrom = "the defaults (" + gn->from + " has no gyro ARW)";
-    }
+    noiseFrom = attitude::applyGyroNoiseFrom(p, gn, noiseFrom);
     if (auto st = applySets(args, p); !st) return fail(st.error().message, 2);
     if (auto st = p.validate(); !st) return fail("rimu attitude: " + st.error().message, 2);
   } else if (args.has("--allan")) {

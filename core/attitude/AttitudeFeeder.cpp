@@ -248,6 +248,26 @@ Result<GyroNoise> gyroNoiseOfAllan(const fusion::NoiseSet& set, const std::strin
   return gyroNoiseOf(fused, "the fused gyro predicted from " + set.source + " and the weights");
 }
 
+std::optional<GyroNoise> gyroNoiseOfSource(const fusion::WeightTable& t, const std::string& source,
+                                           const std::string& name) {
+  if (source == "fused") return gyroNoiseOfTable(t, name);
+  for (size_t b = 0; b < t.boards(); ++b)
+    if (t.board_ids[b] == source)
+      return gyroNoiseOf(t.noise[size_t(fusion::Sensor::Gyr)][b],
+                         "board " + source + " of " + name);
+  return std::nullopt;
+}
+
+std::string applyGyroNoiseFrom(EskfParams& p, const std::optional<GyroNoise>& n,
+                               const std::string& fallback) {
+  if (!n) return fallback;
+  if (!(n->arw_rad_rts > 0)) return "the defaults (" + n->from + " has no gyro ARW)";
+  applyGyroNoise(p, *n);
+  if (!(n->bi_radps > 0) || !(n->rrw_radps_rts > 0))
+    return n->from + " (a term it does not determine keeps its default)";
+  return n->from;
+}
+
 void applyGyroNoise(EskfParams& p, const GyroNoise& n) {
   if (n.arw_rad_rts > 0) p.gyr_arw_radps_rthz = n.arw_rad_rts;
   if (n.bi_radps > 0) p.gyr_bi_radps = n.bi_radps;

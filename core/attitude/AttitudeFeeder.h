@@ -126,6 +126,15 @@ Result<GyroNoise> gyroNoiseOfAllan(const fusion::NoiseSet& set, const std::strin
                                    const fusion::Mounting& m, const fusion::WeightTable* weights);
 // Sets each determined term (the others keep p's values).
 void applyGyroNoise(EskfParams& p, const GyroNoise& n);
+// The gyro noise a weight table (read from `name`) gives `source`: the
+// predicted fused noise for "fused", the board's own for "bN"; nullopt for a
+// source the table does not hold.
+std::optional<GyroNoise> gyroNoiseOfSource(const fusion::WeightTable& t, const std::string& source,
+                                           const std::string& name);
+// Applies n when it has an ARW and returns where the filter's gyro noise
+// comes from, as rimu attitude prints it; `fallback` without n.
+std::string applyGyroNoiseFrom(EskfParams& p, const std::optional<GyroNoise>& n,
+                               const std::string& fallback);
 
 // Decoder output -> an optional Fuser (whose output sink is the feeder, for
 // source "fused") and the feeder itself (every other source).

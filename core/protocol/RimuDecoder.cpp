@@ -425,15 +425,6 @@ void RimuDecoder::decodeEvent(const uint8_t* p, size_t n, FrameSink& sink) {
   sink.onEvent(e);
 }
 
-namespace {
-double f32At(const uint8_t* p) {
-  const uint32_t u = uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 |
-                     uint32_t(p[3]) << 24;
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return double(f);
-}
-}  // namespace
 
 void RimuDecoder::decodeFused(const uint8_t* p, size_t n, FrameSink& sink) {
   const uint32_t seq = u32(p + 4);
@@ -448,9 +439,9 @@ void RimuDecoder::decodeFused(const uint8_t* p, size_t n, FrameSink& sink) {
   d.fused.seq = u32(q);
   d.fused.t_s = double(u64(p + 8)) * 1e-6;
   for (int k = 0; k < 3; ++k) {
-    d.fused.gyr_radps[k] = f32At(q + 8 + 4 * k);
-    d.fused.acc_mps2[k] = f32At(q + 20 + 4 * k);
-    d.fused.mag_uT[k] = f32At(q + 32 + 4 * k);
+    d.fused.gyr_radps[k] = double(f32(q + 8 + 4 * k));
+    d.fused.acc_mps2[k] = double(f32(q + 20 + 4 * k));
+    d.fused.mag_uT[k] = double(f32(q + 32 + 4 * k));
   }
   for (int s = 0; s < 3; ++s) d.fused.used[s].fill(u16(q + 44 + 2 * s));
   sink.onDeviceFused(d);

@@ -131,22 +131,10 @@ py::dict attitude(const py::object& inputPath, const py::object& weightsPath,
       const auto set = take(fusion::parseAllanJson(readText(allanPath), aPath), "rimu attitude: ");
       gn = take(attitude::gyroNoiseOfAllan(set, source, mounting, table ? &*table : nullptr),
                 "rimu attitude: --allan: ");
-    } else if (table && source == "fused") {
-      gn = attitude::gyroNoiseOfTable(*table, wPath);
     } else if (table) {
-      for (size_t b = 0; b < table->boards(); ++b)
-        if (table->board_ids[b] == source)
-          gn = attitude::gyroNoiseOf(table->noise[size_t(fusion::Sensor::Gyr)][b],
-                                     "board " + source + " of " + wPath);
+      gn = attitude::gyroNoiseOfSource(*table, source, wPath);
     }
-    if (gn && gn->arw_rad_rts > 0) {
-      attitude::applyGyroNoise(p, *gn);
-      noiseFrom = gn->from;
-      if (!(gn->bi_radps > 0) || !(gn->rrw_radps_rts > 0))
-        noiseFrom += " (a term it does not determine keeps its default)";
-    } else if (gn) {
-      noiseFrom = "the defaults (" + gn->from + " has no gyro ARW)";
-    }
+    noiseFrom = attitude::applyGyroNoiseFrom(p, gn, noiseFrom);
     applySets(p);
     if (auto st = p.validate(); !st) raise("rimu attitude: " + st.error().message);
   } else if (!allanPath.is_none()) {
