@@ -398,6 +398,7 @@ static void tick(rimu_dev *dev, uint64_t t_us) {
   rimu_fused f;
   unsigned b;
   uint32_t frame_seq;
+  if (dev->cfg.port.sample) dev->cfg.port.sample(dev->cfg.port.ctx, dev, t_us);
   for (b = 0; b < dev->cfg.n_boards; ++b) {
     fr[b] = dev->raw[b];
     /* registers not updated since the last tick: same values, "new" bits clear */

@@ -45,6 +45,7 @@ typedef struct rimu_board_cal {
 
 /* What a port can do beyond the core; a NULL hook answers UNSUPPORTED. Each
  * returns an ACK status (RIMU_ACK_*) and, for the logs, writes the ACK data. */
+typedef struct rimu_dev rimu_dev;
 typedef struct rimu_dev_port {
   void *ctx;
   uint8_t (*set_range)(void *ctx, uint8_t board, uint8_t acc_fs_g, uint16_t gyr_fs_dps,
@@ -52,6 +53,11 @@ typedef struct rimu_dev_port {
   uint8_t (*list_logs)(void *ctx, uint8_t *out, size_t cap, size_t *len);
   uint8_t (*read_log)(void *ctx, uint16_t id, uint32_t offset, uint16_t max_len, uint8_t *out,
                       size_t cap, size_t *len);
+  /* Called at every frame tick, before its frame is built, with the tick's
+   * device time: the port reads its sensors for that instant and sets them
+   * (rimu_dev_set_sample). NULL: the port sets samples on its own, e.g.
+   * when rimu_dev_tick_due says so. */
+  void (*sample)(void *ctx, rimu_dev *dev, uint64_t t_us);
 } rimu_dev_port;
 
 typedef struct rimu_dev_config {
@@ -66,7 +72,7 @@ typedef struct rimu_dev_config {
   rimu_dev_port port;
 } rimu_dev_config;
 
-typedef struct rimu_dev {
+struct rimu_dev {
   rimu_dev_config cfg;
   rimu_device_info info;
   rimu_board_cal cal[RIMU_MAX_BOARDS];
@@ -89,7 +95,7 @@ typedef struct rimu_dev {
   uint8_t pkt[RIMU_MAX_PACKET];
   uint8_t wire[RIMU_MAX_WIRE];
   uint8_t ackdata[RIMU_MAX_PAYLOAD];
-} rimu_dev;
+};
 
 /* Fills cfg with one reference board per face (+X, -X, +Y, -Y, +Z, -Z for
  * the first six), +-4 g, +-250 dps, LSM303AGR, 125 Hz, streaming at start. */

@@ -5,6 +5,7 @@
 // host's fusion, and the QEMU port's sensor feed.
 #include <QTest>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -14,6 +15,7 @@
 #include "fusion/Fuser.h"
 #include "fusion/WeightFiles.h"
 #include "protocol/Crc32.h"
+#include "protocol/Stim300.h"
 
 using namespace rimu;
 using rimu::test::FirmwareHarness;
@@ -26,6 +28,17 @@ rimu_dev_config config(uint32_t baud = 0) {
   rimu_dev_default_config(&c, 6);
   c.link_baud = baud;
   return c;
+}
+
+// The simulator's DEVICE_INFO as the QEMU feed gets it: six boards, 125 Hz, a STIM300.
+rimu_device_info feedInfo(const rimu_board_info* boards) {
+  rimu_device_info info{};
+  info.n_boards = 6;
+  info.rate_mHz = 125000;
+  info.flags = RIMU_INFO_HAS_STIM300;
+  info.stim_acc_range_g = 10;
+  info.boards = boards;
+  return info;
 }
 
 std::vector<rimu_board_raw> randomSample(std::mt19937& rng, unsigned n) {
@@ -391,12 +404,7 @@ class TestFirmwareCore : public QObject {
       other.boards[b].gyr_fs_dps = 500;
       other.boards[b].gyr_mdps_per_lsb = 17.5f;
     }
-    rimu_device_info info{};
-    info.n_boards = 6;
-    info.rate_mHz = 125000;
-    info.flags = RIMU_INFO_HAS_STIM300;
-    info.stim_acc_range_g = 10;
-    info.boards = other.boards;
+    const rimu_device_info info = feedInfo(other.boards);
     std::vector<uint8_t> stream;
     uint8_t pkt[RIMU_MAX_PACKET], wire[RIMU_MAX_WIRE];
     auto add = [&](size_t n) {
@@ -421,6 +429,108 @@ class TestFirmwareCore : public QObject {
     QVERIFY(!h.sink.frames.empty());
     QCOMPARE(h.sink.frames.back().boards[4].gyr_radps[1],
              double(s[4].gyr[1]) * double(17.5f) * 1e-3 * M_PI / 180.0);
+    QCOMPARE(h.dec.stats().crc_errors, uint64_t(0));
+  }
+
+  // The QEMU image's pull feed (semihosting): each frame tick takes the
+  // simulator's next SENSOR_FRAME, whatever sizes the source's reads have;
+  // late ticks made up take theirs one by one, a tick after a long stall
+  // skips the frames in between; STIM300 datagrams pass at their own times;
+  // at the end of the source the last registers stay, "new" bits clear.
+  void qemuFeedPullsOneSamplePerTick() {
+    struct Source {
+      std::vector<uint8_t> bytes;
+      size_t pos = 0, chunk = 7;
+    } src;
+    std::vector<std::vector<rimu_board_raw>> samples;
+    {
+      rimu_dev_config sim;
+      rimu_dev_default_config(&sim, 6);
+      const rimu_device_info info = feedInfo(sim.boards);
+      uint8_t pkt[RIMU_MAX_PACKET], wire[RIMU_MAX_WIRE];
+      auto add = [&](size_t n) {
+        const size_t w = rimu_frame_packet(pkt, n, wire, sizeof wire);
+        src.bytes.insert(src.bytes.end(), wire, wire + w);
+      };
+      add(rimu_build_device_info(pkt, sizeof pkt, 0, 0, &info));
+      std::mt19937 rng(11);
+      uint32_t seq = 1;
+      for (int k = 0; k < 400; ++k) {
+        const uint64_t t = 100000 + uint64_t(k) * 8000;  // the simulator's clock
+        rimu::stim300::DatagramValues v{};
+        v.counter = uint8_t(k);
+        uint8_t datagram[64];
+        const size_t dn = rimu::stim300::encodeDatagram(0x93, rimu::stim300::Config{}, v, datagram,
+                                                        sizeof datagram);
+        add(rimu_build_stim300(pkt, sizeof pkt, seq++, t - 3000, datagram, dn));
+        samples.push_back(randomSample(rng, 6));
+        for (auto& b : samples.back()) b.status = 0x0F;
+        add(rimu_build_sensor_frame(pkt, sizeof pkt, seq++, t, samples.back().data(), 6));
+      }
+    }
+    static rimu_feed feed;
+    rimu_dev_config cfg = config();
+    cfg.port.sample = [](void*, rimu_dev*, uint64_t t_us) { (void)rimu_feed_pull(&feed, t_us); };
+    FirmwareHarness h(cfg);
+    rimu_feed_init(&feed, h.dev());
+    rimu_feed_source(
+        &feed,
+        [](void* ctx, uint8_t* buf, size_t max) -> size_t {
+          auto* s = static_cast<Source*>(ctx);
+          const size_t n = std::min({max, s->chunk, s->bytes.size() - s->pos});
+          std::memcpy(buf, s->bytes.data() + s->pos, n);
+          s->pos += n;
+          s->chunk = s->chunk % 600 + 97;  // 7, 104, 201, ... bytes a read
+          return n;
+        },
+        &src);
+    // 10 ticks on time, then a poll 3 periods late (made up: 3 ticks), then
+    // a stall of 2.5 s (ticks skipped), then the end of the source
+    uint64_t t = 2000000;
+    for (int k = 0; k < 10; ++k, t += 8000) {
+      rimu_dev_poll(h.dev(), t);
+      h.drain(t);
+    }
+    t += 2 * 8000;
+    rimu_dev_poll(h.dev(), t);
+    h.drain(t);
+    QCOMPARE(h.sink.frames.size(), size_t(13));
+    for (size_t k = 0; k < 13; ++k)
+      for (int b = 0; b < 6; ++b)
+        QCOMPARE(h.sink.frames[k].boards[b].gyr_radps[1],
+                 double(samples[k][size_t(b)].gyr[1]) * double(h.dev()->cfg.boards[b].gyr_mdps_per_lsb) *
+                     1e-3 * M_PI / 180.0);
+    // STIM300: those sampled before the frame taken, at the simulator's times
+    // moved onto the device clock (the first frame taken at device 2 s)
+    QCOMPARE(h.sink.stims.size(), size_t(13));
+    for (size_t k = 1; k < 13; ++k) {
+      QCOMPARE(int(h.sink.stims[k].counter), int(k));
+      QCOMPARE(h.sink.stims[k].t_s, (2000000.0 + 8000.0 * double(k) - 3000.0) * 1e-6);
+    }
+    t += 2500000;  // a stall: ticks more than 2 s late are skipped
+    for (int k = 0; k < 3; ++k, t += 8000) {
+      rimu_dev_poll(h.dev(), t);
+      h.drain(t);
+    }
+    QVERIFY(h.sink.frames[13].t_us - h.sink.frames[12].t_us > 400000);  // ticks skipped
+    for (size_t i = 13; i < h.sink.frames.size(); ++i) {
+      const SensorFrame& f = h.sink.frames[i];
+      const size_t k = size_t((f.t_us - 2000000) / 8000);  // the feed's frame for this instant
+      QVERIFY(k < samples.size());
+      QCOMPARE(f.boards[2].gyr_radps[0], double(samples[k][2].gyr[0]) *
+                                             double(h.dev()->cfg.boards[2].gyr_mdps_per_lsb) *
+                                             1e-3 * M_PI / 180.0);
+    }
+    // the end of the source: the last sample stays, "new" bits clear
+    for (int k = 0; k < 500; ++k, t += 8000) {
+      rimu_dev_poll(h.dev(), t);
+      h.drain(t);
+    }
+    QVERIFY(feed.ended);
+    QCOMPARE(feed.samples, 400u);
+    QCOMPARE(feed.rejected, 0u);
+    const SensorFrame& last = h.sink.frames.back();
+    QCOMPARE(last.boards[5].status & 0x0F, 0);
     QCOMPARE(h.dec.stats().crc_errors, uint64_t(0));
   }
 };

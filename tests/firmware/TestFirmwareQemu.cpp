@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The firmware on an emulated Cortex-M4 (QEMU netduinoplus2, firmware/qemu/run)
 // against the command line and the station's serial code: `rimu record` gets
-// every frame at the rate with zero CRC errors, SET_RATE changes it, a weight
+// every frame at the rate with zero CRC errors, each carrying the simulator's
+// next sample, SET_RATE changes it, a weight
 // table uploaded by `rimu record --weights` reads back identical, the
 // device's fused stream equals the host's fusion of the same raw frames to
 // float32 rounding, and a deliberately slow reader makes the device drop
@@ -20,7 +21,6 @@
 #include <cmath>
 #include <cstring>
 #include <map>
-#include <set>
 
 #include "CliRunner.h"
 #include "FirmwareHarness.h"
@@ -160,28 +160,67 @@ class TestFirmwareQemu : public QObject {
                    fr[i].t_us - fr[i - 1].t_us)));
     QVERIFY(!d.sink.infos.empty());
     QCOMPARE(d.sink.infos.back().rate_hz, 125.0);
-    // The samples are the simulator's: every board answers and its values
-    // move. QEMU's USART model takes about 3.5 kB/s of the feed (one byte per
-    // round trip through QEMU's main loop, docs/firmware.md section 7), so
-    // the device gets a few of the simulator's frames a second and holds
-    // the registers in between, "new" bits clear.
-    int fresh = 0;
-    std::set<long long> values;
-    for (const SensorFrame& f : fr) {
+    for (const SensorFrame& f : fr)
       for (int b = 0; b < f.n_boards; ++b) QVERIFY(!(f.boards[b].status & RIMU_ST_ERROR));
-      if (f.boards[0].status & RIMU_ST_GYR_FRESH) {
-        ++fresh;
-        double sig = 0;  // all raw values of the frame, as one number
-        for (int b = 0; b < f.n_boards; ++b)
-          for (int k = 0; k < 3; ++k)
-            sig = sig * 1.000001 + f.boards[b].gyr_radps[size_t(k)] + f.boards[b].acc_mps2[size_t(k)];
-        values.insert(std::llround(sig * 1e6));
+    // Every frame carries the simulator's next sample (the device reads its
+    // feed one sample per frame tick, docs/firmware.md section 7). The feed,
+    // `rimu simulate --seed 3` as initTestCase starts it, made again here
+    // into a file; the recording's first frame found in it (the device has
+    // been sampling since it booted); from there the recording's frame k is
+    // the feed's frame o + k: every board's registers and "new" bits. The
+    // host shows a magnetometer or temperature value only from its first
+    // "new" sample on (docs/protocol.md section 3), so those are compared
+    // where the recording has one.
+    {
+      const QString feedFile = dir_.filePath("feed.rimu");
+      const auto r = test::runCli({"simulate", "--seed", "3", "--duration", "900", "--out", feedFile});
+      QCOMPARE(r.exitCode, 0);
+      Decoded feed;
+      QVERIFY(decodeFile(feedFile, feed));
+      const auto& sf = feed.sink.frames;
+      auto same = [](double dev, double sim, bool held) {
+        return dev == sim || (held && std::isnan(dev));
+      };
+      auto sameSample = [&](const SensorFrame& dev, const SensorFrame& sim, bool imuOnly) {
+        if (dev.n_boards != sim.n_boards) return false;
+        for (int b = 0; b < dev.n_boards; ++b) {
+          const BoardSample &x = dev.boards[size_t(b)], &y = sim.boards[size_t(b)];
+          for (size_t k = 0; k < 3; ++k) {
+            if (x.gyr_radps[k] != y.gyr_radps[k] || x.acc_mps2[k] != y.acc_mps2[k]) return false;
+            if (!imuOnly && !same(x.mag_uT[k], y.mag_uT[k], true)) return false;
+          }
+          if (!imuOnly && (!same(x.temp_degC, y.temp_degC, true) || x.status != y.status))
+            return false;
+        }
+        return true;
+      };
+      size_t o = 0;
+      while (o < sf.size() && !sameSample(fr[0], sf[o], true)) ++o;
+      QVERIFY2(o + fr.size() <= sf.size(),
+               qPrintable(QString("the recording's first frame (device time %1 us) is not among "
+                                  "the feed's first 900 s (found at %2 of %3)")
+                              .arg(fr[0].t_us).arg(o).arg(sf.size())));
+      for (size_t k = 0; k < fr.size(); ++k)
+        QVERIFY2(sameSample(fr[k], sf[o + k], false),
+                 qPrintable(QString("recording frame %1 (seq %2) is not the feed's frame %3: "
+                                    "gyro x %4 against %5 rad/s, status %6 against %7")
+                                .arg(k).arg(fr[k].seq).arg(o + k)
+                                .arg(fr[k].boards[0].gyr_radps[0]).arg(sf[o + k].boards[0].gyr_radps[0])
+                                .arg(fr[k].boards[0].status).arg(sf[o + k].boards[0].status)));
+      // the STIM300 datagrams pass through in the feed's order, none left out
+      const auto& ds = d.sink.stims;
+      const auto& fs = feed.sink.stims;
+      QVERIFY(ds.size() + 2 >= fr.size());
+      size_t so = 0;
+      while (so < fs.size() && !(fs[so].counter == ds[0].counter && fs[so].gyr == ds[0].gyr)) ++so;
+      QVERIFY(so + ds.size() <= fs.size());
+      for (size_t k = 0; k < ds.size(); ++k) {
+        QCOMPARE(ds[k].counter, fs[so + k].counter);
+        QVERIFY(ds[k].gyr == fs[so + k].gyr);
       }
+      qInfo("%zu frames, each the feed's next (from its frame %zu); %zu STIM300 datagrams in order",
+            fr.size(), o, ds.size());
     }
-    QVERIFY2(fresh >= 10 && values.size() >= 10,
-             qPrintable(QString("%1 of %2 frames with a new sample, %3 distinct values")
-                            .arg(fresh).arg(fr.size()).arg(values.size())));
-    QVERIFY(!d.sink.stims.empty());  // the STIM300 passes through
 
     // the device's fusion, with the uploaded table
     uint32_t crc;

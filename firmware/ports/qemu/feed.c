@@ -89,7 +89,7 @@ static void on_info(rimu_feed *f, const uint8_t *q, size_t len) {
   if (changed) (void)rimu_dev_set_boards(dev, boards, n);
 }
 
-static void on_frame(rimu_feed *f, const uint8_t *q, size_t len) {
+static void on_frame(rimu_feed *f, uint64_t t_us, const uint8_t *q, size_t len) {
   rimu_board_raw raw[RIMU_MAX_BOARDS];
   unsigned n, b, k;
   if (len < 1u) {
@@ -112,7 +112,21 @@ static void on_frame(rimu_feed *f, const uint8_t *q, size_t len) {
     raw[b].status = r[20];
   }
   ++f->samples;
+  if (f->read) {
+    if (!f->aligned) {
+      f->offset_us = f->now_us - t_us; /* modulo 2^64: only differences matter */
+      f->aligned = 1;
+    }
+    f->last_frame_us = t_us + f->offset_us;
+  }
   rimu_dev_set_sample(f->dev, raw, n);
+}
+
+/* Device time of a packet of the pulled stream sampled at simulator time
+ * t_us: its own once the clocks are aligned, never after the pull's time. */
+static uint64_t pulled_time(const rimu_feed *f, uint64_t t_us) {
+  const uint64_t t = t_us + f->offset_us;
+  return f->aligned && t < f->now_us ? t : f->now_us;
 }
 
 static void on_packet(void *ctx, const rimu_packet *p) {
@@ -122,15 +136,17 @@ static void on_packet(void *ctx, const rimu_packet *p) {
       on_info(f, p->payload, p->len);
       break;
     case RIMU_PKT_SENSOR_FRAME:
-      on_frame(f, p->payload, p->len);
+      on_frame(f, p->t_us, p->payload, p->len);
       break;
     case RIMU_PKT_STIM300:
       ++f->stims;
-      rimu_dev_passthrough(f->dev, RIMU_PKT_STIM300, p->payload, p->len, f->now_us);
+      rimu_dev_passthrough(f->dev, RIMU_PKT_STIM300, p->payload, p->len,
+                           f->read ? pulled_time(f, p->t_us) : f->now_us);
       break;
     case RIMU_PKT_AHRS:
       ++f->ahrs;
-      rimu_dev_passthrough(f->dev, RIMU_PKT_AHRS, p->payload, p->len, f->now_us);
+      rimu_dev_passthrough(f->dev, RIMU_PKT_AHRS, p->payload, p->len,
+                           f->read ? pulled_time(f, p->t_us) : f->now_us);
       break;
     default:
       break; /* the simulator's events and ACKs are not sensor data */
@@ -142,9 +158,44 @@ void rimu_feed_init(rimu_feed *f, rimu_dev *dev) {
   f->dev = dev;
   f->now_us = 0;
   f->infos = f->samples = f->stims = f->ahrs = f->rejected = 0;
+  f->read = 0;
+  f->read_ctx = 0;
+  f->pos = f->len = 0;
+  f->ended = f->aligned = 0;
+  f->offset_us = f->last_frame_us = 0;
 }
 
 void rimu_feed_bytes(rimu_feed *f, const uint8_t *p, size_t n, uint64_t now_us) {
   f->now_us = now_us;
   rimu_rx_feed(&f->rx, p, n, on_packet, f);
+}
+
+void rimu_feed_source(rimu_feed *f, rimu_feed_read_fn read, void *ctx) {
+  f->read = read;
+  f->read_ctx = ctx;
+}
+
+int rimu_feed_pull(rimu_feed *f, uint64_t t_us) {
+  if (!f->read) return 0;
+  f->now_us = t_us;
+  while (!f->ended && !(f->aligned && f->last_frame_us >= t_us)) {
+    size_t end;
+    if (f->pos == f->len) {
+      f->pos = 0;
+      f->len = f->read(f->read_ctx, f->buf, sizeof f->buf);
+      if (f->len > sizeof f->buf) f->len = 0; /* a broken source ends the feed */
+      if (f->len == 0) {
+        f->ended = 1;
+        break;
+      }
+    }
+    /* up to and including the next packet delimiter, so that the loop
+     * stops right after the frame it waits for */
+    end = f->pos;
+    while (end < f->len && f->buf[end] != 0u) ++end;
+    if (end < f->len) ++end;
+    rimu_rx_feed(&f->rx, f->buf + f->pos, end - f->pos, on_packet, f);
+    f->pos = end;
+  }
+  return !f->ended;
 }

@@ -2,7 +2,9 @@
  *
  * The RIMU device on QEMU's netduinoplus2 machine (STM32F405, Cortex-M4F):
  *   USART1  the host link (QEMU's first -serial: a host pty)
- *   USART2  the sensor feed from the host simulator (second -serial, feed.h)
+ *   feed    the sensor samples of the host simulator, read through ARM
+ *           semihosting from the file (a FIFO) named on the semihosting
+ *           command line (feed.h; docs/firmware.md section 7)
  *   TIM2    the device clock, 1 us per count (32 bits, extended to 64)
  *   TIM5    1 ns per count, for the boot-time cycle measurement
  * What QEMU 7.2 emulates of this SoC (docs/firmware.md section 7): the
@@ -10,16 +12,23 @@
  * read; one received byte at a time, RXNE), TIM2..TIM5 counting a 1 GHz
  * clock, SPI, ADC, EXTI, SYSCFG; RCC, GPIO and flash interface are
  * "unimplemented" (writes ignored, reads 0), so this port does not set up
- * clocks or pins. The USARTs' received bytes go into rings from their
- * interrupts; SysTick wakes the core every millisecond; in between it sleeps
+ * clocks or pins. USART1's received bytes go into a ring from its
+ * interrupt; SysTick wakes the core every millisecond; in between it sleeps
  * (WFI), which leaves the host's CPU to QEMU's I/O thread and the simulator.
+ *
+ * Why semihosting for the samples: QEMU's USART model hands the guest one
+ * byte per round trip through QEMU's main loop, about 3.5 kB/s here, while
+ * the simulator's cube sends ~26 kB/s; a semihosting SYS_READ moves a block
+ * of the stream per call. The image must run with
+ *   -semihosting-config enable=on,target=native,arg=rimu-qemu,arg=FEED
+ * (firmware/qemu/run does that); without semihosting, QEMU treats the BKPT
+ * as a debug event and the core stops in its fault handler.
  */
 #include "feed.h"
 #include "rimu_device.h"
 #include "stm32f4_regs.h"
 
 #define HOST_UART USART1_BASE
-#define FEED_UART USART2_BASE
 /* The link budget, 2 Mbit/s 8N1 = 200 kB/s (a USB CDC port or a fast
  * virtual COM port; the NUCLEO port uses 921600 bit/s). QEMU's USART itself
  * has no rate: the firmware keeps to this one. */
@@ -36,7 +45,7 @@ typedef struct ring {
   volatile uint8_t b[4096];
   volatile uint32_t head, tail;
 } ring;
-static ring rx_host, rx_feed;
+static ring rx_host;
 
 static void ring_irq(ring *r, uint32_t uart) {
   while (USART_SR(uart) & USART_SR_RXNE) {
@@ -59,9 +68,66 @@ static size_t ring_take(ring *r, uint8_t *out, size_t max) {
 }
 
 void rimu_usart1_handler(void) { ring_irq(&rx_host, HOST_UART); }
-void rimu_usart2_handler(void) { ring_irq(&rx_feed, FEED_UART); }
 void rimu_systick_handler(void) {}
 static rimu_feed feed;
+
+/* ---- ARM semihosting (ARM "Semihosting for AArch32 and AArch64", version
+ * 3.0: on M-profile BKPT 0xAB, operation in r0, parameter block in r1,
+ * result in r0). ---------------------------------------------------------- */
+#define SYS_OPEN 0x01
+#define SYS_READ 0x06
+#define SYS_GET_CMDLINE 0x15
+
+static int semihost(int op, void *args) {
+  register int r0 __asm("r0") = op;
+  register void *r1 __asm("r1") = args;
+  __asm volatile("bkpt 0xab" : "+r"(r0) : "r"(r1) : "memory");
+  return r0;
+}
+
+static int feed_fd = -1;
+
+/* The feed's file: the last word of the semihosting command line. */
+static int feed_open(void) {
+  static char cmdline[256];
+  uint32_t args[3];
+  size_t len = 0, start;
+  args[0] = (uint32_t)(uintptr_t)cmdline;
+  args[1] = sizeof cmdline - 1u;
+  if (semihost(SYS_GET_CMDLINE, args) != 0) return -1;
+  while (len < sizeof cmdline - 1u && cmdline[len]) ++len;
+  while (len > 0 && cmdline[len - 1u] == ' ') --len;
+  cmdline[len] = 0;
+  start = len;
+  while (start > 0 && cmdline[start - 1u] != ' ') --start;
+  if (start == len) return -1;
+  args[0] = (uint32_t)(uintptr_t)(cmdline + start);
+  args[1] = 1u; /* "rb" */
+  args[2] = (uint32_t)(len - start);
+  return semihost(SYS_OPEN, args);
+}
+
+/* SYS_READ answers the number of bytes it did NOT read: all of them at the
+ * end of the file (the simulator has gone), -1 on an error. */
+static size_t feed_read(void *ctx, uint8_t *buf, size_t max) {
+  uint32_t args[3];
+  int left;
+  (void)ctx;
+  if (feed_fd < 0) return 0;
+  args[0] = (uint32_t)feed_fd;
+  args[1] = (uint32_t)(uintptr_t)buf;
+  args[2] = (uint32_t)max;
+  left = semihost(SYS_READ, args);
+  if (left < 0 || (size_t)left >= max) return 0;
+  return max - (size_t)left;
+}
+
+/* The frame tick's sensor read: the simulator's sample for this instant. */
+static void feed_sample(void *ctx, rimu_dev *d, uint64_t t_us) {
+  (void)ctx;
+  (void)d;
+  (void)rimu_feed_pull(&feed, t_us);
+}
 static uint32_t clock_last;
 static uint64_t clock_us;
 
@@ -158,25 +224,35 @@ int main(void) {
   cfg.link_baud = LINK_BAUD;
   timers_init();
   uart_init(HOST_UART);
-  uart_init(FEED_UART);
 
   /* the measurement first, on a scratch state; then the real start */
   rimu_dev_init(&dev, &cfg);
   bench();
+  cfg.port.sample = feed_sample;
   rimu_dev_init(&dev, &cfg);
   rimu_dev_event(&dev, 0, bench_text, now_us());
   rimu_feed_init(&feed, &dev);
+  feed_fd = feed_open();
+  if (feed_fd < 0)
+    rimu_dev_event(&dev, 2, "no sensor feed: run the image with -semihosting-config "
+                            "enable=on,target=native,arg=rimu-qemu,arg=FEED (firmware/qemu/run)",
+                   now_us());
+  rimu_feed_source(&feed, feed_read, 0);
+  /* the feed's DEVICE_INFO (the boards' ranges) and first sample before the
+   * first frame; that sample is the device's now */
+  (void)rimu_feed_pull(&feed, now_us());
   SYST_RVR = QEMU_SYSCLK_HZ / SYSTICK_HZ - 1u;
   SYST_CVR = 0;
   SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
   NVIC_ISER(IRQ_USART1 / 32u) = 1u << (IRQ_USART1 % 32u);
-  NVIC_ISER(IRQ_USART2 / 32u) = 1u << (IRQ_USART2 % 32u);
   for (;;) {
     uint8_t in[256];
     const uint64_t t = now_us();
     size_t n, i;
-    while ((n = ring_take(&rx_feed, in, sizeof in)) > 0) rimu_feed_bytes(&feed, in, n, t);
     while ((n = ring_take(&rx_host, in, sizeof in)) > 0) rimu_dev_rx(&dev, in, n, t);
+    /* Stopped, the sensors sample on: the feed is kept at the device's time
+     * (streaming, each frame tick reads it, feed_sample). */
+    if (!dev.streaming) (void)rimu_feed_pull(&feed, t);
     rimu_dev_poll(&dev, t);
     while ((n = rimu_dev_tx(&dev, out, sizeof out, t)) > 0) {
       for (i = 0; i < n; ++i) {
@@ -187,7 +263,7 @@ int main(void) {
     }
     /* Nothing received and nothing more may leave now: sleep until the next
      * interrupt (a received byte, or SysTick within a millisecond). */
-    if (rx_feed.tail == rx_feed.head && rx_host.tail == rx_host.head &&
+    if (rx_host.tail == rx_host.head &&
         !rimu_dev_tick_due(&dev, now_us()))
       __asm volatile("wfi");
   }
