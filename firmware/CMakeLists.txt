@@ -31,6 +31,15 @@ endif()
 option(RIMU_FIRMWARE "Build the firmware images (gcc-arm-none-eabi, libnewlib-arm-none-eabi)"
   ${_fw_default})
 set(RIMU_FIRMWARE_DIR ${CMAKE_BINARY_DIR}/firmware/images CACHE INTERNAL "")
+# A board calibration for the images: the rimu_calibration.h that
+# `rimu calibrate ... --header` wrote (docs/firmware.md, "Calibration").
+# Empty: the boards run uncalibrated (identity).
+set(RIMU_FW_CALIBRATION "" CACHE FILEPATH
+    "rimu_calibration.h from rimu calibrate --header, compiled into the firmware images")
+if(RIMU_FW_CALIBRATION AND NOT EXISTS "${RIMU_FW_CALIBRATION}")
+  message(FATAL_ERROR "RIMU_FW_CALIBRATION: no file ${RIMU_FW_CALIBRATION} "
+                      "(the header of rimu calibrate --header, or empty)")
+endif()
 if(RIMU_FIRMWARE)
   if(NOT RIMU_ARM_GCC)
     message(FATAL_ERROR "RIMU_FIRMWARE is ON but arm-none-eabi-gcc is missing: "
@@ -43,6 +52,7 @@ if(RIMU_FIRMWARE)
     CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_CURRENT_SOURCE_DIR}/cmake/arm-none-eabi.cmake
                -DCMAKE_BUILD_TYPE=MinSizeRel
                -DRIMU_PROTOCOL_DIR=${CMAKE_SOURCE_DIR}/core/protocol
+               -DRIMU_FW_CALIBRATION=${RIMU_FW_CALIBRATION}
     CMAKE_GENERATOR ${CMAKE_GENERATOR}
     INSTALL_COMMAND ""
     BUILD_ALWAYS ON

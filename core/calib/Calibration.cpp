@@ -2,6 +2,7 @@
 #include "calib/Calibration.h"
 
 #include "common/JsonDescribe.h"
+#include "fusion/WeightFiles.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -471,10 +472,10 @@ std::string toCHeader(const Calibration& c) {
   s += "#define RIMU_CALIBRATION_BOARDS " + std::to_string(c.boards.size()) + "\n";
   s += "static const rimu_board_calibration rimu_calibration[" +
        std::to_string(c.boards.empty() ? 1 : c.boards.size()) + "] = {\n";
-  auto f3 = [](const Vec3& v) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "{%.9gf, %.9gf, %.9gf}", v[0], v[1], v[2]);
-    return std::string(buf);
+  // float literals that compile (a value without a fraction is "30.0f", not "30f")
+  auto lit = [](double v) { return fusion::cFloatLiteral(static_cast<float>(v)); };
+  auto f3 = [&](const Vec3& v) {
+    return "{" + lit(v[0]) + ", " + lit(v[1]) + ", " + lit(v[2]) + "}";
   };
   for (const auto& b : c.boards) {
     const AccCal a = b.acc.value_or(AccCal{});
@@ -486,12 +487,11 @@ std::string toCHeader(const Calibration& c) {
         if (!b.thermal->gyr_dps[size_t(k)].empty())
           tg[size_t(k)] = b.thermal->gyr_dps[size_t(k)][0];
       }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9gf, %.9gf", b.latency_ms.value_or(0.0),
-                  std::isnan(a.temp_degC) ? 25.0 : a.temp_degC);
+    const std::string lat_temp = lit(b.latency_ms.value_or(0.0)) + ", " +
+                                 lit(std::isnan(a.temp_degC) ? 25.0 : a.temp_degC);
     s += "  {\"" + b.id + "\", " + f3(a.bias_mg) + ", " + f3(a.scale_ppm) + ", " +
          f3(a.nonorth_mrad) + ", " + f3(g.bias_dps) + ", " + f3(g.scale_ppm) + ", " +
-         f3(b.alignment_mrad.value_or(Vec3{})) + ", " + buf + ", " + f3(ta) + ", " + f3(tg) +
+         f3(b.alignment_mrad.value_or(Vec3{})) + ", " + lat_temp + ", " + f3(ta) + ", " + f3(tg) +
          "},\n";
   }
   if (c.boards.empty()) s += "  {0}\n";

@@ -48,6 +48,10 @@ Result<uint32_t> blobCrc(const WeightTable& t);
 
 // --- C header -------------------------------------------------------------
 Result<std::string> toCHeader(const WeightTable& t);
+// A C99 float literal of f that reads back as f: shortest digits, always with
+// a '.' or an exponent ("30.0f", never the invalid "30f"). Also for
+// calib::toCHeader.
+std::string cFloatLiteral(float f);
 // Reads back a header written by toCHeader: the defines, the three arrays;
 // the CRC is recomputed from the arrays' floats.
 Result<WeightTable> parseCHeader(const std::string& text);

@@ -18,14 +18,6 @@ using namespace detail;
 
 namespace {
 
-std::string floatLiteral(float f) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, f);
-  std::string s(buf, r.ptr);
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return s + "f";
-}
-
 // Printable ASCII for a C comment: no "*/", no "/*" (-Wcomment), no trigraph "??".
 std::string commentSafe(const std::string& in) {
   std::string s;
@@ -37,6 +29,14 @@ std::string commentSafe(const std::string& in) {
 }
 
 }  // namespace
+
+std::string cFloatLiteral(float f) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, f);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s + "f";
+}
 
 Result<std::string> toCHeader(const WeightTable& t) {
   if (auto v = validate(t); !v) return Error{"c-header: " + v.error().message};
@@ -78,8 +78,8 @@ Result<std::string> toCHeader(const WeightTable& t) {
     h += "static const float rimu_w_" + sn + "[RIMU_WEIGHTS_N_BOARDS][3] = {\n";
     for (size_t i = 0; i < n; ++i) {
       const auto& r = t.weights[static_cast<size_t>(s)][i];
-      h += "    {" + floatLiteral(static_cast<float>(r[0])) + ", " +
-           floatLiteral(static_cast<float>(r[1])) + ", " + floatLiteral(static_cast<float>(r[2])) +
+      h += "    {" + cFloatLiteral(static_cast<float>(r[0])) + ", " +
+           cFloatLiteral(static_cast<float>(r[1])) + ", " + cFloatLiteral(static_cast<float>(r[2])) +
            "}, /* " + commentSafe(t.board_ids[i]) + " */\n";
     }
     h += "};\n";

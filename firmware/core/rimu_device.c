@@ -391,6 +391,93 @@ void rimu_dev_fuse(const rimu_dev *dev, const rimu_board_raw *raw, rimu_fused *o
   }
 }
 
+/* ---- calibration from `rimu calibrate --header` ------------------------------- */
+
+/* a = b * c, 3x3 in double (at boot only: software double on the M4) */
+static void mat_mul(double a[3][3], double b[3][3], double c[3][3]) {
+  unsigned i, j, k;
+  for (i = 0; i < 3u; ++i)
+    for (j = 0; j < 3u; ++j) {
+      double s = 0.0;
+      for (k = 0; k < 3u; ++k) s += b[i][k] * c[k][j];
+      a[i][j] = s;
+    }
+}
+
+/* The rotation Exp([v]x) of a small rotation vector v (rad) by its power
+ * series, sum_n [v]x^n / n!, to double rounding (no libm on the device; the
+ * host uses Eigen's AngleAxis, the same matrix). */
+static void rot_exp(double r[3][3], const double v[3]) {
+  double k[3][3], term[3][3], next[3][3];
+  unsigned i, j, n;
+  k[0][0] = 0.0, k[0][1] = -v[2], k[0][2] = v[1];
+  k[1][0] = v[2], k[1][1] = 0.0, k[1][2] = -v[0];
+  k[2][0] = -v[1], k[2][1] = v[0], k[2][2] = 0.0;
+  for (i = 0; i < 3u; ++i)
+    for (j = 0; j < 3u; ++j) r[i][j] = term[i][j] = i == j ? 1.0 : 0.0;
+  for (n = 1; n <= 24u; ++n) {
+    double big = 0.0;
+    mat_mul(next, term, k);
+    for (i = 0; i < 3u; ++i)
+      for (j = 0; j < 3u; ++j) {
+        term[i][j] = next[i][j] / (double)n;
+        r[i][j] += term[i][j];
+        if (term[i][j] > big) big = term[i][j];
+        if (-term[i][j] > big) big = -term[i][j];
+      }
+    if (big < 1e-18) break;
+  }
+}
+
+/* P: body = P sensor for a board on `face` (kFaceMap as a matrix). */
+static void face_matrix(double p[3][3], uint8_t face) {
+  const uint8_t *map = kFaceMap[face <= 6u ? face : 0u];
+  unsigned i, j;
+  for (i = 0; i < 3u; ++i) {
+    for (j = 0; j < 3u; ++j) p[i][j] = 0.0;
+    p[i][map[i] & 3u] = (map[i] & 4u) ? -1.0 : 1.0;
+  }
+}
+
+/* M = P^T Exp(a) P T diag(1/(1 + s 1e-6)) in the sensor frame. */
+static void cal_matrix(float m[3][3], double pe[3][3], const float nonorth_mrad[3],
+                       const float scale_ppm[3]) {
+  double t[3][3], ts[3][3], out[3][3];
+  unsigned i, j;
+  t[0][0] = 1.0, t[0][1] = -(double)nonorth_mrad[0] * 1e-3, t[0][2] = (double)nonorth_mrad[1] * 1e-3;
+  t[1][0] = 0.0, t[1][1] = 1.0, t[1][2] = -(double)nonorth_mrad[2] * 1e-3;
+  t[2][0] = 0.0, t[2][1] = 0.0, t[2][2] = 1.0;
+  for (i = 0; i < 3u; ++i)
+    for (j = 0; j < 3u; ++j) ts[i][j] = t[i][j] / (1.0 + 1e-6 * (double)scale_ppm[j]);
+  mat_mul(out, pe, ts);
+  for (i = 0; i < 3u; ++i)
+    for (j = 0; j < 3u; ++j) m[i][j] = (float)out[i][j];
+}
+
+void rimu_dev_cal_from_header(rimu_board_cal *c, uint8_t face, const float acc_bias_mg[3],
+                              const float acc_scale_ppm[3], const float acc_nonorth_mrad[3],
+                              const float gyr_bias_dps[3], const float gyr_scale_ppm[3],
+                              const float alignment_mrad[3]) {
+  static const float none[3] = {0.0f, 0.0f, 0.0f};
+  double p[3][3], pt[3][3], e[3][3], pte[3][3], pe[3][3], v[3];
+  unsigned i, j;
+  rimu_dev_identity_cal(c);
+  face_matrix(p, face);
+  for (i = 0; i < 3u; ++i) {
+    v[i] = (double)alignment_mrad[i] * 1e-3;
+    for (j = 0; j < 3u; ++j) pt[i][j] = p[j][i];
+  }
+  rot_exp(e, v);
+  mat_mul(pte, pt, e);
+  mat_mul(pe, pte, p); /* P^T Exp(a) P */
+  cal_matrix(c->acc_m, pe, acc_nonorth_mrad, acc_scale_ppm);
+  cal_matrix(c->gyr_m, pe, none, gyr_scale_ppm);
+  for (i = 0; i < 3u; ++i) {
+    c->acc_bias[i] = (float)((double)acc_bias_mg[i] * 1e-3 * 9.80665);
+    c->gyr_bias[i] = (float)((double)gyr_bias_dps[i] * 0.017453292519943295);
+  }
+}
+
 /* ---- the frame tick ---------------------------------------------------------- */
 
 static void tick(rimu_dev *dev, uint64_t t_us) {

@@ -106,6 +106,18 @@ void rimu_dev_init(rimu_dev *dev, const rimu_dev_config *cfg);
 int rimu_dev_set_boards(rimu_dev *dev, const rimu_board_info *boards, unsigned n_boards);
 void rimu_dev_set_calibration(rimu_dev *dev, unsigned board, const rimu_board_cal *cal);
 void rimu_dev_identity_cal(rimu_board_cal *cal);
+/* One board's calibration from the numbers `rimu calibrate --header` writes
+ * (rimu_calibration.h, docs/calibration.md: mg, ppm, mrad, deg/s), applied as
+ * the host applies them (core/calib correctionFor): in the sensor frame
+ * acc = P^T Exp(a) P T diag(1/(1+s)) (y - b), gyr = P^T Exp(a) P
+ * diag(1/(1+s)) (y - b), P the face's rotation (body = P sensor), a the
+ * alignment, T the non-orthogonality; the magnetometer unchanged. The
+ * header's latency and thermal coefficients are not applied on the device.
+ * firmware/core/rimu_calibration_load.h does this for a whole header. */
+void rimu_dev_cal_from_header(rimu_board_cal *cal, uint8_t face, const float acc_bias_mg[3],
+                              const float acc_scale_ppm[3], const float acc_nonorth_mrad[3],
+                              const float gyr_bias_dps[3], const float gyr_scale_ppm[3],
+                              const float alignment_mrad[3]);
 
 void rimu_dev_rx(rimu_dev *dev, const uint8_t *p, size_t n, uint64_t now_us);
 /* The newest registers of n boards (n must be the configured count). */

@@ -1,6 +1,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The firmware core (firmware/core, C99) on the host.
-rimu_test(test_firmware_core SOURCES TestFirmwareCore.cpp LIBS rimu_fw_core LABELS unit)
+rimu_test(test_firmware_core SOURCES TestFirmwareCore.cpp CalibrationHeader.c
+  LIBS rimu_fw_core rimu_calib LABELS unit)
+# The generated calibration header compiled as a port compiles it.
+target_include_directories(test_firmware_core PRIVATE ${CMAKE_SOURCE_DIR}/tests/data/firmware)
+set_source_files_properties(CalibrationHeader.c PROPERTIES
+  COMPILE_OPTIONS "-std=c99;-pedantic-errors;-Wall;-Wextra;-Wconversion;-Wsign-conversion;-Werror")
 # The NUCLEO-F446RE drivers against register-level fakes of the chips.
 rimu_test(test_firmware_drivers SOURCES TestFirmwareDrivers.cpp LIBS rimu_fw_core LABELS unit)
 

@@ -3,6 +3,7 @@
 // by RIMU's own decoder: framing, every command and its ACK, weight upload and
 // read-back, whole-packet drops on a slow link, the fused IMU against the
 // host's fusion, and the QEMU port's sensor feed.
+#include <QFile>
 #include <QTest>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <random>
 
 #include "FirmwareHarness.h"
+#include "calib/Calibration.h"
 #include "feed.h"
 #include "fusion/Fuser.h"
 #include "fusion/WeightFiles.h"
@@ -30,6 +32,13 @@ rimu_dev_config config(uint32_t baud = 0) {
   return c;
 }
 
+}  // namespace
+
+// CalibrationHeader.c: tests/data/firmware/rimu_calibration.h loaded into a device.
+extern "C" unsigned rimu_test_load_calibration(rimu_dev* dev);
+
+namespace {
+
 // The simulator's DEVICE_INFO as the QEMU feed gets it: six boards, 125 Hz, a STIM300.
 rimu_device_info feedInfo(const rimu_board_info* boards) {
   rimu_device_info info{};
@@ -39,6 +48,19 @@ rimu_device_info feedInfo(const rimu_board_info* boards) {
   info.stim_acc_range_g = 10;
   info.boards = boards;
   return info;
+}
+
+std::vector<rimu_board_raw> randomSample(std::mt19937& rng, unsigned n);
+
+// `ticks` frame ticks at 125 Hz from device time 0, each with a new random sample.
+void runRandomTicks(FirmwareHarness& h, std::mt19937& rng, int ticks) {
+  uint64_t t = 0;
+  for (int i = 0; i < ticks; ++i, t += 8000) {
+    auto s = randomSample(rng, 6);
+    rimu_dev_set_sample(h.dev(), s.data(), 6);
+    rimu_dev_poll(h.dev(), t);
+    h.drain(t);
+  }
 }
 
 std::vector<rimu_board_raw> randomSample(std::mt19937& rng, unsigned n) {
@@ -243,13 +265,7 @@ class TestFirmwareCore : public QObject {
     test::HostFusedSink host;
     auto fuser = test::hostFuserLikeTheDevice(blob->data(), blob->size(), &host);
     QVERIFY(fuser);
-    uint64_t t = 0;
-    for (int i = 0; i < 400; ++i, t += 8000) {
-      auto s = randomSample(rng, 6);
-      rimu_dev_set_sample(h.dev(), s.data(), 6);
-      rimu_dev_poll(h.dev(), t);
-      h.drain(t);
-    }
+    runRandomTicks(h, rng, 400);
     for (const SensorFrame& f : h.sink.frames) fuser->onSensorFrame(f);
     fuser->finish();
     QCOMPARE(h.sink.fused.size(), size_t(400));
@@ -265,6 +281,55 @@ class TestFirmwareCore : public QObject {
       QVERIFY2(why.isEmpty(), qPrintable(why));
     }
     qInfo("worst |device - host| / max|v_b|: %.3g (2^%.1f)", worst, std::log2(worst));
+  }
+
+  // The header `rimu calibrate --header` writes, compiled into the firmware
+  // (firmware/core/rimu_calibration_load.h), calibrates the boards as the
+  // host's calibration of the same JSON does (calib::Applier before the
+  // fusion): the fused stream within the float32 bound above, and far from
+  // the uncalibrated one.
+  void calibrationHeaderCalibratesLikeTheHost() {
+    auto readText = [](const QString& name) {
+      QFile f(QStringLiteral(RIMU_TEST_DATA) + "/firmware/" + name);
+      return f.open(QIODevice::ReadOnly) ? f.readAll().toStdString() : std::string();
+    };
+    auto cal = calib::parseCalibration(readText("calibration.json"));
+    QVERIFY2(cal.ok(), cal.ok() ? "" : cal.error().message.c_str());
+    // the compiled header is toCHeader's for the JSON (regenerate it if this fails)
+    QCOMPARE(QString::fromStdString(calib::toCHeader(*cal)),
+             QString::fromStdString(readText("rimu_calibration.h")));
+    FirmwareHarness h(config());
+    QCOMPARE(rimu_test_load_calibration(h.dev()), 6u);
+    std::mt19937 rng(5);
+    auto blob = fusion::toBlob(randomTable(rng, 6));
+    h.command(RIMU_CMD_UPLOAD_WEIGHTS, *blob, 0);
+    test::HostFusedSink host, plain;
+    auto fuser = test::hostFuserLikeTheDevice(blob->data(), blob->size(), &host);
+    auto uncalibrated = test::hostFuserLikeTheDevice(blob->data(), blob->size(), &plain);
+    QVERIFY(fuser && uncalibrated);
+    calib::Applier apply(*cal, fusion::Mounting::defaultCube(6), fuser.get());
+    runRandomTicks(h, rng, 400);
+    for (const SensorFrame& f : h.sink.frames) {
+      apply.onSensorFrame(f);
+      uncalibrated->onSensorFrame(f);
+    }
+    apply.finish();
+    fuser->finish();
+    uncalibrated->finish();
+    QCOMPARE(h.sink.fused.size(), size_t(400));
+    QCOMPARE(host.out.size(), size_t(400));
+    double worst = 0, moved = 0;
+    for (size_t i = 0; i < host.out.size(); ++i) {
+      const FusedSample& d = h.sink.fused[i].fused;
+      QCOMPARE(d.seq, host.out[i].seq);
+      const QString why = test::fusedWithinFloatRounding(d, host.out[i], h.sink.frames[i], worst);
+      QVERIFY2(why.isEmpty(), qPrintable(why));
+      for (size_t k = 0; k < 3; ++k)
+        moved = std::max(moved, std::abs(d.acc_mps2[k] - plain.out[i].acc_mps2[k]));
+    }
+    QVERIFY2(moved > 0.05, qPrintable(QString("calibration moved acc by %1 m/s^2 only").arg(moved)));
+    qInfo("calibrated: worst |device - host| / max|v_b| %.3g; acc moved up to %.3f m/s^2", worst,
+          moved);
   }
 
   // Every board sees the same body-frame vector (inverted through the host's

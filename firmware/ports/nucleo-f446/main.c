@@ -23,6 +23,10 @@
 #include "rimu_device.h"
 #include "stim300_uart.h"
 #include "stm32f4_regs.h"
+#ifdef RIMU_HAVE_CALIBRATION
+#include "rimu_calibration.h" /* -DRIMU_FW_CALIBRATION=... */
+#include "rimu_calibration_load.h"
+#endif
 
 #define HOST_UART USART2_BASE
 #define STIM_UART USART6_BASE
@@ -221,6 +225,9 @@ int main(void) {
     raw[b].status = board_ok[b] ? 0u : RIMU_ST_ERROR;
   }
   rimu_dev_init(&dev, &cfg);
+#ifdef RIMU_HAVE_CALIBRATION
+  (void)rimu_load_calibration(&dev);
+#endif
   stim300_init(&stim, on_stim, 0);
   for (;;) {
     const uint64_t t = now_us();

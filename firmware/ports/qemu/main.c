@@ -27,6 +27,10 @@
 #include "feed.h"
 #include "rimu_device.h"
 #include "stm32f4_regs.h"
+#ifdef RIMU_HAVE_CALIBRATION
+#include "rimu_calibration.h" /* -DRIMU_FW_CALIBRATION=... */
+#include "rimu_calibration_load.h"
+#endif
 
 #define HOST_UART USART1_BASE
 /* The link budget, 2 Mbit/s 8N1 = 200 kB/s (a USB CDC port or a fast
@@ -231,6 +235,9 @@ int main(void) {
   cfg.port.sample = feed_sample;
   rimu_dev_init(&dev, &cfg);
   rimu_dev_event(&dev, 0, bench_text, now_us());
+#ifdef RIMU_HAVE_CALIBRATION
+  (void)rimu_load_calibration(&dev);
+#endif
   rimu_feed_init(&feed, &dev);
   feed_fd = feed_open();
   if (feed_fd < 0)

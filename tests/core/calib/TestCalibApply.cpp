@@ -72,7 +72,7 @@ class TestCalibApply : public QObject {
     QCOMPARE(*back->find("b1")->latency_ms, 3.5);
     const std::string h = calib::toCHeader(c);
     QVERIFY(h.find("#define RIMU_CALIBRATION_BOARDS 2") != std::string::npos);
-    QVERIFY(h.find("{\"b1\", {12.5f, -3.25f, 30f}") != std::string::npos);
+    QVERIFY(h.find("{\"b1\", {12.5f, -3.25f, 30.0f}") != std::string::npos);  // 30f would not compile
   }
 
   void fileErrorsNameThePath_data() {
