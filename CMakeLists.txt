@@ -64,9 +64,10 @@ endif()
 # `import rimu` (python/): ON by default when Debian's pybind11 (pybind11-dev,
 # python3-pybind11) and the Python headers are found. Debian's own python3
 # comes first (the package installs into its dist-packages); give
-# -DPython3_EXECUTABLE=... for another interpreter. A sanitizer build leaves
-# the module out by default: an ASan-instrumented extension cannot be loaded
-# into an uninstrumented interpreter.
+# -DPython3_EXECUTABLE=... for another interpreter. In a sanitizer tree the
+# module is instrumented too and its tests load it into Debian's
+# (uninstrumented) python3 with the compiler's ASan runtime preloaded
+# (python/tests/CMakeLists.txt).
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
@@ -74,7 +75,7 @@ find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module)
 if(Python3_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()
-if(Python3_FOUND AND pybind11_FOUND AND NOT RIMU_SANITIZE)
+if(Python3_FOUND AND pybind11_FOUND)
   set(rimu_python_default ON)
 else()
   set(rimu_python_default OFF)
@@ -88,9 +89,8 @@ if(RIMU_PYTHON)
   message(STATUS "Python module rimu: built for ${Python3_EXECUTABLE} (${Python3_VERSION}), "
                  "pybind11 ${pybind11_VERSION}")
   add_subdirectory(python)
-elseif(RIMU_SANITIZE AND pybind11_FOUND)
-  message(STATUS "Python module rimu: not built in a sanitizer tree (RIMU_SANITIZE); "
-                 "-DRIMU_PYTHON=ON builds it anyway")
+elseif(Python3_FOUND AND pybind11_FOUND)
+  message(STATUS "Python module rimu: not built (RIMU_PYTHON=OFF)")
 else()
   message(STATUS "Python module rimu: not built (pybind11 or the Python 3 headers not found: "
                  "apt-get install python3-dev pybind11-dev python3-pybind11)")

@@ -22,9 +22,13 @@ def _env_path(name):
 def cli():
     """Runs the rimu command line; returns (exit code, stdout, stderr)."""
     exe = _env_path("RIMU_CLI")
+    # In a sanitizer tree ctest preloads the shared ASan runtime for python3;
+    # the command line has its own (static) one and must not get both.
+    env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
 
     def run(*args):
-        p = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True, timeout=600)
+        p = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True, timeout=600,
+                           env=env)
         return p.returncode, p.stdout, p.stderr
 
     return run

@@ -306,6 +306,8 @@ class TestFirmwareQemu : public QObject {
     QVERIFY2(n >= 500, qPrintable(QString::number(n)));  // > 2 s at 250 Hz
     QVERIFY2(apart * 10 >= n * 9, qPrintable(QString("%1 of %2 frames 4 ms apart").arg(apart).arg(n)));
     QCOMPARE(d.dec.stats().lost_packets == 0, apart + 1 == n);
+    qInfo("250 Hz: %zu frames, %zu of the steps 4 ms, %llu packets lost", n, apart,
+          static_cast<unsigned long long>(d.dec.stats().lost_packets));
     QVERIFY(!record("rate125", 1, {"--rate", "125"}).isEmpty());
   }
 
