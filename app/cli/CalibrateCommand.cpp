@@ -1,20 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // rimu calibrate: per-board accelerometer, gyro, alignment, latency and
 // thermal calibration of a recording (core/calib, docs/calibration.md).
-#include <cerrno>
-#include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "Args.h"
 #include "BoardInputOptions.h"
 #include "Commands.h"
 #include "InputFile.h"
+#include "calib/Calibrate.h"
 #include "calib/Calibration.h"
-#include "calib/Fits.h"
 #include "calib/KnownRates.h"
 #include "calib/Recording.h"
 #include "common/Files.h"
@@ -51,24 +48,12 @@ const std::vector<OptionSpec> kSpecs = withInputOptions({
      "nominal length in s), # comments (docs/file-formats.md)"},
 });
 
-const std::vector<std::string> kKinds = {"accel", "gyro", "align", "mag", "latency", "thermal"};
-
+// The calibration JSON or the C header to OUT, or to stdout for "-".
 Status writeAll(const std::string& path, const std::string& text) {
-  if (path == "-") {
-    std::fputs(text.c_str(), stdout);
-    return okStatus();
-  }
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return Error{"cannot write " + path + ": " + std::strerror(errno)};
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) return Error{"cannot write " + path + ": " + std::strerror(errno)};
+  if (path != "-") return writeWholeFile(path, text);
+  std::fputs(text.c_str(), stdout);
   return okStatus();
 }
-
-}  // namespace
-
-namespace {
 
 int runCalibrate(const Args& args) {
   if (args.positional().size() != 2)
@@ -76,23 +61,8 @@ int runCalibrate(const Args& args) {
         "rimu calibrate: expected KIND[,KIND...] and INPUT, e.g. 'rimu calibrate accel "
         "tumble.rimu --out cal.json' (see 'rimu calibrate --help')",
         2);
-  std::set<std::string> kinds;
-  {
-    const std::string& ks = args.positional()[0];
-    size_t start = 0;
-    while (start <= ks.size()) {
-      const size_t comma = std::min(ks.find(',', start), ks.size());
-      const std::string k = ks.substr(start, comma - start);
-      bool known = false;
-      for (const auto& n : kKinds) known = known || n == k;
-      if (!known)
-        return fail("rimu calibrate: unknown kind '" + k +
-                        "' (expected accel, gyro, align, mag, latency or thermal, comma-separated)",
-                    2);
-      kinds.insert(k);
-      start = comma + 1;
-    }
-  }
+  auto kinds = calib::parseKinds(args.positional()[0]);
+  if (!kinds) return fail("rimu calibrate: " + kinds.error().message, 2);
   const auto outPath = args.get("--out");
   if (!outPath) return fail("rimu calibrate: --out CAL.json is required", 2);
   auto lat = args.number("--latitude", 40.85, -90, 90);
@@ -110,54 +80,41 @@ int runCalibrate(const Args& args) {
   auto inOpt = inputOptions("calibrate", args);
   if (!inOpt) return fail(inOpt.error().message, 2);
   const std::string refName = args.get("--reference").value_or("stim");
-  if (!(refName == "stim" || refName == "none" ||
-        (refName.size() >= 2 && refName[0] == 'b' &&
-         refName.find_first_not_of("0123456789", 1) == std::string::npos)))
-    return fail(
-        "rimu calibrate: --reference '" + refName + "' is not stim, none or a board id like b1", 2);
-
-  const bool turntable = args.has("--turntable") || args.has("--rates");
-  if (args.has("--turntable") && args.has("--rates"))
-    return fail(
-        "rimu calibrate: --turntable and --rates FILE exclude each other (--turntable is "
-        "the built-in rate list, --rates your own)",
-        2);
-  if (turntable && !kinds.count("gyro"))
-    return fail(
-        "rimu calibrate: --turntable and --rates are for the gyro kind (rimu calibrate "
-        "gyro INPUT --turntable, or --rates FILE)",
-        2);
-  std::vector<calib::KnownRate> knownRates = calib::turntableRates();
+  if (auto st = calib::checkReference(refName); !st)
+    return fail("rimu calibrate: " + st.error().message, 2);
+  if (auto st = calib::checkKnownRateOptions(*kinds, args.has("--turntable"), args.has("--rates"));
+      !st)
+    return fail("rimu calibrate: " + st.error().message, 2);
+  calib::CalibrateOptions co;
+  co.kinds = *kinds;
+  co.known_rates = args.has("--turntable") || args.has("--rates");
   if (const auto ratesPath = args.get("--rates")) {
     auto text = readWholeFile(*ratesPath);
     if (!text) return fail("rimu calibrate: " + text.error().message);
     auto rates = calib::parseKnownRates(*text);
     if (!rates) return fail("rimu calibrate: " + *ratesPath + ": " + rates.error().message);
-    knownRates = std::move(*rates);
+    co.rates = std::move(*rates);
   }
-  calib::Calibration cal;
   if (const auto inPath = args.get("--in")) {
     auto text = readWholeFile(*inPath);
     if (!text) return fail("rimu calibrate: " + text.error().message);
     auto c = calib::parseCalibration(*text);
     if (!c) return fail("rimu calibrate: " + *inPath + ": " + c.error().message);
-    cal = *c;
+    co.start = std::move(*c);
   }
-  // accel (gravity), gyro (Earth rate) and thermal (both) depend on the site.
-  if (!args.has("--latitude") &&
-      (kinds.count("accel") || kinds.count("gyro") || kinds.count("thermal")))
-    std::fprintf(stderr,
-                 "rimu calibrate: note: --latitude not given: using 40.85 deg (Naples) for "
-                 "WGS-84 gravity and the Earth rate; give --latitude DEG for your site\n");
-  calib::FitOptions fo;
-  fo.latitude_deg = *lat;
-  fo.height_m = *height;
-  fo.reference = refName;
-  fo.thermal_order = int(*order);
+  if (const std::string note = calib::latitudeNote(*kinds, args.has("--latitude")); !note.empty())
+    std::fprintf(stderr, "rimu calibrate: %s\n", note.c_str());
+  co.fit.latitude_deg = *lat;
+  co.fit.height_m = *height;
+  co.fit.reference = refName;
+  co.fit.thermal_order = int(*order);
+  co.rest.gyr_std_dps = *restG;
+  co.rest.acc_std_mg = *restA;
+  co.rest.min_s = *minPose;
   auto mFile = loadMounting("calibrate", args);
   if (!mFile) return fail(mFile.error().message);
-  const bool haveMounting = mFile->has_value();
-  if (haveMounting) fo.mounting = **mFile;
+  co.mounting_given = mFile->has_value();
+  if (co.mounting_given) co.fit.mounting = **mFile;
 
   auto input = InputFile::open("calibrate", args.positional()[1], *inOpt);
   if (!input) return fail(input.error().message);
@@ -168,50 +125,10 @@ int runCalibrate(const Args& args) {
   if (!ds.first_problem.empty())
     std::fprintf(stderr, "rimu calibrate: warning: %s: %s\n", name.c_str(),
                  ds.first_problem.c_str());
-  const calib::Recording r = rec.take();
-  if (r.frames() == 0)
-    return fail("rimu calibrate: " + name + ": no sensor frames (is it a cube recording?)");
-  if (!haveMounting) fo.mounting = fusion::Mounting::defaultCube(r.n_boards);
-
-  calib::StaticParams so;
-  so.gyr_std_dps = *restG;
-  so.acc_std_mg = *restA;
-  so.min_s = *minPose;
-  auto poses = calib::detectPoses(r, so);
-  if (!poses) return fail("rimu calibrate: " + name + ": " + poses.error().message);
-  std::printf("%s: %zu frames at %.3f Hz, %d boards%s; %zu static poses\n", name.c_str(),
-              r.frames(), r.rate_hz, r.n_boards, r.has_ref ? ", STIM300" : "", poses->size());
-  for (size_t k = 0; k < poses->size(); ++k) {
-    const calib::Pose& p = (*poses)[k];
-    const Vec3& f = p.acc[0];
-    const double n = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-    std::printf("  pose %2zu  t %8.2f..%8.2f s  b1 up (sensor) [% .3f % .3f % .3f]\n", k + 1,
-                p.t0_s, p.t1_s, f[0] / n, f[1] / n, f[2] / n);
-  }
-
-  calib::Calibration fresh = cal;  // earlier items feed later kinds
-  for (const auto& k : kKinds) {
-    if (!kinds.count(k)) continue;
-    Result<std::string> rep = Error{""};
-    if (k == "accel") rep = calib::fitAccel(r, *poses, fo, fresh);
-    if (k == "gyro" && !turntable) rep = calib::fitGyro(r, *poses, fo, fresh);
-    if (k == "gyro" && turntable) {
-      calib::PlateauParams po;
-      po.gyr_std_dps = *restG;
-      po.min_s = *minPose;
-      auto plateaus = calib::detectPlateaus(r, po);
-      if (!plateaus) return fail("rimu calibrate: " + name + ": " + plateaus.error().message);
-      std::printf("%zu constant-rate plateaus\n", plateaus->size());
-      rep = calib::fitGyroRates(r, *poses, *plateaus, knownRates, fo, fresh);
-    }
-    if (k == "align") rep = calib::fitAlign(r, *poses, fo, fresh);
-    if (k == "mag") rep = calib::fitMagAlign(r, *poses, fo, fresh);
-    if (k == "latency") rep = calib::fitLatency(r, fo, fresh);
-    if (k == "thermal") rep = calib::fitThermal(r, *poses, fo, fresh);
-    if (!rep) return fail("rimu calibrate: " + name + ": " + rep.error().message);
-    std::fputs(rep->c_str(), stdout);
-  }
-  fresh.source = fresh.source.empty() ? name : fresh.source + "; " + name;
+  auto run = calib::runCalibration(rec.take(), name, co,
+                                   [](const std::string& text) { std::fputs(text.c_str(), stdout); });
+  if (!run) return fail("rimu calibrate: " + run.error().message);
+  const calib::Calibration& fresh = run->cal;
   if (auto st = writeAll(*outPath, calib::toJson(fresh)); !st)
     return fail("rimu calibrate: " + st.error().message);
   if (const auto h = args.get("--header"))

@@ -7,6 +7,7 @@ rimu_core_library(rimu_calib
   Fits.cpp
   MountingCheck.cpp
   KnownRates.cpp
+  Calibrate.cpp
 )
 target_link_libraries(rimu_calib PUBLIC rimu_fusion rimu_model rimu_attitude rimu_protocol Eigen3::Eigen
   nlohmann_json::nlohmann_json)

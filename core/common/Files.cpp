@@ -55,6 +55,15 @@ Status writeFileAtomically(const std::string& path, const std::string& content) 
   return okStatus();
 }
 
+Status writeWholeFile(const std::string& path, const std::string& content) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return Error{"cannot write " + path + ": " + why()};
+  const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed) return Error{"cannot write " + path + ": " + why()};
+  return okStatus();
+}
+
 Result<std::string> readWholeFile(const std::string& path, std::size_t max_bytes) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), std::fclose);
   if (!f) return Error{"cannot open " + path + ": " + why()};

@@ -14,6 +14,10 @@
 namespace rimu {
 
 Status writeFileAtomically(const std::string& path, const std::string& content);
+// Creates or truncates PATH and writes `content` (no temporary file: for
+// outputs the user names, which may be a device or a FIFO). Error: "cannot
+// write PATH: reason".
+Status writeWholeFile(const std::string& path, const std::string& content);
 // The whole file as a string. Error: "cannot open PATH: reason", "cannot read
 // PATH: reason" or "PATH: larger than N MiB".
 Result<std::string> readWholeFile(const std::string& path, std::size_t max_bytes = 64u << 20);
