@@ -14,6 +14,7 @@ pybind11_add_module(rimu_python MODULE
   src/Simulate.cpp
   src/Fuse.cpp
   src/Attitude.cpp
+  src/Calibrate.cpp
 )
 set_target_properties(rimu_python PROPERTIES
   OUTPUT_NAME rimu

@@ -208,3 +208,51 @@ def attitude(
     smooth_window: float | None = None,
     set: dict[str, float] | None = None,
 ) -> AttitudeResult: ...
+
+_CalibrationKind = Literal["accel", "gyro", "align", "mag", "latency", "thermal"]
+
+class CalibrationPose(TypedDict):
+    t0_s: float
+    t1_s: float
+    first: int
+    last: int
+    b1_up: tuple[float, float, float]
+
+class CalibrateResult(TypedDict):
+    path: str
+    format: str
+    calibration: dict[str, Any]
+    json: str
+    c_header: str
+    report: str
+    fits: dict[str, str]
+    poses: list[CalibrationPose]
+    plateaus: int | None
+    frames: int
+    rate_hz: float
+    boards: int
+    stim300: bool
+    warnings: list[str]
+
+def calibrate(
+    kinds: Union[str, Sequence[_CalibrationKind]],
+    path: _Path,
+    out: _Path | None = None,
+    in_: _Path | None = None,
+    reference: str = "stim",
+    latitude: float | None = None,
+    height: float = 0.0,
+    order: int = 1,
+    mounting: _Path | None = None,
+    header: _Path | None = None,
+    rest_gyr: float = 0.3,
+    rest_acc: float = 6.0,
+    min_pose: float = 3.0,
+    turntable: bool = False,
+    rates: _Path | None = None,
+    format: Literal["auto", "rimu", "stim300", "st-datalog", "csv", "rimu-csv"] = "auto",
+    rate: float = 0.0,
+    csv_columns: str = "",
+    csv_units: str = "",
+    stim300_acc_range_g: int = 10,
+) -> CalibrateResult: ...

@@ -10,4 +10,5 @@ void bindWeights(pybind11::module_& m);  // Weights.cpp: rimu.weights
 void bindSimulate(pybind11::module_& m);  // Simulate.cpp: rimu.simulate
 void bindFuse(pybind11::module_& m);      // Fuse.cpp: rimu.fuse
 void bindAttitude(pybind11::module_& m);  // Attitude.cpp: rimu.attitude
+void bindCalibrate(pybind11::module_& m);  // Calibrate.cpp: rimu.calibrate
 }  // namespace rimu::python

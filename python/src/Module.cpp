@@ -7,7 +7,8 @@
 PYBIND11_MODULE(rimu, m) {
   m.doc() =
       "RIMU's engines from Python: read recordings into NumPy arrays (SI units), Allan "
-      "deviations with confidence intervals, IEEE 952 noise parameters, fusion weights. "
+      "deviations with confidence intervals, IEEE 952 noise parameters, fusion weights, "
+      "fusion, attitude, board calibration, simulation. "
       "Errors are rimu.Error with the rimu command line's one-line messages.";
   m.attr("__version__") = RIMU_VERSION;
   rimu::python::registerError(m);
@@ -17,4 +18,5 @@ PYBIND11_MODULE(rimu, m) {
   rimu::python::bindSimulate(m);
   rimu::python::bindFuse(m);
   rimu::python::bindAttitude(m);
+  rimu::python::bindCalibrate(m);
 }

@@ -63,3 +63,29 @@ def test_read_loop_does_not_grow(tmp_path):
     path.write_text("gyr_x\n" + "\n".join(str(v) for v in np.arange(500) * 1e-3) + "\n")
     grown = loop(lambda: rimu.read(path, rate=100))
     assert grown < 2048, f"RSS grew by {grown} KiB over 10 000 calls"
+
+
+def test_calibrate_loop_does_not_grow(tmp_path):
+    """A 5 s static recording (625 frames, about 2 ms a call), gyro bias without a reference:
+    the whole run (decode, poses, fit, JSON, header, the result dict) 10 000 times."""
+    path = tmp_path / "static5.rimu"
+    rimu.simulate(path, duration=5, seed=3)
+    path_refs = sys.getrefcount(path)
+    grown = loop(lambda: rimu.calibrate("gyro", path, reference="none", min_pose=1, latitude=45))
+    assert sys.getrefcount(path) == path_refs
+    # a leak of the recording alone would be 10 000 x ~270 KiB; of the result dict ~10 000 x 10 KiB
+    assert grown < 2048, f"RSS grew by {grown} KiB over 10 000 calls"
+
+
+def test_calibrate_errors_do_not_leak(tmp_path):
+    path = tmp_path / "static5.rimu"
+    rimu.simulate(path, duration=5, seed=3)
+
+    def bad():  # refused after decoding and detecting the poses: 1 pose, accel needs 9
+        try:
+            rimu.calibrate("accel", path, latitude=45)
+        except rimu.Error:
+            pass
+
+    grown = loop(bad, calls=2_000)
+    assert grown < 1024, f"RSS grew by {grown} KiB over 2 000 failing calls"
