@@ -4,6 +4,8 @@
 import os
 import pathlib
 import subprocess
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -55,3 +57,21 @@ def write_column_csv(path, x, header="gyr_x"):
 def white_gyro(n, sigma=1e-3, bias=0.01, seed=1):
     rng = np.random.default_rng(seed)
     return bias + sigma * rng.standard_normal(n)
+
+
+def ticks_while(work):
+    """Runs work() in another thread and counts how often this one gets to run meanwhile (every
+    1 ms at most): a handful when work holds the GIL throughout, hundreds when it releases it."""
+    ticks, done = [], threading.Event()
+
+    def run():
+        work()
+        done.set()
+
+    t = threading.Thread(target=run)
+    t.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+        done.wait(0.001)
+    t.join()
+    return len(ticks)

@@ -4,14 +4,12 @@
 import csv
 import io
 import json
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import rimu
-from conftest import white_gyro, write_column_csv
+from conftest import ticks_while, white_gyro, write_column_csv
 
 KINDS = {"ADEV": "adev", "OADEV": "oadev", "MDEV": "mdev", "OHDEV": "hdev"}
 
@@ -155,20 +153,8 @@ def test_no_copy_of_contiguous_input_and_strided_input_works():
 def test_gil_released_during_computation():
     """A Python thread keeps running while rimu.allan computes in another."""
     x = white_gyro(3_000_000)
-    ticks, done = [], threading.Event()
-
-    def work():
-        rimu.allan(x, 100.0, taus="log:50")
-        done.set()
-
-    t = threading.Thread(target=work)
-    t.start()
-    while not done.is_set():
-        ticks.append(time.perf_counter())
-        done.wait(0.001)
-    t.join()
-    # with the GIL held the whole computation, this loop could not tick while it ran
-    assert len(ticks) > 20
+    # with the GIL held the whole computation, this thread could not tick while it ran
+    assert ticks_while(lambda: rimu.allan(x, 100.0, taus="log:50")) > 20
 
 
 def stable32_table(path):

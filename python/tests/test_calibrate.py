@@ -6,12 +6,11 @@ the CLI's one-line message."""
 
 import json
 import math
-import threading
-import time
 
 import pytest
 
 import rimu
+from conftest import ticks_while
 
 TURNTABLE_RATES = """# the turntable procedure of rimu simulate --profile turntable
 wx_dps,wy_dps,wz_dps,duration_s
@@ -248,18 +247,10 @@ def test_unwritable_outputs(inputs, cli):
 
 def test_gil_released_during_computation(inputs):
     """A Python thread keeps running while rimu.calibrate decodes and fits in another."""
-    ticks, done = [], threading.Event()
 
     def work():
         for _ in range(3):  # about 0.2 s each on an idle machine
             rimu.calibrate("accel,align", inputs["tumble"], latitude=40.85)
-        done.set()
 
-    t = threading.Thread(target=work)
-    t.start()
-    while not done.is_set():
-        ticks.append(time.perf_counter())
-        done.wait(0.001)
-    t.join()
-    # with the GIL held the whole run, this loop could not tick while it ran
-    assert len(ticks) > 20
+    # with the GIL held the whole run, this thread could not tick while it ran
+    assert ticks_while(work) > 20
