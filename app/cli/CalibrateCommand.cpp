@@ -125,8 +125,8 @@ int runCalibrate(const Args& args) {
   if (!ds.first_problem.empty())
     std::fprintf(stderr, "rimu calibrate: warning: %s: %s\n", name.c_str(),
                  ds.first_problem.c_str());
-  auto run = calib::runCalibration(rec.take(), name, co,
-                                   [](const std::string& text) { std::fputs(text.c_str(), stdout); });
+  auto run = calib::runCalibration(
+      rec.take(), name, co, [](const std::string& text) { std::fputs(text.c_str(), stdout); });
   if (!run) return fail("rimu calibrate: " + run.error().message);
   const calib::Calibration& fresh = run->cal;
   if (auto st = writeAll(*outPath, calib::toJson(fresh)); !st)

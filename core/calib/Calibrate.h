@@ -31,7 +31,8 @@ const std::vector<std::string>& calibrationKinds();
 // "accel,align" -> {accel, align}. Error: "unknown kind 'K' (expected accel,
 // gyro, align, mag, latency or thermal, comma-separated)".
 Result<std::set<std::string>> parseKinds(const std::string& list);
-// "stim", "none" or a board id "bN". Error: "--reference 'R' is not stim, none or a board id like b1".
+// "stim", "none" or a board id "bN". Error: "--reference 'R' is not stim,
+// none or a board id like b1".
 Status checkReference(const std::string& name);
 // --turntable (the built-in rates) and --rates FILE: not both, and only with the gyro kind.
 Status checkKnownRateOptions(const std::set<std::string>& kinds, bool turntable, bool ratesFile);
@@ -42,10 +43,11 @@ std::string latitudeNote(const std::set<std::string>& kinds, bool latitudeGiven)
 
 struct CalibrateOptions {
   std::set<std::string> kinds;
-  FitOptions fit;               // latitude, height, reference, thermal order, mounting
-  bool mounting_given = false;  // fit.mounting is the user's; else the reference cube of the recording's boards
-  StaticParams rest;            // the rest detector; its gyr_std_dps and min_s also find the plateaus
-  bool known_rates = false;     // gyro from `rates` (--turntable, --rates) instead of a reference
+  FitOptions fit;  // latitude, height, reference, thermal order, mounting
+  // fit.mounting is the user's; else the reference cube of the recording's boards.
+  bool mounting_given = false;
+  StaticParams rest;         // the rest detector; its gyr_std_dps and min_s also find the plateaus
+  bool known_rates = false;  // gyro from `rates` (--turntable, --rates) instead of a reference
   std::vector<KnownRate> rates = turntableRates();
   Calibration start;  // --in: kinds fitted now replace its items, earlier items feed later kinds
 };
@@ -53,7 +55,7 @@ struct CalibrateOptions {
 struct CalibrateRun {
   Calibration cal;  // start with the fitted items; source += the recording's name
   std::vector<Pose> poses;
-  std::optional<size_t> plateaus;                       // with known_rates
+  std::optional<size_t> plateaus;                         // with known_rates
   std::vector<std::pair<std::string, std::string>> fits;  // kind, its report, in run order
 };
 

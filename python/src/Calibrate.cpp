@@ -54,16 +54,19 @@ void writeOut(const std::string& path, const std::string& text) {
   if (auto st = writeWholeFile(path, text); !st) raise("rimu calibrate: " + st.error().message);
 }
 
-py::dict calibrate(const py::object& kindsArg, const py::object& inputPath, const py::object& outPath,
-                   const py::object& inPath, const std::string& reference,
-                   const py::object& latitude, double height, int order,
-                   const py::object& mountingPath, const py::object& headerPath, double rest_gyr,
-                   double rest_acc, double min_pose, bool turntable, const py::object& ratesPath,
-                   const std::string& format, double rate, const std::string& csv_columns,
-                   const std::string& csv_units, int stim300_acc_range_g) {
+py::dict calibrate(const py::object& kindsArg, const py::object& inputPath,
+                   const py::object& outPath, const py::object& inPath,
+                   const std::string& reference, const py::object& latitude, double height,
+                   int order, const py::object& mountingPath, const py::object& headerPath,
+                   double rest_gyr, double rest_acc, double min_pose, bool turntable,
+                   const py::object& ratesPath, const std::string& format, double rate,
+                   const std::string& csv_columns, const std::string& csv_units,
+                   int stim300_acc_range_g) {
   // The command's checks, in its order.
-  const std::set<std::string> kinds = take(calib::parseKinds(kindList(kindsArg)), "rimu calibrate: ");
-  const double lat = latitude.is_none() ? 40.85 : inRange("--latitude", latitude.cast<double>(), -90, 90);
+  const std::set<std::string> kinds =
+      take(calib::parseKinds(kindList(kindsArg)), "rimu calibrate: ");
+  const double lat =
+      latitude.is_none() ? 40.85 : inRange("--latitude", latitude.cast<double>(), -90, 90);
   inRange("--height", height, -1000, 20000);
   inRange("--order", order, 1, 3);
   inRange("--rest-gyr", rest_gyr, 1e-6, 100);
@@ -167,7 +170,8 @@ py::dict calibrate(const py::object& kindsArg, const py::object& inputPath, cons
     poses.append(d);
   }
   result["poses"] = poses;
-  result["plateaus"] = run->plateaus ? py::object(py::int_(*run->plateaus)) : py::object(py::none());
+  result["plateaus"] =
+      run->plateaus ? py::object(py::int_(*run->plateaus)) : py::object(py::none());
   py::dict fits;
   for (const auto& [kind, text] : run->fits) fits[py::str(kind)] = text;
   result["fits"] = fits;
@@ -181,11 +185,10 @@ void bindCalibrate(py::module_& m) {
   m.def("calibrate", &calibrate, py::arg("kinds"), py::arg("path"), py::arg("out") = py::none(),
         py::arg("in_") = py::none(), py::arg("reference") = "stim",
         py::arg("latitude") = py::none(), py::arg("height") = 0.0, py::arg("order") = 1,
-        py::arg("mounting") = py::none(), py::arg("header") = py::none(),
-        py::arg("rest_gyr") = 0.3, py::arg("rest_acc") = 6.0, py::arg("min_pose") = 3.0,
-        py::arg("turntable") = false, py::arg("rates") = py::none(), py::arg("format") = "auto",
-        py::arg("rate") = 0.0, py::arg("csv_columns") = "", py::arg("csv_units") = "",
-        py::arg("stim300_acc_range_g") = 10,
+        py::arg("mounting") = py::none(), py::arg("header") = py::none(), py::arg("rest_gyr") = 0.3,
+        py::arg("rest_acc") = 6.0, py::arg("min_pose") = 3.0, py::arg("turntable") = false,
+        py::arg("rates") = py::none(), py::arg("format") = "auto", py::arg("rate") = 0.0,
+        py::arg("csv_columns") = "", py::arg("csv_units") = "", py::arg("stim300_acc_range_g") = 10,
         R"doc(Per-board calibration of a cube recording (rimu calibrate KIND[,KIND...] INPUT).
 
 kinds        "accel,align" or ["accel", "align"]: any of accel (bias mg, scale ppm,

@@ -5,9 +5,13 @@
 // run, the thermal coefficient from a warm-up, and the refusals when a
 // recording lacks poses, motion or temperature change.
 #include <QtTest>
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
 
 #include "CalibSim.h"
+#include "calib/Calibrate.h"
 #include "calib/Fits.h"
 #include "calib/KnownRates.h"
 #include "model/Turntable.h"
@@ -539,6 +543,79 @@ class TestCalibFits : public QObject {
     auto g3 = calib::fitAlign(noRef, poses_, calib::FitOptions{}, cal);
     QVERIFY(!g3.ok());
     QVERIFY(g3.error().message.find("no STIM300") != std::string::npos);
+  }
+
+  // calib::runCalibration, the run `rimu calibrate` and rimu.calibrate share:
+  // the kinds in their fixed order whatever order they are given in, each on
+  // the items of the ones before, the report as it goes, the source appended.
+  void runCalibrationRunsTheKindsInOrder() {
+    auto kinds = calib::parseKinds("align,accel");
+    QVERIFY(kinds.ok());
+    calib::CalibrateOptions o;
+    o.kinds = *kinds;
+    o.start.source = "earlier.rimu";
+    std::string report;
+    auto run = calib::runCalibration(tumble_, "t.rimu", o,
+                                     [&report](const std::string& text) { report += text; });
+    QVERIFY2(run.ok(), run.ok() ? "" : run.error().message.c_str());
+    QCOMPARE(run->fits.size(), size_t(2));
+    QCOMPARE(run->fits[0].first, std::string("accel"));
+    QCOMPARE(run->fits[1].first, std::string("align"));
+    QCOMPARE(run->poses.size(), poses_.size());
+    QVERIFY(!run->plateaus);
+    QCOMPARE(run->cal.source, std::string("earlier.rimu; t.rimu"));
+    // The same items as the fits called one after the other.
+    calib::Calibration direct;
+    QVERIFY(calib::fitAccel(tumble_, poses_, calib::FitOptions{}, direct).ok());
+    QVERIFY(calib::fitAlign(tumble_, poses_, calib::FitOptions{}, direct).ok());
+    direct.source = run->cal.source;
+    QVERIFY(run->cal == direct);
+    // The summary line, one line per pose, then each fit's report.
+    QVERIFY2(report.rfind("t.rimu: " + std::to_string(tumble_.frames()) + " frames at ", 0) == 0,
+             report.c_str());
+    auto lines = [](const std::string& t) { return size_t(std::count(t.begin(), t.end(), '\n')); };
+    QCOMPARE(lines(report),
+             1 + poses_.size() + lines(run->fits[0].second) + lines(run->fits[1].second));
+    QVERIFY(report.find("  pose  1  t ") != std::string::npos);
+    QVERIFY(report.size() > run->fits[1].second.size() &&
+            report.compare(report.size() - run->fits[1].second.size(), std::string::npos,
+                           run->fits[1].second) == 0);
+
+    // Known rates: the plateau count is reported; a refusal names the recording.
+    o.kinds = {"gyro"};
+    o.known_rates = true;
+    report.clear();
+    auto tt = calib::runCalibration(tumble_, "t.rimu", o,
+                                    [&report](const std::string& text) { report += text; });
+    QVERIFY(!tt.ok());
+    QVERIFY2(tt.error().message.rfind("t.rimu: gyro: 0 constant-rate plateaus found", 0) == 0,
+             tt.error().message.c_str());
+    QVERIFY(report.find("\n0 constant-rate plateaus\n") != std::string::npos);
+    auto empty = calib::runCalibration(calib::Recording{}, "e.rimu", o, [](const std::string&) {});
+    QVERIFY(!empty.ok());
+    QCOMPARE(empty.error().message,
+             std::string("e.rimu: no sensor frames (is it a cube recording?)"));
+  }
+
+  void calibrateOptionChecks() {
+    QCOMPARE(calib::parseKinds("gyro,gyro,thermal")->size(), size_t(2));
+    auto bad = calib::parseKinds("accel,,gyro");
+    QVERIFY(!bad.ok());
+    QVERIFY2(bad.error().message.rfind("unknown kind '' (expected accel, gyro", 0) == 0,
+             bad.error().message.c_str());
+    QVERIFY(calib::checkReference("stim").ok() && calib::checkReference("none").ok() &&
+            calib::checkReference("b12").ok());
+    QVERIFY(!calib::checkReference("b").ok() && !calib::checkReference("b1x").ok() &&
+            !calib::checkReference("STIM").ok());
+    const std::set<std::string> gyro = {"gyro"}, accel = {"accel"};
+    QVERIFY(calib::checkKnownRateOptions(gyro, true, false).ok());
+    QVERIFY(calib::checkKnownRateOptions(accel, false, false).ok());
+    QVERIFY(!calib::checkKnownRateOptions(gyro, true, true).ok());
+    QVERIFY(!calib::checkKnownRateOptions(accel, false, true).ok());
+    QVERIFY(calib::latitudeNote({"align", "mag", "latency"}, false).empty());
+    QVERIFY(calib::latitudeNote(accel, true).empty());
+    for (const char* k : {"accel", "gyro", "thermal"})
+      QVERIFY(calib::latitudeNote({k}, false).rfind("note: --latitude not given", 0) == 0);
   }
 };
 
