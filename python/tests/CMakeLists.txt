@@ -26,7 +26,7 @@ if(RIMU_SANITIZE)
       "LD_PRELOAD=${_asan_path};ASAN_OPTIONS=detect_leaks=0:quarantine_size_mb=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   message(STATUS "Python tests: python3 with ${_asan_path} preloaded")
 endif()
-foreach(name allan read errors memory stub weights example simulate fuse attitude)
+foreach(name allan read errors memory stub weights example simulate fuse attitude calibrate)
   add_test(NAME test_python_${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
