@@ -6,8 +6,8 @@
 # is not: the compiler's shared ASan runtime (with UBSan's handlers) is
 # preloaded so that it comes first, as ASan requires. Leak checking is off
 # there (the interpreter keeps its objects at exit by design; test_memory's
-# 10 000-call loops check the module's own growth) and so is ASan's
-# quarantine, which would otherwise hold freed memory and grow the process.
+# 10 000-call loops in the release tree check the module's own growth) and so
+# is ASan's quarantine.
 set(_python_env "")
 if(RIMU_SANITIZE)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -26,7 +26,14 @@ if(RIMU_SANITIZE)
       "LD_PRELOAD=${_asan_path};ASAN_OPTIONS=detect_leaks=0:quarantine_size_mb=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   message(STATUS "Python tests: python3 with ${_asan_path} preloaded")
 endif()
-foreach(name allan read errors memory stub weights example simulate fuse attitude calibrate)
+set(_python_tests allan read errors memory stub weights example simulate fuse attitude calibrate)
+if(RIMU_SANITIZE)
+  # test_memory measures the process's resident size over 10 000-call loops;
+  # under ASan that is its allocator's (and takes 4 minutes): the release tree
+  # runs it.
+  list(REMOVE_ITEM _python_tests memory)
+endif()
+foreach(name ${_python_tests})
   add_test(NAME test_python_${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
