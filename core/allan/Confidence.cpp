@@ -404,46 +404,67 @@ void decide(IdJob& job, double den0, double num0, double den1, double num1, int 
 }
 
 // The hot loops of lag1Batch over `rows` interleaved rows (one more, two
-// more rows are read), the accumulators in locals so that they stay in
-// registers: eight (sums) and sixteen (products) independent chains.
+// more rows are read). A row holds one value of each of the kBatch records,
+// so it is one four-double vector (GCC/clang vector extension): the records'
+// chains advance side by side, each element computed exactly as the scalar
+// code (no fused multiply-add in these targets), eight (sums) and sixteen
+// (products) independent chains in a few registers.
+typedef double V4 __attribute__((vector_size(32)));
+static_assert(kBatch == 4);
+
+// (By reference: a vector passed by value would change the ABI between clones.)
+inline void load4(V4& v, const double* p) { __builtin_memcpy(&v, p, sizeof v); }
+inline void store4(double* p, const V4& v) { __builtin_memcpy(p, &v, sizeof v); }
+
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+// AVX2 has no FMA: the same roundings as the baseline build.
+#define RIMU_ID_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RIMU_ID_CLONES
+#endif
+
+RIMU_ID_CLONES
 void sumRows(const double* z, int64_t rows, double* s0, double* s1) {
-  double a0 = s0[0], a1 = s0[1], a2 = s0[2], a3 = s0[3];
-  double b0 = s1[0], b1 = s1[1], b2 = s1[2], b3 = s1[3];
+  V4 a, b;
+  load4(a, s0);
+  load4(b, s1);
   for (int64_t k = 0; k < rows; ++k) {
-    const double* r = z + k * kBatch;
-    a0 += r[0];
-    a1 += r[1];
-    a2 += r[2];
-    a3 += r[3];
-    b0 += r[4] - r[0];
-    b1 += r[5] - r[1];
-    b2 += r[6] - r[2];
-    b3 += r[7] - r[3];
+    V4 r, r1;
+    load4(r, z + k * kBatch);
+    load4(r1, z + (k + 1) * kBatch);
+    a += r;
+    b += r1 - r;
   }
-  s0[0] = a0, s0[1] = a1, s0[2] = a2, s0[3] = a3;
-  s1[0] = b0, s1[1] = b1, s1[2] = b2, s1[3] = b3;
+  store4(s0, a);
+  store4(s1, b);
 }
 
+RIMU_ID_CLONES
 void productRows(const double* z, int64_t rows, const double* m0, const double* m1, double* den0,
                  double* num0, double* den1, double* num1) {
-  double d0[kBatch], n0[kBatch], d1[kBatch], n1[kBatch], mu0[kBatch], mu1[kBatch];
-  for (int q = 0; q < kBatch; ++q) {
-    d0[q] = den0[q], n0[q] = num0[q], d1[q] = den1[q], n1[q] = num1[q];
-    mu0[q] = m0[q], mu1[q] = m1[q];
-  }
+  V4 d0, n0, d1, n1, mu0, mu1;
+  load4(d0, den0);
+  load4(n0, num0);
+  load4(d1, den1);
+  load4(n1, num1);
+  load4(mu0, m0);
+  load4(mu1, m1);
   for (int64_t k = 0; k < rows; ++k) {
-    const double* r = z + k * kBatch;
-#pragma GCC unroll 4
-    for (int q = 0; q < kBatch; ++q) {
-      const double a0 = r[q] - mu0[q];
-      d0[q] += a0 * a0;
-      n0[q] += a0 * (r[q + kBatch] - mu0[q]);
-      const double a1 = (r[q + kBatch] - r[q]) - mu1[q];
-      d1[q] += a1 * a1;
-      n1[q] += a1 * ((r[q + 2 * kBatch] - r[q + kBatch]) - mu1[q]);
-    }
+    V4 r, r1, r2;
+    load4(r, z + k * kBatch);
+    load4(r1, z + (k + 1) * kBatch);
+    load4(r2, z + (k + 2) * kBatch);
+    const V4 a0 = r - mu0;
+    d0 += a0 * a0;
+    n0 += a0 * (r1 - mu0);
+    const V4 a1 = (r1 - r) - mu1;
+    d1 += a1 * a1;
+    n1 += a1 * ((r2 - r1) - mu1);
   }
-  for (int q = 0; q < kBatch; ++q) den0[q] = d0[q], num0[q] = n0[q], den1[q] = d1[q], num1[q] = n1[q];
+  store4(den0, d0);
+  store4(num0, n0);
+  store4(den1, d1);
+  store4(num1, n1);
 }
 
 void lag1Batch(IdJob* jobs, int count, int d) {

@@ -283,6 +283,101 @@ double sumSq3(const double* x, int64_t m, int64_t i0, int64_t i1) {
   return addAll(s) + t;
 }
 
+// sumSq2 / sumSq3 of L averaging factors over the same term starts
+// [i0, i1) in one loop: each factor keeps its own sixteen partial sums, added
+// in the same order as the single-factor kernel (out[q] is bit for bit
+// sumSq2(x, m[q], i0, i1)), but the L chains of additions run side by side
+// instead of one after the other: the single kernel waits on its two vector
+// accumulators' latency, and x[i0 ..] is loaded once for all L.
+// Eight doubles as one value (GCC/clang vector extension): element-wise
+// arithmetic, as wide as the clone's target allows (one AVX-512 register,
+// two AVX2 or four SSE2 ones); each element is computed as the scalar code
+// would.
+typedef double V8 __attribute__((vector_size(64)));
+
+// (By reference: a vector passed by value would change the ABI between clones.)
+inline void load8(V8& v, const double* p) { __builtin_memcpy(&v, p, sizeof v); }
+
+template <int L, int Order>
+__attribute__((always_inline)) inline void sumSqBody(const double* x, const int64_t* m,
+                                                     int64_t i0, int64_t i1, double* out) {
+  static_assert(kLanes == 16);
+  const double* a = x + i0;
+  const double* b[L];
+  const double* c[L];
+  const double* e[L];
+  for (int q = 0; q < L; ++q) {
+    b[q] = a + m[q];
+    c[q] = b[q] + m[q];
+    e[q] = c[q] + m[q];
+  }
+  const int64_t n = i1 - i0;
+  V8 s[L][2];
+  for (int q = 0; q < L; ++q) s[q][0] = s[q][1] = V8{};
+  int64_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+#pragma GCC unroll 2
+    for (int h = 0; h < 2; ++h) {
+      V8 va;
+      load8(va, a + k + 8 * h);
+#pragma GCC unroll 4
+      for (int q = 0; q < L; ++q) {
+        V8 vb, vc;
+        load8(vb, b[q] + k + 8 * h);
+        load8(vc, c[q] + k + 8 * h);
+        V8 d;
+        if constexpr (Order == 2) {
+          d = (vc - vb) - (vb - va);
+        } else {
+          V8 ve;
+          load8(ve, e[q] + k + 8 * h);
+          const V8 u1 = vb - va;
+          const V8 u2 = vc - vb;
+          const V8 u3 = ve - vc;
+          d = (u3 - u2) - (u2 - u1);
+        }
+        s[q][h] += d * d;
+      }
+    }
+  }
+  for (int q = 0; q < L; ++q) {
+    double part[kLanes];
+    __builtin_memcpy(part, &s[q][0], sizeof s[q][0]);
+    __builtin_memcpy(part + 8, &s[q][1], sizeof s[q][1]);
+    double t = 0;
+    for (int64_t kk = k; kk < n; ++kk) {
+      double d;
+      if constexpr (Order == 2) {
+        d = (c[q][kk] - b[q][kk]) - (b[q][kk] - a[kk]);
+      } else {
+        const double u1 = b[q][kk] - a[kk];
+        const double u2 = c[q][kk] - b[q][kk];
+        const double u3 = e[q][kk] - c[q][kk];
+        d = (u3 - u2) - (u2 - u1);
+      }
+      t += d * d;
+    }
+    out[q] = addAll(part) + t;
+  }
+}
+
+RIMU_ALLAN_CLONES
+void sumSq2x4(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
+  sumSqBody<4, 2>(x, m, i0, i1, out);
+}
+RIMU_ALLAN_CLONES
+void sumSq2x2(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
+  sumSqBody<2, 2>(x, m, i0, i1, out);
+}
+RIMU_ALLAN_CLONES
+void sumSq3x4(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
+  sumSqBody<4, 3>(x, m, i0, i1, out);
+}
+RIMU_ALLAN_CLONES
+void sumSq3x2(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
+  sumSqBody<2, 3>(x, m, i0, i1, out);
+}
+
 // Sum of D2(i) over [i0, i1) (the start of a running MDEV sum).
 RIMU_ALLAN_CLONES
 double sumD2(const double* x, int64_t m, int64_t i0, int64_t i1) {
@@ -328,8 +423,16 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
     }
     for (int64_t i0 = begin; i0 < end; i0 += kBlock) {
       const int64_t i1 = std::min(end, i0 + kBlock);
+      // Lanes whose current segment covers the whole block go through the
+      // multi-factor kernels, four (or two) at a time; the rest one by one.
+      Lane* full[kGroup];
+      int nfull = 0;
       for (size_t l = g0 + (part + parts - g0 % parts) % parts; l < g1; l += parts) {
         Lane& ln = lanes[l];
+        if (ln.cur < ln.segs.size() && ln.segs[ln.cur].s <= i0 && ln.segs[ln.cur].e >= i1) {
+          full[nfull++] = &ln;
+          continue;
+        }
         while (ln.cur < ln.segs.size()) {
           const Seg& sg = ln.segs[ln.cur];
           if (sg.s >= i1) break;
@@ -342,6 +445,35 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
           }
         }
       }
+      int f = 0;
+      for (; f + 4 <= nfull; f += 4) {
+        const int64_t ms[4] = {full[f]->m, full[f + 1]->m, full[f + 2]->m, full[f + 3]->m};
+        double out[4];
+        if (order == 2) {
+          sumSq2x4(x, ms, i0, i1, out);
+        } else {
+          sumSq3x4(x, ms, i0, i1, out);
+        }
+        for (int q = 0; q < 4; ++q) full[f + q]->sum += out[q];
+      }
+      if (f + 2 <= nfull) {
+        const int64_t ms[2] = {full[f]->m, full[f + 1]->m};
+        double out[2];
+        if (order == 2) {
+          sumSq2x2(x, ms, i0, i1, out);
+        } else {
+          sumSq3x2(x, ms, i0, i1, out);
+        }
+        full[f]->sum += out[0];
+        full[f + 1]->sum += out[1];
+        f += 2;
+      }
+      if (f < nfull) {
+        Lane& ln = *full[f];
+        ln.sum += order == 2 ? sumSq2(x, ln.m, i0, i1) : sumSq3(x, ln.m, i0, i1);
+      }
+      for (int q = 0; q < nfull; ++q)
+        if (full[q]->segs[full[q]->cur].e == i1) ++full[q]->cur;
     }
   }
 }
@@ -816,6 +948,19 @@ Result<DevResult> hadamardNonOverlapping(const Phase& phase, const TauSpec& taus
 double sumSquaredDifferences(const double* x, int64_t m, int64_t i0, int64_t i1, int order) {
   if (i1 <= i0) return 0;
   return order == 3 ? sumSq3(x, m, i0, i1) : sumSq2(x, m, i0, i1);
+}
+
+void sumSquaredDifferencesMulti(const double* x, const int64_t* m, int count, int64_t i0,
+                                int64_t i1, int order, double* out) {
+  if (i1 <= i0) {
+    std::fill(out, out + count, 0.0);
+    return;
+  }
+  if (count == 4) {
+    order == 3 ? sumSq3x4(x, m, i0, i1, out) : sumSq2x4(x, m, i0, i1, out);
+  } else {
+    order == 3 ? sumSq3x2(x, m, i0, i1, out) : sumSq2x2(x, m, i0, i1, out);
+  }
 }
 
 }  // namespace detail

@@ -216,6 +216,12 @@ Result<DevResult> hadamardNonOverlapping(const Phase& phase, const TauSpec& taus
 // Sum of D2(i)^2 (order 2) or D3(i)^2 (order 3) over i in [i0, i1) for lag m,
 // the vectorised inner loop (exposed for tests and benchmarks).
 double sumSquaredDifferences(const double* x, int64_t m, int64_t i0, int64_t i1, int order);
+
+// The fused pass's kernel for several factors over the same term starts:
+// out[q] = sumSquaredDifferences(x, m[q], i0, i1, order) bit for bit, q <
+// count, count 2 or 4 (exposed for tests).
+void sumSquaredDifferencesMulti(const double* x, const int64_t* m, int count, int64_t i0,
+                                int64_t i1, int order, double* out);
 }  // namespace detail
 
 }  // namespace rimu::allan

@@ -6,6 +6,7 @@
 #include <QTest>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -652,6 +653,39 @@ class TestDeviation : public QObject {
         }
       }
     }
+  }
+
+  // The fused pass's multi-factor kernel gives each factor the single-factor
+  // kernel's sum bit for bit (the CLI prints the shortest round trip of every
+  // deviation): every length 0..300 (all tail lengths), offsets, both orders.
+  void multiKernelEqualsSingle() {
+    Noise rng(11);
+    // Mixed signs and magnitudes, so that every subtraction rounds.
+    std::vector<double> x(2000);
+    for (auto& v : x) v = rng.normal() * std::exp(3 * rng.normal());
+    int compared = 0;
+    for (const int order : {2, 3}) {
+      for (const int count : {2, 4}) {
+        const int64_t sets[3][4] = {{1, 2, 4, 8}, {3, 17, 40, 100}, {64, 5, 128, 1}};
+        for (const auto& m : sets) {
+          for (const int64_t i0 : {0, 3, 8}) {
+            for (int64_t len = 0; len <= 300; ++len) {
+              double got[4] = {-1, -1, -1, -1};
+              detail::sumSquaredDifferencesMulti(x.data(), m, count, i0, i0 + len, order, got);
+              for (int q = 0; q < count; ++q) {
+                const double want = detail::sumSquaredDifferences(x.data(), m[q], i0, i0 + len, order);
+                if (std::memcmp(&got[q], &want, sizeof want) != 0)
+                  QFAIL(qPrintable(QString("order %1 m %2 i0 %3 len %4: %5 vs %6")
+                                       .arg(order).arg(m[q]).arg(i0).arg(len)
+                                       .arg(got[q], 0, 'g', 17).arg(want, 0, 'g', 17)));
+                ++compared;
+              }
+            }
+          }
+        }
+      }
+    }
+    QCOMPARE(compared, 2 * (2 + 4) * 3 * 3 * 301);
   }
 
   void badInput() {
