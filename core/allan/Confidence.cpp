@@ -467,7 +467,7 @@ void productRows(const double* z, int64_t rows, const double* m0, const double* 
   store4(num1, n1);
 }
 
-void lag1Batch(IdJob* jobs, int count, int d) {
+void lag1Batch(IdJob* jobs, int count, int d, std::vector<double>& rowsBuffer) {
   int64_t L[kBatch] = {}, m[kBatch] = {}, lmin = std::numeric_limits<int64_t>::max();
   const double* src[kBatch] = {};
   for (int q = 0; q < kBatch; ++q) {
@@ -482,7 +482,6 @@ void lag1Batch(IdJob* jobs, int count, int d) {
   // loop, and read again by the second from this thread's buffer (at most
   // kBatch 2^18 doubles, kept for the next call): reading x twice costs more
   // than the arithmetic. One tau (from a compact copy): gathered twice in small blocks.
-  static thread_local std::vector<double> rowsBuffer;
   double small[(kChunk + 2) * kBatch];
   const bool keep = count > 1;
   if (keep && rowsBuffer.size() < static_cast<size_t>(lmin * kBatch))
@@ -625,8 +624,101 @@ void boundPoint(DevPoint& p, const EstimatorShape& e, int64_t n_fallback, double
 
 }  // namespace
 
+namespace {
+
+// The lag-1 method's common case (lag1Batch, lag1Single) for every point's m:
+// taus of equal record lengths four at a time; jobs[i].done = false where the
+// B1 fallback or identifyNoiseImpl's general path must decide.
+std::vector<IdJob> batchJobs(const std::vector<int64_t>& ms, const double* x_phase,
+                             int64_t n_phase, int d, unsigned threads, NoiseIdScratch& scratch) {
+  std::vector<IdJob> jobs(ms.size());
+  if (x_phase == nullptr || n_phase < 2) return jobs;
+  std::vector<double>& base = scratch.base;  // x[k mb], k <= (n_phase - 1) / mb: the records that start at 0
+  std::vector<size_t> todo;
+  int64_t mb = 0;
+  for (size_t i = 0; i < ms.size(); ++i) {
+    const int64_t m = ms[i];
+    if (m < 1) continue;
+    const int64_t total = (n_phase - 1) / m + 1;
+    const int64_t take = std::min(total, kMaxIdPoints);
+    if (take < 30) continue;  // the B1 fallback's region (identifyNoiseImpl)
+    IdJob& j = jobs[i];
+    j.m = m;
+    j.take = take;
+    j.src = x_phase + ((total - take) / 2) * m;
+    j.stride = m;
+    // A whole record (take == total) decimated at a multiple of an earlier
+    // whole record's m: read from that one's copy, which is far smaller than
+    // x (one cache line of x per point for m >= 8 otherwise).
+    if (take == total && (mb == 0 || m % mb == 0) && m >= 8) {
+      if (mb == 0) {
+        mb = m;
+        base.resize(static_cast<size_t>(total));
+        for (int64_t k = 0; k < total; ++k) base[static_cast<size_t>(k)] = x_phase[k * m];
+      }
+      j.src = base.data();
+      j.stride = m / mb;
+    }
+    todo.push_back(i);
+  }
+  // Tasks: runs of up to kBatch jobs of the same record length.
+  std::stable_sort(todo.begin(), todo.end(),
+                   [&](size_t u, size_t v) { return jobs[u].take > jobs[v].take; });
+  std::vector<std::pair<size_t, int>> tasks;  // (first index in todo, count)
+  for (size_t t = 0; t < todo.size();) {
+    int c = 1;
+    while (c < kBatch && t + static_cast<size_t>(c) < todo.size() &&
+           jobs[todo[t + static_cast<size_t>(c)]].take == jobs[todo[t]].take)
+      ++c;
+    tasks.emplace_back(t, c);
+    t += static_cast<size_t>(c);
+  }
+  auto run = [&](size_t t) {
+    IdJob group[kBatch];
+    const auto [t0, count] = tasks[t];
+    for (int q = 0; q < count; ++q) group[q] = jobs[todo[t0 + static_cast<size_t>(q)]];
+    if (count == 1)
+      lag1Single(group[0], d);
+    else
+      lag1Batch(group, count, d, scratch.rows);
+    for (int q = 0; q < count; ++q) jobs[todo[t0 + static_cast<size_t>(q)]] = group[q];
+  };
+  // The calling thread takes the tasks of several taus (their row buffer
+  // is this thread's, kept from call to call); every thread takes the single
+  // taus from a shared counter.
+  std::atomic<size_t> next{0};
+  auto singles = [&]() {
+    for (size_t t = next++; t < tasks.size(); t = next++)
+      if (tasks[t].second == 1) run(t);
+  };
+  threads = static_cast<unsigned>(std::min<size_t>(std::max(threads, 1u), tasks.size()));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(singles);
+  for (size_t t = 0; t < tasks.size(); ++t)
+    if (tasks[t].second > 1) run(t);
+  singles();
+  for (auto& t : pool) t.join();
+  return jobs;
+}
+
+}  // namespace
+
+std::vector<NoiseId> identifyNoiseLag1(DevType type, const std::vector<int64_t>& m,
+                                       const double* x_phase, int64_t n_phase, unsigned threads,
+                                       NoiseIdScratch* scratch) {
+  const int d = std::clamp(shapeOf(type).d, 1, 3);
+  // This thread's scratch, kept from call to call, unless the caller lends one.
+  static thread_local NoiseIdScratch own;
+  const std::vector<IdJob> jobs =
+      batchJobs(m, x_phase, n_phase, d, threads, scratch ? *scratch : own);
+  std::vector<NoiseId> out(jobs.size());
+  for (size_t i = 0; i < jobs.size(); ++i)
+    out[i] = NoiseId{jobs[i].done, jobs[i].identified, jobs[i].alpha};
+  return out;
+}
+
 void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double confidence,
-                    unsigned threads) {
+                    unsigned threads, const std::vector<NoiseId>* lag1) {
   const EstimatorShape e = shapeOf(r.type);
   r.confidence = confidence;
   // Only a point without terms needs the count of finite phase points.
@@ -634,77 +726,14 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
   if (std::any_of(r.points.begin(), r.points.end(), [](const DevPoint& p) { return p.n == 0; }))
     for (int64_t i = 0; x_phase && i < n_phase; ++i)
       if (std::isfinite(x_phase[i])) ++finite;
-  // The lag-1 method's common case (lag1Batch), taus of equal record lengths
-  // four at a time; the rest below.
-  const int d = std::clamp(e.d, 1, 3);
-  std::vector<IdJob> jobs(r.points.size());
-  std::vector<double> base;  // x[k mb], k <= (n_phase - 1) / mb: the records that start at 0
-  if (x_phase != nullptr && n_phase >= 2) {
-    std::vector<size_t> todo;
-    int64_t mb = 0;
-    for (size_t i = 0; i < r.points.size(); ++i) {
-      const int64_t m = r.points[i].m;
-      if (m < 1) continue;
-      const int64_t total = (n_phase - 1) / m + 1;
-      const int64_t take = std::min(total, kMaxIdPoints);
-      if (take < 30) continue;  // the B1 fallback's region (identifyNoiseImpl)
-      IdJob& j = jobs[i];
-      j.m = m;
-      j.take = take;
-      j.src = x_phase + ((total - take) / 2) * m;
-      j.stride = m;
-      // A whole record (take == total) decimated at a multiple of an earlier
-      // whole record's m: read from that one's copy, which is far smaller than
-      // x (one cache line of x per point for m >= 8 otherwise).
-      if (take == total && (mb == 0 || m % mb == 0) && m >= 8) {
-        if (mb == 0) {
-          mb = m;
-          base.resize(static_cast<size_t>(total));
-          for (int64_t k = 0; k < total; ++k) base[static_cast<size_t>(k)] = x_phase[k * m];
-        }
-        j.src = base.data();
-        j.stride = m / mb;
-      }
-      todo.push_back(i);
-    }
-    // Tasks: runs of up to kBatch jobs of the same record length.
-    std::stable_sort(todo.begin(), todo.end(),
-                     [&](size_t u, size_t v) { return jobs[u].take > jobs[v].take; });
-    std::vector<std::pair<size_t, int>> tasks;  // (first index in todo, count)
-    for (size_t t = 0; t < todo.size();) {
-      int c = 1;
-      while (c < kBatch && t + static_cast<size_t>(c) < todo.size() &&
-             jobs[todo[t + static_cast<size_t>(c)]].take == jobs[todo[t]].take)
-        ++c;
-      tasks.emplace_back(t, c);
-      t += static_cast<size_t>(c);
-    }
-    auto run = [&](size_t t) {
-      IdJob group[kBatch];
-      const auto [t0, count] = tasks[t];
-      for (int q = 0; q < count; ++q) group[q] = jobs[todo[t0 + static_cast<size_t>(q)]];
-      if (count == 1)
-        lag1Single(group[0], d);
-      else
-        lag1Batch(group, count, d);
-      for (int q = 0; q < count; ++q) jobs[todo[t0 + static_cast<size_t>(q)]] = group[q];
-    };
-    // The calling thread takes the tasks of several taus (their row buffer
-    // is this thread's, kept from call to call); every thread takes the single
-    // taus from a shared counter.
-    std::atomic<size_t> next{0};
-    auto singles = [&]() {
-      for (size_t t = next++; t < tasks.size(); t = next++)
-        if (tasks[t].second == 1) run(t);
-    };
-    threads = static_cast<unsigned>(std::min<size_t>(std::max(threads, 1u), tasks.size()));
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(singles);
-    for (size_t t = 0; t < tasks.size(); ++t)
-      if (tasks[t].second > 1) run(t);
-    singles();
-    for (auto& t : pool) t.join();
+  std::vector<NoiseId> ids;
+  if (lag1 == nullptr || lag1->size() != r.points.size()) {
+    std::vector<int64_t> ms(r.points.size());
+    for (size_t i = 0; i < ms.size(); ++i) ms[i] = r.points[i].m;
+    ids = identifyNoiseLag1(r.type, ms, x_phase, n_phase, threads);
+    lag1 = &ids;
   }
+  const std::vector<NoiseId>& jobs = *lag1;
   // The B1 fallback needs the Allan variance at the point's m in phase units
   // (tau0 = 1); for ADEV/OADEV it is the point's own deviation, already known.
   const bool allan = r.type == DevType::OADEV || r.type == DevType::ADEV;
@@ -718,7 +747,7 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
   for (size_t i = 0; i < r.points.size(); ++i) {
     DevPoint& p = r.points[i];
     bool ok = jobs[i].identified;
-    if (jobs[i].done) {
+    if (jobs[i].decided) {
       p.alpha = jobs[i].alpha;
     } else {
       const double hint = allan ? p.dev * p.dev * r.tau0_s * r.tau0_s : kNaN;

@@ -122,8 +122,34 @@ void chi2Bounds(double dev, double edf, double confidence, double* lo, double* h
 // Points with n == 0 use the number of finite phase points.
 // `threads` > 1 identifies the noise of several taus at once on that many
 // threads (the same results: every tau's computation is the same).
+// `lag1` (optional): identifyNoiseLag1's result for these points, computed
+// beforehand (e.g. beside the deviation's sums); otherwise computed here.
+struct NoiseId;
 void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase,
-                    double confidence = 0.683, unsigned threads = 1);
+                    double confidence = 0.683, unsigned threads = 1,
+                    const std::vector<NoiseId>* lag1 = nullptr);
+
+// The part of fillConfidence's noise identification that needs only the
+// phase and each point's m (not its deviation): the lag-1 method where it
+// decides (decided = true: alpha, identified as identifyNoise gives them);
+// decided = false leaves the point to fillConfidence (the B1 fallback for
+// fewer than 30 decimated points, records with gaps, a third difference).
+// type gives the difference order d (2 Allan family, 3 Hadamard).
+struct NoiseId {
+  bool decided = false;
+  bool identified = false;
+  int alpha = 0;
+};
+// The memory the identification works in (the interleaved rows of the
+// batched records, the compact copy of a decimated record: a few MB for long
+// records). Without one the calling thread's own, kept from call to call; a
+// short-lived thread should borrow a long-lived one's (fresh pages cost).
+struct NoiseIdScratch {
+  std::vector<double> rows, base;
+};
+std::vector<NoiseId> identifyNoiseLag1(DevType type, const std::vector<int64_t>& m,
+                                       const double* x_phase, int64_t n_phase,
+                                       unsigned threads = 1, NoiseIdScratch* scratch = nullptr);
 
 // As fillConfidence with a given alpha per point (e.g. Stable32's own); the N
 // comes from point.n as above, or from r.samples + 1 - r.gaps when n == 0.

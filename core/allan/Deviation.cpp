@@ -552,8 +552,24 @@ void onThreads(unsigned threads, const Fn& fn) {
   for (auto& t : pool) t.join();
 }
 
+// Joins a thread when it goes out of scope (also on an exception).
+struct Joined {
+  std::thread t;
+  Joined() = default;
+  Joined(const Joined&) = delete;
+  Joined& operator=(const Joined&) = delete;
+  ~Joined() {
+    if (t.joinable()) t.join();
+  }
+};
+
+// `beside` (optional) runs on a thread of its own while the sums are formed,
+// with the m of the points the result will have (in order); the sums then
+// use one thread fewer.
+using Beside = std::function<void(const std::vector<int64_t>& point_m)>;
+
 Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& taus,
-                          unsigned threads = 1) {
+                          unsigned threads = 1, const Beside* beside = nullptr) {
   auto factors = factorsFor(taus, p.samples, p.tau0_s, est);
   if (!factors) return factors.error();
   DevResult r;
@@ -571,6 +587,14 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
     lanes[k].n = countTerms(lanes[k].segs, est, ms[k]);
   }
   const double* x = p.x.data();
+  std::vector<int64_t> point_m;
+  Joined side;
+  if (beside != nullptr) {
+    for (const auto& ln : lanes)
+      if (ln.n >= 1) point_m.push_back(ln.m);
+    side.t = std::thread([beside, &point_m] { (*beside)(point_m); });
+    threads = threads > 1 ? threads - 1 : 1;
+  }
   threads = static_cast<unsigned>(std::clamp<size_t>(threads, 1, std::max<size_t>(lanes.size(), 1)));
   if (est == Est::OADEV || est == Est::OHDEV) {
     const int order = est == Est::OADEV ? 2 : 3;
@@ -593,6 +617,7 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
       }
     });
   }
+  if (side.t.joinable()) side.t.join();
   for (const auto& ln : lanes) {
     if (ln.n < 1) continue;  // no valid term (gaps)
     const double tau = static_cast<double>(ln.m) * p.tau0_s;
@@ -842,6 +867,27 @@ Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phas
 
 Result<DevResult> deviation(const Phase& phase, const DeviationOptions& options) {
   const unsigned threads = threadsOf(options.threads);
+  if (threads >= 2 && options.confidence > 0) {
+    // The lag-1 noise identification needs only the phase and the points'
+    // m: it runs on one thread while the others form the sums (which are
+    // bound by memory bandwidth, the identification by latency), and
+    // fillConfidence then only adds the B1 fallbacks and the bounds.
+    std::vector<NoiseId> ids;
+    const double* x = phase.x.data();
+    const auto n = static_cast<int64_t>(phase.x.size());
+    // The side thread is new for every call: it borrows this thread's scratch
+    // (by pointer: a thread_local named inside the lambda would be the side
+    // thread's own, fresh every time).
+    static thread_local NoiseIdScratch scratch;
+    NoiseIdScratch* const lent = &scratch;
+    const Beside side = [&ids, &options, x, n, lent](const std::vector<int64_t>& point_m) {
+      ids = identifyNoiseLag1(options.type, point_m, x, n, 1, lent);
+    };
+    auto r = compute(phase, estOf(options.type), options.type, options.taus, threads, &side);
+    if (!r) return r;
+    fillConfidence(*r, x, n, options.confidence, threads, &ids);
+    return r;
+  }
   auto r = compute(phase, estOf(options.type), options.type, options.taus, threads);
   if (!r) return r;
   attachConfidence(*r, phase, options.confidence, threads);
