@@ -533,40 +533,71 @@ void lag1Batch(IdJob* jobs, int count, int d, std::vector<double>& rowsBuffer) {
   }
 }
 
-// One tau: both difference orders in one walk of its record (six chains).
-void lag1Single(IdJob& job, int d) {
-  const double* v = job.src;
-  const int64_t st = job.stride, n = job.take;
-  double s0 = 0, s1 = 0;
-  for (int64_t k = 0; k + 1 < n; ++k) {
-    s0 += v[k * st];
-    s1 += v[(k + 1) * st] - v[k * st];
+// P taus (records of any lengths), each walked as lag1Single walks it (the same
+// additions in the same order), the P records side by side over their common
+// length: P times the independent chains while the shortest lasts.
+template <int P>
+void lag1Walk(IdJob* jobs, int d) {
+  const double* v[P];
+  int64_t st[P], n[P];
+  double s0[P], s1[P];
+  int64_t common = std::numeric_limits<int64_t>::max();
+  for (int p = 0; p < P; ++p) {
+    v[p] = jobs[p].src;
+    st[p] = jobs[p].stride;
+    n[p] = jobs[p].take;
+    s0[p] = s1[p] = 0;
+    common = std::min(common, n[p]);
   }
-  s0 += v[(n - 1) * st];
-  if (!std::isfinite(s0) || !std::isfinite(s1)) return;  // the slow path
-  const double m0 = s0 / static_cast<double>(n), m1 = s1 / static_cast<double>(n - 1);
-  double den0 = 0, num0 = 0, den1 = 0, num1 = 0;
-  for (int64_t k = 0; k + 2 < n; ++k) {
-    const double z0 = v[k * st], z1 = v[(k + 1) * st], z2 = v[(k + 2) * st];
-    const double a0 = z0 - m0;
-    den0 += a0 * a0;
-    num0 += a0 * (z1 - m0);
-    const double a1 = (z1 - z0) - m1;
-    den1 += a1 * a1;
-    num1 += a1 * ((z2 - z1) - m1);
+  auto sums = [&](int p, int64_t k) {
+    s0[p] += v[p][k * st[p]];
+    s1[p] += v[p][(k + 1) * st[p]] - v[p][k * st[p]];
+  };
+  int64_t k = 0;
+  for (; k + 1 < common; ++k)
+    for (int p = 0; p < P; ++p) sums(p, k);
+  double m0[P], m1[P];
+  bool ok[P];
+  for (int p = 0; p < P; ++p) {
+    for (int64_t kk = k; kk + 1 < n[p]; ++kk) sums(p, kk);
+    s0[p] += v[p][(n[p] - 1) * st[p]];
+    ok[p] = std::isfinite(s0[p]) && std::isfinite(s1[p]);  // else the slow path
+    m0[p] = s0[p] / static_cast<double>(n[p]);
+    m1[p] = s1[p] / static_cast<double>(n[p] - 1);
   }
-  {  // k = n - 2: the last term of num0, the last of den1
-    const double z0 = v[(n - 2) * st], z1 = v[(n - 1) * st];
-    const double a0 = z0 - m0;
-    den0 += a0 * a0;
-    num0 += a0 * (z1 - m0);
-    const double a1 = (z1 - z0) - m1;
-    den1 += a1 * a1;
+  double den0[P], num0[P], den1[P], num1[P];
+  auto products = [&](int p, int64_t kk) {
+    const double z0 = v[p][kk * st[p]], z1 = v[p][(kk + 1) * st[p]], z2 = v[p][(kk + 2) * st[p]];
+    const double a0 = z0 - m0[p];
+    den0[p] += a0 * a0;
+    num0[p] += a0 * (z1 - m0[p]);
+    const double a1 = (z1 - z0) - m1[p];
+    den1[p] += a1 * a1;
+    num1[p] += a1 * ((z2 - z1) - m1[p]);
+  };
+  for (int p = 0; p < P; ++p) den0[p] = num0[p] = den1[p] = num1[p] = 0;
+  k = 0;
+  for (; k + 2 < common; ++k)
+    for (int p = 0; p < P; ++p) products(p, k);
+  for (int p = 0; p < P; ++p) {
+    if (!ok[p]) continue;
+    for (int64_t kk = k; kk + 2 < n[p]; ++kk) products(p, kk);
+    {  // k = n - 2: the last term of num0, the last of den1
+      const double z0 = v[p][(n[p] - 2) * st[p]], z1 = v[p][(n[p] - 1) * st[p]];
+      const double a0 = z0 - m0[p];
+      den0[p] += a0 * a0;
+      num0[p] += a0 * (z1 - m0[p]);
+      const double a1 = (z1 - z0) - m1[p];
+      den1[p] += a1 * a1;
+    }
+    const double a = v[p][(n[p] - 1) * st[p]] - m0[p];  // k = n - 1
+    den0[p] += a * a;
+    decide(jobs[p], den0[p], num0[p], den1[p], num1[p], d);
   }
-  const double a = v[(n - 1) * st] - m0;  // k = n - 1
-  den0 += a * a;
-  decide(job, den0, num0, den1, num1, d);
 }
+
+// One tau: both difference orders in one walk of its record (six chains).
+void lag1Single(IdJob& job, int d) { lag1Walk<1>(&job, d); }
 
 }  // namespace
 
@@ -677,19 +708,28 @@ std::vector<IdJob> batchJobs(const std::vector<int64_t>& ms, const double* x_pha
     IdJob group[kBatch];
     const auto [t0, count] = tasks[t];
     for (int q = 0; q < count; ++q) group[q] = jobs[todo[t0 + static_cast<size_t>(q)]];
-    if (count == 1)
-      lag1Single(group[0], d);
-    else
-      lag1Batch(group, count, d, scratch.rows);
+    lag1Batch(group, count, d, scratch.rows);
     for (int q = 0; q < count; ++q) jobs[todo[t0 + static_cast<size_t>(q)]] = group[q];
   };
   // The calling thread takes the tasks of several taus (their row buffer
   // is this thread's, kept from call to call); every thread takes the single
   // taus from a shared counter.
+  // Single taus go in pairs (lag1Walk<2>): the longest with the next.
+  std::vector<size_t> single;
+  for (size_t t = 0; t < tasks.size(); ++t)
+    if (tasks[t].second == 1) single.push_back(todo[tasks[t].first]);
   std::atomic<size_t> next{0};
   auto singles = [&]() {
-    for (size_t t = next++; t < tasks.size(); t = next++)
-      if (tasks[t].second == 1) run(t);
+    for (size_t u = 2 * next++; u < single.size(); u = 2 * next++) {
+      if (u + 1 < single.size()) {
+        IdJob pair[2] = {jobs[single[u]], jobs[single[u + 1]]};
+        lag1Walk<2>(pair, d);
+        jobs[single[u]] = pair[0];
+        jobs[single[u + 1]] = pair[1];
+      } else {
+        lag1Single(jobs[single[u]], d);
+      }
+    }
   };
   threads = static_cast<unsigned>(std::min<size_t>(std::max(threads, 1u), tasks.size()));
   std::vector<std::thread> pool;
