@@ -127,6 +127,24 @@ void BM_One(benchmark::State& state, DevType t) {
   report(state, 1);
 }
 
+// What rimu.allan does by default on one channel (issue 23): the phase, the
+// deviations and the confidence intervals (noise identification, edf, chi2
+// bounds), with `threads` = the argument (2: the noise identification beside
+// the sums). Wall time: run with --samples=1800000 for the Python benchmark's
+// 1.8 M-sample channel.
+void BM_OneWithConfidence(benchmark::State& state) {
+  const Data& d = data();
+  Phase p;
+  DeviationOptions o = octave(DevType::OADEV, 0.683);
+  o.threads = static_cast<unsigned>(state.range(0));
+  for (auto _ : state) {
+    if (!toPhase(d.channels[0], InputKind::Rate, kTau0, p)) state.SkipWithError("toPhase");
+    auto r = deviation(p, o);
+    benchmark::DoNotOptimize(r->points.data());
+  }
+  report(state, 1);
+}
+
 // Building the phase alone (mean + cumulative sum).
 void BM_Phase(benchmark::State& state) {
   const Data& d = data();
@@ -164,6 +182,7 @@ BENCHMARK_CAPTURE(BM_Many, oadev, DevType::OADEV)
 BENCHMARK_CAPTURE(BM_One, oadev, DevType::OADEV)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OneUnfused)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_Phase)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OneWithConfidence)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK_CAPTURE(BM_One, adev, DevType::ADEV)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_One, mdev, DevType::MDEV)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_One, ohdev, DevType::OHDEV)->Unit(benchmark::kMillisecond);

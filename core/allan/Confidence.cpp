@@ -412,9 +412,12 @@ void decide(IdJob& job, double den0, double num0, double den1, double num1, int 
 typedef double V4 __attribute__((vector_size(32)));
 static_assert(kBatch == 4);
 
-// (By reference: a vector passed by value would change the ABI between clones.)
-inline void load4(V4& v, const double* p) { __builtin_memcpy(&v, p, sizeof v); }
-inline void store4(double* p, const V4& v) { __builtin_memcpy(p, &v, sizeof v); }
+// Unaligned access to four doubles as one vector (the macros keep the
+// vectors in registers: helper functions taking them by reference made
+// the link-time-optimised build keep them on the stack).
+typedef double V4u __attribute__((vector_size(32), aligned(8), may_alias));
+#define RIMU_LOAD4(p) (*reinterpret_cast<const V4u*>(p))
+#define RIMU_STORE4(p, v) (*reinterpret_cast<V4u*>(p) = (v))
 
 #if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
 // AVX2 has no FMA: the same roundings as the baseline build.
@@ -425,35 +428,24 @@ inline void store4(double* p, const V4& v) { __builtin_memcpy(p, &v, sizeof v); 
 
 RIMU_ID_CLONES
 void sumRows(const double* z, int64_t rows, double* s0, double* s1) {
-  V4 a, b;
-  load4(a, s0);
-  load4(b, s1);
+  V4 a = RIMU_LOAD4(s0), b = RIMU_LOAD4(s1);
   for (int64_t k = 0; k < rows; ++k) {
-    V4 r, r1;
-    load4(r, z + k * kBatch);
-    load4(r1, z + (k + 1) * kBatch);
+    const V4 r = RIMU_LOAD4(z + k * kBatch), r1 = RIMU_LOAD4(z + (k + 1) * kBatch);
     a += r;
     b += r1 - r;
   }
-  store4(s0, a);
-  store4(s1, b);
+  RIMU_STORE4(s0, a);
+  RIMU_STORE4(s1, b);
 }
 
 RIMU_ID_CLONES
 void productRows(const double* z, int64_t rows, const double* m0, const double* m1, double* den0,
                  double* num0, double* den1, double* num1) {
-  V4 d0, n0, d1, n1, mu0, mu1;
-  load4(d0, den0);
-  load4(n0, num0);
-  load4(d1, den1);
-  load4(n1, num1);
-  load4(mu0, m0);
-  load4(mu1, m1);
+  V4 d0 = RIMU_LOAD4(den0), n0 = RIMU_LOAD4(num0), d1 = RIMU_LOAD4(den1), n1 = RIMU_LOAD4(num1);
+  const V4 mu0 = RIMU_LOAD4(m0), mu1 = RIMU_LOAD4(m1);
   for (int64_t k = 0; k < rows; ++k) {
-    V4 r, r1, r2;
-    load4(r, z + k * kBatch);
-    load4(r1, z + (k + 1) * kBatch);
-    load4(r2, z + (k + 2) * kBatch);
+    const V4 r = RIMU_LOAD4(z + k * kBatch), r1 = RIMU_LOAD4(z + (k + 1) * kBatch),
+             r2 = RIMU_LOAD4(z + (k + 2) * kBatch);
     const V4 a0 = r - mu0;
     d0 += a0 * a0;
     n0 += a0 * (r1 - mu0);
@@ -461,11 +453,13 @@ void productRows(const double* z, int64_t rows, const double* m0, const double* 
     d1 += a1 * a1;
     n1 += a1 * ((r2 - r1) - mu1);
   }
-  store4(den0, d0);
-  store4(num0, n0);
-  store4(den1, d1);
-  store4(num1, n1);
+  RIMU_STORE4(den0, d0);
+  RIMU_STORE4(num0, n0);
+  RIMU_STORE4(den1, d1);
+  RIMU_STORE4(num1, n1);
 }
+#undef RIMU_LOAD4
+#undef RIMU_STORE4
 
 void lag1Batch(IdJob* jobs, int count, int d, std::vector<double>& rowsBuffer) {
   int64_t L[kBatch] = {}, m[kBatch] = {}, lmin = std::numeric_limits<int64_t>::max();

@@ -295,8 +295,10 @@ double sumSq3(const double* x, int64_t m, int64_t i0, int64_t i1) {
 // would.
 typedef double V8 __attribute__((vector_size(64)));
 
-// (By reference: a vector passed by value would change the ABI between clones.)
-inline void load8(V8& v, const double* p) { __builtin_memcpy(&v, p, sizeof v); }
+// Unaligned loads of eight doubles as one vector (a macro keeps the vectors
+// in registers in every build, the link-time-optimised one included).
+typedef double V8u __attribute__((vector_size(64), aligned(8), may_alias));
+#define RIMU_LOAD8(p) (*reinterpret_cast<const V8u*>(p))
 
 template <int L, int Order>
 __attribute__((always_inline)) inline void sumSqBody(const double* x, const int64_t* m,
@@ -318,19 +320,15 @@ __attribute__((always_inline)) inline void sumSqBody(const double* x, const int6
   for (; k + kLanes <= n; k += kLanes) {
 #pragma GCC unroll 2
     for (int h = 0; h < 2; ++h) {
-      V8 va;
-      load8(va, a + k + 8 * h);
+      const V8 va = RIMU_LOAD8(a + k + 8 * h);
 #pragma GCC unroll 4
       for (int q = 0; q < L; ++q) {
-        V8 vb, vc;
-        load8(vb, b[q] + k + 8 * h);
-        load8(vc, c[q] + k + 8 * h);
+        const V8 vb = RIMU_LOAD8(b[q] + k + 8 * h), vc = RIMU_LOAD8(c[q] + k + 8 * h);
         V8 d;
         if constexpr (Order == 2) {
           d = (vc - vb) - (vb - va);
         } else {
-          V8 ve;
-          load8(ve, e[q] + k + 8 * h);
+          const V8 ve = RIMU_LOAD8(e[q] + k + 8 * h);
           const V8 u1 = vb - va;
           const V8 u2 = vc - vb;
           const V8 u3 = ve - vc;
@@ -360,6 +358,8 @@ __attribute__((always_inline)) inline void sumSqBody(const double* x, const int6
     out[q] = addAll(part) + t;
   }
 }
+
+#undef RIMU_LOAD8
 
 RIMU_ALLAN_CLONES
 void sumSq2x4(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
