@@ -61,9 +61,11 @@
 // still in L1/L2 when the next factor needs them and each cache line of x
 // comes from DRAM about once per group and stream instead of three times per
 // tau. The inner loop is a plain indexed loop over contiguous doubles with
-// eight independent partial sums (the compiler vectorises it at -O2 without
+// sixteen independent partial sums (the compiler vectorises it at -O2 without
 // reassociation flags), block partial sums are added into the total
-// (pairwise-like rounding).
+// (pairwise-like rounding). Factors whose valid terms cover a whole block are
+// summed four at a time in one loop (the same arithmetic per factor, their
+// chains of additions side by side).
 //
 // Gaps (NaN). A missing rate/increment sample k makes every term whose
 // samples window contains k invalid (the integral across it is unknown);
@@ -168,11 +170,13 @@ struct DeviationOptions {
   // Confidence level for the chi-squared bounds (Confidence.h); 0 = do not
   // compute them (lo = hi = dev, edf = 0).
   double confidence = 0.683;
-  // Threads over the taus of this one deviation (0 = all cores): the lanes of
-  // the fused pass, the per-tau sums of the other estimators and the noise
-  // identification are shared out; every tau's arithmetic is the same, so the
-  // results are bit for bit those of one thread. computeMany runs one channel
-  // per thread and leaves this at 1.
+  // Threads over the taus of this one deviation (0 = all cores): with a
+  // confidence level, one thread identifies the noise (the lag-1 method,
+  // Confidence.h identifyNoiseLag1) while the others form the sums (the lanes
+  // of the fused pass, the per-tau sums of the other estimators); without,
+  // all form the sums. Every tau's arithmetic is the same, so the results are
+  // bit for bit those of one thread. computeMany runs one channel per thread
+  // and leaves this at 1.
   unsigned threads = 1;
 };
 
