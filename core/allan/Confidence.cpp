@@ -686,14 +686,17 @@ std::vector<IdJob> batchJobs(const std::vector<int64_t>& ms, const double* x_pha
     }
     todo.push_back(i);
   }
-  // Tasks: runs of up to kBatch jobs of the same record length.
+  // Tasks: runs of up to kBatch jobs of similar record lengths (the shortest
+  // at least 3/4 of the longest: lag1Batch walks the common length together
+  // and each record's rest alone; e.g. m = 1, 2, 4 with 2^18 points and
+  // m = 8 with N/8 fill the four lanes).
   std::stable_sort(todo.begin(), todo.end(),
                    [&](size_t u, size_t v) { return jobs[u].take > jobs[v].take; });
   std::vector<std::pair<size_t, int>> tasks;  // (first index in todo, count)
   for (size_t t = 0; t < todo.size();) {
     int c = 1;
     while (c < kBatch && t + static_cast<size_t>(c) < todo.size() &&
-           jobs[todo[t + static_cast<size_t>(c)]].take == jobs[todo[t]].take)
+           4 * jobs[todo[t + static_cast<size_t>(c)]].take >= 3 * jobs[todo[t]].take)
       ++c;
     tasks.emplace_back(t, c);
     t += static_cast<size_t>(c);

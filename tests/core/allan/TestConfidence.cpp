@@ -569,7 +569,10 @@ class TestConfidence : public QObject {
       size_t n;
       int kind;  // 0 white FM + random walk, 1 white PM (rate = differences), 2 constant, 3 flicker-ish
     };
+    // 1.7 M: the m = 8 record (N/8 points) is identified in the same batch
+    // as the 2^18-point records of m = 1, 2, 4 (unequal lengths).
     const Case cases[] = {{"white FM + RW, 1.5 M", 1500000, 0},
+                          {"white FM + RW, 1.7 M", 1700000, 0},
                           {"white PM, 300 k", 300000, 1},
                           {"constant, 70 k", 70000, 2},
                           {"random walk heavy, 600 k", 600000, 3}};
