@@ -24,7 +24,12 @@ std::pair<formats::Format, formats::DecoderOptions> inputOptions(const std::stri
                                                                const std::string& csv_units,
                                                                int stim300_acc_range_g);
 
-inline void put3(Column<double>& v, const Vec3& a) { v.append(a.begin(), a.end()); }
+inline void put3(Column<double>& v, const Vec3& a) {
+  double* p = v.claim(3);
+  p[0] = a[0];
+  p[1] = a[1];
+  p[2] = a[2];
+}
 
 // Every frame kept, column by column (frame-major rows, so each append is contiguous).
 class Collector : public FrameSink {
@@ -86,7 +91,7 @@ class Collector : public FrameSink {
     put3(d.gyr, s.gyr);
     put3(d.acc, s.acc);
     put3(d.incl, s.incl);
-    d.temp.append(s.temp_degC.begin(), s.temp_degC.end());
+    std::copy(s.temp_degC.begin(), s.temp_degC.end(), d.temp.claim(s.temp_degC.size()));
     d.aux.push_back(s.aux);
     d.gyr_status.push_back(s.gyr_status);
     d.acc_status.push_back(s.acc_status);

@@ -91,6 +91,14 @@ class Column {
     stage_[staged_++] = v;
     if (staged_ == kStage) flush();
   }
+  // Room for n < kStage values, written by the caller through the pointer
+  // before the column is used again (one check for n values instead of n).
+  T* claim(size_t n) {
+    if (staged_ + n >= kStage) flush();
+    T* p = stage_ + staged_;
+    staged_ += n;
+    return p;
+  }
   template <class It>
   void append(It first, It last) {
     for (; first != last; ++first) push_back(static_cast<T>(*first));
