@@ -412,9 +412,7 @@ void decide(IdJob& job, double den0, double num0, double den1, double num1, int 
 typedef double V4 __attribute__((vector_size(32)));
 static_assert(kBatch == 4);
 
-// Unaligned access to four doubles as one vector (the macros keep the
-// vectors in registers: helper functions taking them by reference made
-// the link-time-optimised build keep them on the stack).
+// Unaligned access to four doubles as one vector.
 typedef double V4u __attribute__((vector_size(32), aligned(8), may_alias));
 #define RIMU_LOAD4(p) (*reinterpret_cast<const V4u*>(p))
 #define RIMU_STORE4(p, v) (*reinterpret_cast<V4u*>(p) = (v))

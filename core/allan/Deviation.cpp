@@ -289,14 +289,17 @@ double sumSq3(const double* x, int64_t m, int64_t i0, int64_t i1) {
 // sumSq2(x, m[q], i0, i1)), but the L chains of additions run side by side
 // instead of one after the other: the single kernel waits on its two vector
 // accumulators' latency, and x[i0 ..] is loaded once for all L.
+//
 // Eight doubles as one value (GCC/clang vector extension): element-wise
 // arithmetic, as wide as the clone's target allows (one AVX-512 register,
 // two AVX2 or four SSE2 ones); each element is computed as the scalar code
-// would.
+// would. With L = 4 the eight accumulators fill eight of AVX-512's 32
+// registers but all of AVX2's 16 (the compiler then keeps them on the
+// stack): fusedSums uses these kernels only where the CPU has AVX-512
+// (multiKernels()), the results being the same either way.
 typedef double V8 __attribute__((vector_size(64)));
 
-// Unaligned loads of eight doubles as one vector (a macro keeps the vectors
-// in registers in every build, the link-time-optimised one included).
+// Unaligned loads of eight doubles as one vector.
 typedef double V8u __attribute__((vector_size(64), aligned(8), may_alias));
 #define RIMU_LOAD8(p) (*reinterpret_cast<const V8u*>(p))
 
@@ -361,6 +364,15 @@ __attribute__((always_inline)) inline void sumSqBody(const double* x, const int6
 
 #undef RIMU_LOAD8
 
+bool multiKernels() {
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  return avx512;
+#else
+  return false;
+#endif
+}
+
 RIMU_ALLAN_CLONES
 void sumSq2x4(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
   sumSqBody<4, 2>(x, m, i0, i1, out);
@@ -413,6 +425,7 @@ constexpr size_t kGroup = 32;     // factors per pass over memory
 // blocks are those of all lanes, so a lane's sum does not depend on parts).
 void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part = 0,
                size_t parts = 1) {
+  const bool multi = multiKernels();
   for (size_t g0 = 0; g0 < lanes.size(); g0 += kGroup) {
     const size_t g1 = std::min(lanes.size(), g0 + kGroup);
     int64_t begin = std::numeric_limits<int64_t>::max(), end = 0;
@@ -429,7 +442,8 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
       int nfull = 0;
       for (size_t l = g0 + (part + parts - g0 % parts) % parts; l < g1; l += parts) {
         Lane& ln = lanes[l];
-        if (ln.cur < ln.segs.size() && ln.segs[ln.cur].s <= i0 && ln.segs[ln.cur].e >= i1) {
+        if (multi && ln.cur < ln.segs.size() && ln.segs[ln.cur].s <= i0 &&
+            ln.segs[ln.cur].e >= i1) {
           full[nfull++] = &ln;
           continue;
         }
