@@ -5,6 +5,7 @@
 #include <charconv>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <thread>
 
@@ -602,11 +603,18 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
   }
   const double* x = p.x.data();
   std::vector<int64_t> point_m;
+  std::exception_ptr side_error;  // e.g. bad_alloc on the side thread, rethrown here
   Joined side;
   if (beside != nullptr) {
     for (const auto& ln : lanes)
       if (ln.n >= 1) point_m.push_back(ln.m);
-    side.t = std::thread([beside, &point_m] { (*beside)(point_m); });
+    side.t = std::thread([beside, &point_m, &side_error] {
+      try {
+        (*beside)(point_m);
+      } catch (...) {
+        side_error = std::current_exception();
+      }
+    });
     threads = threads > 1 ? threads - 1 : 1;
   }
   threads = static_cast<unsigned>(std::clamp<size_t>(threads, 1, std::max<size_t>(lanes.size(), 1)));
@@ -632,6 +640,7 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
     });
   }
   if (side.t.joinable()) side.t.join();
+  if (side_error) std::rethrow_exception(side_error);
   for (const auto& ln : lanes) {
     if (ln.n < 1) continue;  // no valid term (gaps)
     const double tau = static_cast<double>(ln.m) * p.tau0_s;
