@@ -404,49 +404,62 @@ void decide(IdJob& job, double den0, double num0, double den1, double num1, int 
 }
 
 // The hot loops of lag1Batch over `rows` interleaved rows (one more, two
-// more rows are read), the accumulators in locals so that they stay in
-// registers: eight (sums) and sixteen (products) independent chains.
+// more rows are read). A row holds one value of each of the kBatch records,
+// so it is one four-double vector (GCC/clang vector extension): the records'
+// chains advance side by side, each element computed exactly as the scalar
+// code (no fused multiply-add in these targets), eight (sums) and sixteen
+// (products) independent chains in a few registers.
+typedef double V4 __attribute__((vector_size(32)));
+static_assert(kBatch == 4);
+
+// Unaligned access to four doubles as one vector.
+typedef double V4u __attribute__((vector_size(32), aligned(8), may_alias));
+#define RIMU_LOAD4(p) (*reinterpret_cast<const V4u*>(p))
+#define RIMU_STORE4(p, v) (*reinterpret_cast<V4u*>(p) = (v))
+
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+// AVX2 has no FMA: the same roundings as the baseline build.
+#define RIMU_ID_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RIMU_ID_CLONES
+#endif
+
+RIMU_ID_CLONES
 void sumRows(const double* z, int64_t rows, double* s0, double* s1) {
-  double a0 = s0[0], a1 = s0[1], a2 = s0[2], a3 = s0[3];
-  double b0 = s1[0], b1 = s1[1], b2 = s1[2], b3 = s1[3];
+  V4 a = RIMU_LOAD4(s0), b = RIMU_LOAD4(s1);
   for (int64_t k = 0; k < rows; ++k) {
-    const double* r = z + k * kBatch;
-    a0 += r[0];
-    a1 += r[1];
-    a2 += r[2];
-    a3 += r[3];
-    b0 += r[4] - r[0];
-    b1 += r[5] - r[1];
-    b2 += r[6] - r[2];
-    b3 += r[7] - r[3];
+    const V4 r = RIMU_LOAD4(z + k * kBatch), r1 = RIMU_LOAD4(z + (k + 1) * kBatch);
+    a += r;
+    b += r1 - r;
   }
-  s0[0] = a0, s0[1] = a1, s0[2] = a2, s0[3] = a3;
-  s1[0] = b0, s1[1] = b1, s1[2] = b2, s1[3] = b3;
+  RIMU_STORE4(s0, a);
+  RIMU_STORE4(s1, b);
 }
 
+RIMU_ID_CLONES
 void productRows(const double* z, int64_t rows, const double* m0, const double* m1, double* den0,
                  double* num0, double* den1, double* num1) {
-  double d0[kBatch], n0[kBatch], d1[kBatch], n1[kBatch], mu0[kBatch], mu1[kBatch];
-  for (int q = 0; q < kBatch; ++q) {
-    d0[q] = den0[q], n0[q] = num0[q], d1[q] = den1[q], n1[q] = num1[q];
-    mu0[q] = m0[q], mu1[q] = m1[q];
-  }
+  V4 d0 = RIMU_LOAD4(den0), n0 = RIMU_LOAD4(num0), d1 = RIMU_LOAD4(den1), n1 = RIMU_LOAD4(num1);
+  const V4 mu0 = RIMU_LOAD4(m0), mu1 = RIMU_LOAD4(m1);
   for (int64_t k = 0; k < rows; ++k) {
-    const double* r = z + k * kBatch;
-#pragma GCC unroll 4
-    for (int q = 0; q < kBatch; ++q) {
-      const double a0 = r[q] - mu0[q];
-      d0[q] += a0 * a0;
-      n0[q] += a0 * (r[q + kBatch] - mu0[q]);
-      const double a1 = (r[q + kBatch] - r[q]) - mu1[q];
-      d1[q] += a1 * a1;
-      n1[q] += a1 * ((r[q + 2 * kBatch] - r[q + kBatch]) - mu1[q]);
-    }
+    const V4 r = RIMU_LOAD4(z + k * kBatch), r1 = RIMU_LOAD4(z + (k + 1) * kBatch),
+             r2 = RIMU_LOAD4(z + (k + 2) * kBatch);
+    const V4 a0 = r - mu0;
+    d0 += a0 * a0;
+    n0 += a0 * (r1 - mu0);
+    const V4 a1 = (r1 - r) - mu1;
+    d1 += a1 * a1;
+    n1 += a1 * ((r2 - r1) - mu1);
   }
-  for (int q = 0; q < kBatch; ++q) den0[q] = d0[q], num0[q] = n0[q], den1[q] = d1[q], num1[q] = n1[q];
+  RIMU_STORE4(den0, d0);
+  RIMU_STORE4(num0, n0);
+  RIMU_STORE4(den1, d1);
+  RIMU_STORE4(num1, n1);
 }
+#undef RIMU_LOAD4
+#undef RIMU_STORE4
 
-void lag1Batch(IdJob* jobs, int count, int d) {
+void lag1Batch(IdJob* jobs, int count, int d, std::vector<double>& rowsBuffer) {
   int64_t L[kBatch] = {}, m[kBatch] = {}, lmin = std::numeric_limits<int64_t>::max();
   const double* src[kBatch] = {};
   for (int q = 0; q < kBatch; ++q) {
@@ -461,7 +474,6 @@ void lag1Batch(IdJob* jobs, int count, int d) {
   // loop, and read again by the second from this thread's buffer (at most
   // kBatch 2^18 doubles, kept for the next call): reading x twice costs more
   // than the arithmetic. One tau (from a compact copy): gathered twice in small blocks.
-  static thread_local std::vector<double> rowsBuffer;
   double small[(kChunk + 2) * kBatch];
   const bool keep = count > 1;
   if (keep && rowsBuffer.size() < static_cast<size_t>(lmin * kBatch))
@@ -513,40 +525,71 @@ void lag1Batch(IdJob* jobs, int count, int d) {
   }
 }
 
-// One tau: both difference orders in one walk of its record (six chains).
-void lag1Single(IdJob& job, int d) {
-  const double* v = job.src;
-  const int64_t st = job.stride, n = job.take;
-  double s0 = 0, s1 = 0;
-  for (int64_t k = 0; k + 1 < n; ++k) {
-    s0 += v[k * st];
-    s1 += v[(k + 1) * st] - v[k * st];
+// P taus (records of any lengths), each walked as lag1Single walks it (the same
+// additions in the same order), the P records side by side over their common
+// length: P times the independent chains while the shortest lasts.
+template <int P>
+void lag1Walk(IdJob* jobs, int d) {
+  const double* v[P];
+  int64_t st[P], n[P];
+  double s0[P], s1[P];
+  int64_t common = std::numeric_limits<int64_t>::max();
+  for (int p = 0; p < P; ++p) {
+    v[p] = jobs[p].src;
+    st[p] = jobs[p].stride;
+    n[p] = jobs[p].take;
+    s0[p] = s1[p] = 0;
+    common = std::min(common, n[p]);
   }
-  s0 += v[(n - 1) * st];
-  if (!std::isfinite(s0) || !std::isfinite(s1)) return;  // the slow path
-  const double m0 = s0 / static_cast<double>(n), m1 = s1 / static_cast<double>(n - 1);
-  double den0 = 0, num0 = 0, den1 = 0, num1 = 0;
-  for (int64_t k = 0; k + 2 < n; ++k) {
-    const double z0 = v[k * st], z1 = v[(k + 1) * st], z2 = v[(k + 2) * st];
-    const double a0 = z0 - m0;
-    den0 += a0 * a0;
-    num0 += a0 * (z1 - m0);
-    const double a1 = (z1 - z0) - m1;
-    den1 += a1 * a1;
-    num1 += a1 * ((z2 - z1) - m1);
+  auto sums = [&](int p, int64_t k) {
+    s0[p] += v[p][k * st[p]];
+    s1[p] += v[p][(k + 1) * st[p]] - v[p][k * st[p]];
+  };
+  int64_t k = 0;
+  for (; k + 1 < common; ++k)
+    for (int p = 0; p < P; ++p) sums(p, k);
+  double m0[P], m1[P];
+  bool ok[P];
+  for (int p = 0; p < P; ++p) {
+    for (int64_t kk = k; kk + 1 < n[p]; ++kk) sums(p, kk);
+    s0[p] += v[p][(n[p] - 1) * st[p]];
+    ok[p] = std::isfinite(s0[p]) && std::isfinite(s1[p]);  // else the slow path
+    m0[p] = s0[p] / static_cast<double>(n[p]);
+    m1[p] = s1[p] / static_cast<double>(n[p] - 1);
   }
-  {  // k = n - 2: the last term of num0, the last of den1
-    const double z0 = v[(n - 2) * st], z1 = v[(n - 1) * st];
-    const double a0 = z0 - m0;
-    den0 += a0 * a0;
-    num0 += a0 * (z1 - m0);
-    const double a1 = (z1 - z0) - m1;
-    den1 += a1 * a1;
+  double den0[P], num0[P], den1[P], num1[P];
+  auto products = [&](int p, int64_t kk) {
+    const double z0 = v[p][kk * st[p]], z1 = v[p][(kk + 1) * st[p]], z2 = v[p][(kk + 2) * st[p]];
+    const double a0 = z0 - m0[p];
+    den0[p] += a0 * a0;
+    num0[p] += a0 * (z1 - m0[p]);
+    const double a1 = (z1 - z0) - m1[p];
+    den1[p] += a1 * a1;
+    num1[p] += a1 * ((z2 - z1) - m1[p]);
+  };
+  for (int p = 0; p < P; ++p) den0[p] = num0[p] = den1[p] = num1[p] = 0;
+  k = 0;
+  for (; k + 2 < common; ++k)
+    for (int p = 0; p < P; ++p) products(p, k);
+  for (int p = 0; p < P; ++p) {
+    if (!ok[p]) continue;
+    for (int64_t kk = k; kk + 2 < n[p]; ++kk) products(p, kk);
+    {  // k = n - 2: the last term of num0, the last of den1
+      const double z0 = v[p][(n[p] - 2) * st[p]], z1 = v[p][(n[p] - 1) * st[p]];
+      const double a0 = z0 - m0[p];
+      den0[p] += a0 * a0;
+      num0[p] += a0 * (z1 - m0[p]);
+      const double a1 = (z1 - z0) - m1[p];
+      den1[p] += a1 * a1;
+    }
+    const double a = v[p][(n[p] - 1) * st[p]] - m0[p];  // k = n - 1
+    den0[p] += a * a;
+    decide(jobs[p], den0[p], num0[p], den1[p], num1[p], d);
   }
-  const double a = v[(n - 1) * st] - m0;  // k = n - 1
-  den0 += a * a;
-  decide(job, den0, num0, den1, num1, d);
 }
+
+// One tau: both difference orders in one walk of its record (six chains).
+void lag1Single(IdJob& job, int d) { lag1Walk<1>(&job, d); }
 
 }  // namespace
 
@@ -604,8 +647,113 @@ void boundPoint(DevPoint& p, const EstimatorShape& e, int64_t n_fallback, double
 
 }  // namespace
 
+namespace {
+
+// The lag-1 method's common case (lag1Batch, lag1Single) for every point's m:
+// taus of equal record lengths four at a time; jobs[i].done = false where the
+// B1 fallback or identifyNoiseImpl's general path must decide.
+std::vector<IdJob> batchJobs(const std::vector<int64_t>& ms, const double* x_phase,
+                             int64_t n_phase, int d, unsigned threads, NoiseIdScratch& scratch) {
+  std::vector<IdJob> jobs(ms.size());
+  if (x_phase == nullptr || n_phase < 2) return jobs;
+  std::vector<double>& base = scratch.base;  // x[k mb], k <= (n_phase - 1) / mb: the records that start at 0
+  std::vector<size_t> todo;
+  int64_t mb = 0;
+  for (size_t i = 0; i < ms.size(); ++i) {
+    const int64_t m = ms[i];
+    if (m < 1) continue;
+    const int64_t total = (n_phase - 1) / m + 1;
+    const int64_t take = std::min(total, kMaxIdPoints);
+    if (take < 30) continue;  // the B1 fallback's region (identifyNoiseImpl)
+    IdJob& j = jobs[i];
+    j.m = m;
+    j.take = take;
+    j.src = x_phase + ((total - take) / 2) * m;
+    j.stride = m;
+    // A whole record (take == total) decimated at a multiple of an earlier
+    // whole record's m: read from that one's copy, which is far smaller than
+    // x (one cache line of x per point for m >= 8 otherwise).
+    if (take == total && (mb == 0 || m % mb == 0) && m >= 8) {
+      if (mb == 0) {
+        mb = m;
+        base.resize(static_cast<size_t>(total));
+        for (int64_t k = 0; k < total; ++k) base[static_cast<size_t>(k)] = x_phase[k * m];
+      }
+      j.src = base.data();
+      j.stride = m / mb;
+    }
+    todo.push_back(i);
+  }
+  // Tasks: runs of up to kBatch jobs of similar record lengths (the shortest
+  // at least 3/4 of the longest: lag1Batch walks the common length together
+  // and each record's rest alone; e.g. m = 1, 2, 4 with 2^18 points and
+  // m = 8 with N/8 fill the four lanes).
+  std::stable_sort(todo.begin(), todo.end(),
+                   [&](size_t u, size_t v) { return jobs[u].take > jobs[v].take; });
+  std::vector<std::pair<size_t, int>> tasks;  // (first index in todo, count)
+  for (size_t t = 0; t < todo.size();) {
+    int c = 1;
+    while (c < kBatch && t + static_cast<size_t>(c) < todo.size() &&
+           4 * jobs[todo[t + static_cast<size_t>(c)]].take >= 3 * jobs[todo[t]].take)
+      ++c;
+    tasks.emplace_back(t, c);
+    t += static_cast<size_t>(c);
+  }
+  auto run = [&](size_t t) {
+    IdJob group[kBatch];
+    const auto [t0, count] = tasks[t];
+    for (int q = 0; q < count; ++q) group[q] = jobs[todo[t0 + static_cast<size_t>(q)]];
+    lag1Batch(group, count, d, scratch.rows);
+    for (int q = 0; q < count; ++q) jobs[todo[t0 + static_cast<size_t>(q)]] = group[q];
+  };
+  // The calling thread takes the tasks of several taus (their row buffer
+  // is this thread's, kept from call to call); every thread takes the single
+  // taus from a shared counter.
+  // Single taus go in pairs (lag1Walk<2>): the longest with the next.
+  std::vector<size_t> single;
+  for (size_t t = 0; t < tasks.size(); ++t)
+    if (tasks[t].second == 1) single.push_back(todo[tasks[t].first]);
+  std::atomic<size_t> next{0};
+  auto singles = [&]() {
+    for (size_t u = 2 * next++; u < single.size(); u = 2 * next++) {
+      if (u + 1 < single.size()) {
+        IdJob pair[2] = {jobs[single[u]], jobs[single[u + 1]]};
+        lag1Walk<2>(pair, d);
+        jobs[single[u]] = pair[0];
+        jobs[single[u + 1]] = pair[1];
+      } else {
+        lag1Single(jobs[single[u]], d);
+      }
+    }
+  };
+  threads = static_cast<unsigned>(std::min<size_t>(std::max(threads, 1u), tasks.size()));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(singles);
+  for (size_t t = 0; t < tasks.size(); ++t)
+    if (tasks[t].second > 1) run(t);
+  singles();
+  for (auto& t : pool) t.join();
+  return jobs;
+}
+
+}  // namespace
+
+std::vector<NoiseId> identifyNoiseLag1(DevType type, const std::vector<int64_t>& m,
+                                       const double* x_phase, int64_t n_phase, unsigned threads,
+                                       NoiseIdScratch* scratch) {
+  const int d = std::clamp(shapeOf(type).d, 1, 3);
+  // This thread's scratch, kept from call to call, unless the caller lends one.
+  static thread_local NoiseIdScratch own;
+  const std::vector<IdJob> jobs =
+      batchJobs(m, x_phase, n_phase, d, threads, scratch ? *scratch : own);
+  std::vector<NoiseId> out(jobs.size());
+  for (size_t i = 0; i < jobs.size(); ++i)
+    out[i] = NoiseId{jobs[i].done, jobs[i].identified, jobs[i].alpha};
+  return out;
+}
+
 void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double confidence,
-                    unsigned threads) {
+                    unsigned threads, const std::vector<NoiseId>* lag1) {
   const EstimatorShape e = shapeOf(r.type);
   r.confidence = confidence;
   // Only a point without terms needs the count of finite phase points.
@@ -613,77 +761,14 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
   if (std::any_of(r.points.begin(), r.points.end(), [](const DevPoint& p) { return p.n == 0; }))
     for (int64_t i = 0; x_phase && i < n_phase; ++i)
       if (std::isfinite(x_phase[i])) ++finite;
-  // The lag-1 method's common case (lag1Batch), taus of equal record lengths
-  // four at a time; the rest below.
-  const int d = std::clamp(e.d, 1, 3);
-  std::vector<IdJob> jobs(r.points.size());
-  std::vector<double> base;  // x[k mb], k <= (n_phase - 1) / mb: the records that start at 0
-  if (x_phase != nullptr && n_phase >= 2) {
-    std::vector<size_t> todo;
-    int64_t mb = 0;
-    for (size_t i = 0; i < r.points.size(); ++i) {
-      const int64_t m = r.points[i].m;
-      if (m < 1) continue;
-      const int64_t total = (n_phase - 1) / m + 1;
-      const int64_t take = std::min(total, kMaxIdPoints);
-      if (take < 30) continue;  // the B1 fallback's region (identifyNoiseImpl)
-      IdJob& j = jobs[i];
-      j.m = m;
-      j.take = take;
-      j.src = x_phase + ((total - take) / 2) * m;
-      j.stride = m;
-      // A whole record (take == total) decimated at a multiple of an earlier
-      // whole record's m: read from that one's copy, which is far smaller than
-      // x (one cache line of x per point for m >= 8 otherwise).
-      if (take == total && (mb == 0 || m % mb == 0) && m >= 8) {
-        if (mb == 0) {
-          mb = m;
-          base.resize(static_cast<size_t>(total));
-          for (int64_t k = 0; k < total; ++k) base[static_cast<size_t>(k)] = x_phase[k * m];
-        }
-        j.src = base.data();
-        j.stride = m / mb;
-      }
-      todo.push_back(i);
-    }
-    // Tasks: runs of up to kBatch jobs of the same record length.
-    std::stable_sort(todo.begin(), todo.end(),
-                     [&](size_t u, size_t v) { return jobs[u].take > jobs[v].take; });
-    std::vector<std::pair<size_t, int>> tasks;  // (first index in todo, count)
-    for (size_t t = 0; t < todo.size();) {
-      int c = 1;
-      while (c < kBatch && t + static_cast<size_t>(c) < todo.size() &&
-             jobs[todo[t + static_cast<size_t>(c)]].take == jobs[todo[t]].take)
-        ++c;
-      tasks.emplace_back(t, c);
-      t += static_cast<size_t>(c);
-    }
-    auto run = [&](size_t t) {
-      IdJob group[kBatch];
-      const auto [t0, count] = tasks[t];
-      for (int q = 0; q < count; ++q) group[q] = jobs[todo[t0 + static_cast<size_t>(q)]];
-      if (count == 1)
-        lag1Single(group[0], d);
-      else
-        lag1Batch(group, count, d);
-      for (int q = 0; q < count; ++q) jobs[todo[t0 + static_cast<size_t>(q)]] = group[q];
-    };
-    // The calling thread takes the tasks of several taus (their row buffer
-    // is this thread's, kept from call to call); every thread takes the single
-    // taus from a shared counter.
-    std::atomic<size_t> next{0};
-    auto singles = [&]() {
-      for (size_t t = next++; t < tasks.size(); t = next++)
-        if (tasks[t].second == 1) run(t);
-    };
-    threads = static_cast<unsigned>(std::min<size_t>(std::max(threads, 1u), tasks.size()));
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(singles);
-    for (size_t t = 0; t < tasks.size(); ++t)
-      if (tasks[t].second > 1) run(t);
-    singles();
-    for (auto& t : pool) t.join();
+  std::vector<NoiseId> ids;
+  if (lag1 == nullptr || lag1->size() != r.points.size()) {
+    std::vector<int64_t> ms(r.points.size());
+    for (size_t i = 0; i < ms.size(); ++i) ms[i] = r.points[i].m;
+    ids = identifyNoiseLag1(r.type, ms, x_phase, n_phase, threads);
+    lag1 = &ids;
   }
+  const std::vector<NoiseId>& jobs = *lag1;
   // The B1 fallback needs the Allan variance at the point's m in phase units
   // (tau0 = 1); for ADEV/OADEV it is the point's own deviation, already known.
   const bool allan = r.type == DevType::OADEV || r.type == DevType::ADEV;
@@ -697,7 +782,7 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
   for (size_t i = 0; i < r.points.size(); ++i) {
     DevPoint& p = r.points[i];
     bool ok = jobs[i].identified;
-    if (jobs[i].done) {
+    if (jobs[i].decided) {
       p.alpha = jobs[i].alpha;
     } else {
       const double hint = allan ? p.dev * p.dev * r.tau0_s * r.tau0_s : kNaN;

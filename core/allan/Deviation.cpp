@@ -5,6 +5,7 @@
 #include <charconv>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <thread>
 
@@ -283,6 +284,113 @@ double sumSq3(const double* x, int64_t m, int64_t i0, int64_t i1) {
   return addAll(s) + t;
 }
 
+// sumSq2 / sumSq3 of L averaging factors over the same term starts
+// [i0, i1) in one loop: each factor keeps its own sixteen partial sums, added
+// in the same order as the single-factor kernel (out[q] is bit for bit
+// sumSq2(x, m[q], i0, i1)), but the L chains of additions run side by side
+// instead of one after the other: the single kernel waits on its two vector
+// accumulators' latency, and x[i0 ..] is loaded once for all L.
+//
+// Eight doubles as one value (GCC/clang vector extension): element-wise
+// arithmetic, as wide as the clone's target allows (one AVX-512 register,
+// two AVX2 or four SSE2 ones); each element is computed as the scalar code
+// would. With L = 4 the eight accumulators fill eight of AVX-512's 32
+// registers but all of AVX2's 16 (the compiler then keeps them on the
+// stack): fusedSums uses these kernels only where the CPU has AVX-512
+// (multiKernels()), the results being the same either way.
+typedef double V8 __attribute__((vector_size(64)));
+
+// Unaligned loads of eight doubles as one vector.
+typedef double V8u __attribute__((vector_size(64), aligned(8), may_alias));
+#define RIMU_LOAD8(p) (*reinterpret_cast<const V8u*>(p))
+
+template <int L, int Order>
+__attribute__((always_inline)) inline void sumSqBody(const double* x, const int64_t* m,
+                                                     int64_t i0, int64_t i1, double* out) {
+  static_assert(kLanes == 16);
+  const double* a = x + i0;
+  const double* b[L];
+  const double* c[L];
+  const double* e[L];
+  for (int q = 0; q < L; ++q) {
+    b[q] = a + m[q];
+    c[q] = b[q] + m[q];
+    e[q] = c[q] + m[q];
+  }
+  const int64_t n = i1 - i0;
+  V8 s[L][2];
+  for (int q = 0; q < L; ++q) s[q][0] = s[q][1] = V8{};
+  int64_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+#pragma GCC unroll 2
+    for (int h = 0; h < 2; ++h) {
+      const V8 va = RIMU_LOAD8(a + k + 8 * h);
+#pragma GCC unroll 4
+      for (int q = 0; q < L; ++q) {
+        const V8 vb = RIMU_LOAD8(b[q] + k + 8 * h), vc = RIMU_LOAD8(c[q] + k + 8 * h);
+        V8 d;
+        if constexpr (Order == 2) {
+          d = (vc - vb) - (vb - va);
+        } else {
+          const V8 ve = RIMU_LOAD8(e[q] + k + 8 * h);
+          const V8 u1 = vb - va;
+          const V8 u2 = vc - vb;
+          const V8 u3 = ve - vc;
+          d = (u3 - u2) - (u2 - u1);
+        }
+        s[q][h] += d * d;
+      }
+    }
+  }
+  for (int q = 0; q < L; ++q) {
+    double part[kLanes];
+    __builtin_memcpy(part, &s[q][0], sizeof s[q][0]);
+    __builtin_memcpy(part + 8, &s[q][1], sizeof s[q][1]);
+    double t = 0;
+    for (int64_t kk = k; kk < n; ++kk) {
+      double d;
+      if constexpr (Order == 2) {
+        d = (c[q][kk] - b[q][kk]) - (b[q][kk] - a[kk]);
+      } else {
+        const double u1 = b[q][kk] - a[kk];
+        const double u2 = c[q][kk] - b[q][kk];
+        const double u3 = e[q][kk] - c[q][kk];
+        d = (u3 - u2) - (u2 - u1);
+      }
+      t += d * d;
+    }
+    out[q] = addAll(part) + t;
+  }
+}
+
+#undef RIMU_LOAD8
+
+bool multiKernels() {
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  return avx512;
+#else
+  return false;
+#endif
+}
+
+RIMU_ALLAN_CLONES
+void sumSq2x4(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
+  sumSqBody<4, 2>(x, m, i0, i1, out);
+}
+RIMU_ALLAN_CLONES
+void sumSq2x2(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
+  sumSqBody<2, 2>(x, m, i0, i1, out);
+}
+RIMU_ALLAN_CLONES
+void sumSq3x4(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
+  sumSqBody<4, 3>(x, m, i0, i1, out);
+}
+RIMU_ALLAN_CLONES
+void sumSq3x2(const double* x, const int64_t* m, int64_t i0, int64_t i1, double* out) {
+  sumSqBody<2, 3>(x, m, i0, i1, out);
+}
+
 // Sum of D2(i) over [i0, i1) (the start of a running MDEV sum).
 RIMU_ALLAN_CLONES
 double sumD2(const double* x, int64_t m, int64_t i0, int64_t i1) {
@@ -318,6 +426,7 @@ constexpr size_t kGroup = 32;     // factors per pass over memory
 // blocks are those of all lanes, so a lane's sum does not depend on parts).
 void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part = 0,
                size_t parts = 1) {
+  const bool multi = multiKernels();
   for (size_t g0 = 0; g0 < lanes.size(); g0 += kGroup) {
     const size_t g1 = std::min(lanes.size(), g0 + kGroup);
     int64_t begin = std::numeric_limits<int64_t>::max(), end = 0;
@@ -328,8 +437,17 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
     }
     for (int64_t i0 = begin; i0 < end; i0 += kBlock) {
       const int64_t i1 = std::min(end, i0 + kBlock);
+      // Lanes whose current segment covers the whole block go through the
+      // multi-factor kernels, four (or two) at a time; the rest one by one.
+      Lane* full[kGroup];
+      int nfull = 0;
       for (size_t l = g0 + (part + parts - g0 % parts) % parts; l < g1; l += parts) {
         Lane& ln = lanes[l];
+        if (multi && ln.cur < ln.segs.size() && ln.segs[ln.cur].s <= i0 &&
+            ln.segs[ln.cur].e >= i1) {
+          full[nfull++] = &ln;
+          continue;
+        }
         while (ln.cur < ln.segs.size()) {
           const Seg& sg = ln.segs[ln.cur];
           if (sg.s >= i1) break;
@@ -342,6 +460,35 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
           }
         }
       }
+      int f = 0;
+      for (; f + 4 <= nfull; f += 4) {
+        const int64_t ms[4] = {full[f]->m, full[f + 1]->m, full[f + 2]->m, full[f + 3]->m};
+        double out[4];
+        if (order == 2) {
+          sumSq2x4(x, ms, i0, i1, out);
+        } else {
+          sumSq3x4(x, ms, i0, i1, out);
+        }
+        for (int q = 0; q < 4; ++q) full[f + q]->sum += out[q];
+      }
+      if (f + 2 <= nfull) {
+        const int64_t ms[2] = {full[f]->m, full[f + 1]->m};
+        double out[2];
+        if (order == 2) {
+          sumSq2x2(x, ms, i0, i1, out);
+        } else {
+          sumSq3x2(x, ms, i0, i1, out);
+        }
+        full[f]->sum += out[0];
+        full[f + 1]->sum += out[1];
+        f += 2;
+      }
+      if (f < nfull) {
+        Lane& ln = *full[f];
+        ln.sum += order == 2 ? sumSq2(x, ln.m, i0, i1) : sumSq3(x, ln.m, i0, i1);
+      }
+      for (int q = 0; q < nfull; ++q)
+        if (full[q]->segs[full[q]->cur].e == i1) ++full[q]->cur;
     }
   }
 }
@@ -420,8 +567,24 @@ void onThreads(unsigned threads, const Fn& fn) {
   for (auto& t : pool) t.join();
 }
 
+// Joins a thread when it goes out of scope (also on an exception).
+struct Joined {
+  std::thread t;
+  Joined() = default;
+  Joined(const Joined&) = delete;
+  Joined& operator=(const Joined&) = delete;
+  ~Joined() {
+    if (t.joinable()) t.join();
+  }
+};
+
+// `beside` (optional) runs on a thread of its own while the sums are formed,
+// with the m of the points the result will have (in order); the sums then
+// use one thread fewer.
+using Beside = std::function<void(const std::vector<int64_t>& point_m)>;
+
 Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& taus,
-                          unsigned threads = 1) {
+                          unsigned threads = 1, const Beside* beside = nullptr) {
   auto factors = factorsFor(taus, p.samples, p.tau0_s, est);
   if (!factors) return factors.error();
   DevResult r;
@@ -439,6 +602,21 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
     lanes[k].n = countTerms(lanes[k].segs, est, ms[k]);
   }
   const double* x = p.x.data();
+  std::vector<int64_t> point_m;
+  std::exception_ptr side_error;  // e.g. bad_alloc on the side thread, rethrown here
+  Joined side;
+  if (beside != nullptr) {
+    for (const auto& ln : lanes)
+      if (ln.n >= 1) point_m.push_back(ln.m);
+    side.t = std::thread([beside, &point_m, &side_error] {
+      try {
+        (*beside)(point_m);
+      } catch (...) {
+        side_error = std::current_exception();
+      }
+    });
+    threads = threads > 1 ? threads - 1 : 1;
+  }
   threads = static_cast<unsigned>(std::clamp<size_t>(threads, 1, std::max<size_t>(lanes.size(), 1)));
   if (est == Est::OADEV || est == Est::OHDEV) {
     const int order = est == Est::OADEV ? 2 : 3;
@@ -461,6 +639,8 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
       }
     });
   }
+  if (side.t.joinable()) side.t.join();
+  if (side_error) std::rethrow_exception(side_error);
   for (const auto& ln : lanes) {
     if (ln.n < 1) continue;  // no valid term (gaps)
     const double tau = static_cast<double>(ln.m) * p.tau0_s;
@@ -710,6 +890,27 @@ Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phas
 
 Result<DevResult> deviation(const Phase& phase, const DeviationOptions& options) {
   const unsigned threads = threadsOf(options.threads);
+  if (threads >= 2 && options.confidence > 0) {
+    // The lag-1 noise identification needs only the phase and the points'
+    // m: it runs on one thread while the others form the sums (which are
+    // bound by memory bandwidth, the identification by latency), and
+    // fillConfidence then only adds the B1 fallbacks and the bounds.
+    std::vector<NoiseId> ids;
+    const double* x = phase.x.data();
+    const auto n = static_cast<int64_t>(phase.x.size());
+    // The side thread is new for every call: it borrows this thread's scratch
+    // (by pointer: a thread_local named inside the lambda would be the side
+    // thread's own, fresh every time).
+    static thread_local NoiseIdScratch scratch;
+    NoiseIdScratch* const lent = &scratch;
+    const Beside side = [&ids, &options, x, n, lent](const std::vector<int64_t>& point_m) {
+      ids = identifyNoiseLag1(options.type, point_m, x, n, 1, lent);
+    };
+    auto r = compute(phase, estOf(options.type), options.type, options.taus, threads, &side);
+    if (!r) return r;
+    fillConfidence(*r, x, n, options.confidence, threads, &ids);
+    return r;
+  }
   auto r = compute(phase, estOf(options.type), options.type, options.taus, threads);
   if (!r) return r;
   attachConfidence(*r, phase, options.confidence, threads);
@@ -816,6 +1017,19 @@ Result<DevResult> hadamardNonOverlapping(const Phase& phase, const TauSpec& taus
 double sumSquaredDifferences(const double* x, int64_t m, int64_t i0, int64_t i1, int order) {
   if (i1 <= i0) return 0;
   return order == 3 ? sumSq3(x, m, i0, i1) : sumSq2(x, m, i0, i1);
+}
+
+void sumSquaredDifferencesMulti(const double* x, const int64_t* m, int count, int64_t i0,
+                                int64_t i1, int order, double* out) {
+  if (i1 <= i0) {
+    std::fill(out, out + count, 0.0);
+    return;
+  }
+  if (count == 4) {
+    order == 3 ? sumSq3x4(x, m, i0, i1, out) : sumSq2x4(x, m, i0, i1, out);
+  } else {
+    order == 3 ? sumSq3x2(x, m, i0, i1, out) : sumSq2x2(x, m, i0, i1, out);
+  }
 }
 
 }  // namespace detail
