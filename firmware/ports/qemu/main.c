@@ -224,6 +224,7 @@ static void bench(void) {
 int main(void) {
   static rimu_dev_config cfg;
   static uint8_t out[64];
+  int feed_end_said = 0;
   rimu_dev_default_config(&cfg, 6);
   cfg.link_baud = LINK_BAUD;
   timers_init();
@@ -260,6 +261,11 @@ int main(void) {
     /* Stopped, the sensors sample on: the feed is kept at the device's time
      * (streaming, each frame tick reads it, feed_sample). */
     if (!dev.streaming) (void)rimu_feed_pull(&feed, t);
+    if (feed.ended && !feed_end_said) {
+      /* the simulator stopped (killed, or its --duration ran out) */
+      rimu_dev_event(&dev, 1, "sensor feed ended: the boards hold their last registers", t);
+      feed_end_said = 1;
+    }
     rimu_dev_poll(&dev, t);
     while ((n = rimu_dev_tx(&dev, out, sizeof out, t)) > 0) {
       for (i = 0; i < n; ++i) {
