@@ -69,6 +69,8 @@ class Recording(TypedDict, total=False):
     ahrs: dict[str, Any]
     imu: dict[str, Any]
     fused: dict[str, Any]
+    device_fused: dict[str, Any]
+    link_stats: dict[str, Any]
 
 def read(
     path: _Path,

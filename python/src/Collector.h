@@ -59,6 +59,17 @@ class Collector : public FrameSink {
     Column<double> t_s, gyr, acc, mag;
     Column<uint32_t> seq, used;
   } fused;
+  // The device's own fused IMU (FUSED packets, docs/protocol.md section 5a).
+  struct DeviceFusedCols {
+    Fused fused;  // its seq: the sensor frame's (FusedSample.seq = frame_seq)
+    Column<uint32_t> seq, weights_crc;  // the FUSED packet's own seq, the table's CRC
+  } device_fused;
+  // The device's output FIFO counters (LINK_STATS packets, section 5b).
+  struct Link {
+    Column<double> t_s;
+    Column<uint32_t> seq, dropped_packets, dropped_bytes, sent_packets, fifo_bytes,
+        fifo_high_water;
+  } link;
   std::optional<DeviceInfo> info;
   std::vector<DeviceEvent> events;
 
@@ -116,17 +127,32 @@ class Collector : public FrameSink {
     put3(imu.mag, s.mag_uT);
     imu.temp.push_back(s.temp_degC);
   }
-  void onFusedSample(const FusedSample& s) override {
-    fused.t_s.push_back(s.t_s);
-    fused.seq.push_back(s.seq);
-    put3(fused.gyr, s.gyr_radps);
-    put3(fused.acc, s.acc_mps2);
-    put3(fused.mag, s.mag_uT);
-    for (const auto& sensor : s.used) fused.used.append(sensor.begin(), sensor.end());
+  void onFusedSample(const FusedSample& s) override { append(fused, s); }
+  void onDeviceFused(const DeviceFused& d) override {
+    append(device_fused.fused, d.fused);
+    device_fused.seq.push_back(d.seq);
+    device_fused.weights_crc.push_back(d.weights_crc);
+  }
+  void onLinkStats(const LinkStats& l) override {
+    link.t_s.push_back(l.t_s);
+    link.seq.push_back(l.seq);
+    link.dropped_packets.push_back(l.dropped_packets);
+    link.dropped_bytes.push_back(l.dropped_bytes);
+    link.sent_packets.push_back(l.sent_packets);
+    link.fifo_bytes.push_back(l.fifo_bytes);
+    link.fifo_high_water.push_back(l.fifo_high_water);
   }
   void onEvent(const DeviceEvent& e) override { events.push_back(e); }
 
  private:
+  static void append(Fused& c, const FusedSample& s) {
+    c.t_s.push_back(s.t_s);
+    c.seq.push_back(s.seq);
+    put3(c.gyr, s.gyr_radps);
+    put3(c.acc, s.acc_mps2);
+    put3(c.mag, s.mag_uT);
+    for (const auto& sensor : s.used) c.used.append(sensor.begin(), sensor.end());
+  }
   // A frame with more boards than the rows so far: re-lay the rows at the new width.
   void widen(size_t w) {
     Boards& b = boards;
@@ -150,5 +176,7 @@ class Collector : public FrameSink {
 
 // The fused stream as a dict of arrays (t_s, seq, gyr_radps, acc_mps2, mag_uT, used).
 py::dict fusedDict(Collector::Fused&& f);
+py::dict deviceFusedDict(Collector::DeviceFusedCols&& f);
+py::dict linkDict(Collector::Link&& l);
 
 }  // namespace rimu::python

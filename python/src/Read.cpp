@@ -196,6 +196,9 @@ py::dict read(const py::object& pathLike, const std::string& format, double rate
   if (!sink.ahrs.t_s.empty()) out["ahrs"] = ahrsDict(std::move(sink.ahrs));
   if (!sink.imu.t_s.empty()) out["imu"] = imuDict(std::move(sink.imu));
   if (!sink.fused.t_s.empty()) out["fused"] = fusedDict(std::move(sink.fused));
+  if (!sink.device_fused.seq.empty())
+    out["device_fused"] = deviceFusedDict(std::move(sink.device_fused));
+  if (!sink.link.t_s.empty()) out["link_stats"] = linkDict(std::move(sink.link));
   return out;
 }
 
@@ -221,6 +224,26 @@ std::pair<formats::Format, formats::DecoderOptions> inputOptions(const std::stri
   opt.csv = take(CsvDecoder::makeOptions(csv_columns, csv_units, rate), "rimu " + command + ": ");
 
   return {*fmt, opt};
+}
+
+py::dict deviceFusedDict(Collector::DeviceFusedCols&& f) {
+  py::dict d = fusedDict(std::move(f.fused));
+  d["frame_seq"] = d["seq"];  // the sensor frame's seq; "seq" is the FUSED packet's own
+  d["seq"] = toArray(std::move(f.seq));
+  d["weights_crc"] = toArray(std::move(f.weights_crc));
+  return d;
+}
+
+py::dict linkDict(Collector::Link&& l) {
+  py::dict d;
+  d["t_s"] = toArray(std::move(l.t_s));
+  d["seq"] = toArray(std::move(l.seq));
+  d["dropped_packets"] = toArray(std::move(l.dropped_packets));
+  d["dropped_bytes"] = toArray(std::move(l.dropped_bytes));
+  d["sent_packets"] = toArray(std::move(l.sent_packets));
+  d["fifo_bytes"] = toArray(std::move(l.fifo_bytes));
+  d["fifo_high_water"] = toArray(std::move(l.fifo_high_water));
+  return d;
 }
 
 py::dict fusedDict(Collector::Fused&& f) {
@@ -259,6 +282,12 @@ stream_offset), annotations, events, device_info (or None), and one dict per str
   ahrs     t_s, seq, heading_deg, pitch_deg, roll_deg, mag_uT (N, 3), status
   imu      (generic CSV) t_s, index, gyr_radps, acc_mps2, mag_uT (N, 3), temp_degC
   fused    t_s, seq, gyr_radps, acc_mps2, mag_uT (N, 3), used (N, 3, 3) board bit masks
+  device_fused  the device's own fused IMU (FUSED packets of firmware/, body frame, float32 on
+           the wire): t_s, seq, frame_seq (the SENSOR_FRAME it fused), weights_crc (CRC-32 of
+           the table used, 0: equal weights), gyr_radps, acc_mps2, mag_uT (N, 3), used
+           (N, 3, 3) board bit masks
+  link_stats  the device's output FIFO counters (LINK_STATS, once a second): t_s, seq,
+           dropped_packets, dropped_bytes, sent_packets, fifo_bytes, fifo_high_water
 Missing values are NaN. Decoding runs without the GIL. Raises rimu.Error with the message
 `rimu decode` prints for the same input.)doc");
 }

@@ -124,3 +124,42 @@ def test_more_boards_later_widens_the_rows(cli, tmp_path):
         np.testing.assert_array_equal(c[key][n:], b[key], err_msg=key)
     np.testing.assert_array_equal(c["status"][:n, :3], a["status"])
     assert (c["status"][:n, 3:] == 0).all()
+
+
+def test_device_fused_and_link_stats(cli, data_dir, tmp_path):
+    """The emulated firmware's own fused IMU (FUSED) and FIFO counters (LINK_STATS): every
+    packet as a row, linked to its sensor frame, and equal to the host's fusion of the same
+    frames with the same table to float32 rounding (docs/firmware.md section 6)."""
+    rec = data_dir / "firmware" / "qemu-flight-3s.rimu"
+    r = rimu.read(rec)
+    d, link, b = r["device_fused"], r["link_stats"], r["boards"]
+    n = len(d["t_s"])
+    assert n == len(b["t_s"]) == 382  # one FUSED per SENSOR_FRAME in this recording
+    assert d["gyr_radps"].shape == (n, 3) and d["used"].shape == (n, 3, 3)
+    assert np.array_equal(d["frame_seq"], b["seq"])
+    assert np.all(np.diff(d["seq"].astype(np.int64)) > 0)
+    assert len(link["t_s"]) == 4 and np.all(link["dropped_packets"] == 0)
+    assert np.all(np.diff(link["sent_packets"].astype(np.int64)) > 0)
+
+    weights, blob = tmp_path / "w.json", tmp_path / "w.bin"
+    assert cli("weights", data_dir / "fusion" / "allan-cube.json", "--method", "inverse-variance",
+               "--out", weights)[0] == 0
+    assert cli("export", weights, "--format", "blob", "--out", blob)[0] == 0
+    crc = int.from_bytes(blob.read_bytes()[-4:], "little")
+    with_table = d["weights_crc"] == crc
+    assert set(np.unique(d["weights_crc"])) == {0, crc}  # equal weights until the upload
+    assert with_table.sum() > 200 and np.all(with_table[np.argmax(with_table):])
+
+    host = rimu.fuse(rec, weights, lever_arm=False, fdi=False)["fused"]
+    row = {int(s): i for i, s in enumerate(host["seq"])}
+    compared = 0
+    for i in np.nonzero(with_table)[0]:
+        h = row[int(d["frame_seq"][i])]
+        for sensor, board in (("gyr_radps", "gyr_radps"), ("acc_mps2", "acc_mps2"),
+                              ("mag_uT", "mag_uT")):
+            scale = np.nanmax(np.abs(b[board][i]))
+            err = np.abs(d[sensor][i] - host[sensor][h])
+            assert np.all(err <= np.ldexp(scale, -20)), (i, sensor, d[sensor][i], host[sensor][h])
+        assert np.array_equal(d["used"][i], host["used"][h])
+        compared += 1
+    assert compared == with_table.sum()
