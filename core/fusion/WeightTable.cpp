@@ -7,6 +7,7 @@
 #include "common/JsonDescribe.h"
 
 #include "fusion/EqualWeights.h"
+#include "fusion/WeightFiles.h"
 
 #include <algorithm>
 #include <cmath>
@@ -425,6 +426,14 @@ Result<WeightTable> computeWeights(const NoiseSet& noise, const Mounting& m, Met
         t.weights[su][i] = {w, w, w};
       }
   }
+  // A board whose noise dwarfs the others' (a broken board, a corrupt Allan
+  // file) gets a weight below float32's smallest normal, the type of the
+  // firmware and of every weight file: refused here, so that no file is
+  // written that no reader accepts (found by fuzz_weight_files in CI).
+  if (auto st = validate(t); !st)
+    return Error{std::string("weights: the ") + methodName(method) +
+                 " weights cannot be stored: " + st.error().message +
+                 "; exclude that board (--exclude ID) or check its Allan parameters"};
   return t;
 }
 

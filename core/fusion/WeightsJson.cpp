@@ -44,7 +44,9 @@ std::string checkKeys(const json& o, const std::string& path,
   return {};
 }
 
-Error jerr(const std::string& msg) { return Error{"weights JSON: " + msg}; }
+// Messages repeat keys and values of the file: one printable line, whatever
+// they hold (a newline in a key, found by fuzz_weight_files in CI).
+Error jerr(const std::string& msg) { return Error{"weights JSON: " + oneLine(msg)}; }
 
 }  // namespace
 

@@ -133,6 +133,10 @@ class TestWeightFiles : public QObject {
     QTest::newRow("note") << "\"note\": \"\""
                           << "\"note\": 1"
                           << "weights JSON: sensors.acc.note: expected a string";
+    // A key with a newline (found by fuzz_weight_files in CI): still one line.
+    QTest::newRow("newline in key") << "\"batch\": \"batch-7\""
+                                    << "\"batch\": \"batch-7\", \"x\\ny\": 1"
+                                    << "weights JSON: x\\ny: unknown key (see docs/weights.schema.json)";
     QTest::newRow("syntax") << "\"batch\": \"batch-7\","
                             << "\"batch\": \"batch-7\""
                             << "weights JSON: invalid JSON at line 3, column 10: syntax error "

@@ -258,6 +258,23 @@ class TestWeights : public QObject {
     QCOMPARE(msg(computeWeights(zero, cube, Method::InverseVariance).error()),
              QString("inverse-variance weights need N of every board: b3 gyr body x: N = 0 is "
                      "not a finite positive value"));
+    // A board whose noise dwarfs the others' gets a weight float32 cannot
+    // hold (found by fuzz_weight_files in CI: the file written was refused by
+    // every reader): refused with the reason.
+    NoiseSet huge = threeBoards();
+    huge.boards[0].axes[G][0].N = 1e308;  // b1 sensor x = body z
+    huge.boards[0].axes[G][0].B = 1e308;
+    for (Method m : {Method::Paper, Method::InverseVariance}) {
+      const auto r = computeWeights(huge, cube, m);
+      QVERIFY(!r);
+      QVERIFY2(msg(r.error()).contains("weights cannot be stored: gyr weights[0][2] (b1 body z)") &&
+                   msg(r.error()).contains("the smallest normal float32") &&
+                   msg(r.error()).endsWith("exclude that board (--exclude ID) or check its Allan "
+                                           "parameters"),
+               msg(r.error()).toUtf8());
+    }
+    QVERIFY(computeWeights(huge, cube, Method::Equal));
+    QVERIFY(computeWeights(huge, cube, Method::Paper, "", {"b1"}));
     // Mounting and noise must cover the same boards.
     QCOMPARE(msg(computeWeights(threeBoards(), Mounting::defaultCube(2), Method::Equal).error()),
              QString("mounting: no board b3 (test has channels for it; the mounting has 2 "
