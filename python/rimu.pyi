@@ -59,6 +59,7 @@ class Recording(TypedDict, total=False):
     path: str
     format: str
     stats: DecodeStats
+    decode_threads: int
     ignored_columns: list[str]
     gaps: list[dict[str, Any]]
     annotations: list[dict[str, Any]]
@@ -79,6 +80,7 @@ def read(
     csv_columns: str = "",
     csv_units: str = "",
     stim300_acc_range_g: int = 10,
+    threads: int = 0,
 ) -> Recording: ...
 def allan(
     x: npt.ArrayLike,

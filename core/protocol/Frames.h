@@ -70,6 +70,7 @@ struct BoardInfo {
   double mag_rate_hz = 0, temp_rate_hz = 0;
   double acc_mg_per_lsb = 0, gyr_mdps_per_lsb = 0, mag_mgauss_per_lsb = 0;
   double temp_lsb_per_degC = 0, temp_offset_degC = 0;
+  bool operator==(const BoardInfo&) const = default;
 };
 
 struct DeviceInfo {
@@ -85,6 +86,7 @@ struct DeviceInfo {
   std::vector<BoardInfo> boards;
   bool hasStim() const { return (flags & RIMU_INFO_HAS_STIM300) != 0; }
   bool hasAhrs() const { return (flags & RIMU_INFO_HAS_AHRS) != 0; }
+  bool operator==(const DeviceInfo&) const = default;
 };
 
 // STIM300 output kinds (datasheet TS1524 7.5.2.2). Rate and average rate are

@@ -87,6 +87,21 @@ RimuDecoder::RimuDecoder(Options opt) : opt_(opt) {
 }
 RimuDecoder::~RimuDecoder() = default;
 
+RimuDecoder::Carry RimuDecoder::carry() const {
+  Carry c;
+  c.synced = synced_;
+  c.discarding = discarding_;
+  c.discard_count = discard_count_;
+  c.pending = pending_;
+  c.have_seq = have_seq_;
+  c.last_seq = last_seq_;
+  c.info = info_;
+  c.held = held_;
+  c.seen = seen_;
+  if (stim_) c.stim = stim_->carry();
+  return c;
+}
+
 void RimuDecoder::feed(const uint8_t* data, size_t n, FrameSink& sink) {
   const uint8_t* end = data + n;
   while (data < end) {

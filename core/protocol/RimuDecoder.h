@@ -25,6 +25,7 @@
 // Options::max_held_packets, oldest dropped first, counted in held_dropped)
 // and decoded once it arrives: scaling is never guessed.
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -33,12 +34,9 @@
 #include <vector>
 
 #include "protocol/Frames.h"
+#include "protocol/Stim300.h"
 
 namespace rimu {
-
-namespace stim300 {
-class Stim300Decoder;
-}
 
 // A host -> device command as the device (or the simulator) receives it.
 struct Command {
@@ -76,6 +74,26 @@ class RimuDecoder : public Decoder {
   void setCommandHandler(std::function<void(const Command&)> handler) {
     onCommand_ = std::move(handler);
   }
+
+  // What decoding the bytes so far hands to the next ones: everything but
+  // the counters. Two decoders with equal carries decode whatever follows
+  // alike, which is how RecordingReader's split decode checks its seam.
+  struct Carry {
+    bool synced = false, discarding = false;
+    uint64_t discard_count = 0;
+    std::vector<uint8_t> pending;
+    bool have_seq = false;
+    uint32_t last_seq = 0;
+    std::optional<DeviceInfo> info;
+    std::deque<std::vector<uint8_t>> held;
+    std::array<uint8_t, kMaxBoards> seen{};
+    std::optional<stim300::Stim300Decoder::Carry> stim;
+    bool operator==(const Carry&) const = default;
+  };
+  Carry carry() const;
+  // The counters (and the first problem) set to `s`: zero at a split
+  // decode's seam, the two halves' sum at its end.
+  void setStats(const DecodeStats& s) { stats_ = s; }
 
  private:
   void chunk(const uint8_t* p, size_t n, FrameSink& sink);

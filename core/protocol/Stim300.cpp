@@ -761,6 +761,26 @@ void Stim300Decoder::finish(FrameSink& sink) {
 }
 
 const Config& Stim300Decoder::config() const { return d_->cfg; }
+Stim300Decoder::Carry Stim300Decoder::carry() const {
+  const Impl& d = *d_;
+  Carry c;
+  c.cfg = d.cfg;
+  c.saw_cfg = d.saw_cfg;
+  c.buf = d.buf;
+  c.expect_crlf = d.expect_crlf;
+  c.due = d.due;
+  c.truncated_seen = d.truncated_seen;
+  c.have_counter = d.have_counter;
+  c.last_counter = d.last_counter;
+  c.established = d.established;
+  c.last_step = d.last_step;
+  for (size_t k = 0; k < 3; ++k) {
+    c.have_ref[k] = d.have_ref[k];
+    c.ref[k] = d.ref[k];
+  }
+  return c;
+}
+
 bool Stim300Decoder::sawConfigDatagram() const { return d_->saw_cfg; }
 uint64_t Stim300Decoder::specialDatagrams() const { return d_->specials; }
 size_t Stim300Decoder::bufferedBytes() const { return d_->buf.size(); }

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/Result.h"
 #include "protocol/Frames.h"
@@ -152,6 +153,23 @@ class Stim300Decoder : public Decoder {
   uint64_t specialDatagrams() const;  // part/serial/config/bias/error datagrams seen
   size_t bufferedBytes() const;       // carried over to the next feed
   size_t bufferCapacity() const;      // allocated working buffer
+  // What decoding the bytes so far hands to the next ones, but for the
+  // counters, the byte offset and the datagram clock (t_s, seq), which a
+  // RIMU stream's packets set: two decoders with equal carries emit the same
+  // samples for the same following packets (RecordingReader's split decode).
+  struct Carry {
+    Config cfg;
+    bool saw_cfg = false;
+    std::vector<uint8_t> buf;
+    bool expect_crlf = false, due = false, truncated_seen = false;
+    bool have_counter = false;
+    uint8_t last_counter = 0;
+    int established = -1, last_step = -1;
+    std::array<bool, 3> have_ref{};
+    std::array<std::array<int32_t, 3>, 3> ref{};
+    bool operator==(const Carry&) const = default;
+  };
+  Carry carry() const;
 
  private:
   struct Impl;

@@ -37,6 +37,26 @@ class RecordingReader {
                                       const formats::DecoderOptions& opt);
   // Feeds the whole input to the decoder and finishes it.
   Status decodeInto(FrameSink& sink);
+
+  // decodeInto on two threads, for a RIMU stream of at least `min_bytes`:
+  // the bytes up to the first packet delimiter past the middle (the seam)
+  // go to `first` on the calling thread; the rest go to `second` on another
+  // thread, through a second decoder that has first decoded the
+  // `prime_bytes` before the seam with nothing kept, so that it reaches the
+  // seam in the state the first decoder ends in there. That is checked
+  // (RimuDecoder::Carry: the last DEVICE_INFO, the sequence counter, the
+  // STIM300 decoder's state ...): when the two differ, the first decoder
+  // goes on over the rest into `first` and `second` must be dropped.
+  // Returns whether `second` holds the rest. Either way `first` followed by
+  // `second` is what decodeInto gives, and decoder().stats() are its counters.
+  struct Split {
+    uint64_t min_bytes = uint64_t{8} << 20;
+    uint64_t prime_bytes = uint64_t{4} << 20;  // some 130 s of the reference cube's stream
+  };
+  Result<bool> decodeSplit(FrameSink& first, FrameSink& second, const Split& split);
+  Result<bool> decodeSplit(FrameSink& first, FrameSink& second) {
+    return decodeSplit(first, second, Split{});
+  }
   const std::string& path() const { return path_; }  // the stream's file
   formats::Format format() const { return format_; }
   Decoder& decoder() { return *decoder_; }
@@ -50,6 +70,7 @@ class RecordingReader {
   std::vector<uint8_t> buf_;
   size_t n_ = 0;
   formats::Format format_ = formats::Format::Auto;
+  formats::DecoderOptions options_;
   std::unique_ptr<Decoder> decoder_;
   std::vector<SessionEvent> annotations_;
   std::vector<Gap> gaps_;

@@ -33,7 +33,11 @@ inline void put3(Column<double>& v, const Vec3& a) {
 
 // Every frame kept, column by column (frame-major rows, so each append is contiguous).
 class Collector : public FrameSink {
+  SlotScope slots_;  // first member: the columns below number from slotBase in member order
+
  public:
+  // Two Collectors alive at once (a split decode) take different slot bases.
+  explicit Collector(unsigned slotBase = 0) : slots_(slotBase) {}
   struct Boards {
     size_t width = 0;  // boards per row: the most any frame had
     Column<double> t_s, gyr, acc, mag, temp;
@@ -144,7 +148,82 @@ class Collector : public FrameSink {
   }
   void onEvent(const DeviceEvent& e) override { events.push_back(e); }
 
+  // What `later` collected, after this one's (the second half of a split
+  // decode): every column appended, the rows re-laid first if the two
+  // halves' widest frames differ, the first DEVICE_INFO kept.
+  void absorb(Collector& later) {
+    if (later.boards.width > boards.width) widen(later.boards.width);
+    if (boards.width > later.boards.width && !later.boards.t_s.empty()) later.widen(boards.width);
+    Boards& b = boards;
+    Boards& bo = later.boards;
+    b.t_s.append(bo.t_s);
+    b.gyr.append(bo.gyr);
+    b.acc.append(bo.acc);
+    b.mag.append(bo.mag);
+    b.temp.append(bo.temp);
+    b.t_us.append(bo.t_us);
+    b.seq.append(bo.seq);
+    b.status.append(bo.status);
+    Stim& s = stim;
+    Stim& so = later.stim;
+    s.t_s.append(so.t_s);
+    s.latency_s.append(so.latency_s);
+    s.gyr.append(so.gyr);
+    s.acc.append(so.acc);
+    s.incl.append(so.incl);
+    s.temp.append(so.temp);
+    s.aux.append(so.aux);
+    s.seq.append(so.seq);
+    s.id.append(so.id);
+    s.counter.append(so.counter);
+    s.gyr_status.append(so.gyr_status);
+    s.acc_status.append(so.acc_status);
+    s.incl_status.append(so.incl_status);
+    s.gyr_inc.append(so.gyr_inc);
+    s.acc_inc.append(so.acc_inc);
+    Ahrs& a = ahrs;
+    Ahrs& ao = later.ahrs;
+    a.t_s.append(ao.t_s);
+    a.heading.append(ao.heading);
+    a.pitch.append(ao.pitch);
+    a.roll.append(ao.roll);
+    a.mag.append(ao.mag);
+    a.seq.append(ao.seq);
+    a.status.append(ao.status);
+    Imu& m = imu;
+    Imu& mo = later.imu;
+    m.t_s.append(mo.t_s);
+    m.gyr.append(mo.gyr);
+    m.acc.append(mo.acc);
+    m.mag.append(mo.mag);
+    m.temp.append(mo.temp);
+    m.index.append(mo.index);
+    appendFused(fused, later.fused);
+    appendFused(device_fused.fused, later.device_fused.fused);
+    device_fused.seq.append(later.device_fused.seq);
+    device_fused.weights_crc.append(later.device_fused.weights_crc);
+    Link& l = link;
+    Link& lo = later.link;
+    l.t_s.append(lo.t_s);
+    l.seq.append(lo.seq);
+    l.dropped_packets.append(lo.dropped_packets);
+    l.dropped_bytes.append(lo.dropped_bytes);
+    l.sent_packets.append(lo.sent_packets);
+    l.fifo_bytes.append(lo.fifo_bytes);
+    l.fifo_high_water.append(lo.fifo_high_water);
+    if (!info) info = later.info;
+    events.insert(events.end(), later.events.begin(), later.events.end());
+  }
+
  private:
+  static void appendFused(Fused& c, Fused& o) {
+    c.t_s.append(o.t_s);
+    c.gyr.append(o.gyr);
+    c.acc.append(o.acc);
+    c.mag.append(o.mag);
+    c.seq.append(o.seq);
+    c.used.append(o.used);
+  }
   static void append(Fused& c, const FusedSample& s) {
     c.t_s.push_back(s.t_s);
     c.seq.push_back(s.seq);

@@ -2,6 +2,8 @@
 #include "Convert.h"
 
 #include <algorithm>
+#include <array>
+#include <mutex>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -37,11 +39,58 @@ void raise(const std::string& message) {
   throw py::error_already_set();
 }
 
-void* growBlock(void* p, size_t old_bytes, size_t new_bytes) {
+namespace {
+// Freed column blocks kept for the next column of the same slot (Convert.h).
+constexpr unsigned kSlots = 128;
+constexpr size_t kCacheMin = size_t{1} << 20;
+struct BlockCache {
+  std::mutex mutex;
+  std::array<std::pair<void*, size_t>, kSlots> blocks{};
+  size_t bytes = 0;
+};
+BlockCache& blockCache() {
+  static BlockCache* c = new BlockCache;  // never destroyed: capsules may free after exit starts
+  return *c;
+}
+thread_local unsigned t_nextSlot = kNoSlot;
+}  // namespace
+
+SlotScope::SlotScope(unsigned first) { t_nextSlot = first; }
+
+unsigned nextColumnSlot() {
+  if (t_nextSlot >= kSlots) return kNoSlot;
+  return t_nextSlot++;
+}
+
+size_t cachedBlockBytes() {
+  BlockCache& c = blockCache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  return c.bytes;
+}
+
+void* growBlock(void* p, size_t old_bytes, size_t new_bytes, size_t* got_bytes, unsigned slot) {
 #if defined(__linux__)
+  if (!p && slot < kSlots) {
+    BlockCache& c = blockCache();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    auto& b = c.blocks[slot];
+    if (b.first) {
+      p = b.first;
+      old_bytes = b.second;
+      c.bytes -= b.second;
+      b = {nullptr, 0};
+      if (old_bytes >= new_bytes) {
+        *got_bytes = old_bytes;
+        return p;
+      }
+    }
+  }
   void* q = p ? mremap(p, old_bytes, new_bytes, MREMAP_MAYMOVE)
               : mmap(nullptr, new_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (q == MAP_FAILED) throw std::bad_alloc();
+  if (q == MAP_FAILED) {
+    if (p) munmap(p, old_bytes);  // only a block taken from the cache is ours here
+    throw std::bad_alloc();
+  }
 #if defined(MADV_HUGEPAGE)
   // Large blocks in 2 MiB pages where the kernel offers them ("madvise"
   // mode): 512 times fewer pages to map, which on a virtual machine cost more
@@ -56,11 +105,14 @@ void* growBlock(void* p, size_t old_bytes, size_t new_bytes) {
   if (new_bytes > from)
     madvise(static_cast<char*>(q) + from, new_bytes - from, MADV_POPULATE_WRITE);
 #endif
+  *got_bytes = new_bytes;
   return q;
 #else
   (void)old_bytes;
+  (void)slot;
   void* q = std::realloc(p, new_bytes);
   if (!q) throw std::bad_alloc();
+  *got_bytes = new_bytes;
   return q;
 #endif
 }
@@ -92,12 +144,28 @@ void streamCopy(void* dst, const void* src, size_t bytes) {
   std::memcpy(dst, src, bytes);
 }
 
-void freeBlock(void* p, size_t bytes) {
+void freeBlock(void* p, size_t bytes, unsigned slot) {
   if (!p) return;
 #if defined(__linux__)
+  if (slot < kSlots && bytes >= kCacheMin) {
+    BlockCache& c = blockCache();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    auto& b = c.blocks[slot];
+    if (b.first && b.second < bytes) {  // keep the larger of the two
+      munmap(b.first, b.second);
+      c.bytes -= b.second;
+      b = {nullptr, 0};
+    }
+    if (!b.first && c.bytes + bytes <= kBlockCacheBytes) {
+      b = {p, bytes};
+      c.bytes += bytes;
+      return;
+    }
+  }
   munmap(p, bytes);
 #else
   (void)bytes;
+  (void)slot;
   std::free(p);
 #endif
 }

@@ -54,10 +54,31 @@ py::array_t<T> toArray(std::vector<T>&& v) {
 // moves pages instead of copying them (realloc copies blocks below glibc's
 // mmap threshold, which rises to 32 MiB once large blocks are freed); the
 // pages are filled in as they are written. Elsewhere malloc/realloc.
-void* growBlock(void* p, size_t old_bytes, size_t new_bytes);  // p may be null; throws bad_alloc
-void freeBlock(void* p, size_t bytes);
+//
+// Freed blocks of 1 MiB or more are kept for the next column of the same
+// `slot` (its place in a Collector), one per slot and kBlockCacheBytes in
+// all (their pages stay mapped: MADV_FREE, which would let the kernel take
+// them back, made writing them again twice as slow here). Fresh memory costs
+// a page fault, a zeroed page and, with two threads running, the other
+// CPU's TLB flushed at every move of a growing block; a script reading
+// recording after recording asks for the same blocks again.
+inline constexpr size_t kBlockCacheBytes = size_t{1} << 30;
+inline constexpr unsigned kNoSlot = ~0u;
+// p may be null; throws bad_alloc. Returns the block and, in *got_bytes,
+// its usable size (>= new_bytes: a cached block may be larger).
+void* growBlock(void* p, size_t old_bytes, size_t new_bytes, size_t* got_bytes,
+                unsigned slot = kNoSlot);
+void freeBlock(void* p, size_t bytes, unsigned slot = kNoSlot);
 // Gives back the pages after `new_bytes` (shrinks in place); returns the size kept.
 size_t shrinkBlock(void* p, size_t old_bytes, size_t new_bytes);
+// The bytes the cache holds now (for the tests).
+size_t cachedBlockBytes();
+// Slots: every Column constructed on this thread after a SlotScope takes the
+// next number (member order in a Collector, the same on every call).
+unsigned nextColumnSlot();
+struct SlotScope {
+  explicit SlotScope(unsigned first = 0);
+};
 
 // memcpy for the columns' bursts: with non-temporal stores where the
 // destination and the size allow it (x86-64), so that the fresh memory is
@@ -79,7 +100,7 @@ class Column {
   Column() = default;
   Column(const Column&) = delete;
   Column& operator=(const Column&) = delete;
-  ~Column() { freeBlock(p_, cap_ * sizeof(T)); }
+  ~Column() { freeBlock(p_, cap_ * sizeof(T), slot_); }
   size_t size() const { return n_ + staged_; }
   bool empty() const { return size() == 0; }
   const T& front() const { return n_ ? p_[0] : stage_[0]; }
@@ -99,6 +120,27 @@ class Column {
     staged_ += n;
     return p;
   }
+  // o's values after this column's (o is left empty): o's memory is taken
+  // over when this column is empty, else copied once into room of the exact size.
+  void append(Column& o) {
+    o.flush();
+    flush();
+    if (o.n_ == 0) return;
+    if (n_ == 0) {
+      std::swap(p_, o.p_);
+      std::swap(cap_, o.cap_);
+      std::swap(n_, o.n_);
+      return;
+    }
+    if (n_ + o.n_ > cap_) {
+      size_t got = 0;
+      p_ = static_cast<T*>(growBlock(p_, cap_ * sizeof(T), (n_ + o.n_) * sizeof(T), &got, slot_));
+      cap_ = got / sizeof(T);
+    }
+    std::memcpy(p_ + n_, o.p_, o.n_ * sizeof(T));
+    n_ += o.n_;
+    o.n_ = 0;
+  }
   template <class It>
   void append(It first, It last) {
     for (; first != last; ++first) push_back(static_cast<T>(*first));
@@ -111,6 +153,7 @@ class Column {
   }
   // The memory and its size in bytes, given away (to freeBlock); the
   // capacity beyond size() goes back to the system first.
+  unsigned slot() const { return slot_; }
   std::pair<T*, size_t> release() {
     flush();
     std::pair<T*, size_t> r{p_, shrinkBlock(p_, cap_ * sizeof(T), n_ * sizeof(T))};
@@ -130,9 +173,11 @@ class Column {
   void grow(size_t need) {
     size_t cap = cap_ ? cap_ : (size_t{64} << 10) / sizeof(T);
     while (cap < need) cap *= 2;
-    p_ = static_cast<T*>(growBlock(p_, cap_ * sizeof(T), cap * sizeof(T)));
-    cap_ = cap;
+    size_t got = 0;
+    p_ = static_cast<T*>(growBlock(p_, cap_ * sizeof(T), cap * sizeof(T), &got, slot_));
+    cap_ = got / sizeof(T);
   }
+  unsigned slot_ = nextColumnSlot();
   T* p_ = nullptr;
   size_t n_ = 0, cap_ = 0, staged_ = 0;
   alignas(64) T stage_[kStage];
@@ -141,14 +186,16 @@ class Column {
 template <class T>
 py::array_t<T> toArray(Column<T>&& c, std::vector<py::ssize_t> shape) {
   if (c.empty()) return py::array_t<T>(std::move(shape));
+  const unsigned slot = c.slot();
   const auto [p, bytes] = c.release();
   struct Block {
     void* p;
     size_t bytes;
+    unsigned slot;
   };
-  py::capsule owner(new Block{p, bytes}, [](void* b) {
+  py::capsule owner(new Block{p, bytes, slot}, [](void* b) {
     auto* block = static_cast<Block*>(b);
-    freeBlock(block->p, block->bytes);
+    freeBlock(block->p, block->bytes, block->slot);
     delete block;
   });
   return py::array_t<T>(std::move(shape), p, owner);

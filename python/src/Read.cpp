@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "Bindings.h"
@@ -131,13 +132,18 @@ py::dict statsDict(const DecodeStats& s) {
 
 py::dict read(const py::object& pathLike, const std::string& format, double rate,
               const std::string& csv_columns, const std::string& csv_units,
-              int stim300_acc_range_g) {
+              int stim300_acc_range_g, int threads) {
   const std::string path = fspath(pathLike);
   const auto fmt = inputOptions("decode", format, rate, csv_columns, csv_units, stim300_acc_range_g);
+  if (threads < 0 || threads > 1024)
+    raise("rimu.read: threads " + std::to_string(threads) +
+          " is out of range (expected 0 = every core, or 1 to 1024)");
+  const bool two = threads == 0 ? std::thread::hardware_concurrency() >= 2 : threads >= 2;
   auto holder = std::make_unique<Collector>();  // its columns stage 4 KiB each: not on the stack
   Collector& sink = *holder;
   std::optional<Error> error;
   std::optional<record::RecordingReader> reader;
+  int decodeThreads = 1;
   {
     py::gil_scoped_release release;
     auto r = record::RecordingReader::open(path, fmt.first, fmt.second);
@@ -145,7 +151,21 @@ py::dict read(const py::object& pathLike, const std::string& format, double rate
       error = Error{"rimu decode: " + r.error().message};
     } else {
       reader.emplace(std::move(*r));
-      if (auto st = reader->decodeInto(sink); !st) error = Error{"rimu decode: " + st.error().message};
+      // A long RIMU recording in two halves on two threads (checked at the
+      // seam, RecordingReader::decodeSplit), the second half's columns then
+      // appended to the first's.
+      if (!two) {
+        if (auto st = reader->decodeInto(sink); !st) error = Error{"rimu decode: " + st.error().message};
+      } else {
+        auto later = std::make_unique<Collector>(64);
+        auto split = reader->decodeSplit(sink, *later);
+        if (!split)
+          error = Error{"rimu decode: " + split.error().message};
+        else if (*split) {
+          sink.absorb(*later);
+          decodeThreads = 2;
+        }
+      }
     }
   }
   if (error) raise(error->message);
@@ -159,6 +179,7 @@ py::dict read(const py::object& pathLike, const std::string& format, double rate
   out["path"] = reader->path();
   out["format"] = fmtName;
   out["stats"] = statsDict(st);
+  out["decode_threads"] = decodeThreads;
   py::list ignored;  // a generic CSV's columns that were not used
   if (auto* csv = dynamic_cast<CsvDecoder*>(&reader->decoder()))
     for (const auto& c : csv->ignoredColumns()) ignored.append(c);
@@ -262,6 +283,7 @@ py::dict fusedDict(Collector::Fused&& f) {
 void bindRead(py::module_& m) {
   m.def("read", &read, py::arg("path"), py::arg("format") = "auto", py::arg("rate") = 0.0,
         py::arg("csv_columns") = "", py::arg("csv_units") = "", py::arg("stim300_acc_range_g") = 10,
+        py::arg("threads") = 0,
         R"doc(Every stream of a recording as NumPy arrays in SI units (rimu decode).
 
 path     a file (RIMU .rimu, raw STIM300, ST DataLog CSV, generic or RIMU CSV), a session
@@ -270,8 +292,14 @@ format   "auto" (detected from the first bytes; default), "rimu", "stim300", "st
          "rimu-csv"
 rate, csv_columns, csv_units, stim300_acc_range_g   the CLI's --rate, --csv-columns,
          --csv-units, --stim300-acc-range
+threads  0 (default: two when the machine has two cores or more) or 1 to 1024: a RIMU
+         recording of 8 MiB or more is decoded in two halves on two threads (more do not
+         help), the second decoder checked to reach the seam in the first's state; the
+         arrays are identical to threads=1's. Freed arrays' memory (up to 1 GiB) is kept for
+         the next read (writing fresh memory costs more than decoding).
 
-Returns a dict: path, format, stats (the decoder's counters: frames, crc_errors, gaps,
+Returns a dict: path, format, decode_threads (2 when the two-thread decode was used), stats
+(the decoder's counters: frames, crc_errors, gaps,
 skipped_bytes, unknown_packets, truncated, lost_packets, malformed, held_dropped,
 invalid_samples, first_problem), gaps (a session's link gaps: start_s, end_s, reason,
 stream_offset), annotations, events, device_info (or None), and one dict per stream present:

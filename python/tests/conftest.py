@@ -50,6 +50,16 @@ def recording(tmp_path_factory, cli):
     return path
 
 
+@pytest.fixture(scope="session")
+def long_recording(tmp_path_factory, cli):
+    """330 s of the cube (~10 MB): long enough for rimu.read's two-thread decode (8 MiB)."""
+    path = tmp_path_factory.mktemp("long") / "long.rimu"
+    rc, _, err = cli("simulate", "--duration", 330, "--seed", 5, "--out", path)
+    assert rc == 0, err
+    assert path.stat().st_size > 8 << 20
+    return path
+
+
 def write_column_csv(path, x, header="gyr_x"):
     """One channel as a generic CSV without a time column, every double exact (repr)."""
     with open(path, "w") as f:

@@ -89,3 +89,20 @@ def test_calibrate_errors_do_not_leak(tmp_path):
 
     grown = loop(bad, calls=2_000)
     assert grown < 1024, f"RSS grew by {grown} KiB over 2 000 failing calls"
+
+
+def test_read_loop_does_not_grow(long_recording):
+    """rimu.read keeps freed arrays' memory for the next read (at most 1 GiB): reading the same
+    10 MB recording again and again holds the process at one read's worth."""
+    def once():
+        rimu.read(long_recording)
+
+    for _ in range(4):
+        once()
+    gc.collect()
+    before = rss_kib()
+    for _ in range(30):
+        once()
+    gc.collect()
+    grown = rss_kib() - before
+    assert grown < 16 * 1024, f"RSS grew by {grown} KiB over 30 reads"

@@ -163,3 +163,57 @@ def test_device_fused_and_link_stats(cli, data_dir, tmp_path):
         assert np.array_equal(d["used"][i], host["used"][h])
         compared += 1
     assert compared == with_table.sum()
+
+
+def _same(a, b, where):
+    assert a.keys() == b.keys(), where
+    for k in a:
+        if isinstance(a[k], np.ndarray):
+            assert a[k].dtype == b[k].dtype and a[k].shape == b[k].shape, f"{where}.{k}"
+            np.testing.assert_array_equal(a[k], b[k], err_msg=f"{where}.{k}")
+        else:
+            assert a[k] == b[k], f"{where}.{k}"
+
+
+def test_two_thread_decode_identical_to_one(cli, long_recording, tmp_path):
+    """A recording past 8 MiB is decoded in two halves on two threads: every stream, counter
+    and event is what one thread gives, and the boards are `rimu decode`'s."""
+    one = rimu.read(long_recording, threads=1)
+    two = rimu.read(long_recording, threads=2)
+    auto = rimu.read(long_recording)
+    assert set(one) == set(two) == set(auto)
+    assert (one["decode_threads"], two["decode_threads"]) == (1, 2)
+    for stream in ("boards", "stim300", "ahrs", "stats"):
+        _same(one[stream], two[stream], stream)
+        _same(one[stream], auto[stream], stream)
+    for key in ("device_info", "events", "gaps", "annotations"):
+        assert one[key] == two[key], key
+    n = len(two["boards"]["t_s"])
+    assert n == 330 * 125
+    # the seam (mid-file) leaves no hole or overlap in any stream
+    assert (np.diff(two["boards"]["seq"].astype(np.int64)) > 0).all()
+    assert (np.diff(two["stim300"]["t_s"]) > 0).all() and (np.diff(two["ahrs"]["t_s"]) > 0).all()
+    rows, counters = decode_csv(cli, long_recording, tmp_path)
+    assert len(rows) == n
+    np.testing.assert_array_equal(two["boards"]["gyr_radps"][:, 5, 2], column(rows, "b6.gyr.z"))
+    np.testing.assert_array_equal(two["boards"]["temp_degC"][:, 0], column(rows, "b1.temp"))
+    for name, value in counters.items():
+        assert two["stats"][name] == int(value), name
+
+
+def test_two_thread_decode_of_a_damaged_recording(cli, long_recording, tmp_path):
+    """Damage at the seam and a truncated end: two threads still give one thread's result."""
+    b = bytearray(long_recording.read_bytes())
+    mid = len(b) // 2
+    b[mid - 500:mid + 800] = bytes((i * 37 + 11) % 256 for i in range(1300))
+    path = tmp_path / "damaged.rimu"
+    path.write_bytes(bytes(b[:-25]))
+    one, two = rimu.read(path, threads=1), rimu.read(path, threads=2)
+    for stream in ("boards", "stim300", "ahrs", "stats"):
+        _same(one[stream], two[stream], stream)
+    assert two["stats"]["crc_errors"] + two["stats"]["skipped_bytes"] > 0
+
+
+def test_threads_out_of_range(recording):
+    with pytest.raises(rimu.Error, match="threads -1 is out of range"):
+        rimu.read(recording, threads=-1)

@@ -56,6 +56,20 @@ inline Status simulateInto(const sim::SimConfig& cfg, const std::string& profile
   return simulateInto(cfg, profile, sink, o);
 }
 
+// The bytes of `seconds` of the default cube, static (six boards, STIM300,
+// AHRS), as `rimu simulate --out` writes them.
+inline std::vector<uint8_t> cubeBytes(double seconds) {
+  sim::SimOptions o;
+  o.profile = "static";
+  o.duration_s = seconds;
+  auto s = sim::Simulator::create(sim::defaultConfig(), o);
+  std::vector<uint8_t> out;
+  if (s)
+    while ((*s)->run((*s)->time_s() + 1, out)) {
+    }
+  return out;
+}
+
 // One simulated second at a time; `perSecond` (optional) runs after each.
 inline Status feedSimulation(const sim::SimConfig& cfg, const std::string& profile,
                              FrameSink& sink, const std::function<bool()>& stop = {},

@@ -17,23 +17,13 @@
 #include "protocol/RimuDecoder.h"
 #include "record/Manifest.h"
 #include "record/Recorder.h"
+#include "SimFeed.h"
 #include "sim/Simulator.h"
 
 using namespace rimu;
+using rimu::test::cubeBytes;
 
 namespace {
-std::vector<uint8_t> cubeBytes(double seconds) {
-  sim::SimConfig cfg = sim::defaultConfig();
-  sim::SimOptions o;
-  o.profile = "static";
-  o.duration_s = seconds;
-  auto s = sim::Simulator::create(cfg, o);
-  std::vector<uint8_t> out;
-  if (s)
-    while ((*s)->run((*s)->time_s() + 1, out)) {
-    }
-  return out;
-}
 DecodeStats decode(const QString& path) {
   QFile f(path);
   f.open(QIODevice::ReadOnly);
