@@ -8,9 +8,8 @@
 #include <filesystem>
 #include <thread>
 
-#include "protocol/RimuDecoder.h"
-
 #include "common/Files.h"
+#include "protocol/RimuDecoder.h"
 
 namespace rimu::record {
 

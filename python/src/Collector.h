@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -31,12 +32,23 @@ inline void put3(Column<double>& v, const Vec3& a) {
   p[2] = a[2];
 }
 
+// Each stream's columns, listed once (`columns()`), for what treats them all
+// alike: appending a split decode's second half.
+template <class... C>
+void appendColumns(const std::tuple<C&...>& to, const std::tuple<C&...>& from) {
+  [&]<size_t... I>(std::index_sequence<I...>) {
+    (std::get<I>(to).append(std::get<I>(from)), ...);
+  }(std::index_sequence_for<C...>{});
+}
+
 // Every frame kept, column by column (frame-major rows, so each append is contiguous).
 class Collector : public FrameSink {
   SlotScope slots_;  // first member: the columns below number from slotBase in member order
 
  public:
-  // Two Collectors alive at once (a split decode) take different slot bases.
+  // Slots of one Collector's columns; a second one alive at the same time (a
+  // split decode's second half) starts at kSlots.
+  static constexpr unsigned kSlots = 64;
   explicit Collector(unsigned slotBase = 0) : slots_(slotBase) {}
   struct Boards {
     size_t width = 0;  // boards per row: the most any frame had
@@ -44,35 +56,48 @@ class Collector : public FrameSink {
     Column<uint64_t> t_us;
     Column<uint32_t> seq;
     Column<uint8_t> status;
+    auto columns() { return std::tie(t_s, gyr, acc, mag, temp, t_us, seq, status); }
   } boards;
   struct Stim {
     Column<double> t_s, latency_s, gyr, acc, incl, temp, aux;
     Column<uint32_t> seq;
     Column<uint8_t> id, counter, gyr_status, acc_status, incl_status, gyr_inc, acc_inc;
+    auto columns() {
+      return std::tie(t_s, latency_s, gyr, acc, incl, temp, aux, seq, id, counter, gyr_status,
+                      acc_status, incl_status, gyr_inc, acc_inc);
+    }
   } stim;
   struct Ahrs {
     Column<double> t_s, heading, pitch, roll, mag;
     Column<uint32_t> seq;
     Column<uint8_t> status;
+    auto columns() { return std::tie(t_s, heading, pitch, roll, mag, seq, status); }
   } ahrs;
   struct Imu {
     Column<double> t_s, gyr, acc, mag, temp;
     Column<uint64_t> index;
+    auto columns() { return std::tie(t_s, gyr, acc, mag, temp, index); }
   } imu;
   struct Fused {
     Column<double> t_s, gyr, acc, mag;
     Column<uint32_t> seq, used;
+    auto columns() { return std::tie(t_s, gyr, acc, mag, seq, used); }
   } fused;
   // The device's own fused IMU (FUSED packets, docs/protocol.md section 5a).
   struct DeviceFusedCols {
     Fused fused;  // its seq: the sensor frame's (FusedSample.seq = frame_seq)
     Column<uint32_t> seq, weights_crc;  // the FUSED packet's own seq, the table's CRC
+    auto columns() { return std::tuple_cat(fused.columns(), std::tie(seq, weights_crc)); }
   } device_fused;
   // The device's output FIFO counters (LINK_STATS packets, section 5b).
   struct Link {
     Column<double> t_s;
     Column<uint32_t> seq, dropped_packets, dropped_bytes, sent_packets, fifo_bytes,
         fifo_high_water;
+    auto columns() {
+      return std::tie(t_s, seq, dropped_packets, dropped_bytes, sent_packets, fifo_bytes,
+                      fifo_high_water);
+    }
   } link;
   std::optional<DeviceInfo> info;
   std::vector<DeviceEvent> events;
@@ -154,76 +179,18 @@ class Collector : public FrameSink {
   void absorb(Collector& later) {
     if (later.boards.width > boards.width) widen(later.boards.width);
     if (boards.width > later.boards.width && !later.boards.t_s.empty()) later.widen(boards.width);
-    Boards& b = boards;
-    Boards& bo = later.boards;
-    b.t_s.append(bo.t_s);
-    b.gyr.append(bo.gyr);
-    b.acc.append(bo.acc);
-    b.mag.append(bo.mag);
-    b.temp.append(bo.temp);
-    b.t_us.append(bo.t_us);
-    b.seq.append(bo.seq);
-    b.status.append(bo.status);
-    Stim& s = stim;
-    Stim& so = later.stim;
-    s.t_s.append(so.t_s);
-    s.latency_s.append(so.latency_s);
-    s.gyr.append(so.gyr);
-    s.acc.append(so.acc);
-    s.incl.append(so.incl);
-    s.temp.append(so.temp);
-    s.aux.append(so.aux);
-    s.seq.append(so.seq);
-    s.id.append(so.id);
-    s.counter.append(so.counter);
-    s.gyr_status.append(so.gyr_status);
-    s.acc_status.append(so.acc_status);
-    s.incl_status.append(so.incl_status);
-    s.gyr_inc.append(so.gyr_inc);
-    s.acc_inc.append(so.acc_inc);
-    Ahrs& a = ahrs;
-    Ahrs& ao = later.ahrs;
-    a.t_s.append(ao.t_s);
-    a.heading.append(ao.heading);
-    a.pitch.append(ao.pitch);
-    a.roll.append(ao.roll);
-    a.mag.append(ao.mag);
-    a.seq.append(ao.seq);
-    a.status.append(ao.status);
-    Imu& m = imu;
-    Imu& mo = later.imu;
-    m.t_s.append(mo.t_s);
-    m.gyr.append(mo.gyr);
-    m.acc.append(mo.acc);
-    m.mag.append(mo.mag);
-    m.temp.append(mo.temp);
-    m.index.append(mo.index);
-    appendFused(fused, later.fused);
-    appendFused(device_fused.fused, later.device_fused.fused);
-    device_fused.seq.append(later.device_fused.seq);
-    device_fused.weights_crc.append(later.device_fused.weights_crc);
-    Link& l = link;
-    Link& lo = later.link;
-    l.t_s.append(lo.t_s);
-    l.seq.append(lo.seq);
-    l.dropped_packets.append(lo.dropped_packets);
-    l.dropped_bytes.append(lo.dropped_bytes);
-    l.sent_packets.append(lo.sent_packets);
-    l.fifo_bytes.append(lo.fifo_bytes);
-    l.fifo_high_water.append(lo.fifo_high_water);
+    appendColumns(boards.columns(), later.boards.columns());
+    appendColumns(stim.columns(), later.stim.columns());
+    appendColumns(ahrs.columns(), later.ahrs.columns());
+    appendColumns(imu.columns(), later.imu.columns());
+    appendColumns(fused.columns(), later.fused.columns());
+    appendColumns(device_fused.columns(), later.device_fused.columns());
+    appendColumns(link.columns(), later.link.columns());
     if (!info) info = later.info;
     events.insert(events.end(), later.events.begin(), later.events.end());
   }
 
  private:
-  static void appendFused(Fused& c, Fused& o) {
-    c.t_s.append(o.t_s);
-    c.gyr.append(o.gyr);
-    c.acc.append(o.acc);
-    c.mag.append(o.mag);
-    c.seq.append(o.seq);
-    c.used.append(o.used);
-  }
   static void append(Fused& c, const FusedSample& s) {
     c.t_s.push_back(s.t_s);
     c.seq.push_back(s.seq);
@@ -252,6 +219,18 @@ class Collector : public FrameSink {
     b.width = w;
   }
 };
+
+// Every column has a slot of its own (the block cache, Convert.h).
+template <class S>
+constexpr size_t columnCount() {
+  return std::tuple_size_v<decltype(std::declval<S&>().columns())>;
+}
+static_assert(columnCount<Collector::Boards>() + columnCount<Collector::Stim>() +
+                      columnCount<Collector::Ahrs>() + columnCount<Collector::Imu>() +
+                      columnCount<Collector::Fused>() + columnCount<Collector::DeviceFusedCols>() +
+                      columnCount<Collector::Link>() <=
+                  Collector::kSlots,
+              "more columns than a Collector's slots");
 
 // The fused stream as a dict of arrays (t_s, seq, gyr_radps, acc_mps2, mag_uT, used).
 py::dict fusedDict(Collector::Fused&& f);

@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <array>
-#include <mutex>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <new>
 #include <sstream>
 
@@ -41,7 +41,7 @@ void raise(const std::string& message) {
 
 namespace {
 // Freed column blocks kept for the next column of the same slot (Convert.h).
-constexpr unsigned kSlots = 128;
+constexpr unsigned kSlots = 128;  // two Collectors' (Collector::kSlots each)
 constexpr size_t kCacheMin = size_t{1} << 20;
 struct BlockCache {
   std::mutex mutex;
@@ -60,12 +60,6 @@ SlotScope::SlotScope(unsigned first) { t_nextSlot = first; }
 unsigned nextColumnSlot() {
   if (t_nextSlot >= kSlots) return kNoSlot;
   return t_nextSlot++;
-}
-
-size_t cachedBlockBytes() {
-  BlockCache& c = blockCache();
-  std::lock_guard<std::mutex> lock(c.mutex);
-  return c.bytes;
 }
 
 void* growBlock(void* p, size_t old_bytes, size_t new_bytes, size_t* got_bytes, unsigned slot) {

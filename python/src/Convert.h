@@ -71,8 +71,6 @@ void* growBlock(void* p, size_t old_bytes, size_t new_bytes, size_t* got_bytes,
 void freeBlock(void* p, size_t bytes, unsigned slot = kNoSlot);
 // Gives back the pages after `new_bytes` (shrinks in place); returns the size kept.
 size_t shrinkBlock(void* p, size_t old_bytes, size_t new_bytes);
-// The bytes the cache holds now (for the tests).
-size_t cachedBlockBytes();
 // Slots: every Column constructed on this thread after a SlotScope takes the
 // next number (member order in a Collector, the same on every call).
 unsigned nextColumnSlot();
@@ -151,9 +149,9 @@ class Column {
     for (size_t i = n_; i < n; ++i) p_[i] = fill;
     n_ = n;
   }
+  unsigned slot() const { return slot_; }
   // The memory and its size in bytes, given away (to freeBlock); the
   // capacity beyond size() goes back to the system first.
-  unsigned slot() const { return slot_; }
   std::pair<T*, size_t> release() {
     flush();
     std::pair<T*, size_t> r{p_, shrinkBlock(p_, cap_ * sizeof(T), n_ * sizeof(T))};

@@ -137,7 +137,7 @@ py::dict read(const py::object& pathLike, const std::string& format, double rate
   const auto fmt = inputOptions("decode", format, rate, csv_columns, csv_units, stim300_acc_range_g);
   if (threads < 0 || threads > 1024)
     raise("rimu.read: threads " + std::to_string(threads) +
-          " is out of range (expected 0 = every core, or 1 to 1024)");
+          " is out of range (expected 0 = as many as help, or 1 to 1024)");
   const bool two = threads == 0 ? std::thread::hardware_concurrency() >= 2 : threads >= 2;
   auto holder = std::make_unique<Collector>();  // its columns stage 4 KiB each: not on the stack
   Collector& sink = *holder;
@@ -157,7 +157,7 @@ py::dict read(const py::object& pathLike, const std::string& format, double rate
       if (!two) {
         if (auto st = reader->decodeInto(sink); !st) error = Error{"rimu decode: " + st.error().message};
       } else {
-        auto later = std::make_unique<Collector>(64);
+        auto later = std::make_unique<Collector>(Collector::kSlots);
         auto split = reader->decodeSplit(sink, *later);
         if (!split)
           error = Error{"rimu decode: " + split.error().message};
