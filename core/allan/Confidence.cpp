@@ -604,16 +604,33 @@ int identifyNoise(const double* x_phase, int64_t n_phase, int64_t m, int d, bool
 
 // --------------------------------------------------------------- bounds ----
 
+namespace {
+
+bool boundable(double dev, double edf, double confidence) {
+  return edf > 0 && std::isfinite(edf) && confidence > 0 && confidence < 1 && dev >= 0;
+}
+
+// The quantiles of the bounds: chi2Quantile(1 - p/2, edf), chi2Quantile(p/2, edf).
+BoundQuantiles quantilesOf(double edf, double confidence) {
+  const double p = 1 - confidence;
+  return {edf, chi2Quantile(1 - p / 2, edf), chi2Quantile(p / 2, edf)};
+}
+
+void boundsFrom(double dev, const BoundQuantiles& q, double* lo, double* hi) {
+  const double var = dev * dev;
+  if (lo) *lo = std::sqrt(q.edf * var / q.q_lo);  // SP1065 eq. (45)
+  if (hi) *hi = std::sqrt(q.edf * var / q.q_hi);
+}
+
+}  // namespace
+
 void chi2Bounds(double dev, double edf, double confidence, double* lo, double* hi) {
-  double l = kNaN, h = kNaN;
-  if (edf > 0 && std::isfinite(edf) && confidence > 0 && confidence < 1 && dev >= 0) {
-    const double p = 1 - confidence;
-    const double var = dev * dev;
-    l = std::sqrt(edf * var / chi2Quantile(1 - p / 2, edf));  // SP1065 eq. (45)
-    h = std::sqrt(edf * var / chi2Quantile(p / 2, edf));
+  if (boundable(dev, edf, confidence)) {
+    boundsFrom(dev, quantilesOf(edf, confidence), lo, hi);
+    return;
   }
-  if (lo) *lo = l;
-  if (hi) *hi = h;
+  if (lo) *lo = kNaN;
+  if (hi) *hi = kNaN;
 }
 
 namespace {
@@ -638,10 +655,19 @@ EstimatorShape shapeOf(DevType t) {
   return {2, true, false};
 }
 
-void boundPoint(DevPoint& p, const EstimatorShape& e, int64_t n_fallback, double confidence) {
+// `ahead` (optional): this point's quantiles computed beforehand, used when
+// its edf is the one they were computed for (bit for bit), so the bounds are
+// the same either way.
+void boundPoint(DevPoint& p, const EstimatorShape& e, int64_t n_fallback, double confidence,
+                const BoundQuantiles* ahead = nullptr) {
   const int64_t N =
       p.n > 0 ? edfPhasePointsForTerms(p.n, e.d, p.m, e.overlapping, e.modified) : n_fallback;
   p.edf = edfGreenhall(p.alpha, e.d, p.m, N, e.overlapping, e.modified);
+  if (ahead != nullptr && std::memcmp(&ahead->edf, &p.edf, sizeof p.edf) == 0 &&
+      boundable(p.dev, p.edf, confidence)) {
+    boundsFrom(p.dev, *ahead, &p.lo, &p.hi);
+    return;
+  }
   chi2Bounds(p.dev, p.edf, confidence, &p.lo, &p.hi);
 }
 
@@ -752,8 +778,44 @@ std::vector<NoiseId> identifyNoiseLag1(DevType type, const std::vector<int64_t>&
   return out;
 }
 
+// The rule of fillConfidence's loop for a point's final alpha: an alpha the
+// lag-1 method did not identify is not above the last identified one.
+namespace {
+struct AlphaRule {
+  int last_identified = 2;
+  int apply(int alpha, bool identified) {
+    if (identified) {
+      last_identified = alpha;
+      return alpha;
+    }
+    return std::min(alpha, last_identified);
+  }
+};
+}  // namespace
+
+std::vector<BoundQuantiles> boundQuantilesAhead(DevType type, const std::vector<NoiseId>& lag1,
+                                                const std::vector<int64_t>& m,
+                                                const std::vector<uint64_t>& n,
+                                                double confidence) {
+  const EstimatorShape e = shapeOf(type);
+  std::vector<BoundQuantiles> out;
+  AlphaRule rule;
+  for (size_t i = 0; i < lag1.size() && i < m.size() && i < n.size(); ++i) {
+    // An undecided point's alpha needs its deviation (the B1 fallback), and
+    // the rule carries it on to the points after it.
+    if (!lag1[i].decided || n[i] == 0) break;
+    const int alpha = rule.apply(lag1[i].alpha, lag1[i].identified);
+    const int64_t N = edfPhasePointsForTerms(n[i], e.d, m[i], e.overlapping, e.modified);
+    const double edf = edfGreenhall(alpha, e.d, m[i], N, e.overlapping, e.modified);
+    out.push_back(boundable(0.0, edf, confidence) ? quantilesOf(edf, confidence)
+                                                  : BoundQuantiles{});
+  }
+  return out;
+}
+
 void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double confidence,
-                    unsigned threads, const std::vector<NoiseId>* lag1) {
+                    unsigned threads, const std::vector<NoiseId>* lag1,
+                    const std::vector<BoundQuantiles>* ahead) {
   const EstimatorShape e = shapeOf(r.type);
   r.confidence = confidence;
   // Only a point without terms needs the count of finite phase points.
@@ -778,7 +840,7 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
   // the lag-1 method identified is replaced by that one. Without this a
   // 10-cluster point of IMU data could be read as flicker PM and get an edf
   // of 300 instead of 20.
-  int last_identified = 2;
+  AlphaRule rule;
   for (size_t i = 0; i < r.points.size(); ++i) {
     DevPoint& p = r.points[i];
     bool ok = jobs[i].identified;
@@ -788,10 +850,10 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
       const double hint = allan ? p.dev * p.dev * r.tau0_s * r.tau0_s : kNaN;
       p.alpha = identifyNoiseImpl(x_phase, n_phase, p.m, e.d, e.overlapping, &ok, hint);
     }
-    if (ok) last_identified = p.alpha;
-    else p.alpha = std::min(p.alpha, last_identified);
+    p.alpha = rule.apply(p.alpha, ok);
     p.alpha_identified = ok;
-    boundPoint(p, e, finite, confidence);
+    boundPoint(p, e, finite, confidence,
+               ahead != nullptr && i < ahead->size() ? &(*ahead)[i] : nullptr);
   }
 }
 

@@ -22,6 +22,7 @@
 // accepted for Hadamard (d = 3) only.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "allan/Types.h"
@@ -124,10 +125,15 @@ void chi2Bounds(double dev, double edf, double confidence, double* lo, double* h
 // threads (the same results: every tau's computation is the same).
 // `lag1` (optional): identifyNoiseLag1's result for these points, computed
 // beforehand (e.g. beside the deviation's sums); otherwise computed here.
+// `ahead` (optional): boundQuantilesAhead's result for these points; a point
+// whose edf comes out as the one computed ahead takes its quantiles from there
+// (the same numbers, computed earlier), the others compute theirs.
 struct NoiseId;
+struct BoundQuantiles;
 void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase,
                     double confidence = 0.683, unsigned threads = 1,
-                    const std::vector<NoiseId>* lag1 = nullptr);
+                    const std::vector<NoiseId>* lag1 = nullptr,
+                    const std::vector<BoundQuantiles>* ahead = nullptr);
 
 // The part of fillConfidence's noise identification that needs only the
 // phase and each point's m (not its deviation): the lag-1 method where it
@@ -150,6 +156,25 @@ struct NoiseIdScratch {
 std::vector<NoiseId> identifyNoiseLag1(DevType type, const std::vector<int64_t>& m,
                                        const double* x_phase, int64_t n_phase,
                                        unsigned threads = 1, NoiseIdScratch* scratch = nullptr);
+
+// The chi-squared quantiles of a point's bounds (chi2Quantile(1 - p/2, edf)
+// and chi2Quantile(p/2, edf), p = 1 - confidence) for its edf. They cost more
+// than the rest of fillConfidence (an edf of 10^6 takes thousands of terms of
+// the incomplete gamma series per evaluation) and need no deviation where the
+// lag-1 method decided alpha.
+struct BoundQuantiles {
+  double edf = std::numeric_limits<double>::quiet_NaN();
+  double q_lo = std::numeric_limits<double>::quiet_NaN();
+  double q_hi = std::numeric_limits<double>::quiet_NaN();
+};
+// fillConfidence's edf and quantiles of the leading points whose alpha
+// identifyNoiseLag1 decided (lag1), from each point's m and term count n;
+// the vector ends at the first undecided point (its alpha needs the
+// deviation). Bit for bit what fillConfidence computes for them.
+std::vector<BoundQuantiles> boundQuantilesAhead(DevType type, const std::vector<NoiseId>& lag1,
+                                                const std::vector<int64_t>& m,
+                                                const std::vector<uint64_t>& n,
+                                                double confidence);
 
 // As fillConfidence with a given alpha per point (e.g. Stable32's own); the N
 // comes from point.n as above, or from r.samples + 1 - r.gaps when n == 0.

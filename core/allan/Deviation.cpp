@@ -422,10 +422,12 @@ constexpr size_t kGroup = 32;     // factors per pass over memory
 
 // Fused OADEV / OHDEV sums: every lane of a group sums one block before the
 // next block is touched (see "Speed" in Deviation.h).
-// `part` of `parts`: only the lanes l with l % parts == part are summed (the
-// blocks are those of all lanes, so a lane's sum does not depend on parts).
+// `part` of `parts`: only the lanes l in [from, to) with l % parts == part
+// are summed (the blocks are those of all lanes, so a lane's sum does not
+// depend on which lanes a call sums).
 void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part = 0,
-               size_t parts = 1) {
+               size_t parts = 1, size_t from = 0,
+               size_t to = std::numeric_limits<size_t>::max()) {
   const bool multi = multiKernels();
   for (size_t g0 = 0; g0 < lanes.size(); g0 += kGroup) {
     const size_t g1 = std::min(lanes.size(), g0 + kGroup);
@@ -442,6 +444,7 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
       Lane* full[kGroup];
       int nfull = 0;
       for (size_t l = g0 + (part + parts - g0 % parts) % parts; l < g1; l += parts) {
+        if (l < from || l >= to) continue;
         Lane& ln = lanes[l];
         if (multi && ln.cur < ln.segs.size() && ln.segs[ln.cur].s <= i0 &&
             ln.segs[ln.cur].e >= i1) {
@@ -578,71 +581,57 @@ struct Joined {
   }
 };
 
-// `beside` (optional) runs on a thread of its own while the sums are formed,
-// with the m of the points the result will have (in order); the sums then
-// use one thread fewer.
-using Beside = std::function<void(const std::vector<int64_t>& point_m)>;
-
-Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& taus,
-                          unsigned threads = 1, const Beside* beside = nullptr) {
+// The lanes of one deviation: each factor's m, valid term starts and count.
+Result<std::vector<Lane>> setupLanes(const Phase& p, Est est, const TauSpec& taus) {
   auto factors = factorsFor(taus, p.samples, p.tau0_s, est);
   if (!factors) return factors.error();
+  std::vector<Lane> lanes(factors->size());
+  std::vector<Seg> scratch;
+  for (size_t k = 0; k < lanes.size(); ++k) {
+    lanes[k].m = (*factors)[k];
+    validSegments(p, est, lanes[k].m, lanes[k].segs, scratch);
+    lanes[k].n = countTerms(lanes[k].segs, est, lanes[k].m);
+  }
+  return lanes;
+}
+
+// The sums of lanes [from, to) on `threads` threads.
+void sumLanes(const double* x, std::vector<Lane>& lanes, Est est, unsigned threads, size_t from,
+              size_t to) {
+  if (from >= to) return;
+  threads = static_cast<unsigned>(std::clamp<size_t>(threads, 1, to - from));
+  if (est == Est::OADEV || est == Est::OHDEV) {
+    const int order = est == Est::OADEV ? 2 : 3;
+    if (threads == 1) {
+      fusedSums(x, lanes, order, 0, 1, from, to);
+    } else {
+      // Each thread on its own copy of the lanes (no shared cache lines), its sums copied back.
+      std::vector<std::vector<Lane>> copies(threads, lanes);
+      onThreads(threads, [&](size_t part, size_t parts) {
+        fusedSums(x, copies[part], order, part, parts, from, to);
+      });
+      for (size_t l = from; l < to; ++l) lanes[l].sum = copies[l % threads][l].sum;
+    }
+    return;
+  }
+  onThreads(threads, [&](size_t part, size_t parts) {
+    for (size_t l = from + part; l < to; l += parts) {
+      Lane& ln = lanes[l];
+      ln.sum = est == Est::MDEV ? mdevSum(x, ln.m, ln.segs)
+                                : stridedSum(x, ln.m, ln.segs, est == Est::ADEV ? 2 : 3);
+    }
+  });
+}
+
+// The deviations of summed lanes.
+DevResult finish(const Phase& p, const std::vector<Lane>& lanes, Est est, DevType type) {
   DevResult r;
   r.type = type;
   r.tau0_s = p.tau0_s;
   r.samples = p.samples;
   r.gaps = p.gaps;
   r.confidence = 0;
-  const std::vector<int64_t>& ms = *factors;
-  std::vector<Lane> lanes(ms.size());
-  std::vector<Seg> scratch;
-  for (size_t k = 0; k < ms.size(); ++k) {
-    lanes[k].m = ms[k];
-    validSegments(p, est, ms[k], lanes[k].segs, scratch);
-    lanes[k].n = countTerms(lanes[k].segs, est, ms[k]);
-  }
-  const double* x = p.x.data();
-  std::vector<int64_t> point_m;
-  std::exception_ptr side_error;  // e.g. bad_alloc on the side thread, rethrown here
-  Joined side;
-  if (beside != nullptr) {
-    for (const auto& ln : lanes)
-      if (ln.n >= 1) point_m.push_back(ln.m);
-    side.t = std::thread([beside, &point_m, &side_error] {
-      try {
-        (*beside)(point_m);
-      } catch (...) {
-        side_error = std::current_exception();
-      }
-    });
-    threads = threads > 1 ? threads - 1 : 1;
-  }
-  threads = static_cast<unsigned>(std::clamp<size_t>(threads, 1, std::max<size_t>(lanes.size(), 1)));
-  if (est == Est::OADEV || est == Est::OHDEV) {
-    const int order = est == Est::OADEV ? 2 : 3;
-    if (threads == 1) {
-      fusedSums(x, lanes, order);
-    } else {
-      // Each thread on its own copy of the lanes (no shared cache lines), its sums copied back.
-      std::vector<std::vector<Lane>> copies(threads, lanes);
-      onThreads(threads, [&](size_t part, size_t parts) {
-        fusedSums(x, copies[part], order, part, parts);
-      });
-      for (size_t l = 0; l < lanes.size(); ++l) lanes[l].sum = copies[l % threads][l].sum;
-    }
-  } else {
-    onThreads(threads, [&](size_t part, size_t parts) {
-      for (size_t l = part; l < lanes.size(); l += parts) {
-        Lane& ln = lanes[l];
-        ln.sum = est == Est::MDEV ? mdevSum(x, ln.m, ln.segs)
-                                  : stridedSum(x, ln.m, ln.segs, est == Est::ADEV ? 2 : 3);
-      }
-    });
-  }
-  if (side.t.joinable()) side.t.join();
-  if (side_error) std::rethrow_exception(side_error);
-  for (const auto& ln : lanes) {
-    if (ln.n < 1) continue;  // no valid term (gaps)
+  for (const auto& ln : lanes) {    if (ln.n < 1) continue;  // no valid term (gaps)
     const double tau = static_cast<double>(ln.m) * p.tau0_s;
     const double md = static_cast<double>(ln.m);
     const double nd = static_cast<double>(ln.n);
@@ -669,6 +658,14 @@ Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& 
     r.points.push_back(pt);
   }
   return r;
+}
+
+Result<DevResult> compute(const Phase& p, Est est, DevType type, const TauSpec& taus,
+                          unsigned threads = 1) {
+  auto lanes = setupLanes(p, est, taus);
+  if (!lanes) return lanes.error();
+  sumLanes(p.x.data(), *lanes, est, threads, 0, lanes->size());
+  return finish(p, *lanes, est, type);
 }
 
 void attachConfidence(DevResult& r, const Phase& p, double confidence, unsigned threads) {
@@ -888,33 +885,144 @@ Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phas
   return okStatus();
 }
 
+namespace {
+
+// How many of the largest factors of an OADEV / OHDEV the identifying thread
+// of twoSided sums: those whose terms add up to at most 15 % of all terms.
+// Measured on the 2-vCPU EPYC of docs/performance.md (1.8 M samples, 19
+// octave factors, both threads at once): its own work, phase, noise
+// identification and quantiles, 3.4-4.0 ms, the other thread's phase and
+// sums of 16 factors 3.9 ms, the three largest factors 0.9 ms (a tenth,
+// two factors, left the other thread 0.4-0.5 ms behind).
+// From the gap-free term counts, so that both threads agree before either
+// has its phase.
+size_t sideLanes(Est est, const TauSpec& taus, uint64_t samples, double tau0_s) {
+  if (est != Est::OADEV && est != Est::OHDEV) return 0;
+  auto factors = factorsFor(taus, samples, tau0_s, est);
+  if (!factors || factors->size() < 2) return 0;
+  const auto n_phase = static_cast<int64_t>(samples) + 1;
+  auto terms = [&](size_t l) {
+    return static_cast<uint64_t>(std::max<int64_t>(0, termStarts(est, n_phase, (*factors)[l])));
+  };
+  uint64_t total = 0;
+  for (size_t l = 0; l < factors->size(); ++l) total += terms(l);
+  uint64_t side = 0;
+  size_t k = 0;
+  while (k + 1 < factors->size()) {
+    const uint64_t next = terms(factors->size() - 1 - k);
+    if ((side + next) * 20 > total * 3) break;
+    side += next;
+    ++k;
+  }
+  return k;
+}
+
+// deviation() with threads >= 2 and a confidence level. One thread
+// identifies the noise (lag-1 method), computes the bounds' chi-squared
+// quantiles where they need no deviation and sums the largest factors
+// (sideLanes); the others sum the rest. fillConfidence then only adds the B1
+// fallbacks and the bounds. `mainPhase()` and `sidePhase()` give each side
+// its phase; with a phase of its own (the same numbers, built from the input
+// on its thread, both at once) each thread reads and writes its own core's
+// caches only. On the 2-vCPU EPYC of docs/performance.md the two vCPUs do not
+// share a last-level cache: a phase written by one thread and read by the
+// other crossed between them, and the next call's phase written over lines
+// the other thread had read took twice as long (1.17 -> 2.08 ms, 1.8 M
+// samples). Every factor's sum, alpha and bound is computed as on one thread.
+template <class MainPhase, class SidePhase>
+Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, uint64_t samples,
+                           double tau0_s, const MainPhase& mainPhase, const SidePhase& sidePhase) {
+  const Est est = estOf(options.type);
+  const size_t k = sideLanes(est, options.taus, samples, tau0_s);
+  std::vector<NoiseId> ids;
+  std::vector<BoundQuantiles> ahead;
+  std::vector<Lane> side_lanes;
+  std::exception_ptr side_error;  // e.g. bad_alloc on the side thread, rethrown here
+  // The side thread is new for every call: it borrows this thread's scratch
+  // (by pointer: a thread_local named inside the lambda would be the side
+  // thread's own, fresh every time).
+  static thread_local NoiseIdScratch scratch;
+  NoiseIdScratch* const lent = &scratch;
+  Joined side;
+  side.t = std::thread([&] {
+    try {
+      const Phase* sp = sidePhase();
+      if (sp == nullptr) return;  // the main thread reports the error
+      auto lanes = setupLanes(*sp, est, options.taus);
+      if (!lanes) return;
+      side_lanes = std::move(*lanes);
+      std::vector<int64_t> point_m;
+      std::vector<uint64_t> point_n;
+      for (const auto& ln : side_lanes)
+        if (ln.n >= 1) {
+          point_m.push_back(ln.m);
+          point_n.push_back(ln.n);
+        }
+      const double* x = sp->x.data();
+      const auto n = static_cast<int64_t>(sp->x.size());
+      ids = identifyNoiseLag1(options.type, point_m, x, n, 1, lent);
+      ahead = boundQuantilesAhead(options.type, ids, point_m, point_n, options.confidence);
+      const size_t from = side_lanes.size() - std::min(k, side_lanes.size());
+      sumLanes(x, side_lanes, est, 1, from, side_lanes.size());
+    } catch (...) {
+      side_error = std::current_exception();
+    }
+  });
+  Result<const Phase*> mp = mainPhase();
+  if (!mp) return mp.error();
+  const Phase& p = **mp;
+  auto lanes = setupLanes(p, est, options.taus);
+  if (!lanes) return lanes.error();
+  const size_t from = lanes->size() - std::min(k, lanes->size());
+  sumLanes(p.x.data(), *lanes, est, threads - 1, 0, from);
+  side.t.join();
+  if (side_error) std::rethrow_exception(side_error);
+  for (size_t l = from; l < lanes->size() && l < side_lanes.size(); ++l)
+    (*lanes)[l].sum = side_lanes[l].sum;
+  DevResult r = finish(p, *lanes, est, options.type);
+  fillConfidence(r, p.x.data(), static_cast<int64_t>(p.x.size()), options.confidence, threads,
+                 &ids, &ahead);
+  return r;
+}
+
+}  // namespace
+
 Result<DevResult> deviation(const Phase& phase, const DeviationOptions& options) {
   const unsigned threads = threadsOf(options.threads);
   if (threads >= 2 && options.confidence > 0) {
-    // The lag-1 noise identification needs only the phase and the points'
-    // m: it runs on one thread while the others form the sums (which are
-    // bound by memory bandwidth, the identification by latency), and
-    // fillConfidence then only adds the B1 fallbacks and the bounds.
-    std::vector<NoiseId> ids;
-    const double* x = phase.x.data();
-    const auto n = static_cast<int64_t>(phase.x.size());
-    // The side thread is new for every call: it borrows this thread's scratch
-    // (by pointer: a thread_local named inside the lambda would be the side
-    // thread's own, fresh every time).
-    static thread_local NoiseIdScratch scratch;
-    NoiseIdScratch* const lent = &scratch;
-    const Beside side = [&ids, &options, x, n, lent](const std::vector<int64_t>& point_m) {
-      ids = identifyNoiseLag1(options.type, point_m, x, n, 1, lent);
-    };
-    auto r = compute(phase, estOf(options.type), options.type, options.taus, threads, &side);
-    if (!r) return r;
-    fillConfidence(*r, x, n, options.confidence, threads, &ids);
-    return r;
+    const Phase* p = &phase;
+    return twoSided(
+        options, threads, phase.samples, phase.tau0_s, [p]() -> Result<const Phase*> { return p; },
+        [p] { return p; });
   }
   auto r = compute(phase, estOf(options.type), options.type, options.taus, threads);
   if (!r) return r;
   attachConfidence(*r, phase, options.confidence, threads);
   return r;
+}
+
+Result<DevResult> deviation(std::span<const double> data, InputKind kind, double tau0_s,
+                            const DeviationOptions& options, Phase& phase) {
+  const unsigned threads = threadsOf(options.threads);
+  if (threads < 2 || options.confidence <= 0 || kind == InputKind::Integrated) {
+    // Integrated input is its own phase: nothing to build twice.
+    if (auto st = toPhase(data, kind, tau0_s, phase); !st) return st.error();
+    return deviation(phase, options);
+  }
+  // The side thread builds its own copy of the phase (toPhase is
+  // deterministic: the same numbers) in a buffer this thread keeps.
+  static thread_local Phase second;
+  Phase* const copy = &second;
+  Phase* const own = &phase;
+  return twoSided(
+      options, threads, data.size(), tau0_s,
+      [own, data, kind, tau0_s]() -> Result<const Phase*> {
+        if (auto st = toPhase(data, kind, tau0_s, *own); !st) return st.error();
+        return own;
+      },
+      [copy, data, kind, tau0_s]() -> const Phase* {
+        return toPhase(data, kind, tau0_s, *copy) ? copy : nullptr;
+      });
 }
 
 Result<DevResult> deviation(std::span<const double> data, InputKind kind, double tau0_s,

@@ -172,9 +172,10 @@ struct DeviationOptions {
   double confidence = 0.683;
   // Threads over the taus of this one deviation (0 = all cores): with a
   // confidence level, one thread identifies the noise (the lag-1 method,
-  // Confidence.h identifyNoiseLag1) while the others form the sums (the lanes
-  // of the fused pass, the per-tau sums of the other estimators); without,
-  // all form the sums. Every tau's arithmetic is the same, so the results are
+  // Confidence.h identifyNoiseLag1), computes the bounds' chi-squared
+  // quantiles and sums the largest factors of an OADEV / OHDEV, while the
+  // others form the rest of the sums (the lanes of the fused pass, the per-tau
+  // sums of the other estimators); without, all form the sums. Every tau's arithmetic is the same, so the results are
   // bit for bit those of one thread. computeMany runs one channel per thread
   // and leaves this at 1.
   unsigned threads = 1;
@@ -186,6 +187,15 @@ Result<DevResult> deviation(const Phase& phase, const DeviationOptions& options)
 // One deviation of one channel.
 Result<DevResult> deviation(std::span<const double> data, InputKind kind, double tau0_s,
                             const DeviationOptions& options);
+
+// The same with the phase built in `phase` (its memory reused from call to
+// call; it holds the phase afterwards). With threads >= 2 and a confidence
+// level, the thread that identifies the noise builds a second copy of the
+// phase from `data` for itself, in a buffer kept by the calling thread (N + 1
+// doubles more; Integrated input needs none): the results are the same, bit
+// for bit, but each thread reads its own core's caches.
+Result<DevResult> deviation(std::span<const double> data, InputKind kind, double tau0_s,
+                            const DeviationOptions& options, Phase& phase);
 
 // All channels at once: one channel per task on `threads` worker threads
 // (0 = std::thread::hardware_concurrency()), each with its own phase buffer.

@@ -109,7 +109,8 @@ Request parse(const Samples& x, double rate_hz, const std::string& kind, const p
 // Each thread keeps its phase buffer for the next call (toPhase reuses its
 // memory): a fresh buffer per call would pay the page faults of N + 1 doubles
 // again, a third of the time on a 1.8 M-sample channel. The buffer holds the
-// largest channel a thread has seen.
+// largest channel a thread has seen (with threads >= 2, deviation() keeps a
+// second one for the identifying thread's own phase).
 DevResult compute(const Request& r) {
   static thread_local Phase phase;
   std::optional<Error> error;
@@ -118,9 +119,7 @@ DevResult compute(const Request& r) {
     py::gil_scoped_release release;
     if (auto f = averagingFactors(r.opt.taus, r.x.size(), r.tau0_s, r.opt.type); !f) {
       error = Error{"rimu allan: --taus: " + f.error().message};
-    } else if (auto st = toPhase(r.x, r.kind, r.tau0_s, phase); !st) {
-      error = Error{"rimu allan: " + st.error().message};
-    } else if (auto d = deviation(phase, r.opt); !d) {
+    } else if (auto d = deviation(r.x, r.kind, r.tau0_s, r.opt, phase); !d) {
       error = Error{"rimu allan: " + d.error().message};
     } else if (d->points.empty()) {
       error = Error{"rimu allan: no tau could be computed (" + std::to_string(r.x.size()) +
@@ -201,7 +200,9 @@ input_kind  "rate" (rad/s, m/s^2; default), "integrated" (angle, velocity) or "i
 confidence  level of the chi-squared intervals, 0 < confidence < 1 (default 0.683)
 stable32_limit  largest averaging factor = samples / Stable32's stop ratio (default True)
 threads     threads over the taus of this channel (default 1; 0 = every core): the same
-            results bit for bit, sooner on an idle machine
+            results bit for bit, sooner on an idle machine. With 2 or more (and rate or
+            increment input) the thread that identifies the noise builds its own copy of the
+            phase: 8 bytes per sample more, kept for the next call
 
 Returns a dict: tau_s, dev, lo, hi (the bounds), edf, n (terms summed), m (averaging factor),
 alpha (noise exponent per tau: 2 white PM, 1 flicker PM, 0 white FM = angle/velocity random

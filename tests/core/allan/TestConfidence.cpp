@@ -559,8 +559,9 @@ class TestConfidence : public QObject {
   // lag1Single) and of the rest through identifyNoise's own path: every
   // point the lag-1 method identifies must get identifyNoise's alpha, for
   // each estimator, record lengths above and below the 2^18-point window,
-  // white PM / white FM / random walk / constant data and a gap, and one or
-  // three threads must give the same results bit for bit.
+  // white PM / white FM / random walk / constant data and a gap, and one,
+  // two (deviation from the samples, two phases) or three threads must give
+  // the same results bit for bit.
   void batchedNoiseIdEqualsIdentifyNoise() {
     std::mt19937_64 g(7);
     std::normal_distribution<double> nd;
@@ -592,7 +593,7 @@ class TestConfidence : public QObject {
       for (bool gap : {false, true}) {
         std::vector<double> yy = y;
         if (gap) for (size_t i = c.n / 3; i < c.n / 3 + 500; ++i) yy[i] = std::nan("");
-        Phase ph;
+        Phase ph, own;
         QVERIFY(toPhase(yy, InputKind::Rate, 0.01, ph));
         for (DevType type : {DevType::OADEV, DevType::ADEV, DevType::MDEV, DevType::OHDEV}) {
           for (const char* taus : {"octave", "log:7"}) {
@@ -605,10 +606,33 @@ class TestConfidence : public QObject {
             auto three = deviation(ph, o);
             QVERIFY(three);
             QCOMPARE(three->points.size(), one->points.size());
+            // From the samples on two threads: each builds its own phase,
+            // the second also sums the largest factors and computes the
+            // quantiles ahead (twoSided).
+            o.threads = 2;
+            auto two = deviation(yy, InputKind::Rate, 0.01, o, own);
+            QVERIFY(two);
+            QCOMPARE(two->points.size(), one->points.size());
             const int d = type == DevType::OHDEV ? 3 : 2;
+            auto same = [](double a, double b) {
+              return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+            };
             for (size_t i = 0; i < one->points.size(); ++i) {
               const DevPoint& p = one->points[i];
+              const DevPoint& t = two->points[i];
+              if (!same(p.dev, t.dev) || !same(p.lo, t.lo) || !same(p.hi, t.hi))
+                qWarning("%s gap %d type %d taus %s m %lld, two threads: dev %.17g lo %.17g hi %.17g vs %.17g %.17g %.17g",
+                         c.name, int(gap), int(type), taus, (long long)p.m, t.dev, t.lo, t.hi, p.dev, p.lo, p.hi);
+              QVERIFY(same(p.dev, t.dev));
+              QVERIFY(same(p.edf, t.edf));
+              QVERIFY(same(p.lo, t.lo));
+              QVERIFY(same(p.hi, t.hi));
+              QCOMPARE(t.alpha, p.alpha);
+              QCOMPARE(t.alpha_identified, p.alpha_identified);
+              QCOMPARE(t.n, p.n);
               const DevPoint& q = three->points[i];
+              QVERIFY(same(p.lo, q.lo));
+              QVERIFY(same(p.hi, q.hi));
               if (std::memcmp(&p.dev, &q.dev, sizeof p.dev) != 0) qWarning("%s gap %d type %d taus %s m %lld: dev %.17g vs %.17g", c.name, int(gap), int(type), taus, (long long)p.m, p.dev, q.dev);
               QVERIFY(std::memcmp(&p.dev, &q.dev, sizeof p.dev) == 0);
               QVERIFY(std::memcmp(&p.edf, &q.edf, sizeof p.edf) == 0 || (std::isnan(p.edf) && std::isnan(q.edf)));
