@@ -306,8 +306,11 @@ int b1NoiseId(const std::vector<double>& ybar, double avar, bool* ok) {
 // O(N/m), which for a 48-hour 125 Hz channel was most of the engine's time.
 constexpr int64_t kMaxIdPoints = int64_t(1) << 18;
 
+// needs_b1 (optional): where the record is too short for the lag-1 method,
+// set it and return 0 instead of taking the B1 fallback (which needs the
+// Allan variance at m).
 int identifyNoiseImpl(const double* x_phase, int64_t n_phase, int64_t m, int d, bool overlapping,
-                      bool* identified, double avar_hint = kNaN) {
+                      bool* identified, double avar_hint = kNaN, bool* needs_b1 = nullptr) {
   if (identified) *identified = false;
   d = std::clamp(d, 1, 3);
   const int alpha_min = 2 - 2 * d;
@@ -325,6 +328,10 @@ int identifyNoiseImpl(const double* x_phase, int64_t n_phase, int64_t m, int d, 
   // [RG2004]: the method needs at least about 30 points.
   constexpr int64_t kMinPoints = 30;
   if (finite < kMinPoints) {
+    if (needs_b1 != nullptr) {
+      *needs_b1 = true;
+      return 0;
+    }
     std::vector<double> ybar;
     for (size_t i = 0; i + 1 < z.size(); ++i)
       ybar.push_back((z[i + 1] - z[i]) / static_cast<double>(m));
@@ -773,8 +780,18 @@ std::vector<NoiseId> identifyNoiseLag1(DevType type, const std::vector<int64_t>&
   const std::vector<IdJob> jobs =
       batchJobs(m, x_phase, n_phase, d, threads, scratch ? *scratch : own);
   std::vector<NoiseId> out(jobs.size());
-  for (size_t i = 0; i < jobs.size(); ++i)
+  const bool overlapping = shapeOf(type).overlapping;
+  for (size_t i = 0; i < jobs.size(); ++i) {
     out[i] = NoiseId{jobs[i].done, jobs[i].identified, jobs[i].alpha};
+    // The rest of the lag-1 method (records with gaps, a third difference)
+    // needs no deviation either; only the B1 fallback is left undecided.
+    if (!jobs[i].done && m[i] >= 1 && x_phase != nullptr && n_phase >= 2) {
+      bool ok = false, needs_b1 = false;
+      const int alpha =
+          identifyNoiseImpl(x_phase, n_phase, m[i], d, overlapping, &ok, kNaN, &needs_b1);
+      if (!needs_b1) out[i] = NoiseId{true, ok, alpha};
+    }
+  }
   return out;
 }
 

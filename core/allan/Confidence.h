@@ -139,7 +139,7 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase,
 // phase and each point's m (not its deviation): the lag-1 method where it
 // decides (decided = true: alpha, identified as identifyNoise gives them);
 // decided = false leaves the point to fillConfidence (the B1 fallback for
-// fewer than 30 decimated points, records with gaps, a third difference).
+// fewer than 30 decimated points, which needs the point's deviation).
 // type gives the difference order d (2 Allan family, 3 Hadamard).
 struct NoiseId {
   bool decided = false;

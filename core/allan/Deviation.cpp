@@ -6,10 +6,18 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
+#include <mutex>
 #include <thread>
 
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+#include <immintrin.h>
+#endif
+
 #if defined(__linux__)
+#include <pthread.h>
+#include <sched.h>
 #include <sys/mman.h>
 #endif
 
@@ -365,6 +373,61 @@ __attribute__((always_inline)) inline void sumSqBody(const double* x, const int6
 
 #undef RIMU_LOAD8
 
+// sumSq2 of L factors in octave steps, m0, 2 m0, 4 m0, ... (the octave tau
+// set), AVX-512 only (called where multiKernels()): factor q's x[i + 2 m_q]
+// is factor q + 1's x[i + m_(q+1)] and its x[i + m_(q+1)] - x[i] is
+// computed once, so the loop loads L + 2 streams instead of 2 L + 1 and
+// keeps each in a register (the empty asm stops the compiler from loading
+// it again as a memory operand of the next subtraction, which it prefers
+// otherwise: 0.60 instead of 0.41 ns per factor and vector). Every value is
+// the one sumSq2 forms, in the same order of additions, so out[q] is bit for
+// bit sumSq2(x, m0 << q, i0, i1). A factor and vector of eight doubles costs
+// 0.41 ns against sumSqBody's 0.46 (aligned) to 1.07 ns (m0 = 1: loads that
+// straddle cache lines) on the 2-vCPU EPYC of docs/performance.md.
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+#define RIMU_ALLAN_OCTAVE 1
+template <int L>
+__attribute__((target("avx512f"))) void sumSq2Octave(const double* x, int64_t m0, int64_t i0,
+                                                     int64_t i1, double* out) {
+  static_assert(kLanes == 16);
+  const double* a = x + i0;
+  const double* p[L + 1];  // p[q] = a + m_q; p[L] = a + 2 m_(L-1)
+  for (int q = 0; q <= L; ++q) p[q] = a + (m0 << q);
+  const int64_t n = i1 - i0;
+  __m512d s[L][2];
+  for (int q = 0; q < L; ++q) s[q][0] = s[q][1] = _mm512_setzero_pd();
+  int64_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+#pragma GCC unroll 2
+    for (int h = 0; h < 2; ++h) {
+      const __m512d va = _mm512_loadu_pd(a + k + 8 * h);
+      __m512d vb = _mm512_loadu_pd(p[0] + k + 8 * h);
+      __m512d v = _mm512_sub_pd(vb, va);  // x[i + m_q] - x[i]
+#pragma GCC unroll 8
+      for (int q = 0; q < L; ++q) {
+        __m512d vc = _mm512_loadu_pd(p[q + 1] + k + 8 * h);
+        __asm__("" : "+v"(vc));
+        const __m512d d = _mm512_sub_pd(_mm512_sub_pd(vc, vb), v);
+        s[q][h] = _mm512_fmadd_pd(d, d, s[q][h]);
+        v = _mm512_sub_pd(vc, va);
+        vb = vc;
+      }
+    }
+  }
+  for (int q = 0; q < L; ++q) {
+    double part[kLanes];
+    _mm512_storeu_pd(part, s[q][0]);
+    _mm512_storeu_pd(part + 8, s[q][1]);
+    double t = 0;
+    for (int64_t kk = k; kk < n; ++kk) {
+      const double d = (p[q + 1][kk] - p[q][kk]) - (p[q][kk] - a[kk]);
+      t += d * d;
+    }
+    out[q] = addAll(part) + t;
+  }
+}
+#endif
+
 bool multiKernels() {
 #if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
@@ -464,6 +527,27 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
         }
       }
       int f = 0;
+#ifdef RIMU_ALLAN_OCTAVE
+      // Runs of factors in octave steps share their streams (multi implies AVX-512).
+      auto octave = [&](int first, int count) {
+        for (int q = first + 1; q < first + count; ++q)
+          if (full[q]->m != 2 * full[q - 1]->m) return false;
+        return true;
+      };
+      while (order == 2 && f + 4 <= nfull) {
+        double out[8];
+        const int count = f + 8 <= nfull && octave(f, 8) ? 8 : octave(f, 4) ? 4 : 0;
+        if (count == 8) {
+          sumSq2Octave<8>(x, full[f]->m, i0, i1, out);
+        } else if (count == 4) {
+          sumSq2Octave<4>(x, full[f]->m, i0, i1, out);
+        } else {
+          break;
+        }
+        for (int q = 0; q < count; ++q) full[f + q]->sum += out[q];
+        f += count;
+      }
+#endif
       for (; f + 4 <= nfull; f += 4) {
         const int64_t ms[4] = {full[f]->m, full[f + 1]->m, full[f + 2]->m, full[f + 3]->m};
         double out[4];
@@ -579,6 +663,68 @@ struct Joined {
   ~Joined() {
     if (t.joinable()) t.join();
   }
+};
+
+// A thread for one call's side work, started on another CPU than the
+// caller's where the caller may run on another (Linux): on the 2-vCPU EPYC
+// of docs/performance.md a new thread was often queued on its creator's CPU
+// and moved to the idle one 1-3.6 ms later, or never within the call, which
+// made one call in three take 8-11 ms instead of 4.7 (the two halves one
+// after the other). The thread is created with the caller's CPUs less the
+// one it runs on and, once running, takes back all of the caller's CPUs, so
+// the scheduler may still move it when the machine is busy. Joined on
+// destruction (also on an exception); fn must not throw.
+class SideThread {
+ public:
+  explicit SideThread(std::function<void()> fn) : fn_(std::move(fn)) {
+#if defined(__linux__) && defined(__GLIBC__)
+    pthread_attr_t attr;
+    if (pthread_attr_init(&attr) == 0) {
+      cpu_set_t other;
+      const int cpu = sched_getcpu();
+      if (cpu >= 0 && cpu < CPU_SETSIZE &&
+          pthread_getaffinity_np(pthread_self(), sizeof allowed_, &allowed_) == 0 &&
+          CPU_ISSET(cpu, &allowed_) && CPU_COUNT(&allowed_) > 1) {
+        other = allowed_;
+        CPU_CLR(cpu, &other);
+        restore_ = pthread_attr_setaffinity_np(&attr, sizeof other, &other) == 0;
+      }
+      started_ = pthread_create(&thread_, &attr, &SideThread::entry, this) == 0;
+      pthread_attr_destroy(&attr);
+    }
+    if (started_) return;
+    restore_ = false;
+#endif
+    fallback_ = std::thread(fn_);
+  }
+  SideThread(const SideThread&) = delete;
+  SideThread& operator=(const SideThread&) = delete;
+  ~SideThread() { join(); }
+  void join() {
+#if defined(__linux__) && defined(__GLIBC__)
+    if (started_) {
+      pthread_join(thread_, nullptr);
+      started_ = false;
+    }
+#endif
+    if (fallback_.joinable()) fallback_.join();
+  }
+
+ private:
+#if defined(__linux__) && defined(__GLIBC__)
+  static void* entry(void* self) {
+    auto* t = static_cast<SideThread*>(self);
+    if (t->restore_) sched_setaffinity(0, sizeof t->allowed_, &t->allowed_);
+    t->fn_();
+    return nullptr;
+  }
+  pthread_t thread_{};
+  cpu_set_t allowed_{};
+  bool started_ = false;
+  bool restore_ = false;
+#endif
+  std::function<void()> fn_;
+  std::thread fallback_;
 };
 
 // The lanes of one deviation: each factor's m, valid term starts and count.
@@ -887,29 +1033,27 @@ Status toPhase(std::span<const double> data, InputKind kind, double tau0_s, Phas
 
 namespace {
 
-// How many of the largest factors of an OADEV / OHDEV the identifying thread
-// of twoSided sums: those whose terms add up to at most 15 % of all terms.
+// How many of the largest factors of an OADEV / OHDEV twoSided shares out
+// between its threads (the rest: the other thread's, in one fused pass):
+// those whose terms add up to at most 15 % of all terms. From the gap-free
+// term counts, so that both threads agree before either has its phase.
 // Measured on the 2-vCPU EPYC of docs/performance.md (1.8 M samples, 19
-// octave factors, both threads at once): its own work, phase, noise
-// identification and quantiles, 3.4-4.0 ms, the other thread's phase and
-// sums of 16 factors 3.9 ms, the three largest factors 0.9 ms (a tenth,
-// two factors, left the other thread 0.4-0.5 ms behind).
-// From the gap-free term counts, so that both threads agree before either
-// has its phase.
-size_t sideLanes(Est est, const TauSpec& taus, uint64_t samples, double tau0_s) {
+// octave factors): the identifying thread's own work (phase, noise
+// identification, quantiles) 3.4-3.6 ms, the other's phase and fused sums
+// of 16 factors 3.1-3.3 ms, each of the three largest factors 0.3-0.45 ms.
+size_t sideLanes(Est est, const std::vector<int64_t>& factors, uint64_t samples) {
   if (est != Est::OADEV && est != Est::OHDEV) return 0;
-  auto factors = factorsFor(taus, samples, tau0_s, est);
-  if (!factors || factors->size() < 2) return 0;
+  if (factors.size() < 2) return 0;
   const auto n_phase = static_cast<int64_t>(samples) + 1;
   auto terms = [&](size_t l) {
-    return static_cast<uint64_t>(std::max<int64_t>(0, termStarts(est, n_phase, (*factors)[l])));
+    return static_cast<uint64_t>(std::max<int64_t>(0, termStarts(est, n_phase, factors[l])));
   };
   uint64_t total = 0;
-  for (size_t l = 0; l < factors->size(); ++l) total += terms(l);
+  for (size_t l = 0; l < factors.size(); ++l) total += terms(l);
   uint64_t side = 0;
   size_t k = 0;
-  while (k + 1 < factors->size()) {
-    const uint64_t next = terms(factors->size() - 1 - k);
+  while (k + 1 < factors.size()) {
+    const uint64_t next = terms(factors.size() - 1 - k);
     if ((side + next) * 20 > total * 3) break;
     side += next;
     ++k;
@@ -929,11 +1073,38 @@ size_t sideLanes(Est est, const TauSpec& taus, uint64_t samples, double tau0_s) 
 // other crossed between them, and the next call's phase written over lines
 // the other thread had read took twice as long (1.17 -> 2.08 ms, 1.8 M
 // samples). Every factor's sum, alpha and bound is computed as on one thread.
+// Lanes [lo, hi) not yet summed, taken from either end by two threads.
+struct Pool {
+  static constexpr size_t kNone = std::numeric_limits<size_t>::max();
+  std::mutex mu;
+  size_t lo = 0, hi = 0;
+  std::vector<char> by_side;  // lane l summed by the side thread
+  size_t takeTop() {
+    std::lock_guard<std::mutex> lock(mu);
+    return lo < hi ? --hi : kNone;
+  }
+  size_t takeBottom() {
+    std::lock_guard<std::mutex> lock(mu);
+    return lo < hi ? lo++ : kNone;
+  }
+};
+
 template <class MainPhase, class SidePhase>
 Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, uint64_t samples,
                            double tau0_s, const MainPhase& mainPhase, const SidePhase& sidePhase) {
   const Est est = estOf(options.type);
-  const size_t k = sideLanes(est, options.taus, samples, tau0_s);
+  auto factors = factorsFor(options.taus, samples, tau0_s, est);
+  if (!factors) return factors.error();
+  const size_t lane_count = factors->size();
+  // The largest factors are shared out as the threads get to them: the side
+  // thread takes them from the top when its own work is done, this one from
+  // the bottom of the pool after the rest (each factor's sum is the same on
+  // either thread, on either copy of the phase).
+  const size_t from = lane_count - std::min(sideLanes(est, *factors, samples), lane_count);
+  Pool pool;
+  pool.lo = from;
+  pool.hi = lane_count;
+  pool.by_side.assign(lane_count, 0);
   std::vector<NoiseId> ids;
   std::vector<BoundQuantiles> ahead;
   std::vector<Lane> side_lanes;
@@ -943,8 +1114,7 @@ Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, ui
   // thread's own, fresh every time).
   static thread_local NoiseIdScratch scratch;
   NoiseIdScratch* const lent = &scratch;
-  Joined side;
-  side.t = std::thread([&] {
+  SideThread side([&] {
     try {
       const Phase* sp = sidePhase();
       if (sp == nullptr) return;  // the main thread reports the error
@@ -962,8 +1132,11 @@ Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, ui
       const auto n = static_cast<int64_t>(sp->x.size());
       ids = identifyNoiseLag1(options.type, point_m, x, n, 1, lent);
       ahead = boundQuantilesAhead(options.type, ids, point_m, point_n, options.confidence);
-      const size_t from = side_lanes.size() - std::min(k, side_lanes.size());
-      sumLanes(x, side_lanes, est, 1, from, side_lanes.size());
+      if (side_lanes.size() != lane_count) return;  // cannot happen: the same phase
+      for (size_t l; (l = pool.takeTop()) != Pool::kNone;) {
+        sumLanes(x, side_lanes, est, 1, l, l + 1);
+        pool.by_side[l] = 1;
+      }
     } catch (...) {
       side_error = std::current_exception();
     }
@@ -973,12 +1146,13 @@ Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, ui
   const Phase& p = **mp;
   auto lanes = setupLanes(p, est, options.taus);
   if (!lanes) return lanes.error();
-  const size_t from = lanes->size() - std::min(k, lanes->size());
+  if (lanes->size() != lane_count) return Error{"allan: internal error: factor sets differ"};
   sumLanes(p.x.data(), *lanes, est, threads - 1, 0, from);
-  side.t.join();
+  for (size_t l; (l = pool.takeBottom()) != Pool::kNone;) sumLanes(p.x.data(), *lanes, est, 1, l, l + 1);
+  side.join();
   if (side_error) std::rethrow_exception(side_error);
-  for (size_t l = from; l < lanes->size() && l < side_lanes.size(); ++l)
-    (*lanes)[l].sum = side_lanes[l].sum;
+  for (size_t l = from; l < lane_count; ++l)
+    if (pool.by_side[l]) (*lanes)[l].sum = side_lanes[l].sum;
   DevResult r = finish(p, *lanes, est, options.type);
   fillConfidence(r, p.x.data(), static_cast<int64_t>(p.x.size()), options.confidence, threads,
                  &ids, &ahead);
@@ -1138,6 +1312,24 @@ void sumSquaredDifferencesMulti(const double* x, const int64_t* m, int count, in
   } else {
     order == 3 ? sumSq3x2(x, m, i0, i1, out) : sumSq2x2(x, m, i0, i1, out);
   }
+}
+
+bool sumSquaredDifferencesOctave(const double* x, int64_t m0, int count, int64_t i0, int64_t i1,
+                                 double* out) {
+#ifdef RIMU_ALLAN_OCTAVE
+  if (!multiKernels() || (count != 4 && count != 8)) return false;
+  if (i1 <= i0) {
+    std::fill(out, out + count, 0.0);
+  } else if (count == 8) {
+    sumSq2Octave<8>(x, m0, i0, i1, out);
+  } else {
+    sumSq2Octave<4>(x, m0, i0, i1, out);
+  }
+  return true;
+#else
+  (void)x, (void)m0, (void)count, (void)i0, (void)i1, (void)out;
+  return false;
+#endif
 }
 
 }  // namespace detail

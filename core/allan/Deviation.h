@@ -65,7 +65,9 @@
 // reassociation flags), block partial sums are added into the total
 // (pairwise-like rounding). Factors whose valid terms cover a whole block are
 // summed four at a time in one loop (the same arithmetic per factor, their
-// chains of additions side by side).
+// chains of additions side by side); with AVX-512, eight or four in octave
+// steps (m, 2m, 4m, ...) share their streams, x[i + 2m] of one being
+// x[i + m'] of the next.
 //
 // Gaps (NaN). A missing rate/increment sample k makes every term whose
 // samples window contains k invalid (the integral across it is unknown);
@@ -236,6 +238,13 @@ double sumSquaredDifferences(const double* x, int64_t m, int64_t i0, int64_t i1,
 // count, count 2 or 4 (exposed for tests).
 void sumSquaredDifferencesMulti(const double* x, const int64_t* m, int count, int64_t i0,
                                 int64_t i1, int order, double* out);
+
+// The fused pass's kernel for factors in octave steps m0, 2 m0, 4 m0, ...
+// (streams shared, AVX-512): out[q] = sumSquaredDifferences(x, m0 << q, i0,
+// i1, 2) bit for bit, q < count, count 4 or 8; false (out untouched) where
+// the CPU or the build has no such kernel (exposed for tests).
+bool sumSquaredDifferencesOctave(const double* x, int64_t m0, int count, int64_t i0, int64_t i1,
+                                 double* out);
 }  // namespace detail
 
 }  // namespace rimu::allan

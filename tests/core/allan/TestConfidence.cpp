@@ -555,6 +555,47 @@ class TestConfidence : public QObject {
     QVERIFY(r.points[1].edf > 0);
   }
 
+  // identifyNoiseLag1 decides every point the lag-1 method can (the batched
+  // records, and through identifyNoise's own path those with gaps or a third
+  // difference) and leaves only the B1 fallback (fewer than 30 decimated
+  // points, which needs the deviation) to fillConfidence.
+  void lag1LeavesOnlyB1Undecided() {
+    std::mt19937_64 g(11);
+    std::normal_distribution<double> nd;
+    std::vector<double> y(40000);
+    double rw = 0;
+    for (auto& v : y) {
+      rw += 0.05 * nd(g);
+      v = 0.1 * nd(g) + rw;  // random walk: long taus need a third difference
+    }
+    for (bool gap : {false, true}) {
+      if (gap) y[12345] = std::nan("");
+      Phase ph;
+      QVERIFY(toPhase(y, InputKind::Rate, 0.01, ph));
+      const auto n = static_cast<int64_t>(ph.x.size());
+      std::vector<int64_t> ms;
+      for (int64_t m = 1; m <= 10000; m *= 2) ms.push_back(m);
+      const auto ids = identifyNoiseLag1(DevType::OADEV, ms, ph.x.data(), n);
+      QCOMPARE(ids.size(), ms.size());
+      int b1 = 0, third = 0;
+      for (size_t i = 0; i < ms.size(); ++i) {
+        const int64_t points = (n - 1) / ms[i] + 1;
+        if (points - (gap ? 1 : 0) < 30) {
+          QVERIFY2(!ids[i].decided, qPrintable(QString("m %1").arg(ms[i])));
+          ++b1;
+          continue;
+        }
+        QVERIFY2(ids[i].decided, qPrintable(QString("m %1").arg(ms[i])));
+        bool ok = false;
+        QCOMPARE(ids[i].alpha, identifyNoise(ph.x.data(), n, ms[i], 2, &ok));
+        QCOMPARE(ids[i].identified, ok);
+        if (ids[i].alpha == -2) ++third;  // dd = 2: identifyNoise's own path
+      }
+      QVERIFY(b1 >= 3);
+      QVERIFY(third >= 1);
+    }
+  }
+
   // fillConfidence identifies the noise of several taus at once (lag1Batch,
   // lag1Single) and of the rest through identifyNoise's own path: every
   // point the lag-1 method identifies must get identifyNoise's alpha, for

@@ -661,7 +661,7 @@ class TestDeviation : public QObject {
   void multiKernelEqualsSingle() {
     Noise rng(11);
     // Mixed signs and magnitudes, so that every subtraction rounds.
-    std::vector<double> x(2000);
+    std::vector<double> x(2600);
     for (auto& v : x) v = rng.normal() * std::exp(3 * rng.normal());
     int compared = 0;
     for (const int order : {2, 3}) {
@@ -686,6 +686,29 @@ class TestDeviation : public QObject {
       }
     }
     QCOMPARE(compared, 2 * (2 + 4) * 3 * 3 * 301);
+    // The octave kernels (streams shared; AVX-512 only) against the single one.
+    compared = 0;
+    for (const int count : {4, 8}) {
+      for (const int64_t m0 : {1, 3, 8}) {
+        for (const int64_t i0 : {0, 5, 16}) {
+          for (int64_t len = 0; len <= 300; ++len) {
+            double got[8];
+            std::fill(got, got + 8, -1.0);
+            if (!detail::sumSquaredDifferencesOctave(x.data(), m0, count, i0, i0 + len, got))
+              QSKIP("no AVX-512 octave kernel on this CPU or build");
+            for (int q = 0; q < count; ++q) {
+              const double want = detail::sumSquaredDifferences(x.data(), m0 << q, i0, i0 + len, 2);
+              if (std::memcmp(&got[q], &want, sizeof want) != 0)
+                QFAIL(qPrintable(QString("octave count %1 m0 %2 q %3 i0 %4 len %5: %6 vs %7")
+                                     .arg(count).arg(m0).arg(q).arg(i0).arg(len)
+                                     .arg(got[q], 0, 'g', 17).arg(want, 0, 'g', 17)));
+              ++compared;
+            }
+          }
+        }
+      }
+    }
+    QCOMPARE(compared, (4 + 8) * 3 * 3 * 301);
   }
 
   void badInput() {
