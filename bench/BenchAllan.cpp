@@ -138,8 +138,10 @@ void BM_OneWithConfidence(benchmark::State& state) {
   DeviationOptions o = octave(DevType::OADEV, 0.683);
   o.threads = static_cast<unsigned>(state.range(0));
   for (auto _ : state) {
-    if (!toPhase(d.channels[0], InputKind::Rate, kTau0, p)) state.SkipWithError("toPhase");
-    auto r = deviation(p, o);
+    // As rimu.allan calls it: the phase built in p (kept from call to call);
+    // with two threads the identifying one builds its own copy.
+    auto r = deviation(d.channels[0], InputKind::Rate, kTau0, o, p);
+    if (!r) state.SkipWithError("deviation");
     benchmark::DoNotOptimize(r->points.data());
   }
   report(state, 1);

@@ -6,8 +6,9 @@ rimu.allan (OADEV, octave taus, with its confidence intervals and per-tau noise
 identification) against bench/allantools_numpy.py's oadev (deviations only) on the same
 synthetic channel (bias + white noise + random walk at 125 Hz, 1.8 M samples by default: a
 4-hour run), median (and best) of --runs; the same tau set (checked) and the two agree to
-1e-9 (checked). --threads N gives rimu.allan N threads over the taus (default 1). With --recording FILE it also
-times rimu.read of that recording (frames per second into arrays).
+1e-9 (checked). rimu.allan runs with its default threads (None: two on a machine with two
+cores or more) and with threads=1; --threads N replaces the default. With --recording FILE
+it also times rimu.read of that recording (frames per second into arrays).
 
   PYTHONPATH=build/release/python /usr/bin/python3 bench/python_allan.py
   PYTHONPATH=build/release/python /usr/bin/python3 bench/python_allan.py --recording 1h.rimu
@@ -47,7 +48,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--samples", type=int, default=1_800_000, help="samples (default 1.8 M)")
     ap.add_argument("--runs", type=int, default=5, help="timed runs of each (default 5)")
-    ap.add_argument("--threads", type=int, default=1, help="rimu.allan threads (default 1)")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="rimu.allan threads (default: the module's, None)")
     ap.add_argument("--recording", help="also time rimu.read of this recording")
     a = ap.parse_args()
     ref = numpy_reference()
@@ -58,6 +60,10 @@ def main():
 
     t_np, runs_np, devs_np = best(lambda: ref.oadev(y, tau0, ms), a.runs)
     t_r, runs_r, r = best(lambda: rimu.allan(y, 125.0, threads=a.threads), a.runs)
+    t_1, runs_1, r1 = best(lambda: rimu.allan(y, 125.0, threads=1), a.runs)
+    if not all(np.array_equal(r[k], r1[k]) for k in ("dev", "lo", "hi", "edf", "alpha")):
+        print("threads=%r and threads=1 differ" % a.threads)
+        return 1
     if list(r["m"]) != ms:
         print("tau sets differ:", list(r["m"]), ms)
         return 1
@@ -65,8 +71,11 @@ def main():
     print("numpy %s, rimu %s, %d samples, %d taus (m = 1 .. %d), max relative difference %.1e"
           % (np.__version__, rimu.__version__, a.samples, len(ms), ms[-1], worst))
     print("numpy oadev:  median %.4f s, runs %s" % (t_np, " ".join("%.4f" % t for t in runs_np)))
-    print("rimu.allan:   median %.4f s, runs %s (with confidence intervals, %d thread(s))" % (t_r, " ".join("%.4f" % t for t in runs_r), a.threads))
+    print("rimu.allan:   median %.4f s, runs %s (with confidence intervals, threads=%r)"
+          % (t_r, " ".join("%.4f" % t for t in runs_r), a.threads))
     print("speed-up (medians): %.1f x" % (t_np / t_r))
+    print("rimu.allan:   median %.4f s, runs %s (threads=1)" % (t_1, " ".join("%.4f" % t for t in runs_1)))
+    print("speed-up (medians), one thread: %.1f x" % (t_np / t_1))
     if a.recording:
         t_read, runs_read, rec = best(lambda: rimu.read(a.recording), a.runs)
         frames = rec["stats"]["frames"]

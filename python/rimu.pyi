@@ -90,7 +90,7 @@ def allan(
     input_kind: _InputKind = "rate",
     confidence: float = 0.683,
     stable32_limit: bool = True,
-    threads: int = 1,
+    threads: int | None = None,
 ) -> AllanResult: ...
 def noise_params(
     x: npt.ArrayLike,

@@ -426,6 +426,18 @@ __attribute__((target("avx512f"))) void sumSq2Octave(const double* x, int64_t m0
     out[q] = addAll(part) + t;
   }
 }
+// sumSq2Octave<count> for count 2 .. 8.
+void octaveSums(int count, const double* x, int64_t m0, int64_t i0, int64_t i1, double* out) {
+  switch (count) {
+    case 2: return sumSq2Octave<2>(x, m0, i0, i1, out);
+    case 3: return sumSq2Octave<3>(x, m0, i0, i1, out);
+    case 4: return sumSq2Octave<4>(x, m0, i0, i1, out);
+    case 5: return sumSq2Octave<5>(x, m0, i0, i1, out);
+    case 6: return sumSq2Octave<6>(x, m0, i0, i1, out);
+    case 7: return sumSq2Octave<7>(x, m0, i0, i1, out);
+    default: return sumSq2Octave<8>(x, m0, i0, i1, out);
+  }
+}
 #endif
 
 bool multiKernels() {
@@ -534,16 +546,12 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
           if (full[q]->m != 2 * full[q - 1]->m) return false;
         return true;
       };
-      while (order == 2 && f + 4 <= nfull) {
+      while (order == 2 && f + 2 <= nfull) {
         double out[8];
-        const int count = f + 8 <= nfull && octave(f, 8) ? 8 : octave(f, 4) ? 4 : 0;
-        if (count == 8) {
-          sumSq2Octave<8>(x, full[f]->m, i0, i1, out);
-        } else if (count == 4) {
-          sumSq2Octave<4>(x, full[f]->m, i0, i1, out);
-        } else {
-          break;
-        }
+        int count = std::min(8, nfull - f);
+        while (count >= 2 && !octave(f, count)) --count;
+        if (count < 2) break;
+        octaveSums(count, x, full[f]->m, i0, i1, out);
         for (int q = 0; q < count; ++q) full[f + q]->sum += out[q];
         f += count;
       }
@@ -653,17 +661,6 @@ void onThreads(unsigned threads, const Fn& fn) {
   fn(0, threads);
   for (auto& t : pool) t.join();
 }
-
-// Joins a thread when it goes out of scope (also on an exception).
-struct Joined {
-  std::thread t;
-  Joined() = default;
-  Joined(const Joined&) = delete;
-  Joined& operator=(const Joined&) = delete;
-  ~Joined() {
-    if (t.joinable()) t.join();
-  }
-};
 
 // A thread for one call's side work, started on another CPU than the
 // caller's where the caller may run on another (Linux): on the 2-vCPU EPYC
@@ -777,7 +774,8 @@ DevResult finish(const Phase& p, const std::vector<Lane>& lanes, Est est, DevTyp
   r.samples = p.samples;
   r.gaps = p.gaps;
   r.confidence = 0;
-  for (const auto& ln : lanes) {    if (ln.n < 1) continue;  // no valid term (gaps)
+  for (const auto& ln : lanes) {
+    if (ln.n < 1) continue;  // no valid term (gaps)
     const double tau = static_cast<double>(ln.m) * p.tau0_s;
     const double md = static_cast<double>(ln.m);
     const double nd = static_cast<double>(ln.n);
@@ -1061,18 +1059,6 @@ size_t sideLanes(Est est, const std::vector<int64_t>& factors, uint64_t samples)
   return k;
 }
 
-// deviation() with threads >= 2 and a confidence level. One thread
-// identifies the noise (lag-1 method), computes the bounds' chi-squared
-// quantiles where they need no deviation and sums the largest factors
-// (sideLanes); the others sum the rest. fillConfidence then only adds the B1
-// fallbacks and the bounds. `mainPhase()` and `sidePhase()` give each side
-// its phase; with a phase of its own (the same numbers, built from the input
-// on its thread, both at once) each thread reads and writes its own core's
-// caches only. On the 2-vCPU EPYC of docs/performance.md the two vCPUs do not
-// share a last-level cache: a phase written by one thread and read by the
-// other crossed between them, and the next call's phase written over lines
-// the other thread had read took twice as long (1.17 -> 2.08 ms, 1.8 M
-// samples). Every factor's sum, alpha and bound is computed as on one thread.
 // Lanes [lo, hi) not yet summed, taken from either end by two threads.
 struct Pool {
   static constexpr size_t kNone = std::numeric_limits<size_t>::max();
@@ -1089,6 +1075,18 @@ struct Pool {
   }
 };
 
+// deviation() with threads >= 2 and a confidence level. One thread
+// identifies the noise (lag-1 method), computes the bounds' chi-squared
+// quantiles where they need no deviation and sums the largest factors
+// (sideLanes); the others sum the rest. fillConfidence then only adds the B1
+// fallbacks and the bounds. `mainPhase()` and `sidePhase()` give each side
+// its phase; with a phase of its own (the same numbers, built from the input
+// on its thread, both at once) each thread reads and writes its own core's
+// caches only. On the 2-vCPU EPYC of docs/performance.md the two vCPUs do not
+// share a last-level cache: a phase written by one thread and read by the
+// other crossed between them, and the next call's phase written over lines
+// the other thread had read took twice as long (1.17 -> 2.08 ms, 1.8 M
+// samples). Every factor's sum, alpha and bound is computed as on one thread.
 template <class MainPhase, class SidePhase>
 Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, uint64_t samples,
                            double tau0_s, const MainPhase& mainPhase, const SidePhase& sidePhase) {
@@ -1317,13 +1315,11 @@ void sumSquaredDifferencesMulti(const double* x, const int64_t* m, int count, in
 bool sumSquaredDifferencesOctave(const double* x, int64_t m0, int count, int64_t i0, int64_t i1,
                                  double* out) {
 #ifdef RIMU_ALLAN_OCTAVE
-  if (!multiKernels() || (count != 4 && count != 8)) return false;
+  if (!multiKernels() || count < 2 || count > 8) return false;
   if (i1 <= i0) {
     std::fill(out, out + count, 0.0);
-  } else if (count == 8) {
-    sumSq2Octave<8>(x, m0, i0, i1, out);
   } else {
-    sumSq2Octave<4>(x, m0, i0, i1, out);
+    octaveSums(count, x, m0, i0, i1, out);
   }
   return true;
 #else

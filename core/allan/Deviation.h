@@ -65,7 +65,7 @@
 // reassociation flags), block partial sums are added into the total
 // (pairwise-like rounding). Factors whose valid terms cover a whole block are
 // summed four at a time in one loop (the same arithmetic per factor, their
-// chains of additions side by side); with AVX-512, eight or four in octave
+// chains of additions side by side); with AVX-512, up to eight in octave
 // steps (m, 2m, 4m, ...) share their streams, x[i + 2m] of one being
 // x[i + m'] of the next.
 //
@@ -241,7 +241,7 @@ void sumSquaredDifferencesMulti(const double* x, const int64_t* m, int count, in
 
 // The fused pass's kernel for factors in octave steps m0, 2 m0, 4 m0, ...
 // (streams shared, AVX-512): out[q] = sumSquaredDifferences(x, m0 << q, i0,
-// i1, 2) bit for bit, q < count, count 4 or 8; false (out untouched) where
+// i1, 2) bit for bit, q < count, count 2 to 8; false (out untouched) where
 // the CPU or the build has no such kernel (exposed for tests).
 bool sumSquaredDifferencesOctave(const double* x, int64_t m0, int count, int64_t i0, int64_t i1,
                                  double* out);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "Bindings.h"
@@ -53,9 +54,15 @@ using Samples = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // The arguments as `rimu allan` checks its options, in the same order, with
 // its messages.
+// threads=None: two where the machine has two cores or more (the noise
+// identification beside the sums, docs/performance.md), else one.
+int defaultThreads() {
+  return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
+
 Request parse(const Samples& x, double rate_hz, const std::string& kind, const py::object& taus,
               const std::string& input_kind, double confidence, bool stable32_limit,
-              int threads = 1) {
+              int threads) {
   Request r;
   if (x.ndim() != 1) raise("rimu allan: x must be a one-dimensional array of samples");
   if (!std::isfinite(rate_hz) || rate_hz < 0 || rate_hz > 1e7)
@@ -179,14 +186,26 @@ void bindAllan(py::module_& m) {
   m.def(
       "allan",
       [](const Samples& x, double rate, const std::string& kind, const py::object& taus,
-         const std::string& input_kind, double confidence, bool stable32_limit, int threads) {
+         const std::string& input_kind, double confidence, bool stable32_limit,
+         const py::object& threads) {
+        int n = defaultThreads();
+        if (!threads.is_none()) {
+          if (!py::isinstance<py::int_>(threads) || py::isinstance<py::bool_>(threads))
+            raise("rimu allan: threads must be None (the default: 2 where the machine has two "
+                  "cores or more) or a whole number, 0 = every core");
+          const auto v = threads.cast<py::int_>();
+          if (v < py::int_(0) || v > py::int_(1024))
+            raise("rimu allan: threads " + py::repr(v).cast<std::string>() +
+                  " is out of range (expected 0 = every core, or 1 to 1024)");
+          n = v.cast<int>();
+        }
         const Request r =
-            parse(x, rate, kind, taus, input_kind, confidence, stable32_limit, threads);
+            parse(x, rate, kind, taus, input_kind, confidence, stable32_limit, n);
         return allanDict(compute(r), r);
       },
       py::arg("x"), py::arg("rate"), py::arg("kind") = "oadev", py::arg("taus") = "octave",
       py::arg("input_kind") = "rate", py::arg("confidence") = 0.683,
-      py::arg("stable32_limit") = true, py::arg("threads") = 1,
+      py::arg("stable32_limit") = true, py::arg("threads") = py::none(),
       R"doc(Allan-family deviation of one channel, with confidence intervals (rimu allan).
 
 x           samples (float64 NumPy array; no copy when already contiguous float64); NaN = a
@@ -199,10 +218,11 @@ input_kind  "rate" (rad/s, m/s^2; default), "integrated" (angle, velocity) or "i
             (dtheta, dv per sample)
 confidence  level of the chi-squared intervals, 0 < confidence < 1 (default 0.683)
 stable32_limit  largest averaging factor = samples / Stable32's stop ratio (default True)
-threads     threads over the taus of this channel (default 1; 0 = every core): the same
-            results bit for bit, sooner on an idle machine. With 2 or more (and rate or
-            increment input) the thread that identifies the noise builds its own copy of the
-            phase: 8 bytes per sample more, kept for the next call
+threads     threads over the taus of this channel: None (default) = 2 where the machine
+            has two cores or more, else 1; 0 = every core. The same results bit for bit
+            whatever the number. With 2 or more (and rate or increment input) the thread
+            that identifies the noise builds its own copy of the phase: 8 bytes per sample
+            more, kept for the next call
 
 Returns a dict: tau_s, dev, lo, hi (the bounds), edf, n (terms summed), m (averaging factor),
 alpha (noise exponent per tau: 2 white PM, 1 flicker PM, 0 white FM = angle/velocity random
@@ -217,7 +237,8 @@ without the GIL. Raises rimu.Error with the message `rimu allan` prints for the 
          const py::object& taus, const std::string& input_kind, double confidence, double t0_s) {
         if (sensor != "gyro" && sensor != "accel")
           raise(notOneOf("allan", "sensor", sensor, {"gyro", "accel"}));
-        const Request r = parse(x, rate, kind, taus, input_kind, confidence, true);
+        const Request r =
+            parse(x, rate, kind, taus, input_kind, confidence, true, defaultThreads());
         record::AllanChannel c;
         // The channel's name says which sensor it is (record::channelSensor).
         c.name = sensor == "gyro" ? "x.gyr.x" : "x.acc.x";

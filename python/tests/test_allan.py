@@ -94,6 +94,40 @@ def test_gaps_are_counted_not_joined():
     assert r["n"][0] == 50_000 - 1 - 100 - 1  # every term touching a missing sample is left out
 
 
+@pytest.mark.parametrize("kind", ["oadev", "hdev", "mdev"])
+def test_threads_give_the_same_bits(kind):
+    # threads=2 and more: the second thread builds its own phase, identifies the noise,
+    # computes the bounds' quantiles and takes the largest factors' sums; None is the
+    # default (two on a machine with two cores). Every array must be equal to the bit.
+    x = white_gyro(600_000, seed=5)
+    x += np.cumsum(np.random.default_rng(6).standard_normal(len(x))) * 3e-6
+    x[200_000:200_050] = np.nan
+    one = rimu.allan(x, 125.0, kind=kind, threads=1)
+    for threads in (2, 3, 0, None):
+        r = rimu.allan(x, 125.0, kind=kind, threads=threads)
+        for key in ("tau_s", "dev", "lo", "hi", "edf", "n", "m", "alpha", "alpha_identified"):
+            np.testing.assert_array_equal(r[key], one[key], err_msg="%s threads=%r" % (key, threads))
+        assert r["noise"] == one["noise"]
+    # integrated input (no second phase) too
+    phase = np.concatenate(([0.0], np.cumsum(np.nan_to_num(x)))) / 125.0
+    a = rimu.allan(phase, 125.0, kind=kind, input_kind="integrated", threads=1)
+    b = rimu.allan(phase, 125.0, kind=kind, input_kind="integrated", threads=2)
+    for key in ("dev", "lo", "hi", "edf", "alpha"):
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
+@pytest.mark.parametrize("threads,message", [
+    (-1, "rimu allan: threads -1 is out of range (expected 0 = every core, or 1 to 1024)"),
+    (10**30, "rimu allan: threads 1000000000000000000000000000000 is out of range"),
+    (2.5, "rimu allan: threads must be None"),
+    (True, "rimu allan: threads must be None"),
+])
+def test_bad_threads(threads, message):
+    with pytest.raises(rimu.Error) as e:
+        rimu.allan(white_gyro(1000), 100.0, threads=threads)
+    assert str(e.value).startswith(message)
+
+
 def cli_curves(cli, path, *options):
     rc, out, err = cli("allan", path, "--rate", 100, "--channels", "imu.gyr.x", "--csv", "-", *options)
     assert rc == 0, err

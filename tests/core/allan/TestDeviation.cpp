@@ -688,7 +688,7 @@ class TestDeviation : public QObject {
     QCOMPARE(compared, 2 * (2 + 4) * 3 * 3 * 301);
     // The octave kernels (streams shared; AVX-512 only) against the single one.
     compared = 0;
-    for (const int count : {4, 8}) {
+    for (const int count : {2, 3, 4, 5, 6, 7, 8}) {
       for (const int64_t m0 : {1, 3, 8}) {
         for (const int64_t i0 : {0, 5, 16}) {
           for (int64_t len = 0; len <= 300; ++len) {
@@ -708,7 +708,7 @@ class TestDeviation : public QObject {
         }
       }
     }
-    QCOMPARE(compared, (4 + 8) * 3 * 3 * 301);
+    QCOMPARE(compared, (2 + 3 + 4 + 5 + 6 + 7 + 8) * 3 * 3 * 301);
   }
 
   void badInput() {
