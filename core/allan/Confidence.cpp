@@ -213,28 +213,42 @@ double edfSimple(int alpha, int64_t m, int64_t N) {
 
 namespace {
 
+// The lag-1 sums' order. Term i of a record goes to partial sum i % 8 and
+// the partial sums are added as a tree at the end (addLanes): eight
+// independent chains of additions instead of one, so that a record of 2^18
+// points is summed in vectors at the processor's throughput (lag1FirstSums,
+// lag1Products) instead of at one addition's latency per point. Every path
+// (this one, with gaps; lag1Job, gap-free) adds the same terms in the same
+// order, so r1 and alpha are the same on every path bit for bit.
+constexpr int kIdLanes = 8;
+
+inline double addLanes(const double* s) {
+  return ((s[0] + s[4]) + (s[1] + s[5])) + ((s[2] + s[6]) + (s[3] + s[7]));
+}
+
 // Lag-1 autocorrelation over finite values; pairs need both ends finite.
 // count receives the number of finite values.
 double lag1Autocorrelation(const std::vector<double>& z, int64_t* count) {
-  double sum = 0;
+  double sum[kIdLanes] = {};
   int64_t n = 0;
-  for (double v : z)
-    if (std::isfinite(v)) {
-      sum += v;
+  for (size_t i = 0; i < z.size(); ++i)
+    if (std::isfinite(z[i])) {
+      sum[i % kIdLanes] += z[i];
       ++n;
     }
   *count = n;
   if (n < 2) return kNaN;
-  const double mean = sum / static_cast<double>(n);
-  double num = 0, den = 0;
+  const double mean = addLanes(sum) / static_cast<double>(n);
+  double num[kIdLanes] = {}, den[kIdLanes] = {};
   for (size_t i = 0; i < z.size(); ++i) {
     if (!std::isfinite(z[i])) continue;
     const double a = z[i] - mean;
-    den += a * a;
-    if (i + 1 < z.size() && std::isfinite(z[i + 1])) num += a * (z[i + 1] - mean);
+    den[i % kIdLanes] += a * a;
+    if (i + 1 < z.size() && std::isfinite(z[i + 1])) num[i % kIdLanes] += a * (z[i + 1] - mean);
   }
-  if (!(den > 0)) return kNaN;
-  return num / den;
+  const double d = addLanes(den);
+  if (!(d > 0)) return kNaN;
+  return addLanes(num) / d;
 }
 
 // Barnes' bias function B1(N, mu) (NBS TN 375, as summarised in SP1065).
@@ -357,17 +371,10 @@ int identifyNoiseImpl(const double* x_phase, int64_t n_phase, int64_t m, int d, 
   }
 }
 
-// The lag-1 method's common case, for up to kBatch taus at once: the
-// decimated records of gap-free phase, whose first one or two lag-1
-// autocorrelations (dd = 0, 1) decide the noise type. identifyNoiseImpl walks
-// each record three times per difference order, one long chain of dependent
-// additions at a time (the sum, then the two products), which leaves the
-// processor waiting on each addition's latency; here the records of four taus
-// and both difference orders advance together, eight independent chains per
-// loop. Every chain adds the same terms in the same order as
-// lag1Autocorrelation, so r1 and hence alpha are bit for bit the same; a tau
-// whose record is not all finite or that needs dd >= 2 goes through
-// identifyNoiseImpl (done = false).
+// The lag-1 method's common case: a gap-free decimated record whose first
+// one or two lag-1 autocorrelations (dd = 0, 1) decide the noise type. A
+// job reads z_k = src[k stride], k < take; done = false where the record is
+// not all finite or needs dd >= 2 (identifyNoiseImpl's general path then).
 struct IdJob {
   int64_t m = 0, take = 0;  // the decimation of identifyNoiseImpl step 1:
   const double* src = nullptr;  // z_k = src[k stride], k < take
@@ -377,29 +384,18 @@ struct IdJob {
   bool identified = false;
 };
 
-constexpr int kBatch = 4;
-constexpr int64_t kChunk = 256;  // rows of the interleaved block (8 KiB, in L1)
-
-// Rows k0 .. k1 - 1 of the four decimated records, interleaved: z[(k - k0) kBatch + q].
-inline void gatherRows(const double* const* src, const int64_t* m, int64_t k0, int64_t k1,
-                       double* z) {
-  for (int64_t k = k0; k < k1; ++k)
-    for (int q = 0; q < kBatch; ++q) z[(k - k0) * kBatch + q] = src[q][k * m[q]];
-}
-
-// identifyNoiseImpl's steps 2./3. for dd = 0, 1 from the lag-1 sums.
-void decide(IdJob& job, double den0, double num0, double den1, double num1, int d) {
+// identifyNoiseImpl's steps 2./3. for dd = 0, 1 from the two lag-1
+// autocorrelations (r1[dd]; NaN: constant data).
+void decide(IdJob& job, const double* r1, int d) {
   const int alpha_min = 2 - 2 * d;
-  const double den[2] = {den0, den1}, num[2] = {num0, num1};
   for (int dd = 0; dd < 2; ++dd) {
-    const double r1 = den[dd] > 0 ? num[dd] / den[dd] : kNaN;
-    if (!std::isfinite(r1)) {  // constant data: nothing to identify
+    if (!std::isfinite(r1[dd])) {  // constant data: nothing to identify
       job.done = true;
       job.alpha = 0;
       job.identified = false;
       return;
     }
-    const double delta = r1 / (1 + r1);
+    const double delta = r1[dd] / (1 + r1[dd]);
     if (delta < 0.25 || dd >= d) {
       job.done = true;
       job.identified = true;
@@ -410,193 +406,108 @@ void decide(IdJob& job, double den0, double num0, double den1, double num1, int 
   }
 }
 
-// The hot loops of lag1Batch over `rows` interleaved rows (one more, two
-// more rows are read). A row holds one value of each of the kBatch records,
-// so it is one four-double vector (GCC/clang vector extension): the records'
-// chains advance side by side, each element computed exactly as the scalar
-// code (no fused multiply-add in these targets), eight (sums) and sixteen
-// (products) independent chains in a few registers.
-typedef double V4 __attribute__((vector_size(32)));
-static_assert(kBatch == 4);
-
-// Unaligned access to four doubles as one vector.
-typedef double V4u __attribute__((vector_size(32), aligned(8), may_alias));
-#define RIMU_LOAD4(p) (*reinterpret_cast<const V4u*>(p))
-#define RIMU_STORE4(p, v) (*reinterpret_cast<V4u*>(p) = (v))
-
+// The kernels hold the kIdLanes partial sums in one vector of eight doubles
+// (GCC/clang vector extension: one AVX-512 register, two AVX2 ones, four
+// SSE2 ones), each element computed as the scalar code computes it: this
+// file is compiled without floating-point contraction (-ffp-contract=off,
+// core/allan/CMakeLists.txt), so no clone fuses a multiply and an add, and
+// element j is partial sum j of lag1Autocorrelation on every CPU.
 #if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
-// AVX2 has no FMA: the same roundings as the baseline build.
-#define RIMU_ID_CLONES __attribute__((target_clones("avx2", "default")))
+#define RIMU_ID_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define RIMU_ID_CLONES
 #endif
+typedef double V8 __attribute__((vector_size(64)));
+typedef double V8u __attribute__((vector_size(64), aligned(8), may_alias));
+#define RIMU_LOAD8(p) (*reinterpret_cast<const V8u*>(p))
+static_assert(kIdLanes == 8);
 
+// The lag-1 sums of a contiguous finite record z[0 .. n), n >= 3: the sums
+// of z and of its differences (lag1Autocorrelation's first loop, dd 0 and 1)
+// into s0, s1 (kIdLanes partial sums each).
 RIMU_ID_CLONES
-void sumRows(const double* z, int64_t rows, double* s0, double* s1) {
-  V4 a = RIMU_LOAD4(s0), b = RIMU_LOAD4(s1);
-  for (int64_t k = 0; k < rows; ++k) {
-    const V4 r = RIMU_LOAD4(z + k * kBatch), r1 = RIMU_LOAD4(z + (k + 1) * kBatch);
-    a += r;
-    b += r1 - r;
+void lag1FirstSums(const double* z, int64_t n, double* s0, double* s1) {
+  V8 a{}, b{};
+  int64_t i = 0;
+  for (; i + kIdLanes < n; i += kIdLanes) {
+    const V8 v = RIMU_LOAD8(z + i), w = RIMU_LOAD8(z + i + 1);
+    a += v;
+    b += w - v;
   }
-  RIMU_STORE4(s0, a);
-  RIMU_STORE4(s1, b);
+  __builtin_memcpy(s0, &a, sizeof a);
+  __builtin_memcpy(s1, &b, sizeof b);
+  for (; i < n; ++i) {
+    s0[i % kIdLanes] += z[i];
+    if (i + 1 < n) s1[i % kIdLanes] += z[i + 1] - z[i];
+  }
 }
 
+// The products (lag1Autocorrelation's second loop, dd 0 and 1, with the
+// means mu0, mu1) into den0, num0, den1, num1.
 RIMU_ID_CLONES
-void productRows(const double* z, int64_t rows, const double* m0, const double* m1, double* den0,
-                 double* num0, double* den1, double* num1) {
-  V4 d0 = RIMU_LOAD4(den0), n0 = RIMU_LOAD4(num0), d1 = RIMU_LOAD4(den1), n1 = RIMU_LOAD4(num1);
-  const V4 mu0 = RIMU_LOAD4(m0), mu1 = RIMU_LOAD4(m1);
-  for (int64_t k = 0; k < rows; ++k) {
-    const V4 r = RIMU_LOAD4(z + k * kBatch), r1 = RIMU_LOAD4(z + (k + 1) * kBatch),
-             r2 = RIMU_LOAD4(z + (k + 2) * kBatch);
-    const V4 a0 = r - mu0;
+void lag1Products(const double* z, int64_t n, double mu0, double mu1, double* den0, double* num0,
+                  double* den1, double* num1) {
+  V8 d0{}, n0{}, d1{}, n1{};
+  int64_t i = 0;
+  for (; i + kIdLanes + 1 < n; i += kIdLanes) {
+    const V8 r = RIMU_LOAD8(z + i), s = RIMU_LOAD8(z + i + 1), t = RIMU_LOAD8(z + i + 2);
+    const V8 a0 = r - mu0;
     d0 += a0 * a0;
-    n0 += a0 * (r1 - mu0);
-    const V4 a1 = (r1 - r) - mu1;
+    n0 += a0 * (s - mu0);
+    const V8 a1 = (s - r) - mu1;
     d1 += a1 * a1;
-    n1 += a1 * ((r2 - r1) - mu1);
+    n1 += a1 * ((t - s) - mu1);
   }
-  RIMU_STORE4(den0, d0);
-  RIMU_STORE4(num0, n0);
-  RIMU_STORE4(den1, d1);
-  RIMU_STORE4(num1, n1);
-}
-#undef RIMU_LOAD4
-#undef RIMU_STORE4
-
-void lag1Batch(IdJob* jobs, int count, int d, std::vector<double>& rowsBuffer) {
-  int64_t L[kBatch] = {}, m[kBatch] = {}, lmin = std::numeric_limits<int64_t>::max();
-  const double* src[kBatch] = {};
-  for (int q = 0; q < kBatch; ++q) {
-    const IdJob& j = jobs[q < count ? q : 0];  // unused lanes repeat the first
-    L[q] = j.take;
-    m[q] = j.stride;
-    src[q] = j.src;
-    lmin = std::min(lmin, L[q]);
-  }
-  auto v = [src, m](int q, int64_t k) { return src[q][k * m[q]]; };
-  // Several taus: their interleaved rows are gathered once, in the first
-  // loop, and read again by the second from this thread's buffer (at most
-  // kBatch 2^18 doubles, kept for the next call): reading x twice costs more
-  // than the arithmetic. One tau (from a compact copy): gathered twice in small blocks.
-  double small[(kChunk + 2) * kBatch];
-  const bool keep = count > 1;
-  if (keep && rowsBuffer.size() < static_cast<size_t>(lmin * kBatch))
-    rowsBuffer.resize(static_cast<size_t>(lmin * kBatch));
-  auto block = [&](int64_t k0) { return keep ? rowsBuffer.data() + k0 * kBatch : small; };
-  // Sums of z (dd 0) and of its differences (dd 1), as lag1Autocorrelation's first loop.
-  double s0[kBatch] = {}, s1[kBatch] = {};
-  const int64_t ka = lmin - 1;
-  for (int64_t k0 = 0; k0 < ka; k0 += kChunk) {
-    const int64_t k1 = std::min(ka, k0 + kChunk);
-    double* z = block(k0);
-    gatherRows(src, m, k0, k1 + 1, z);
-    sumRows(z, k1 - k0, s0, s1);
-  }
-  double m0[kBatch] = {}, m1[kBatch] = {};
-  bool finite[kBatch] = {};
-  for (int q = 0; q < count; ++q) {
-    for (int64_t k = ka; k < L[q]; ++k) s0[q] += v(q, k);
-    for (int64_t k = ka; k + 1 < L[q]; ++k) s1[q] += v(q, k + 1) - v(q, k);
-    // A sum is finite exactly when every term is (overflow aside: then the slow path).
-    finite[q] = std::isfinite(s0[q]) && std::isfinite(s1[q]);
-    m0[q] = s0[q] / static_cast<double>(L[q]);
-    m1[q] = s1[q] / static_cast<double>(L[q] - 1);
-  }
-  // The lag-1 products, as lag1Autocorrelation's second loop.
-  double den0[kBatch] = {}, num0[kBatch] = {}, den1[kBatch] = {}, num1[kBatch] = {};
-  const int64_t kb = lmin - 2;
-  for (int64_t k0 = 0; k0 < kb; k0 += kChunk) {
-    const int64_t k1 = std::min(kb, k0 + kChunk);
-    double* z = block(k0);
-    if (!keep) gatherRows(src, m, k0, k1 + 2, z);
-    productRows(z, k1 - k0, m0, m1, den0, num0, den1, num1);
-  }
-  for (int q = 0; q < count; ++q) {
-    IdJob& job = jobs[q];
-    if (!finite[q]) continue;
-    const int64_t n = L[q];
-    for (int64_t k = std::max<int64_t>(kb, 0); k < n; ++k) {
-      const double a = v(q, k) - m0[q];
-      den0[q] += a * a;
-      if (k + 1 < n) num0[q] += a * (v(q, k + 1) - m0[q]);
+  __builtin_memcpy(den0, &d0, sizeof d0);
+  __builtin_memcpy(num0, &n0, sizeof n0);
+  __builtin_memcpy(den1, &d1, sizeof d1);
+  __builtin_memcpy(num1, &n1, sizeof n1);
+  for (; i < n; ++i) {
+    const auto j = static_cast<size_t>(i % kIdLanes);
+    const double a0 = z[i] - mu0;
+    den0[j] += a0 * a0;
+    if (i + 1 < n) {
+      num0[j] += a0 * (z[i + 1] - mu0);
+      const double a1 = (z[i + 1] - z[i]) - mu1;
+      den1[j] += a1 * a1;
+      if (i + 2 < n) num1[j] += a1 * ((z[i + 2] - z[i + 1]) - mu1);
     }
-    for (int64_t k = std::max<int64_t>(kb, 0); k + 1 < n; ++k) {
-      const double a = (v(q, k + 1) - v(q, k)) - m1[q];
-      den1[q] += a * a;
-      if (k + 2 < n) num1[q] += a * ((v(q, k + 2) - v(q, k + 1)) - m1[q]);
-    }
-    decide(job, den0[q], num0[q], den1[q], num1[q], d);
   }
 }
+#undef RIMU_LOAD8
 
-// P taus (records of any lengths), each walked as lag1Single walks it (the same
-// additions in the same order), the P records side by side over their common
-// length: P times the independent chains while the shortest lasts.
-template <int P>
-void lag1Walk(IdJob* jobs, int d) {
-  const double* v[P];
-  int64_t st[P], n[P];
-  double s0[P], s1[P];
-  int64_t common = std::numeric_limits<int64_t>::max();
-  for (int p = 0; p < P; ++p) {
-    v[p] = jobs[p].src;
-    st[p] = jobs[p].stride;
-    n[p] = jobs[p].take;
-    s0[p] = s1[p] = 0;
-    common = std::min(common, n[p]);
-  }
-  auto sums = [&](int p, int64_t k) {
-    s0[p] += v[p][k * st[p]];
-    s1[p] += v[p][(k + 1) * st[p]] - v[p][k * st[p]];
-  };
-  int64_t k = 0;
-  for (; k + 1 < common; ++k)
-    for (int p = 0; p < P; ++p) sums(p, k);
-  double m0[P], m1[P];
-  bool ok[P];
-  for (int p = 0; p < P; ++p) {
-    for (int64_t kk = k; kk + 1 < n[p]; ++kk) sums(p, kk);
-    s0[p] += v[p][(n[p] - 1) * st[p]];
-    ok[p] = std::isfinite(s0[p]) && std::isfinite(s1[p]);  // else the slow path
-    m0[p] = s0[p] / static_cast<double>(n[p]);
-    m1[p] = s1[p] / static_cast<double>(n[p] - 1);
-  }
-  double den0[P], num0[P], den1[P], num1[P];
-  auto products = [&](int p, int64_t kk) {
-    const double z0 = v[p][kk * st[p]], z1 = v[p][(kk + 1) * st[p]], z2 = v[p][(kk + 2) * st[p]];
-    const double a0 = z0 - m0[p];
-    den0[p] += a0 * a0;
-    num0[p] += a0 * (z1 - m0[p]);
-    const double a1 = (z1 - z0) - m1[p];
-    den1[p] += a1 * a1;
-    num1[p] += a1 * ((z2 - z1) - m1[p]);
-  };
-  for (int p = 0; p < P; ++p) den0[p] = num0[p] = den1[p] = num1[p] = 0;
-  k = 0;
-  for (; k + 2 < common; ++k)
-    for (int p = 0; p < P; ++p) products(p, k);
-  for (int p = 0; p < P; ++p) {
-    if (!ok[p]) continue;
-    for (int64_t kk = k; kk + 2 < n[p]; ++kk) products(p, kk);
-    {  // k = n - 2: the last term of num0, the last of den1
-      const double z0 = v[p][(n[p] - 2) * st[p]], z1 = v[p][(n[p] - 1) * st[p]];
-      const double a0 = z0 - m0[p];
-      den0[p] += a0 * a0;
-      num0[p] += a0 * (z1 - m0[p]);
-      const double a1 = (z1 - z0) - m1[p];
-      den1[p] += a1 * a1;
-    }
-    const double a = v[p][(n[p] - 1) * st[p]] - m0[p];  // k = n - 1
-    den0[p] += a * a;
-    decide(jobs[p], den0[p], num0[p], den1[p], num1[p], d);
-  }
+// lag1Autocorrelation of a contiguous record z[0 .. n), n >= 3, and of its
+// first differences (r1[0], r1[1]) in two passes over it; false where a
+// value is not finite (identifyNoiseImpl's general path skips those).
+bool lag1Pair(const double* z, int64_t n, double* r1) {
+  double s0[kIdLanes], s1[kIdLanes];
+  lag1FirstSums(z, n, s0, s1);
+  const double sum0 = addLanes(s0), sum1 = addLanes(s1);
+  // A sum is finite exactly when every term is (overflow aside: then the slow path).
+  if (!std::isfinite(sum0) || !std::isfinite(sum1)) return false;
+  const double mu0 = sum0 / static_cast<double>(n), mu1 = sum1 / static_cast<double>(n - 1);
+  double den0[kIdLanes], num0[kIdLanes], den1[kIdLanes], num1[kIdLanes];
+  lag1Products(z, n, mu0, mu1, den0, num0, den1, num1);
+  const double d0 = addLanes(den0), d1 = addLanes(den1);
+  r1[0] = d0 > 0 ? addLanes(num0) / d0 : kNaN;
+  r1[1] = d1 > 0 ? addLanes(num1) / d1 : kNaN;
+  return true;
 }
 
-// One tau: both difference orders in one walk of its record (six chains).
-void lag1Single(IdJob& job, int d) { lag1Walk<1>(&job, d); }
+// One job: its record (gathered into `compact` when strided), both
+// difference orders' sums in two passes over it.
+void lag1Job(IdJob& job, int d, std::vector<double>& compact) {
+  const int64_t n = job.take;
+  if (n < 3) return;
+  const double* z = job.src;
+  if (job.stride != 1) {
+    if (compact.size() < static_cast<size_t>(n)) compact.resize(static_cast<size_t>(n));
+    for (int64_t k = 0; k < n; ++k) compact[static_cast<size_t>(k)] = job.src[k * job.stride];
+    z = compact.data();
+  }
+  double r1[2];
+  if (lag1Pair(z, n, r1)) decide(job, r1, d);
+}
 
 }  // namespace
 
@@ -682,9 +593,8 @@ void boundPoint(DevPoint& p, const EstimatorShape& e, int64_t n_fallback, double
 
 namespace {
 
-// The lag-1 method's common case (lag1Batch, lag1Single) for every point's m:
-// taus of equal record lengths four at a time; jobs[i].done = false where the
-// B1 fallback or identifyNoiseImpl's general path must decide.
+// The lag-1 method's common case (lag1Job) for every point's m; jobs[i].done
+// = false where the B1 fallback or identifyNoiseImpl's general path must decide.
 std::vector<IdJob> batchJobs(const std::vector<int64_t>& ms, const double* x_phase,
                              int64_t n_phase, int d, unsigned threads, NoiseIdScratch& scratch) {
   std::vector<IdJob> jobs(ms.size());
@@ -717,54 +627,23 @@ std::vector<IdJob> batchJobs(const std::vector<int64_t>& ms, const double* x_pha
     }
     todo.push_back(i);
   }
-  // Tasks: runs of up to kBatch jobs of similar record lengths (the shortest
-  // at least 3/4 of the longest: lag1Batch walks the common length together
-  // and each record's rest alone; e.g. m = 1, 2, 4 with 2^18 points and
-  // m = 8 with N/8 fill the four lanes).
+  // Every thread takes jobs from a shared counter, the longest first; the
+  // calling thread works in its scratch (kept from call to call), the others
+  // in their own.
   std::stable_sort(todo.begin(), todo.end(),
                    [&](size_t u, size_t v) { return jobs[u].take > jobs[v].take; });
-  std::vector<std::pair<size_t, int>> tasks;  // (first index in todo, count)
-  for (size_t t = 0; t < todo.size();) {
-    int c = 1;
-    while (c < kBatch && t + static_cast<size_t>(c) < todo.size() &&
-           4 * jobs[todo[t + static_cast<size_t>(c)]].take >= 3 * jobs[todo[t]].take)
-      ++c;
-    tasks.emplace_back(t, c);
-    t += static_cast<size_t>(c);
-  }
-  auto run = [&](size_t t) {
-    IdJob group[kBatch];
-    const auto [t0, count] = tasks[t];
-    for (int q = 0; q < count; ++q) group[q] = jobs[todo[t0 + static_cast<size_t>(q)]];
-    lag1Batch(group, count, d, scratch.rows);
-    for (int q = 0; q < count; ++q) jobs[todo[t0 + static_cast<size_t>(q)]] = group[q];
-  };
-  // The calling thread takes the tasks of several taus (their row buffer
-  // is this thread's, kept from call to call); every thread takes the single
-  // taus from a shared counter.
-  // Single taus go in pairs (lag1Walk<2>): the longest with the next.
-  std::vector<size_t> single;
-  for (size_t t = 0; t < tasks.size(); ++t)
-    if (tasks[t].second == 1) single.push_back(todo[tasks[t].first]);
   std::atomic<size_t> next{0};
-  auto singles = [&]() {
-    for (size_t u = 2 * next++; u < single.size(); u = 2 * next++) {
-      if (u + 1 < single.size()) {
-        IdJob pair[2] = {jobs[single[u]], jobs[single[u + 1]]};
-        lag1Walk<2>(pair, d);
-        jobs[single[u]] = pair[0];
-        jobs[single[u + 1]] = pair[1];
-      } else {
-        lag1Single(jobs[single[u]], d);
-      }
-    }
+  auto work = [&](std::vector<double>& compact) {
+    for (size_t u = next++; u < todo.size(); u = next++) lag1Job(jobs[todo[u]], d, compact);
   };
-  threads = static_cast<unsigned>(std::min<size_t>(std::max(threads, 1u), tasks.size()));
+  threads = static_cast<unsigned>(std::min<size_t>(std::max(threads, 1u), todo.size()));
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(singles);
-  for (size_t t = 0; t < tasks.size(); ++t)
-    if (tasks[t].second > 1) run(t);
-  singles();
+  for (unsigned t = 1; t < threads; ++t)
+    pool.emplace_back([&] {
+      std::vector<double> compact;
+      work(compact);
+    });
+  work(scratch.compact);
   for (auto& t : pool) t.join();
   return jobs;
 }
@@ -873,6 +752,24 @@ void fillConfidence(DevResult& r, const double* x_phase, int64_t n_phase, double
                ahead != nullptr && i < ahead->size() ? &(*ahead)[i] : nullptr);
   }
 }
+
+namespace detail {
+
+double lag1Autocorrelation(const double* z, int64_t n) {
+  int64_t count = 0;
+  return rimu::allan::lag1Autocorrelation(std::vector<double>(z, z + std::max<int64_t>(n, 0)),
+                                          &count);
+}
+
+bool lag1AutocorrelationPair(const double* z, int64_t n, double* r1_z, double* r1_dz) {
+  double r1[2];
+  if (n < 3 || !lag1Pair(z, n, r1)) return false;
+  *r1_z = r1[0];
+  *r1_dz = r1[1];
+  return true;
+}
+
+}  // namespace detail
 
 void fillConfidenceWithAlpha(DevResult& r, const std::vector<int>& alpha_per_point,
                              double confidence) {

@@ -146,12 +146,12 @@ struct NoiseId {
   bool identified = false;
   int alpha = 0;
 };
-// The memory the identification works in (the interleaved rows of the
-// batched records, the compact copy of a decimated record: a few MB for long
-// records). Without one the calling thread's own, kept from call to call; a
-// short-lived thread should borrow a long-lived one's (fresh pages cost).
+// The memory the identification works in (compact copies of strided
+// decimated records: a few MB for long records). Without one the calling
+// thread's own, kept from call to call; a short-lived thread should borrow
+// a long-lived one's (fresh pages cost).
 struct NoiseIdScratch {
-  std::vector<double> rows, base;
+  std::vector<double> compact, base;
 };
 std::vector<NoiseId> identifyNoiseLag1(DevType type, const std::vector<int64_t>& m,
                                        const double* x_phase, int64_t n_phase,
@@ -182,5 +182,15 @@ std::vector<BoundQuantiles> boundQuantilesAhead(DevType type, const std::vector<
 // vector's size keep their current alpha.
 void fillConfidenceWithAlpha(DevResult& r, const std::vector<int>& alpha_per_point,
                              double confidence = 0.683);
+
+namespace detail {
+// The lag-1 autocorrelation of z[0 .. n) over its finite values, as the
+// general path of the noise identification computes it (gaps, a third
+// difference), and the gap-free kernels' pair: that of z and that of its
+// first differences (false where a value is not finite or n < 3). The same
+// additions in the same order, so the same bits (exposed for tests).
+double lag1Autocorrelation(const double* z, int64_t n);
+bool lag1AutocorrelationPair(const double* z, int64_t n, double* r1_z, double* r1_dz);
+}  // namespace detail
 
 }  // namespace rimu::allan

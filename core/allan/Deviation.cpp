@@ -495,8 +495,285 @@ struct Lane {
 constexpr int64_t kBlock = 1024;  // term starts per block: 8 KiB per stream
 constexpr size_t kGroup = 32;     // factors per pass over memory
 
+// A lane being summed over one block: the lane and its segment cursor.
+struct Slot {
+  const Lane* ln = nullptr;
+  size_t cur = 0;
+};
+
+// One block [i0, i1) of the lanes slots[0 .. count): emit(j, v) receives
+// lane j's pieces (its segments' parts within the block, each summed on its
+// own) in segment order, and the cursors move past the segments that end in
+// the block. Lanes whose current segment covers the whole block go through
+// the multi-factor kernels, four (or two) at a time, in octave runs with
+// AVX-512; the rest piece by piece. Every piece is bit for bit sumSq2 /
+// sumSq3 of its range whichever kernel sums it, so a lane's sum depends
+// only on the order in which its pieces are added.
+template <class Emit>
+void sumBlock(const double* x, Slot* slots, int count, int order, bool multi, int64_t i0,
+              int64_t i1, const Emit& emit) {
+  int full[kGroup];
+  int nfull = 0;
+  for (int j = 0; j < count; ++j) {
+    Slot& sl = slots[j];
+    const std::vector<Seg>& segs = sl.ln->segs;
+    if (multi && sl.cur < segs.size() && segs[sl.cur].s <= i0 && segs[sl.cur].e >= i1) {
+      full[nfull++] = j;
+      continue;
+    }
+    while (sl.cur < segs.size()) {
+      const Seg& sg = segs[sl.cur];
+      if (sg.s >= i1) break;
+      const int64_t lo = std::max(sg.s, i0), hi = std::min(sg.e, i1);
+      if (lo < hi) emit(j, order == 2 ? sumSq2(x, sl.ln->m, lo, hi) : sumSq3(x, sl.ln->m, lo, hi));
+      if (sg.e <= i1) {
+        ++sl.cur;
+      } else {
+        break;
+      }
+    }
+  }
+  auto mOf = [&](int f) { return slots[full[f]].ln->m; };
+  int f = 0;
+#ifdef RIMU_ALLAN_OCTAVE
+  // Runs of factors in octave steps share their streams (multi implies AVX-512).
+  auto octave = [&](int first, int n) {
+    for (int q = first + 1; q < first + n; ++q)
+      if (mOf(q) != 2 * mOf(q - 1)) return false;
+    return true;
+  };
+  while (order == 2 && f + 2 <= nfull) {
+    double out[8];
+    int n = std::min(8, nfull - f);
+    while (n >= 2 && !octave(f, n)) --n;
+    if (n < 2) break;
+    octaveSums(n, x, mOf(f), i0, i1, out);
+    for (int q = 0; q < n; ++q) emit(full[f + q], out[q]);
+    f += n;
+  }
+#endif
+  for (; f + 4 <= nfull; f += 4) {
+    const int64_t ms[4] = {mOf(f), mOf(f + 1), mOf(f + 2), mOf(f + 3)};
+    double out[4];
+    if (order == 2) {
+      sumSq2x4(x, ms, i0, i1, out);
+    } else {
+      sumSq3x4(x, ms, i0, i1, out);
+    }
+    for (int q = 0; q < 4; ++q) emit(full[f + q], out[q]);
+  }
+  if (f + 2 <= nfull) {
+    const int64_t ms[2] = {mOf(f), mOf(f + 1)};
+    double out[2];
+    if (order == 2) {
+      sumSq2x2(x, ms, i0, i1, out);
+    } else {
+      sumSq3x2(x, ms, i0, i1, out);
+    }
+    emit(full[f], out[0]);
+    emit(full[f + 1], out[1]);
+    f += 2;
+  }
+  if (f < nfull) {
+    const int64_t m = mOf(f);
+    emit(full[f], order == 2 ? sumSq2(x, m, i0, i1) : sumSq3(x, m, i0, i1));
+  }
+  for (int q = 0; q < nfull; ++q) {
+    Slot& sl = slots[full[q]];
+    if (sl.ln->segs[sl.cur].e == i1) ++sl.cur;
+  }
+}
+
+// The grid of blocks of lanes [g0, g1): blocks of kBlock term starts from
+// the first valid start of any of them to the last.
+struct Grid {
+  int64_t begin = 0, end = 0;
+  int64_t blocks() const { return end > begin ? (end - begin + kBlock - 1) / kBlock : 0; }
+};
+
+Grid gridOf(const std::vector<Lane>& lanes, size_t g0, size_t g1) {
+  Grid g{std::numeric_limits<int64_t>::max(), 0};
+  for (size_t l = g0; l < g1; ++l) {
+    if (lanes[l].segs.empty()) continue;
+    g.begin = std::min(g.begin, lanes[l].segs.front().s);
+    g.end = std::max(g.end, lanes[l].segs.back().e);
+  }
+  if (g.end <= g.begin) g = Grid{};
+  return g;
+}
+
+// Far factors. In the block order a factor's streams x[i + m], x[i + 2m]
+// can be found in L2 only while 2m doubles of x fit in it (1 MiB on the
+// 2-vCPU EPYC of docs/performance.md); beyond kNearM each stream of a far
+// factor reads again what the leading stream read megabytes before. A run
+// of far factors (of the same group, the largest at most 8 times the
+// smallest m0) is walked instead in residue order: the blocks b = r, r + S,
+// r + 2S, ... with S = m0 / kBlock, so that block b + S's streams are block
+// b's one m0 further on and each chunk of x is read from memory about once
+// per run (the last 2 m_max / m0 + 1 chunks, at most 136 KiB, stay in L2).
+// The pieces' values are kept and added to the lane's sum in block order,
+// so the sums are bit for bit those of the block order. Each residue r is a
+// unit of work that either of twoSided's threads may take: 64 units for
+// the three far factors of 1.8 M samples instead of three whole factors.
+// Measured there, one thread: the three far factors 0.58-0.60 ms in block
+// order, 0.48-0.57 ms in residue order.
+constexpr int64_t kNearM = 32768;
+constexpr size_t kRunMax = 8;
+
+struct FarLane {
+  size_t lane = 0;
+  std::vector<uint32_t> seg_at;    // block b: the lane's segment cursor at its start
+  std::vector<uint32_t> piece_at;  // block b: the index of its first piece (b = blocks: all)
+  std::vector<double> val;         // the pieces' sums, in the block walk's order
+};
+
+struct FarRun {
+  Grid grid;
+  int64_t step = 1;  // S
+  std::vector<FarLane> lanes;
+};
+
+// The units of work of a plan, in order: (run, residue).
+struct FarPlan {
+  std::vector<FarRun> runs;
+  std::vector<std::pair<uint32_t, int64_t>> units;
+};
+
+// A plan for lanes `which` (indices into lanes, in ascending order), the
+// cursors and piece indices found by walking each lane's segments as
+// sumBlock walks them in block order. Its runs and units depend only on the
+// lanes' m and indices, so that every thread's plan has the same units.
+// The runs of lanes `which` (indices, factors m of every lane): each run in
+// lane order, with its step S.
+std::vector<std::pair<std::vector<size_t>, int64_t>> farRuns(const std::vector<int64_t>& m,
+                                                             const std::vector<size_t>& which) {
+  std::vector<std::pair<std::vector<size_t>, int64_t>> runs;
+  std::vector<size_t> order = which;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    if (a / kGroup != b / kGroup) return a / kGroup < b / kGroup;
+    return m[a] < m[b];
+  });
+  for (size_t k = 0; k < order.size();) {
+    const size_t g = order[k] / kGroup;
+    const int64_t m0 = m[order[k]];
+    size_t e = k + 1;
+    while (e < order.size() && e - k < kRunMax && order[e] / kGroup == g && m[order[e]] <= 8 * m0)
+      ++e;
+    std::vector<size_t> run(order.begin() + static_cast<std::ptrdiff_t>(k),
+                            order.begin() + static_cast<std::ptrdiff_t>(e));
+    std::sort(run.begin(), run.end());  // lane order, as in fusedSums' blocks
+    runs.emplace_back(std::move(run), std::max<int64_t>(1, m0 / kBlock));
+    k = e;
+  }
+  return runs;
+}
+
+size_t farUnits(const std::vector<int64_t>& m, const std::vector<size_t>& which) {
+  size_t units = 0;
+  for (const auto& r : farRuns(m, which)) units += static_cast<size_t>(r.second);
+  return units;
+}
+
+FarPlan planFar(const std::vector<Lane>& lanes, const std::vector<size_t>& which, bool multi) {
+  FarPlan plan;
+  std::vector<int64_t> ms(lanes.size());
+  for (size_t l = 0; l < lanes.size(); ++l) ms[l] = lanes[l].m;
+  for (auto& [run, step] : farRuns(ms, which)) {
+    const size_t g = run.front() / kGroup;
+    FarRun r;
+    r.grid = gridOf(lanes, g * kGroup, std::min(lanes.size(), (g + 1) * kGroup));
+    r.step = step;
+    const int64_t nb = r.grid.blocks();
+    for (size_t l : run) {
+      FarLane fl;
+      fl.lane = l;
+      fl.seg_at.resize(static_cast<size_t>(nb) + 1);
+      fl.piece_at.resize(static_cast<size_t>(nb) + 1);
+      const std::vector<Seg>& segs = lanes[l].segs;
+      size_t cur = 0;
+      uint32_t pieces = 0;
+      for (int64_t b = 0; b < nb; ++b) {
+        const int64_t i0 = r.grid.begin + b * kBlock, i1 = std::min(r.grid.end, i0 + kBlock);
+        fl.seg_at[static_cast<size_t>(b)] = static_cast<uint32_t>(cur);
+        fl.piece_at[static_cast<size_t>(b)] = pieces;
+        if (multi && cur < segs.size() && segs[cur].s <= i0 && segs[cur].e >= i1) {
+          ++pieces;
+          if (segs[cur].e == i1) ++cur;
+          continue;
+        }
+        while (cur < segs.size()) {
+          const Seg& sg = segs[cur];
+          if (sg.s >= i1) break;
+          if (std::max(sg.s, i0) < std::min(sg.e, i1)) ++pieces;
+          if (sg.e <= i1) {
+            ++cur;
+          } else {
+            break;
+          }
+        }
+      }
+      fl.seg_at[static_cast<size_t>(nb)] = static_cast<uint32_t>(cur);
+      fl.piece_at[static_cast<size_t>(nb)] = pieces;
+      fl.val.assign(pieces, 0.0);
+      r.lanes.push_back(std::move(fl));
+    }
+    for (int64_t q = 0; q < r.step; ++q)
+      plan.units.emplace_back(static_cast<uint32_t>(plan.runs.size()), q);
+    plan.runs.push_back(std::move(r));
+  }
+  return plan;
+}
+
+// Unit u of the plan on x: the blocks r, r + S, ... of its run.
+void sumUnit(const double* x, const std::vector<Lane>& lanes, FarPlan& plan, size_t u, int order,
+             bool multi) {
+  const auto [ri, q] = plan.units[u];
+  FarRun& run = plan.runs[ri];
+  const int count = static_cast<int>(run.lanes.size());
+  Slot slots[kRunMax];
+  uint32_t next[kRunMax];
+  const int64_t nb = run.grid.blocks();
+  for (int64_t b = q; b < nb; b += run.step) {
+    const int64_t i0 = run.grid.begin + b * kBlock, i1 = std::min(run.grid.end, i0 + kBlock);
+    for (int j = 0; j < count; ++j) {
+      slots[j] = Slot{&lanes[run.lanes[static_cast<size_t>(j)].lane],
+                      run.lanes[static_cast<size_t>(j)].seg_at[static_cast<size_t>(b)]};
+      next[j] = run.lanes[static_cast<size_t>(j)].piece_at[static_cast<size_t>(b)];
+    }
+    sumBlock(x, slots, count, order, multi, i0, i1,
+             [&](int j, double v) { run.lanes[static_cast<size_t>(j)].val[next[j]++] = v; });
+  }
+}
+
+// The far lanes' sums from the plans that summed their units: unit u's
+// pieces are taken from plans[owner[u]] (plans of the same lanes, on
+// copies of the same phase), added in block order.
+void addFar(std::vector<Lane>& lanes, const FarPlan* const* plans, const std::vector<char>& owner) {
+  const FarPlan& base = *plans[0];
+  size_t unit0 = 0;
+  for (size_t ri = 0; ri < base.runs.size(); ++ri) {
+    const FarRun& run = base.runs[ri];
+    const int64_t nb = run.grid.blocks();
+    for (size_t j = 0; j < run.lanes.size(); ++j) {
+      const FarLane& fl = run.lanes[j];
+      double sum = lanes[fl.lane].sum;
+      for (int64_t b = 0; b < nb; ++b) {
+        const FarLane& src =
+            plans[owner[unit0 + static_cast<size_t>(b % run.step)] != 0 ? 1 : 0]->runs[ri].lanes[j];
+        for (uint32_t p = fl.piece_at[static_cast<size_t>(b)];
+             p < fl.piece_at[static_cast<size_t>(b) + 1]; ++p)
+          sum += src.val[p];
+      }
+      lanes[fl.lane].sum = sum;
+      lanes[fl.lane].cur = fl.seg_at.back();
+    }
+    unit0 += static_cast<size_t>(run.step);
+  }
+}
+
 // Fused OADEV / OHDEV sums: every lane of a group sums one block before the
-// next block is touched (see "Speed" in Deviation.h).
+// next block is touched (see "Speed" in Deviation.h); on one part, the far
+// lanes (m > kNearM) in residue order instead (planFar).
 // `part` of `parts`: only the lanes l in [from, to) with l % parts == part
 // are summed (the blocks are those of all lanes, so a lane's sum does not
 // depend on which lanes a call sums).
@@ -504,88 +781,35 @@ void fusedSums(const double* x, std::vector<Lane>& lanes, int order, size_t part
                size_t parts = 1, size_t from = 0,
                size_t to = std::numeric_limits<size_t>::max()) {
   const bool multi = multiKernels();
+  std::vector<size_t> far;
   for (size_t g0 = 0; g0 < lanes.size(); g0 += kGroup) {
     const size_t g1 = std::min(lanes.size(), g0 + kGroup);
-    int64_t begin = std::numeric_limits<int64_t>::max(), end = 0;
-    for (size_t l = g0; l < g1; ++l) {
-      if (lanes[l].segs.empty()) continue;
-      begin = std::min(begin, lanes[l].segs.front().s);
-      end = std::max(end, lanes[l].segs.back().e);
+    const Grid grid = gridOf(lanes, g0, g1);
+    Slot slots[kGroup];
+    size_t index[kGroup];
+    int count = 0;
+    for (size_t l = g0 + (part + parts - g0 % parts) % parts; l < g1; l += parts) {
+      if (l < from || l >= to) continue;
+      if (parts == 1 && lanes[l].m > kNearM) {
+        far.push_back(l);
+        continue;
+      }
+      index[count] = l;
+      slots[count++] = Slot{&lanes[l], lanes[l].cur};
     }
-    for (int64_t i0 = begin; i0 < end; i0 += kBlock) {
-      const int64_t i1 = std::min(end, i0 + kBlock);
-      // Lanes whose current segment covers the whole block go through the
-      // multi-factor kernels, four (or two) at a time; the rest one by one.
-      Lane* full[kGroup];
-      int nfull = 0;
-      for (size_t l = g0 + (part + parts - g0 % parts) % parts; l < g1; l += parts) {
-        if (l < from || l >= to) continue;
-        Lane& ln = lanes[l];
-        if (multi && ln.cur < ln.segs.size() && ln.segs[ln.cur].s <= i0 &&
-            ln.segs[ln.cur].e >= i1) {
-          full[nfull++] = &ln;
-          continue;
-        }
-        while (ln.cur < ln.segs.size()) {
-          const Seg& sg = ln.segs[ln.cur];
-          if (sg.s >= i1) break;
-          const int64_t lo = std::max(sg.s, i0), hi = std::min(sg.e, i1);
-          if (lo < hi) ln.sum += order == 2 ? sumSq2(x, ln.m, lo, hi) : sumSq3(x, ln.m, lo, hi);
-          if (sg.e <= i1) {
-            ++ln.cur;
-          } else {
-            break;
-          }
-        }
-      }
-      int f = 0;
-#ifdef RIMU_ALLAN_OCTAVE
-      // Runs of factors in octave steps share their streams (multi implies AVX-512).
-      auto octave = [&](int first, int count) {
-        for (int q = first + 1; q < first + count; ++q)
-          if (full[q]->m != 2 * full[q - 1]->m) return false;
-        return true;
-      };
-      while (order == 2 && f + 2 <= nfull) {
-        double out[8];
-        int count = std::min(8, nfull - f);
-        while (count >= 2 && !octave(f, count)) --count;
-        if (count < 2) break;
-        octaveSums(count, x, full[f]->m, i0, i1, out);
-        for (int q = 0; q < count; ++q) full[f + q]->sum += out[q];
-        f += count;
-      }
-#endif
-      for (; f + 4 <= nfull; f += 4) {
-        const int64_t ms[4] = {full[f]->m, full[f + 1]->m, full[f + 2]->m, full[f + 3]->m};
-        double out[4];
-        if (order == 2) {
-          sumSq2x4(x, ms, i0, i1, out);
-        } else {
-          sumSq3x4(x, ms, i0, i1, out);
-        }
-        for (int q = 0; q < 4; ++q) full[f + q]->sum += out[q];
-      }
-      if (f + 2 <= nfull) {
-        const int64_t ms[2] = {full[f]->m, full[f + 1]->m};
-        double out[2];
-        if (order == 2) {
-          sumSq2x2(x, ms, i0, i1, out);
-        } else {
-          sumSq3x2(x, ms, i0, i1, out);
-        }
-        full[f]->sum += out[0];
-        full[f + 1]->sum += out[1];
-        f += 2;
-      }
-      if (f < nfull) {
-        Lane& ln = *full[f];
-        ln.sum += order == 2 ? sumSq2(x, ln.m, i0, i1) : sumSq3(x, ln.m, i0, i1);
-      }
-      for (int q = 0; q < nfull; ++q)
-        if (full[q]->segs[full[q]->cur].e == i1) ++full[q]->cur;
+    if (count == 0) continue;
+    for (int64_t i0 = grid.begin; i0 < grid.end; i0 += kBlock) {
+      const int64_t i1 = std::min(grid.end, i0 + kBlock);
+      sumBlock(x, slots, count, order, multi, i0, i1,
+               [&](int j, double v) { lanes[index[j]].sum += v; });
     }
+    for (int j = 0; j < count; ++j) lanes[index[j]].cur = slots[j].cur;
   }
+  if (far.empty()) return;
+  FarPlan plan = planFar(lanes, far, multi);
+  for (size_t u = 0; u < plan.units.size(); ++u) sumUnit(x, lanes, plan, u, order, multi);
+  const FarPlan* plans[1] = {&plan};
+  addFar(lanes, plans, std::vector<char>(plan.units.size(), 0));
 }
 
 // Strided (non-overlapping) sums over i = multiples of m within the segments.
@@ -1036,9 +1260,12 @@ namespace {
 // those whose terms add up to at most 15 % of all terms. From the gap-free
 // term counts, so that both threads agree before either has its phase.
 // Measured on the 2-vCPU EPYC of docs/performance.md (1.8 M samples, 19
-// octave factors): the identifying thread's own work (phase, noise
-// identification, quantiles) 3.4-3.6 ms, the other's phase and fused sums
-// of 16 factors 3.1-3.3 ms, each of the three largest factors 0.3-0.45 ms.
+// octave factors, rimu.allan, means of 100 calls while the host's memory was
+// busy): the identifying thread's own work (phase, noise identification,
+// quantiles) done at 3.3-3.5 ms, the other's phase and fused sums of 16
+// factors at 4.0-4.15 ms, the side thread taking 57-64 of the 64 units of
+// the three largest factors meanwhile; 20 %, 25 % and 30 % were slower
+// (4.25, 4.4, 4.5 ms against 4.2).
 size_t sideLanes(Est est, const std::vector<int64_t>& factors, uint64_t samples) {
   if (est != Est::OADEV && est != Est::OHDEV) return 0;
   if (factors.size() < 2) return 0;
@@ -1059,12 +1286,12 @@ size_t sideLanes(Est est, const std::vector<int64_t>& factors, uint64_t samples)
   return k;
 }
 
-// Lanes [lo, hi) not yet summed, taken from either end by two threads.
+// Units of work [lo, hi) not yet done, taken from either end by two threads.
 struct Pool {
   static constexpr size_t kNone = std::numeric_limits<size_t>::max();
   std::mutex mu;
   size_t lo = 0, hi = 0;
-  std::vector<char> by_side;  // lane l summed by the side thread
+  std::vector<char> by_side;  // unit u summed by the side thread
   size_t takeTop() {
     std::lock_guard<std::mutex> lock(mu);
     return lo < hi ? --hi : kNone;
@@ -1076,17 +1303,18 @@ struct Pool {
 };
 
 // deviation() with threads >= 2 and a confidence level. One thread
-// identifies the noise (lag-1 method), computes the bounds' chi-squared
-// quantiles where they need no deviation and sums the largest factors
-// (sideLanes); the others sum the rest. fillConfidence then only adds the B1
-// fallbacks and the bounds. `mainPhase()` and `sidePhase()` give each side
-// its phase; with a phase of its own (the same numbers, built from the input
-// on its thread, both at once) each thread reads and writes its own core's
-// caches only. On the 2-vCPU EPYC of docs/performance.md the two vCPUs do not
-// share a last-level cache: a phase written by one thread and read by the
-// other crossed between them, and the next call's phase written over lines
-// the other thread had read took twice as long (1.17 -> 2.08 ms, 1.8 M
-// samples). Every factor's sum, alpha and bound is computed as on one thread.
+// identifies the noise (lag-1 method) and computes the bounds' chi-squared
+// quantiles where they need no deviation; the others sum the factors but the
+// largest (sideLanes), whose residue units (planFar) either side takes as it
+// gets to them. fillConfidence then only adds the B1 fallbacks and the
+// bounds. `mainPhase()` and `sidePhase()` give each side its phase; with a
+// phase of its own (the same numbers, built from the input on its thread,
+// both at once) each thread reads and writes its own core's caches only. On
+// the 2-vCPU EPYC of docs/performance.md the two vCPUs do not share a
+// last-level cache: a phase written by one thread and read by the other
+// crossed between them, and the next call's phase written over lines the
+// other thread had read took twice as long (1.17 -> 2.08 ms, 1.8 M samples).
+// Every factor's sum, alpha and bound is computed as on one thread.
 template <class MainPhase, class SidePhase>
 Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, uint64_t samples,
                            double tau0_s, const MainPhase& mainPhase, const SidePhase& sidePhase) {
@@ -1094,15 +1322,21 @@ Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, ui
   auto factors = factorsFor(options.taus, samples, tau0_s, est);
   if (!factors) return factors.error();
   const size_t lane_count = factors->size();
-  // The largest factors are shared out as the threads get to them: the side
-  // thread takes them from the top when its own work is done, this one from
-  // the bottom of the pool after the rest (each factor's sum is the same on
-  // either thread, on either copy of the phase).
+  // The largest factors' units of work are shared out as the threads get to
+  // them: the side thread takes them from the top when its own work is
+  // done, this one from the bottom after the rest (each unit's pieces are
+  // the same on either thread, on either copy of the phase).
   const size_t from = lane_count - std::min(sideLanes(est, *factors, samples), lane_count);
+  std::vector<size_t> shared(lane_count - from);
+  for (size_t l = from; l < lane_count; ++l) shared[l - from] = l;
+  const int order = est == Est::OHDEV ? 3 : 2;
+  const bool multi = multiKernels();
+  const size_t units = farUnits(*factors, shared);
   Pool pool;
-  pool.lo = from;
-  pool.hi = lane_count;
-  pool.by_side.assign(lane_count, 0);
+  pool.lo = 0;
+  pool.hi = units;
+  pool.by_side.assign(units, 0);
+  FarPlan side_plan;
   std::vector<NoiseId> ids;
   std::vector<BoundQuantiles> ahead;
   std::vector<Lane> side_lanes;
@@ -1131,9 +1365,11 @@ Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, ui
       ids = identifyNoiseLag1(options.type, point_m, x, n, 1, lent);
       ahead = boundQuantilesAhead(options.type, ids, point_m, point_n, options.confidence);
       if (side_lanes.size() != lane_count) return;  // cannot happen: the same phase
-      for (size_t l; (l = pool.takeTop()) != Pool::kNone;) {
-        sumLanes(x, side_lanes, est, 1, l, l + 1);
-        pool.by_side[l] = 1;
+      if (units == 0) return;
+      side_plan = planFar(side_lanes, shared, multi);
+      for (size_t u; (u = pool.takeTop()) != Pool::kNone;) {
+        sumUnit(x, side_lanes, side_plan, u, order, multi);
+        pool.by_side[u] = 1;
       }
     } catch (...) {
       side_error = std::current_exception();
@@ -1146,11 +1382,18 @@ Result<DevResult> twoSided(const DeviationOptions& options, unsigned threads, ui
   if (!lanes) return lanes.error();
   if (lanes->size() != lane_count) return Error{"allan: internal error: factor sets differ"};
   sumLanes(p.x.data(), *lanes, est, threads - 1, 0, from);
-  for (size_t l; (l = pool.takeBottom()) != Pool::kNone;) sumLanes(p.x.data(), *lanes, est, 1, l, l + 1);
+  FarPlan main_plan;
+  if (units > 0) {
+    main_plan = planFar(*lanes, shared, multi);
+    for (size_t u; (u = pool.takeBottom()) != Pool::kNone;)
+      sumUnit(p.x.data(), *lanes, main_plan, u, order, multi);
+  }
   side.join();
   if (side_error) std::rethrow_exception(side_error);
-  for (size_t l = from; l < lane_count; ++l)
-    if (pool.by_side[l]) (*lanes)[l].sum = side_lanes[l].sum;
+  if (units > 0) {
+    const FarPlan* plans[2] = {&main_plan, &side_plan};
+    addFar(*lanes, plans, pool.by_side);
+  }
   DevResult r = finish(p, *lanes, est, options.type);
   fillConfidence(r, p.x.data(), static_cast<int64_t>(p.x.size()), options.confidence, threads,
                  &ids, &ahead);

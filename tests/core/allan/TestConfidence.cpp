@@ -596,8 +596,45 @@ class TestConfidence : public QObject {
     }
   }
 
-  // fillConfidence identifies the noise of several taus at once (lag1Batch,
-  // lag1Single) and of the rest through identifyNoise's own path: every
+  // The gap-free kernels' lag-1 autocorrelations (z and its differences,
+  // eight partial sums in vectors) against the general path's (gaps, a third
+  // difference): the same additions in the same order, so the same bits,
+  // for every length (all tails), offsets and magnitudes that make every
+  // subtraction round. A record with a missing value is the general path's.
+  void lag1KernelsEqualGeneralPath() {
+    std::mt19937_64 g(13);
+    std::normal_distribution<double> nd;
+    std::vector<int64_t> lengths;
+    for (int64_t n = 3; n <= 300; ++n) lengths.push_back(n);
+    for (int64_t n : {int64_t(1000), int64_t(4099), int64_t(1) << 18}) lengths.push_back(n);
+    int compared = 0;
+    for (int64_t n : lengths) {
+      std::vector<double> z(static_cast<size_t>(n));
+      double walk = 1e3 * nd(g);
+      for (auto& v : z) v = (walk += std::exp(2 * nd(g)) * nd(g));
+      double a = 0, b = 0;
+      QVERIFY(detail::lag1AutocorrelationPair(z.data(), n, &a, &b));
+      std::vector<double> dz(z.size() - 1);
+      for (size_t i = 0; i + 1 < z.size(); ++i) dz[i] = z[i + 1] - z[i];
+      const double wa = detail::lag1Autocorrelation(z.data(), n);
+      const double wb = detail::lag1Autocorrelation(dz.data(), n - 1);
+      if (std::memcmp(&a, &wa, sizeof a) != 0 || std::memcmp(&b, &wb, sizeof b) != 0)
+        QFAIL(qPrintable(QString("n %1: %2 %3 vs %4 %5").arg(n).arg(a, 0, 'g', 17)
+                             .arg(b, 0, 'g', 17).arg(wa, 0, 'g', 17).arg(wb, 0, 'g', 17)));
+      ++compared;
+    }
+    QCOMPARE(compared, static_cast<int>(lengths.size()));
+    std::vector<double> gap(100, 1.0);
+    for (size_t i = 0; i < gap.size(); ++i) gap[i] = std::sin(0.3 * static_cast<double>(i));
+    gap[40] = std::nan("");
+    double a = 0, b = 0;
+    QVERIFY(!detail::lag1AutocorrelationPair(gap.data(), 100, &a, &b));
+    QVERIFY(std::isfinite(detail::lag1Autocorrelation(gap.data(), 100)));
+    QVERIFY(!detail::lag1AutocorrelationPair(gap.data(), 2, &a, &b));  // too short
+  }
+
+  // fillConfidence identifies the noise of several taus at once (lag1Job)
+  // and of the rest through identifyNoise's own path: every
   // point the lag-1 method identifies must get identifyNoise's alpha, for
   // each estimator, record lengths above and below the 2^18-point window,
   // white PM / white FM / random walk / constant data and a gap, and one,

@@ -711,6 +711,101 @@ class TestDeviation : public QObject {
     QCOMPARE(compared, (2 + 3 + 4 + 5 + 6 + 7 + 8) * 3 * 3 * 301);
   }
 
+  // Factors beyond the block order's reach (m > 32768) are summed in residue
+  // order (blocks r, r + S, ...) and, on two threads, shared out by residue;
+  // each factor's sum must still be its pieces (valid term starts within
+  // each block of 1024, block by block, segment by segment) added in block
+  // order, as for the nearer factors: bit for bit what the CLI prints. The
+  // reference here walks the blocks itself, with the single-factor kernel.
+  void farFactorsInBlockOrder() {
+    Noise rng(21);
+    const size_t N = 600000;  // octave factors up to 131072: two far ones
+    std::vector<double> x(N);
+    double walk = 1e4;  // a large offset, so that every subtraction rounds
+    for (auto& v : x) v = (walk += rng.normal());
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    x[100000] = nan;                                     // one missing point
+    for (size_t i = 250000; i < 250700; ++i) x[i] = nan;  // a run
+    x[N - 1] = nan;
+    constexpr int64_t kBlock = 1024;
+    for (const auto t : {DevType::OADEV, DevType::OHDEV}) {
+      const int order = t == DevType::OADEV ? 2 : 3;
+      const auto ms = averagingFactors(TauSpec{}, N - 1, 1.0, t);
+      QVERIFY(ms.ok());
+      QVERIFY(ms->back() > 65536);
+      // Valid term starts of each factor as segments; the grid of blocks
+      // from the first valid start of any factor to the last.
+      std::vector<std::vector<std::pair<int64_t, int64_t>>> segs(ms->size());
+      int64_t begin = std::numeric_limits<int64_t>::max(), end = 0;
+      for (size_t l = 0; l < ms->size(); ++l) {
+        const int64_t m = (*ms)[l];
+        for (int64_t i = 0; i + order * m < static_cast<int64_t>(N); ++i) {
+          bool ok = true;
+          for (int k = 0; k <= order; ++k) ok = ok && std::isfinite(x[i + k * m]);
+          if (!ok) continue;
+          if (!segs[l].empty() && segs[l].back().second == i) {
+            ++segs[l].back().second;
+          } else {
+            segs[l].push_back({i, i + 1});
+          }
+        }
+        begin = std::min(begin, segs[l].front().first);
+        end = std::max(end, segs[l].back().second);
+      }
+      std::vector<double> want(ms->size());
+      for (size_t l = 0; l < ms->size(); ++l) {
+        const int64_t m = (*ms)[l];
+        double sum = 0;
+        uint64_t n = 0;
+        for (int64_t i0 = begin; i0 < end; i0 += kBlock) {
+          const int64_t i1 = std::min(end, i0 + kBlock);
+          for (const auto& [s, e] : segs[l]) {
+            const int64_t lo = std::max(s, i0), hi = std::min(e, i1);
+            if (lo < hi) sum += detail::sumSquaredDifferences(x.data(), m, lo, hi, order);
+          }
+        }
+        for (const auto& [s, e] : segs[l]) n += static_cast<uint64_t>(e - s);
+        const double tau = static_cast<double>(m);
+        want[l] = std::sqrt(sum / ((order == 2 ? 2.0 : 6.0) * tau * tau * static_cast<double>(n)));
+      }
+      auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+      // One thread (the fused pass), then two (the far factors' residues
+      // taken by either thread as it gets to them), three, and from the
+      // samples with a phase per thread.
+      DeviationOptions o = opts(t, TauSpec::Octave);
+      for (const unsigned threads : {1u, 2u, 3u}) {
+        for (const double confidence : {0.0, 0.683}) {
+          o.threads = threads;
+          o.confidence = confidence;
+          auto r = deviation(x, InputKind::Integrated, 1.0, o);
+          QVERIFY(r.ok());
+          QCOMPARE(r->points.size(), ms->size());
+          for (size_t l = 0; l < ms->size(); ++l)
+            QVERIFY2(same(r->points[l].dev, want[l]),
+                     qPrintable(QString("type %1 threads %2 m %3: %4 vs %5")
+                                    .arg(int(t)).arg(threads).arg(r->points[l].m)
+                                    .arg(r->points[l].dev, 0, 'g', 17).arg(want[l], 0, 'g', 17)));
+        }
+      }
+      // Rate input (the increments of x): its phase is x less the mean
+      // slope, built on each of two threads; the same on one thread.
+      std::vector<double> rate(N - 1);
+      for (size_t i = 0; i + 1 < N; ++i) rate[i] = x[i + 1] - x[i];
+      o.confidence = 0.683;
+      o.threads = 1;
+      Phase p1, p2;
+      auto r1 = deviation(rate, InputKind::Rate, 1.0, o, p1);
+      o.threads = 2;
+      auto r2 = deviation(rate, InputKind::Rate, 1.0, o, p2);
+      QVERIFY(r1.ok() && r2.ok());
+      QCOMPARE(r2->points.size(), r1->points.size());
+      for (size_t l = 0; l < r1->points.size(); ++l) {
+        QVERIFY(same(r1->points[l].dev, r2->points[l].dev));
+        QCOMPARE(r1->points[l].n, r2->points[l].n);
+      }
+    }
+  }
+
   void badInput() {
     const std::vector<double> none;
     auto r = deviation(none, InputKind::Rate, 1.0, DeviationOptions{});
