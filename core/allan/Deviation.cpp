@@ -614,9 +614,11 @@ Grid gridOf(const std::vector<Lane>& lanes, size_t g0, size_t g1) {
 // The pieces' values are kept and added to the lane's sum in block order,
 // so the sums are bit for bit those of the block order. Each residue r is a
 // unit of work that either of twoSided's threads may take: 64 units for
-// the three far factors of 1.8 M samples instead of three whole factors.
-// Measured there, one thread: the three far factors 0.58-0.60 ms in block
-// order, 0.48-0.57 ms in residue order.
+// the three far factors of 1.8 M samples instead of three whole factors,
+// which took rimu.allan's two-thread call from 4.5-4.6 to 4.1 ms there. On
+// one thread the gain is within the noise (the three far factors alone
+// 0.58-0.60 -> 0.48-0.57 ms; bench_allan BM_One/oadev 3.70-3.80 ms before,
+// 3.65-3.96 after).
 constexpr int64_t kNearM = 32768;
 constexpr size_t kRunMax = 8;
 
@@ -1262,10 +1264,10 @@ namespace {
 // Measured on the 2-vCPU EPYC of docs/performance.md (1.8 M samples, 19
 // octave factors, rimu.allan, means of 100 calls while the host's memory was
 // busy): the identifying thread's own work (phase, noise identification,
-// quantiles) done at 3.3-3.5 ms, the other's phase and fused sums of 16
+// quantiles) done at 3.25-3.45 ms, the other's phase and fused sums of 16
 // factors at 4.0-4.15 ms, the side thread taking 57-64 of the 64 units of
 // the three largest factors meanwhile; 20 %, 25 % and 30 % were slower
-// (4.25, 4.4, 4.5 ms against 4.2).
+// (4.25-4.27, 4.39-4.44, 4.46-4.55 ms against 4.19-4.24).
 size_t sideLanes(Est est, const std::vector<int64_t>& factors, uint64_t samples) {
   if (est != Est::OADEV && est != Est::OHDEV) return 0;
   if (factors.size() < 2) return 0;

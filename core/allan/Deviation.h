@@ -67,7 +67,10 @@
 // summed four at a time in one loop (the same arithmetic per factor, their
 // chains of additions side by side); with AVX-512, up to eight in octave
 // steps (m, 2m, 4m, ...) share their streams, x[i + 2m] of one being
-// x[i + m'] of the next.
+// x[i + m'] of the next. Factors beyond m = 32768, whose streams lie further
+// apart than L2 holds, are walked in residue order (blocks r, r + S, ...,
+// S = m / 1024) with each block's partial sums kept and added in block
+// order: the same sums bit for bit.
 //
 // Gaps (NaN). A missing rate/increment sample k makes every term whose
 // samples window contains k invalid (the integral across it is unknown);
@@ -174,12 +177,13 @@ struct DeviationOptions {
   double confidence = 0.683;
   // Threads over the taus of this one deviation (0 = all cores): with a
   // confidence level, one thread identifies the noise (the lag-1 method,
-  // Confidence.h identifyNoiseLag1), computes the bounds' chi-squared
-  // quantiles and sums the largest factors of an OADEV / OHDEV, while the
-  // others form the rest of the sums (the lanes of the fused pass, the per-tau
-  // sums of the other estimators); without, all form the sums. Every tau's arithmetic is the same, so the results are
-  // bit for bit those of one thread. computeMany runs one channel per thread
-  // and leaves this at 1.
+  // Confidence.h identifyNoiseLag1) and computes the bounds' chi-squared
+  // quantiles, while the others form the sums (the lanes of the fused pass,
+  // the per-tau sums of the other estimators); the largest factors of an
+  // OADEV / OHDEV are units of work (residues of their blocks) that either
+  // takes; without a confidence level, all form the sums. Every tau's
+  // arithmetic is the same, so the results are bit for bit those of one
+  // thread. computeMany runs one channel per thread and leaves this at 1.
   unsigned threads = 1;
 };
 

@@ -97,8 +97,8 @@ def test_gaps_are_counted_not_joined():
 @pytest.mark.parametrize("kind", ["oadev", "hdev", "mdev"])
 def test_threads_give_the_same_bits(kind):
     # threads=2 and more: the second thread builds its own phase, identifies the noise,
-    # computes the bounds' quantiles and takes the largest factors' sums; None is the
-    # default (two on a machine with two cores). Every array must be equal to the bit.
+    # computes the bounds' quantiles and takes units of the largest factors' sums; None is
+    # the default (two on a machine with two cores). Every array must be equal to the bit.
     x = white_gyro(600_000, seed=5)
     x += np.cumsum(np.random.default_rng(6).standard_normal(len(x))) * 3e-6
     x[200_000:200_050] = np.nan
