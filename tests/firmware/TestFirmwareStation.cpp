@@ -11,6 +11,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <cmath>
 
 #include "CliRunner.h"
 #include "StationOnPort.h"
@@ -59,8 +60,24 @@ class TestFirmwareStation : public QObject {
     QSettings settings(dir_.filePath("station.ini"), QSettings::IniFormat);
     station::MainWindow w(settings);
     QVERIFY(test::showAndConnect(w, link_));
-    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > 100, 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().stats.frames > 0, 30000);
+    // QEMU 7.2's pty backend treats the pty as unconnected until its next
+    // check, up to a second after the station opened it (docs/firmware.md
+    // section 7): meanwhile it drops every byte that does not fit into the
+    // pty, and a station held up in that second (a loaded host) receives a
+    // packet with a hole in it, a CRC error of the link, not of the device or
+    // the station. The check below starts once the station has received three
+    // seconds of the device's stream, well after that window.
+    const double t0 = w.session().health().device_t_s;
+    QVERIFY(std::isfinite(t0));
+    QTRY_VERIFY_WITH_TIMEOUT(w.session().health().device_t_s - t0 >= 3.0 &&
+                                 w.session().health().stats.frames > 100,
+                             60000);
     QCOMPARE(w.session().health().n_boards, 6);
+    const uint64_t crcBefore = w.session().health().stats.crc_errors;
+    if (crcBefore > 0)
+      qInfo("%llu CRC error(s) while QEMU still took the pty for unconnected",
+            static_cast<unsigned long long>(crcBefore));
 
     w.weightsView()->setTable(*table);
     auto* upload = w.weightsView()->findChild<QPushButton*>("upload");
@@ -74,7 +91,8 @@ class TestFirmwareStation : public QObject {
     QVERIFY(read.at(0).at(0).toBool());
     const QByteArray got = read.at(0).at(1).toByteArray();
     QCOMPARE(got, QByteArray(reinterpret_cast<const char*>(blob->data()), qsizetype(blob->size())));
-    QCOMPARE(w.session().health().stats.crc_errors, uint64_t(0));
+    // From the check on, the link is lossless: QEMU blocks while the pty is full.
+    QCOMPARE(w.session().health().stats.crc_errors, crcBefore);
     w.disconnectSource();
   }
 };
