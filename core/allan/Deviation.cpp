@@ -509,6 +509,34 @@ struct Slot {
 // AVX-512; the rest piece by piece. Every piece is bit for bit sumSq2 /
 // sumSq3 of its range whichever kernel sums it, so a lane's sum depends
 // only on the order in which its pieces are added.
+// The walk of one lane's segments over block [i0, i1) from cursor cur, the
+// one sumBlock does and planFar replays: true (cursor untouched) where the
+// current segment covers the whole block and the multi-factor kernels sum
+// it (passFull then moves the cursor); otherwise piece(lo, hi) for each
+// segment's part within the block, in order, and the cursor moved past the
+// segments that end in it.
+template <class Piece>
+bool walkBlock(const std::vector<Seg>& segs, size_t& cur, bool multi, int64_t i0, int64_t i1,
+               const Piece& piece) {
+  if (multi && cur < segs.size() && segs[cur].s <= i0 && segs[cur].e >= i1) return true;
+  while (cur < segs.size()) {
+    const Seg& sg = segs[cur];
+    if (sg.s >= i1) break;
+    const int64_t lo = std::max(sg.s, i0), hi = std::min(sg.e, i1);
+    if (lo < hi) piece(lo, hi);
+    if (sg.e <= i1) {
+      ++cur;
+    } else {
+      break;
+    }
+  }
+  return false;
+}
+
+inline void passFull(const std::vector<Seg>& segs, size_t& cur, int64_t i1) {
+  if (segs[cur].e == i1) ++cur;
+}
+
 template <class Emit>
 void sumBlock(const double* x, Slot* slots, int count, int order, bool multi, int64_t i0,
               int64_t i1, const Emit& emit) {
@@ -516,22 +544,11 @@ void sumBlock(const double* x, Slot* slots, int count, int order, bool multi, in
   int nfull = 0;
   for (int j = 0; j < count; ++j) {
     Slot& sl = slots[j];
-    const std::vector<Seg>& segs = sl.ln->segs;
-    if (multi && sl.cur < segs.size() && segs[sl.cur].s <= i0 && segs[sl.cur].e >= i1) {
+    const int64_t m = sl.ln->m;
+    if (walkBlock(sl.ln->segs, sl.cur, multi, i0, i1, [&](int64_t lo, int64_t hi) {
+          emit(j, order == 2 ? sumSq2(x, m, lo, hi) : sumSq3(x, m, lo, hi));
+        }))
       full[nfull++] = j;
-      continue;
-    }
-    while (sl.cur < segs.size()) {
-      const Seg& sg = segs[sl.cur];
-      if (sg.s >= i1) break;
-      const int64_t lo = std::max(sg.s, i0), hi = std::min(sg.e, i1);
-      if (lo < hi) emit(j, order == 2 ? sumSq2(x, sl.ln->m, lo, hi) : sumSq3(x, sl.ln->m, lo, hi));
-      if (sg.e <= i1) {
-        ++sl.cur;
-      } else {
-        break;
-      }
-    }
   }
   auto mOf = [&](int f) { return slots[full[f]].ln->m; };
   int f = 0;
@@ -578,10 +595,7 @@ void sumBlock(const double* x, Slot* slots, int count, int order, bool multi, in
     const int64_t m = mOf(f);
     emit(full[f], order == 2 ? sumSq2(x, m, i0, i1) : sumSq3(x, m, i0, i1));
   }
-  for (int q = 0; q < nfull; ++q) {
-    Slot& sl = slots[full[q]];
-    if (sl.ln->segs[sl.cur].e == i1) ++sl.cur;
-  }
+  for (int q = 0; q < nfull; ++q) passFull(slots[full[q]].ln->segs, slots[full[q]].cur, i1);
 }
 
 // The grid of blocks of lanes [g0, g1): blocks of kBlock term starts from
@@ -641,12 +655,9 @@ struct FarPlan {
   std::vector<std::pair<uint32_t, int64_t>> units;
 };
 
-// A plan for lanes `which` (indices into lanes, in ascending order), the
-// cursors and piece indices found by walking each lane's segments as
-// sumBlock walks them in block order. Its runs and units depend only on the
-// lanes' m and indices, so that every thread's plan has the same units.
 // The runs of lanes `which` (indices, factors m of every lane): each run in
-// lane order, with its step S.
+// lane order, with its step S. Only the lanes' m and indices decide them, so
+// that every thread's plan has the same units.
 std::vector<std::pair<std::vector<size_t>, int64_t>> farRuns(const std::vector<int64_t>& m,
                                                              const std::vector<size_t>& which) {
   std::vector<std::pair<std::vector<size_t>, int64_t>> runs;
@@ -676,6 +687,9 @@ size_t farUnits(const std::vector<int64_t>& m, const std::vector<size_t>& which)
   return units;
 }
 
+// A plan for lanes `which` (indices into lanes, ascending): farRuns' runs,
+// the cursors and piece indices found by walking each lane's segments as
+// sumBlock walks them in block order (walkBlock).
 FarPlan planFar(const std::vector<Lane>& lanes, const std::vector<size_t>& which, bool multi) {
   FarPlan plan;
   std::vector<int64_t> ms(lanes.size());
@@ -698,20 +712,9 @@ FarPlan planFar(const std::vector<Lane>& lanes, const std::vector<size_t>& which
         const int64_t i0 = r.grid.begin + b * kBlock, i1 = std::min(r.grid.end, i0 + kBlock);
         fl.seg_at[static_cast<size_t>(b)] = static_cast<uint32_t>(cur);
         fl.piece_at[static_cast<size_t>(b)] = pieces;
-        if (multi && cur < segs.size() && segs[cur].s <= i0 && segs[cur].e >= i1) {
+        if (walkBlock(segs, cur, multi, i0, i1, [&](int64_t, int64_t) { ++pieces; })) {
           ++pieces;
-          if (segs[cur].e == i1) ++cur;
-          continue;
-        }
-        while (cur < segs.size()) {
-          const Seg& sg = segs[cur];
-          if (sg.s >= i1) break;
-          if (std::max(sg.s, i0) < std::min(sg.e, i1)) ++pieces;
-          if (sg.e <= i1) {
-            ++cur;
-          } else {
-            break;
-          }
+          passFull(segs, cur, i1);
         }
       }
       fl.seg_at[static_cast<size_t>(nb)] = static_cast<uint32_t>(cur);
